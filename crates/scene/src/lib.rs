@@ -1,0 +1,478 @@
+//! The scene model: plain owned data built by the `sdl` front end and read by
+//! `render`. No behaviour beyond defaults and a few constructors.
+//!
+//! Transforms are folded eagerly: when the scene language applies `translate`,
+//! `rotate`, `scale`, `matrix` or `transform` to an object, the front end
+//! composes it into every primitive, texture and clipping object beneath it.
+//! So every `Transform` stored here maps from that item's own space to world
+//! space (`world_from_object`, `world_from_pattern`), and CSG nodes carry no
+//! transform of their own.
+
+pub mod texture;
+
+pub use glam::{DAffine3, DMat3, DVec2, DVec3};
+pub use texture::*;
+
+/// A byte range in a source file. Line and column are computed only when a
+/// diagnostic is printed (see `sdl::source`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Span {
+    pub file: u32,
+    pub start: u32,
+    pub end: u32,
+}
+
+impl Span {
+    pub fn new(file: u32, start: u32, end: u32) -> Self {
+        Span { file, start, end }
+    }
+    /// The smallest span covering both (same file assumed).
+    pub fn to(self, other: Span) -> Span {
+        if self.file != other.file {
+            return self;
+        }
+        Span { file: self.file, start: self.start.min(other.start), end: self.end.max(other.end) }
+    }
+}
+
+/// A POV-Ray colour: red, green, blue, filter, transmit, in linear working space.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Color {
+    pub r: f64,
+    pub g: f64,
+    pub b: f64,
+    pub f: f64,
+    pub t: f64,
+}
+
+impl Color {
+    pub const BLACK: Color = Color { r: 0.0, g: 0.0, b: 0.0, f: 0.0, t: 0.0 };
+    pub const WHITE: Color = Color { r: 1.0, g: 1.0, b: 1.0, f: 0.0, t: 0.0 };
+    pub fn rgb(r: f64, g: f64, b: f64) -> Self {
+        Color { r, g, b, f: 0.0, t: 0.0 }
+    }
+    pub fn gray(v: f64) -> Self {
+        Color::rgb(v, v, v)
+    }
+    pub fn rgbft(r: f64, g: f64, b: f64, f: f64, t: f64) -> Self {
+        Color { r, g, b, f, t }
+    }
+    pub fn rgb_vec(self) -> DVec3 {
+        DVec3::new(self.r, self.g, self.b)
+    }
+    pub fn scale(self, k: f64) -> Self {
+        Color { r: self.r * k, g: self.g * k, b: self.b * k, f: self.f * k, t: self.t * k }
+    }
+    pub fn add(self, o: Color) -> Self {
+        Color { r: self.r + o.r, g: self.g + o.g, b: self.b + o.b, f: self.f + o.f, t: self.t + o.t }
+    }
+    /// Linear interpolation of all five channels.
+    pub fn lerp(self, o: Color, k: f64) -> Self {
+        self.scale(1.0 - k).add(o.scale(k))
+    }
+}
+
+/// An affine transform from an item's own space to world space. `None`-like
+/// identity is represented by `DAffine3::IDENTITY`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Transform {
+    pub world_from_local: DAffine3,
+}
+
+impl Default for Transform {
+    fn default() -> Self {
+        Transform { world_from_local: DAffine3::IDENTITY }
+    }
+}
+
+impl Transform {
+    pub const IDENTITY: Transform = Transform { world_from_local: DAffine3::IDENTITY };
+    pub fn new(m: DAffine3) -> Self {
+        Transform { world_from_local: m }
+    }
+    /// Applies `outer` after `self` (as a later `translate` in the scene does).
+    pub fn then(self, outer: &DAffine3) -> Self {
+        Transform { world_from_local: *outer * self.world_from_local }
+    }
+    pub fn is_identity(&self) -> bool {
+        self.world_from_local == DAffine3::IDENTITY
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct GlobalSettings {
+    /// `assumed_gamma`; `None` when the scene does not set it.
+    pub assumed_gamma: Option<f64>,
+    pub max_trace_level: u32,
+    pub adc_bailout: f64,
+    pub ambient_light: Color,
+    pub irid_wavelength: Color,
+    pub number_of_waves: u32,
+    pub noise_generator: u32,
+    pub charset_utf8: bool,
+}
+
+impl Default for GlobalSettings {
+    fn default() -> Self {
+        GlobalSettings {
+            assumed_gamma: None,
+            max_trace_level: 5,
+            adc_bailout: 1.0 / 255.0,
+            ambient_light: Color::WHITE,
+            irid_wavelength: Color::rgb(0.25, 0.18, 0.14),
+            number_of_waves: 10,
+            noise_generator: 2,
+            charset_utf8: false,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum CameraKind {
+    #[default]
+    Perspective,
+    Orthographic,
+    Fisheye,
+    UltraWideAngle,
+    Omnimax,
+    Panoramic,
+    Cylinder(u8),
+    Spherical,
+}
+
+/// The camera after all its modifiers were applied in scene order: the
+/// vectors are final and in world space.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Camera {
+    pub kind: CameraKind,
+    pub location: DVec3,
+    pub direction: DVec3,
+    pub right: DVec3,
+    pub up: DVec3,
+    pub sky: DVec3,
+    /// Horizontal field of view in degrees when `angle` was given.
+    pub angle: Option<f64>,
+    /// Second angle (vertical) for spherical cameras.
+    pub v_angle: Option<f64>,
+    pub aperture: f64,
+    pub blur_samples: (u32, u32),
+    pub focal_point: DVec3,
+    pub confidence: f64,
+    pub variance: f64,
+    pub span: Span,
+}
+
+impl Default for Camera {
+    fn default() -> Self {
+        Camera {
+            kind: CameraKind::Perspective,
+            location: DVec3::ZERO,
+            direction: DVec3::Z,
+            right: DVec3::new(1.33, 0.0, 0.0),
+            up: DVec3::Y,
+            sky: DVec3::Y,
+            angle: None,
+            v_angle: None,
+            aperture: 0.0,
+            blur_samples: (0, 0),
+            focal_point: DVec3::new(0.0, 0.0, 1.0),
+            confidence: 0.9,
+            variance: 1.0 / 128.0,
+            span: Span::default(),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum LightKind {
+    #[default]
+    Point,
+    Spot,
+    Cylinder,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct AreaLight {
+    pub axis1: DVec3,
+    pub axis2: DVec3,
+    pub size1: u32,
+    pub size2: u32,
+    pub adaptive: u32,
+    pub jitter: bool,
+    pub circular: bool,
+    pub orient: bool,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct LightSource {
+    pub location: DVec3,
+    pub color: Color,
+    pub kind: LightKind,
+    pub point_at: DVec3,
+    /// Spot/cylinder cone angles in degrees (`radius`, `falloff`).
+    pub radius: f64,
+    pub falloff: f64,
+    pub tightness: f64,
+    pub parallel: bool,
+    pub shadowless: bool,
+    pub fade_distance: Option<f64>,
+    pub fade_power: Option<f64>,
+    pub area: Option<AreaLight>,
+    pub looks_like: Option<Box<Object>>,
+    pub projected_through: Option<Box<Object>>,
+    pub media_interaction: bool,
+    pub media_attenuation: bool,
+    pub span: Span,
+}
+
+impl Default for LightSource {
+    fn default() -> Self {
+        LightSource {
+            location: DVec3::ZERO,
+            color: Color::WHITE,
+            kind: LightKind::Point,
+            point_at: DVec3::new(0.0, 0.0, 1.0),
+            radius: 30.0,
+            falloff: 45.0,
+            tightness: 0.0,
+            parallel: false,
+            shadowless: false,
+            fade_distance: None,
+            fade_power: None,
+            area: None,
+            looks_like: None,
+            projected_through: None,
+            media_interaction: true,
+            media_attenuation: false,
+            span: Span::default(),
+        }
+    }
+}
+
+impl LightSource {
+    /// Applies a transform to the light's position and direction vectors.
+    pub fn transform(&mut self, m: &DAffine3) {
+        self.location = m.transform_point3(self.location);
+        self.point_at = m.transform_point3(self.point_at);
+        if let Some(a) = &mut self.area {
+            a.axis1 = m.transform_vector3(a.axis1);
+            a.axis2 = m.transform_vector3(a.axis2);
+        }
+        if let Some(o) = &mut self.looks_like {
+            o.transform(m);
+        }
+        if let Some(o) = &mut self.projected_through {
+            o.transform(m);
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ObjectFlags {
+    pub no_shadow: bool,
+    pub no_image: bool,
+    pub no_reflection: bool,
+    pub hollow: Option<bool>,
+    pub double_illuminate: bool,
+    /// `inverse`: inside and outside swap.
+    pub inverse: bool,
+    pub sturm: bool,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    Sphere { center: DVec3, radius: f64 },
+    /// `plane { normal, distance }`: the points p with normal·p = distance,
+    /// inside on the side opposite the normal.
+    Plane { normal: DVec3, distance: f64 },
+    Box { corner1: DVec3, corner2: DVec3 },
+    Cylinder { base: DVec3, cap: DVec3, radius: f64, open: bool },
+    Cone { base: DVec3, base_radius: f64, cap: DVec3, cap_radius: f64, open: bool },
+    /// Torus around the y axis.
+    Torus { major: f64, minor: f64 },
+    Disc { center: DVec3, normal: DVec3, radius: f64, hole_radius: f64 },
+    Triangle { p: [DVec3; 3] },
+    SmoothTriangle { p: [DVec3; 3], n: [DVec3; 3] },
+    /// Closed polygons in one plane; each sub-polygon is a closed point list.
+    Polygon { points: Vec<DVec3> },
+    Mesh(Box<Mesh>),
+    Union(Vec<Object>),
+    Merge(Vec<Object>),
+    Intersection(Vec<Object>),
+    Difference(Vec<Object>),
+    /// A shape the front end parsed but `render` cannot draw yet; it renders
+    /// as nothing. The front end has already warned.
+    Unsupported(&'static str),
+}
+
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Mesh {
+    pub vertices: Vec<DVec3>,
+    pub normals: Vec<DVec3>,
+    pub uvs: Vec<DVec2>,
+    pub textures: Vec<Texture>,
+    pub faces: Vec<MeshFace>,
+    pub inside_vector: Option<DVec3>,
+}
+
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct MeshFace {
+    pub v: [u32; 3],
+    pub n: Option<[u32; 3]>,
+    pub uv: Option<[u32; 3]>,
+    /// Index into `Mesh::textures`, or up to three for per-vertex textures.
+    pub tex: Option<[u32; 3]>,
+}
+
+/// An object of the scene: a shape with its material, flags and modifiers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    pub shape: Shape,
+    /// `world_from_object` for primitives; identity for CSG nodes (their
+    /// transforms were pushed into their children).
+    pub transform: Transform,
+    /// `None` means inherit from the enclosing CSG, else the default texture.
+    pub texture: Option<Texture>,
+    pub interior_texture: Option<Texture>,
+    pub interior: Option<Interior>,
+    pub flags: ObjectFlags,
+    pub bounded_by: Vec<Object>,
+    pub clipped_by: Vec<Object>,
+    pub span: Span,
+}
+
+impl Object {
+    pub fn new(shape: Shape, span: Span) -> Self {
+        Object {
+            shape,
+            transform: Transform::IDENTITY,
+            texture: None,
+            interior_texture: None,
+            interior: None,
+            flags: ObjectFlags::default(),
+            bounded_by: Vec::new(),
+            clipped_by: Vec::new(),
+            span,
+        }
+    }
+
+    pub fn is_csg(&self) -> bool {
+        matches!(
+            self.shape,
+            Shape::Union(_) | Shape::Merge(_) | Shape::Intersection(_) | Shape::Difference(_)
+        )
+    }
+
+    pub fn children(&self) -> &[Object] {
+        match &self.shape {
+            Shape::Union(c) | Shape::Merge(c) | Shape::Intersection(c) | Shape::Difference(c) => c,
+            _ => &[],
+        }
+    }
+
+    /// Applies a transform after everything applied so far: to the shape
+    /// (or, for CSG, to every child), its textures, and its clipping and
+    /// bounding objects.
+    pub fn transform(&mut self, m: &DAffine3) {
+        match &mut self.shape {
+            Shape::Union(c) | Shape::Merge(c) | Shape::Intersection(c) | Shape::Difference(c) => {
+                for child in c {
+                    child.transform(m);
+                }
+            }
+            _ => self.transform = self.transform.then(m),
+        }
+        if let Some(t) = &mut self.texture {
+            t.transform(m);
+        }
+        if let Some(t) = &mut self.interior_texture {
+            t.transform(m);
+        }
+        if let Shape::Mesh(mesh) = &mut self.shape {
+            for t in &mut mesh.textures {
+                t.transform(m);
+            }
+        }
+        for o in self.bounded_by.iter_mut().chain(self.clipped_by.iter_mut()) {
+            o.transform(m);
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Interior {
+    pub ior: f64,
+    pub caustics: f64,
+    pub dispersion: f64,
+    pub dispersion_samples: u32,
+    pub fade_distance: f64,
+    pub fade_power: f64,
+    pub fade_color: Color,
+}
+
+impl Default for Interior {
+    fn default() -> Self {
+        Interior {
+            ior: 1.0,
+            caustics: 0.0,
+            dispersion: 1.0,
+            dispersion_samples: 7,
+            fade_distance: 0.0,
+            fade_power: 0.0,
+            fade_color: Color::BLACK,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fog {
+    pub fog_type: u32,
+    pub distance: f64,
+    pub color: Color,
+    pub fog_offset: f64,
+    pub fog_alt: f64,
+    pub up: DVec3,
+    pub turbulence: Option<DVec3>,
+    pub turb_depth: f64,
+    pub warp: Warps,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rainbow {
+    pub direction: DVec3,
+    pub angle: f64,
+    pub width: f64,
+    pub distance: f64,
+    pub jitter: f64,
+    pub up: DVec3,
+    pub arc_angle: f64,
+    pub falloff_angle: f64,
+    pub color_map: ColorMap,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct SkySphere {
+    pub pigments: Vec<Pigment>,
+    pub emission: Color,
+    pub transform: Transform,
+}
+
+/// A whole scene, as the front end built it.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Scene {
+    pub camera: Camera,
+    pub lights: Vec<LightSource>,
+    pub objects: Vec<Object>,
+    /// `background { colour }`; black and fully transparent when absent
+    /// (POV-Ray 3.7 writes alpha 0 there with +UA).
+    pub background: Option<Color>,
+    pub global: GlobalSettings,
+    pub fogs: Vec<Fog>,
+    pub rainbows: Vec<Rainbow>,
+    pub sky_sphere: Option<SkySphere>,
+    /// The `#version` in force at the end of parsing (3.7 by default), which
+    /// decides the gamma rules.
+    pub version: f64,
+    /// `#version` at the first statement, if the scene set one.
+    pub declared_version: Option<f64>,
+}

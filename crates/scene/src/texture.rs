@@ -1,0 +1,337 @@
+//! Textures: pigment, normal, finish, and the patterns and maps they use.
+//!
+//! ```pov
+//! texture {
+//!   pigment { checker color Red color White scale 2 }
+//!   normal  { bumps 0.4 scale 0.2 }
+//!   finish  { ambient 0.1 diffuse 0.6 phong 1 reflection { 0.1 0.5 fresnel } }
+//! }
+//! ```
+
+use crate::{Color, DAffine3, DVec3, Object, Transform};
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Texture {
+    Plain(Box<PlainTexture>),
+    /// Layers in scene order: the first is the bottom layer, later ones are
+    /// laid over it (through their filter/transmit).
+    Layered(Vec<PlainTexture>),
+    /// `texture { pattern texture_map { ... } }`, `checker texture{} texture{}`,
+    /// `material_map`.
+    Patterned(Box<PatternedTexture>),
+}
+
+impl Texture {
+    pub fn transform(&mut self, m: &DAffine3) {
+        match self {
+            Texture::Plain(p) => p.transform(m),
+            Texture::Layered(l) => l.iter_mut().for_each(|p| p.transform(m)),
+            Texture::Patterned(p) => {
+                p.pattern.transform = p.pattern.transform.then(m);
+                for (_, t) in &mut p.map {
+                    t.transform(m);
+                }
+            }
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct PatternedTexture {
+    pub pattern: PatternSpec,
+    pub map: Vec<(f64, Texture)>,
+}
+
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct PlainTexture {
+    pub pigment: Pigment,
+    pub normal: Option<Normal>,
+    pub finish: Finish,
+}
+
+impl PlainTexture {
+    pub fn transform(&mut self, m: &DAffine3) {
+        self.pigment.transform(m);
+        if let Some(n) = &mut self.normal {
+            n.transform(m);
+        }
+    }
+}
+
+/// A pattern with the modifiers every pattern takes, in its own space.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PatternSpec {
+    pub pattern: Pattern,
+    pub turbulence: Option<DVec3>,
+    pub octaves: u32,
+    pub omega: f64,
+    pub lambda: f64,
+    pub frequency: f64,
+    pub phase: f64,
+    pub wave: WaveType,
+    pub warps: Warps,
+    /// `world_from_pattern`.
+    pub transform: Transform,
+}
+
+impl PatternSpec {
+    pub fn new(pattern: Pattern) -> Self {
+        PatternSpec {
+            pattern,
+            turbulence: None,
+            octaves: 6,
+            omega: 0.5,
+            lambda: 2.0,
+            frequency: 1.0,
+            phase: 0.0,
+            wave: WaveType::Ramp,
+            warps: Vec::new(),
+            transform: Transform::IDENTITY,
+        }
+    }
+}
+
+pub type Warps = Vec<Warp>;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Warp {
+    Turbulence { turbulence: DVec3, octaves: u32, omega: f64, lambda: f64 },
+    Repeat { direction: DVec3, offset: DVec3, flip: DVec3 },
+    BlackHole { center: DVec3, radius: f64, strength: f64, falloff: f64, inverse: bool, repeat: Option<DVec3>, turbulence: Option<DVec3> },
+    Cylindrical { orientation: DVec3, dist_exp: f64 },
+    Spherical { orientation: DVec3, dist_exp: f64 },
+    Toroidal { orientation: DVec3, dist_exp: f64, major_radius: f64 },
+    Planar { orientation: DVec3, offset: f64 },
+    Cubic,
+    /// A transform between warps (POV-Ray applies them in the given order).
+    Transform(DAffine3),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum WaveType {
+    #[default]
+    Ramp,
+    Triangle,
+    Sine,
+    Scallop,
+    Cubic,
+    Poly(f64),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum CrackleForm {
+    #[default]
+    Default,
+    Solid,
+}
+
+/// Every pattern of POV-Ray 3.7. Values are the pattern's own parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Pattern {
+    Agate { turb: f64 },
+    Average,
+    Boxed,
+    Bozo,
+    Brick { size: DVec3, mortar: f64 },
+    Bumps,
+    Cells,
+    Checker,
+    Crackle { form: DVec3, metric: f64, offset: f64, solid: bool },
+    Cylindrical,
+    Dents,
+    Facets { coords: f64, size: f64 },
+    Gradient(DVec3),
+    Granite,
+    Hexagon,
+    Leopard,
+    Marble,
+    Onion,
+    Pavement { sides: u32, tiles: u32, number: u32, exterior: u32, interior: u32, form: u32 },
+    Planar,
+    Quilted { c0: f64, c1: f64 },
+    Radial,
+    Ripples,
+    Slope { direction: DVec3, low: f64, high: f64 },
+    Spherical,
+    Spiral1(f64),
+    Spiral2(f64),
+    Spotted,
+    Square,
+    Tiling(u32),
+    Triangular,
+    Waves,
+    Wood,
+    Wrinkles,
+    Julia { c: (f64, f64), iterations: u32, exponent: f64, interior: (u32, f64), exterior: (u32, f64) },
+    Mandel { iterations: u32, exponent: f64, interior: (u32, f64), exterior: (u32, f64) },
+    Magnet { kind: u32, iterations: u32, interior: (u32, f64), exterior: (u32, f64) },
+    /// `function { ... }` pattern; index into the scene's function table.
+    Function(u32),
+    Object(Box<Object>),
+    ImagePattern(Box<ImageMap>),
+    DensityFile { path: String, interpolate: u32 },
+    /// A pattern the renderer cannot evaluate; it evaluates to 0.
+    Unsupported(&'static str),
+}
+
+/// Colour map entries `(value, colour)` in ascending value order. For block
+/// patterns (checker, hexagon, brick, ...) given colours directly, the
+/// entries are the block colours in order and the value is the block index.
+pub type ColorMap = Vec<(f64, Color)>;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum PigmentKind {
+    Solid(Color),
+    /// A pattern through a colour map.
+    ColorMapped { pattern: PatternSpec, map: ColorMap },
+    /// A pattern through a pigment map (also `checker pigment{} pigment{}`
+    /// and `average`).
+    PigmentMapped { pattern: PatternSpec, map: Vec<(f64, Pigment)> },
+    Image(Box<ImageMap>),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pigment {
+    pub kind: PigmentKind,
+    /// `world_from_pattern` for solid pigments and image maps (patterns carry
+    /// their own in `PatternSpec`).
+    pub transform: Transform,
+    pub quick_color: Option<Color>,
+}
+
+impl Default for Pigment {
+    /// POV-Ray's default pigment is black.
+    fn default() -> Self {
+        Pigment { kind: PigmentKind::Solid(Color::BLACK), transform: Transform::IDENTITY, quick_color: None }
+    }
+}
+
+impl Pigment {
+    pub fn solid(c: Color) -> Self {
+        Pigment { kind: PigmentKind::Solid(c), ..Default::default() }
+    }
+    pub fn transform(&mut self, m: &DAffine3) {
+        self.transform = self.transform.then(m);
+        match &mut self.kind {
+            PigmentKind::Solid(_) => {}
+            PigmentKind::ColorMapped { pattern, .. } => pattern.transform = pattern.transform.then(m),
+            PigmentKind::PigmentMapped { pattern, map } => {
+                pattern.transform = pattern.transform.then(m);
+                for (_, p) in map {
+                    p.transform(m);
+                }
+            }
+            PigmentKind::Image(_) => {}
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImageMap {
+    pub path: String,
+    pub map_type: u32,
+    pub interpolate: u32,
+    pub once: bool,
+    pub filter_all: Option<f64>,
+    pub transmit_all: Option<f64>,
+    /// Per palette-index filter/transmit: (index, amount).
+    pub filter: Vec<(u32, f64)>,
+    pub transmit: Vec<(u32, f64)>,
+    pub gamma: Option<f64>,
+    pub use_alpha: bool,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum NormalKind {
+    /// A pattern used as a height field, scaled by `bump_size`.
+    Pattern { pattern: PatternSpec, slope_map: Vec<(f64, (f64, f64))> },
+    NormalMapped { pattern: PatternSpec, map: Vec<(f64, Normal)> },
+    BumpMap { image: Box<ImageMap>, bump_size: f64, use_index: bool },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Normal {
+    pub kind: NormalKind,
+    pub bump_size: f64,
+    pub accuracy: f64,
+    /// `world_from_pattern`.
+    pub transform: Transform,
+}
+
+impl Normal {
+    pub fn transform(&mut self, m: &DAffine3) {
+        self.transform = self.transform.then(m);
+        match &mut self.kind {
+            NormalKind::Pattern { pattern, .. } => pattern.transform = pattern.transform.then(m),
+            NormalKind::NormalMapped { pattern, map } => {
+                pattern.transform = pattern.transform.then(m);
+                for (_, n) in map {
+                    n.transform(m);
+                }
+            }
+            NormalKind::BumpMap { .. } => {}
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reflection {
+    pub min: Color,
+    pub max: Color,
+    pub fresnel: bool,
+    pub falloff: f64,
+    pub exponent: f64,
+    pub metallic: f64,
+}
+
+impl Default for Reflection {
+    fn default() -> Self {
+        Reflection { min: Color::BLACK, max: Color::BLACK, fresnel: false, falloff: 1.0, exponent: 1.0, metallic: 0.0 }
+    }
+}
+
+/// `finish { }` with POV-Ray 3.7's defaults.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Finish {
+    pub ambient: Color,
+    pub emission: Color,
+    pub diffuse: f64,
+    /// `diffuse albedo`: the amount is scaled to conserve energy.
+    pub diffuse_albedo: bool,
+    /// Back-side diffuse (`diffuse A, B`).
+    pub diffuse_back: f64,
+    pub brilliance: f64,
+    pub phong: f64,
+    pub phong_size: f64,
+    pub specular: f64,
+    pub roughness: f64,
+    pub metallic: f64,
+    pub reflection: Reflection,
+    pub conserve_energy: bool,
+    pub crand: f64,
+    pub irid: Option<(f64, f64, f64)>,
+    pub subsurface: bool,
+}
+
+impl Default for Finish {
+    fn default() -> Self {
+        Finish {
+            ambient: Color::gray(0.1),
+            emission: Color::BLACK,
+            diffuse: 0.6,
+            diffuse_albedo: false,
+            diffuse_back: 0.0,
+            brilliance: 1.0,
+            phong: 0.0,
+            phong_size: 40.0,
+            specular: 0.0,
+            roughness: 0.05,
+            metallic: 0.0,
+            reflection: Reflection::default(),
+            conserve_energy: false,
+            crand: 0.0,
+            irid: None,
+            subsurface: false,
+        }
+    }
+}
