@@ -8,6 +8,7 @@
 //! space (`world_from_object`, `world_from_pattern`), and CSG nodes carry no
 //! transform of their own.
 
+pub mod function;
 pub mod texture;
 
 pub use glam::{DAffine3, DMat3, DVec2, DVec3};
@@ -31,7 +32,11 @@ impl Span {
         if self.file != other.file {
             return self;
         }
-        Span { file: self.file, start: self.start.min(other.start), end: self.end.max(other.end) }
+        Span {
+            file: self.file,
+            start: self.start.min(other.start),
+            end: self.end.max(other.end),
+        }
     }
 }
 
@@ -46,10 +51,28 @@ pub struct Color {
 }
 
 impl Color {
-    pub const BLACK: Color = Color { r: 0.0, g: 0.0, b: 0.0, f: 0.0, t: 0.0 };
-    pub const WHITE: Color = Color { r: 1.0, g: 1.0, b: 1.0, f: 0.0, t: 0.0 };
+    pub const BLACK: Color = Color {
+        r: 0.0,
+        g: 0.0,
+        b: 0.0,
+        f: 0.0,
+        t: 0.0,
+    };
+    pub const WHITE: Color = Color {
+        r: 1.0,
+        g: 1.0,
+        b: 1.0,
+        f: 0.0,
+        t: 0.0,
+    };
     pub fn rgb(r: f64, g: f64, b: f64) -> Self {
-        Color { r, g, b, f: 0.0, t: 0.0 }
+        Color {
+            r,
+            g,
+            b,
+            f: 0.0,
+            t: 0.0,
+        }
     }
     pub fn gray(v: f64) -> Self {
         Color::rgb(v, v, v)
@@ -61,10 +84,22 @@ impl Color {
         DVec3::new(self.r, self.g, self.b)
     }
     pub fn scale(self, k: f64) -> Self {
-        Color { r: self.r * k, g: self.g * k, b: self.b * k, f: self.f * k, t: self.t * k }
+        Color {
+            r: self.r * k,
+            g: self.g * k,
+            b: self.b * k,
+            f: self.f * k,
+            t: self.t * k,
+        }
     }
     pub fn add(self, o: Color) -> Self {
-        Color { r: self.r + o.r, g: self.g + o.g, b: self.b + o.b, f: self.f + o.f, t: self.t + o.t }
+        Color {
+            r: self.r + o.r,
+            g: self.g + o.g,
+            b: self.b + o.b,
+            f: self.f + o.f,
+            t: self.t + o.t,
+        }
     }
     /// Linear interpolation of all five channels.
     pub fn lerp(self, o: Color, k: f64) -> Self {
@@ -81,18 +116,26 @@ pub struct Transform {
 
 impl Default for Transform {
     fn default() -> Self {
-        Transform { world_from_local: DAffine3::IDENTITY }
+        Transform {
+            world_from_local: DAffine3::IDENTITY,
+        }
     }
 }
 
 impl Transform {
-    pub const IDENTITY: Transform = Transform { world_from_local: DAffine3::IDENTITY };
+    pub const IDENTITY: Transform = Transform {
+        world_from_local: DAffine3::IDENTITY,
+    };
     pub fn new(m: DAffine3) -> Self {
-        Transform { world_from_local: m }
+        Transform {
+            world_from_local: m,
+        }
     }
     /// Applies `outer` after `self` (as a later `translate` in the scene does).
     pub fn then(self, outer: &DAffine3) -> Self {
-        Transform { world_from_local: *outer * self.world_from_local }
+        Transform {
+            world_from_local: *outer * self.world_from_local,
+        }
     }
     pub fn is_identity(&self) -> bool {
         self.world_from_local == DAffine3::IDENTITY
@@ -281,20 +324,55 @@ pub struct ObjectFlags {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
-    Sphere { center: DVec3, radius: f64 },
+    Sphere {
+        center: DVec3,
+        radius: f64,
+    },
     /// `plane { normal, distance }`: the points p with normal·p = distance,
     /// inside on the side opposite the normal.
-    Plane { normal: DVec3, distance: f64 },
-    Box { corner1: DVec3, corner2: DVec3 },
-    Cylinder { base: DVec3, cap: DVec3, radius: f64, open: bool },
-    Cone { base: DVec3, base_radius: f64, cap: DVec3, cap_radius: f64, open: bool },
+    Plane {
+        normal: DVec3,
+        distance: f64,
+    },
+    Box {
+        corner1: DVec3,
+        corner2: DVec3,
+    },
+    Cylinder {
+        base: DVec3,
+        cap: DVec3,
+        radius: f64,
+        open: bool,
+    },
+    Cone {
+        base: DVec3,
+        base_radius: f64,
+        cap: DVec3,
+        cap_radius: f64,
+        open: bool,
+    },
     /// Torus around the y axis.
-    Torus { major: f64, minor: f64 },
-    Disc { center: DVec3, normal: DVec3, radius: f64, hole_radius: f64 },
-    Triangle { p: [DVec3; 3] },
-    SmoothTriangle { p: [DVec3; 3], n: [DVec3; 3] },
+    Torus {
+        major: f64,
+        minor: f64,
+    },
+    Disc {
+        center: DVec3,
+        normal: DVec3,
+        radius: f64,
+        hole_radius: f64,
+    },
+    Triangle {
+        p: [DVec3; 3],
+    },
+    SmoothTriangle {
+        p: [DVec3; 3],
+        n: [DVec3; 3],
+    },
     /// Closed polygons in one plane; each sub-polygon is a closed point list.
-    Polygon { points: Vec<DVec3> },
+    Polygon {
+        points: Vec<DVec3>,
+    },
     Mesh(Box<Mesh>),
     Union(Vec<Object>),
     Merge(Vec<Object>),
@@ -475,4 +553,6 @@ pub struct Scene {
     pub version: f64,
     /// `#version` at the first statement, if the scene set one.
     pub declared_version: Option<f64>,
+    /// Functions used by patterns (`Pattern::Function` indexes this).
+    pub functions: Vec<function::Function>,
 }

@@ -72,22 +72,36 @@ pub struct PatternSpec {
     pub warps: Warps,
     /// `world_from_pattern`.
     pub transform: Transform,
+    /// `noise_generator` given in the pattern; `None` uses global_settings'.
+    pub noise_generator: Option<u32>,
 }
 
 impl PatternSpec {
     pub fn new(pattern: Pattern) -> Self {
         PatternSpec {
-            pattern,
             turbulence: None,
             octaves: 6,
             omega: 0.5,
             lambda: 2.0,
             frequency: 1.0,
             phase: 0.0,
-            wave: WaveType::Ramp,
+            wave: default_wave(&pattern),
             warps: Vec::new(),
             transform: Transform::IDENTITY,
+            noise_generator: None,
+            pattern,
         }
+    }
+}
+
+/// POV-Ray draws marble, wood, spiral1 and spiral2 with a triangle wave
+/// unless the scene names another.
+pub fn default_wave(p: &Pattern) -> WaveType {
+    match p {
+        Pattern::Marble | Pattern::Wood | Pattern::Spiral1(_) | Pattern::Spiral2(_) => {
+            WaveType::Triangle
+        }
+        _ => WaveType::Ramp,
     }
 }
 
@@ -95,15 +109,47 @@ pub type Warps = Vec<Warp>;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Warp {
-    Turbulence { turbulence: DVec3, octaves: u32, omega: f64, lambda: f64 },
-    Repeat { direction: DVec3, offset: DVec3, flip: DVec3 },
-    BlackHole { center: DVec3, radius: f64, strength: f64, falloff: f64, inverse: bool, repeat: Option<DVec3>, turbulence: Option<DVec3> },
-    Cylindrical { orientation: DVec3, dist_exp: f64 },
-    Spherical { orientation: DVec3, dist_exp: f64 },
-    Toroidal { orientation: DVec3, dist_exp: f64, major_radius: f64 },
-    Planar { orientation: DVec3, offset: f64 },
+    Turbulence {
+        turbulence: DVec3,
+        octaves: u32,
+        omega: f64,
+        lambda: f64,
+    },
+    Repeat {
+        direction: DVec3,
+        offset: DVec3,
+        flip: DVec3,
+    },
+    BlackHole {
+        center: DVec3,
+        radius: f64,
+        strength: f64,
+        falloff: f64,
+        inverse: bool,
+        repeat: Option<DVec3>,
+        turbulence: Option<DVec3>,
+    },
+    Cylindrical {
+        orientation: DVec3,
+        dist_exp: f64,
+    },
+    Spherical {
+        orientation: DVec3,
+        dist_exp: f64,
+    },
+    Toroidal {
+        orientation: DVec3,
+        dist_exp: f64,
+        major_radius: f64,
+    },
+    Planar {
+        orientation: DVec3,
+        offset: f64,
+    },
     Cubic,
     /// A transform between warps (POV-Ray applies them in the given order).
+    /// The list is in scene order, innermost first; a transform written
+    /// after the last warp belongs in `PatternSpec::transform` instead.
     Transform(DAffine3),
 }
 
@@ -128,30 +174,57 @@ pub enum CrackleForm {
 /// Every pattern of POV-Ray 3.7. Values are the pattern's own parameters.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Pattern {
-    Agate { turb: f64 },
+    Agate {
+        turb: f64,
+    },
     Average,
     Boxed,
     Bozo,
-    Brick { size: DVec3, mortar: f64 },
+    Brick {
+        size: DVec3,
+        mortar: f64,
+    },
     Bumps,
     Cells,
     Checker,
-    Crackle { form: DVec3, metric: f64, offset: f64, solid: bool },
+    Crackle {
+        form: DVec3,
+        metric: f64,
+        offset: f64,
+        solid: bool,
+    },
     Cylindrical,
     Dents,
-    Facets { coords: f64, size: f64 },
+    Facets {
+        coords: f64,
+        size: f64,
+    },
     Gradient(DVec3),
     Granite,
     Hexagon,
     Leopard,
     Marble,
     Onion,
-    Pavement { sides: u32, tiles: u32, number: u32, exterior: u32, interior: u32, form: u32 },
+    Pavement {
+        sides: u32,
+        tiles: u32,
+        number: u32,
+        exterior: u32,
+        interior: u32,
+        form: u32,
+    },
     Planar,
-    Quilted { c0: f64, c1: f64 },
+    Quilted {
+        c0: f64,
+        c1: f64,
+    },
     Radial,
     Ripples,
-    Slope { direction: DVec3, low: f64, high: f64 },
+    Slope {
+        direction: DVec3,
+        low: f64,
+        high: f64,
+    },
     Spherical,
     Spiral1(f64),
     Spiral2(f64),
@@ -162,14 +235,35 @@ pub enum Pattern {
     Waves,
     Wood,
     Wrinkles,
-    Julia { c: (f64, f64), iterations: u32, exponent: f64, interior: (u32, f64), exterior: (u32, f64) },
-    Mandel { iterations: u32, exponent: f64, interior: (u32, f64), exterior: (u32, f64) },
-    Magnet { kind: u32, iterations: u32, interior: (u32, f64), exterior: (u32, f64) },
+    Julia {
+        c: (f64, f64),
+        iterations: u32,
+        exponent: f64,
+        interior: (u32, f64),
+        exterior: (u32, f64),
+    },
+    Mandel {
+        iterations: u32,
+        exponent: f64,
+        interior: (u32, f64),
+        exterior: (u32, f64),
+    },
+    Magnet {
+        kind: u32,
+        iterations: u32,
+        interior: (u32, f64),
+        exterior: (u32, f64),
+    },
     /// `function { ... }` pattern; index into the scene's function table.
     Function(u32),
+    /// `function { ... }` pattern carrying its compiled function.
+    UserFunction(std::sync::Arc<crate::function::Function>),
     Object(Box<Object>),
     ImagePattern(Box<ImageMap>),
-    DensityFile { path: String, interpolate: u32 },
+    DensityFile {
+        path: String,
+        interpolate: u32,
+    },
     /// A pattern the renderer cannot evaluate; it evaluates to 0.
     Unsupported(&'static str),
 }
@@ -183,10 +277,16 @@ pub type ColorMap = Vec<(f64, Color)>;
 pub enum PigmentKind {
     Solid(Color),
     /// A pattern through a colour map.
-    ColorMapped { pattern: PatternSpec, map: ColorMap },
+    ColorMapped {
+        pattern: PatternSpec,
+        map: ColorMap,
+    },
     /// A pattern through a pigment map (also `checker pigment{} pigment{}`
     /// and `average`).
-    PigmentMapped { pattern: PatternSpec, map: Vec<(f64, Pigment)> },
+    PigmentMapped {
+        pattern: PatternSpec,
+        map: Vec<(f64, Pigment)>,
+    },
     Image(Box<ImageMap>),
 }
 
@@ -202,19 +302,28 @@ pub struct Pigment {
 impl Default for Pigment {
     /// POV-Ray's default pigment is black.
     fn default() -> Self {
-        Pigment { kind: PigmentKind::Solid(Color::BLACK), transform: Transform::IDENTITY, quick_color: None }
+        Pigment {
+            kind: PigmentKind::Solid(Color::BLACK),
+            transform: Transform::IDENTITY,
+            quick_color: None,
+        }
     }
 }
 
 impl Pigment {
     pub fn solid(c: Color) -> Self {
-        Pigment { kind: PigmentKind::Solid(c), ..Default::default() }
+        Pigment {
+            kind: PigmentKind::Solid(c),
+            ..Default::default()
+        }
     }
     pub fn transform(&mut self, m: &DAffine3) {
         self.transform = self.transform.then(m);
         match &mut self.kind {
             PigmentKind::Solid(_) => {}
-            PigmentKind::ColorMapped { pattern, .. } => pattern.transform = pattern.transform.then(m),
+            PigmentKind::ColorMapped { pattern, .. } => {
+                pattern.transform = pattern.transform.then(m)
+            }
             PigmentKind::PigmentMapped { pattern, map } => {
                 pattern.transform = pattern.transform.then(m);
                 for (_, p) in map {
@@ -244,9 +353,19 @@ pub struct ImageMap {
 #[derive(Clone, Debug, PartialEq)]
 pub enum NormalKind {
     /// A pattern used as a height field, scaled by `bump_size`.
-    Pattern { pattern: PatternSpec, slope_map: Vec<(f64, (f64, f64))> },
-    NormalMapped { pattern: PatternSpec, map: Vec<(f64, Normal)> },
-    BumpMap { image: Box<ImageMap>, bump_size: f64, use_index: bool },
+    Pattern {
+        pattern: PatternSpec,
+        slope_map: Vec<(f64, (f64, f64))>,
+    },
+    NormalMapped {
+        pattern: PatternSpec,
+        map: Vec<(f64, Normal)>,
+    },
+    BumpMap {
+        image: Box<ImageMap>,
+        bump_size: f64,
+        use_index: bool,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -286,7 +405,14 @@ pub struct Reflection {
 
 impl Default for Reflection {
     fn default() -> Self {
-        Reflection { min: Color::BLACK, max: Color::BLACK, fresnel: false, falloff: 1.0, exponent: 1.0, metallic: 0.0 }
+        Reflection {
+            min: Color::BLACK,
+            max: Color::BLACK,
+            fresnel: false,
+            falloff: 1.0,
+            exponent: 1.0,
+            metallic: 0.0,
+        }
     }
 }
 

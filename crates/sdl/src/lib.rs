@@ -1,1 +1,232 @@
-//! sdl
+//! The scene language front end: POV-Ray 3.7 scene files to `scene::Scene`.
+//!
+//! ```no_run
+//! let opts = sdl::ParseOptions::default();
+//! match sdl::parse_file(std::path::Path::new("scene.pov"), &opts) {
+//!     Ok(p) => println!("{} objects", p.scene.objects.len()),
+//!     Err(f) => eprint!("{}", f.error.render(&f.sources)),
+//! }
+//! ```
+//!
+//! See `docs/sdl.md` for the design: a token stream with directives
+//! expanded on the fly feeding an evaluating recursive-descent parser.
+
+pub mod bounds;
+pub mod builtins;
+pub mod diag;
+pub mod function;
+pub mod keywords;
+pub mod lexer;
+pub mod parse;
+pub mod rand;
+pub mod source;
+pub mod value;
+
+use std::path::{Path, PathBuf};
+
+pub use diag::{Diagnostic, Note, Severity};
+pub use source::SourceMap;
+
+/// Standard include folders searched after the library paths, when present.
+const STANDARD_INCLUDES: &[&str] = &[
+    "/usr/share/povray-3.7/include",
+    "/usr/share/povray/include",
+    "/usr/local/share/povray-3.7/include",
+];
+
+/// Stack for the parser thread: deep but bounded recursion (nesting is
+/// limited to `parse::MAX_NESTING` levels and calls to `MAX_CALL_DEPTH`).
+const PARSER_STACK: usize = 512 << 20;
+
+#[derive(Clone, Debug)]
+pub struct ParseOptions {
+    /// `+L` paths and `Library_Path`, searched after the scene's folder.
+    pub library_paths: Vec<PathBuf>,
+    pub clock: f64,
+    pub clock_delta: f64,
+    pub frame_number: i64,
+    pub initial_frame: i64,
+    pub final_frame: i64,
+    pub initial_clock: f64,
+    pub final_clock: f64,
+    pub clock_on: bool,
+    pub image_width: u32,
+    pub image_height: u32,
+    /// `Declare=NAME=VALUE` from the command line.
+    pub declares: Vec<(String, f64)>,
+    /// Extra folders the scene may read (besides its own and the library paths).
+    pub allow_read: Vec<PathBuf>,
+    /// Extra folders the scene may write (besides its own).
+    pub allow_write: Vec<PathBuf>,
+    /// Byte budget for arrays, strings and meshes.
+    pub max_memory: u64,
+}
+
+impl Default for ParseOptions {
+    fn default() -> Self {
+        ParseOptions {
+            library_paths: Vec::new(),
+            clock: 0.0,
+            clock_delta: 0.0,
+            frame_number: 0,
+            initial_frame: 1,
+            final_frame: 1,
+            initial_clock: 0.0,
+            final_clock: 1.0,
+            clock_on: false,
+            image_width: 320,
+            image_height: 240,
+            declares: Vec::new(),
+            allow_read: Vec::new(),
+            allow_write: Vec::new(),
+            max_memory: 4 << 30,
+        }
+    }
+}
+
+impl ParseOptions {
+    /// The library paths followed by the standard include folders that exist.
+    pub fn all_library_paths(&self) -> Vec<PathBuf> {
+        let mut v = self.library_paths.clone();
+        for s in STANDARD_INCLUDES {
+            let p = PathBuf::from(s);
+            if p.is_dir() && !v.contains(&p) {
+                v.push(p);
+            }
+        }
+        v
+    }
+}
+
+/// A parsed scene.
+#[derive(Debug)]
+pub struct Parsed {
+    pub scene: scene::Scene,
+    pub warnings: Vec<Diagnostic>,
+    pub sources: SourceMap,
+    /// `#debug` (and `#render`, `#statistics`) text, in order.
+    pub debug_output: Vec<String>,
+}
+
+/// A failed parse: the error, the warnings before it, and the sources.
+#[derive(Debug)]
+pub struct Failure {
+    pub error: Diagnostic,
+    pub warnings: Vec<Diagnostic>,
+    pub sources: SourceMap,
+    pub debug_output: Vec<String>,
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.error.render(&self.sources))
+    }
+}
+
+impl std::error::Error for Failure {}
+
+/// Parses a scene file.
+// The `Failure` shape is the CLI contract; it is built once per parse.
+#[allow(clippy::result_large_err)]
+pub fn parse_file(path: &Path, opts: &ParseOptions) -> Result<Parsed, Failure> {
+    let name = path.display().to_string();
+    let text = match std::fs::read(path) {
+        Ok(b) => String::from_utf8_lossy(&b).into_owned(),
+        Err(e) => {
+            let mut sources = SourceMap::new();
+            let id = sources.add(name.clone(), path.to_path_buf(), "".into());
+            return Err(Failure {
+                error: Diagnostic::error(
+                    scene::Span::new(id, 0, 0),
+                    format!("cannot read {name}: {e}"),
+                ),
+                warnings: Vec::new(),
+                sources,
+                debug_output: Vec::new(),
+            });
+        }
+    };
+    let dir = path
+        .parent()
+        .map(|p| {
+            if p.as_os_str().is_empty() {
+                Path::new(".")
+            } else {
+                p
+            }
+        })
+        .unwrap_or(Path::new("."));
+    run(&name, path.to_path_buf(), dir.to_path_buf(), text, opts)
+}
+
+/// Parses scene text (for tests and tools); includes resolve relative to
+/// the current folder.
+#[allow(clippy::result_large_err)]
+pub fn parse_str(name: &str, text: &str, opts: &ParseOptions) -> Result<Parsed, Failure> {
+    let dir = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
+    run(name, dir.join(name), dir, text.to_string(), opts)
+}
+
+#[allow(clippy::result_large_err)]
+fn run(
+    name: &str,
+    path: PathBuf,
+    dir: PathBuf,
+    text: String,
+    opts: &ParseOptions,
+) -> Result<Parsed, Failure> {
+    let name = name.to_string();
+    let opts = opts.clone();
+    // The parser recurses; give it a stack large enough for the nesting limits.
+    let worker = std::thread::Builder::new()
+        .stack_size(PARSER_STACK)
+        .spawn(move || parse_on_this_thread(&name, path, dir, text, &opts));
+    match worker {
+        Ok(h) => match h.join() {
+            Ok(r) => r.map_err(|f| *f),
+            Err(_) => Err(internal_failure("the parser panicked")),
+        },
+        Err(e) => Err(internal_failure(&format!(
+            "cannot start the parser thread: {e}"
+        ))),
+    }
+}
+
+fn internal_failure(msg: &str) -> Failure {
+    let mut sources = SourceMap::new();
+    let id = sources.add("<internal>".into(), PathBuf::new(), "".into());
+    Failure {
+        error: Diagnostic::error(scene::Span::new(id, 0, 0), msg),
+        warnings: Vec::new(),
+        sources,
+        debug_output: Vec::new(),
+    }
+}
+
+fn parse_on_this_thread(
+    name: &str,
+    path: PathBuf,
+    dir: PathBuf,
+    text: String,
+    opts: &ParseOptions,
+) -> Result<Parsed, Box<Failure>> {
+    let dir = parse::canonical(&dir);
+    let mut p = parse::Parser::new(opts, dir);
+    let result = p
+        .start(name, path, text.into())
+        .and_then(|_| p.parse_scene());
+    match result {
+        Ok(()) => Ok(Parsed {
+            scene: p.scene,
+            warnings: p.warnings,
+            sources: p.sources,
+            debug_output: p.debug_output,
+        }),
+        Err(e) => Err(Box::new(Failure {
+            error: *e,
+            warnings: p.warnings,
+            sources: p.sources,
+            debug_output: p.debug_output,
+        })),
+    }
+}

@@ -1,0 +1,424 @@
+//! The `strahl` command line: options, errors, atomic output, shards,
+//! merging, resuming and animation.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn strahl(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_strahl"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("run strahl")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn scenes() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/scenes")
+        .canonicalize()
+        .unwrap()
+}
+
+fn tempdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("strahl-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn scene_arg(name: &str) -> String {
+    format!("+I{}", scenes().join(name).display())
+}
+
+#[test]
+fn unknown_option_is_a_clear_error() {
+    let d = tempdir("unknown");
+    let o = strahl(&d, &["+Zq", "+Ifoo.pov"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("unknown option '+Zq'"),
+        "{}",
+        stderr(&o)
+    );
+    let o = strahl(&d, &["render", "--bogus", "x.pov"]);
+    assert_ne!(o.status.code(), Some(0));
+}
+
+#[test]
+fn help_lists_options() {
+    let o = strahl(Path::new("."), &["--help"]);
+    assert!(o.status.success());
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("+W<n>") && out.contains("+FN16") && out.contains("--shard"));
+    let o = strahl(Path::new("."), &["render", "--help"]);
+    assert!(o.status.success());
+}
+
+#[test]
+fn render_subcommand_and_povray_style_agree() {
+    let d = tempdir("agree");
+    let a = strahl(
+        &d,
+        &[
+            &scene_arg("basic_sphere.pov"),
+            "+Oa.png",
+            "+W64",
+            "+H48",
+            "-V",
+        ],
+    );
+    assert!(a.status.success(), "{}", stderr(&a));
+    let scene = scenes().join("basic_sphere.pov");
+    let b = strahl(
+        &d,
+        &[
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            "b.png",
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "-q",
+        ],
+    );
+    assert!(b.status.success(), "{}", stderr(&b));
+    assert_eq!(
+        std::fs::read(d.join("a.png")).unwrap(),
+        std::fs::read(d.join("b.png")).unwrap()
+    );
+}
+
+#[test]
+fn ppm_and_16_bit_png() {
+    let d = tempdir("formats");
+    let o = strahl(
+        &d,
+        &[
+            &scene_arg("basic_sphere.pov"),
+            "+Oa.ppm",
+            "+FP",
+            "+W8",
+            "+H6",
+            "-V",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let ppm = std::fs::read(d.join("a.ppm")).unwrap();
+    assert!(ppm.starts_with(b"P6\n8 6\n255\n"));
+    assert_eq!(ppm.len(), "P6\n8 6\n255\n".len() + 8 * 6 * 3);
+    let o = strahl(
+        &d,
+        &[
+            &scene_arg("basic_sphere.pov"),
+            "+Ob.png",
+            "+FN16",
+            "+UA",
+            "+W8",
+            "+H6",
+            "-V",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let dec = png::Decoder::new(std::fs::File::open(d.join("b.png")).unwrap());
+    let r = dec.read_info().unwrap();
+    assert_eq!(r.info().bit_depth, png::BitDepth::Sixteen);
+    assert_eq!(r.info().color_type, png::ColorType::Rgba);
+}
+
+#[test]
+fn failed_render_leaves_existing_output_untouched() {
+    let d = tempdir("atomic");
+    std::fs::write(
+        d.join("bad.pov"),
+        "sphere { <0,0,0>, 1 pigment { color Nope } }\n",
+    )
+    .unwrap();
+    std::fs::write(d.join("out.png"), b"previous").unwrap();
+    let o = strahl(&d, &["+Ibad.pov", "+Oout.png", "+W8", "+H8", "-V"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(
+        err.contains("bad.pov:1:") && err.contains("error:"),
+        "{err}"
+    );
+    assert!(
+        err.contains("Nope"),
+        "the undefined identifier is named: {err}"
+    );
+    assert_eq!(std::fs::read(d.join("out.png")).unwrap(), b"previous");
+    let leftovers: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().contains(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty());
+}
+
+#[test]
+fn check_exits_zero_only_for_good_scenes() {
+    let d = tempdir("check");
+    let good = scenes().join("csg.pov");
+    assert!(strahl(&d, &["check", good.to_str().unwrap()])
+        .status
+        .success());
+    std::fs::write(d.join("bad.pov"), "sphere { <0,0,0>, }\n").unwrap();
+    assert_eq!(strahl(&d, &["check", "bad.pov"]).status.code(), Some(1));
+}
+
+#[test]
+fn shards_merge_to_the_unsplit_image() {
+    let d = tempdir("shards");
+    let common = [
+        scene_arg("antialias.pov"),
+        "+W64".into(),
+        "+H48".into(),
+        "+A0.1".into(),
+        "+J".into(),
+        "-V".into(),
+    ];
+    let args = |extra: &[&str]| -> Vec<String> {
+        common
+            .iter()
+            .cloned()
+            .chain(extra.iter().map(|s| s.to_string()))
+            .collect()
+    };
+    let run = |a: Vec<String>| {
+        let refs: Vec<&str> = a.iter().map(String::as_str).collect();
+        let o = strahl(&d, &refs);
+        assert!(o.status.success(), "{}", stderr(&o));
+    };
+    run(args(&["+Ofull.png", "+WT1"]));
+    for k in 1..=3 {
+        run(args(&[
+            &format!("+Opart{k}.png"),
+            "--shard",
+            &format!("{k}/3"),
+            "+WT2",
+        ]));
+    }
+    let o = strahl(
+        &d,
+        &[
+            "merge",
+            "-o",
+            "merged.png",
+            "part3.png",
+            "part1.png",
+            "part2.png",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(d.join("full.png")).unwrap(),
+        std::fs::read(d.join("merged.png")).unwrap()
+    );
+
+    // A missing part, an overlap and a part of another render are refused.
+    let o = strahl(&d, &["merge", "-o", "m2.png", "part1.png", "part2.png"]);
+    assert!(
+        !o.status.success() && stderr(&o).contains("missing"),
+        "{}",
+        stderr(&o)
+    );
+    let o = strahl(
+        &d,
+        &[
+            "merge",
+            "-o",
+            "m3.png",
+            "part1.png",
+            "part1.png",
+            "part2.png",
+            "part3.png",
+        ],
+    );
+    assert!(
+        !o.status.success() && stderr(&o).contains("overlap"),
+        "{}",
+        stderr(&o)
+    );
+    run(vec![
+        scene_arg("csg.pov"),
+        "+W64".into(),
+        "+H48".into(),
+        "-V".into(),
+        "+Oother.png".into(),
+        "--shard".into(),
+        "2/3".into(),
+    ]);
+    let o = strahl(
+        &d,
+        &[
+            "merge",
+            "-o",
+            "m4.png",
+            "part1.png",
+            "other.png",
+            "part3.png",
+        ],
+    );
+    assert!(
+        !o.status.success() && stderr(&o).contains("different scenes"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!d.join("m2.png").exists() && !d.join("m3.png").exists() && !d.join("m4.png").exists());
+}
+
+#[test]
+fn interrupted_render_continues_with_plus_c() {
+    let d = tempdir("resume");
+    let base = [
+        scene_arg("basic_sphere.pov"),
+        "+W200".to_string(),
+        "+H100".to_string(),
+        "-V".to_string(),
+    ];
+    let mut full: Vec<String> = base.to_vec();
+    full.push("+Ofull.png".into());
+    let refs: Vec<&str> = full.iter().map(String::as_str).collect();
+    assert!(strahl(&d, &refs).status.success());
+
+    let mut part: Vec<String> = base.to_vec();
+    part.push("+Oout.png".into());
+    part.push("+WT1".into());
+    let refs: Vec<&str> = part.iter().map(String::as_str).collect();
+    let o = Command::new(env!("CARGO_BIN_EXE_strahl"))
+        .current_dir(&d)
+        .args(&refs)
+        .env("STRAHL_STOP_AFTER_TILES", "5")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    assert!(d.join("out.png.strahl-state").exists());
+    assert!(!d.join("out.png").exists());
+
+    // Another scene's state is refused.
+    let mut other = part.clone();
+    other[0] = scene_arg("csg.pov");
+    other.push("+C".into());
+    let refs: Vec<&str> = other.iter().map(String::as_str).collect();
+    let o = strahl(&d, &refs);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("another scene or other options"),
+        "{}",
+        stderr(&o)
+    );
+
+    part.push("+C".into());
+    let refs: Vec<&str> = part.iter().map(String::as_str).collect();
+    let o = strahl(&d, &refs);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(d.join("full.png")).unwrap(),
+        std::fs::read(d.join("out.png")).unwrap()
+    );
+    assert!(!d.join("out.png.strahl-state").exists());
+}
+
+#[test]
+fn animation_frames_are_numbered_and_shardable() {
+    let d = tempdir("anim");
+    let o = strahl(
+        &d,
+        &[
+            &scene_arg("animation.pov"),
+            "+Oanim.png",
+            "+W32",
+            "+H24",
+            "+KFI1",
+            "+KFF12",
+            "+SF2",
+            "+EF4",
+            "-V",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in ["anim02.png", "anim03.png", "anim04.png"] {
+        assert!(d.join(f).exists(), "{f}");
+    }
+    assert!(!d.join("anim01.png").exists() && !d.join("anim05.png").exists());
+    assert_ne!(
+        std::fs::read(d.join("anim02.png")).unwrap(),
+        std::fs::read(d.join("anim04.png")).unwrap()
+    );
+    // Shard 2 of 6 of 12 frames renders frames 3 and 4, identical to the plain render.
+    std::fs::create_dir_all(d.join("sh")).unwrap();
+    let o = strahl(
+        &d,
+        &[
+            &scene_arg("animation.pov"),
+            "+Osh/anim.png",
+            "+W32",
+            "+H24",
+            "+KFI1",
+            "+KFF12",
+            "--shard",
+            "2/6",
+            "-V",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut names: Vec<String> = std::fs::read_dir(d.join("sh"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, vec!["anim03.png", "anim04.png"]);
+    assert_eq!(
+        std::fs::read(d.join("sh/anim03.png")).unwrap(),
+        std::fs::read(d.join("anim03.png")).unwrap()
+    );
+}
+
+#[test]
+fn shell_out_commands_are_refused() {
+    let d = tempdir("shellout");
+    std::fs::write(
+        d.join("r.ini"),
+        format!(
+            "Input_File_Name={}\nPre_Scene_Command=touch pwned\nWidth=8\nHeight=8\n",
+            scenes().join("basic_sphere.pov").display()
+        ),
+    )
+    .unwrap();
+    let o = strahl(&d, &["r.ini", "-V"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("refused"), "{}", stderr(&o));
+    assert!(!d.join("pwned").exists());
+}
+
+#[test]
+fn absurd_image_size_is_refused_quickly() {
+    let d = tempdir("huge");
+    let o = strahl(
+        &d,
+        &[&scene_arg("basic_sphere.pov"), "+W200000", "+H200000", "-V"],
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("memory budget"), "{}", stderr(&o));
+}
+
+#[test]
+fn ini_files_set_options() {
+    let d = tempdir("ini");
+    std::fs::write(
+        d.join("r.ini"),
+        format!("; a comment\n[Section]\nInput_File_Name={}\nOutput_File_Name=x.png\nWidth=16\nHeight=12\nAntialias=on\n", scenes().join("basic_sphere.pov").display()),
+    )
+    .unwrap();
+    let o = strahl(&d, &["r.ini", "-V"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let dec = png::Decoder::new(std::fs::File::open(d.join("x.png")).unwrap());
+    let r = dec.read_info().unwrap();
+    assert_eq!((r.info().width, r.info().height), (16, 12));
+}

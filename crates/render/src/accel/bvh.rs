@@ -1,0 +1,473 @@
+//! A bounding volume hierarchy built with the binned surface area heuristic.
+//!
+//! Nodes live in one flat array in depth-first order: an interior node's
+//! left child follows it, its right child is named by index. Node boxes are
+//! stored in f32 rounded outwards (32-byte nodes), and tested in f64, so no
+//! surface can be culled by rounding. Traversal is iterative with a fixed
+//! stack on the program stack and visits the nearer child first, which lets
+//! a nearest-hit query shrink its interval early; the tree depth is capped so
+//! that stack can never overflow.
+
+use glam::{DVec3, Vec3A};
+
+use crate::math::Aabb;
+
+/// Deepest node level; deeper subtrees become (large) leaves. It bounds the
+/// traversal stack, which holds at most one entry per level plus one.
+const MAX_DEPTH: usize = 62;
+const STACK: usize = MAX_DEPTH + 2;
+/// Leaves this small are never split: testing two items costs about what
+/// the extra node would, and halving the node count halves build time and
+/// memory.
+const MIN_LEAF: usize = 2;
+/// Leaves never hold more unless their items cannot be separated.
+const MAX_LEAF: usize = 8;
+const BINS: usize = 16;
+/// Cost of visiting a node relative to testing one item (SAH).
+const TRAVERSAL_COST: f32 = 1.0;
+
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    min: [f32; 3],
+    /// Leaf: first slot of its items. Interior: index of the right child.
+    index: u32,
+    max: [f32; 3],
+    /// Number of items of a leaf; 0 for an interior node.
+    count: u32,
+}
+
+impl Node {
+    #[inline]
+    fn hit(&self, origin: DVec3, inv_dir: DVec3, t_min: f64, t_max: f64) -> Option<f64> {
+        let min = DVec3::new(self.min[0] as f64, self.min[1] as f64, self.min[2] as f64);
+        let max = DVec3::new(self.max[0] as f64, self.max[1] as f64, self.max[2] as f64);
+        Aabb { min, max }
+            .hit(origin, inv_dir, t_min, t_max)
+            .map(|(near, _)| near)
+    }
+}
+
+/// The hierarchy. Leaves refer to *slots* `0..n`; `Bvh::build` returns the
+/// order in which the caller must store its items so that slot `k` holds
+/// item `order[k]`.
+#[derive(Clone, Debug, Default)]
+pub struct Bvh {
+    nodes: Vec<Node>,
+}
+
+/// An item's box in f32, rounded outwards (SIMD lanes: the builder is
+/// bound by these min/max operations). The item's index travels beside it
+/// in a parallel array.
+#[derive(Clone, Copy)]
+struct PrimRef {
+    min: Vec3A,
+    max: Vec3A,
+}
+
+impl PrimRef {
+    /// Twice the centroid: the factor cancels out in binning.
+    fn centroid2(&self) -> Vec3A {
+        self.min + self.max
+    }
+}
+
+fn half_area(min: Vec3A, max: Vec3A) -> f32 {
+    let e = (max - min).max(Vec3A::ZERO);
+    e.x * e.y + e.y * e.z + e.z * e.x
+}
+
+fn max_axis(v: Vec3A) -> usize {
+    if v.x >= v.y && v.x >= v.z {
+        0
+    } else if v.y >= v.z {
+        1
+    } else {
+        2
+    }
+}
+
+fn round_down(x: f64) -> f32 {
+    let f = x as f32;
+    if f as f64 > x {
+        f.next_down()
+    } else {
+        f
+    }
+}
+
+fn round_up(x: f64) -> f32 {
+    let f = x as f32;
+    if (f as f64) < x {
+        f.next_up()
+    } else {
+        f
+    }
+}
+
+impl Bvh {
+    /// Builds over finite, non-empty boxes.
+    pub fn build(bounds: &[Aabb]) -> (Bvh, Vec<u32>) {
+        let down = |v: DVec3| Vec3A::new(round_down(v.x), round_down(v.y), round_down(v.z));
+        let up = |v: DVec3| Vec3A::new(round_up(v.x), round_up(v.y), round_up(v.z));
+        let mut refs: Vec<PrimRef> = bounds
+            .iter()
+            .map(|b| PrimRef {
+                min: down(b.min),
+                max: up(b.max),
+            })
+            .collect();
+        let mut ids: Vec<u32> = (0..bounds.len() as u32).collect();
+        let mut nodes = Vec::with_capacity(bounds.len());
+        if !refs.is_empty() {
+            let ext = Extent::of(&refs);
+            build_node(
+                Items {
+                    refs: &mut refs,
+                    ids: &mut ids,
+                },
+                ext,
+                0,
+                0,
+                0,
+                &mut nodes,
+            );
+        }
+        (Bvh { nodes }, ids)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// The box around everything.
+    pub fn bounds(&self) -> Aabb {
+        self.nodes.first().map_or(Aabb::EMPTY, |n| Aabb {
+            min: DVec3::new(n.min[0] as f64, n.min[1] as f64, n.min[2] as f64),
+            max: DVec3::new(n.max[0] as f64, n.max[1] as f64, n.max[2] as f64),
+        })
+    }
+
+    /// Visits, nearest box first, every leaf whose box the ray crosses in
+    /// `[t_min, t_max]`, as `visit(first_slot, count, t_max)`; `visit`
+    /// returns the interval end to continue with (smaller once it found a
+    /// hit, to cull farther boxes). Returns the final `t_max`.
+    #[inline]
+    pub fn traverse(
+        &self,
+        origin: DVec3,
+        inv_dir: DVec3,
+        t_min: f64,
+        mut t_max: f64,
+        mut visit: impl FnMut(u32, u32, f64) -> f64,
+    ) -> f64 {
+        let Some(root) = self.nodes.first() else {
+            return t_max;
+        };
+        let Some(near) = root.hit(origin, inv_dir, t_min, t_max) else {
+            return t_max;
+        };
+        let mut stack = [(0u32, 0.0f64); STACK];
+        stack[0] = (0, near);
+        let mut sp = 1;
+        while sp > 0 {
+            sp -= 1;
+            let (index, near) = stack[sp];
+            if near > t_max {
+                continue;
+            }
+            let node = &self.nodes[index as usize];
+            if node.count > 0 {
+                t_max = visit(node.index, node.count, t_max);
+                continue;
+            }
+            let (l, r) = (index + 1, node.index);
+            let hl = self.nodes[l as usize].hit(origin, inv_dir, t_min, t_max);
+            let hr = self.nodes[r as usize].hit(origin, inv_dir, t_min, t_max);
+            match (hl, hr) {
+                (Some(a), Some(b)) => {
+                    let (first, second) = if a <= b {
+                        ((l, a), (r, b))
+                    } else {
+                        ((r, b), (l, a))
+                    };
+                    stack[sp] = second;
+                    stack[sp + 1] = first;
+                    sp += 2;
+                }
+                (Some(a), None) => {
+                    stack[sp] = (l, a);
+                    sp += 1;
+                }
+                (None, Some(b)) => {
+                    stack[sp] = (r, b);
+                    sp += 1;
+                }
+                (None, None) => {}
+            }
+        }
+        t_max
+    }
+}
+
+/// The box of a set of items and the box of their (doubled) centroids.
+#[derive(Clone, Copy)]
+struct Extent {
+    min: Vec3A,
+    max: Vec3A,
+    cmin: Vec3A,
+    cmax: Vec3A,
+}
+
+const EMPTY_EXTENT: Extent = Extent {
+    min: Vec3A::INFINITY,
+    max: Vec3A::NEG_INFINITY,
+    cmin: Vec3A::INFINITY,
+    cmax: Vec3A::NEG_INFINITY,
+};
+
+impl Extent {
+    fn of(refs: &[PrimRef]) -> Extent {
+        refs.iter().fold(EMPTY_EXTENT, |e, r| e.add(r))
+    }
+
+    #[inline]
+    fn add(self, r: &PrimRef) -> Extent {
+        let c = r.centroid2();
+        Extent {
+            min: self.min.min(r.min),
+            max: self.max.max(r.max),
+            cmin: self.cmin.min(c),
+            cmax: self.cmax.max(c),
+        }
+    }
+
+    fn union(self, o: &Extent) -> Extent {
+        Extent {
+            min: self.min.min(o.min),
+            max: self.max.max(o.max),
+            cmin: self.cmin.min(o.cmin),
+            cmax: self.cmax.max(o.cmax),
+        }
+    }
+}
+
+/// The items of a subtree: boxes and original indices, permuted together.
+struct Items<'a> {
+    refs: &'a mut [PrimRef],
+    ids: &'a mut [u32],
+}
+
+impl<'a> Items<'a> {
+    fn split_at(self, mid: usize) -> (Items<'a>, Items<'a>) {
+        let (lr, rr) = self.refs.split_at_mut(mid);
+        let (li, ri) = self.ids.split_at_mut(mid);
+        (Items { refs: lr, ids: li }, Items { refs: rr, ids: ri })
+    }
+
+    fn halves(&self) -> (usize, Extent, Extent) {
+        let mid = self.refs.len() / 2;
+        (
+            mid,
+            Extent::of(&self.refs[..mid]),
+            Extent::of(&self.refs[mid..]),
+        )
+    }
+}
+
+/// Subtrees at least this large build their two halves in parallel.
+const PARALLEL_ITEMS: usize = 16 * 1024;
+
+/// Builds the subtree over `items` (slots `offset..`) into `nodes`, with
+/// the subtree's node indices counted from `base`; its root is the first
+/// node it pushes.
+fn build_node(
+    mut items: Items,
+    ext: Extent,
+    offset: u32,
+    depth: usize,
+    base: u32,
+    nodes: &mut Vec<Node>,
+) {
+    let index = nodes.len();
+    let n = items.refs.len();
+    nodes.push(Node {
+        min: ext.min.to_array(),
+        index: offset,
+        max: ext.max.to_array(),
+        count: n as u32,
+    });
+    if n <= MIN_LEAF || depth >= MAX_DEPTH {
+        return;
+    }
+    let extent = ext.cmax - ext.cmin;
+    let axis = max_axis(extent);
+    let (mid, left, right) = if extent[axis] > 0.0 && extent[axis].is_finite() {
+        match sah_split(
+            &mut items,
+            axis,
+            ext.cmin[axis],
+            extent[axis],
+            half_area(ext.min, ext.max),
+        ) {
+            Some(split) => split,
+            None => return,
+        }
+    } else if n <= MAX_LEAF {
+        return;
+    } else {
+        // Coincident centroids: split by count to bound the leaf size.
+        items.halves()
+    };
+    let (litems, ritems) = items.split_at(mid);
+    let roffset = offset + mid as u32;
+    let right_index = if n >= PARALLEL_ITEMS {
+        // Build the right half into its own array, then append it with its
+        // interior links moved to their final place.
+        let mut right_nodes = Vec::new();
+        rayon::join(
+            || build_node(litems, left, offset, depth + 1, base, nodes),
+            || build_node(ritems, right, roffset, depth + 1, 0, &mut right_nodes),
+        );
+        let shift = base + nodes.len() as u32;
+        nodes.extend(right_nodes.into_iter().map(|mut node| {
+            if node.count == 0 {
+                node.index += shift;
+            }
+            node
+        }));
+        shift
+    } else {
+        build_node(litems, left, offset, depth + 1, base, nodes);
+        let r = base + nodes.len() as u32;
+        build_node(ritems, right, roffset, depth + 1, base, nodes);
+        r
+    };
+    let node = &mut nodes[index];
+    node.index = right_index;
+    node.count = 0;
+}
+
+/// Partitions the items at the cheapest bin boundary along `axis`; returns
+/// the size of the left part and the extents of both parts, or `None` when
+/// a leaf is cheaper.
+fn sah_split(
+    items: &mut Items,
+    axis: usize,
+    cmin: f32,
+    extent: f32,
+    area: f32,
+) -> Option<(usize, Extent, Extent)> {
+    let n = items.refs.len();
+    // Small nodes need fewer bins, and a node's fixed cost dominates there.
+    let bins_used = n.clamp(4, BINS);
+    let scale = bins_used as f32 / extent;
+    let bin_of = |r: &PrimRef| (((r.centroid2()[axis] - cmin) * scale) as usize).min(bins_used - 1);
+    let mut bins = [EMPTY_EXTENT; BINS];
+    let mut counts = [0u32; BINS];
+    for r in items.refs.iter() {
+        let b = bin_of(r);
+        bins[b] = bins[b].add(r);
+        counts[b] += 1;
+    }
+    // Sweep from the right, then from the left, accumulating area × count.
+    let mut right_cost = [0.0f32; BINS];
+    let (mut acc, mut count) = (EMPTY_EXTENT, 0u32);
+    for i in (1..bins_used).rev() {
+        acc = acc.union(&bins[i]);
+        count += counts[i];
+        right_cost[i] = half_area(acc.min, acc.max) * count as f32;
+    }
+    let (mut acc, mut count) = (EMPTY_EXTENT, 0u32);
+    let mut best = (f32::INFINITY, 0);
+    for i in 0..bins_used - 1 {
+        acc = acc.union(&bins[i]);
+        count += counts[i];
+        if count == 0 || count as usize == n {
+            continue;
+        }
+        let cost = half_area(acc.min, acc.max) * count as f32 + right_cost[i + 1];
+        if cost < best.0 {
+            best = (cost, i);
+        }
+    }
+    let split_cost = TRAVERSAL_COST + best.0 / area.max(f32::MIN_POSITIVE);
+    if best.0.is_infinite() || (n <= MAX_LEAF && split_cost >= n as f32) {
+        return (n > MAX_LEAF).then(|| items.halves());
+    }
+    let mut mid = 0;
+    for i in 0..n {
+        if bin_of(&items.refs[i]) <= best.1 {
+            items.refs.swap(i, mid);
+            items.ids.swap(i, mid);
+            mid += 1;
+        }
+    }
+    let left = bins[..=best.1].iter().fold(EMPTY_EXTENT, |a, b| a.union(b));
+    let right = bins[best.1 + 1..bins_used]
+        .iter()
+        .fold(EMPTY_EXTENT, |a, b| a.union(b));
+    Some((mid, left, right))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Lcg;
+
+    fn random_boxes(rng: &mut Lcg, n: usize) -> Vec<Aabb> {
+        (0..n)
+            .map(|_| {
+                let c = rng.vec(-10.0, 10.0);
+                Aabb::new(c, c + rng.vec(0.0, 1.5))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn traversal_visits_exactly_the_boxes_the_ray_crosses() {
+        let mut rng = Lcg(7);
+        let boxes = random_boxes(&mut rng, 500);
+        let (bvh, order) = Bvh::build(&boxes);
+        let mut seen_all = vec![false; boxes.len()];
+        for k in order.iter() {
+            seen_all[*k as usize] = true;
+        }
+        assert!(seen_all.iter().all(|&s| s), "order is a permutation");
+        for _ in 0..300 {
+            let o = rng.vec(-15.0, 15.0);
+            let d = (rng.vec(-1.0, 1.0)).normalize();
+            let inv = d.recip();
+            let mut visited = vec![false; boxes.len()];
+            bvh.traverse(o, inv, 0.0, f64::INFINITY, |first, count, t| {
+                for s in first..first + count {
+                    visited[order[s as usize] as usize] = true;
+                }
+                t
+            });
+            for (i, b) in boxes.iter().enumerate() {
+                if b.hit(o, inv, 0.0, f64::INFINITY).is_some() {
+                    assert!(visited[i], "box {i} crossed but not visited");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn coincident_items_still_give_small_leaves() {
+        let boxes = vec![Aabb::new(DVec3::ZERO, DVec3::ONE); 1000];
+        let (bvh, _) = Bvh::build(&boxes);
+        assert!(bvh.nodes.iter().all(|n| n.count as usize <= MAX_LEAF));
+        assert_eq!(
+            bvh.nodes.iter().map(|n| n.count as usize).sum::<usize>(),
+            1000
+        );
+    }
+
+    #[test]
+    fn empty_bvh_visits_nothing() {
+        let (bvh, order) = Bvh::build(&[]);
+        assert!(order.is_empty() && bvh.is_empty());
+        let t = bvh.traverse(DVec3::ZERO, DVec3::ONE, 0.0, 5.0, |_, _, _| unreachable!());
+        assert_eq!(t, 5.0);
+    }
+}

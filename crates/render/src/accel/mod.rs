@@ -1,0 +1,6 @@
+//! Acceleration structures: a bounding volume hierarchy used both over the
+//! scene's top-level objects and inside each mesh.
+
+pub mod bvh;
+
+pub use bvh::Bvh;

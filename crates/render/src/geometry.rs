@@ -1,0 +1,1119 @@
+//! The prepared, world-space geometry of a scene: primitives with their
+//! placements, CSG trees, materials, and the BVH over top-level objects.
+//!
+//! CSG follows POV-Ray's definitions, hit by hit (each crossing of a child
+//! surface is kept or dropped on its own, by `inside` tests at its point):
+//!
+//! ```pov
+//! union        { A B ... }  // every surface of every child
+//! merge        { A B ... }  // surfaces of a child not inside another child
+//! intersection { A B ... }  // surfaces of a child inside all the others
+//! difference   { A B ... }  // A ∩ ¬B ∩ ¬C ...: B's surfaces (normals
+//!                           // flipped) inside A, A's outside B, C, ...
+//! object { A inverse }      // same surfaces, normals flipped, inside swapped
+//! object { A clipped_by { B ... } }  // A's surfaces inside all of B ...
+//! object { A bounded_by { B ... } }  // A, skipped when the ray misses B ...
+//! ```
+//!
+//! Inside: a union or merge contains what any child contains, an
+//! intersection what all do, a difference what its first child contains and
+//! the others do not; `inverse` negates; clipping objects must also contain
+//! the point.
+//!
+//! Top-level plain unions (no `inverse`, `clipped_by` or `bounded_by`) are
+//! split into their children, as POV-Ray does, so that each part gets its
+//! own place in the BVH. Objects with unbounded surfaces (planes, and CSG or
+//! clipped objects built from them) are tested on every ray.
+
+use glam::{DVec2, DVec3};
+use scene::ObjectFlags;
+
+use crate::accel::Bvh;
+use crate::math::{Aabb, Placement, Ray};
+use crate::shape::{LocalHit, Primitive};
+
+/// The distance along a ray below which a hit counts as the surface the
+/// ray left. Hit points are accurate to about 1e-12 relative in scenes of
+/// ordinary scale, so this leaves a wide margin without swallowing thin
+/// features.
+pub const EPSILON: f64 = 1e-6;
+
+/// Which kind of ray is traced; each kind skips the objects marked to be
+/// invisible to it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RayKind {
+    /// Skips `no_image` objects.
+    Camera,
+    /// Reflection and refraction rays; skip `no_reflection` objects.
+    Secondary,
+    /// Skips `no_shadow` objects.
+    Shadow,
+}
+
+impl RayKind {
+    fn skips(self, flags: &ObjectFlags) -> bool {
+        match self {
+            RayKind::Camera => flags.no_image,
+            RayKind::Secondary => flags.no_reflection,
+            RayKind::Shadow => flags.no_shadow,
+        }
+    }
+}
+
+/// What a visible leaf is made of, with inheritance already resolved.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LeafMaterial {
+    /// Index into `Geometry::textures()`; `None` means the default texture.
+    pub texture: Option<u32>,
+    pub interior_texture: Option<u32>,
+    /// Index into `Geometry::interiors()`.
+    pub interior: Option<u32>,
+    /// Effective flags: the `no_shadow`, `no_image`, `no_reflection`,
+    /// `double_illuminate` and `hollow` of enclosing CSG objects apply to
+    /// their children.
+    pub flags: ObjectFlags,
+}
+
+/// The nearest surface a ray meets.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceHit {
+    /// World distance along the unit-length ray.
+    pub t: f64,
+    /// World-space hit point.
+    pub point: DVec3,
+    /// World-space unit normal, pointing out of the solid (flipped on holes
+    /// cut by `difference` and on `inverse` objects); for flat shapes their
+    /// natural normal, for smooth triangles the interpolated one.
+    pub normal: DVec3,
+    /// The hit in the primitive's own space.
+    pub object_point: DVec3,
+    /// Surface coordinates where the shape defines them, else zero.
+    pub uv: DVec2,
+    /// Index into `Geometry::materials()`.
+    pub material: u32,
+}
+
+/// Reusable per-thread buffers for ray queries, so that tracing allocates
+/// nothing once they have grown to the scene's needs.
+#[derive(Default)]
+pub struct Scratch {
+    local: Vec<LocalHit>,
+    hits: Vec<CsgHit>,
+}
+
+/// A crossing found while evaluating CSG: which leaf, in object terms, and
+/// whether an odd number of `inverse`/subtraction steps flip its normal.
+#[derive(Clone, Copy, Debug)]
+struct CsgHit {
+    leaf: u32,
+    flip: bool,
+    local: LocalHit,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum CsgOp {
+    Union,
+    Merge,
+    Intersection,
+    Difference,
+}
+
+#[derive(Debug)]
+enum NodeKind {
+    Leaf(Box<Leaf>),
+    Csg { op: CsgOp, children: Span },
+}
+
+#[derive(Debug)]
+struct Leaf {
+    prim: Primitive,
+    placement: Placement,
+    /// Index into `materials`; `u32::MAX` for clipping and bounding shapes,
+    /// which are never seen.
+    material: u32,
+    /// For meshes with per-face textures: the material of mesh texture 0;
+    /// texture k has material `face_materials + k`.
+    face_materials: u32,
+    flags: ObjectFlags,
+}
+
+/// A range of `Geometry::links`.
+#[derive(Clone, Copy, Debug, Default)]
+struct Span {
+    start: u32,
+    len: u32,
+}
+
+impl Span {
+    fn range(self) -> std::ops::Range<usize> {
+        self.start as usize..(self.start + self.len) as usize
+    }
+}
+
+#[derive(Debug)]
+struct Node {
+    kind: NodeKind,
+    inverse: bool,
+    clipped_by: Span,
+    bounded_by: Span,
+    /// A box holding every surface point the node can report; `None` when
+    /// unbounded.
+    surface: Option<Aabb>,
+    /// A box holding every point inside the node; `None` when unbounded,
+    /// empty when it has no inside.
+    solid: Option<Aabb>,
+    /// Per `RayKind`: every visible leaf below is skipped by that kind.
+    skipped: [bool; 3],
+}
+
+/// The ray with its reciprocal direction, for box tests along the way.
+struct WorldRay<'a> {
+    ray: &'a Ray,
+    inv_dir: DVec3,
+}
+
+/// Inherited properties while walking the scene's object tree.
+#[derive(Clone, Copy, Default)]
+struct Inherited {
+    texture: Option<u32>,
+    interior_texture: Option<u32>,
+    interior: Option<u32>,
+    flags: ObjectFlags,
+}
+
+/// The scene's geometry, ready for ray queries.
+#[derive(Debug, Default)]
+pub struct Geometry {
+    nodes: Vec<Node>,
+    /// Child, clipping and bounding node lists, referred to by `Span`s.
+    links: Vec<u32>,
+    textures: Vec<scene::Texture>,
+    interiors: Vec<scene::Interior>,
+    materials: Vec<LeafMaterial>,
+    /// Top-level objects (after splitting unions) with their interiors.
+    top: Vec<(u32, Option<u32>)>,
+    bvh: Bvh,
+    /// Node ids of BVH slots.
+    bvh_nodes: Vec<u32>,
+    /// Objects with unbounded surfaces, tested on every ray.
+    unbounded: Vec<u32>,
+    bounds: Aabb,
+}
+
+impl Geometry {
+    /// Prepares the scene's objects. A leaf without a texture takes its
+    /// nearest CSG ancestor's, and likewise for interior and interior
+    /// texture.
+    pub fn build(objects: &[scene::Object]) -> Geometry {
+        let mut g = Geometry::default();
+        for o in objects {
+            g.add_top(o, Inherited::default());
+        }
+        let mut boxes = Vec::new();
+        let mut ids = Vec::new();
+        for &(id, _) in &g.top {
+            let node = &g.nodes[id as usize];
+            match node.surface {
+                None => g.unbounded.push(id),
+                Some(b) if b.is_empty() => {}
+                Some(b) => {
+                    boxes.push(b.padded(1e-9));
+                    ids.push(id);
+                }
+            }
+        }
+        let (bvh, order) = Bvh::build(&boxes);
+        g.bounds = boxes.iter().fold(Aabb::EMPTY, |a, b| a.union(*b));
+        g.bvh_nodes = order.iter().map(|&k| ids[k as usize]).collect();
+        g.bvh = bvh;
+        g
+    }
+
+    pub fn textures(&self) -> &[scene::Texture] {
+        &self.textures
+    }
+
+    pub fn interiors(&self) -> &[scene::Interior] {
+        &self.interiors
+    }
+
+    pub fn materials(&self) -> &[LeafMaterial] {
+        &self.materials
+    }
+
+    /// The box around all bounded objects (empty when there are none).
+    pub fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+
+    /// The nearest hit with `t` in `(t_min, t_max)`; `ray.dir` is unit
+    /// length, in world space. Camera rays skip `no_image` leaves, secondary
+    /// rays `no_reflection` leaves, shadow rays `no_shadow` leaves.
+    pub fn intersect(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        kind: RayKind,
+        scratch: &mut Scratch,
+    ) -> Option<SurfaceHit> {
+        let wray = WorldRay {
+            ray,
+            inv_dir: ray.dir.recip(),
+        };
+        let mut best: Option<CsgHit> = None;
+        let t_end = self.bvh.traverse(
+            ray.origin,
+            wray.inv_dir,
+            t_min,
+            t_max,
+            |first, count, mut t_end| {
+                for slot in first..first + count {
+                    let id = self.bvh_nodes[slot as usize];
+                    if let Some(h) = self.nearest_in(id, &wray, t_min, t_end, kind, scratch) {
+                        t_end = h.local.t;
+                        best = Some(h);
+                    }
+                }
+                t_end
+            },
+        );
+        let mut t_end = t_end;
+        for &id in &self.unbounded {
+            if let Some(h) = self.nearest_in(id, &wray, t_min, t_end, kind, scratch) {
+                t_end = h.local.t;
+                best = Some(h);
+            }
+        }
+        best.map(|h| self.surface_hit(ray, &h))
+    }
+
+    /// Whether a world point is inside any top-level object.
+    pub fn inside(&self, p: DVec3) -> bool {
+        self.top.iter().any(|&(id, _)| self.inside_node(id, p))
+    }
+
+    /// The number of top-level objects (plain unions count as their parts).
+    pub fn object_count(&self) -> usize {
+        self.top.len()
+    }
+
+    /// Whether a world point is inside top-level object `i`.
+    pub fn inside_object(&self, i: usize, p: DVec3) -> bool {
+        self.inside_node(self.top[i].0, p)
+    }
+
+    /// The interior top-level object `i` was given (or inherited from a
+    /// split union), as an index into `interiors()`.
+    pub fn object_interior(&self, i: usize) -> Option<u32> {
+        self.top[i].1
+    }
+
+    fn leaf(&self, id: u32) -> &Leaf {
+        match &self.nodes[id as usize].kind {
+            NodeKind::Leaf(l) => l,
+            NodeKind::Csg { .. } => unreachable!("hits are recorded on leaves"),
+        }
+    }
+
+    fn surface_hit(&self, ray: &Ray, h: &CsgHit) -> SurfaceHit {
+        let leaf = self.leaf(h.leaf);
+        let point = ray.at(h.local.t);
+        let mut normal = leaf.placement.normal_to_world(h.local.normal);
+        if normal == DVec3::ZERO {
+            // A degenerate spot (a cone's apex): face the ray.
+            normal = -ray.dir;
+        }
+        if h.flip {
+            normal = -normal;
+        }
+        let material = match &leaf.prim {
+            Primitive::Mesh(m) => m
+                .face_texture(h.local.face)
+                .map_or(leaf.material, |k| leaf.face_materials + k),
+            _ => leaf.material,
+        };
+        SurfaceHit {
+            t: h.local.t,
+            point,
+            normal,
+            object_point: leaf.placement.point_to_object(point),
+            uv: h.local.uv,
+            material,
+        }
+    }
+
+    /// The nearest visible hit on top-level node `id` in `(t_min, t_max)`.
+    fn nearest_in(
+        &self,
+        id: u32,
+        wray: &WorldRay,
+        t_min: f64,
+        t_max: f64,
+        kind: RayKind,
+        scratch: &mut Scratch,
+    ) -> Option<CsgHit> {
+        let node = &self.nodes[id as usize];
+        if node.skipped[kind as usize] {
+            return None;
+        }
+        if let NodeKind::Leaf(leaf) = &node.kind {
+            if node.clipped_by.len == 0 && node.bounded_by.len == 0 {
+                // The common case needs no hit list.
+                let oray = leaf.placement.ray_to_object(wray.ray);
+                let local = leaf.prim.nearest(&oray, t_min, t_max, &mut scratch.local)?;
+                return Some(CsgHit {
+                    leaf: id,
+                    flip: node.inverse,
+                    local,
+                });
+            }
+        }
+        let start = scratch.hits.len();
+        self.collect(id, wray, t_min, t_max, false, scratch);
+        let best = scratch.hits[start..]
+            .iter()
+            .filter(|h| !kind.skips(&self.leaf(h.leaf).flags))
+            .min_by(|a, b| a.local.t.total_cmp(&b.local.t))
+            .copied();
+        scratch.hits.truncate(start);
+        best
+    }
+
+    /// Appends to `scratch.hits` every crossing of node `id`'s surface in
+    /// `(t_min, t_max)` that survives its CSG rules and clipping.
+    fn collect(
+        &self,
+        id: u32,
+        wray: &WorldRay,
+        t_min: f64,
+        t_max: f64,
+        flip: bool,
+        scratch: &mut Scratch,
+    ) {
+        let node = &self.nodes[id as usize];
+        if let Some(b) = node.surface {
+            if b.hit(wray.ray.origin, wray.inv_dir, t_min, t_max).is_none() {
+                return;
+            }
+        }
+        if node.bounded_by.len > 0 && !self.passes_bounds(node, wray, t_min, t_max, scratch) {
+            return;
+        }
+        let flip = flip ^ node.inverse;
+        let start = scratch.hits.len();
+        match &node.kind {
+            NodeKind::Leaf(leaf) => {
+                let oray = leaf.placement.ray_to_object(wray.ray);
+                let from = scratch.local.len();
+                leaf.prim.intersect(&oray, t_min, t_max, &mut scratch.local);
+                scratch
+                    .hits
+                    .extend(scratch.local.drain(from..).map(|local| CsgHit {
+                        leaf: id,
+                        flip,
+                        local,
+                    }));
+            }
+            NodeKind::Csg { op, children } => {
+                let kids = &self.links[children.range()];
+                for (i, &child) in kids.iter().enumerate() {
+                    let from = scratch.hits.len();
+                    let subtracted = *op == CsgOp::Difference && i > 0;
+                    self.collect(child, wray, t_min, t_max, flip ^ subtracted, scratch);
+                    if *op == CsgOp::Union {
+                        continue;
+                    }
+                    let keep = |h: &CsgHit| {
+                        let p = wray.ray.at(h.local.t);
+                        kids.iter()
+                            .enumerate()
+                            .filter(|&(j, _)| j != i)
+                            .all(|(j, &other)| {
+                                let inside = self.inside_node(other, p);
+                                match op {
+                                    CsgOp::Merge => !inside,
+                                    CsgOp::Intersection => inside,
+                                    _ => inside == (j == 0),
+                                }
+                            })
+                    };
+                    retain_from(&mut scratch.hits, from, keep);
+                }
+            }
+        }
+        if node.clipped_by.len > 0 {
+            let clips = &self.links[node.clipped_by.range()];
+            retain_from(&mut scratch.hits, start, |h| {
+                let p = wray.ray.at(h.local.t);
+                clips.iter().all(|&c| self.inside_node(c, p))
+            });
+        }
+    }
+
+    /// `bounded_by`: the ray must meet one of the bounding shapes, or start
+    /// inside one.
+    fn passes_bounds(
+        &self,
+        node: &Node,
+        wray: &WorldRay,
+        t_min: f64,
+        t_max: f64,
+        scratch: &mut Scratch,
+    ) -> bool {
+        let start_point = wray.ray.at(t_min);
+        self.links[node.bounded_by.range()].iter().any(|&b| {
+            if self.inside_node(b, start_point) {
+                return true;
+            }
+            let from = scratch.hits.len();
+            self.collect(b, wray, t_min, t_max, false, scratch);
+            let hit = scratch.hits.len() > from;
+            scratch.hits.truncate(from);
+            hit
+        })
+    }
+
+    fn inside_node(&self, id: u32, p: DVec3) -> bool {
+        let node = &self.nodes[id as usize];
+        let shape_inside = match node.solid {
+            Some(b) if !b.contains(p) => false,
+            _ => match &node.kind {
+                NodeKind::Leaf(leaf) => leaf.prim.inside(leaf.placement.point_to_object(p)),
+                NodeKind::Csg { op, children } => {
+                    let mut kids = self.links[children.range()]
+                        .iter()
+                        .map(|&c| self.inside_node(c, p));
+                    match op {
+                        CsgOp::Union | CsgOp::Merge => kids.any(|x| x),
+                        CsgOp::Intersection => kids.all(|x| x),
+                        CsgOp::Difference => kids.next().unwrap_or(false) && !kids.any(|x| x),
+                    }
+                }
+            },
+        };
+        (shape_inside != node.inverse)
+            && self.links[node.clipped_by.range()]
+                .iter()
+                .all(|&c| self.inside_node(c, p))
+    }
+
+    fn add_top(&mut self, o: &scene::Object, inh: Inherited) {
+        if let scene::Shape::Union(children) = &o.shape {
+            if !o.flags.inverse && o.clipped_by.is_empty() && o.bounded_by.is_empty() {
+                let inh = self.inherit(o, inh);
+                for c in children {
+                    self.add_top(c, inh);
+                }
+                return;
+            }
+        }
+        let inherited = self.inherit(o, inh);
+        let id = self.build_node(o, Some(inherited));
+        self.top.push((id, inherited.interior));
+    }
+
+    fn push_interior(&mut self, i: scene::Interior) -> u32 {
+        self.interiors.push(i);
+        self.interiors.len() as u32 - 1
+    }
+
+    fn push_texture(&mut self, t: scene::Texture) -> u32 {
+        self.textures.push(t);
+        self.textures.len() as u32 - 1
+    }
+
+    /// What children of `o` inherit from it.
+    fn inherit(&mut self, o: &scene::Object, inh: Inherited) -> Inherited {
+        let f = &o.flags;
+        Inherited {
+            texture: o
+                .texture
+                .clone()
+                .map(|t| self.push_texture(t))
+                .or(inh.texture),
+            interior_texture: o
+                .interior_texture
+                .clone()
+                .map(|t| self.push_texture(t))
+                .or(inh.interior_texture),
+            interior: o
+                .interior
+                .clone()
+                .map(|i| self.push_interior(i))
+                .or(inh.interior),
+            flags: ObjectFlags {
+                no_shadow: f.no_shadow || inh.flags.no_shadow,
+                no_image: f.no_image || inh.flags.no_image,
+                no_reflection: f.no_reflection || inh.flags.no_reflection,
+                double_illuminate: f.double_illuminate || inh.flags.double_illuminate,
+                // A CSG's `hollow` is set on each of its children.
+                hollow: inh.flags.hollow.or(f.hollow),
+                inverse: f.inverse,
+                sturm: f.sturm,
+            },
+        }
+    }
+
+    /// Adds `o` and everything below it; `visible` carries what a visible
+    /// object inherits from its parent, `None` for clipping and bounding
+    /// shapes.
+    fn add_node(&mut self, o: &scene::Object, visible: Option<Inherited>) -> u32 {
+        let inherited = visible.map(|inh| self.inherit(o, inh));
+        self.build_node(o, inherited)
+    }
+
+    /// Adds `o`, whose own texture, interior and flags are already folded
+    /// into `inherited`.
+    fn build_node(&mut self, o: &scene::Object, inherited: Option<Inherited>) -> u32 {
+        let clipped_by = self.add_list(&o.clipped_by);
+        let bounded_by = self.add_list(&o.bounded_by);
+        let (kind, surface, solid, skipped) = match Primitive::from_scene(&o.shape) {
+            Some(prim) => self.leaf_node(o, prim, inherited),
+            None => {
+                let op = match &o.shape {
+                    scene::Shape::Union(_) => CsgOp::Union,
+                    scene::Shape::Merge(_) => CsgOp::Merge,
+                    scene::Shape::Intersection(_) => CsgOp::Intersection,
+                    _ => CsgOp::Difference,
+                };
+                let ids: Vec<u32> = o
+                    .children()
+                    .iter()
+                    .map(|c| self.add_node(c, inherited))
+                    .collect();
+                let kids: Vec<&Node> = ids.iter().map(|&c| &self.nodes[c as usize]).collect();
+                let (surface, solid) = csg_bounds(op, &kids);
+                let mut skipped = [true; 3];
+                for k in &kids {
+                    for (s, ks) in skipped.iter_mut().zip(k.skipped) {
+                        *s &= ks;
+                    }
+                }
+                let start = self.links.len() as u32;
+                self.links.extend(&ids);
+                (
+                    NodeKind::Csg {
+                        op,
+                        children: Span {
+                            start,
+                            len: ids.len() as u32,
+                        },
+                    },
+                    surface,
+                    solid,
+                    skipped,
+                )
+            }
+        };
+        let mut surface = surface;
+        let mut solid = if o.flags.inverse { None } else { solid };
+        for &c in &self.links[clipped_by.range()] {
+            let clip = self.nodes[c as usize].solid;
+            surface = meet(surface, clip);
+            solid = meet(solid, clip);
+        }
+        // POV-Ray puts a bounded object into its bounding slabs by the
+        // bound's box.
+        for &b in &self.links[bounded_by.range()] {
+            let n = &self.nodes[b as usize];
+            surface = meet(surface, join(n.surface, n.solid));
+        }
+        self.nodes.push(Node {
+            kind,
+            inverse: o.flags.inverse,
+            clipped_by,
+            bounded_by,
+            surface,
+            solid,
+            skipped,
+        });
+        self.nodes.len() as u32 - 1
+    }
+
+    fn add_list(&mut self, objects: &[scene::Object]) -> Span {
+        let ids: Vec<u32> = objects.iter().map(|c| self.add_node(c, None)).collect();
+        let start = self.links.len() as u32;
+        self.links.extend(ids);
+        Span {
+            start,
+            len: objects.len() as u32,
+        }
+    }
+
+    fn leaf_node(
+        &mut self,
+        o: &scene::Object,
+        prim: Primitive,
+        inherited: Option<Inherited>,
+    ) -> (NodeKind, Option<Aabb>, Option<Aabb>, [bool; 3]) {
+        let world = &o.transform.world_from_local;
+        let surface = prim.bounds().map(|b| b.transformed(world));
+        let solid = match &prim {
+            Primitive::Plane(_) | Primitive::Disc(_) => None,
+            Primitive::Triangle(_)
+            | Primitive::SmoothTriangle(_)
+            | Primitive::Polygon(_)
+            | Primitive::Empty => Some(Aabb::EMPTY),
+            Primitive::Mesh(m) if !m.has_inside() => Some(Aabb::EMPTY),
+            _ => surface,
+        };
+        let (material, face_materials, flags) = match inherited {
+            Some(inh) => {
+                let base = LeafMaterial {
+                    texture: inh.texture,
+                    interior_texture: inh.interior_texture,
+                    interior: inh.interior,
+                    flags: inh.flags,
+                };
+                self.materials.push(base);
+                let material = self.materials.len() as u32 - 1;
+                let face_materials = self.materials.len() as u32;
+                if let scene::Shape::Mesh(m) = &o.shape {
+                    for t in &m.textures {
+                        let texture = Some(self.push_texture(t.clone()));
+                        self.materials.push(LeafMaterial { texture, ..base });
+                    }
+                }
+                (material, face_materials, inh.flags)
+            }
+            None => (u32::MAX, u32::MAX, o.flags),
+        };
+        let skipped = match inherited {
+            Some(_) => {
+                [RayKind::Camera, RayKind::Secondary, RayKind::Shadow].map(|k| k.skips(&flags))
+            }
+            None => [true; 3],
+        };
+        let leaf = Leaf {
+            prim,
+            placement: Placement::new(world),
+            material,
+            face_materials,
+            flags,
+        };
+        (NodeKind::Leaf(Box::new(leaf)), surface, solid, skipped)
+    }
+}
+
+/// The surface and solid boxes of a CSG node from its children's.
+fn csg_bounds(op: CsgOp, kids: &[&Node]) -> (Option<Aabb>, Option<Aabb>) {
+    match op {
+        CsgOp::Union | CsgOp::Merge => (
+            kids.iter()
+                .map(|k| k.surface)
+                .try_fold(Aabb::EMPTY, |a, b| Some(a.union(b?))),
+            kids.iter()
+                .map(|k| k.solid)
+                .try_fold(Aabb::EMPTY, |a, b| Some(a.union(b?))),
+        ),
+        CsgOp::Intersection | CsgOp::Difference => {
+            // A difference is the intersection with the later children
+            // complemented, and a complement's inside is unbounded.
+            let solid_of = |j: usize| {
+                if op == CsgOp::Difference && j > 0 {
+                    None
+                } else {
+                    kids[j].solid
+                }
+            };
+            // Child i's surviving surface lies inside every other child.
+            let surface = (0..kids.len())
+                .map(|i| {
+                    (0..kids.len())
+                        .filter(|&j| j != i)
+                        .fold(kids[i].surface, |s, j| meet(s, solid_of(j)))
+                })
+                .try_fold(Aabb::EMPTY, |a, b| Some(a.union(b?)));
+            let solid = (0..kids.len()).fold(None, |s, j| meet(s, solid_of(j)));
+            (surface, solid)
+        }
+    }
+}
+
+/// Intersection of optional boxes, `None` standing for all of space.
+fn meet(a: Option<Aabb>, b: Option<Aabb>) -> Option<Aabb> {
+    match (a, b) {
+        (Some(a), Some(b)) => Some(a.intersection(b)),
+        (x, None) | (None, x) => x,
+    }
+}
+
+/// Union of optional boxes, `None` standing for all of space.
+fn join(a: Option<Aabb>, b: Option<Aabb>) -> Option<Aabb> {
+    Some(a?.union(b?))
+}
+
+/// Keeps the elements of `v[from..]` for which `keep` holds, in order.
+fn retain_from<T: Copy>(v: &mut Vec<T>, from: usize, mut keep: impl FnMut(&T) -> bool) {
+    let mut w = from;
+    for r in from..v.len() {
+        if keep(&v[r]) {
+            v[w] = v[r];
+            w += 1;
+        }
+    }
+    v.truncate(w);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Lcg;
+    use glam::DAffine3;
+    use scene::{Object, Shape, Span as SrcSpan};
+
+    fn obj(shape: Shape) -> Object {
+        Object::new(shape, SrcSpan::default())
+    }
+
+    fn sphere(c: DVec3, r: f64) -> Object {
+        obj(Shape::Sphere {
+            center: c,
+            radius: r,
+        })
+    }
+
+    fn cube(a: f64) -> Object {
+        obj(Shape::Box {
+            corner1: DVec3::splat(-a),
+            corner2: DVec3::splat(a),
+        })
+    }
+
+    fn hit(g: &Geometry, o: DVec3, d: DVec3) -> Option<SurfaceHit> {
+        g.intersect(
+            &Ray::new(o, d.normalize()),
+            EPSILON,
+            f64::INFINITY,
+            RayKind::Camera,
+            &mut Scratch::default(),
+        )
+    }
+
+    fn close(a: DVec3, b: DVec3) -> bool {
+        (a - b).length() < 1e-9
+    }
+
+    #[test]
+    fn transformed_sphere_reports_world_distance_and_unit_normal() {
+        let mut s = sphere(DVec3::ZERO, 1.0);
+        s.transform(
+            &(DAffine3::from_translation(DVec3::new(0.0, 0.0, 10.0))
+                * DAffine3::from_scale(DVec3::splat(2.0))),
+        );
+        let g = Geometry::build(&[s]);
+        let h = hit(&g, DVec3::ZERO, DVec3::Z).unwrap();
+        assert!((h.t - 8.0).abs() < 1e-12);
+        assert!(close(h.normal, -DVec3::Z));
+        assert!(close(h.object_point, -DVec3::Z));
+        // Anisotropic scale: the normal is the inverse transpose, normalised.
+        let mut e = sphere(DVec3::ZERO, 1.0);
+        e.transform(&DAffine3::from_scale(DVec3::new(4.0, 1.0, 1.0)));
+        let g = Geometry::build(&[e]);
+        let h = hit(&g, DVec3::new(-10.0, 0.5, 0.0), DVec3::X).unwrap();
+        assert!((h.normal.length() - 1.0).abs() < 1e-12);
+        let p = h.object_point;
+        let tangent = DAffine3::from_scale(DVec3::new(4.0, 1.0, 1.0))
+            .transform_vector3(DVec3::new(p.y, -p.x, 0.0));
+        assert!(h.normal.dot(tangent).abs() < 1e-9);
+    }
+
+    #[test]
+    fn difference_of_box_and_sphere() {
+        let d = obj(Shape::Difference(vec![cube(1.0), sphere(DVec3::ZERO, 0.9)]));
+        let g = Geometry::build(&[d]);
+        let h = hit(&g, DVec3::new(0.0, 0.0, -5.0), DVec3::Z).unwrap();
+        assert!((h.t - 4.0).abs() < 1e-12 && close(h.normal, -DVec3::Z));
+        // From inside the solid, the hole's wall faces into the hole.
+        let h = hit(&g, DVec3::new(0.0, 0.0, -0.95), DVec3::Z).unwrap();
+        assert!((h.t - 0.05).abs() < 1e-12);
+        assert!(close(h.normal, DVec3::Z), "{:?}", h.normal);
+        // Inside the hole, the far wall faces back at the ray.
+        let h = hit(&g, DVec3::ZERO, DVec3::Z).unwrap();
+        assert!((h.t - 0.9).abs() < 1e-12 && close(h.normal, -DVec3::Z));
+        assert!(g.inside(DVec3::new(0.0, 0.0, -0.95)));
+        assert!(!g.inside(DVec3::ZERO));
+        assert!(!g.inside(DVec3::new(2.0, 0.0, 0.0)));
+        // A sphere larger than the box's half-width removes the face centres.
+        let d = obj(Shape::Difference(vec![cube(1.0), sphere(DVec3::ZERO, 1.2)]));
+        let g = Geometry::build(&[d]);
+        assert!(hit(&g, DVec3::new(0.3, 0.3, -5.0), DVec3::Z).is_none());
+        let h = hit(&g, DVec3::new(0.9, 0.9, -5.0), DVec3::Z).unwrap();
+        assert!((h.t - 4.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn intersection_keeps_surfaces_inside_all_others() {
+        let box_ = obj(Shape::Box {
+            corner1: DVec3::ZERO,
+            corner2: DVec3::splat(2.0),
+        });
+        let i = obj(Shape::Intersection(vec![sphere(DVec3::ZERO, 1.0), box_]));
+        let g = Geometry::build(&[i]);
+        let h = hit(&g, DVec3::new(0.5, 0.5, -5.0), DVec3::Z).unwrap();
+        assert!((h.t - 5.0).abs() < 1e-12 && close(h.normal, -DVec3::Z));
+        // Outside the octant: nothing.
+        assert!(hit(&g, DVec3::new(-0.5, 0.5, -5.0), DVec3::Z).is_none());
+        // The bounds are the octant of the sphere.
+        let b = g.bounds();
+        assert!(
+            b.min.cmpge(DVec3::splat(-1e-6)).all() && b.max.cmple(DVec3::splat(1.0 + 1e-6)).all()
+        );
+    }
+
+    #[test]
+    fn merge_removes_interior_surfaces() {
+        let parts = || {
+            vec![
+                sphere(DVec3::new(-0.5, 0.0, 0.0), 1.0),
+                sphere(DVec3::new(0.5, 0.0, 0.0), 1.0),
+            ]
+        };
+        let u = Geometry::build(&[obj(Shape::Union(parts()))]);
+        let m = Geometry::build(&[obj(Shape::Merge(parts()))]);
+        assert!((hit(&u, DVec3::ZERO, DVec3::X).unwrap().t - 0.5).abs() < 1e-12);
+        assert!((hit(&m, DVec3::ZERO, DVec3::X).unwrap().t - 1.5).abs() < 1e-12);
+        assert!((hit(&m, DVec3::new(-5.0, 0.0, 0.0), DVec3::X).unwrap().t - 3.5).abs() < 1e-12);
+        // The plain union was split into two top-level objects.
+        assert_eq!(u.object_count(), 2);
+        assert_eq!(m.object_count(), 1);
+    }
+
+    #[test]
+    fn inverse_flips_inside_and_normal() {
+        let mut s = sphere(DVec3::ZERO, 1.0);
+        s.flags.inverse = true;
+        let g = Geometry::build(&[s]);
+        assert!(g.inside(DVec3::splat(5.0)) && !g.inside(DVec3::ZERO));
+        let h = hit(&g, DVec3::new(0.0, 0.0, -5.0), DVec3::Z).unwrap();
+        assert!((h.t - 4.0).abs() < 1e-12 && close(h.normal, DVec3::Z));
+        // An inverted sphere is unbounded space: intersecting it with a box
+        // is the box with a spherical hole.
+        let mut hole = sphere(DVec3::ZERO, 0.5);
+        hole.flags.inverse = true;
+        let g = Geometry::build(&[obj(Shape::Intersection(vec![cube(1.0), hole]))]);
+        let h = hit(&g, DVec3::ZERO, DVec3::Z).unwrap();
+        assert!((h.t - 0.5).abs() < 1e-12 && close(h.normal, -DVec3::Z));
+    }
+
+    #[test]
+    fn clipped_by_keeps_surfaces_inside_the_clip() {
+        let mut s = sphere(DVec3::ZERO, 1.0);
+        s.clipped_by.push(obj(Shape::Plane {
+            normal: DVec3::Y,
+            distance: 0.0,
+        }));
+        let g = Geometry::build(&[s]);
+        // The top half is gone; the ray sees the inside of the bottom.
+        let h = hit(&g, DVec3::new(0.0, 5.0, 0.0), -DVec3::Y).unwrap();
+        assert!((h.t - 6.0).abs() < 1e-12 && close(h.normal, -DVec3::Y));
+        assert!(g.inside(DVec3::new(0.0, -0.5, 0.0)) && !g.inside(DVec3::new(0.0, 0.5, 0.0)));
+        // Clipped to the lower half space, the sphere is bounded again.
+        assert!(g.unbounded.is_empty());
+    }
+
+    #[test]
+    fn bounded_by_skips_rays_missing_the_bound() {
+        let mut s = sphere(DVec3::ZERO, 1.0);
+        // A deliberately wrong bound, to see that it is used.
+        s.bounded_by.push(obj(Shape::Box {
+            corner1: DVec3::new(-1.0, -1.0, -1.0),
+            corner2: DVec3::new(1.0, 0.0, 1.0),
+        }));
+        let g = Geometry::build(&[s]);
+        assert!(hit(&g, DVec3::new(0.0, 0.5, -5.0), DVec3::Z).is_none());
+        assert!(hit(&g, DVec3::new(0.0, -0.5, -5.0), DVec3::Z).is_some());
+        // A ray that meets the bound sees the whole object.
+        let h = hit(&g, DVec3::new(0.0, 5.0, 0.0), -DVec3::Y).unwrap();
+        assert!((h.t - 4.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn materials_and_flags_are_inherited() {
+        let tex = scene::Texture::Plain(Box::default());
+        let mut inner = sphere(DVec3::new(3.0, 0.0, 0.0), 1.0);
+        inner.interior = Some(scene::Interior {
+            ior: 1.5,
+            ..Default::default()
+        });
+        let mut u = obj(Shape::Union(vec![sphere(DVec3::ZERO, 1.0), inner]));
+        u.texture = Some(tex);
+        u.flags.no_shadow = true;
+        let mut m = obj(Shape::Merge(vec![u]));
+        m.flags.hollow = Some(true);
+        let g = Geometry::build(&[m]);
+        assert_eq!(g.textures().len(), 1);
+        assert_eq!(g.materials().len(), 2);
+        for mat in g.materials() {
+            assert_eq!(mat.texture, Some(0));
+            assert!(mat.flags.no_shadow && mat.flags.hollow == Some(true));
+        }
+        assert_eq!(g.materials()[0].interior, None);
+        assert_eq!(g.materials()[1].interior, Some(0));
+        let ray = Ray::new(DVec3::new(0.0, 0.0, -5.0), DVec3::Z);
+        let mut scratch = Scratch::default();
+        assert!(g
+            .intersect(&ray, EPSILON, f64::INFINITY, RayKind::Shadow, &mut scratch)
+            .is_none());
+        assert!(g
+            .intersect(
+                &ray,
+                EPSILON,
+                f64::INFINITY,
+                RayKind::Secondary,
+                &mut scratch
+            )
+            .is_some());
+    }
+
+    #[test]
+    fn ray_kinds_skip_their_flagged_leaves_inside_csg() {
+        let mut a = sphere(DVec3::ZERO, 1.0);
+        a.flags.no_image = true;
+        let b = sphere(DVec3::new(0.0, 0.0, 3.0), 1.0);
+        let g = Geometry::build(&[obj(Shape::Merge(vec![a, b]))]);
+        let h = hit(&g, DVec3::new(0.0, 0.0, -5.0), DVec3::Z).unwrap();
+        assert!((h.t - 7.0).abs() < 1e-12);
+        let mut scratch = Scratch::default();
+        let ray = Ray::new(DVec3::new(0.0, 0.0, -5.0), DVec3::Z);
+        let h = g
+            .intersect(&ray, EPSILON, f64::INFINITY, RayKind::Shadow, &mut scratch)
+            .unwrap();
+        assert!((h.t - 4.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn planes_are_unbounded_and_inside_is_below() {
+        let g = Geometry::build(&[obj(Shape::Plane {
+            normal: DVec3::new(0.0, 2.0, 0.0),
+            distance: 1.0,
+        })]);
+        assert_eq!(g.unbounded.len(), 1);
+        assert!(g.bounds().is_empty());
+        let h = hit(&g, DVec3::new(0.0, 5.0, 0.0), -DVec3::Y).unwrap();
+        // The normal is normalised first: the plane is y = 1.
+        assert!((h.t - 4.0).abs() < 1e-12 && close(h.normal, DVec3::Y));
+        assert!(g.inside(DVec3::ZERO) && !g.inside(DVec3::new(0.0, 2.0, 0.0)));
+    }
+
+    #[test]
+    fn mesh_faces_carry_their_textures() {
+        let mesh = scene::Mesh {
+            vertices: vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::new(1.0, 1.0, 0.0)],
+            textures: vec![scene::Texture::Plain(Box::default())],
+            faces: vec![
+                scene::MeshFace {
+                    v: [0, 1, 2],
+                    ..Default::default()
+                },
+                scene::MeshFace {
+                    v: [1, 3, 2],
+                    tex: Some([0, 0, 0]),
+                    ..Default::default()
+                },
+            ],
+            ..Default::default()
+        };
+        let g = Geometry::build(&[obj(Shape::Mesh(Box::new(mesh)))]);
+        let a = hit(&g, DVec3::new(0.2, 0.2, -1.0), DVec3::Z).unwrap();
+        let b = hit(&g, DVec3::new(0.8, 0.8, -1.0), DVec3::Z).unwrap();
+        assert_eq!(g.materials()[a.material as usize].texture, None);
+        assert_eq!(g.materials()[b.material as usize].texture, Some(0));
+    }
+
+    fn random_object(rng: &mut Lcg) -> Object {
+        let v = |rng: &mut Lcg| rng.vec(-1.0, 1.0);
+        let mut o = match (rng.next_f64() * 9.0) as u32 {
+            0 => sphere(v(rng), rng.range(0.1, 1.0)),
+            1 => obj(Shape::Box {
+                corner1: v(rng),
+                corner2: v(rng),
+            }),
+            2 => obj(Shape::Cylinder {
+                base: v(rng),
+                cap: v(rng),
+                radius: rng.range(0.05, 0.5),
+                open: rng.next_f64() < 0.5,
+            }),
+            3 => obj(Shape::Cone {
+                base: v(rng),
+                base_radius: rng.range(0.0, 0.6),
+                cap: v(rng),
+                cap_radius: rng.range(0.0, 0.6),
+                open: false,
+            }),
+            4 => obj(Shape::Torus {
+                major: rng.range(0.2, 1.0),
+                minor: rng.range(0.05, 0.3),
+            }),
+            5 => obj(Shape::Triangle {
+                p: [v(rng), v(rng), v(rng)],
+            }),
+            6 => obj(Shape::Disc {
+                center: v(rng),
+                normal: v(rng),
+                radius: rng.range(0.2, 1.0),
+                hole_radius: 0.1,
+            }),
+            7 => obj(Shape::Difference(vec![
+                cube(0.6),
+                sphere(v(rng) * 0.5, rng.range(0.3, 0.8)),
+            ])),
+            _ => obj(Shape::Intersection(vec![
+                sphere(DVec3::ZERO, 0.8),
+                obj(Shape::Plane {
+                    normal: v(rng),
+                    distance: 0.1,
+                }),
+            ])),
+        };
+        let m = DAffine3::from_translation(rng.vec(-8.0, 8.0))
+            * DAffine3::from_axis_angle(rng.unit(), rng.range(0.0, 6.0))
+            * DAffine3::from_scale(rng.vec(0.3, 2.0));
+        o.transform(&m);
+        o
+    }
+
+    /// The BVH finds the same nearest hit as testing every object.
+    #[test]
+    fn bvh_matches_brute_force() {
+        let mut rng = Lcg(21);
+        for scene_no in 0..6 {
+            let objects: Vec<Object> = (0..40 + scene_no * 60)
+                .map(|_| random_object(&mut rng))
+                .collect();
+            let g = Geometry::build(&objects);
+            let mut scratch = Scratch::default();
+            let mut hits = 0;
+            for _ in 0..2000 {
+                let origin = rng.vec(-12.0, 12.0);
+                let ray = Ray::new(origin, (rng.vec(-8.0, 8.0) - origin).normalize());
+                let wray = WorldRay {
+                    ray: &ray,
+                    inv_dir: ray.dir.recip(),
+                };
+                let fast = g.intersect(&ray, EPSILON, f64::INFINITY, RayKind::Camera, &mut scratch);
+                let slow = g
+                    .top
+                    .iter()
+                    .filter_map(|&(id, _)| {
+                        g.nearest_in(
+                            id,
+                            &wray,
+                            EPSILON,
+                            f64::INFINITY,
+                            RayKind::Camera,
+                            &mut scratch,
+                        )
+                    })
+                    .min_by(|a, b| a.local.t.total_cmp(&b.local.t))
+                    .map(|h| g.surface_hit(&ray, &h));
+                assert_eq!(fast.map(|h| h.t), slow.map(|h| h.t));
+                hits += usize::from(fast.is_some());
+                assert!(scratch.hits.is_empty() && scratch.local.is_empty());
+            }
+            assert!(hits > 200, "too few hits ({hits}) to mean anything");
+        }
+    }
+}

@@ -1,0 +1,157 @@
+//! `box { <Corner_1>, <Corner_2> }`: the axis-aligned box between two
+//! opposite corners, given in any order.
+
+use glam::{DVec2, DVec3};
+
+use super::LocalHit;
+use crate::math::{Aabb, Ray};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoxShape {
+    pub min: DVec3,
+    pub max: DVec3,
+}
+
+impl BoxShape {
+    pub fn new(a: DVec3, b: DVec3) -> Self {
+        BoxShape {
+            min: a.min(b),
+            max: a.max(b),
+        }
+    }
+
+    pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
+        let mut near = f64::NEG_INFINITY;
+        let mut far = f64::INFINITY;
+        let (mut near_axis, mut far_axis) = (0, 0);
+        for i in 0..3 {
+            let (o, d) = (ray.origin[i], ray.dir[i]);
+            if d == 0.0 {
+                // Parallel to this pair of faces: inside the slab or a miss.
+                if o < self.min[i] || o > self.max[i] {
+                    return;
+                }
+                continue;
+            }
+            let (mut t0, mut t1) = ((self.min[i] - o) / d, (self.max[i] - o) / d);
+            if t0 > t1 {
+                std::mem::swap(&mut t0, &mut t1);
+            }
+            if t0 > near {
+                near = t0;
+                near_axis = i;
+            }
+            if t1 < far {
+                far = t1;
+                far_axis = i;
+            }
+        }
+        if near > far {
+            return;
+        }
+        for (t, axis, sign) in [(near, near_axis, -1.0), (far, far_axis, 1.0)] {
+            if t > t_min && t < t_max {
+                let mut n = DVec3::ZERO;
+                // Entering through a face means moving against its normal.
+                n[axis] = sign * ray.dir[axis].signum();
+                let p = ray.at(t);
+                out.push(LocalHit::new(t, n, self.uv(p, n)));
+            }
+        }
+    }
+
+    /// POV-Ray's box uv map (checked against `povray`): the faces unfolded
+    /// into the unit square. The middle third of `v` holds, left to right,
+    /// the -x, +z, +x and -z faces (a quarter of `u` each, going around);
+    /// +y sits above and -y below the +z face.
+    fn uv(&self, p: DVec3, n: DVec3) -> DVec2 {
+        let e = self.max - self.min;
+        let q = (p - self.min) / e.max(DVec3::splat(f64::MIN_POSITIVE));
+        let (u, v) = if n.x < 0.0 {
+            (q.z, q.y)
+        } else if n.z > 0.0 {
+            (1.0 + q.x, q.y)
+        } else if n.x > 0.0 {
+            (3.0 - q.z, q.y)
+        } else if n.z < 0.0 {
+            (4.0 - q.x, q.y)
+        } else if n.y > 0.0 {
+            (1.0 + q.x, 2.0 - q.z)
+        } else {
+            (1.0 + q.x, -1.0 + q.z)
+        };
+        DVec2::new(u / 4.0, (v + 1.0) / 3.0)
+    }
+
+    /// The faces belong to the inside, as in POV-Ray (a `clipped_by` box
+    /// keeps a surface lying on one of its faces).
+    pub fn inside(&self, p: DVec3) -> bool {
+        p.cmpge(self.min).all() && p.cmple(self.max).all()
+    }
+
+    pub fn bounds(&self) -> Aabb {
+        Aabb {
+            min: self.min,
+            max: self.max,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn hits(b: &BoxShape, ray: &Ray) -> Vec<LocalHit> {
+        let mut out = Vec::new();
+        b.intersect(ray, 1e-6, f64::INFINITY, &mut out);
+        out
+    }
+
+    #[test]
+    fn faces_and_normals() {
+        let b = BoxShape::new(DVec3::splat(1.0), DVec3::splat(-1.0));
+        let h = hits(&b, &Ray::new(DVec3::new(0.2, 0.3, -5.0), DVec3::Z));
+        assert_eq!(h.iter().map(|h| h.t).collect::<Vec<_>>(), vec![4.0, 6.0]);
+        assert_eq!(h[0].normal, -DVec3::Z);
+        assert_eq!(h[1].normal, DVec3::Z);
+        // From inside: only the exit.
+        let h = hits(&b, &Ray::new(DVec3::ZERO, -DVec3::X));
+        assert_eq!(h.len(), 1);
+        assert_eq!(h[0].normal, -DVec3::X);
+        // Parallel to a face pair, outside the slab.
+        assert!(hits(&b, &Ray::new(DVec3::new(0.0, 2.0, -5.0), DVec3::Z)).is_empty());
+        // Behind.
+        assert!(hits(&b, &Ray::new(DVec3::new(0.0, 0.0, 5.0), DVec3::Z)).is_empty());
+    }
+
+    #[test]
+    fn uv_follows_povray_unfolded_cube() {
+        let b = BoxShape::new(DVec3::splat(-1.0), DVec3::splat(1.0));
+        let uv = |p: DVec3, n: DVec3| b.uv(p, n);
+        let close = |a: DVec2, x: f64, y: f64| (a - DVec2::new(x, y)).length() < 1e-12;
+        // Values read from povray renders of `uv_mapping gradient x/y`.
+        assert!(close(uv(DVec3::new(-1.0, 0.0, -1.0), -DVec3::X), 0.0, 0.5));
+        assert!(close(
+            uv(DVec3::new(1.0, 1.0, -1.0), -DVec3::Z),
+            0.75,
+            2.0 / 3.0
+        ));
+        assert!(close(uv(DVec3::new(1.0, 0.0, 1.0), DVec3::Z), 0.5, 0.5));
+        assert!(close(uv(DVec3::new(1.0, 0.0, -1.0), DVec3::X), 0.75, 0.5));
+        assert!(close(uv(DVec3::new(-1.0, 1.0, -1.0), DVec3::Y), 0.25, 1.0));
+        assert!(close(
+            uv(DVec3::new(-1.0, -1.0, 1.0), -DVec3::Y),
+            0.25,
+            1.0 / 3.0
+        ));
+    }
+
+    #[test]
+    fn inside_includes_the_faces() {
+        let b = BoxShape::new(DVec3::ZERO, DVec3::ONE);
+        assert!(b.inside(DVec3::splat(0.5)));
+        assert!(!b.inside(DVec3::new(0.5, 0.5, 1.5)));
+        assert!(b.inside(DVec3::new(0.5, 0.5, 1.0)));
+        assert!(!b.inside(DVec3::new(0.5, 0.5, 1.0 + 1e-12)));
+    }
+}

@@ -1,0 +1,457 @@
+//! Primitive shapes in object space, one file per POV-Ray primitive, and the
+//! flat `Primitive` enum that dispatches to them without dynamic calls.
+//!
+//! Preconditions shared by every routine here: the ray is in the shape's
+//! own (object) space, with a direction of any non-zero length; `t` is the
+//! parameter of that ray, which `geometry` keeps equal to the world-space
+//! distance. Hits are reported with `t_min < t < t_max` only.
+
+pub mod box_shape;
+pub mod cone;
+pub mod cylinder;
+pub mod disc;
+pub mod mesh;
+pub mod plane;
+pub mod polygon;
+pub mod roots;
+pub mod sphere;
+pub mod torus;
+pub mod triangle;
+
+use glam::{DVec2, DVec3};
+
+use crate::math::{Aabb, Ray};
+pub use box_shape::BoxShape;
+pub use cone::Cone;
+pub use cylinder::Cylinder;
+pub use disc::Disc;
+pub use mesh::MeshShape;
+pub use plane::Plane;
+pub use polygon::Polygon;
+pub use sphere::Sphere;
+pub use torus::Torus;
+pub use triangle::{SmoothTriangle, Triangle};
+
+/// One ray-surface crossing in object space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LocalHit {
+    pub t: f64,
+    /// Object-space normal pointing out of the shape, of any non-zero length.
+    pub normal: DVec3,
+    pub uv: DVec2,
+    /// Which face of a mesh was hit (for per-face textures); 0 otherwise.
+    pub face: u32,
+}
+
+impl LocalHit {
+    pub fn new(t: f64, normal: DVec3, uv: DVec2) -> Self {
+        LocalHit {
+            t,
+            normal,
+            uv,
+            face: 0,
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub enum Primitive {
+    Sphere(Sphere),
+    Plane(Plane),
+    Box(BoxShape),
+    Cylinder(Cylinder),
+    Cone(Box<Cone>),
+    Torus(Torus),
+    Disc(Box<Disc>),
+    Triangle(Box<Triangle>),
+    SmoothTriangle(Box<SmoothTriangle>),
+    Polygon(Box<Polygon>),
+    Mesh(Box<MeshShape>),
+    /// Degenerate or unsupported shapes: never hit, never inside.
+    Empty,
+}
+
+impl Primitive {
+    /// The primitive for a non-CSG scene shape; `None` for CSG nodes.
+    pub fn from_scene(shape: &scene::Shape) -> Option<Primitive> {
+        use scene::Shape as S;
+        Some(match shape {
+            S::Sphere { center, radius } => {
+                if *radius > 0.0 {
+                    Primitive::Sphere(Sphere {
+                        center: *center,
+                        radius: *radius,
+                    })
+                } else {
+                    Primitive::Empty
+                }
+            }
+            S::Plane { normal, distance } => Primitive::Plane(Plane::new(*normal, *distance)),
+            S::Box { corner1, corner2 } => Primitive::Box(BoxShape::new(*corner1, *corner2)),
+            S::Cylinder {
+                base,
+                cap,
+                radius,
+                open,
+            } => Cylinder::new(*base, *cap, *radius, *open)
+                .map_or(Primitive::Empty, Primitive::Cylinder),
+            S::Cone {
+                base,
+                base_radius,
+                cap,
+                cap_radius,
+                open,
+            } => Cone::new(*base, *base_radius, *cap, *cap_radius, *open)
+                .map_or(Primitive::Empty, |c| Primitive::Cone(Box::new(c))),
+            S::Torus { major, minor } => Primitive::Torus(Torus {
+                major: *major,
+                minor: *minor,
+            }),
+            S::Disc {
+                center,
+                normal,
+                radius,
+                hole_radius,
+            } => Primitive::Disc(Box::new(Disc::new(*center, *normal, *radius, *hole_radius))),
+            S::Triangle { p } => Primitive::Triangle(Box::new(Triangle { p: *p })),
+            S::SmoothTriangle { p, n } => {
+                Primitive::SmoothTriangle(Box::new(SmoothTriangle { p: *p, n: *n }))
+            }
+            S::Polygon { points } => {
+                Polygon::new(points).map_or(Primitive::Empty, |p| Primitive::Polygon(Box::new(p)))
+            }
+            S::Mesh(m) => Primitive::Mesh(Box::new(MeshShape::new(m))),
+            S::Unsupported(_) => Primitive::Empty,
+            S::Union(_) | S::Merge(_) | S::Intersection(_) | S::Difference(_) => return None,
+        })
+    }
+
+    /// Appends every crossing in `(t_min, t_max)` to `out`, in no particular
+    /// order.
+    pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
+        match self {
+            Primitive::Sphere(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Plane(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Box(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Cylinder(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Cone(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Torus(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Disc(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Triangle(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::SmoothTriangle(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Polygon(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Mesh(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Empty => {}
+        }
+    }
+
+    /// The nearest crossing in `(t_min, t_max)`. `scratch` is a reusable
+    /// buffer; it is left as it was found.
+    pub fn nearest(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        scratch: &mut Vec<LocalHit>,
+    ) -> Option<LocalHit> {
+        if let Primitive::Mesh(m) = self {
+            return m.nearest(ray, t_min, t_max);
+        }
+        let start = scratch.len();
+        self.intersect(ray, t_min, t_max, scratch);
+        let best = scratch[start..]
+            .iter()
+            .copied()
+            .min_by(|a, b| a.t.total_cmp(&b.t));
+        scratch.truncate(start);
+        best
+    }
+
+    /// Whether an object-space point is inside the solid. Flat shapes
+    /// (triangles, polygons, meshes without `inside_vector`) never are.
+    pub fn inside(&self, p: DVec3) -> bool {
+        match self {
+            Primitive::Sphere(s) => s.inside(p),
+            Primitive::Plane(s) => s.inside(p),
+            Primitive::Box(s) => s.inside(p),
+            Primitive::Cylinder(s) => s.inside(p),
+            Primitive::Cone(s) => s.inside(p),
+            Primitive::Torus(s) => s.inside(p),
+            Primitive::Disc(s) => s.inside(p),
+            Primitive::Mesh(s) => s.inside(p),
+            Primitive::Triangle(_)
+            | Primitive::SmoothTriangle(_)
+            | Primitive::Polygon(_)
+            | Primitive::Empty => false,
+        }
+    }
+
+    /// Object-space bounds; `None` when unbounded. An empty box means the
+    /// shape has no surface at all.
+    pub fn bounds(&self) -> Option<Aabb> {
+        Some(match self {
+            Primitive::Sphere(s) => s.bounds(),
+            Primitive::Plane(_) => return None,
+            Primitive::Box(s) => s.bounds(),
+            Primitive::Cylinder(s) => s.bounds(),
+            Primitive::Cone(s) => s.bounds(),
+            Primitive::Torus(s) => s.bounds(),
+            Primitive::Disc(s) => s.bounds(),
+            Primitive::Triangle(s) => s.bounds(),
+            Primitive::SmoothTriangle(s) => s.bounds(),
+            Primitive::Polygon(s) => s.bounds(),
+            Primitive::Mesh(s) => s.bounds(),
+            Primitive::Empty => Aabb::EMPTY,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Lcg;
+    use scene::Shape as S;
+
+    fn solids() -> Vec<(&'static str, Primitive)> {
+        let v = DVec3::new;
+        [
+            (
+                "sphere",
+                S::Sphere {
+                    center: v(0.5, -0.2, 0.1),
+                    radius: 1.3,
+                },
+            ),
+            (
+                "box",
+                S::Box {
+                    corner1: v(1.0, -1.0, 0.5),
+                    corner2: v(-0.5, 0.7, -1.2),
+                },
+            ),
+            (
+                "cylinder",
+                S::Cylinder {
+                    base: v(0.2, -1.0, 0.0),
+                    cap: v(-0.3, 1.0, 0.4),
+                    radius: 0.6,
+                    open: false,
+                },
+            ),
+            (
+                "cone",
+                S::Cone {
+                    base: v(0.0, -1.0, 0.0),
+                    base_radius: 1.0,
+                    cap: v(0.2, 1.0, 0.1),
+                    cap_radius: 0.3,
+                    open: false,
+                },
+            ),
+            (
+                "pointed cone",
+                S::Cone {
+                    base: v(0.0, -1.0, 0.0),
+                    base_radius: 0.0,
+                    cap: v(0.0, 1.0, 0.5),
+                    cap_radius: 0.8,
+                    open: false,
+                },
+            ),
+            (
+                "torus",
+                S::Torus {
+                    major: 1.0,
+                    minor: 0.35,
+                },
+            ),
+            (
+                "fat torus",
+                S::Torus {
+                    major: 0.5,
+                    minor: 0.45,
+                },
+            ),
+        ]
+        .into_iter()
+        .map(|(name, s)| (name, Primitive::from_scene(&s).unwrap()))
+        .collect()
+    }
+
+    fn all_hits(p: &Primitive, ray: &Ray) -> Vec<LocalHit> {
+        let mut hits = Vec::new();
+        p.intersect(ray, 0.0, f64::INFINITY, &mut hits);
+        hits.sort_by(|a, b| a.t.total_cmp(&b.t));
+        hits
+    }
+
+    /// Random rays from outside: at points along each ray, `inside` must
+    /// equal the parity of the crossings before them.
+    #[test]
+    fn inside_agrees_with_crossing_parity() {
+        let mut rng = Lcg(11);
+        for (name, p) in solids() {
+            for _ in 0..2000 {
+                let origin = rng.unit() * 5.0;
+                let target = rng.vec(-1.0, 1.0);
+                let ray = Ray::new(origin, (target - origin).normalize());
+                let hits = all_hits(&p, &ray);
+                assert!(
+                    hits.len().is_multiple_of(2),
+                    "{name}: odd crossing count {hits:?}"
+                );
+                for _ in 0..10 {
+                    let s = rng.range(0.0, 10.0);
+                    if hits.iter().any(|h| (h.t - s).abs() < 1e-7) {
+                        continue;
+                    }
+                    let before = hits.iter().filter(|h| h.t < s).count();
+                    assert_eq!(
+                        p.inside(ray.at(s)),
+                        before % 2 == 1,
+                        "{name}: parity at {s} on {ray:?}, hits {hits:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// Every hit lies on the surface, with its normal pointing out: just
+    /// behind it is inside, just in front outside.
+    #[test]
+    fn hits_lie_on_the_surface_with_outward_normals() {
+        let mut rng = Lcg(12);
+        for (name, p) in solids() {
+            let mut count = 0;
+            for _ in 0..3000 {
+                let origin = rng.unit() * 4.0;
+                let target = rng.vec(-1.0, 1.0);
+                // Object-space rays need not be unit length.
+                let ray = Ray::new(origin, (target - origin) * rng.range(0.1, 3.0));
+                for h in all_hits(&p, &ray) {
+                    let q = ray.at(h.t);
+                    let n = h.normal.normalize();
+                    assert!((n.length() - 1.0).abs() < 1e-12);
+                    let eps = 1e-6;
+                    // Skip edges and corners, where the side test is ambiguous.
+                    let e = 1e-4;
+                    let clean = p.inside(q - n * e) && !p.inside(q + n * e);
+                    if clean || near_edge(&p, q) {
+                        count += 1;
+                        continue;
+                    }
+                    panic!(
+                        "{name}: bad hit {h:?} at {q} ({} {})",
+                        p.inside(q - n * eps),
+                        p.inside(q + n * eps)
+                    );
+                }
+            }
+            assert!(count > 500, "{name}: only {count} hits");
+        }
+    }
+
+    fn near_edge(p: &Primitive, q: DVec3) -> bool {
+        // A point is near an edge when a small ball around it is cut by more
+        // than one face: probe along the axes.
+        let e = 2e-4;
+        let probes = [
+            DVec3::X,
+            DVec3::Y,
+            DVec3::Z,
+            -DVec3::X,
+            -DVec3::Y,
+            -DVec3::Z,
+        ];
+        let inside = probes.iter().filter(|d| p.inside(q + **d * e)).count();
+        !matches!(p, Primitive::Sphere(_) | Primitive::Torus(_)) && inside != 3
+    }
+
+    /// A ray aimed at a random surface point from outside reaches it (or a
+    /// nearer surface point first).
+    #[test]
+    fn rays_aimed_at_surface_points_hit_them() {
+        let mut rng = Lcg(13);
+        for (name, p) in solids() {
+            for _ in 0..2000 {
+                // Find a surface point by shooting from the centre outwards.
+                let b = p.bounds().unwrap();
+                let from_inside = Ray::new(b.center(), rng.unit());
+                if !p.inside(from_inside.origin) {
+                    continue;
+                }
+                let Some(first) = all_hits(&p, &from_inside).first().copied() else {
+                    panic!("{name}: no exit from inside");
+                };
+                let target = from_inside.at(first.t);
+                let origin = target + rng.unit() * 6.0;
+                let ray = Ray::new(origin, target - origin);
+                let hits = all_hits(&p, &ray);
+                assert!(
+                    hits.iter().any(|h| (h.t - 1.0).abs() < 1e-7)
+                        || hits.first().is_some_and(|h| h.t < 1.0),
+                    "{name}: missed {target} from {origin}: {hits:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn degenerate_shapes_are_empty() {
+        let v = DVec3::new;
+        for s in [
+            S::Sphere {
+                center: v(0.0, 0.0, 0.0),
+                radius: 0.0,
+            },
+            S::Cylinder {
+                base: v(0.0, 0.0, 0.0),
+                cap: v(0.0, 0.0, 0.0),
+                radius: 1.0,
+                open: false,
+            },
+            S::Cylinder {
+                base: v(0.0, 0.0, 0.0),
+                cap: v(0.0, 1.0, 0.0),
+                radius: 0.0,
+                open: false,
+            },
+            S::Cone {
+                base: v(0.0, 0.0, 0.0),
+                base_radius: 0.0,
+                cap: v(0.0, 1.0, 0.0),
+                cap_radius: 0.0,
+                open: false,
+            },
+            S::Polygon {
+                points: vec![v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(2.0, 0.0, 0.0)],
+            },
+            S::Unsupported("blob"),
+        ] {
+            let p = Primitive::from_scene(&s).unwrap();
+            assert!(matches!(p, Primitive::Empty), "{s:?}");
+            assert!(p.bounds().unwrap().is_empty());
+        }
+        assert!(Primitive::from_scene(&S::Union(vec![])).is_none());
+    }
+
+    #[test]
+    fn nearest_leaves_the_buffer_unchanged() {
+        let p = Primitive::from_scene(&S::Sphere {
+            center: DVec3::ZERO,
+            radius: 1.0,
+        })
+        .unwrap();
+        let mut buf = vec![LocalHit::new(9.0, DVec3::X, DVec2::ZERO)];
+        let h = p
+            .nearest(
+                &Ray::new(DVec3::new(0.0, 0.0, -5.0), DVec3::Z),
+                0.0,
+                100.0,
+                &mut buf,
+            )
+            .unwrap();
+        assert!((h.t - 4.0).abs() < 1e-12);
+        assert_eq!(buf.len(), 1);
+    }
+}

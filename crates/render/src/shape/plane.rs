@@ -1,0 +1,41 @@
+//! `plane { <Normal>, Distance }`: the surface `N·p = Distance` for the unit
+//! normal `N = Normal/|Normal|` (POV-Ray normalises the normal, so the plane
+//! lies `Distance` units from the origin along it). The inside is the half
+//! space the normal points away from; the plane is unbounded.
+
+use glam::{DVec2, DVec3};
+
+use super::LocalHit;
+use crate::math::Ray;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plane {
+    /// Unit length.
+    pub normal: DVec3,
+    pub distance: f64,
+}
+
+impl Plane {
+    pub fn new(normal: DVec3, distance: f64) -> Self {
+        Plane {
+            normal: normal.normalize_or(DVec3::Y),
+            distance,
+        }
+    }
+
+    pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
+        let denom = self.normal.dot(ray.dir);
+        if denom == 0.0 {
+            return;
+        }
+        let t = (self.distance - self.normal.dot(ray.origin)) / denom;
+        if t > t_min && t < t_max {
+            out.push(LocalHit::new(t, self.normal, DVec2::ZERO));
+        }
+    }
+
+    /// The plane itself belongs to the inside, as in POV-Ray.
+    pub fn inside(&self, p: DVec3) -> bool {
+        self.normal.dot(p) <= self.distance
+    }
+}

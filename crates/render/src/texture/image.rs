@@ -1,0 +1,411 @@
+//! Images for `image_map`, `bump_map` and `image_pattern`: loading (PNG,
+//! PPM/PGM, TGA), POV-Ray 3.7's gamma rules and the mapping of a point onto
+//! the image.
+//!
+//! ```pov
+//! pigment { image_map { png "wall.png" map_type 0 interpolate 2 once
+//!                       filter all 0.5 transmit 2, 1.0 gamma 2.2 } }
+//! normal  { bump_map  { tga "bumps.tga" bump_size 2 use_index } }
+//! pigment { image_pattern { pgm "mask.pgm" } color_map { [0 Black] [1 White] } }
+//! ```
+//!
+//! `map_type` 0 lays the image on the unit square of the x-y plane
+//! (repeated unless `once`), 1 wraps it around a sphere, 2 around a
+//! cylinder (y from 0 to 1), 5 around a torus (major radius 1).
+
+use glam::DVec3;
+use scene::ImageMap;
+use std::f64::consts::{PI, TAU};
+use std::path::Path;
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum ImageError {
+    #[error("cannot read image {path}: {source}")]
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("cannot decode image {path}: {message}")]
+    Decode { path: String, message: String },
+}
+
+/// A decoded image: linear RGB with alpha, rows from the top. Palette
+/// images keep their indices for per-index filter/transmit and `use_index`.
+#[derive(Clone, Debug)]
+pub struct Image {
+    pub width: usize,
+    pub height: usize,
+    pub pixels: Vec<[f32; 4]>,
+    pub indices: Option<Vec<u8>>,
+}
+
+/// The sRGB transfer function, which POV-Ray 3.7 assumes for 8-bit image
+/// files that do not state a gamma.
+fn srgb_to_linear(v: f32) -> f32 {
+    if v <= 0.04045 {
+        v / 12.92
+    } else {
+        ((v + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+impl Image {
+    /// Loads an image file; `gamma` overrides the file's own encoding
+    /// (POV-Ray's `gamma` keyword in the map).
+    pub fn load(path: &str, gamma: Option<f64>) -> Result<Image, ImageError> {
+        let bytes = std::fs::read(Path::new(path)).map_err(|source| ImageError::Io {
+            path: path.into(),
+            source,
+        })?;
+        let decode_err = |message: String| ImageError::Decode {
+            path: path.into(),
+            message,
+        };
+        let lower = path.to_ascii_lowercase();
+        let (mut img, file_gamma) = if bytes.starts_with(b"\x89PNG") {
+            decode_png(&bytes).map_err(decode_err)?
+        } else if bytes.first() == Some(&b'P')
+            && matches!(bytes.get(1), Some(b'2' | b'3' | b'5' | b'6'))
+        {
+            (decode_pnm(&bytes).map_err(decode_err)?, None)
+        } else if lower.ends_with(".tga") {
+            (decode_tga(&bytes).map_err(decode_err)?, None)
+        } else {
+            return Err(decode_err(
+                "unsupported format (strahl reads PNG, PPM/PGM and TGA; issue 4)".into(),
+            ));
+        };
+        let decode = |v: f32| -> f32 {
+            match gamma.or(file_gamma) {
+                Some(g) if (g - 1.0).abs() < 1e-9 => v,
+                Some(g) => v.powf(g as f32),
+                None => srgb_to_linear(v),
+            }
+        };
+        for p in &mut img.pixels {
+            for c in p.iter_mut().take(3) {
+                *c = decode(*c);
+            }
+        }
+        Ok(img)
+    }
+
+    fn texel(&self, x: i64, y: i64) -> [f32; 4] {
+        let x = x.rem_euclid(self.width as i64) as usize;
+        let y = y.rem_euclid(self.height as i64) as usize;
+        self.pixels[y * self.width + x]
+    }
+
+    /// The texel index at (x, y), for palette images.
+    pub fn index_at(&self, u: f64, v: f64) -> Option<u8> {
+        let idx = self.indices.as_ref()?;
+        let (x, y) = self.pixel_of(u, v);
+        Some(idx[y * self.width + x])
+    }
+
+    fn pixel_of(&self, u: f64, v: f64) -> (usize, usize) {
+        let x = ((u * self.width as f64) as i64).clamp(0, self.width as i64 - 1) as usize;
+        let y = (((1.0 - v) * self.height as f64) as i64).clamp(0, self.height as i64 - 1) as usize;
+        (x, y)
+    }
+
+    /// The colour at image coordinates (u, v) in [0, 1]² (v up), nearest or
+    /// bilinear (`interpolate 2`; 4, normalised distance, is drawn bilinear).
+    pub fn sample(&self, u: f64, v: f64, interpolate: u32) -> [f32; 4] {
+        if interpolate == 0 {
+            let (x, y) = self.pixel_of(u, v);
+            return self.pixels[y * self.width + x];
+        }
+        let fx = u * self.width as f64 - 0.5;
+        let fy = (1.0 - v) * self.height as f64 - 0.5;
+        let (x0, y0) = (fx.floor(), fy.floor());
+        let (tx, ty) = ((fx - x0) as f32, (fy - y0) as f32);
+        let (x0, y0) = (x0 as i64, y0 as i64);
+        let (a, b, c, d) = (
+            self.texel(x0, y0),
+            self.texel(x0 + 1, y0),
+            self.texel(x0, y0 + 1),
+            self.texel(x0 + 1, y0 + 1),
+        );
+        std::array::from_fn(|k| {
+            let top = a[k] + (b[k] - a[k]) * tx;
+            let bottom = c[k] + (d[k] - c[k]) * tx;
+            top + (bottom - top) * ty
+        })
+    }
+}
+
+/// Image coordinates of a pattern-space point for a map type, or `None`
+/// where a `once` image does not cover the point.
+pub fn map_point(p: DVec3, map: &ImageMap) -> Option<(f64, f64)> {
+    let (u, v) = match map.map_type {
+        1 => {
+            let r = p.length();
+            if r == 0.0 {
+                return Some((0.0, 0.5));
+            }
+            let u = (-p.z).atan2(p.x) / TAU;
+            let u = if u < 0.0 { u + 1.0 } else { u };
+            (u, 1.0 - (p.y / r).clamp(-1.0, 1.0).acos() / PI)
+        }
+        2 => {
+            let u = (-p.z).atan2(p.x) / TAU;
+            (if u < 0.0 { u + 1.0 } else { u }, p.y)
+        }
+        5 => {
+            let u = (-p.z).atan2(p.x) / TAU;
+            let ring = p.x.hypot(p.z) - 1.0;
+            let v = p.y.atan2(ring) / TAU;
+            (
+                if u < 0.0 { u + 1.0 } else { u },
+                if v < 0.0 { v + 1.0 } else { v },
+            )
+        }
+        _ => (p.x, p.y),
+    };
+    if map.once && !((0.0..=1.0).contains(&u) && (0.0..=1.0).contains(&v)) {
+        return None;
+    }
+    Some((u - u.floor(), v - v.floor()))
+}
+
+fn decode_png(bytes: &[u8]) -> Result<(Image, Option<f64>), String> {
+    let mut decoder = png::Decoder::new(bytes);
+    decoder.set_transformations(png::Transformations::STRIP_16);
+    let mut reader = decoder.read_info().map_err(|e| e.to_string())?;
+    let info = reader.info();
+    let file_gamma = if info.srgb.is_some() {
+        None
+    } else {
+        info.gama_chunk.map(|g| 1.0 / g.into_value() as f64)
+    };
+    let palette_indices =
+        info.color_type == png::ColorType::Indexed && info.bit_depth == png::BitDepth::Eight;
+    let palette = info.palette.as_ref().map(|p| p.to_vec());
+    let trns = info.trns.as_ref().map(|t| t.to_vec());
+    let mut buf = vec![0u8; reader.output_buffer_size()];
+    let frame = reader.next_frame(&mut buf).map_err(|e| e.to_string())?;
+    let (w, h) = (frame.width as usize, frame.height as usize);
+    let data = &buf[..frame.buffer_size()];
+    let mut pixels = Vec::with_capacity(w * h);
+    let mut indices = None;
+    let n = |v: u8| v as f32 / 255.0;
+    match frame.color_type {
+        png::ColorType::Grayscale => pixels.extend(data.iter().map(|&g| [n(g), n(g), n(g), 1.0])),
+        png::ColorType::GrayscaleAlpha => pixels.extend(
+            data.chunks_exact(2)
+                .map(|c| [n(c[0]), n(c[0]), n(c[0]), n(c[1])]),
+        ),
+        png::ColorType::Rgb => pixels.extend(
+            data.chunks_exact(3)
+                .map(|c| [n(c[0]), n(c[1]), n(c[2]), 1.0]),
+        ),
+        png::ColorType::Rgba => pixels.extend(
+            data.chunks_exact(4)
+                .map(|c| [n(c[0]), n(c[1]), n(c[2]), n(c[3])]),
+        ),
+        png::ColorType::Indexed => {
+            let pal = palette.ok_or("indexed PNG without palette")?;
+            if !palette_indices {
+                return Err(
+                    "palette PNGs below 8 bits per pixel are not read yet (issue 4)".into(),
+                );
+            }
+            for &i in data {
+                let k = i as usize * 3;
+                let a = trns
+                    .as_ref()
+                    .and_then(|t| t.get(i as usize))
+                    .copied()
+                    .unwrap_or(255);
+                pixels.push([n(pal[k]), n(pal[k + 1]), n(pal[k + 2]), n(a)]);
+            }
+            indices = Some(data.to_vec());
+        }
+    }
+    if pixels.len() != w * h {
+        return Err("unexpected PNG layout".into());
+    }
+    Ok((
+        Image {
+            width: w,
+            height: h,
+            pixels,
+            indices,
+        },
+        file_gamma,
+    ))
+}
+
+fn decode_pnm(bytes: &[u8]) -> Result<Image, String> {
+    let kind = bytes[1];
+    let mut pos = 2;
+    let mut header = [0usize; 3];
+    for h in &mut header {
+        loop {
+            while pos < bytes.len() && bytes[pos].is_ascii_whitespace() {
+                pos += 1;
+            }
+            if bytes.get(pos) == Some(&b'#') {
+                while pos < bytes.len() && bytes[pos] != b'\n' {
+                    pos += 1;
+                }
+            } else {
+                break;
+            }
+        }
+        let start = pos;
+        while pos < bytes.len() && bytes[pos].is_ascii_digit() {
+            pos += 1;
+        }
+        *h = std::str::from_utf8(&bytes[start..pos])
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .ok_or("bad PNM header")?;
+    }
+    let [w, h, maxval] = header;
+    if w == 0 || h == 0 || maxval == 0 {
+        return Err("bad PNM header".into());
+    }
+    let channels = if matches!(kind, b'3' | b'6') { 3 } else { 1 };
+    let count = w * h * channels;
+    let samples: Vec<f32> = if matches!(kind, b'5' | b'6') {
+        let data = &bytes[pos + 1..];
+        if maxval < 256 {
+            data.iter()
+                .take(count)
+                .map(|&v| v as f32 / maxval as f32)
+                .collect()
+        } else {
+            data.chunks_exact(2)
+                .take(count)
+                .map(|c| u16::from_be_bytes([c[0], c[1]]) as f32 / maxval as f32)
+                .collect()
+        }
+    } else {
+        std::str::from_utf8(&bytes[pos..])
+            .map_err(|e| e.to_string())?
+            .split_ascii_whitespace()
+            .take(count)
+            .map(|t| {
+                t.parse::<f32>()
+                    .map(|v| v / maxval as f32)
+                    .map_err(|e| e.to_string())
+            })
+            .collect::<Result<_, _>>()?
+    };
+    if samples.len() != count {
+        return Err("truncated PNM data".into());
+    }
+    let pixels = samples
+        .chunks_exact(channels)
+        .map(|c| {
+            if channels == 3 {
+                [c[0], c[1], c[2], 1.0]
+            } else {
+                [c[0], c[0], c[0], 1.0]
+            }
+        })
+        .collect();
+    Ok(Image {
+        width: w,
+        height: h,
+        pixels,
+        indices: None,
+    })
+}
+
+fn decode_tga(bytes: &[u8]) -> Result<Image, String> {
+    if bytes.len() < 18 {
+        return Err("truncated TGA header".into());
+    }
+    let id_len = bytes[0] as usize;
+    let image_type = bytes[2];
+    let w = u16::from_le_bytes([bytes[12], bytes[13]]) as usize;
+    let h = u16::from_le_bytes([bytes[14], bytes[15]]) as usize;
+    let bpp = bytes[16] as usize / 8;
+    let top_down = bytes[17] & 0x20 != 0;
+    if !matches!(image_type, 2 | 3 | 10 | 11) || !matches!(bpp, 1 | 3 | 4) {
+        return Err(format!(
+            "TGA type {image_type} with {} bits per pixel is not read (issue 4)",
+            bpp * 8
+        ));
+    }
+    let mut data = &bytes[18 + id_len..];
+    let mut raw = Vec::with_capacity(w * h * bpp);
+    if image_type >= 10 {
+        while raw.len() < w * h * bpp {
+            let (&head, rest) = data.split_first().ok_or("truncated TGA data")?;
+            let n = (head & 0x7F) as usize + 1;
+            if head & 0x80 != 0 {
+                let px = rest.get(..bpp).ok_or("truncated TGA data")?;
+                for _ in 0..n {
+                    raw.extend_from_slice(px);
+                }
+                data = &rest[bpp..];
+            } else {
+                raw.extend_from_slice(rest.get(..n * bpp).ok_or("truncated TGA data")?);
+                data = &rest[n * bpp..];
+            }
+        }
+        raw.truncate(w * h * bpp);
+    } else {
+        raw.extend_from_slice(data.get(..w * h * bpp).ok_or("truncated TGA data")?);
+    }
+    let n = |v: u8| v as f32 / 255.0;
+    let mut pixels = vec![[0.0f32; 4]; w * h];
+    for (i, c) in raw.chunks_exact(bpp).enumerate() {
+        let (x, y) = (i % w, i / w);
+        let row = if top_down { y } else { h - 1 - y };
+        pixels[row * w + x] = match bpp {
+            1 => [n(c[0]), n(c[0]), n(c[0]), 1.0],
+            3 => [n(c[2]), n(c[1]), n(c[0]), 1.0],
+            _ => [n(c[2]), n(c[1]), n(c[0]), n(c[3])],
+        };
+    }
+    Ok(Image {
+        width: w,
+        height: h,
+        pixels,
+        indices: None,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_a_binary_pgm_and_samples_it() {
+        let img = decode_pnm(b"P5\n2 1\n255\n\x00\xff").unwrap();
+        assert_eq!(img.sample(0.25, 0.5, 0), [0.0, 0.0, 0.0, 1.0]);
+        assert_eq!(img.sample(0.75, 0.5, 0), [1.0, 1.0, 1.0, 1.0]);
+    }
+
+    #[test]
+    fn planar_once_leaves_the_outside_uncovered() {
+        let map = ImageMap {
+            path: String::new(),
+            map_type: 0,
+            interpolate: 0,
+            once: true,
+            filter_all: None,
+            transmit_all: None,
+            filter: Vec::new(),
+            transmit: Vec::new(),
+            gamma: None,
+            use_alpha: false,
+        };
+        assert_eq!(
+            map_point(DVec3::new(0.5, 0.25, 3.0), &map),
+            Some((0.5, 0.25))
+        );
+        assert_eq!(map_point(DVec3::new(1.5, 0.25, 0.0), &map), None);
+    }
+
+    #[test]
+    fn srgb_decoding_matches_the_standard_curve() {
+        assert!((srgb_to_linear(0.5) - 0.214041).abs() < 1e-5);
+    }
+}

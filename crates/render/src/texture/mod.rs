@@ -1,0 +1,416 @@
+//! Textures prepared for rendering: patterns get their inverse transforms
+//! and warps precomputed, images are loaded once, and evaluation at a hit
+//! point yields the stack of lit layers the integrator shades.
+//!
+//! ```pov
+//! texture { pigment { checker color Red color White } finish { phong 1 } }
+//! texture { T1 } texture { T2 }            // layered: T2 over T1
+//! texture { gradient y texture_map { [0 T1] [1 T2] } }
+//! pigment { average pigment_map { [1 P1] [2 P2] } }
+//! pigment { image_map { png "a.png" map_type 1 } }
+//! ```
+
+pub mod image;
+pub mod noise;
+pub mod normal;
+pub mod pattern;
+pub mod warp;
+
+use glam::{DAffine3, DVec3};
+use image::{map_point, Image};
+use noise::NoiseGenerator;
+use normal::PreparedNormal;
+pub use pattern::PreparedPattern;
+use scene::{Color, Finish, ImageMap, Pattern, Pigment, PigmentKind, Scene, Texture};
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::sync::Arc;
+
+/// An image file with the gamma the scene decodes it with.
+type ImageKey = (String, Option<u64>);
+
+/// What preparing textures needs from the scene, and the image cache
+/// (each file is read once, however many textures name it).
+#[derive(Debug, Default)]
+pub struct TextureContext {
+    pub noise_generator: NoiseGenerator,
+    images: RefCell<HashMap<ImageKey, Option<Arc<Image>>>>,
+    /// Images that could not be loaded; they render as grey pigments and
+    /// flat normals. The caller reports them.
+    pub errors: RefCell<Vec<image::ImageError>>,
+}
+
+impl TextureContext {
+    pub fn new(scene: &Scene) -> Self {
+        TextureContext {
+            noise_generator: NoiseGenerator::from_number(scene.global.noise_generator),
+            ..Default::default()
+        }
+    }
+
+    /// The decoded image a map names, loaded on first use.
+    pub fn image(&self, map: &ImageMap) -> Option<Arc<Image>> {
+        let key = (map.path.clone(), map.gamma.map(f64::to_bits));
+        if let Some(hit) = self.images.borrow().get(&key) {
+            return hit.clone();
+        }
+        let loaded = match Image::load(&map.path, map.gamma) {
+            Ok(img) => Some(Arc::new(img)),
+            Err(e) => {
+                self.errors.borrow_mut().push(e);
+                None
+            }
+        };
+        self.images.borrow_mut().insert(key, loaded.clone());
+        loaded
+    }
+}
+
+#[derive(Clone, Debug)]
+pub enum PreparedPigment {
+    Solid(Color),
+    ColorMapped {
+        pattern: PreparedPattern,
+        map: Vec<(f64, Color)>,
+    },
+    PigmentMapped {
+        pattern: PreparedPattern,
+        map: Vec<(f64, PreparedPigment)>,
+    },
+    /// `average`: the map's pigments weighted by their map values.
+    Average(Vec<(f64, PreparedPigment)>),
+    Image {
+        image: Arc<Image>,
+        map: Box<ImageMap>,
+        pattern_from_world: DAffine3,
+    },
+    /// `image_pattern`: the image's grey value (or alpha) through a map.
+    ImagePattern {
+        image: Arc<Image>,
+        map: Box<ImageMap>,
+        pattern: PreparedPattern,
+        colors: Vec<(f64, Color)>,
+    },
+    /// An image that could not be loaded.
+    Missing,
+}
+
+impl PreparedPigment {
+    pub fn new(p: &Pigment, ctx: &TextureContext) -> Self {
+        match &p.kind {
+            PigmentKind::Solid(c) => PreparedPigment::Solid(*c),
+            PigmentKind::ColorMapped { pattern, map } => {
+                let prepared = PreparedPattern::new(pattern, ctx.noise_generator);
+                if let Pattern::ImagePattern(im) = &pattern.pattern {
+                    return match ctx.image(im) {
+                        Some(image) => PreparedPigment::ImagePattern {
+                            image,
+                            map: im.clone(),
+                            pattern: prepared,
+                            colors: map.clone(),
+                        },
+                        None => PreparedPigment::Missing,
+                    };
+                }
+                PreparedPigment::ColorMapped {
+                    pattern: prepared,
+                    map: map.clone(),
+                }
+            }
+            PigmentKind::PigmentMapped { pattern, map } => {
+                let map = map
+                    .iter()
+                    .map(|(v, p)| (*v, PreparedPigment::new(p, ctx)))
+                    .collect();
+                if matches!(pattern.pattern, Pattern::Average) {
+                    return PreparedPigment::Average(map);
+                }
+                PreparedPigment::PigmentMapped {
+                    pattern: PreparedPattern::new(pattern, ctx.noise_generator),
+                    map,
+                }
+            }
+            PigmentKind::Image(im) => match ctx.image(im) {
+                Some(image) => PreparedPigment::Image {
+                    image,
+                    map: im.clone(),
+                    pattern_from_world: p.transform.world_from_local.inverse(),
+                },
+                None => PreparedPigment::Missing,
+            },
+        }
+    }
+
+    /// The colour at a world point (for sky spheres: a direction).
+    pub fn color_at(&self, p: DVec3) -> Color {
+        self.color_at_normal(p, DVec3::ZERO)
+    }
+
+    /// The colour at a world point with unit normal `n` (slope patterns
+    /// read it).
+    pub fn color_at_normal(&self, p: DVec3, n: DVec3) -> Color {
+        match self {
+            PreparedPigment::Solid(c) => *c,
+            PreparedPigment::ColorMapped { pattern, map } => {
+                let v = pattern.value(p, n);
+                if pattern.block {
+                    block_entry(map, v).map(|(_, c)| *c).unwrap_or(Color::BLACK)
+                } else {
+                    map_lookup(map, v, |a, b, k| a.lerp(*b, k)).unwrap_or(Color::BLACK)
+                }
+            }
+            PreparedPigment::PigmentMapped { pattern, map } => {
+                let v = pattern.value(p, n);
+                if pattern.block {
+                    return block_entry(map, v)
+                        .map(|(_, pg)| pg.color_at_normal(p, n))
+                        .unwrap_or(Color::BLACK);
+                }
+                match map_bracket(map, v) {
+                    (Some(a), Some(b), k) if k > 0.0 => map[a]
+                        .1
+                        .color_at_normal(p, n)
+                        .lerp(map[b].1.color_at_normal(p, n), k),
+                    (Some(a), _, _) => map[a].1.color_at_normal(p, n),
+                    _ => Color::BLACK,
+                }
+            }
+            PreparedPigment::Average(map) => {
+                let total: f64 = map.iter().map(|(w, _)| *w).sum();
+                if total == 0.0 {
+                    return Color::BLACK;
+                }
+                map.iter().fold(Color::BLACK, |acc, (w, pg)| {
+                    acc.add(pg.color_at_normal(p, n).scale(w / total))
+                })
+            }
+            PreparedPigment::Image {
+                image,
+                map,
+                pattern_from_world,
+            } => {
+                let Some((u, v)) = map_point(pattern_from_world.transform_point3(p), map) else {
+                    // Outside a `once` image the surface is clear.
+                    return Color::rgbft(1.0, 1.0, 1.0, 0.0, 1.0);
+                };
+                image_color(image, map, u, v)
+            }
+            PreparedPigment::ImagePattern {
+                image,
+                map,
+                pattern,
+                colors,
+            } => {
+                let Some((u, v)) = map_point(pattern.local_point(p), map) else {
+                    return map_lookup(colors, 0.0, |a, b, k| a.lerp(*b, k))
+                        .unwrap_or(Color::BLACK);
+                };
+                let c = image.sample(u, v, map.interpolate);
+                let value = if map.use_alpha {
+                    c[3] as f64
+                } else {
+                    (0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]) as f64
+                };
+                map_lookup(colors, pattern.shape(value), |a, b, k| a.lerp(*b, k))
+                    .unwrap_or(Color::BLACK)
+            }
+            PreparedPigment::Missing => Color::gray(0.5),
+        }
+    }
+}
+
+/// An image map's colour with its `filter`/`transmit` modifiers.
+fn image_color(image: &Image, map: &ImageMap, u: f64, v: f64) -> Color {
+    let c = image.sample(u, v, map.interpolate);
+    let mut color = Color::rgb(c[0] as f64, c[1] as f64, c[2] as f64);
+    if map.use_alpha || c[3] < 1.0 {
+        color.t = 1.0 - c[3] as f64;
+    }
+    if let Some(i) = image.index_at(u, v) {
+        let per_index =
+            |list: &[(u32, f64)]| list.iter().find(|(k, _)| *k == i as u32).map(|(_, a)| *a);
+        if let Some(f) = per_index(&map.filter) {
+            color.f = f;
+        }
+        if let Some(t) = per_index(&map.transmit) {
+            color.t = t;
+        }
+    }
+    if let Some(f) = map.filter_all {
+        color.f = f;
+    }
+    if let Some(t) = map.transmit_all {
+        color.t = t;
+    }
+    color
+}
+
+pub(crate) fn block_entry<T>(map: &[(f64, T)], v: f64) -> Option<&(f64, T)> {
+    let i = (v.max(0.0) as usize).min(map.len().saturating_sub(1));
+    map.get(i)
+}
+
+/// Finds the map entries around `v`: (lower index, upper index, blend factor).
+pub(crate) fn map_bracket<T>(map: &[(f64, T)], v: f64) -> (Option<usize>, Option<usize>, f64) {
+    if map.is_empty() {
+        return (None, None, 0.0);
+    }
+    if v <= map[0].0 {
+        return (Some(0), None, 0.0);
+    }
+    for i in 1..map.len() {
+        if v < map[i].0 {
+            let (v0, v1) = (map[i - 1].0, map[i].0);
+            let k = if v1 > v0 { (v - v0) / (v1 - v0) } else { 0.0 };
+            return (Some(i - 1), Some(i), k);
+        }
+    }
+    (Some(map.len() - 1), None, 0.0)
+}
+
+fn map_lookup<T: Copy>(map: &[(f64, T)], v: f64, lerp: impl Fn(&T, &T, f64) -> T) -> Option<T> {
+    match map_bracket(map, v) {
+        (Some(a), Some(b), k) => Some(lerp(&map[a].1, &map[b].1, k)),
+        (Some(a), None, _) => Some(map[a].1),
+        _ => None,
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct PreparedPlain {
+    pub pigment: PreparedPigment,
+    pub normal: Option<PreparedNormal>,
+    pub finish: Finish,
+}
+
+#[derive(Clone, Debug)]
+pub enum PreparedTexture {
+    /// Layers top first.
+    Layers(Vec<PreparedPlain>),
+    Patterned {
+        pattern: Box<PreparedPattern>,
+        map: Vec<(f64, PreparedTexture)>,
+    },
+}
+
+/// One texture layer evaluated at a point: its colour, finish and the
+/// shading normal (the geometric normal perturbed by the layer's `normal`).
+#[derive(Clone, Copy, Debug)]
+pub struct Layer<'a> {
+    pub color: Color,
+    pub finish: &'a Finish,
+    pub normal: DVec3,
+}
+
+/// The layers to shade at a point, each stack weighted (texture maps blend
+/// the shading of two textures).
+pub struct SurfaceLayers<'a> {
+    /// (weight, start, end) into `layers`.
+    pub stacks: Vec<(f64, usize, usize)>,
+    pub layers: Vec<Layer<'a>>,
+}
+
+impl<'a> SurfaceLayers<'a> {
+    pub fn new() -> Self {
+        SurfaceLayers {
+            stacks: Vec::with_capacity(2),
+            layers: Vec::with_capacity(4),
+        }
+    }
+}
+
+impl Default for SurfaceLayers<'_> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl PreparedTexture {
+    pub fn new(t: &Texture, ctx: &TextureContext) -> Self {
+        match t {
+            Texture::Plain(p) => PreparedTexture::Layers(vec![PreparedPlain::new(p, ctx)]),
+            Texture::Layered(l) => PreparedTexture::Layers(
+                l.iter().rev().map(|p| PreparedPlain::new(p, ctx)).collect(),
+            ),
+            Texture::Patterned(p) => PreparedTexture::Patterned {
+                pattern: Box::new(PreparedPattern::new(&p.pattern, ctx.noise_generator)),
+                map: p
+                    .map
+                    .iter()
+                    .map(|(v, t)| (*v, PreparedTexture::new(t, ctx)))
+                    .collect(),
+            },
+        }
+    }
+
+    /// Collects the layer stacks to shade at world point `p` whose unit
+    /// geometric normal is `n`.
+    pub fn evaluate<'a>(&'a self, p: DVec3, n: DVec3, weight: f64, out: &mut SurfaceLayers<'a>) {
+        match self {
+            PreparedTexture::Layers(layers) => {
+                let start = out.layers.len();
+                out.layers.extend(layers.iter().map(|l| {
+                    let normal = l.normal.as_ref().map_or(n, |pn| pn.perturb(p, n));
+                    Layer {
+                        color: l.color_at(p, normal),
+                        finish: &l.finish,
+                        normal,
+                    }
+                }));
+                out.stacks.push((weight, start, out.layers.len()));
+            }
+            PreparedTexture::Patterned { pattern, map } => {
+                let v = pattern.value(p, n);
+                if pattern.block {
+                    if let Some((_, t)) = block_entry(map, v) {
+                        t.evaluate(p, n, weight, out);
+                    }
+                    return;
+                }
+                match map_bracket(map, v) {
+                    (Some(a), Some(b), k) if k > 0.0 => {
+                        map[a].1.evaluate(p, n, weight * (1.0 - k), out);
+                        map[b].1.evaluate(p, n, weight * k, out);
+                    }
+                    (Some(a), _, _) => map[a].1.evaluate(p, n, weight, out),
+                    _ => {}
+                }
+            }
+        }
+    }
+}
+
+impl PreparedPlain {
+    fn new(p: &scene::PlainTexture, ctx: &TextureContext) -> Self {
+        PreparedPlain {
+            pigment: PreparedPigment::new(&p.pigment, ctx),
+            normal: p.normal.as_ref().map(|n| PreparedNormal::new(n, ctx)),
+            finish: p.finish.clone(),
+        }
+    }
+
+    /// The layer's colour, with `crand` graininess: a darkening by up to
+    /// `crand` that depends only on the point, so renders are reproducible.
+    fn color_at(&self, p: DVec3, n: DVec3) -> Color {
+        let c = self.pigment.color_at_normal(p, n);
+        if self.finish.crand <= 0.0 {
+            return c;
+        }
+        let bits = p.x.to_bits() ^ p.y.to_bits().rotate_left(21) ^ p.z.to_bits().rotate_left(42);
+        let mut h = bits.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        h ^= h >> 31;
+        h = h.wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        h ^= h >> 29;
+        let r = (h >> 11) as f64 / (1u64 << 53) as f64;
+        let k = 1.0 - self.finish.crand * r;
+        Color {
+            r: c.r * k,
+            g: c.g * k,
+            b: c.b * k,
+            ..c
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,351 @@
+//! POV-Ray 3.7's solid noise, vector noise and turbulence, reproduced value
+//! for value (the algorithm is described in `docs/noise.md`).
+//!
+//! ```pov
+//! global_settings { noise_generator 2 }          // 1, 2 (default) or 3
+//! pigment { bozo turbulence 0.5 octaves 6 omega 0.5 lambda 2 }
+//! ```
+
+use glam::DVec3;
+use std::sync::OnceLock;
+
+/// `noise_generator`: 1 is POV-Ray 3.1's noise, 2 its range-corrected form
+/// (the default), 3 Perlin noise.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum NoiseGenerator {
+    Original,
+    #[default]
+    RangeCorrected,
+    Perlin,
+}
+
+impl NoiseGenerator {
+    pub fn from_number(n: u32) -> Self {
+        match n {
+            1 => NoiseGenerator::Original,
+            3 => NoiseGenerator::Perlin,
+            _ => NoiseGenerator::RangeCorrected,
+        }
+    }
+}
+
+/// Turbulence parameters (octaves, omega, lambda) and its amount.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Turbulence {
+    pub amount: DVec3,
+    pub octaves: u32,
+    pub omega: f64,
+    pub lambda: f64,
+}
+
+impl Turbulence {
+    /// POV-Ray keeps omega and lambda in single precision.
+    pub fn new(amount: DVec3, octaves: u32, omega: f64, lambda: f64) -> Self {
+        Turbulence {
+            amount,
+            octaves,
+            omega: omega as f32 as f64,
+            lambda: lambda as f32 as f64,
+        }
+    }
+}
+
+const RTABLE_LEN: usize = 268;
+
+struct Tables {
+    hash: [u16; 8192],
+    rtable: [f64; RTABLE_LEN],
+}
+
+fn tables() -> &'static Tables {
+    static TABLES: OnceLock<Tables> = OnceLock::new();
+    TABLES.get_or_init(|| Tables {
+        hash: hash_table(),
+        rtable: gradient_table(),
+    })
+}
+
+/// The permutation of 0..4096 that POV-Ray's generator, seeded with 0,
+/// shuffles into, stored twice.
+fn hash_table() -> [u16; 8192] {
+    let mut h = [0u16; 8192];
+    for (i, v) in h.iter_mut().take(4096).enumerate() {
+        *v = i as u16;
+    }
+    let mut state: u32 = 0;
+    for i in (0..4096).rev() {
+        state = state.wrapping_mul(1812433253).wrapping_add(12345);
+        let j = (((state >> 16) & 0x7FFF) % 4096) as usize;
+        h.swap(i, j);
+    }
+    let (lo, hi) = h.split_at_mut(4096);
+    hi.copy_from_slice(lo);
+    h
+}
+
+/// CRC-16/ARC (reflected polynomial 0xA001, initial value 0).
+fn crc16_arc(bytes: &[u8]) -> u16 {
+    let mut crc: u16 = 0;
+    for &b in bytes {
+        crc ^= b as u16;
+        for _ in 0..8 {
+            crc = if crc & 1 != 0 {
+                (crc >> 1) ^ 0xA001
+            } else {
+                crc >> 1
+            };
+        }
+    }
+    crc
+}
+
+fn gradient_table() -> [f64; RTABLE_LEN] {
+    let mut t = [0.0; RTABLE_LEN];
+    for (i, v) in t.iter_mut().enumerate() {
+        let c = i as f64 * 0.12345;
+        let mut bytes = [0u8; 24];
+        for k in 0..3 {
+            bytes[8 * k..8 * k + 8].copy_from_slice(&c.to_be_bytes());
+        }
+        let exact = crc16_arc(&bytes) as f64 * (2.0 / 65535.0) - 1.0;
+        // POV-Ray's table holds these numbers printed with six significant
+        // digits; the rounding shows in its output.
+        *v = format!("{exact:.5e}")
+            .parse()
+            .expect("formatted float parses");
+    }
+    t
+}
+
+/// One axis of the lattice cell around a coordinate.
+#[derive(Clone, Copy)]
+struct Axis {
+    i: usize,
+    j: usize,
+    /// Offsets from the lower and upper lattice planes.
+    d0: f64,
+    d1: f64,
+    /// Smoothstep weight of the upper plane.
+    s: f64,
+}
+
+#[inline]
+fn axis(x: f64) -> Axis {
+    // Negative coordinates within 1e-5 below an integer stay in the upper
+    // cell, as in POV-Ray.
+    let cell = if x >= 0.0 {
+        x as i32
+    } else {
+        (x - (1.0 - 1e-5)) as i32
+    };
+    let i = (cell.wrapping_add(10000) & 0xFFF) as usize;
+    let d0 = x - cell as f64;
+    Axis {
+        i,
+        j: (i + 1) & 0xFFF,
+        d0,
+        d1: d0 - 1.0,
+        s: d0 * d0 * (3.0 - 2.0 * d0),
+    }
+}
+
+/// Calls `f(record, weight, offset)` for each of the eight corners of the
+/// cell around `p`.
+#[inline]
+fn for_corners(p: DVec3, mut f: impl FnMut(&[f64], f64, DVec3)) {
+    let t = tables();
+    let (ax, ay, az) = (axis(p.x), axis(p.y), axis(p.z));
+    for (xi, xd, wx) in [(ax.i, ax.d0, 1.0 - ax.s), (ax.j, ax.d1, ax.s)] {
+        let hx = t.hash[xi] as usize;
+        for (yi, yd, wy) in [(ay.i, ay.d0, 1.0 - ay.s), (ay.j, ay.d1, ay.s)] {
+            let hxy = t.hash[hx ^ yi] as usize;
+            for (zi, zd, wz) in [(az.i, az.d0, 1.0 - az.s), (az.j, az.d1, az.s)] {
+                let m = (t.hash[hxy ^ zi] & 0xFF) as usize;
+                f(&t.rtable[m..m + 12], wx * wy * wz, DVec3::new(xd, yd, zd));
+            }
+        }
+    }
+}
+
+#[inline]
+fn corner_sum(r: &[f64], d: DVec3) -> f64 {
+    r[0] * 0.5 + r[1] * d.x + r[2] * d.y + r[3] * d.z
+}
+
+/// POV-Ray's solid noise in [0, 1].
+pub fn noise(p: DVec3, generator: NoiseGenerator) -> f64 {
+    if generator == NoiseGenerator::Perlin {
+        return (0.5 + 0.5 * perlin::improved(p)).clamp(0.0, 1.0);
+    }
+    let mut sum = 0.0;
+    for_corners(p, |r, w, d| sum += w * corner_sum(r, d));
+    let v = match generator {
+        NoiseGenerator::Original => sum + 0.5,
+        _ => (sum + 1.05242) * 0.48985582,
+    };
+    v.clamp(0.0, 1.0)
+}
+
+/// The noise as granite, wrinkles and scalar turbulence use it: generators
+/// 2 and 3 stretch it to `2·noise − 0.5` (clamped to [0, 1]).
+pub fn stretched_noise(p: DVec3, generator: NoiseGenerator) -> f64 {
+    match generator {
+        NoiseGenerator::Original => noise(p, generator),
+        _ => (2.0 * noise(p, generator) - 0.5).clamp(0.0, 1.0),
+    }
+}
+
+/// POV-Ray's vector noise (`DNoise`); independent of the noise generator.
+pub fn dnoise(p: DVec3) -> DVec3 {
+    let mut v = DVec3::ZERO;
+    for_corners(p, |r, w, d| {
+        v += w * DVec3::new(
+            corner_sum(&r[0..4], d),
+            corner_sum(&r[4..8], d),
+            corner_sum(&r[8..12], d),
+        );
+    });
+    v
+}
+
+/// Scalar turbulence: the noise summed over octaves.
+pub fn turbulence(p: DVec3, t: &Turbulence, generator: NoiseGenerator) -> f64 {
+    let mut value = stretched_noise(p, generator);
+    let (mut l, mut o) = (t.lambda, t.omega);
+    for _ in 2..=t.octaves {
+        let n = noise(p * l, generator);
+        // Only the first octave is clamped after stretching.
+        value += o * if generator == NoiseGenerator::Original {
+            n
+        } else {
+            2.0 * n - 0.5
+        };
+        l *= t.lambda;
+        o *= t.omega;
+    }
+    value
+}
+
+/// Vector turbulence (`DTurbulence`): the vector noise summed over octaves.
+pub fn dturbulence(p: DVec3, t: &Turbulence) -> DVec3 {
+    let mut v = DVec3::ZERO;
+    let (mut l, mut o) = (1.0, 1.0);
+    for _ in 0..t.octaves {
+        v += o * dnoise(p * l);
+        l *= t.lambda;
+        o *= t.omega;
+    }
+    v
+}
+
+/// Ken Perlin's improved noise (2002), strahl's stand-in for
+/// `noise_generator 3` until POV-Ray's variant is identified (issue 4).
+mod perlin {
+    use glam::DVec3;
+
+    const P: [u8; 256] = [
+        151, 160, 137, 91, 90, 15, 131, 13, 201, 95, 96, 53, 194, 233, 7, 225, 140, 36, 103, 30,
+        69, 142, 8, 99, 37, 240, 21, 10, 23, 190, 6, 148, 247, 120, 234, 75, 0, 26, 197, 62, 94,
+        252, 219, 203, 117, 35, 11, 32, 57, 177, 33, 88, 237, 149, 56, 87, 174, 20, 125, 136, 171,
+        168, 68, 175, 74, 165, 71, 134, 139, 48, 27, 166, 77, 146, 158, 231, 83, 111, 229, 122, 60,
+        211, 133, 230, 220, 105, 92, 41, 55, 46, 245, 40, 244, 102, 143, 54, 65, 25, 63, 161, 1,
+        216, 80, 73, 209, 76, 132, 187, 208, 89, 18, 169, 200, 196, 135, 130, 116, 188, 159, 86,
+        164, 100, 109, 198, 173, 186, 3, 64, 52, 217, 226, 250, 124, 123, 5, 202, 38, 147, 118,
+        126, 255, 82, 85, 212, 207, 206, 59, 227, 47, 16, 58, 17, 182, 189, 28, 42, 223, 183, 170,
+        213, 119, 248, 152, 2, 44, 154, 163, 70, 221, 153, 101, 155, 167, 43, 172, 9, 129, 22, 39,
+        253, 19, 98, 108, 110, 79, 113, 224, 232, 178, 185, 112, 104, 218, 246, 97, 228, 251, 34,
+        242, 193, 238, 210, 144, 12, 191, 179, 162, 241, 81, 51, 145, 235, 249, 14, 239, 107, 49,
+        192, 214, 31, 181, 199, 106, 157, 184, 84, 204, 176, 115, 121, 50, 45, 127, 4, 150, 254,
+        138, 236, 205, 93, 222, 114, 67, 29, 24, 72, 243, 141, 128, 195, 78, 66, 215, 61, 156, 180,
+    ];
+
+    fn p(i: usize) -> usize {
+        P[i & 255] as usize
+    }
+
+    fn fade(t: f64) -> f64 {
+        t * t * t * (t * (t * 6.0 - 15.0) + 10.0)
+    }
+
+    fn grad(h: usize, x: f64, y: f64, z: f64) -> f64 {
+        let h = h & 15;
+        let u = if h < 8 { x } else { y };
+        let v = if h < 4 {
+            y
+        } else if h == 12 || h == 14 {
+            x
+        } else {
+            z
+        };
+        (if h & 1 == 0 { u } else { -u }) + if h & 2 == 0 { v } else { -v }
+    }
+
+    fn lerp(t: f64, a: f64, b: f64) -> f64 {
+        a + t * (b - a)
+    }
+
+    pub fn improved(q: DVec3) -> f64 {
+        let f = q.floor();
+        let (xi, yi, zi) = (
+            (f.x as i64 & 255) as usize,
+            (f.y as i64 & 255) as usize,
+            (f.z as i64 & 255) as usize,
+        );
+        let (x, y, z) = (q.x - f.x, q.y - f.y, q.z - f.z);
+        let (u, v, w) = (fade(x), fade(y), fade(z));
+        let a = p(xi) + yi;
+        let (aa, ab) = (p(a) + zi, p(a + 1) + zi);
+        let b = p(xi + 1) + yi;
+        let (ba, bb) = (p(b) + zi, p(b + 1) + zi);
+        lerp(
+            w,
+            lerp(
+                v,
+                lerp(u, grad(p(aa), x, y, z), grad(p(ba), x - 1.0, y, z)),
+                lerp(
+                    u,
+                    grad(p(ab), x, y - 1.0, z),
+                    grad(p(bb), x - 1.0, y - 1.0, z),
+                ),
+            ),
+            lerp(
+                v,
+                lerp(
+                    u,
+                    grad(p(aa + 1), x, y, z - 1.0),
+                    grad(p(ba + 1), x - 1.0, y, z - 1.0),
+                ),
+                lerp(
+                    u,
+                    grad(p(ab + 1), x, y - 1.0, z - 1.0),
+                    grad(p(bb + 1), x - 1.0, y - 1.0, z - 1.0),
+                ),
+            ),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gradient_table_starts_like_povrays() {
+        let t = tables();
+        assert_eq!(t.rtable[0], -1.0);
+        assert_eq!(t.rtable[1], 0.604974);
+        assert_eq!(t.rtable[2], -0.937102);
+        assert_eq!(t.rtable[5], -0.0161593);
+    }
+
+    /// Values of `function { pattern { bozo } }` printed by POV-Ray 3.7 at
+    /// lattice points, with `global_settings { noise_generator 1 }`.
+    #[test]
+    fn lattice_values_match_povray() {
+        let g = NoiseGenerator::Original;
+        assert!((noise(DVec3::ZERO, g) - 0.0565805).abs() < 1e-9);
+        assert!((noise(DVec3::new(1.0, 0.0, 0.0), g) - 0.198932).abs() < 1e-9);
+        assert!((noise(DVec3::new(0.0, 1.0, 0.0), g) - 0.3831085).abs() < 1e-9);
+        assert!((noise(DVec3::new(0.0, 0.0, 5.0), g) - 0.921233).abs() < 1e-9);
+    }
+}

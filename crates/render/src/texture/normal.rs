@@ -1,0 +1,236 @@
+//! Normal perturbation: `normal { }` as a height field or POV-Ray's
+//! dedicated bump functions.
+//!
+//! ```pov
+//! normal { bumps 0.4 scale 0.2 }              // also dents, wrinkles, ripples, waves
+//! normal { granite 0.5 accuracy 0.02 }        // any pattern, sampled around the point
+//! normal { gradient x slope_map { [0 <0,1>] [0.5 <1,0>] [1 <0,-1>] } }
+//! normal { gradient x normal_map { [0 bumps 1] [1 dents 1] } }
+//! normal { bump_map { png "b.png" bump_size 2 } }
+//! ```
+
+use super::image::{map_point, Image};
+use super::noise::{dnoise, noise};
+use super::pattern::PreparedPattern;
+use super::TextureContext;
+use glam::{DAffine3, DMat3, DVec3};
+use scene::{ImageMap, Normal, NormalKind, Pattern};
+use std::f64::consts::TAU;
+use std::sync::Arc;
+
+#[derive(Clone, Debug)]
+pub enum PreparedNormal {
+    Pattern {
+        pattern: PreparedPattern,
+        slope_map: Vec<(f64, (f64, f64))>,
+        bump_size: f64,
+        accuracy: f64,
+    },
+    Mapped {
+        pattern: PreparedPattern,
+        map: Vec<(f64, PreparedNormal)>,
+    },
+    BumpMap {
+        image: Arc<Image>,
+        map: Box<ImageMap>,
+        bump_size: f64,
+        use_index: bool,
+        pattern_from_world: DAffine3,
+        world_gradient_from_pattern: DMat3,
+    },
+    /// A bump map whose image could not be loaded: no perturbation.
+    Unperturbed,
+}
+
+impl PreparedNormal {
+    pub fn new(n: &Normal, ctx: &TextureContext) -> Self {
+        match &n.kind {
+            NormalKind::Pattern { pattern, slope_map } => PreparedNormal::Pattern {
+                pattern: PreparedPattern::new(pattern, ctx.noise_generator),
+                slope_map: slope_map.clone(),
+                bump_size: n.bump_size,
+                accuracy: if n.accuracy > 0.0 { n.accuracy } else { 0.02 },
+            },
+            NormalKind::NormalMapped { pattern, map } => PreparedNormal::Mapped {
+                pattern: PreparedPattern::new(pattern, ctx.noise_generator),
+                map: map
+                    .iter()
+                    .map(|(v, m)| (*v, PreparedNormal::new(m, ctx)))
+                    .collect(),
+            },
+            NormalKind::BumpMap {
+                image,
+                bump_size,
+                use_index,
+            } => match ctx.image(image) {
+                Some(img) => {
+                    let pattern_from_world = n.transform.world_from_local.inverse();
+                    PreparedNormal::BumpMap {
+                        image: img,
+                        map: image.clone(),
+                        bump_size: *bump_size,
+                        use_index: *use_index,
+                        pattern_from_world,
+                        world_gradient_from_pattern: pattern_from_world.matrix3.transpose(),
+                    }
+                }
+                None => PreparedNormal::Unperturbed,
+            },
+        }
+    }
+
+    /// The perturbed unit normal at world point `p` for unit normal `n`.
+    pub fn perturb(&self, p: DVec3, n: DVec3) -> DVec3 {
+        let perturbed = n + self.offset(p, n);
+        perturbed.try_normalize().unwrap_or(n)
+    }
+
+    /// The vector added to the normal (before renormalising).
+    fn offset(&self, p: DVec3, n: DVec3) -> DVec3 {
+        match self {
+            PreparedNormal::Pattern {
+                pattern,
+                slope_map,
+                bump_size,
+                accuracy,
+            } => {
+                let local = pattern.local_point(p);
+                let to_world = |v: DVec3| pattern.world_gradient_from_pattern * v;
+                match &pattern.pattern {
+                    Pattern::Bumps => to_world(dnoise(local)) * *bump_size,
+                    Pattern::Dents => {
+                        let k = noise(local, pattern.generator()).powi(3) * bump_size;
+                        to_world(dnoise(local)) * k
+                    }
+                    Pattern::Wrinkles => {
+                        let mut v = DVec3::ZERO;
+                        let (mut l, mut o) = (1.0, 1.0);
+                        for _ in 0..10 {
+                            v += o * dnoise(local * l);
+                            l *= 2.0;
+                            o *= 0.5;
+                        }
+                        to_world(v) * *bump_size
+                    }
+                    Pattern::Ripples | Pattern::Waves => {
+                        let (freq, phase) = pattern.frequency_phase();
+                        let waves = matches!(pattern.pattern, Pattern::Waves);
+                        let mut v = DVec3::ZERO;
+                        for (i, s) in super::pattern::wave_sources().iter().enumerate() {
+                            let d = local - *s;
+                            let len = d.length();
+                            if len == 0.0 {
+                                continue;
+                            }
+                            let f = if waves {
+                                super::pattern::wave_frequency(i)
+                            } else {
+                                1.0
+                            };
+                            let k = (TAU * (len * freq * f + phase)).cos() / len;
+                            v += d * (if waves { k / f } else { k });
+                        }
+                        to_world(v) * (*bump_size / super::pattern::WAVE_SOURCES as f64)
+                    }
+                    _ => {
+                        let height = |q: DVec3| slope_height(slope_map, pattern.value(q, n));
+                        -gradient(height, p, *accuracy) * *bump_size
+                    }
+                }
+            }
+            PreparedNormal::Mapped { pattern, map } => {
+                let v = pattern.value(p, n);
+                if pattern.block {
+                    let i = (v.max(0.0) as usize).min(map.len().saturating_sub(1));
+                    return map.get(i).map_or(DVec3::ZERO, |(_, m)| m.offset(p, n));
+                }
+                match super::map_bracket(map, v) {
+                    (Some(a), Some(b), k) => {
+                        map[a].1.offset(p, n) * (1.0 - k) + map[b].1.offset(p, n) * k
+                    }
+                    (Some(a), None, _) => map[a].1.offset(p, n),
+                    _ => DVec3::ZERO,
+                }
+            }
+            PreparedNormal::BumpMap {
+                image,
+                map,
+                bump_size,
+                use_index,
+                pattern_from_world,
+                world_gradient_from_pattern,
+            } => {
+                let local = pattern_from_world.transform_point3(p);
+                let height = |q: DVec3| match map_point(q, map) {
+                    Some((u, v)) => {
+                        if *use_index {
+                            if let Some(i) = image.index_at(u, v) {
+                                return i as f64 / 255.0;
+                            }
+                        }
+                        let c = image.sample(u, v, map.interpolate);
+                        (0.229 * c[0] + 0.587 * c[1] + 0.114 * c[2]) as f64
+                    }
+                    None => 0.0,
+                };
+                let step = 1.0 / image.width.max(image.height) as f64;
+                let g = gradient(height, local, step);
+                -(*world_gradient_from_pattern * g) * *bump_size
+            }
+            PreparedNormal::Unperturbed => DVec3::ZERO,
+        }
+    }
+}
+
+/// The gradient of `f` at `p` from four samples at the corners of a
+/// tetrahedron of size `h` (what POV-Ray's `accuracy` sets).
+fn gradient(f: impl Fn(DVec3) -> f64, p: DVec3, h: f64) -> DVec3 {
+    const D: [DVec3; 4] = [
+        DVec3::new(1.0, 1.0, 1.0),
+        DVec3::new(1.0, -1.0, -1.0),
+        DVec3::new(-1.0, 1.0, -1.0),
+        DVec3::new(-1.0, -1.0, 1.0),
+    ];
+    let mut g = DVec3::ZERO;
+    for d in D {
+        g += d * f(p + d * h);
+    }
+    // Σ dᵢdᵢᵀ = 4·I for these corners, and each is h away per axis.
+    g / (4.0 * h)
+}
+
+/// The height a `slope_map` gives a pattern value: cubic Hermite pieces
+/// through the entries' (height, slope); without a map, the value itself.
+fn slope_height(map: &[(f64, (f64, f64))], v: f64) -> f64 {
+    match super::map_bracket(map, v) {
+        (Some(a), Some(b), t) => {
+            let (va, (ha, sa)) = map[a];
+            let (vb, (hb, sb)) = map[b];
+            let w = vb - va;
+            let (t2, t3) = (t * t, t * t * t);
+            (2.0 * t3 - 3.0 * t2 + 1.0) * ha
+                + (t3 - 2.0 * t2 + t) * sa * w
+                + (-2.0 * t3 + 3.0 * t2) * hb
+                + (t3 - t2) * sb * w
+        }
+        (Some(a), None, _) => map[a].1 .0,
+        _ => v,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gradient_of_a_linear_function_is_exact() {
+        let g = gradient(|q| 2.0 * q.x - q.z, DVec3::new(0.3, 0.1, 0.2), 0.01);
+        assert!((g - DVec3::new(2.0, 0.0, -1.0)).length() < 1e-9);
+    }
+
+    #[test]
+    fn slope_map_interpolates_heights() {
+        let map = vec![(0.0, (0.0, 1.0)), (1.0, (1.0, 1.0))];
+        assert!((slope_height(&map, 0.5) - 0.5).abs() < 1e-12);
+    }
+}

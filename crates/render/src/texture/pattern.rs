@@ -1,0 +1,522 @@
+//! Pattern functions: a point in pattern space to a value, with POV-Ray
+//! 3.7's turbulence, warps, frequency, phase and wave forms.
+//!
+//! ```pov
+//! pigment { checker color Red color White }
+//! pigment { gradient y color_map { [0 Red] [1 Blue] } frequency 2 phase 0.1 sine_wave }
+//! pigment { marble turbulence 0.5 octaves 6 omega 0.5 lambda 2 noise_generator 2 }
+//! pigment { wood warp { turbulence 0.2 } rotate x*90 warp { repeat 2*x } }
+//! ```
+//!
+//! The value pipeline is POV-Ray's: world point → pattern space (the
+//! pattern's transform, then warps and transforms between them, outermost
+//! first) → the classic `turbulence` displacement (innermost, whatever its
+//! place in the scene) → the pattern → frequency, phase, the fold into
+//! [0, 1] and the wave form (not for block patterns). See `docs/noise.md`.
+
+use super::noise::{
+    dnoise, dturbulence, noise, stretched_noise, turbulence, NoiseGenerator, Turbulence,
+};
+use super::warp::PreparedWarp;
+use glam::{DAffine3, DMat3, DVec3};
+use scene::{Pattern, PatternSpec, WaveType};
+use std::f64::consts::{PI, TAU};
+use std::sync::OnceLock;
+
+/// Block patterns choose a map entry by index instead of blending.
+pub fn is_block(p: &Pattern) -> bool {
+    matches!(
+        p,
+        Pattern::Checker
+            | Pattern::Hexagon
+            | Pattern::Brick { .. }
+            | Pattern::Square
+            | Pattern::Triangular
+            | Pattern::Object(_)
+    )
+}
+
+/// Patterns that use the classic turbulence themselves instead of being
+/// displaced by it.
+fn has_own_turbulence(p: &Pattern) -> bool {
+    matches!(
+        p,
+        Pattern::Marble | Pattern::Wood | Pattern::Spiral1(_) | Pattern::Spiral2(_)
+    )
+}
+
+/// A pattern ready to evaluate: inverse transform, warps in evaluation
+/// order, turbulence with POV-Ray's single-precision parameters.
+#[derive(Clone, Debug)]
+pub struct PreparedPattern {
+    pub pattern: Pattern,
+    pub pattern_from_world: DAffine3,
+    /// Takes a world-space gradient (or normal) into pattern space's dual:
+    /// `transpose(pattern_from_world)` maps pattern gradients to world.
+    pub world_gradient_from_pattern: DMat3,
+    warps: Vec<PreparedWarp>,
+    turbulence: Option<Turbulence>,
+    generator: NoiseGenerator,
+    frequency: f64,
+    phase: f64,
+    wave: WaveType,
+    pub block: bool,
+}
+
+impl PreparedPattern {
+    pub fn new(spec: &PatternSpec, global_generator: NoiseGenerator) -> Self {
+        let pattern_from_world = spec.transform.world_from_local.inverse();
+        let pattern = match &spec.pattern {
+            // POV-Ray normalises the gradient direction.
+            Pattern::Gradient(v) => Pattern::Gradient(v.normalize_or_zero()),
+            p => p.clone(),
+        };
+        PreparedPattern {
+            block: is_block(&pattern),
+            pattern,
+            pattern_from_world,
+            world_gradient_from_pattern: pattern_from_world.matrix3.transpose(),
+            warps: spec.warps.iter().rev().map(PreparedWarp::new).collect(),
+            turbulence: spec
+                .turbulence
+                .filter(|t| *t != DVec3::ZERO)
+                .map(|t| Turbulence::new(t, spec.octaves, spec.omega, spec.lambda)),
+            generator: spec
+                .noise_generator
+                .map_or(global_generator, NoiseGenerator::from_number),
+            // Stored in single precision by POV-Ray.
+            frequency: spec.frequency as f32 as f64,
+            phase: spec.phase as f32 as f64,
+            wave: spec.wave,
+        }
+    }
+
+    /// The pattern-space point for a world point (before the classic
+    /// turbulence).
+    pub fn local_point(&self, p_world: DVec3) -> DVec3 {
+        let mut p = self.pattern_from_world.transform_point3(p_world);
+        for w in &self.warps {
+            p = w.apply(p);
+        }
+        p
+    }
+
+    /// The pattern's value at a world point with unit world normal `n`:
+    /// in [0, 1] for continuous patterns, the block index for block
+    /// patterns.
+    pub fn value(&self, p_world: DVec3, n_world: DVec3) -> f64 {
+        let p = self.local_point(p_world);
+        let raw = self.raw_at_local(p, n_world);
+        if self.block {
+            return raw;
+        }
+        self.shape(raw)
+    }
+
+    /// The raw pattern value at a pattern-space point (turbulence included).
+    pub fn raw_at_local(&self, p: DVec3, n_world: DVec3) -> f64 {
+        let p = match &self.turbulence {
+            Some(t) if !has_own_turbulence(&self.pattern) => p + t.amount * dturbulence(p, t),
+            _ => p,
+        };
+        self.raw(p, n_world)
+    }
+
+    /// Frequency, phase, the fold into [0, 1] and the wave form. (Ripples
+    /// and waves use frequency and phase inside as well: measured, POV-Ray
+    /// applies them twice there.)
+    pub fn shape(&self, raw: f64) -> f64 {
+        apply_wave(self.wave, fold(raw * self.frequency + self.phase))
+    }
+
+    fn raw(&self, p: DVec3, n_world: DVec3) -> f64 {
+        let g = self.generator;
+        match &self.pattern {
+            Pattern::Agate { turb } => {
+                let t = self
+                    .turbulence
+                    .unwrap_or(Turbulence::new(DVec3::ZERO, 6, 0.5, 2.0));
+                let v = 1.3 * turb * turbulence(p, &t, g) + 1.1 * p.z;
+                (0.5 * ((TAU * v).sin() + 1.0)).clamp(0.0, 1.0).powf(0.77)
+            }
+            Pattern::Boxed => 1.0 - p.abs().max_element().min(1.0),
+            Pattern::Bozo | Pattern::Spotted | Pattern::Bumps => noise(p, g),
+            Pattern::Dents => noise(p, g).powi(3),
+            Pattern::Brick { size, mortar } => brick(p, *size, *mortar),
+            Pattern::Cells => cell_random(p.floor()),
+            Pattern::Checker => {
+                // A tiny nudge keeps faces lying exactly on integer planes
+                // (a checkered plane at y=0) on one consistent side.
+                let q = (p + DVec3::splat(1e-10)).floor();
+                (q.x + q.y + q.z).rem_euclid(2.0)
+            }
+            Pattern::Crackle {
+                form,
+                metric,
+                offset,
+                solid,
+            } => crackle(p, *form, *metric, *offset, *solid),
+            Pattern::Cylindrical => 1.0 - p.x.hypot(p.z).min(1.0),
+            Pattern::Facets { .. } => 0.0,
+            Pattern::Gradient(axis) => fold_above_one(p.dot(*axis)),
+            Pattern::Granite => {
+                let mut sum = 0.0;
+                let mut freq = 1.0;
+                for _ in 0..6 {
+                    sum += (0.5 - stretched_noise(p * (4.0 * freq), g)).abs() / freq;
+                    freq *= 2.0;
+                }
+                sum
+            }
+            Pattern::Hexagon => hexagon(p),
+            Pattern::Leopard => {
+                let v = (p.x.sin() + p.y.sin() + p.z.sin()) / 3.0;
+                v * v
+            }
+            Pattern::Marble => p.x + self.own_turbulence(p),
+            Pattern::Onion => fold_above_one(p.length()),
+            Pattern::Planar => 1.0 - p.y.abs().min(1.0),
+            Pattern::Quilted { c0, c1 } => quilted(p, *c0, *c1),
+            Pattern::Radial => {
+                // POV-Ray's raw value runs over [0.25, 1.25) (measured: the
+                // first quarter turn is folded with the 1.00001 period).
+                let v = (-p.z).atan2(p.x) / TAU;
+                if v < 0.25 {
+                    v + 1.0
+                } else {
+                    v
+                }
+            }
+            Pattern::Ripples => {
+                let mut sum = 0.0;
+                for s in wave_sources() {
+                    let len = (p - *s).length();
+                    let len = if len == 0.0 { 1.0 } else { len };
+                    sum += (TAU * (len * self.frequency + self.phase)).sin();
+                }
+                0.5 * (1.0 + sum / WAVE_SOURCES as f64)
+            }
+            Pattern::Waves => {
+                let mut sum = 0.0;
+                for (i, s) in wave_sources().iter().enumerate() {
+                    let f = wave_frequency(i);
+                    let len = (p - *s).length();
+                    let len = if len == 0.0 { 1.0 } else { len };
+                    sum += (TAU * (len * self.frequency * f + self.phase)).sin() / f;
+                }
+                0.2 * (2.5 + sum / WAVE_SOURCES as f64)
+            }
+            Pattern::Slope {
+                direction,
+                low,
+                high,
+            } => {
+                let n_local = (self.pattern_from_world.matrix3 * n_world).normalize_or_zero();
+                let d = direction.normalize_or_zero();
+                let v = 0.5 * (1.0 + n_local.dot(d));
+                if high > low {
+                    ((v - low) / (high - low)).clamp(0.0, 1.0)
+                } else {
+                    v
+                }
+            }
+            Pattern::Spherical => 1.0 - p.length().min(1.0),
+            Pattern::Spiral1(arms) => {
+                let r = p.x.hypot(p.y);
+                r + p.z + arms * spiral_angle(p) + self.own_turbulence(p)
+            }
+            Pattern::Spiral2(arms) => {
+                // Two spirals of opposite sense, combined (not POV-Ray's exact
+                // formula yet, issue 4).
+                let r = p.x.hypot(p.y);
+                let phi = spiral_angle(p);
+                let t = self.own_turbulence(p);
+                let a = apply_wave(WaveType::Triangle, fold(r + p.z + arms * phi + t));
+                let b = apply_wave(WaveType::Triangle, fold(r + p.z - arms * phi + t));
+                0.5 * (a + b)
+            }
+            Pattern::Square => {
+                let q = (p + DVec3::splat(1e-10)).floor();
+                q.x.rem_euclid(2.0) + 2.0 * q.z.rem_euclid(2.0)
+            }
+            Pattern::Triangular => triangular(p),
+            Pattern::Wood => {
+                let (x, y) = match &self.turbulence {
+                    Some(t) => {
+                        let d = dturbulence(p, t);
+                        (
+                            p.x + (TAU * (p.x + d.x) * t.amount.x).sin(),
+                            p.y + (TAU * (p.y + d.y) * t.amount.y).sin(),
+                        )
+                    }
+                    None => (p.x, p.y),
+                };
+                x.hypot(y)
+            }
+            Pattern::Wrinkles => {
+                let mut v = stretched_noise(p, g);
+                let (mut l, mut o) = (2.0, 0.5);
+                for _ in 1..10 {
+                    v += o * stretched_noise(p * l, g);
+                    l *= 2.0;
+                    o *= 0.5;
+                }
+                v / 2.0
+            }
+            Pattern::Julia {
+                c,
+                iterations,
+                exponent,
+                ..
+            } => escape_time(p.x, p.y, c.0, c.1, *iterations, *exponent),
+            Pattern::Mandel {
+                iterations,
+                exponent,
+                ..
+            } => escape_time(0.0, 0.0, p.x, p.y, *iterations, *exponent),
+            Pattern::Magnet { iterations, .. } => escape_time(0.0, 0.0, p.x, p.y, *iterations, 2.0),
+            Pattern::UserFunction(f) => f.eval(&[p.x, p.y, p.z]).clamp(0.0, 1.0),
+            Pattern::Tiling(_)
+            | Pattern::Pavement { .. }
+            | Pattern::Average
+            | Pattern::Function(_)
+            | Pattern::Object(_)
+            | Pattern::ImagePattern(_)
+            | Pattern::DensityFile { .. }
+            | Pattern::Unsupported(_) => 0.0,
+        }
+    }
+
+    fn own_turbulence(&self, p: DVec3) -> f64 {
+        match &self.turbulence {
+            Some(t) => t.amount.x * turbulence(p, t, self.generator),
+            None => 0.0,
+        }
+    }
+
+    /// The noise generator in force for this pattern.
+    pub fn generator(&self) -> NoiseGenerator {
+        self.generator
+    }
+
+    /// Frequency and phase as POV-Ray stores them.
+    pub fn frequency_phase(&self) -> (f64, f64) {
+        (self.frequency, self.phase)
+    }
+}
+
+/// POV-Ray 3.7 folds values into [0, 1] with a period of 1.00001 (so
+/// `gradient x` reads 0.70009 at x = −9.3).
+pub fn fold(v: f64) -> f64 {
+    const PERIOD: f64 = 1.00001;
+    if v >= 0.0 {
+        v % PERIOD
+    } else {
+        1.0 + v % PERIOD
+    }
+}
+
+/// Gradient and onion wrap values above 1 themselves (x = 1 reads 1,
+/// x = 2 reads 0).
+fn fold_above_one(v: f64) -> f64 {
+    if v > 1.0 {
+        v % 1.0
+    } else {
+        v
+    }
+}
+
+pub fn apply_wave(wave: WaveType, v: f64) -> f64 {
+    match wave {
+        WaveType::Ramp => v,
+        WaveType::Triangle => {
+            if v < 0.5 {
+                2.0 * v
+            } else {
+                2.0 - 2.0 * v
+            }
+        }
+        WaveType::Sine => 0.5 * (1.0 + (v * TAU).sin()),
+        WaveType::Scallop => (v * PI).sin().abs(),
+        WaveType::Cubic => v * v * (3.0 - 2.0 * v),
+        WaveType::Poly(e) => v.max(0.0).powf(e),
+    }
+}
+
+/// The angle around z, in [0, 1), that spiral patterns wind by.
+fn spiral_angle(p: DVec3) -> f64 {
+    if p.x.abs() < 1e-10 && p.y.abs() < 1e-10 {
+        return 0.0;
+    }
+    let v = p.x.atan2(-p.y) / TAU;
+    if v < 0.0 {
+        v + 1.0
+    } else {
+        v
+    }
+}
+
+pub(crate) const WAVE_SOURCES: usize = 10;
+
+/// The ripple and wave centres: the normalised vector noise at (i, 0, 0).
+pub(crate) fn wave_sources() -> &'static [DVec3; WAVE_SOURCES] {
+    static SOURCES: OnceLock<[DVec3; WAVE_SOURCES]> = OnceLock::new();
+    SOURCES.get_or_init(|| {
+        std::array::from_fn(|i| dnoise(DVec3::new(i as f64, 0.0, 0.0)).normalize_or_zero())
+    })
+}
+
+/// Per-source frequencies of `waves` (POV-Ray's are not identified yet,
+/// issue 4): the length of the unnormalised source vector, kept away from 0.
+pub(crate) fn wave_frequency(i: usize) -> f64 {
+    dnoise(DVec3::new(i as f64, 0.0, 0.0)).length().max(0.01)
+}
+
+/// A deterministic value in [0, 1) for an integer cell.
+fn cell_random(c: DVec3) -> f64 {
+    let h = hash3(c.x as i64, c.y as i64, c.z as i64);
+    (h >> 11) as f64 / (1u64 << 53) as f64
+}
+
+fn hash3(x: i64, y: i64, z: i64) -> u64 {
+    let mut h = (x as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        ^ (y as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F)
+        ^ (z as u64).wrapping_mul(0x1656_67B1_9E37_79F9);
+    h ^= h >> 33;
+    h = h.wrapping_mul(0xFF51_AFD7_ED55_8CCD);
+    h ^= h >> 33;
+    h = h.wrapping_mul(0xC4CE_B9FE_1A85_EC53);
+    h ^ (h >> 33)
+}
+
+/// One feature point per unit cell, placed by the cell's hash.
+fn feature_point(c: DVec3) -> DVec3 {
+    let h = hash3(c.x as i64, c.y as i64, c.z as i64);
+    let f = |k: u32| ((h >> (k * 21)) & 0x1F_FFFF) as f64 / (1u64 << 21) as f64;
+    c + DVec3::new(f(0), f(1), f(2))
+}
+
+/// Voronoi crackle: `form` weighs the distances to the nearest three
+/// feature points, `metric` is the Minkowski exponent. (POV-Ray places its
+/// points with its own generator; the layout here differs, issue 4.)
+fn crackle(p: DVec3, form: DVec3, metric: f64, offset: f64, solid: bool) -> f64 {
+    let base = p.floor();
+    let mut d = [f64::INFINITY; 3];
+    let mut nearest = base;
+    for dz in -1..=1 {
+        for dy in -1..=1 {
+            for dx in -1..=1 {
+                let c = base + DVec3::new(dx as f64, dy as f64, dz as f64);
+                let q = feature_point(c);
+                let v = (q - p).abs();
+                let dist = if metric == 2.0 {
+                    v.length()
+                } else if metric == 1.0 {
+                    v.x + v.y + v.z
+                } else {
+                    (v.x.powf(metric) + v.y.powf(metric) + v.z.powf(metric)).powf(1.0 / metric)
+                };
+                if dist < d[0] {
+                    d = [dist, d[0], d[1]];
+                    nearest = c;
+                } else if dist < d[1] {
+                    d = [d[0], dist, d[1]];
+                } else if dist < d[2] {
+                    d[2] = dist;
+                }
+            }
+        }
+    }
+    if solid {
+        return cell_random(nearest);
+    }
+    form.x * d[0] + form.y * d[1] + form.z * d[2] + offset
+}
+
+/// Bricks in x (length), y (courses) and z; every other course is shifted
+/// by half a brick in x and z. Mortar is 0, brick 1.
+fn brick(p: DVec3, size: DVec3, mortar: f64) -> f64 {
+    let m = mortar * 0.5;
+    let course = (p.y / size.y).floor();
+    let layer = (p.z / size.z).floor();
+    let shift_x = if (course + layer).rem_euclid(2.0) == 1.0 {
+        size.x * 0.5
+    } else {
+        0.0
+    };
+    let shift_z = if course.rem_euclid(2.0) == 1.0 {
+        size.z * 0.5
+    } else {
+        0.0
+    };
+    let x = (p.x + shift_x).rem_euclid(size.x);
+    let y = p.y.rem_euclid(size.y);
+    let z = (p.z + shift_z).rem_euclid(size.z);
+    let in_mortar = |v: f64, s: f64| v < m || v > s - m;
+    if in_mortar(x, size.x) || in_mortar(y, size.y) || in_mortar(z, size.z) {
+        0.0
+    } else {
+        1.0
+    }
+}
+
+/// Hexagons of unit side in the x-z plane; three colours around each
+/// vertex (0 at the origin).
+fn hexagon(p: DVec3) -> f64 {
+    let s3 = 3f64.sqrt();
+    // Axial coordinates of a pointy-side hex grid with centres spaced √3.
+    let q = p.x * s3 / 3.0 - p.z / 3.0;
+    let r = p.z * 2.0 / 3.0;
+    let (mut rx, ry, mut rz) = (q.round(), (-q - r).round(), r.round());
+    let (dx, dy, dz) = ((rx - q).abs(), (ry + q + r).abs(), (rz - r).abs());
+    // Round to the nearest hexagon centre in cube coordinates.
+    if dx > dy && dx > dz {
+        rx = -ry - rz;
+    } else if dy <= dz {
+        rz = -rx - ry;
+    }
+    (rx - rz).rem_euclid(3.0)
+}
+
+fn triangular(p: DVec3) -> f64 {
+    let s3 = 3f64.sqrt();
+    let row = (p.z / (s3 * 0.5)).floor();
+    let x = p.x - row * 0.5;
+    let col = x.floor();
+    let fx = x - col;
+    let fz = p.z / (s3 * 0.5) - row;
+    let upper = fx + fz > 1.0;
+    ((2.0 * col + row * 2.0 + if upper { 1.0 } else { 0.0 }).rem_euclid(6.0)).floor()
+}
+
+/// The quilted cushion: distance to the nearest cell face, shaped by the
+/// two control values of a cubic curve.
+fn quilted(p: DVec3, c0: f64, c1: f64) -> f64 {
+    let f = p - p.floor() - DVec3::splat(0.5);
+    let t = (f.abs().max_element() * 2.0).min(1.0);
+    // Bézier-like curve through (0,0) and (1,1) with end slopes set by the controls.
+    let it = 1.0 - t;
+    3.0 * it * it * t * c0 + 3.0 * it * t * t * c1 + t * t * t
+}
+
+/// Normalised escape time of `z → z^e + c`.
+fn escape_time(zx: f64, zy: f64, cx: f64, cy: f64, iterations: u32, exponent: f64) -> f64 {
+    let (mut x, mut y) = (zx, zy);
+    let n = iterations.max(1);
+    for i in 0..n {
+        if x * x + y * y > 4.0 {
+            return i as f64 / n as f64;
+        }
+        if exponent == 2.0 {
+            let t = x * x - y * y + cx;
+            y = 2.0 * x * y + cy;
+            x = t;
+        } else {
+            let r = (x * x + y * y).sqrt().powf(exponent);
+            let a = y.atan2(x) * exponent;
+            x = r * a.cos() + cx;
+            y = r * a.sin() + cy;
+        }
+    }
+    1.0
+}

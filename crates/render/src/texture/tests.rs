@@ -1,0 +1,215 @@
+//! Pattern values compared with POV-Ray 3.7's own.
+//!
+//! The files in `testdata/` were measured by rendering the `.pov` beside
+//! them with POV-Ray 3.7.0.10 (`povray +Ipats.pov -F -D +W1 +H1`; for
+//! noise.pov also `Declare=NG=1` and `=2`): each scene declares
+//! `function { pattern { ... } }` for the patterns in the `.list` file and
+//! writes, for random points, `x y z` and each pattern's value with 14
+//! decimals.
+
+use super::noise::NoiseGenerator;
+use super::pattern::PreparedPattern;
+use glam::DVec3;
+use scene::{Pattern, PatternSpec, WaveType};
+
+fn rows(text: &str) -> Vec<Vec<f64>> {
+    text.lines()
+        .map(|l| l.split_whitespace().map(|t| t.parse().unwrap()).collect())
+        .collect()
+}
+
+fn spec(p: Pattern) -> PatternSpec {
+    PatternSpec::new(p)
+}
+
+fn turb(mut s: PatternSpec, t: f64) -> PatternSpec {
+    s.turbulence = Some(DVec3::splat(t));
+    s
+}
+
+/// The pattern a name of the `.list` files stands for, where strahl is
+/// expected to match POV-Ray.
+fn named(name: &str) -> Option<PatternSpec> {
+    let s = match name {
+        "granite" => spec(Pattern::Granite),
+        "marble" => spec(Pattern::Marble),
+        "marble turbulence 0.5" => turb(spec(Pattern::Marble), 0.5),
+        "wood" => spec(Pattern::Wood),
+        "wood turbulence 0.3" => turb(spec(Pattern::Wood), 0.3),
+        "wood turbulence 0.3 octaves 2" => {
+            let mut s = turb(spec(Pattern::Wood), 0.3);
+            s.octaves = 2;
+            s
+        }
+        "agate" => spec(Pattern::Agate { turb: 1.0 }),
+        "agate agate_turb 0.5 turbulence 0.3 octaves 3" => {
+            let mut s = turb(spec(Pattern::Agate { turb: 0.5 }), 0.3);
+            s.octaves = 3;
+            s
+        }
+        "marble turbulence <0.5,0.2,0.1> octaves 3 omega 0.6 lambda 2.5" => {
+            let mut s = spec(Pattern::Marble);
+            s.turbulence = Some(DVec3::new(0.5, 0.2, 0.1));
+            s.octaves = 3;
+            s.omega = 0.6;
+            s.lambda = 2.5;
+            s
+        }
+        "spotted" => spec(Pattern::Spotted),
+        "bumps" => spec(Pattern::Bumps),
+        "dents" => spec(Pattern::Dents),
+        "wrinkles" => spec(Pattern::Wrinkles),
+        "wrinkles turbulence 0.2" => turb(spec(Pattern::Wrinkles), 0.2),
+        "granite turbulence 0.2" => turb(spec(Pattern::Granite), 0.2),
+        "leopard" => spec(Pattern::Leopard),
+        "leopard turbulence 0.3" => turb(spec(Pattern::Leopard), 0.3),
+        "ripples" => spec(Pattern::Ripples),
+        "onion" => spec(Pattern::Onion),
+        "spiral1 3" => spec(Pattern::Spiral1(3.0)),
+        "radial" => spec(Pattern::Radial),
+        "bozo scale 0.5" => {
+            let mut s = spec(Pattern::Bozo);
+            s.transform = scene::Transform::new(glam::DAffine3::from_scale(DVec3::splat(0.5)));
+            s
+        }
+        "bozo" => spec(Pattern::Bozo),
+        "spherical" => spec(Pattern::Spherical),
+        "cylindrical" => spec(Pattern::Cylindrical),
+        "boxed" => spec(Pattern::Boxed),
+        "planar" => spec(Pattern::Planar),
+        "checker" => spec(Pattern::Checker),
+        "gradient <1,2,0>" => spec(Pattern::Gradient(DVec3::new(1.0, 2.0, 0.0))),
+        "granite noise_generator 1" => {
+            let mut s = spec(Pattern::Granite);
+            s.noise_generator = Some(1);
+            s
+        }
+        _ => {
+            let (wave, rest) = name.strip_prefix("gradient x ")?.split_once('_')?;
+            let mut s = spec(Pattern::Gradient(DVec3::X));
+            s.wave = match wave {
+                "sine" => WaveType::Sine,
+                "scallop" => WaveType::Scallop,
+                "cubic" => WaveType::Cubic,
+                "triangle" => WaveType::Triangle,
+                "poly" => WaveType::Poly(2.0),
+                _ => return None,
+            };
+            if rest.contains("frequency 2 phase 0.3") {
+                s.frequency = 2.0;
+                s.phase = 0.3;
+            }
+            s
+        }
+    };
+    Some(s)
+}
+
+/// Checks every pattern of a measured file that strahl should reproduce;
+/// returns how many were checked.
+fn check_file(list: &str, data: &str, tolerance: f64) -> usize {
+    let names: Vec<&str> = list.lines().collect();
+    let data = rows(data);
+    let mut checked = 0;
+    for (k, name) in names.iter().enumerate() {
+        let Some(s) = named(name) else { continue };
+        let pat = PreparedPattern::new(&s, NoiseGenerator::RangeCorrected);
+        let mut worst: f64 = 0.0;
+        for r in &data {
+            let p = DVec3::new(r[0], r[1], r[2]);
+            worst = worst.max((pat.value(p, DVec3::Y) - r[3 + k]).abs());
+        }
+        assert!(
+            worst < tolerance,
+            "{name}: differs from POV-Ray by up to {worst}"
+        );
+        checked += 1;
+    }
+    checked
+}
+
+#[test]
+fn noise_patterns_match_povray() {
+    let n = check_file(
+        include_str!("testdata/pats.list"),
+        include_str!("testdata/pats.txt"),
+        1e-9,
+    );
+    assert!(n >= 25, "only {n} patterns checked");
+}
+
+#[test]
+fn shape_patterns_and_waves_match_povray() {
+    let n = check_file(
+        include_str!("testdata/pats2.list"),
+        include_str!("testdata/pats2.txt"),
+        1e-9,
+    );
+    assert!(n >= 14, "only {n} patterns checked");
+}
+
+/// Columns of `testdata/noise*.txt`: point, bozo, bozo with `turbulence
+/// 0.5`, bozo with `turbulence 0.7 octaves 3 omega 0.6 lambda 2.5`.
+#[test]
+fn noise_and_turbulence_match_povray_for_generators_1_and_2() {
+    for (g, data) in [
+        (1, include_str!("testdata/noise1.txt")),
+        (2, include_str!("testdata/noise2.txt")),
+    ] {
+        let generator = NoiseGenerator::from_number(g);
+        let plain = PreparedPattern::new(&spec(Pattern::Bozo), generator);
+        let t1 = PreparedPattern::new(&turb(spec(Pattern::Bozo), 0.5), generator);
+        let mut s3 = turb(spec(Pattern::Bozo), 0.7);
+        s3.octaves = 3;
+        s3.omega = 0.6;
+        s3.lambda = 2.5;
+        let t3 = PreparedPattern::new(&s3, generator);
+        for r in rows(data) {
+            let p = DVec3::new(r[0], r[1], r[2]);
+            assert!(
+                (plain.value(p, DVec3::Y) - r[3]).abs() < 1e-10,
+                "noise {g} at {p}"
+            );
+            assert!(
+                (t1.value(p, DVec3::Y) - r[4]).abs() < 1e-10,
+                "turbulence {g} at {p}"
+            );
+            assert!(
+                (t3.value(p, DVec3::Y) - r[5]).abs() < 1e-7,
+                "turbulence octaves 3, {g} at {p}"
+            );
+        }
+    }
+}
+
+#[test]
+fn gradient_folds_like_povray() {
+    let g = PreparedPattern::new(
+        &spec(Pattern::Gradient(DVec3::X)),
+        NoiseGenerator::RangeCorrected,
+    );
+    // Measured: gradient x at x = -9.3, -2, 1, 2.
+    for (x, want) in [(-9.3, 0.70009), (-2.0, 0.00001), (1.0, 1.0), (2.0, 0.0)] {
+        assert!(
+            (g.value(DVec3::new(x, 0.0, 0.0), DVec3::Y) - want).abs() < 1e-9,
+            "x = {x}"
+        );
+    }
+}
+
+#[test]
+fn checker_alternates_and_slope_reads_the_normal() {
+    let c = PreparedPattern::new(&spec(Pattern::Checker), NoiseGenerator::RangeCorrected);
+    assert_eq!(c.value(DVec3::new(0.5, 0.0, 0.5), DVec3::Y), 0.0);
+    assert_eq!(c.value(DVec3::new(1.5, 0.0, 0.5), DVec3::Y), 1.0);
+    let s = PreparedPattern::new(
+        &spec(Pattern::Slope {
+            direction: DVec3::Y,
+            low: 0.0,
+            high: 0.0,
+        }),
+        NoiseGenerator::RangeCorrected,
+    );
+    assert!((s.value(DVec3::ZERO, DVec3::Y) - 1.0).abs() < 1e-9);
+    assert!((s.value(DVec3::ZERO, DVec3::X) - 0.5).abs() < 1e-9);
+}

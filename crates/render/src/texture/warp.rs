@@ -1,0 +1,314 @@
+//! Warps: maps from a point to the point a pattern is evaluated at.
+//!
+//! ```pov
+//! pigment { wood
+//!   warp { turbulence <0,1,1> octaves 3 lambda 1.5 omega 0.3 }
+//!   warp { repeat 2*x offset z*0.05 flip <1,1,0> }
+//!   warp { black_hole <0,0,0>, 0.5 falloff 2 strength 1 inverse }
+//!   warp { cylindrical orientation y dist_exp 1 }   // also spherical, toroidal
+//!   warp { planar <0,0,1>, 0 }  warp { cubic }
+//!   scale 2                                        // order relative to warps matters
+//! }
+//! ```
+//!
+//! The scene lists warps in scene order, innermost first, with
+//! `Warp::Transform(world_from_local)` for a transform written between
+//! warps. Evaluation walks the list backwards from the outer space.
+
+use super::noise::{dturbulence, Turbulence};
+use glam::{DAffine3, DVec3};
+use scene::Warp;
+use std::f64::consts::{PI, TAU};
+
+#[derive(Clone, Debug)]
+pub enum PreparedWarp {
+    Turbulence(Turbulence),
+    Repeat {
+        axis: usize,
+        width: f64,
+        offset: DVec3,
+        flip: [bool; 3],
+    },
+    BlackHole {
+        center: DVec3,
+        radius: f64,
+        strength: f64,
+        falloff: f64,
+        inverse: bool,
+        repeat: Option<DVec3>,
+    },
+    /// Maps around an axis (`orientation`, made unit) to a unit square.
+    Cylindrical {
+        frame: DAffine3,
+        dist_exp: f64,
+    },
+    Spherical {
+        frame: DAffine3,
+        dist_exp: f64,
+    },
+    Toroidal {
+        frame: DAffine3,
+        dist_exp: f64,
+        major_radius: f64,
+    },
+    Planar {
+        frame: DAffine3,
+        offset: f64,
+    },
+    Cubic,
+    /// `local_from_outer` of a transform written between warps.
+    Transform(DAffine3),
+}
+
+/// A rotation taking `orientation` to +z (the frame the mapping warps work
+/// in), so that `orientation <0,0,1>` is the identity as in POV-Ray.
+fn frame_for(orientation: DVec3) -> DAffine3 {
+    let o = orientation.normalize_or_zero();
+    if o == DVec3::ZERO {
+        return DAffine3::IDENTITY;
+    }
+    DAffine3::from_quat(glam::DQuat::from_rotation_arc(o, DVec3::Z))
+}
+
+impl PreparedWarp {
+    pub fn new(w: &Warp) -> Self {
+        match w {
+            Warp::Turbulence {
+                turbulence,
+                octaves,
+                omega,
+                lambda,
+            } => PreparedWarp::Turbulence(Turbulence::new(*turbulence, *octaves, *omega, *lambda)),
+            Warp::Repeat {
+                direction,
+                offset,
+                flip,
+            } => {
+                let axis = if direction.x != 0.0 {
+                    0
+                } else if direction.y != 0.0 {
+                    1
+                } else {
+                    2
+                };
+                PreparedWarp::Repeat {
+                    axis,
+                    width: direction[axis],
+                    offset: *offset,
+                    flip: [flip.x != 0.0, flip.y != 0.0, flip.z != 0.0],
+                }
+            }
+            Warp::BlackHole {
+                center,
+                radius,
+                strength,
+                falloff,
+                inverse,
+                repeat,
+                ..
+            } => PreparedWarp::BlackHole {
+                center: *center,
+                radius: *radius,
+                strength: *strength,
+                falloff: *falloff,
+                inverse: *inverse,
+                repeat: *repeat,
+            },
+            Warp::Cylindrical {
+                orientation,
+                dist_exp,
+            } => PreparedWarp::Cylindrical {
+                frame: frame_for(*orientation),
+                dist_exp: *dist_exp,
+            },
+            Warp::Spherical {
+                orientation,
+                dist_exp,
+            } => PreparedWarp::Spherical {
+                frame: frame_for(*orientation),
+                dist_exp: *dist_exp,
+            },
+            Warp::Toroidal {
+                orientation,
+                dist_exp,
+                major_radius,
+            } => PreparedWarp::Toroidal {
+                frame: frame_for(*orientation),
+                dist_exp: *dist_exp,
+                major_radius: *major_radius,
+            },
+            Warp::Planar {
+                orientation,
+                offset,
+            } => PreparedWarp::Planar {
+                frame: frame_for(*orientation),
+                offset: *offset,
+            },
+            Warp::Cubic => PreparedWarp::Cubic,
+            Warp::Transform(m) => PreparedWarp::Transform(m.inverse()),
+        }
+    }
+
+    /// Applies the warp to a point of the space outside it.
+    pub fn apply(&self, p: DVec3) -> DVec3 {
+        match self {
+            PreparedWarp::Turbulence(t) => p + t.amount * dturbulence(p, t),
+            PreparedWarp::Repeat {
+                axis,
+                width,
+                offset,
+                flip,
+            } => {
+                let mut q = p;
+                let n = (p[*axis] / width).floor();
+                q[*axis] -= n * width;
+                q += *offset * n;
+                if n.rem_euclid(2.0) == 1.0 {
+                    for k in 0..3 {
+                        if flip[k] {
+                            q[k] = if k == *axis { width - q[k] } else { -q[k] };
+                        }
+                    }
+                }
+                q
+            }
+            PreparedWarp::BlackHole {
+                center,
+                radius,
+                strength,
+                falloff,
+                inverse,
+                repeat,
+            } => {
+                let mut c = *center;
+                if let Some(r) = repeat {
+                    for k in 0..3 {
+                        if r[k] > 0.0 {
+                            c[k] += (p[k] / r[k]).floor() * r[k];
+                        }
+                    }
+                }
+                let d = p - c;
+                let len = d.length();
+                if len >= *radius || len == 0.0 {
+                    return p;
+                }
+                let closeness = 1.0 - len / radius;
+                // Movement is clipped to the distance from the centre.
+                let k = (closeness.powf(*falloff) * strength).min(1.0);
+                if *inverse {
+                    p + d * k
+                } else {
+                    p - d * k
+                }
+            }
+            PreparedWarp::Cylindrical { frame, dist_exp } => {
+                let q = frame.transform_point3(p);
+                let u = q.y.atan2(q.x) / TAU;
+                let u = if u < 0.0 { u + 1.0 } else { u };
+                let r = q.x.hypot(q.y);
+                DVec3::new(u, q.z, dist_factor(r, *dist_exp))
+            }
+            PreparedWarp::Spherical { frame, dist_exp } => {
+                let q = frame.transform_point3(p);
+                let r = q.length();
+                if r == 0.0 {
+                    return DVec3::ZERO;
+                }
+                let u = q.y.atan2(q.x) / TAU;
+                let u = if u < 0.0 { u + 1.0 } else { u };
+                let v = (q.z / r).clamp(-1.0, 1.0).acos() / PI;
+                DVec3::new(u, 1.0 - v, dist_factor(r, *dist_exp))
+            }
+            PreparedWarp::Toroidal {
+                frame,
+                dist_exp,
+                major_radius,
+            } => {
+                let q = frame.transform_point3(p);
+                let u = q.y.atan2(q.x) / TAU;
+                let u = if u < 0.0 { u + 1.0 } else { u };
+                let ring = q.x.hypot(q.y) - major_radius;
+                let v = q.z.atan2(ring) / TAU;
+                let v = if v < 0.0 { v + 1.0 } else { v };
+                DVec3::new(u, v, dist_factor(ring.hypot(q.z), *dist_exp))
+            }
+            PreparedWarp::Planar { frame, offset } => {
+                let q = frame.transform_point3(p);
+                DVec3::new(q.x, q.y, q.z - offset)
+            }
+            PreparedWarp::Cubic => cubic_map(p),
+            PreparedWarp::Transform(local_from_outer) => local_from_outer.transform_point3(p),
+        }
+    }
+}
+
+fn dist_factor(r: f64, dist_exp: f64) -> f64 {
+    if dist_exp == 0.0 {
+        0.0
+    } else {
+        r.powf(dist_exp)
+    }
+}
+
+/// The box uv-mapping of a cube around the origin: each face gets one cell
+/// of a 4×3 layout of the unit square (the cross of an unfolded cube).
+fn cubic_map(p: DVec3) -> DVec3 {
+    let a = p.abs();
+    let (u, v, cu, cv) = if a.x >= a.y && a.x >= a.z {
+        if p.x > 0.0 {
+            (-p.z / a.x, p.y / a.x, 2.0, 1.0)
+        } else {
+            (p.z / a.x, p.y / a.x, 0.0, 1.0)
+        }
+    } else if a.y >= a.z {
+        if p.y > 0.0 {
+            (p.x / a.y, -p.z / a.y, 1.0, 2.0)
+        } else {
+            (p.x / a.y, p.z / a.y, 1.0, 0.0)
+        }
+    } else if p.z > 0.0 {
+        (-p.x / a.z, p.y / a.z, 3.0, 1.0)
+    } else {
+        (p.x / a.z, p.y / a.z, 1.0, 1.0)
+    };
+    if !u.is_finite() {
+        return DVec3::ZERO;
+    }
+    DVec3::new((cu + 0.5 + 0.5 * u) / 4.0, (cv + 0.5 + 0.5 * v) / 3.0, 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn repeat_takes_the_coordinate_modulo_the_width() {
+        let w = PreparedWarp::new(&Warp::Repeat {
+            direction: DVec3::new(2.0, 0.0, 0.0),
+            offset: DVec3::new(0.0, 0.0, 0.05),
+            flip: DVec3::ZERO,
+        });
+        let q = w.apply(DVec3::new(5.0, 1.0, 0.0));
+        assert!((q - DVec3::new(1.0, 1.0, 0.1)).length() < 1e-12);
+    }
+
+    #[test]
+    fn black_hole_pulls_points_in() {
+        let w = PreparedWarp::new(&Warp::BlackHole {
+            center: DVec3::ZERO,
+            radius: 1.0,
+            strength: 1.0,
+            falloff: 2.0,
+            inverse: false,
+            repeat: None,
+            turbulence: None,
+        });
+        let q = w.apply(DVec3::new(0.5, 0.0, 0.0));
+        assert!((q.x - 0.375).abs() < 1e-12);
+        assert_eq!(
+            w.apply(DVec3::new(2.0, 0.0, 0.0)),
+            DVec3::new(2.0, 0.0, 0.0)
+        );
+    }
+}

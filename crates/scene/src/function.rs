@@ -1,0 +1,292 @@
+//! User-defined functions (`function { x*x + y*y - 1 }`) compiled by the
+//! front end to a small stack bytecode, and its evaluator.
+//!
+//! The code is in postfix order: each op pops its operands from the value
+//! stack and pushes its result. Evaluation allocates nothing when the
+//! function needs at most [`INLINE_STACK`] stack slots (the front end
+//! computes `max_stack`), so the renderer may call it per ray.
+
+use std::sync::Arc;
+
+/// `Op::Internal` argument count meaning "the enclosing function's arguments".
+pub const ARGS_OF_CALLER: u8 = 255;
+
+/// Stack slots evaluated without allocation.
+pub const INLINE_STACK: usize = 64;
+
+/// A float function of up to 255 parameters (`x, y, z` by default).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Function {
+    pub params: Vec<String>,
+    pub code: Vec<Op>,
+    pub max_stack: usize,
+}
+
+/// Built-in functions of one argument.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fn1 {
+    Abs,
+    Acos,
+    Acosh,
+    Asin,
+    Asinh,
+    Atan,
+    Atanh,
+    Ceil,
+    Cos,
+    Cosh,
+    Degrees,
+    Exp,
+    Floor,
+    Int,
+    Ln,
+    Log,
+    Radians,
+    Sin,
+    Sinh,
+    Sqr,
+    Sqrt,
+    Tan,
+    Tanh,
+}
+
+/// Built-in functions of two arguments.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fn2 {
+    Atan2,
+    Mod,
+    Pow,
+    Min,
+    Max,
+    Div,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Op {
+    Const(f64),
+    /// Push parameter `n`.
+    Arg(u8),
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Neg,
+    Not,
+    Lt,
+    Le,
+    Gt,
+    Ge,
+    Eq,
+    Ne,
+    And,
+    Or,
+    /// `c ? a : b` with all three evaluated (operands are pure).
+    Cond,
+    Call1(Fn1),
+    Call2(Fn2),
+    /// `select(a, b, c [, d])`: negative, zero (or non-negative), positive.
+    Select(u8),
+    /// Another user function with `n` arguments taken from the stack.
+    Call(Arc<Function>, u8),
+    /// An internal function of functions.inc (`internal(n)`) with `n`
+    /// arguments taken from the stack, or with the function's own arguments
+    /// when `n` is [`ARGS_OF_CALLER`] (the body `function { internal(61) }`).
+    Internal(u16, u8),
+}
+
+impl Function {
+    /// Evaluates with `args` bound to the parameters (missing ones are 0).
+    pub fn eval(&self, args: &[f64]) -> f64 {
+        if self.max_stack <= INLINE_STACK {
+            let mut stack = [0.0f64; INLINE_STACK];
+            self.run(args, &mut stack)
+        } else {
+            let mut stack = vec![0.0f64; self.max_stack];
+            self.run(args, &mut stack)
+        }
+    }
+
+    fn run(&self, args: &[f64], stack: &mut [f64]) -> f64 {
+        let mut sp = 0usize;
+        macro_rules! pop {
+            () => {{
+                sp -= 1;
+                stack[sp]
+            }};
+        }
+        for op in &self.code {
+            let v = match op {
+                Op::Const(c) => *c,
+                Op::Arg(i) => args.get(*i as usize).copied().unwrap_or(0.0),
+                Op::Neg => -pop!(),
+                Op::Not => b(pop!() == 0.0),
+                Op::Call1(f) => call1(*f, pop!()),
+                Op::Cond => {
+                    let e = pop!();
+                    let t = pop!();
+                    let c = pop!();
+                    if c != 0.0 {
+                        t
+                    } else {
+                        e
+                    }
+                }
+                Op::Select(n) => {
+                    let d = if *n == 4 { pop!() } else { f64::NAN };
+                    let c = pop!();
+                    let bb = pop!();
+                    let a = pop!();
+                    if a < 0.0 {
+                        bb
+                    } else if *n == 4 {
+                        if a == 0.0 {
+                            c
+                        } else {
+                            d
+                        }
+                    } else {
+                        c
+                    }
+                }
+                Op::Call(f, n) => {
+                    let n = *n as usize;
+                    sp -= n;
+                    f.eval(&stack[sp..sp + n])
+                }
+                Op::Internal(id, ARGS_OF_CALLER) => internal(*id, args),
+                Op::Internal(id, n) => {
+                    let n = *n as usize;
+                    sp -= n;
+                    internal(*id, &stack[sp..sp + n])
+                }
+                _ => {
+                    let r = pop!();
+                    let l = pop!();
+                    match op {
+                        Op::Add => l + r,
+                        Op::Sub => l - r,
+                        Op::Mul => l * r,
+                        Op::Div => l / r,
+                        Op::Lt => b(l < r),
+                        Op::Le => b(l <= r),
+                        Op::Gt => b(l > r),
+                        Op::Ge => b(l >= r),
+                        Op::Eq => b(l == r),
+                        Op::Ne => b(l != r),
+                        Op::And => b(l != 0.0 && r != 0.0),
+                        Op::Or => b(l != 0.0 || r != 0.0),
+                        Op::Call2(f) => call2(*f, l, r),
+                        _ => 0.0,
+                    }
+                }
+            };
+            stack[sp] = v;
+            sp += 1;
+        }
+        if sp == 0 {
+            0.0
+        } else {
+            stack[sp - 1]
+        }
+    }
+}
+
+fn b(x: bool) -> f64 {
+    if x {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+pub fn call1(f: Fn1, x: f64) -> f64 {
+    match f {
+        Fn1::Abs => x.abs(),
+        Fn1::Acos => x.acos(),
+        Fn1::Acosh => x.acosh(),
+        Fn1::Asin => x.asin(),
+        Fn1::Asinh => x.asinh(),
+        Fn1::Atan => x.atan(),
+        Fn1::Atanh => x.atanh(),
+        Fn1::Ceil => x.ceil(),
+        Fn1::Cos => x.cos(),
+        Fn1::Cosh => x.cosh(),
+        Fn1::Degrees => x.to_degrees(),
+        Fn1::Exp => x.exp(),
+        Fn1::Floor => x.floor(),
+        Fn1::Int => x.trunc(),
+        Fn1::Ln => x.ln(),
+        Fn1::Log => x.log10(),
+        Fn1::Radians => x.to_radians(),
+        Fn1::Sin => x.sin(),
+        Fn1::Sinh => x.sinh(),
+        Fn1::Sqr => x * x,
+        Fn1::Sqrt => x.sqrt(),
+        Fn1::Tan => x.tan(),
+        Fn1::Tanh => x.tanh(),
+    }
+}
+
+pub fn call2(f: Fn2, a: f64, c: f64) -> f64 {
+    match f {
+        Fn2::Atan2 => a.atan2(c),
+        // POV-Ray's mod keeps the sign of the dividend (C fmod).
+        Fn2::Mod => a % c,
+        Fn2::Pow => a.powf(c),
+        Fn2::Min => a.min(c),
+        Fn2::Max => a.max(c),
+        Fn2::Div => (a / c).trunc(),
+    }
+}
+
+/// The internal functions behind functions.inc, by number. Arguments are
+/// `x, y, z` then the function's own parameters. Numbers not modelled yet
+/// evaluate to 0 (the front end warns once per scene).
+pub fn internal(id: u16, a: &[f64]) -> f64 {
+    let g = |i: usize| a.get(i).copied().unwrap_or(0.0);
+    let (x, y, z) = (g(0), g(1), g(2));
+    match id {
+        // f_sphere(x,y,z, radius)
+        61 => (x * x + y * y + z * z).sqrt() - g(3),
+        // f_torus(x,y,z, major, minor)
+        70 => {
+            let r = (x * x + z * z).sqrt() - g(3);
+            (r * r + y * y).sqrt() - g(4)
+        }
+        // f_rounded_box(x,y,z, radius, sx, sy, sz)
+        60 => {
+            let r = g(3);
+            let qx = (x.abs() - g(4) + r).max(0.0);
+            let qy = (y.abs() - g(5) + r).max(0.0);
+            let qz = (z.abs() - g(6) + r).max(0.0);
+            (qx * qx + qy * qy + qz * qz).sqrt() - r
+        }
+        _ => 0.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn evaluates_postfix() {
+        // x*x + y*y - 1
+        let f = Function {
+            params: vec!["x".into(), "y".into(), "z".into()],
+            code: vec![
+                Op::Arg(0),
+                Op::Arg(0),
+                Op::Mul,
+                Op::Arg(1),
+                Op::Arg(1),
+                Op::Mul,
+                Op::Add,
+                Op::Const(1.0),
+                Op::Sub,
+            ],
+            max_stack: 3,
+        };
+        assert_eq!(f.eval(&[2.0, 1.0, 0.0]), 4.0);
+    }
+}

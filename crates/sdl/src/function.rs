@@ -1,0 +1,413 @@
+//! `function { }` bodies, compiled to `scene::function` bytecode.
+//!
+//! ```pov
+//! #declare F = function { x*x + y*y + z*z - 1 }
+//! #declare G = function(a, b) { max(a, b) + F(a, b, 0) }
+//! #declare f_sphere = function { internal(61) }
+//! ```
+//!
+//! The body is read through the normal token stream, so macros expand
+//! inside it. Declared floats become constants; declared functions become
+//! calls. All operators are allowed at any level (there are no vectors in a
+//! float function, so `<` is always a comparison).
+
+use std::rc::Rc;
+use std::sync::Arc;
+
+use scene::function::{Fn1, Fn2, Function, Op, ARGS_OF_CALLER};
+
+use crate::lexer::{Interner, Punct, Sym, Tok};
+use crate::parse::{PResult, Parser};
+use crate::source::Span;
+use crate::value::{Num, Value};
+
+struct Code {
+    ops: Vec<Op>,
+    depth: usize,
+    max: usize,
+    params: Vec<Sym>,
+}
+
+impl Code {
+    fn push(&mut self, op: Op, pops: usize) {
+        self.depth = self.depth.saturating_sub(pops) + 1;
+        self.max = self.max.max(self.depth);
+        self.ops.push(op);
+    }
+}
+
+impl<'o> Parser<'o> {
+    /// After `function`: `[(params)] { body }`.
+    pub fn parse_function_body(&mut self, span: Span) -> PResult<Rc<Function>> {
+        let mut params = Vec::new();
+        if self.eat(Punct::LParen)? {
+            loop {
+                let t = self.peek_token()?;
+                match t.tok {
+                    Tok::Ident(s) => {
+                        self.bump();
+                        params.push(s);
+                    }
+                    Tok::P(Punct::RParen) => {}
+                    _ => return self.unexpected("a parameter name"),
+                }
+                if !self.eat(Punct::Comma)? {
+                    break;
+                }
+            }
+            self.expect(Punct::RParen)?;
+        } else {
+            params = vec![self.intern("x"), self.intern("y"), self.intern("z")];
+        }
+        self.expect(Punct::LBrace)?;
+        let names: Vec<String> = params
+            .iter()
+            .map(|p| self.interner.str(*p).to_string())
+            .collect();
+        if matches!(
+            self.peek_kw()?,
+            Some("pigment" | "pattern" | "spline" | "transform")
+        ) {
+            let k = self.peek_kw()?.unwrap_or("");
+            self.unsupported(&format!("function {{ {k} }}"), span);
+            self.bump();
+            self.skip_block(span, k)?;
+            self.expect(Punct::RBrace)?;
+            return Ok(Rc::new(Function {
+                params: names,
+                code: vec![Op::Const(0.0)],
+                max_stack: 1,
+            }));
+        }
+        let mut code = Code {
+            ops: Vec::new(),
+            depth: 0,
+            max: 0,
+            params,
+        };
+        self.fn_expr(&mut code)?;
+        self.expect(Punct::RBrace)?;
+        Ok(Rc::new(Function {
+            params: names,
+            code: code.ops,
+            max_stack: code.max.max(1),
+        }))
+    }
+
+    fn fn_expr(&mut self, c: &mut Code) -> PResult<()> {
+        let span = self.span()?;
+        self.enter(span)?;
+        self.fn_logical(c)?;
+        if self.eat(Punct::Question)? {
+            self.fn_expr(c)?;
+            self.expect(Punct::Colon)?;
+            self.fn_expr(c)?;
+            c.push(Op::Cond, 3);
+        }
+        self.leave();
+        Ok(())
+    }
+
+    fn fn_logical(&mut self, c: &mut Code) -> PResult<()> {
+        self.fn_relational(c)?;
+        loop {
+            let op = match self.peek()? {
+                Tok::P(Punct::And) => Op::And,
+                Tok::P(Punct::Or) => Op::Or,
+                _ => return Ok(()),
+            };
+            self.bump();
+            self.fn_relational(c)?;
+            c.push(op, 2);
+        }
+    }
+
+    fn fn_relational(&mut self, c: &mut Code) -> PResult<()> {
+        self.fn_additive(c)?;
+        loop {
+            let op = match self.peek()? {
+                Tok::P(Punct::Lt) => Op::Lt,
+                Tok::P(Punct::Le) => Op::Le,
+                Tok::P(Punct::Gt) => Op::Gt,
+                Tok::P(Punct::Ge) => Op::Ge,
+                Tok::P(Punct::Eq) => Op::Eq,
+                Tok::P(Punct::Ne) => Op::Ne,
+                _ => return Ok(()),
+            };
+            self.bump();
+            self.fn_additive(c)?;
+            c.push(op, 2);
+        }
+    }
+
+    fn fn_additive(&mut self, c: &mut Code) -> PResult<()> {
+        self.fn_term(c)?;
+        loop {
+            let op = match self.peek()? {
+                Tok::P(Punct::Plus) => Op::Add,
+                Tok::P(Punct::Minus) => Op::Sub,
+                _ => return Ok(()),
+            };
+            self.bump();
+            self.fn_term(c)?;
+            c.push(op, 2);
+        }
+    }
+
+    fn fn_term(&mut self, c: &mut Code) -> PResult<()> {
+        self.fn_unary(c)?;
+        loop {
+            let op = match self.peek()? {
+                Tok::P(Punct::Star) => Op::Mul,
+                Tok::P(Punct::Slash) => Op::Div,
+                _ => return Ok(()),
+            };
+            self.bump();
+            self.fn_unary(c)?;
+            c.push(op, 2);
+        }
+    }
+
+    fn fn_unary(&mut self, c: &mut Code) -> PResult<()> {
+        match self.peek()? {
+            Tok::P(Punct::Minus) => {
+                let s = self.bump().span;
+                self.enter(s)?;
+                self.fn_unary(c)?;
+                self.leave();
+                c.push(Op::Neg, 1);
+                Ok(())
+            }
+            Tok::P(Punct::Plus) => {
+                self.bump();
+                self.fn_unary(c)
+            }
+            Tok::P(Punct::Not) => {
+                self.bump();
+                self.fn_unary(c)?;
+                c.push(Op::Not, 1);
+                Ok(())
+            }
+            _ => self.fn_primary(c),
+        }
+    }
+
+    /// Arguments `( e, e, ... )` compiled onto the stack; returns their count.
+    fn fn_args(&mut self, c: &mut Code) -> PResult<usize> {
+        self.expect(Punct::LParen)?;
+        let mut n = 0;
+        if self.eat(Punct::RParen)? {
+            return Ok(0);
+        }
+        loop {
+            self.fn_expr(c)?;
+            n += 1;
+            if !self.eat(Punct::Comma)? {
+                break;
+            }
+        }
+        self.expect(Punct::RParen)?;
+        Ok(n)
+    }
+
+    fn fn_primary(&mut self, c: &mut Code) -> PResult<()> {
+        let t = self.peek_token()?;
+        match t.tok {
+            Tok::Num(v) => {
+                self.bump();
+                c.push(Op::Const(v), 0);
+                Ok(())
+            }
+            Tok::P(Punct::LParen) => {
+                self.bump();
+                self.fn_expr(c)?;
+                self.expect(Punct::RParen)?;
+                Ok(())
+            }
+            Tok::Ident(s) => {
+                if let Some(i) = c.params.iter().position(|p| *p == s) {
+                    self.bump();
+                    c.push(Op::Arg(i as u8), 0);
+                    return self.fn_member(c, t.span);
+                }
+                match Interner::keyword(s) {
+                    Some(k) => self.fn_keyword(c, k, t.span),
+                    None => self.fn_ident(c, s, t.span),
+                }
+            }
+            _ => self.unexpected("a function expression"),
+        }
+    }
+
+    /// `.x` after a value is not meaningful for floats; reject it clearly.
+    fn fn_member(&mut self, _c: &mut Code, span: Span) -> PResult<()> {
+        if self.at(Punct::Dot)? {
+            return Err(self.err(
+                span,
+                "component access inside a float function is not supported",
+            ));
+        }
+        Ok(())
+    }
+
+    fn fn_ident(&mut self, c: &mut Code, s: Sym, span: Span) -> PResult<()> {
+        let v = match self.lookup(s) {
+            Some(v) => v.clone(),
+            None => {
+                return Err(self.err(
+                    span,
+                    format!(
+                        "undeclared identifier '{}' in function",
+                        self.interner.str(s)
+                    ),
+                ))
+            }
+        };
+        self.bump();
+        match v {
+            Value::Num(Num::Float(f)) => {
+                c.push(Op::Const(f), 0);
+                Ok(())
+            }
+            Value::Num(n @ Num::Vec(..)) => {
+                // A vector constant with a component selector.
+                let n = self.postfix(n)?;
+                match n {
+                    Num::Float(f) => {
+                        c.push(Op::Const(f), 0);
+                        Ok(())
+                    }
+                    _ => Err(self.err(span, "a vector cannot be used in a float function")),
+                }
+            }
+            Value::Function(f) => {
+                let n = if self.at(Punct::LParen)? {
+                    self.fn_args(c)?
+                } else {
+                    0
+                };
+                if n > 254 {
+                    return Err(self.err(span, "too many arguments"));
+                }
+                let f: Arc<Function> = Arc::new((*f).clone());
+                c.push(Op::Call(f, n as u8), n);
+                // `.x`, `.gray`: components of pigment/vector functions, which are
+                // not modelled yet (they evaluate to their float value).
+                if self.at(Punct::Dot)? {
+                    self.bump();
+                    self.unsupported("vector-valued functions", span);
+                    self.peek()?;
+                    self.bump();
+                }
+                Ok(())
+            }
+            other => Err(self.err(
+                span,
+                format!("a {} cannot be used in a function", other.type_name()),
+            )),
+        }
+    }
+
+    fn fn_keyword(&mut self, c: &mut Code, k: &'static str, span: Span) -> PResult<()> {
+        let f1 = match k {
+            "abs" => Some(Fn1::Abs),
+            "acos" => Some(Fn1::Acos),
+            "acosh" => Some(Fn1::Acosh),
+            "asin" => Some(Fn1::Asin),
+            "asinh" => Some(Fn1::Asinh),
+            "atan" => Some(Fn1::Atan),
+            "atanh" => Some(Fn1::Atanh),
+            "ceil" => Some(Fn1::Ceil),
+            "cos" => Some(Fn1::Cos),
+            "cosh" => Some(Fn1::Cosh),
+            "degrees" => Some(Fn1::Degrees),
+            "exp" => Some(Fn1::Exp),
+            "floor" => Some(Fn1::Floor),
+            "int" => Some(Fn1::Int),
+            "ln" => Some(Fn1::Ln),
+            "log" => Some(Fn1::Log),
+            "radians" => Some(Fn1::Radians),
+            "sin" => Some(Fn1::Sin),
+            "sinh" => Some(Fn1::Sinh),
+            "sqr" => Some(Fn1::Sqr),
+            "sqrt" => Some(Fn1::Sqrt),
+            "tan" => Some(Fn1::Tan),
+            "tanh" => Some(Fn1::Tanh),
+            _ => None,
+        };
+        let f2 = match k {
+            "atan2" => Some(Fn2::Atan2),
+            "mod" => Some(Fn2::Mod),
+            "pow" => Some(Fn2::Pow),
+            "div" => Some(Fn2::Div),
+            "min" => Some(Fn2::Min),
+            "max" => Some(Fn2::Max),
+            _ => None,
+        };
+        let constant = match k {
+            "pi" => Some(std::f64::consts::PI),
+            "true" | "yes" | "on" => Some(1.0),
+            "false" | "no" | "off" => Some(0.0),
+            "clock" => Some(self.opts.clock),
+            "image_width" => Some(self.opts.image_width as f64),
+            "image_height" => Some(self.opts.image_height as f64),
+            "frame_number" => Some(self.opts.frame_number as f64),
+            _ => None,
+        };
+        self.bump();
+        if let Some(v) = constant {
+            c.push(Op::Const(v), 0);
+            return Ok(());
+        }
+        if let Some(f) = f1 {
+            let n = self.fn_args(c)?;
+            if n != 1 {
+                return Err(self.err(span, format!("{k} takes 1 argument")));
+            }
+            c.push(Op::Call1(f), 1);
+            return Ok(());
+        }
+        if let Some(f) = f2 {
+            let n = self.fn_args(c)?;
+            if n < 2 || (n > 2 && !matches!(f, Fn2::Min | Fn2::Max)) {
+                return Err(self.err(span, format!("{k} takes 2 arguments")));
+            }
+            // min/max of more than two arguments fold pairwise.
+            for _ in 1..n {
+                c.push(Op::Call2(f), 2);
+            }
+            return Ok(());
+        }
+        match k {
+            "select" => {
+                let n = self.fn_args(c)?;
+                if !(3..=4).contains(&n) {
+                    return Err(self.err(span, "select takes 3 or 4 arguments"));
+                }
+                c.push(Op::Select(n as u8), n);
+                Ok(())
+            }
+            "internal" => {
+                self.expect(Punct::LParen)?;
+                let id = self.parse_float()?;
+                self.expect(Punct::RParen)?;
+                if !(0.0..=u16::MAX as f64).contains(&id) {
+                    return Err(self.err(span, "invalid internal function number"));
+                }
+                if !matches!(id as u16, 60 | 61 | 70) {
+                    self.warn_once(
+                        &format!("internal{}", id as u16),
+                        span,
+                        format!(
+                            "internal function {} is not supported yet; it evaluates to 0",
+                            id as u16
+                        ),
+                    );
+                }
+                c.push(Op::Internal(id as u16, ARGS_OF_CALLER), 0);
+                Ok(())
+            }
+            _ => Err(self.err(span, format!("'{k}' cannot be used in a function"))),
+        }
+    }
+}

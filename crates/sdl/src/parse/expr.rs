@@ -1,0 +1,843 @@
+//! Expressions, evaluated as they are read.
+//!
+//! ```pov
+//! 2*(A + 1)   <1, 2, 3>*0.5 + x   (A < B ? 1 : 0)   V.y   C.filter
+//! rgb <1, 0.5, 0>   rgbft 1   color Red filter 0.5   color red 1 green .5
+//! concat("a", str(I, 0, 2))   Arr[3][1]   MyFunction(1, 2, 3)   MySpline(0.5)
+//! ```
+//!
+//! Precedence, lowest first: `? :`, then `&` `|`, then the relational
+//! operators, then `+ -`, then `* /`, then unary `+ - !`, then `.x`. As in
+//! POV-Ray, relational, logical and conditional operators are read only
+//! inside parentheses (and function arguments): outside them `<` and `>`
+//! delimit vectors. `rgb` and friends apply to the whole additive expression
+//! that follows them (`rgb 1 + <1,2,3>` is `rgb <2,3,4>`).
+
+use std::rc::Rc;
+
+use scene::{Color, DVec2, DVec3};
+
+use super::{PResult, Parser};
+use crate::lexer::{Interner, Punct, Tok};
+use crate::source::Span;
+use crate::value::{Array, Num, Value};
+
+const EPSILON: f64 = 1e-10;
+
+fn truth(b: bool) -> f64 {
+    if b {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+impl<'o> Parser<'o> {
+    // ----- typed entry points -----------------------------------------
+
+    /// A float (arithmetic expression).
+    pub fn parse_float(&mut self) -> PResult<f64> {
+        let span = self.span()?;
+        match self.parse_num()? {
+            Num::Float(f) => Ok(f),
+            Num::Vec(..) => Err(self.err(
+                span.to(self.last_span()),
+                "expected a float but found a vector",
+            )),
+        }
+    }
+
+    /// A float where relational and logical operators are allowed.
+    pub fn parse_full_float(&mut self) -> PResult<f64> {
+        let span = self.span()?;
+        match self.parse_full()? {
+            Num::Float(f) => Ok(f),
+            Num::Vec(..) => Err(self.err(
+                span.to(self.last_span()),
+                "expected a float but found a vector",
+            )),
+        }
+    }
+
+    pub fn parse_int(&mut self) -> PResult<i64> {
+        Ok(self.parse_float()? as i64)
+    }
+
+    pub fn parse_vector(&mut self) -> PResult<DVec3> {
+        Ok(self.parse_num()?.to_vec3())
+    }
+
+    pub fn parse_vec2(&mut self) -> PResult<DVec2> {
+        let c = self.parse_num()?.components(2);
+        Ok(DVec2::new(c[0], c[1]))
+    }
+
+    /// A colour in a colour context: `[color|colour] EXPR [red F] [filter F] ...`.
+    pub fn parse_color(&mut self) -> PResult<Color> {
+        let is_kw = matches!(self.peek_kw()?, Some("color" | "colour"));
+        if is_kw {
+            self.bump();
+        }
+        let start = self.peek_kw()?;
+        let n = if matches!(
+            start,
+            Some("red" | "green" | "blue" | "filter" | "transmit" | "gray")
+        ) {
+            Num::Vec(5, [0.0; 5])
+        } else {
+            self.parse_num()?
+        };
+        let c = self.color_modifiers(n)?;
+        Ok(Num::Vec(5, c).to_color())
+    }
+
+    /// `red F green F ...` after a colour value (they replace components).
+    fn color_modifiers(&mut self, n: Num) -> PResult<[f64; 5]> {
+        let mut c = n.components(5);
+        loop {
+            let i = match self.peek_kw()? {
+                Some("red") => 0,
+                Some("green") => 1,
+                Some("blue") => 2,
+                Some("filter") => 3,
+                Some("transmit") => 4,
+                _ => return Ok(c),
+            };
+            self.bump();
+            c[i] = self.parse_float()?;
+        }
+    }
+
+    // ----- grammar -------------------------------------------------------
+
+    /// An arithmetic expression: `+ - * /`, unary operators, primaries.
+    pub fn parse_num(&mut self) -> PResult<Num> {
+        let span = self.span()?;
+        self.enter(span)?;
+        let r = self.additive();
+        self.leave();
+        r
+    }
+
+    /// A full expression: conditional, logical and relational operators too.
+    pub fn parse_full(&mut self) -> PResult<Num> {
+        let span = self.span()?;
+        self.enter(span)?;
+        let r = self.conditional();
+        self.leave();
+        r
+    }
+
+    fn conditional(&mut self) -> PResult<Num> {
+        let c = self.logical()?;
+        if self.eat(Punct::Question)? {
+            let a = self.conditional()?;
+            self.expect(Punct::Colon)?;
+            let b = self.conditional()?;
+            let cv = match c {
+                Num::Float(f) => f,
+                Num::Vec(_, v) => v[0],
+            };
+            return Ok(if cv != 0.0 { a } else { b });
+        }
+        Ok(c)
+    }
+
+    fn logical(&mut self) -> PResult<Num> {
+        let mut l = self.relational()?;
+        loop {
+            let op = match self.peek()? {
+                Tok::P(p @ (Punct::And | Punct::Or)) => p,
+                _ => return Ok(l),
+            };
+            self.bump();
+            let r = self.relational()?;
+            l = l.zip(r, |a, b| match op {
+                Punct::And => truth(a != 0.0 && b != 0.0),
+                _ => truth(a != 0.0 || b != 0.0),
+            });
+        }
+    }
+
+    fn relational(&mut self) -> PResult<Num> {
+        // String comparisons: `("a" = S)`.
+        if self.is_string_start()? {
+            let a = self.parse_string()?;
+            let op = match self.peek()? {
+                Tok::P(
+                    p @ (Punct::Lt | Punct::Le | Punct::Gt | Punct::Ge | Punct::Eq | Punct::Ne),
+                ) => p,
+                _ => return self.unexpected("a comparison operator after the string"),
+            };
+            self.bump();
+            let b = self.parse_string()?;
+            let o = a.cmp(&b);
+            use std::cmp::Ordering::*;
+            let r = match op {
+                Punct::Lt => o == Less,
+                Punct::Le => o != Greater,
+                Punct::Gt => o == Greater,
+                Punct::Ge => o != Less,
+                Punct::Eq => o == Equal,
+                _ => o != Equal,
+            };
+            return Ok(Num::Float(truth(r)));
+        }
+        let mut l = self.additive()?;
+        loop {
+            let op = match self.peek()? {
+                Tok::P(
+                    p @ (Punct::Lt | Punct::Le | Punct::Gt | Punct::Ge | Punct::Eq | Punct::Ne),
+                ) => p,
+                _ => return Ok(l),
+            };
+            self.bump();
+            let r = self.additive()?;
+            l = l.zip(r, |a, b| {
+                truth(match op {
+                    Punct::Lt => a < b,
+                    Punct::Le => a <= b,
+                    Punct::Gt => a > b,
+                    Punct::Ge => a >= b,
+                    Punct::Eq => (a - b).abs() < EPSILON,
+                    _ => (a - b).abs() >= EPSILON,
+                })
+            });
+        }
+    }
+
+    fn additive(&mut self) -> PResult<Num> {
+        let mut l = self.multiplicative()?;
+        loop {
+            let op = match self.peek()? {
+                Tok::P(p @ (Punct::Plus | Punct::Minus)) => p,
+                _ => return Ok(l),
+            };
+            self.bump();
+            let r = self.multiplicative()?;
+            l = if op == Punct::Plus {
+                l.zip(r, |a, b| a + b)
+            } else {
+                l.zip(r, |a, b| a - b)
+            };
+        }
+    }
+
+    fn multiplicative(&mut self) -> PResult<Num> {
+        let mut l = self.unary()?;
+        loop {
+            let op = match self.peek()? {
+                Tok::P(p @ (Punct::Star | Punct::Slash)) => p,
+                _ => return Ok(l),
+            };
+            self.bump();
+            let r = self.unary()?;
+            l = if op == Punct::Star {
+                l.zip(r, |a, b| a * b)
+            } else {
+                l.zip(r, |a, b| a / b)
+            };
+        }
+    }
+
+    fn unary(&mut self) -> PResult<Num> {
+        match self.peek()? {
+            Tok::P(Punct::Minus) => {
+                let s = self.bump().span;
+                self.enter(s)?;
+                let v = self.unary();
+                self.leave();
+                Ok(v?.map(|a| -a))
+            }
+            Tok::P(Punct::Plus) => {
+                let s = self.bump().span;
+                self.enter(s)?;
+                let v = self.unary();
+                self.leave();
+                v
+            }
+            Tok::P(Punct::Not) => {
+                let s = self.bump().span;
+                self.enter(s)?;
+                let v = self.unary();
+                self.leave();
+                Ok(v?.map(|a| truth(a == 0.0)))
+            }
+            _ => {
+                let p = self.primary()?;
+                self.postfix(p)
+            }
+        }
+    }
+
+    /// `.x`, `.red`, ... component access.
+    pub(crate) fn postfix(&mut self, mut v: Num) -> PResult<Num> {
+        while self.at(Punct::Dot)? {
+            self.bump();
+            let t = self.peek_token()?;
+            let name = match t.tok {
+                Tok::Ident(s) => Interner::keyword(s).unwrap_or(""),
+                _ => "",
+            };
+            let idx = match name {
+                "x" | "u" | "red" => 0,
+                "y" | "v" | "green" => 1,
+                "z" | "blue" => 2,
+                "t" | "filter" => 3,
+                "transmit" => 4,
+                "gray" | "grey" => {
+                    self.bump();
+                    let c = v.components(3);
+                    v = Num::Float(0.297 * c[0] + 0.589 * c[1] + 0.114 * c[2]);
+                    continue;
+                }
+                _ => {
+                    return Err(self.err(
+                        t.span,
+                        format!(
+                            "expected a component name after '.' but found {}",
+                            self.describe(t.tok)
+                        ),
+                    ))
+                }
+            };
+            self.bump();
+            match v {
+                Num::Vec(n, c) if idx < n as usize => v = Num::Float(c[idx]),
+                Num::Float(_) => return Err(self.err(t.span, "'.' applied to a float")),
+                _ => return Err(self.err(t.span, format!("the vector has no component '{name}'"))),
+            }
+        }
+        Ok(v)
+    }
+
+    fn primary(&mut self) -> PResult<Num> {
+        let t = self.peek_token()?;
+        match t.tok {
+            Tok::Num(n) => {
+                self.bump();
+                Ok(Num::Float(n))
+            }
+            Tok::P(Punct::LParen) => {
+                self.bump();
+                let v = self.parse_full()?;
+                self.expect(Punct::RParen)?;
+                Ok(v)
+            }
+            Tok::P(Punct::Lt) => self.vector_literal(),
+            Tok::Ident(s) => match Interner::keyword(s) {
+                Some(k) => self.keyword_primary(k, t.span),
+                None => self.ident_primary(s, t.span),
+            },
+            _ => self.unexpected("a numeric expression"),
+        }
+    }
+
+    fn vector_literal(&mut self) -> PResult<Num> {
+        let open = self.bump().span;
+        self.enter(open)?;
+        let mut c = [0.0; 5];
+        let mut n = 0;
+        loop {
+            let span = self.span()?;
+            let v = self.parse_num()?;
+            let f = match v {
+                Num::Float(f) => f,
+                Num::Vec(..) => {
+                    return Err(self.err(
+                        span.to(self.last_span()),
+                        "a vector component must be a float",
+                    ))
+                }
+            };
+            if n == 5 {
+                return Err(self.err(span, "a vector has at most 5 components"));
+            }
+            c[n] = f;
+            n += 1;
+            // POV-Ray accepts components without commas (`< -1 0 0 >`).
+            if !self.eat(Punct::Comma)? && self.at(Punct::Gt)? {
+                break;
+            }
+            // A trailing comma before '>' (`<1, 2, 3,>`) is accepted too.
+            if self.at(Punct::Gt)? {
+                break;
+            }
+        }
+        self.expect(Punct::Gt)?;
+        self.leave();
+        if n < 2 {
+            return Err(self.err(
+                open.to(self.last_span()),
+                "a vector needs at least 2 components",
+            ));
+        }
+        Ok(Num::Vec(n as u8, c))
+    }
+
+    fn ident_primary(&mut self, s: crate::lexer::Sym, span: Span) -> PResult<Num> {
+        let v = match self.lookup(s) {
+            Some(v) => v.clone(),
+            None => {
+                return Err(self.err(
+                    span,
+                    format!("undeclared identifier '{}'", self.interner.str(s)),
+                ))
+            }
+        };
+        self.bump();
+        let v = self.index_value(v, s, span)?;
+        self.value_as_num(v, span)
+    }
+
+    /// Applies `[i][j]` indices to an array value.
+    pub fn index_value(
+        &mut self,
+        mut v: Value,
+        s: crate::lexer::Sym,
+        span: Span,
+    ) -> PResult<Value> {
+        while let Value::Array(a) = &v {
+            if !self.at(Punct::LBrack)? {
+                break;
+            }
+            let a = a.clone();
+            let mut idx = Vec::new();
+            let mut last = span;
+            for _ in 0..a.dims.len() {
+                self.expect(Punct::LBrack)?;
+                idx.push(self.parse_float()?);
+                last = self.expect(Punct::RBrack)?;
+            }
+            let name = self.interner.str(s).to_string();
+            let Some(i) = super::directives::flat_index(&a, &idx) else {
+                return Err(self.err(
+                    span.to(last),
+                    format!(
+                        "index {idx:?} is outside the array '{name}' of size {:?}",
+                        a.dims
+                    ),
+                ));
+            };
+            v = match a.data.get(i) {
+                Some(Some(e)) => e.clone(),
+                _ => {
+                    return Err(self.err(
+                        span.to(last),
+                        format!("element {idx:?} of array '{name}' is not initialised"),
+                    ))
+                }
+            };
+        }
+        Ok(v)
+    }
+
+    /// A value used in a numeric expression: functions and splines are
+    /// called with the arguments that follow.
+    fn value_as_num(&mut self, v: Value, span: Span) -> PResult<Num> {
+        match v {
+            Value::Num(n) => Ok(n),
+            Value::Function(f) => {
+                let args = if self.at(Punct::LParen)? {
+                    self.float_args()?
+                } else {
+                    Vec::new()
+                };
+                Ok(Num::Float(f.eval(&args)))
+            }
+            Value::Spline(sp) => {
+                self.expect(Punct::LParen)?;
+                let t = self.parse_full_float()?;
+                // An optional spline type after the parameter overrides it.
+                if self.eat(Punct::Comma)? {
+                    self.bump();
+                }
+                self.expect(Punct::RParen)?;
+                Ok(crate::builtins::eval_spline(&sp, t))
+            }
+            other => Err(self.err(
+                span,
+                format!(
+                    "expected a numeric value but this is a {}",
+                    other.type_name()
+                ),
+            )),
+        }
+    }
+
+    /// `( f, f, ... )` evaluated as floats.
+    pub fn float_args(&mut self) -> PResult<Vec<f64>> {
+        self.expect(Punct::LParen)?;
+        let mut out = Vec::new();
+        if self.eat(Punct::RParen)? {
+            return Ok(out);
+        }
+        loop {
+            out.push(self.parse_full_float()?);
+            if !self.eat(Punct::Comma)? {
+                break;
+            }
+        }
+        self.expect(Punct::RParen)?;
+        Ok(out)
+    }
+
+    fn keyword_primary(&mut self, k: &'static str, span: Span) -> PResult<Num> {
+        let o = self.opts;
+        let constant = match k {
+            "pi" => Some(Num::Float(std::f64::consts::PI)),
+            "true" | "yes" | "on" => Some(Num::Float(1.0)),
+            "false" | "no" | "off" => Some(Num::Float(0.0)),
+            "clock" => Some(Num::Float(o.clock)),
+            "clock_delta" => Some(Num::Float(o.clock_delta)),
+            "clock_on" => Some(Num::Float(truth(o.clock_on))),
+            "frame_number" => Some(Num::Float(o.frame_number as f64)),
+            "initial_frame" => Some(Num::Float(o.initial_frame as f64)),
+            "final_frame" => Some(Num::Float(o.final_frame as f64)),
+            "initial_clock" => Some(Num::Float(o.initial_clock)),
+            "final_clock" => Some(Num::Float(o.final_clock)),
+            "image_width" => Some(Num::Float(o.image_width as f64)),
+            "image_height" => Some(Num::Float(o.image_height as f64)),
+            "version" => Some(Num::Float(self.version)),
+            "x" => Some(Num::Vec(3, [1.0, 0.0, 0.0, 0.0, 0.0])),
+            "y" => Some(Num::Vec(3, [0.0, 1.0, 0.0, 0.0, 0.0])),
+            "z" => Some(Num::Vec(3, [0.0, 0.0, 1.0, 0.0, 0.0])),
+            "t" => Some(Num::Vec(4, [0.0, 0.0, 0.0, 1.0, 0.0])),
+            "u" => Some(Num::Vec(2, [1.0, 0.0, 0.0, 0.0, 0.0])),
+            "v" => Some(Num::Vec(2, [0.0, 1.0, 0.0, 0.0, 0.0])),
+            _ => None,
+        };
+        if let Some(c) = constant {
+            self.bump();
+            return Ok(c);
+        }
+        match k {
+            "color" | "colour" => {
+                let c = self.parse_color()?;
+                Ok(Num::color(c))
+            }
+            "rgb" | "rgbf" | "rgbt" | "rgbft" | "srgb" | "srgbf" | "srgbt" | "srgbft" => {
+                self.bump();
+                let v = self.parse_num()?;
+                let srgb = k.starts_with('s');
+                let kind = k.trim_start_matches('s');
+                let n = match kind {
+                    "rgb" => 3,
+                    "rgbf" | "rgbt" => 4,
+                    _ => 5,
+                };
+                let mut c = v.components(n);
+                if kind == "rgbt" {
+                    c[4] = c[3];
+                    c[3] = 0.0;
+                }
+                if srgb {
+                    for x in c.iter_mut().take(3) {
+                        *x = srgb_to_linear(*x);
+                    }
+                }
+                Ok(Num::Vec(5, self.color_modifiers(Num::Vec(5, c))?))
+            }
+            "red" | "green" | "blue" | "filter" | "transmit" => {
+                let c = self.color_modifiers(Num::Vec(5, [0.0; 5]))?;
+                Ok(Num::Vec(5, c))
+            }
+            _ => {
+                self.bump();
+                match self.builtin_call(k, span)? {
+                    Some(v) => Ok(v),
+                    None => Err(self.err(
+                        span,
+                        format!("expected a numeric expression but found keyword '{k}'"),
+                    )),
+                }
+            }
+        }
+    }
+
+    // ----- strings -------------------------------------------------------
+
+    /// Whether a string expression starts here.
+    pub fn is_string_start(&mut self) -> PResult<bool> {
+        Ok(match self.peek()? {
+            Tok::Str(_) => true,
+            Tok::Ident(s) => match Interner::keyword(s) {
+                Some(k) => matches!(
+                    k,
+                    "concat" | "str" | "chr" | "substr" | "strupr" | "strlwr" | "vstr" | "datetime"
+                ),
+                None => self.string_ident(s),
+            },
+            _ => false,
+        })
+    }
+
+    fn string_ident(&self, s: crate::lexer::Sym) -> bool {
+        match self.lookup(s) {
+            Some(Value::Str(_)) => true,
+            Some(Value::Array(a)) => matches!(a.data.iter().flatten().next(), Some(Value::Str(_))),
+            _ => false,
+        }
+    }
+
+    /// A string expression. Never looks past its last token.
+    pub fn parse_string(&mut self) -> PResult<Rc<str>> {
+        let t = self.peek_token()?;
+        match t.tok {
+            Tok::Str(s) => {
+                self.bump();
+                Ok(self.interner.rc(s))
+            }
+            Tok::Ident(s) => {
+                match Interner::keyword(s) {
+                    Some(k) => {
+                        self.bump();
+                        match self.string_builtin(k, t.span)? {
+                            Some(s) => Ok(s),
+                            None => Err(self
+                                .err(t.span, format!("expected a string but found keyword '{k}'"))),
+                        }
+                    }
+                    None => {
+                        let v = match self.lookup(s) {
+                            Some(v) => v.clone(),
+                            None => {
+                                return Err(self.err(
+                                    t.span,
+                                    format!("undeclared identifier '{}'", self.interner.str(s)),
+                                ))
+                            }
+                        };
+                        self.bump();
+                        let v = if matches!(v, Value::Array(_))
+                            && self.raw_peek() == Some(Tok::P(Punct::LBrack))
+                        {
+                            self.index_value(v, s, t.span)?
+                        } else {
+                            v
+                        };
+                        match v {
+                            Value::Str(s) => Ok(s),
+                            other => Err(self.err(
+                                t.span,
+                                format!("expected a string but this is a {}", other.type_name()),
+                            )),
+                        }
+                    }
+                }
+            }
+            _ => self.unexpected("a string"),
+        }
+    }
+
+    // ----- any value -----------------------------------------------------
+
+    /// The right-hand side of `#declare` or a macro argument: any value.
+    pub fn parse_rvalue(&mut self) -> PResult<Value> {
+        let t = self.peek_token()?;
+        match t.tok {
+            Tok::Str(_) => return Ok(Value::Str(self.parse_string()?)),
+            Tok::Ident(s) => {
+                if let Some(k) = Interner::keyword(s) {
+                    // Values in braces end at their `}`: directives inside
+                    // them belong to them, not to the declaration.
+                    let guard = self.decl_guard.take();
+                    let v = self.parse_keyword_value(k, t.span);
+                    self.decl_guard = guard;
+                    if let Some(v) = v? {
+                        return Ok(v);
+                    }
+                    if self.is_string_start()? {
+                        return Ok(Value::Str(self.parse_string()?));
+                    }
+                } else {
+                    let v = match self.lookup(s) {
+                        Some(v) => v.clone(),
+                        None => {
+                            return Err(self.err(
+                                t.span,
+                                format!("undeclared identifier '{}'", self.interner.str(s)),
+                            ))
+                        }
+                    };
+                    let numeric_like =
+                        matches!(v, Value::Num(_) | Value::Function(_) | Value::Spline(_));
+                    if !numeric_like {
+                        // Non-numeric values (objects, textures, strings,
+                        // arrays, ...) are copied; an array element may be a
+                        // number that continues into an expression.
+                        self.bump();
+                        let e = if matches!(v, Value::Array(_))
+                            && self.raw_peek() == Some(Tok::P(Punct::LBrack))
+                        {
+                            self.index_value(v, s, t.span)?
+                        } else {
+                            v
+                        };
+                        return match e {
+                            Value::Num(n) => {
+                                let n = self.postfix(n)?;
+                                Ok(Value::Num(self.continue_additive(n)?))
+                            }
+                            Value::Function(_) | Value::Spline(_) => {
+                                let n = self.value_as_num(e, t.span)?;
+                                let n = self.postfix(n)?;
+                                Ok(Value::Num(self.continue_additive(n)?))
+                            }
+                            other => Ok(other),
+                        };
+                    }
+                }
+            }
+            _ => {}
+        }
+        Ok(Value::Num(self.parse_num()?))
+    }
+
+    /// If a declared identifier comes next whose value is not a number (or
+    /// is an array), consumes it with its indices and returns the value.
+    pub(crate) fn take_ident_value(&mut self) -> PResult<Option<Value>> {
+        let t = self.peek_token()?;
+        let Tok::Ident(s) = t.tok else {
+            return Ok(None);
+        };
+        if Interner::keyword(s).is_some() {
+            return Ok(None);
+        }
+        let v = match self.lookup(s) {
+            Some(v @ Value::Array(_)) => v.clone(),
+            Some(Value::Num(_) | Value::Function(_) | Value::Spline(_) | Value::Macro(_))
+            | None => return Ok(None),
+            Some(v) => v.clone(),
+        };
+        self.bump();
+        Ok(Some(self.index_value(v, s, t.span)?))
+    }
+
+    /// A colour expression whose first operand was already read.
+    pub(crate) fn color_continuing(&mut self, first: Num) -> PResult<Color> {
+        let n = self.postfix(first)?;
+        let n = self.continue_additive(n)?;
+        let c = self.color_modifiers(n)?;
+        Ok(Num::Vec(5, c).to_color())
+    }
+
+    /// The rest of an additive expression whose first operand is `first`.
+    fn continue_additive(&mut self, first: Num) -> PResult<Num> {
+        let mut l = first;
+        while let Tok::P(op @ (Punct::Star | Punct::Slash)) = self.peek()? {
+            self.bump();
+            let r = self.unary()?;
+            l = if op == Punct::Star {
+                l.zip(r, |a, b| a * b)
+            } else {
+                l.zip(r, |a, b| a / b)
+            };
+        }
+        loop {
+            let op = match self.peek()? {
+                Tok::P(p @ (Punct::Plus | Punct::Minus)) => p,
+                _ => return Ok(l),
+            };
+            self.bump();
+            let r = self.multiplicative()?;
+            l = if op == Punct::Plus {
+                l.zip(r, |a, b| a + b)
+            } else {
+                l.zip(r, |a, b| a - b)
+            };
+        }
+    }
+
+    /// `array[N][M] [{ init, ... }]`.
+    pub fn parse_array(&mut self, span: Span) -> PResult<Value> {
+        let mut dims = Vec::new();
+        loop {
+            if dims.is_empty() {
+                self.expect(Punct::LBrack)?;
+            } else if self.next_is_raw(Punct::LBrack) {
+                self.bump_raw()?;
+            } else {
+                break;
+            }
+            let s = self.span()?;
+            let d = self.parse_float()?;
+            if d.is_nan() || d < 1.0 || d > u32::MAX as f64 {
+                return Err(self.err(
+                    s.to(self.last_span()),
+                    format!("array size {d} is not a positive integer"),
+                ));
+            }
+            dims.push(d as usize);
+            self.expect(Punct::RBrack)?;
+        }
+        if dims.is_empty() {
+            return Err(self.err(span, "expected '[' after array"));
+        }
+        let total = dims.iter().try_fold(1usize, |a, &d| a.checked_mul(d));
+        let Some(total) = total else {
+            return Err(self.err(span, "the array is too large"));
+        };
+        self.charge((total as u64).saturating_mul(48), span.to(self.last_span()))?;
+        let mut data = vec![None; total];
+        // Look for `{` without running a directive that may follow the
+        // declaration (`#declare A = array[3]  #declare A[0] = 1;`).
+        if self.next_is_raw(Punct::LBrace) {
+            let mut k = 0usize;
+            self.array_init(&dims, 0, &mut data, &mut k)?;
+        }
+        Ok(Value::Array(Rc::new(Array { dims, data })))
+    }
+
+    fn array_init(
+        &mut self,
+        dims: &[usize],
+        level: usize,
+        data: &mut [Option<Value>],
+        k: &mut usize,
+    ) -> PResult<()> {
+        let open = self.expect(Punct::LBrace)?;
+        self.enter(open)?;
+        let mut count = 0;
+        loop {
+            if self.at(Punct::RBrace)? {
+                break;
+            }
+            if count >= dims[level] {
+                return self.unexpected("'}' (more initialisers than the array's size)");
+            }
+            if level + 1 < dims.len() {
+                self.array_init(dims, level + 1, data, k)?;
+            } else {
+                let v = self.parse_rvalue()?;
+                if let Some(slot) = data.get_mut(*k) {
+                    *slot = Some(v);
+                }
+                *k += 1;
+            }
+            count += 1;
+            // Commas between initialisers are optional in POV-Ray.
+            self.eat(Punct::Comma)?;
+        }
+        self.leave();
+        if count < dims[level] {
+            let s = self.span()?;
+            return Err(self.err(
+                s,
+                format!("expected {} initialisers but found {count}", dims[level]),
+            ));
+        }
+        // The closing brace is consumed without looking further.
+        self.expect(Punct::RBrace)?;
+        Ok(())
+    }
+}
+
+/// sRGB transfer function decode (IEC 61966-2-1).
+pub fn srgb_to_linear(c: f64) -> f64 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}

@@ -1,0 +1,601 @@
+//! Scene-level statements and the remaining value kinds.
+//!
+//! ```pov
+//! camera { [perspective|orthographic|fisheye|...] location V look_at V
+//!          direction V right V up V sky V angle F TRANSFORMS }
+//! global_settings { assumed_gamma 1.0 max_trace_level 5 ambient_light C ... }
+//! background { color C }     sky_sphere { pigment { } }
+//! fog { fog_type 1 distance F color C }   rainbow { direction V angle F width F ... }
+//! spline { cubic_spline 0, <0,0,0> 1, <1,1,0> }
+//! ```
+//!
+//! Camera modifiers apply in order, as in POV-Ray: `look_at` turns the
+//! direction towards the point keeping the lengths of direction, right and
+//! up, using `sky` for up, and keeps the handedness of the vectors before
+//! it; `angle` sets the direction's length from the right vector's length
+//! as it is at that point (`|direction| = 0.5 |right| / tan(angle / 2)`).
+
+use std::rc::Rc;
+
+use scene::{Camera, CameraKind, Color, DVec3, Fog, Rainbow, SkySphere, Transform};
+
+use super::object::is_object_keyword;
+use super::{PResult, Parser};
+use crate::lexer::{Interner, Punct, Tok};
+use crate::source::Span;
+use crate::value::{Spline, SplineKind, Value};
+
+impl<'o> Parser<'o> {
+    /// Top-level statements up to the end of the scene file.
+    pub fn parse_scene(&mut self) -> PResult<()> {
+        loop {
+            let t = self.peek_token()?;
+            match t.tok {
+                Tok::Eof => {
+                    if let Some(c) = self.conds.last() {
+                        return Err(self.err(c.span(), "this block has no #end"));
+                    }
+                    break;
+                }
+                Tok::P(Punct::Semi) => {
+                    self.bump();
+                }
+                Tok::Ident(s) => match Interner::keyword(s) {
+                    Some(k) => self.scene_statement(k, t.span)?,
+                    None => {
+                        let name = self.interner.str(s).to_string();
+                        return Err(match self.lookup(s) {
+                            Some(Value::Object(_)) => self.err(
+                                t.span,
+                                format!("an object identifier must be used as object {{ {name} }}"),
+                            ),
+                            Some(v) => self.err(
+                                t.span,
+                                format!(
+                                    "unexpected {} identifier '{name}' at the top level",
+                                    v.type_name()
+                                ),
+                            ),
+                            None => self.err(t.span, format!("undeclared identifier '{name}'")),
+                        });
+                    }
+                },
+                _ => return self.unexpected("an object or scene statement"),
+            }
+        }
+        self.finish_scene();
+        Ok(())
+    }
+
+    fn finish_scene(&mut self) {
+        let dt = scene::Texture::Plain(Box::new(self.default_texture.clone()));
+        for o in &mut self.scene.objects {
+            if o.texture.is_none() {
+                o.texture = Some(dt.clone());
+            }
+        }
+        self.scene.version = self.version;
+    }
+
+    fn scene_statement(&mut self, k: &'static str, span: Span) -> PResult<()> {
+        if is_object_keyword(k) {
+            let o = self.parse_object(k)?;
+            if let Some(obj) = o.object {
+                self.scene.objects.push(obj);
+            }
+            self.scene.lights.extend(o.lights);
+            return Ok(());
+        }
+        match k {
+            "camera" => {
+                self.bump();
+                self.scene.camera = self.parse_camera(span)?;
+            }
+            "global_settings" => {
+                self.bump();
+                self.parse_global_settings()?;
+            }
+            "background" => {
+                self.bump();
+                self.expect(Punct::LBrace)?;
+                let c = self.parse_color()?;
+                self.expect(Punct::RBrace)?;
+                self.scene.background = Some(c);
+            }
+            "fog" => {
+                self.bump();
+                let f = self.parse_fog()?;
+                self.scene.fogs.push(f);
+            }
+            "rainbow" => {
+                self.bump();
+                let r = self.parse_rainbow()?;
+                self.scene.rainbows.push(r);
+            }
+            "sky_sphere" => {
+                self.bump();
+                let s = self.parse_sky_sphere()?;
+                self.scene.sky_sphere = Some(s);
+            }
+            "media" | "photons" | "radiosity" => {
+                self.bump();
+                self.unsupported(k, span);
+                self.skip_block(span, k)?;
+            }
+            // Pre-3.0 syntax: directive words without '#'.
+            "default" | "declare" | "local" | "include" | "version" => {
+                let t = self.bump();
+                self.warn_once(
+                    "directive-without-hash",
+                    span,
+                    format!("'{k}' without '#' is obsolete syntax"),
+                );
+                if let Tok::Ident(s) = t.tok {
+                    self.directive_pub(s, span)?;
+                }
+            }
+            _ => {
+                return Err(self.err(
+                    span,
+                    format!("expected an object or scene statement but found keyword '{k}'"),
+                ))
+            }
+        }
+        Ok(())
+    }
+
+    /// A value introduced by keyword `k` (for `#declare` and macro
+    /// arguments); `None` when `k` starts a numeric or string expression.
+    pub fn parse_keyword_value(&mut self, k: &'static str, span: Span) -> PResult<Option<Value>> {
+        if is_object_keyword(k) {
+            let o = self.parse_object(k)?;
+            return Ok(Some(Value::Object(Rc::new(o))));
+        }
+        let v = match k {
+            "texture" => {
+                self.bump();
+                let mut t = self.parse_texture_body()?;
+                // `#declare T = texture { } texture { }` declares layers; the
+                // raw lookahead does not run a following directive early.
+                while self.raw_peek_keyword() == Some("texture") {
+                    self.bump_raw()?;
+                    let top = self.parse_texture_body()?;
+                    t = super::object::layer(t, top);
+                }
+                Value::Texture(Rc::new(t))
+            }
+            "pigment" => {
+                self.bump();
+                Value::Pigment(Rc::new(self.parse_pigment_body()?))
+            }
+            "normal" => {
+                self.bump();
+                Value::Normal(Rc::new(self.parse_normal_body()?))
+            }
+            "finish" => {
+                self.bump();
+                Value::Finish(Rc::new(self.parse_finish_body(None)?))
+            }
+            "interior" => {
+                self.bump();
+                Value::Interior(Rc::new(self.parse_interior_body(None)?))
+            }
+            "material" => {
+                self.bump();
+                Value::Material(Rc::new(self.parse_material_body()?))
+            }
+            "camera" => {
+                self.bump();
+                Value::Camera(Rc::new(self.parse_camera(span)?))
+            }
+            "transform" => {
+                self.bump();
+                Value::Transform(self.parse_transform_value()?)
+            }
+            "color_map" | "colour_map" | "pigment_map" | "normal_map" | "texture_map"
+            | "slope_map" => self.parse_map_value(k)?,
+            "spline" => {
+                self.bump();
+                Value::Spline(Rc::new(self.parse_spline()?))
+            }
+            "function" => {
+                self.bump();
+                Value::Function(self.parse_function_body(span)?)
+            }
+            "array" => {
+                self.bump();
+                self.parse_array(span)?
+            }
+            "fog" => {
+                self.bump();
+                Value::Fog(Rc::new(self.parse_fog()?))
+            }
+            "rainbow" => {
+                self.bump();
+                Value::Rainbow(Rc::new(self.parse_rainbow()?))
+            }
+            "sky_sphere" => {
+                self.bump();
+                Value::SkySphere(Rc::new(self.parse_sky_sphere()?))
+            }
+            "media" | "density" | "photons" | "interior_texture" | "density_map" | "radiosity" => {
+                self.bump();
+                self.unsupported(k, span);
+                self.skip_block(span, k)?;
+                Value::Unsupported(k)
+            }
+            _ => return Ok(None),
+        };
+        Ok(Some(v))
+    }
+
+    pub fn parse_camera(&mut self, span: Span) -> PResult<Camera> {
+        self.expect(Punct::LBrace)?;
+        let mut c = Camera {
+            span,
+            ..Default::default()
+        };
+        let t = self.peek_token()?;
+        if let Tok::Ident(s) = t.tok {
+            if let Some(Value::Camera(x)) = self.lookup(s) {
+                c = (**x).clone();
+                self.bump();
+            }
+        }
+        loop {
+            if self.eat(Punct::RBrace)? {
+                return Ok(c);
+            }
+            if let Some(m) = self.parse_transform_item()? {
+                c.location = m.transform_point3(c.location);
+                c.direction = m.transform_vector3(c.direction);
+                c.right = m.transform_vector3(c.right);
+                c.up = m.transform_vector3(c.up);
+                c.focal_point = m.transform_point3(c.focal_point);
+                continue;
+            }
+            let kspan = self.span()?;
+            let Some(k) = self.peek_kw()? else {
+                return self.unexpected("a camera item or '}'");
+            };
+            self.bump();
+            match k {
+                "perspective" => c.kind = CameraKind::Perspective,
+                "orthographic" => c.kind = CameraKind::Orthographic,
+                "fisheye" => c.kind = CameraKind::Fisheye,
+                "ultra_wide_angle" => c.kind = CameraKind::UltraWideAngle,
+                "omnimax" => c.kind = CameraKind::Omnimax,
+                "panoramic" => c.kind = CameraKind::Panoramic,
+                "spherical" => c.kind = CameraKind::Spherical,
+                "cylinder" => {
+                    c.kind = CameraKind::Cylinder(self.parse_float()?.clamp(1.0, 4.0) as u8)
+                }
+                "mesh_camera" => {
+                    self.unsupported("mesh_camera", kspan);
+                    self.skip_block(kspan, k)?;
+                }
+                "location" => c.location = self.parse_vector()?,
+                "direction" => c.direction = self.parse_vector()?,
+                "right" => c.right = self.parse_vector()?,
+                "up" => c.up = self.parse_vector()?,
+                "sky" => c.sky = self.parse_vector()?,
+                "look_at" => {
+                    let at = self.parse_vector()?;
+                    look_at(&mut c, at);
+                }
+                "angle" => {
+                    let a = self.parse_float()?;
+                    c.angle = Some(a);
+                    if self.starts_float()? || self.at(Punct::Comma)? {
+                        self.eat(Punct::Comma)?;
+                        c.v_angle = Some(self.parse_float()?);
+                    }
+                    if c.kind == CameraKind::Perspective {
+                        if !(0.0..180.0).contains(&a) || a == 0.0 {
+                            return Err(self.err(
+                                kspan.to(self.last_span()),
+                                "a perspective camera's angle must be between 0 and 180 degrees",
+                            ));
+                        }
+                        let len = 0.5 * c.right.length() / (a.to_radians() / 2.0).tan();
+                        c.direction = c.direction.normalize_or_zero() * len;
+                    }
+                }
+                "aperture" => c.aperture = self.parse_float()?,
+                "blur_samples" => {
+                    let a = self.parse_float()?;
+                    if self.eat(Punct::Comma)? {
+                        let b = self.parse_float()?;
+                        c.blur_samples = (a as u32, b as u32);
+                    } else {
+                        c.blur_samples = (a as u32, a as u32);
+                    }
+                }
+                "focal_point" => c.focal_point = self.parse_vector()?,
+                "confidence" => c.confidence = self.parse_float()?,
+                "variance" => c.variance = self.parse_float()?,
+                "normal" | "bokeh" => {
+                    self.unsupported(&format!("camera {k}"), kspan);
+                    self.skip_block(kspan, k)?;
+                }
+                _ => return Err(self.err(kspan, format!("unexpected '{k}' in a camera"))),
+            }
+        }
+    }
+
+    fn parse_global_settings(&mut self) -> PResult<()> {
+        self.expect(Punct::LBrace)?;
+        loop {
+            if self.eat(Punct::RBrace)? {
+                return Ok(());
+            }
+            let span = self.span()?;
+            let Some(k) = self.peek_kw()? else {
+                return self.unexpected("a global setting or '}'");
+            };
+            self.bump();
+            let g = &mut self.scene.global;
+            match k {
+                "assumed_gamma" => {
+                    let v = self.parse_float()?;
+                    self.scene.global.assumed_gamma = Some(v);
+                }
+                "max_trace_level" => {
+                    let v = self.parse_float()?;
+                    self.scene.global.max_trace_level = v.max(1.0) as u32;
+                }
+                "adc_bailout" => {
+                    let v = self.parse_float()?;
+                    self.scene.global.adc_bailout = v;
+                }
+                "ambient_light" => {
+                    let c = self.parse_color()?;
+                    self.scene.global.ambient_light = c;
+                }
+                "irid_wavelength" => {
+                    let c = self.parse_color()?;
+                    self.scene.global.irid_wavelength = c;
+                }
+                "number_of_waves" => {
+                    let v = self.parse_float()?;
+                    self.scene.global.number_of_waves = v.max(1.0) as u32;
+                }
+                "noise_generator" => {
+                    let v = self.parse_float()?;
+                    self.scene.global.noise_generator = v.clamp(1.0, 3.0) as u32;
+                }
+                "charset" => {
+                    let _ = g;
+                    let t = self.peek_kw()?;
+                    self.bump();
+                    self.scene.global.charset_utf8 = t == Some("utf8");
+                }
+                "hf_gray_16" => {
+                    self.opt_bool()?;
+                }
+                "max_intersections" | "mm_per_unit" => {
+                    self.parse_float()?;
+                }
+                "radiosity" | "photons" | "subsurface" => {
+                    self.unsupported(k, span);
+                    self.skip_block(span, k)?;
+                }
+                _ => return Err(self.err(span, format!("unexpected '{k}' in global_settings"))),
+            }
+        }
+    }
+
+    fn parse_fog(&mut self) -> PResult<Fog> {
+        self.expect(Punct::LBrace)?;
+        let mut f = Fog {
+            fog_type: 1,
+            distance: 0.0,
+            color: Color::BLACK,
+            fog_offset: 0.0,
+            fog_alt: 0.0,
+            up: DVec3::Y,
+            turbulence: None,
+            turb_depth: 0.5,
+            warp: Vec::new(),
+        };
+        let t = self.peek_token()?;
+        if let Tok::Ident(s) = t.tok {
+            if let Some(Value::Fog(x)) = self.lookup(s) {
+                f = (**x).clone();
+                self.bump();
+            }
+        }
+        loop {
+            if self.eat(Punct::RBrace)? {
+                return Ok(f);
+            }
+            if let Some(m) = self.parse_transform_item()? {
+                f.up = m.transform_vector3(f.up);
+                f.warp.push(scene::Warp::Transform(m));
+                continue;
+            }
+            let span = self.span()?;
+            match self.peek_kw()? {
+                Some(
+                    "color" | "colour" | "rgb" | "rgbf" | "rgbt" | "rgbft" | "srgb" | "srgbf"
+                    | "srgbt" | "srgbft",
+                ) => f.color = self.parse_color()?,
+                Some(k) => {
+                    self.bump();
+                    match k {
+                        "fog_type" => f.fog_type = self.parse_float()? as u32,
+                        "distance" => f.distance = self.parse_float()?,
+                        "fog_offset" => f.fog_offset = self.parse_float()?,
+                        "fog_alt" => f.fog_alt = self.parse_float()?,
+                        "up" => f.up = self.parse_vector()?,
+                        "turbulence" => f.turbulence = Some(self.parse_vector()?),
+                        "turb_depth" => f.turb_depth = self.parse_float()?,
+                        "octaves" | "omega" | "lambda" => {
+                            self.parse_float()?;
+                        }
+                        _ => return Err(self.err(span, format!("unexpected '{k}' in fog"))),
+                    }
+                }
+                None => f.color = self.parse_color()?,
+            }
+        }
+    }
+
+    fn parse_rainbow(&mut self) -> PResult<Rainbow> {
+        self.expect(Punct::LBrace)?;
+        let mut r = Rainbow {
+            direction: DVec3::Z,
+            angle: 0.0,
+            width: 0.0,
+            distance: 0.0,
+            jitter: 0.0,
+            up: DVec3::Y,
+            arc_angle: 180.0,
+            falloff_angle: 180.0,
+            color_map: Vec::new(),
+        };
+        let t = self.peek_token()?;
+        if let Tok::Ident(s) = t.tok {
+            if let Some(Value::Rainbow(x)) = self.lookup(s) {
+                r = (**x).clone();
+                self.bump();
+            }
+        }
+        loop {
+            if self.eat(Punct::RBrace)? {
+                return Ok(r);
+            }
+            if let Some(m) = self.parse_transform_item()? {
+                r.direction = m.transform_vector3(r.direction);
+                r.up = m.transform_vector3(r.up);
+                continue;
+            }
+            let span = self.span()?;
+            let Some(k) = self.peek_kw()? else {
+                return self.unexpected("a rainbow item or '}'");
+            };
+            self.bump();
+            match k {
+                "direction" => r.direction = self.parse_vector()?,
+                "angle" => r.angle = self.parse_float()?,
+                "width" => r.width = self.parse_float()?,
+                "distance" => r.distance = self.parse_float()?,
+                "jitter" => r.jitter = self.parse_float()?,
+                "up" => r.up = self.parse_vector()?,
+                "arc_angle" => r.arc_angle = self.parse_float()?,
+                "falloff_angle" => r.falloff_angle = self.parse_float()?,
+                "color_map" | "colour_map" => r.color_map = self.color_map_body()?,
+                _ => return Err(self.err(span, format!("unexpected '{k}' in rainbow"))),
+            }
+        }
+    }
+
+    fn parse_sky_sphere(&mut self) -> PResult<SkySphere> {
+        self.expect(Punct::LBrace)?;
+        let mut s = SkySphere {
+            pigments: Vec::new(),
+            emission: Color::WHITE,
+            transform: Transform::IDENTITY,
+        };
+        let t = self.peek_token()?;
+        if let Tok::Ident(id) = t.tok {
+            if let Some(Value::SkySphere(x)) = self.lookup(id) {
+                s = (**x).clone();
+                self.bump();
+            }
+        }
+        loop {
+            if self.eat(Punct::RBrace)? {
+                return Ok(s);
+            }
+            if let Some(m) = self.parse_transform_item()? {
+                s.transform = s.transform.then(&m);
+                for p in &mut s.pigments {
+                    p.transform(&m);
+                }
+                continue;
+            }
+            let span = self.span()?;
+            match self.peek_kw()? {
+                Some("pigment") => {
+                    self.bump();
+                    let p = self.parse_pigment_body()?;
+                    s.pigments.push(p);
+                }
+                Some("emission") => {
+                    self.bump();
+                    s.emission = self.parse_color()?;
+                }
+                _ => {
+                    return Err(self.err(
+                        span,
+                        "expected pigment, emission, a transform or '}' in sky_sphere",
+                    ))
+                }
+            }
+        }
+    }
+
+    /// `spline { [type] T, V [,] T, V ... }` after the keyword.
+    pub fn parse_spline(&mut self) -> PResult<Spline> {
+        self.expect(Punct::LBrace)?;
+        let mut s = Spline {
+            kind: SplineKind::Linear,
+            points: Vec::new(),
+        };
+        let t = self.peek_token()?;
+        if let Tok::Ident(id) = t.tok {
+            if let Some(Value::Spline(x)) = self.lookup(id) {
+                s = (**x).clone();
+                self.bump();
+            }
+        }
+        loop {
+            match self.peek_kw()? {
+                Some("linear_spline") => s.kind = SplineKind::Linear,
+                Some("quadratic_spline") => s.kind = SplineKind::Quadratic,
+                Some("cubic_spline" | "bezier_spline") => s.kind = SplineKind::Cubic,
+                Some("natural_spline") => s.kind = SplineKind::Natural,
+                _ => break,
+            }
+            self.bump();
+        }
+        loop {
+            if self.eat(Punct::RBrace)? {
+                s.points.sort_by(|a, b| a.0.total_cmp(&b.0));
+                return Ok(s);
+            }
+            let span = self.span()?;
+            let t = self.parse_float()?;
+            self.comma()?;
+            let v = self.parse_num()?;
+            let n = v.size() as u8;
+            s.points.push((t, v.components(5), n));
+            self.eat(Punct::Comma)?;
+            self.charge(56, span)?;
+        }
+    }
+}
+
+/// `look_at`: turn direction, right and up towards `at`, keeping lengths
+/// and handedness.
+fn look_at(c: &mut Camera, at: DVec3) {
+    let (dl, rl, ul) = (c.direction.length(), c.right.length(), c.up.length());
+    let handed = c.up.cross(c.direction).dot(c.right);
+    let d = (at - c.location).normalize_or_zero();
+    if d == DVec3::ZERO {
+        return;
+    }
+    let mut r = c.sky.cross(d).normalize_or_zero();
+    if r == DVec3::ZERO {
+        // Looking along the sky vector: keep the old right direction.
+        r = c.right.normalize_or_zero();
+    }
+    let u = d.cross(r).normalize_or_zero();
+    c.direction = d * dl;
+    c.right = r * rl;
+    c.up = u * ul;
+    if handed < 0.0 {
+        c.right = -c.right;
+    }
+}

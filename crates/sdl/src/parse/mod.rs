@@ -1,0 +1,758 @@
+//! The evaluating recursive-descent parser and its token stream.
+//!
+//! Tokens come from a stack of frames (the scene file, include files, macro
+//! bodies), each an index range into a file's cached token vector, so loop
+//! and macro bodies are replayed without copying. Directives (`#declare`,
+//! `#if`, `#while`, `#macro`, `#include`, ...) are expanded while the next
+//! token is fetched, so they may appear anywhere, even in the middle of an
+//! expression, as in POV-Ray.
+//!
+//! The lookahead is lazy: `peek()` fetches (and expands) the next token only
+//! when asked, and `bump()` consumes it without fetching another. So after
+//! `#declare S = sphere { 0, 1 }` the parser has not yet looked past `}` when
+//! it stores `S`, and a following `#declare T = S;` sees it.
+
+mod directives;
+mod expr;
+mod items;
+mod object;
+mod texture;
+
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
+
+use scene::{PlainTexture, Scene};
+
+use crate::diag::Diagnostic;
+use crate::lexer::{lex, Interner, Punct, Sym, Tok, Token};
+use crate::source::{FileId, SourceMap, Span};
+use crate::value::{Num, Value};
+use crate::ParseOptions;
+
+pub type PResult<T> = Result<T, Box<Diagnostic>>;
+
+/// Deepest nesting of macro calls and include files.
+pub const MAX_CALL_DEPTH: usize = 200;
+/// Deepest nesting of parentheses, blocks and expressions.
+pub const MAX_NESTING: u32 = 500;
+
+#[derive(Clone, Debug)]
+enum FrameKind {
+    File,
+    Include { at: Span },
+    Macro { name: Sym, at: Span },
+}
+
+struct Frame {
+    toks: Rc<[Token]>,
+    pos: usize,
+    end: usize,
+    kind: FrameKind,
+    /// Length of the conditional stack when the frame was entered.
+    cond_base: usize,
+    /// Whether the frame owns a symbol table (`scopes` entry).
+    scoped: bool,
+}
+
+/// An open `#if`/`#while`/`#for`/`#switch` block.
+#[derive(Clone, Debug)]
+enum Cond {
+    /// Inside the taken branch of an `#if`; an `#else` skips to `#end`.
+    If { span: Span },
+    /// Inside a `#while`, whose directive starts at token `pos`.
+    While { pos: usize, span: Span },
+    For {
+        pos: usize,
+        var: Sym,
+        end: f64,
+        step: f64,
+        span: Span,
+    },
+    /// Inside a `#switch`; `matched` once a case was taken.
+    Switch {
+        value: f64,
+        matched: bool,
+        span: Span,
+    },
+}
+
+impl Cond {
+    pub(crate) fn span(&self) -> Span {
+        match self {
+            Cond::If { span }
+            | Cond::While { span, .. }
+            | Cond::For { span, .. }
+            | Cond::Switch { span, .. } => *span,
+        }
+    }
+}
+
+/// A `#declare` whose value is being read: a directive that cannot belong
+/// to the value ends it (POV-Ray 3.5+ wants a `;` after numeric values).
+#[derive(Clone, Copy)]
+pub(crate) struct DeclGuard {
+    frames: usize,
+    conds: usize,
+    /// Set once a token of the value was consumed: a directive can then
+    /// only follow a complete value.
+    armed: bool,
+}
+
+pub struct Parser<'o> {
+    pub opts: &'o ParseOptions,
+    pub sources: SourceMap,
+    pub interner: Interner,
+    file_cache: HashMap<PathBuf, (FileId, Rc<[Token]>)>,
+    frames: Vec<Frame>,
+    conds: Vec<Cond>,
+    scopes: Vec<HashMap<Sym, Value>>,
+    cur: Option<Token>,
+    /// A token handed back to the stream (a directive that ended a value).
+    pushback: Option<Token>,
+    last_span: Span,
+    pub(crate) decl_guard: Option<DeclGuard>,
+    pub scene: Scene,
+    pub warnings: Vec<Diagnostic>,
+    warned: HashSet<String>,
+    pub debug_output: Vec<String>,
+    pub default_texture: PlainTexture,
+    pub version: f64,
+    nesting: u32,
+    mem_used: u64,
+    /// The scene file's folder (reads and writes are allowed below it).
+    pub scene_dir: PathBuf,
+    /// Random streams made by `seed()`, indexed by the float it returns.
+    pub rand_streams: Vec<u32>,
+    pub functions_warned: bool,
+}
+
+impl<'o> Parser<'o> {
+    pub fn new(opts: &'o ParseOptions, scene_dir: PathBuf) -> Self {
+        Parser {
+            opts,
+            sources: SourceMap::new(),
+            interner: Interner::default(),
+            file_cache: HashMap::new(),
+            frames: Vec::new(),
+            conds: Vec::new(),
+            scopes: vec![HashMap::new()],
+            cur: None,
+            pushback: None,
+            last_span: Span::default(),
+            decl_guard: None,
+            scene: Scene {
+                version: 3.7,
+                ..Default::default()
+            },
+            warnings: Vec::new(),
+            warned: HashSet::new(),
+            debug_output: Vec::new(),
+            default_texture: PlainTexture::default(),
+            version: 3.7,
+            nesting: 0,
+            mem_used: 0,
+            scene_dir,
+            rand_streams: Vec::new(),
+            functions_warned: false,
+        }
+    }
+
+    /// Lexes `text` as the main file and makes it the bottom frame.
+    pub fn start(&mut self, name: &str, path: PathBuf, text: std::sync::Arc<str>) -> PResult<()> {
+        let id = self.sources.add(name.to_string(), path, text.clone());
+        let toks: Rc<[Token]> = lex(id, &text, &mut self.interner).map_err(Box::new)?.into();
+        let end = toks.len();
+        self.frames.push(Frame {
+            toks,
+            pos: 0,
+            end,
+            kind: FrameKind::File,
+            cond_base: 0,
+            scoped: false,
+        });
+        for (name, v) in &self.opts.declares {
+            let s = self.interner.intern(name);
+            self.scopes[0].insert(s, Value::Num(Num::Float(*v)));
+        }
+        Ok(())
+    }
+
+    // ----- diagnostics -------------------------------------------------
+
+    /// An error at `span` with the macro-call and include chain as notes.
+    pub fn err(&self, span: Span, msg: impl Into<String>) -> Box<Diagnostic> {
+        let mut d = Diagnostic::error(span, msg);
+        self.add_backtrace(&mut d);
+        Box::new(d)
+    }
+
+    fn add_backtrace(&self, d: &mut Diagnostic) {
+        let first = d.notes.len();
+        for f in self.frames.iter().rev() {
+            match &f.kind {
+                FrameKind::File => {}
+                FrameKind::Include { at } => d.notes.push(crate::diag::Note {
+                    message: "included from".into(),
+                    span: Some(*at),
+                }),
+                FrameKind::Macro { name, at, .. } => d.notes.push(crate::diag::Note {
+                    message: format!("in macro {}, called at", self.interner.str(*name)),
+                    span: Some(*at),
+                }),
+            }
+        }
+        // Deep recursion repeats one call site; show it once with a count.
+        let notes: Vec<crate::diag::Note> = d.notes.drain(first..).collect();
+        let mut i = 0;
+        while i < notes.len() {
+            let n = notes[i..].iter().take_while(|x| **x == notes[i]).count();
+            let mut note = notes[i].clone();
+            if n > 1 {
+                note.message = note.message.replacen(
+                    ", called at",
+                    &format!(" ({n} nested calls), called at"),
+                    1,
+                );
+            }
+            d.notes.push(note);
+            i += n;
+        }
+    }
+
+    pub fn warn(&mut self, span: Span, msg: impl Into<String>) {
+        let mut d = Diagnostic::warning(span, msg);
+        self.add_backtrace(&mut d);
+        self.warnings.push(d);
+    }
+
+    /// Warns once per `key` for the whole parse (unsupported features).
+    pub fn warn_once(&mut self, key: &str, span: Span, msg: impl Into<String>) {
+        if self.warned.insert(key.to_string()) {
+            self.warn(span, msg);
+        }
+    }
+
+    pub fn unsupported(&mut self, what: &str, span: Span) {
+        self.warn_once(what, span, format!("{what} is not supported yet; ignored"));
+    }
+
+    /// Charges `bytes` to the memory budget.
+    pub fn charge(&mut self, bytes: u64, span: Span) -> PResult<()> {
+        self.mem_used = self.mem_used.saturating_add(bytes);
+        if self.mem_used > self.opts.max_memory {
+            return Err(self.err(
+                span,
+                format!(
+                    "the scene needs more than the memory budget of {} bytes",
+                    self.opts.max_memory
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    pub fn enter(&mut self, span: Span) -> PResult<()> {
+        self.nesting += 1;
+        if self.nesting > MAX_NESTING {
+            return Err(self.err(span, format!("nesting deeper than {MAX_NESTING} levels")));
+        }
+        Ok(())
+    }
+
+    pub fn leave(&mut self) {
+        self.nesting = self.nesting.saturating_sub(1);
+    }
+
+    // ----- raw token stream --------------------------------------------
+
+    /// The next token without directive expansion; pops finished frames.
+    fn raw_next(&mut self) -> PResult<Token> {
+        if let Some(t) = self.pushback.take() {
+            return Ok(t);
+        }
+        loop {
+            let n = self.frames.len();
+            let Some(f) = self.frames.last_mut() else {
+                return Ok(Token {
+                    tok: Tok::Eof,
+                    span: self.last_span,
+                });
+            };
+            if f.pos < f.end {
+                let t = f.toks[f.pos];
+                if t.tok == Tok::Eof && n > 1 {
+                    f.pos = f.end;
+                    continue;
+                }
+                if t.tok != Tok::Eof {
+                    f.pos += 1;
+                }
+                return Ok(t);
+            }
+            if n == 1 {
+                let t = f.toks.last().copied().unwrap_or(Token {
+                    tok: Tok::Eof,
+                    span: self.last_span,
+                });
+                return Ok(Token {
+                    tok: Tok::Eof,
+                    span: t.span,
+                });
+            }
+            self.pop_frame()?;
+        }
+    }
+
+    /// The next raw token without consuming it (looks through frame ends).
+    fn raw_peek(&self) -> Option<Tok> {
+        if let Some(t) = self.pushback {
+            return Some(t.tok);
+        }
+        self.frames
+            .iter()
+            .rev()
+            .find(|f| f.pos < f.end)
+            .map(|f| f.toks[f.pos].tok)
+    }
+
+    /// The keyword that comes next, by raw lookahead, when nothing is loaded.
+    pub(crate) fn raw_peek_keyword(&self) -> Option<&'static str> {
+        if self.cur.is_some() {
+            return self.cur.and_then(|t| match t.tok {
+                Tok::Ident(s) => Interner::keyword(s),
+                _ => None,
+            });
+        }
+        match self.raw_peek()? {
+            Tok::Ident(s) => Interner::keyword(s),
+            _ => None,
+        }
+    }
+
+    /// Whether the next token is `p`, looking only at the raw stream when
+    /// nothing is loaded (so a following directive does not run yet).
+    pub(crate) fn next_is_raw(&self, p: Punct) -> bool {
+        match self.cur {
+            Some(t) => t.tok == Tok::P(p),
+            None => self.raw_peek() == Some(Tok::P(p)),
+        }
+    }
+
+    /// Consumes the token seen by `raw_peek_keyword` or `next_is_raw`.
+    pub(crate) fn bump_raw(&mut self) -> PResult<()> {
+        if self.cur.is_some() {
+            self.bump();
+        } else {
+            self.raw_token()?;
+        }
+        Ok(())
+    }
+
+    fn pop_frame(&mut self) -> PResult<()> {
+        let Some(f) = self.frames.last() else {
+            return Ok(());
+        };
+        if self.conds.len() > f.cond_base {
+            let c = self.conds[self.conds.len() - 1].span();
+            return Err(self.err(c, "this block has no #end"));
+        }
+        let f = self.frames.pop().expect("frame exists");
+        if f.scoped {
+            self.scopes.pop();
+        }
+        Ok(())
+    }
+
+    fn push_frame(
+        &mut self,
+        toks: Rc<[Token]>,
+        start: usize,
+        end: usize,
+        kind: FrameKind,
+        at: Span,
+    ) -> PResult<()> {
+        if self.frames.len() > MAX_CALL_DEPTH {
+            return Err(self.err(
+                at,
+                format!("macro calls and includes nested deeper than {MAX_CALL_DEPTH} levels"),
+            ));
+        }
+        self.frames.push(Frame {
+            toks,
+            pos: start,
+            end,
+            kind,
+            cond_base: self.conds.len(),
+            scoped: true,
+        });
+        self.scopes.push(HashMap::new());
+        Ok(())
+    }
+
+    // ----- expanded token stream ---------------------------------------
+
+    /// Fetches the next token, expanding directives and macro calls.
+    fn fill(&mut self) -> PResult<()> {
+        while self.cur.is_none() {
+            let t = self.raw_next()?;
+            match t.tok {
+                Tok::Directive(d) => {
+                    if let Some(g) = self.decl_guard {
+                        if self.directive_ends_value(d, g) {
+                            self.pushback = Some(t);
+                            self.cur = Some(Token {
+                                tok: Tok::P(Punct::Semi),
+                                span: Span {
+                                    end: t.span.start,
+                                    ..t.span
+                                },
+                            });
+                            self.decl_guard = None;
+                            let name = self.interner.str(d).to_string();
+                            if self.version >= 3.5 {
+                                self.warn(
+                                    Span {
+                                        end: t.span.start,
+                                        start: t.span.start,
+                                        ..t.span
+                                    },
+                                    format!("missing ';' before #{name}"),
+                                );
+                            }
+                            return Ok(());
+                        }
+                    }
+                    self.directive(d, t.span)?;
+                }
+                Tok::Ident(s) if Interner::keyword(s).is_none() => {
+                    if let Some(Value::Macro(m)) = self.lookup(s) {
+                        let m = m.clone();
+                        self.invoke_macro(m, t.span)?;
+                    } else {
+                        self.cur = Some(t);
+                    }
+                }
+                _ => self.cur = Some(t),
+            }
+        }
+        Ok(())
+    }
+
+    fn directive_ends_value(&self, d: Sym, g: DeclGuard) -> bool {
+        if self.frames.len() != g.frames || !g.armed {
+            return false;
+        }
+        match Interner::keyword(d) {
+            Some("else" | "elseif" | "end" | "case" | "range" | "break") => {
+                self.conds.len() <= g.conds
+            }
+            _ => true,
+        }
+    }
+
+    pub fn peek(&mut self) -> PResult<Tok> {
+        self.fill()?;
+        Ok(self.cur.map_or(Tok::Eof, |t| t.tok))
+    }
+
+    pub fn peek_token(&mut self) -> PResult<Token> {
+        self.fill()?;
+        Ok(self.cur.unwrap_or(Token {
+            tok: Tok::Eof,
+            span: self.last_span,
+        }))
+    }
+
+    /// Span of the next token.
+    pub fn span(&mut self) -> PResult<Span> {
+        Ok(self.peek_token()?.span)
+    }
+
+    /// Consumes the current token (which must have been peeked).
+    pub fn bump(&mut self) -> Token {
+        let t = self.cur.take().unwrap_or(Token {
+            tok: Tok::Eof,
+            span: self.last_span,
+        });
+        if let Some(g) = &mut self.decl_guard {
+            g.armed = true;
+        }
+        self.last_span = t.span;
+        t
+    }
+
+    /// Takes the loaded lookahead, if any, without fetching.
+    pub(crate) fn take_cur(&mut self) -> Option<Token> {
+        let t = self.cur.take();
+        if let Some(t) = t {
+            self.last_span = t.span;
+        }
+        t
+    }
+
+    /// The next token without directive or macro expansion.
+    pub(crate) fn raw_token(&mut self) -> PResult<Token> {
+        let t = self.raw_next()?;
+        self.last_span = t.span;
+        Ok(t)
+    }
+
+    pub fn last_span(&self) -> Span {
+        self.last_span
+    }
+
+    pub fn at(&mut self, p: Punct) -> PResult<bool> {
+        Ok(self.peek()? == Tok::P(p))
+    }
+
+    pub fn eat(&mut self, p: Punct) -> PResult<bool> {
+        if self.at(p)? {
+            self.bump();
+            Ok(true)
+        } else {
+            Ok(false)
+        }
+    }
+
+    /// POV-Ray's separating comma, which is optional almost everywhere.
+    pub fn comma(&mut self) -> PResult<()> {
+        self.eat(Punct::Comma).map(|_| ())
+    }
+
+    pub fn expect(&mut self, p: Punct) -> PResult<Span> {
+        let t = self.peek_token()?;
+        if t.tok == Tok::P(p) {
+            self.bump();
+            Ok(t.span)
+        } else {
+            Err(self.err(
+                t.span,
+                format!(
+                    "expected '{}' but found {}",
+                    p.as_str(),
+                    self.describe(t.tok)
+                ),
+            ))
+        }
+    }
+
+    /// The keyword at the cursor, if any.
+    pub fn peek_kw(&mut self) -> PResult<Option<&'static str>> {
+        Ok(match self.peek()? {
+            Tok::Ident(s) => Interner::keyword(s),
+            _ => None,
+        })
+    }
+
+    pub fn eat_kw(&mut self, kw: &str) -> PResult<bool> {
+        if self.peek_kw()? == Some(kw) {
+            self.bump();
+            Ok(true)
+        } else {
+            Ok(false)
+        }
+    }
+
+    pub fn describe(&self, t: Tok) -> String {
+        match t {
+            Tok::Num(n) => format!("number {n}"),
+            Tok::Ident(s) => match Interner::keyword(s) {
+                Some(k) => format!("keyword '{k}'"),
+                None => format!("identifier '{}'", self.interner.str(s)),
+            },
+            Tok::Str(s) => format!("string \"{}\"", self.interner.str(s)),
+            Tok::Directive(s) => format!("'#{}'", self.interner.str(s)),
+            Tok::P(p) => format!("'{}'", p.as_str()),
+            Tok::Eof => "end of file".to_string(),
+        }
+    }
+
+    pub fn unexpected<T>(&mut self, what: &str) -> PResult<T> {
+        let t = self.peek_token()?;
+        Err(self.err(
+            t.span,
+            format!("expected {what} but found {}", self.describe(t.tok)),
+        ))
+    }
+
+    // ----- symbol tables -----------------------------------------------
+
+    /// The most local definition of `s`, following by-reference aliases.
+    pub fn lookup(&self, s: Sym) -> Option<&Value> {
+        let mut depth = self.scopes.len();
+        let mut sym = s;
+        for _ in 0..(MAX_CALL_DEPTH + 2) {
+            let (d, v) = self.scopes[..depth]
+                .iter()
+                .enumerate()
+                .rev()
+                .find_map(|(i, t)| t.get(&sym).map(|v| (i, v)))?;
+            match v {
+                Value::Alias(at, target) => {
+                    depth = (*at + 1).min(d);
+                    sym = *target;
+                }
+                _ => return Some(v),
+            }
+        }
+        None
+    }
+
+    /// Where `#declare` of `s` writes: the most local existing definition
+    /// (through aliases), else the global table.
+    fn declare_target(&self, s: Sym) -> (usize, Sym) {
+        let mut depth = self.scopes.len();
+        let mut sym = s;
+        for _ in 0..(MAX_CALL_DEPTH + 2) {
+            let found = self.scopes[..depth]
+                .iter()
+                .enumerate()
+                .rev()
+                .find_map(|(i, t)| t.get(&sym).map(|v| (i, v)));
+            match found {
+                Some((i, Value::Alias(at, target))) => {
+                    depth = (*at + 1).min(i);
+                    sym = *target;
+                }
+                Some((i, _)) => return (i, sym),
+                None => return (0, sym),
+            }
+        }
+        (0, sym)
+    }
+
+    pub fn set_var(&mut self, local: bool, s: Sym, v: Value) {
+        let (d, sym) = if local {
+            (self.scopes.len() - 1, s)
+        } else {
+            self.declare_target(s)
+        };
+        self.scopes[d].insert(sym, v);
+    }
+
+    fn undef(&mut self, s: Sym) {
+        for t in self.scopes.iter_mut().rev() {
+            if t.remove(&s).is_some() {
+                return;
+            }
+        }
+    }
+
+    pub fn is_defined(&self, s: Sym) -> bool {
+        self.lookup(s).is_some()
+    }
+
+    // ----- files ---------------------------------------------------------
+
+    /// Lexes (once per path) and returns a file's tokens.
+    pub fn load_file(
+        &mut self,
+        path: &Path,
+        name: &str,
+        span: Span,
+    ) -> PResult<(FileId, Rc<[Token]>)> {
+        if let Some(c) = self.file_cache.get(path) {
+            return Ok(c.clone());
+        }
+        let text = std::fs::read(path)
+            .map_err(|e| self.err(span, format!("cannot read {}: {e}", path.display())))?;
+        let text: std::sync::Arc<str> = String::from_utf8_lossy(&text).into();
+        self.charge(text.len() as u64, span)?;
+        let id = self
+            .sources
+            .add(name.to_string(), path.to_path_buf(), text.clone());
+        let toks: Rc<[Token]> = lex(id, &text, &mut self.interner)
+            .map_err(|d| {
+                let mut d = *d_box(d);
+                self.add_backtrace(&mut d);
+                d.notes.insert(
+                    0,
+                    crate::diag::Note {
+                        message: "included from".into(),
+                        span: Some(span),
+                    },
+                );
+                Box::new(d)
+            })?
+            .into();
+        self.file_cache
+            .insert(path.to_path_buf(), (id, toks.clone()));
+        Ok((id, toks))
+    }
+
+    /// Folder of the file the current token comes from.
+    pub fn current_dir(&self) -> Option<PathBuf> {
+        let f = self.frames.last()?;
+        let file = f.toks.first()?.span.file;
+        self.sources
+            .file(file)?
+            .path
+            .parent()
+            .map(|p| p.to_path_buf())
+    }
+
+    /// Finds a file named by the scene and checks the read policy.
+    pub fn find_readable(&mut self, name: &str, span: Span, exts: &[&str]) -> PResult<PathBuf> {
+        let mut dirs = vec![self.scene_dir.clone()];
+        dirs.extend(self.opts.all_library_paths());
+        let here = self.current_dir();
+        let Some(p) = crate::source::resolve(name, here.as_deref(), &dirs, exts) else {
+            return Err(self.err(span, format!("cannot find file '{name}'")));
+        };
+        self.check_access(&p, false, span)?;
+        Ok(p)
+    }
+
+    /// The file-access policy (issue 9): reads below the scene folder, the
+    /// library paths and `allow_read`; writes below the scene folder and
+    /// `allow_write`. Paths are canonicalized first (for a file that does
+    /// not exist yet, its parent).
+    pub fn check_access(&self, path: &Path, write: bool, span: Span) -> PResult<PathBuf> {
+        let canon = canonical(path);
+        let mut roots: Vec<PathBuf> = vec![self.scene_dir.clone()];
+        if write {
+            roots.extend(self.opts.allow_write.iter().cloned());
+        } else {
+            roots.extend(self.opts.all_library_paths());
+            roots.extend(self.opts.allow_read.iter().cloned());
+        }
+        let ok = roots.iter().any(|r| canon.starts_with(canonical(r)));
+        if ok {
+            Ok(canon)
+        } else {
+            let verb = if write { "writing" } else { "reading" };
+            Err(self.err(
+                span,
+                format!(
+                    "{verb} {} is outside the permitted folders",
+                    canon.display()
+                ),
+            ))
+        }
+    }
+
+    pub fn intern(&mut self, s: &str) -> Sym {
+        self.interner.intern(s)
+    }
+}
+
+fn d_box(d: Diagnostic) -> Box<Diagnostic> {
+    Box::new(d)
+}
+
+/// Resolves `..` and symbolic links; for a missing file, of its parent.
+pub fn canonical(p: &Path) -> PathBuf {
+    if let Ok(c) = std::fs::canonicalize(p) {
+        return c;
+    }
+    let abs = if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        std::env::current_dir().unwrap_or_default().join(p)
+    };
+    match (abs.parent(), abs.file_name()) {
+        (Some(parent), Some(name)) => canonical(parent).join(name),
+        _ => abs,
+    }
+}

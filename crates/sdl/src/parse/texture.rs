@@ -1,0 +1,1682 @@
+//! Textures, pigments, normals, finishes, interiors, patterns and maps.
+//!
+//! ```pov
+//! texture { [Ident] pigment { } normal { } finish { } TRANSFORMS }
+//! texture { PATTERN texture_map { [0 T1] [1 T2] } }   texture { checker texture { } texture { } }
+//! pigment { [Ident] COLOR | PATTERN [color_map { [0 rgb 0] [1 rgb 1] } | pigment_map { }] MODIFIERS }
+//! pigment { checker color Red color White }   pigment { image_map { png "a.png" } }
+//! normal  { PATTERN [BUMP_SIZE] [slope_map { }] | bump_map { } MODIFIERS }
+//! finish  { [Ident] ambient C diffuse [albedo] F [, F] phong F reflection { MIN, MAX fresnel } ... }
+//! interior { ior F caustics F dispersion F fade_distance F fade_power F fade_color C }
+//!
+//! MODIFIERS: turbulence V octaves N omega F lambda F frequency F phase F
+//!   ramp_wave | triangle_wave | sine_wave | scallop_wave | cubic_wave | poly_wave F
+//!   warp { ... } TRANSFORMS quick_color C noise_generator N
+//! ```
+//!
+//! A pattern given without a map has an empty map: the renderer then uses
+//! the pattern's built-in default colours.
+
+use std::rc::Rc;
+
+use scene::{
+    Color, ColorMap, DVec3, Finish, ImageMap, Interior, Normal, NormalKind, Pattern, PatternSpec,
+    PatternedTexture, Pigment, PigmentKind, Reflection, Texture, Transform, Warp, WaveType,
+};
+
+use super::{PResult, Parser};
+use crate::lexer::{Interner, Punct, Tok};
+use crate::source::Span;
+use crate::value::{Num, Value};
+
+const IMAGE_TYPES: &[&str] = &[
+    "gif", "tga", "iff", "ppm", "pgm", "png", "jpeg", "tiff", "sys", "exr", "hdr",
+];
+
+/// What a pattern's values select from.
+enum MapSel {
+    None,
+    Colors(ColorMap),
+    Pigments(Vec<(f64, Pigment)>),
+    Normals(Vec<(f64, Normal)>),
+    Textures(Vec<(f64, Texture)>),
+}
+
+impl<'o> Parser<'o> {
+    // ----- texture -------------------------------------------------------
+
+    /// `{ ... }` of a texture (the keyword was consumed).
+    pub fn parse_texture_body(&mut self) -> PResult<Texture> {
+        let open = self.expect(Punct::LBrace)?;
+        self.enter(open)?;
+        let r = self.texture_contents(Punct::RBrace);
+        self.leave();
+        r
+    }
+
+    /// Texture items up to and including `close`.
+    fn texture_contents(&mut self, close: Punct) -> PResult<Texture> {
+        let mut tex: Option<Texture> = None;
+        let span = self.span()?;
+        match self.take_ident_value()? {
+            Some(Value::Texture(x)) => tex = Some((*x).clone()),
+            Some(other) => {
+                return Err(self.err(
+                    span,
+                    format!("expected a texture but found a {}", other.type_name()),
+                ))
+            }
+            None => {}
+        }
+        // A patterned texture: `PATTERN texture_map { }` or block textures.
+        if tex.is_none() {
+            if let Some(k) = self.peek_kw()? {
+                if k == "tiles" {
+                    // Obsolete `tiles { texture { } tile2 texture { } }`: a checker of textures.
+                    self.bump();
+                    self.expect(Punct::LBrace)?;
+                    let mut map = Vec::new();
+                    while !self.eat(Punct::RBrace)? {
+                        if self.eat_kw("tile2")? {
+                            continue;
+                        }
+                        if !self.eat_kw("texture")? {
+                            return self.unexpected("texture or tile2");
+                        }
+                        let t = self.parse_texture_body()?;
+                        map.push((map.len() as f64, t));
+                    }
+                    tex = Some(Texture::Patterned(Box::new(PatternedTexture {
+                        pattern: PatternSpec::new(Pattern::Checker),
+                        map,
+                    })));
+                } else if k == "material_map" {
+                    let span = self.bump().span;
+                    self.unsupported("material_map", span);
+                    self.skip_block(span, k)?;
+                    tex = Some(Texture::Plain(Box::new(self.default_texture.clone())));
+                } else if let Some(spec) = self.parse_pattern(k)? {
+                    let map = self.block_items(&spec.pattern, BlockKind::Texture)?;
+                    let map = match map {
+                        MapSel::Textures(t) => t,
+                        _ => Vec::new(),
+                    };
+                    tex = Some(Texture::Patterned(Box::new(PatternedTexture {
+                        pattern: spec,
+                        map,
+                    })));
+                }
+            }
+        }
+        let mut tex = tex.unwrap_or_else(|| Texture::Plain(Box::new(self.default_texture.clone())));
+        loop {
+            if self.eat(close)? {
+                return Ok(tex);
+            }
+            if let Some(m) = self.parse_transform_item()? {
+                tex.transform(&m);
+                continue;
+            }
+            let span = self.span()?;
+            match (&mut tex, self.peek_kw()?) {
+                (Texture::Plain(p), Some("pigment")) => {
+                    self.bump();
+                    p.pigment = self.parse_pigment_body_from(Some(p.pigment.clone()))?;
+                }
+                (Texture::Plain(p), Some("normal")) => {
+                    self.bump();
+                    p.normal = Some(self.parse_normal_body_from(p.normal.clone())?);
+                }
+                (Texture::Plain(p), Some("finish")) => {
+                    self.bump();
+                    p.finish = self.parse_finish_body(Some(p.finish.clone()))?;
+                }
+                (Texture::Layered(l), Some(k @ ("pigment" | "normal" | "finish"))) => {
+                    self.bump();
+                    if let Some(p) = l.last_mut() {
+                        match k {
+                            "pigment" => {
+                                p.pigment = self.parse_pigment_body_from(Some(p.pigment.clone()))?
+                            }
+                            "normal" => {
+                                p.normal = Some(self.parse_normal_body_from(p.normal.clone())?)
+                            }
+                            _ => p.finish = self.parse_finish_body(Some(p.finish.clone()))?,
+                        }
+                    }
+                }
+                (Texture::Patterned(pt), Some("texture_map")) => {
+                    self.bump();
+                    pt.map = self.texture_map_body()?;
+                }
+                (Texture::Patterned(pt), _) => {
+                    if !self.pattern_modifier(&mut pt.pattern)? {
+                        return self.unexpected("a texture modifier");
+                    }
+                }
+                (_, Some("uv_mapping")) => {
+                    self.bump();
+                }
+                (Texture::Plain(p), Some(k)) if is_pattern_modifier(k) => {
+                    // Pattern modifiers on a plain texture (old syntax) apply to its pigment.
+                    match &mut p.pigment.kind {
+                        PigmentKind::ColorMapped { pattern, .. }
+                        | PigmentKind::PigmentMapped { pattern, .. } => {
+                            self.pattern_modifier(pattern)?;
+                        }
+                        _ => {
+                            self.warn(
+                                span,
+                                format!("'{k}' has no pattern to modify here; ignored"),
+                            );
+                            let mut spec = PatternSpec::new(Pattern::Planar);
+                            self.pattern_modifier(&mut spec)?;
+                        }
+                    }
+                }
+                _ => return self.unexpected("a texture item"),
+            }
+        }
+    }
+
+    fn texture_map_body(&mut self) -> PResult<Vec<(f64, Texture)>> {
+        self.expect(Punct::LBrace)?;
+        let t = self.peek_token()?;
+        if let Tok::Ident(s) = t.tok {
+            if let Some(Value::TextureMap(m)) = self.lookup(s) {
+                let m = (**m).clone();
+                self.bump();
+                self.expect(Punct::RBrace)?;
+                return Ok(m);
+            }
+        }
+        let mut out = Vec::new();
+        while self.eat(Punct::LBrack)? {
+            let v = self.map_entry_value()?;
+            self.eat(Punct::Comma)?;
+            let tx = self.texture_contents(Punct::RBrack)?;
+            out.push((v, tx));
+        }
+        self.expect(Punct::RBrace)?;
+        Ok(out)
+    }
+
+    // ----- pigment -------------------------------------------------------
+
+    pub fn parse_pigment_body(&mut self) -> PResult<Pigment> {
+        self.parse_pigment_body_from(None)
+    }
+
+    /// `{ ... }` of a pigment, modifying `base` if given.
+    pub fn parse_pigment_body_from(&mut self, base: Option<Pigment>) -> PResult<Pigment> {
+        let open = self.expect(Punct::LBrace)?;
+        self.enter(open)?;
+        let r = self.pigment_contents(base, Punct::RBrace);
+        self.leave();
+        r
+    }
+
+    /// Whether a colour expression starts here.
+    fn is_color_start(&mut self) -> PResult<bool> {
+        Ok(match self.peek()? {
+            Tok::P(Punct::Lt | Punct::LParen | Punct::Minus) | Tok::Num(_) => true,
+            Tok::Ident(s) => match Interner::keyword(s) {
+                Some(k) => matches!(
+                    k,
+                    "color"
+                        | "colour"
+                        | "rgb"
+                        | "rgbf"
+                        | "rgbt"
+                        | "rgbft"
+                        | "srgb"
+                        | "srgbf"
+                        | "srgbt"
+                        | "srgbft"
+                        | "red"
+                        | "green"
+                        | "blue"
+                        | "filter"
+                        | "transmit"
+                ),
+                None => matches!(self.lookup(s), Some(Value::Num(_))),
+            },
+            _ => false,
+        })
+    }
+
+    fn pigment_contents(&mut self, base: Option<Pigment>, close: Punct) -> PResult<Pigment> {
+        let mut pig: Option<Pigment> = None;
+        let span = self.span()?;
+        if self.eat_kw("uv_mapping")? {
+            self.warn_once(
+                "uv_mapping",
+                span,
+                "uv_mapping is not supported yet; ignored",
+            );
+        }
+        match self.take_ident_value()? {
+            Some(Value::Pigment(p)) => pig = Some((*p).clone()),
+            Some(Value::Num(n)) => pig = Some(Pigment::solid(self.color_continuing(n)?)),
+            Some(other) => {
+                return Err(self.err(
+                    span,
+                    format!("expected a pigment but found a {}", other.type_name()),
+                ))
+            }
+            None => {}
+        }
+        if pig.is_none() && self.is_color_start()? {
+            pig = Some(Pigment::solid(self.parse_color()?));
+        }
+        if pig.is_none() {
+            if let Some(k) = self.peek_kw()? {
+                if k == "image_map" {
+                    let span = self.bump().span;
+                    let im = self.parse_image_map(span)?;
+                    pig = Some(Pigment {
+                        kind: PigmentKind::Image(Box::new(im)),
+                        ..Default::default()
+                    });
+                } else if let Some(spec) = self.parse_pattern(k)? {
+                    let kind = match self.block_items(&spec.pattern, BlockKind::Pigment)? {
+                        MapSel::Pigments(map) => PigmentKind::PigmentMapped { pattern: spec, map },
+                        MapSel::Colors(map) => PigmentKind::ColorMapped { pattern: spec, map },
+                        _ => PigmentKind::ColorMapped {
+                            pattern: spec,
+                            map: Vec::new(),
+                        },
+                    };
+                    pig = Some(Pigment {
+                        kind,
+                        ..Default::default()
+                    });
+                }
+            }
+        }
+        let mut pig = pig.or(base).unwrap_or_default();
+        loop {
+            if self.eat(close)? {
+                return Ok(pig);
+            }
+            if let Some(m) = self.parse_transform_item()? {
+                pig.transform(&m);
+                continue;
+            }
+            let span = self.span()?;
+            match self.peek_kw()? {
+                Some("color_map" | "colour_map") => {
+                    self.bump();
+                    let map = self.color_map_body()?;
+                    pig.kind =
+                        match std::mem::replace(&mut pig.kind, PigmentKind::Solid(Color::BLACK)) {
+                            PigmentKind::ColorMapped { pattern, .. }
+                            | PigmentKind::PigmentMapped { pattern, .. } => {
+                                PigmentKind::ColorMapped { pattern, map }
+                            }
+                            other => {
+                                self.warn(span, "a color_map needs a pattern; ignored");
+                                other
+                            }
+                        };
+                }
+                Some("pigment_map") => {
+                    self.bump();
+                    let map = self.pigment_map_body()?;
+                    pig.kind =
+                        match std::mem::replace(&mut pig.kind, PigmentKind::Solid(Color::BLACK)) {
+                            PigmentKind::ColorMapped { pattern, .. }
+                            | PigmentKind::PigmentMapped { pattern, .. } => {
+                                PigmentKind::PigmentMapped { pattern, map }
+                            }
+                            other => {
+                                self.warn(span, "a pigment_map needs a pattern; ignored");
+                                other
+                            }
+                        };
+                }
+                Some("quick_color" | "quick_colour") => {
+                    self.bump();
+                    pig.quick_color = Some(self.parse_color()?);
+                }
+                Some("uv_mapping") => {
+                    self.bump();
+                    self.warn_once(
+                        "uv_mapping",
+                        span,
+                        "uv_mapping is not supported yet; ignored",
+                    );
+                }
+                _ => {
+                    let applied = match &mut pig.kind {
+                        PigmentKind::ColorMapped { pattern, .. }
+                        | PigmentKind::PigmentMapped { pattern, .. } => {
+                            self.pattern_modifier(pattern)?
+                        }
+                        _ => {
+                            let mut dummy = PatternSpec::new(Pattern::Planar);
+                            self.pattern_modifier(&mut dummy)?
+                        }
+                    };
+                    if !applied {
+                        // A colour after an image map or solid colour (`pigment { P color Red }`).
+                        if self.is_color_start()? {
+                            pig.kind = PigmentKind::Solid(self.parse_color()?);
+                            continue;
+                        }
+                        return self.unexpected("a pigment modifier or '}'");
+                    }
+                }
+            }
+        }
+    }
+
+    /// `color_map { [F C] ... }` or `{ Ident }` (the keyword was consumed).
+    pub fn color_map_body(&mut self) -> PResult<ColorMap> {
+        let open = self.expect(Punct::LBrace)?;
+        let t = self.peek_token()?;
+        if let Tok::Ident(s) = t.tok {
+            if let Some(Value::ColorMap(m)) = self.lookup(s) {
+                let m = (**m).clone();
+                self.bump();
+                self.expect(Punct::RBrace)?;
+                return Ok(m);
+            }
+        }
+        let mut out = Vec::new();
+        while self.eat(Punct::LBrack)? {
+            let v = self.parse_float()?;
+            self.eat(Punct::Comma)?;
+            // Old style: `[F1, F2 color C1 color C2]`.
+            if !self.is_color_start_strict()? {
+                let v2 = self.parse_float()?;
+                let c1 = self.parse_color()?;
+                self.eat(Punct::Comma)?;
+                let c2 = self.parse_color()?;
+                out.push((v, c1));
+                out.push((v2, c2));
+            } else {
+                let c = self.parse_color()?;
+                out.push((v, c));
+            }
+            self.expect(Punct::RBrack)?;
+            if out.len() > 256 {
+                return Err(self.err(open, "a color_map has at most 256 entries"));
+            }
+        }
+        self.expect(Punct::RBrace)?;
+        Ok(out)
+    }
+
+    /// A colour start that is not a plain number (to tell old-style ranges).
+    fn is_color_start_strict(&mut self) -> PResult<bool> {
+        Ok(match self.peek()? {
+            Tok::Num(_) | Tok::P(Punct::Minus | Punct::LParen) => false,
+            Tok::Ident(s) if Interner::keyword(s).is_none() => {
+                matches!(self.lookup(s), Some(Value::Num(Num::Vec(..))))
+            }
+            _ => self.is_color_start()?,
+        })
+    }
+
+    fn pigment_map_body(&mut self) -> PResult<Vec<(f64, Pigment)>> {
+        self.expect(Punct::LBrace)?;
+        let t = self.peek_token()?;
+        if let Tok::Ident(s) = t.tok {
+            if let Some(Value::PigmentMap(m)) = self.lookup(s) {
+                let m = (**m).clone();
+                self.bump();
+                self.expect(Punct::RBrace)?;
+                return Ok(m);
+            }
+        }
+        let mut out = Vec::new();
+        while self.eat(Punct::LBrack)? {
+            let v = self.map_entry_value()?;
+            self.eat(Punct::Comma)?;
+            let p = self.pigment_contents(None, Punct::RBrack)?;
+            out.push((v, p));
+        }
+        self.expect(Punct::RBrace)?;
+        Ok(out)
+    }
+
+    fn normal_map_body(&mut self) -> PResult<Vec<(f64, Normal)>> {
+        self.expect(Punct::LBrace)?;
+        let t = self.peek_token()?;
+        if let Tok::Ident(s) = t.tok {
+            if let Some(Value::NormalMap(m)) = self.lookup(s) {
+                let m = (**m).clone();
+                self.bump();
+                self.expect(Punct::RBrace)?;
+                return Ok(m);
+            }
+        }
+        let mut out = Vec::new();
+        while self.eat(Punct::LBrack)? {
+            let v = self.map_entry_value()?;
+            self.eat(Punct::Comma)?;
+            let n = self.normal_contents(None, Punct::RBrack)?;
+            out.push((v, n));
+        }
+        self.expect(Punct::RBrace)?;
+        Ok(out)
+    }
+
+    /// The value of a map entry; `average` maps may omit it (weight 1).
+    fn map_entry_value(&mut self) -> PResult<f64> {
+        if self.starts_float()? {
+            self.parse_float()
+        } else {
+            Ok(1.0)
+        }
+    }
+
+    fn slope_map_body(&mut self) -> PResult<Vec<(f64, (f64, f64))>> {
+        self.expect(Punct::LBrace)?;
+        let t = self.peek_token()?;
+        if let Tok::Ident(s) = t.tok {
+            if let Some(Value::SlopeMap(m)) = self.lookup(s) {
+                let m = (**m).clone();
+                self.bump();
+                self.expect(Punct::RBrace)?;
+                return Ok(m);
+            }
+        }
+        let mut out = Vec::new();
+        while self.eat(Punct::LBrack)? {
+            let v = self.parse_float()?;
+            self.eat(Punct::Comma)?;
+            let p = self.parse_vec2()?;
+            self.expect(Punct::RBrack)?;
+            out.push((v, (p.x, p.y)));
+        }
+        self.expect(Punct::RBrace)?;
+        Ok(out)
+    }
+
+    /// Values for a standalone `#declare M = color_map { ... }` etc.
+    pub fn parse_map_value(&mut self, k: &str) -> PResult<Value> {
+        self.bump();
+        Ok(match k {
+            "color_map" | "colour_map" => Value::ColorMap(Rc::new(self.color_map_body()?)),
+            "pigment_map" => Value::PigmentMap(Rc::new(self.pigment_map_body()?)),
+            "normal_map" => Value::NormalMap(Rc::new(self.normal_map_body()?)),
+            "texture_map" => Value::TextureMap(Rc::new(self.texture_map_body()?)),
+            _ => Value::SlopeMap(Rc::new(self.slope_map_body()?)),
+        })
+    }
+
+    /// Items a block pattern takes directly: `checker C1, C2`,
+    /// `checker pigment { } pigment { }`, `hexagon texture { } ...`.
+    fn block_items(&mut self, p: &Pattern, kind: BlockKind) -> PResult<MapSel> {
+        let max = match p {
+            Pattern::Checker | Pattern::Brick { .. } => 2,
+            Pattern::Hexagon => 3,
+            Pattern::Square => 4,
+            Pattern::Triangular => 6,
+            _ => return Ok(MapSel::None),
+        };
+        let mut colors = Vec::new();
+        let mut pigs = Vec::new();
+        let mut norms = Vec::new();
+        let mut texs = Vec::new();
+        let mut i = 0;
+        while i < max {
+            if i > 0 {
+                self.eat(Punct::Comma)?;
+            }
+            let kw = self.peek_kw()?;
+            match (kind, kw) {
+                (BlockKind::Pigment, Some("pigment")) => {
+                    self.bump();
+                    pigs.push((i as f64, self.parse_pigment_body()?));
+                }
+                (BlockKind::Normal, Some("normal")) => {
+                    self.bump();
+                    norms.push((i as f64, self.parse_normal_body_from(None)?));
+                }
+                (BlockKind::Texture, Some("texture")) => {
+                    self.bump();
+                    texs.push((i as f64, self.parse_texture_body()?));
+                }
+                (BlockKind::Pigment, _) if self.is_color_start_strict()? => {
+                    colors.push((i as f64, self.parse_color()?));
+                }
+                _ => break,
+            }
+            i += 1;
+        }
+        Ok(if !pigs.is_empty() {
+            // Mixed colours and pigments: colours become solid pigments.
+            let mut all: Vec<(f64, Pigment)> = colors
+                .into_iter()
+                .map(|(v, c)| (v, Pigment::solid(c)))
+                .collect();
+            all.extend(pigs);
+            all.sort_by(|a, b| a.0.total_cmp(&b.0));
+            MapSel::Pigments(all)
+        } else if !colors.is_empty() {
+            MapSel::Colors(colors)
+        } else if !norms.is_empty() {
+            MapSel::Normals(norms)
+        } else if !texs.is_empty() {
+            MapSel::Textures(texs)
+        } else {
+            MapSel::None
+        })
+    }
+
+    // ----- patterns ------------------------------------------------------
+
+    /// A pattern keyword and its own parameters, if `k` names a pattern.
+    pub fn parse_pattern(&mut self, k: &'static str) -> PResult<Option<PatternSpec>> {
+        let pattern = match k {
+            "agate" => Pattern::Agate { turb: 1.0 },
+            "average" => Pattern::Average,
+            "boxed" => Pattern::Boxed,
+            "bozo" => Pattern::Bozo,
+            "brick" => Pattern::Brick {
+                size: DVec3::new(8.0, 3.0, 4.5),
+                mortar: 0.5,
+            },
+            "bumps" => Pattern::Bumps,
+            "cells" => Pattern::Cells,
+            "checker" => Pattern::Checker,
+            "crackle" => Pattern::Crackle {
+                form: DVec3::new(-1.0, 1.0, 0.0),
+                metric: 2.0,
+                offset: 0.0,
+                solid: false,
+            },
+            "cylindrical" => Pattern::Cylindrical,
+            "dents" => Pattern::Dents,
+            "facets" => Pattern::Facets {
+                coords: 0.0,
+                size: 0.1,
+            },
+            "gradient" => Pattern::Gradient(DVec3::ZERO),
+            "granite" => Pattern::Granite,
+            "hexagon" => Pattern::Hexagon,
+            "leopard" => Pattern::Leopard,
+            "marble" => Pattern::Marble,
+            "onion" => Pattern::Onion,
+            "pavement" => Pattern::Pavement {
+                sides: 3,
+                tiles: 1,
+                number: 1,
+                exterior: 0,
+                interior: 0,
+                form: 0,
+            },
+            "planar" => Pattern::Planar,
+            "quilted" => Pattern::Quilted { c0: 0.0, c1: 1.0 },
+            "radial" => Pattern::Radial,
+            "ripples" => Pattern::Ripples,
+            "slope" => Pattern::Slope {
+                direction: DVec3::Y,
+                low: 0.0,
+                high: 1.0,
+            },
+            "spherical" => Pattern::Spherical,
+            "spiral1" => Pattern::Spiral1(1.0),
+            "spiral2" => Pattern::Spiral2(1.0),
+            "spotted" => Pattern::Spotted,
+            "square" => Pattern::Square,
+            "tiling" => Pattern::Tiling(1),
+            "triangular" => Pattern::Triangular,
+            "waves" => Pattern::Waves,
+            "wood" => Pattern::Wood,
+            "wrinkles" => Pattern::Wrinkles,
+            "julia" => Pattern::Julia {
+                c: (0.0, 0.0),
+                iterations: 0,
+                exponent: 2.0,
+                interior: (1, 1.0),
+                exterior: (1, 1.0),
+            },
+            "mandel" => Pattern::Mandel {
+                iterations: 0,
+                exponent: 2.0,
+                interior: (1, 1.0),
+                exterior: (1, 1.0),
+            },
+            "magnet" => Pattern::Magnet {
+                kind: 1,
+                iterations: 0,
+                interior: (1, 1.0),
+                exterior: (1, 1.0),
+            },
+            "function" | "object" | "image_pattern" | "density_file" | "pigment_pattern"
+            | "cubic" | "aoi" => Pattern::Unsupported(""),
+            _ => return Ok(None),
+        };
+        let span = self.bump().span;
+        let pattern = match pattern {
+            Pattern::Gradient(_) => Pattern::Gradient(self.parse_vector()?),
+            Pattern::Spiral1(_) => Pattern::Spiral1(self.parse_float()?),
+            Pattern::Spiral2(_) => Pattern::Spiral2(self.parse_float()?),
+            Pattern::Tiling(_) => Pattern::Tiling(self.parse_float()? as u32),
+            Pattern::Slope { .. } => self.slope_params()?,
+            Pattern::Julia {
+                exponent,
+                interior,
+                exterior,
+                ..
+            } => {
+                let c = self.parse_vec2()?;
+                self.eat(Punct::Comma)?;
+                let it = self.parse_float()? as u32;
+                Pattern::Julia {
+                    c: (c.x, c.y),
+                    iterations: it,
+                    exponent,
+                    interior,
+                    exterior,
+                }
+            }
+            Pattern::Mandel {
+                exponent,
+                interior,
+                exterior,
+                ..
+            } => {
+                let it = self.parse_float()? as u32;
+                Pattern::Mandel {
+                    iterations: it,
+                    exponent,
+                    interior,
+                    exterior,
+                }
+            }
+            Pattern::Magnet {
+                interior, exterior, ..
+            } => {
+                let kind = self.parse_float()? as u32;
+                let it = if self.eat_kw("julia")? {
+                    self.parse_vec2()?;
+                    self.eat(Punct::Comma)?;
+                    self.parse_float()? as u32
+                } else {
+                    self.eat_kw("mandel")?;
+                    self.parse_float()? as u32
+                };
+                Pattern::Magnet {
+                    kind,
+                    iterations: it,
+                    interior,
+                    exterior,
+                }
+            }
+            Pattern::Unsupported(_) => self.special_pattern(k, span)?,
+            p => p,
+        };
+        Ok(Some(PatternSpec::new(pattern)))
+    }
+
+    fn slope_params(&mut self) -> PResult<Pattern> {
+        let braced = self.eat(Punct::LBrace)?;
+        let direction = self.parse_vector()?;
+        let (mut low, mut high) = (0.0, 1.0);
+        if self.eat(Punct::Comma)? {
+            low = self.parse_float()?;
+            self.expect(Punct::Comma)?;
+            high = self.parse_float()?;
+        }
+        if braced {
+            if self.eat_kw("altitude")? {
+                self.parse_vector()?;
+                if self.eat(Punct::Comma)? {
+                    self.parse_float()?;
+                    self.expect(Punct::Comma)?;
+                    self.parse_float()?;
+                }
+            }
+            self.expect(Punct::RBrace)?;
+        }
+        Ok(Pattern::Slope {
+            direction,
+            low,
+            high,
+        })
+    }
+
+    /// Patterns with a block of their own: function, object, image_pattern,
+    /// density_file, pigment_pattern.
+    fn special_pattern(&mut self, k: &'static str, span: Span) -> PResult<Pattern> {
+        Ok(match k {
+            "function" => {
+                let f = self.parse_function_body(span)?;
+                self.scene.functions.push((*f).clone());
+                Pattern::Function((self.scene.functions.len() - 1) as u32)
+            }
+            "object" => {
+                self.expect(Punct::LBrace)?;
+                let mut o = self.parse_object_statement()?;
+                self.object_modifiers(&mut o, "object")?;
+                match o.object {
+                    Some(obj) => Pattern::Object(Box::new(obj)),
+                    None => Pattern::Unsupported("object"),
+                }
+            }
+            "image_pattern" => {
+                let im = self.parse_image_map(span)?;
+                Pattern::ImagePattern(Box::new(im))
+            }
+            "density_file" => {
+                self.eat_kw("df3")?;
+                let path = self.parse_string()?;
+                let mut interpolate = 0;
+                if self.eat_kw("interpolate")? {
+                    interpolate = self.parse_float()? as u32;
+                }
+                Pattern::DensityFile {
+                    path: path.to_string(),
+                    interpolate,
+                }
+            }
+            "pigment_pattern" => {
+                self.unsupported("pigment_pattern", span);
+                self.skip_block(span, k)?;
+                Pattern::Unsupported("pigment_pattern")
+            }
+            "cubic" => {
+                self.unsupported("the cubic pattern", span);
+                Pattern::Unsupported("cubic")
+            }
+            _ => {
+                self.unsupported("the aoi pattern", span);
+                Pattern::Unsupported("aoi")
+            }
+        })
+    }
+
+    /// One pattern modifier; `false` if the next token is not one.
+    fn pattern_modifier(&mut self, p: &mut PatternSpec) -> PResult<bool> {
+        if let Some(m) = self.parse_transform_item()? {
+            p.transform = p.transform.then(&m);
+            return Ok(true);
+        }
+        let span = self.span()?;
+        let Some(k) = self.peek_kw()? else {
+            return Ok(false);
+        };
+        match k {
+            "turbulence" => {
+                self.bump();
+                p.turbulence = Some(self.parse_vector()?);
+            }
+            "octaves" => {
+                self.bump();
+                p.octaves = self.parse_float()?.clamp(1.0, 10.0) as u32;
+            }
+            "omega" => {
+                self.bump();
+                p.omega = self.parse_float()?;
+            }
+            "lambda" => {
+                self.bump();
+                p.lambda = self.parse_float()?;
+            }
+            "frequency" => {
+                self.bump();
+                p.frequency = self.parse_float()?;
+            }
+            "phase" => {
+                self.bump();
+                p.phase = self.parse_float()?;
+            }
+            "ramp_wave" | "triangle_wave" | "sine_wave" | "scallop_wave" | "cubic_wave" => {
+                self.bump();
+                p.wave = match k {
+                    "ramp_wave" => WaveType::Ramp,
+                    "triangle_wave" => WaveType::Triangle,
+                    "sine_wave" => WaveType::Sine,
+                    "scallop_wave" => WaveType::Scallop,
+                    _ => WaveType::Cubic,
+                };
+            }
+            "poly_wave" => {
+                self.bump();
+                let e = if self.starts_float()? {
+                    self.parse_float()?
+                } else {
+                    1.0
+                };
+                p.wave = WaveType::Poly(e);
+            }
+            "warp" => {
+                self.bump();
+                let w = self.parse_warp(span)?;
+                p.warps.push(Warp::Transform(p.transform.world_from_local));
+                p.warps.push(w);
+                p.transform = Transform::IDENTITY;
+            }
+            "noise_generator" => {
+                self.bump();
+                self.parse_float()?;
+            }
+            "agate_turb" => {
+                self.bump();
+                let v = self.parse_float()?;
+                if let Pattern::Agate { turb } = &mut p.pattern {
+                    *turb = v;
+                }
+            }
+            "brick_size" | "mortar" => {
+                self.bump();
+                if k == "brick_size" {
+                    let v = self.parse_vector()?;
+                    if let Pattern::Brick { size, .. } = &mut p.pattern {
+                        *size = v;
+                    }
+                } else {
+                    let v = self.parse_float()?;
+                    if let Pattern::Brick { mortar, .. } = &mut p.pattern {
+                        *mortar = v;
+                    }
+                }
+            }
+            "form" | "metric" | "offset" | "solid" => {
+                self.bump();
+                match (&mut p.pattern, k) {
+                    (Pattern::Crackle { form, .. }, "form") => *form = self.parse_vector()?,
+                    (Pattern::Crackle { metric, .. }, "metric") => *metric = self.parse_float()?,
+                    (Pattern::Crackle { offset, .. }, "offset") => *offset = self.parse_float()?,
+                    (Pattern::Crackle { solid, .. }, "solid") => *solid = true,
+                    (Pattern::Pavement { form, .. }, "form") => *form = self.parse_float()? as u32,
+                    (_, "solid") => {}
+                    _ => {
+                        self.parse_num()?;
+                    }
+                }
+            }
+            "coords" | "size" => {
+                self.bump();
+                let v = self.parse_float()?;
+                if let Pattern::Facets { coords, size } = &mut p.pattern {
+                    if k == "coords" {
+                        *coords = v;
+                    } else {
+                        *size = v;
+                    }
+                }
+            }
+            "control0" | "control1" => {
+                self.bump();
+                let v = self.parse_float()?;
+                if let Pattern::Quilted { c0, c1 } = &mut p.pattern {
+                    if k == "control0" {
+                        *c0 = v;
+                    } else {
+                        *c1 = v;
+                    }
+                }
+            }
+            "number_of_sides" | "number_of_tiles" | "pattern" | "exterior" | "interior" => {
+                self.bump();
+                let v = self.parse_float()? as u32;
+                let second = if matches!(k, "exterior" | "interior") && self.eat(Punct::Comma)? {
+                    Some(self.parse_float()?)
+                } else {
+                    None
+                };
+                match &mut p.pattern {
+                    Pattern::Pavement {
+                        sides,
+                        tiles,
+                        number,
+                        exterior,
+                        interior,
+                        ..
+                    } => match k {
+                        "number_of_sides" => *sides = v,
+                        "number_of_tiles" => *tiles = v,
+                        "pattern" => *number = v,
+                        "exterior" => *exterior = v,
+                        _ => *interior = v,
+                    },
+                    Pattern::Julia {
+                        interior, exterior, ..
+                    }
+                    | Pattern::Mandel {
+                        interior, exterior, ..
+                    }
+                    | Pattern::Magnet {
+                        interior, exterior, ..
+                    } => {
+                        let pair = (v, second.unwrap_or(1.0));
+                        if k == "exterior" {
+                            *exterior = pair;
+                        } else {
+                            *interior = pair;
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            "exponent" => {
+                self.bump();
+                let v = self.parse_float()?;
+                if let Pattern::Julia { exponent, .. } | Pattern::Mandel { exponent, .. } =
+                    &mut p.pattern
+                {
+                    *exponent = v;
+                }
+            }
+            "max_iteration" => {
+                self.bump();
+                let v = self.parse_float()? as u32;
+                if let Pattern::Julia { iterations, .. }
+                | Pattern::Mandel { iterations, .. }
+                | Pattern::Magnet { iterations, .. } = &mut p.pattern
+                {
+                    *iterations = v;
+                }
+            }
+            "orientation" | "dist_exp" | "major_radius" => {
+                self.bump();
+                self.parse_num()?;
+            }
+            "interpolate" => {
+                self.bump();
+                let v = self.parse_float()? as u32;
+                if let Pattern::DensityFile { interpolate, .. } = &mut p.pattern {
+                    *interpolate = v;
+                }
+            }
+            "use_color" | "use_colour" | "use_index" | "use_alpha" | "once" => {
+                self.bump();
+            }
+            _ => return Ok(false),
+        }
+        Ok(true)
+    }
+
+    /// Whether a float expression starts here (for optional float params).
+    pub fn starts_float(&mut self) -> PResult<bool> {
+        Ok(match self.peek()? {
+            Tok::Num(_) | Tok::P(Punct::LParen | Punct::Minus | Punct::Plus) => true,
+            Tok::Ident(s) => match Interner::keyword(s) {
+                Some(k) => matches!(
+                    k,
+                    "abs"
+                        | "sqrt"
+                        | "pow"
+                        | "sin"
+                        | "cos"
+                        | "min"
+                        | "max"
+                        | "int"
+                        | "floor"
+                        | "ceil"
+                        | "pi"
+                        | "clock"
+                        | "exp"
+                        | "ln"
+                        | "log"
+                        | "mod"
+                        | "rand"
+                        | "select"
+                        | "tan"
+                        | "atan2"
+                        | "degrees"
+                        | "radians"
+                        | "vlength"
+                        | "vdot"
+                        | "div"
+                        | "strlen"
+                        | "val"
+                        | "true"
+                        | "false"
+                        | "on"
+                        | "off"
+                        | "yes"
+                        | "no"
+                        | "image_width"
+                        | "image_height"
+                        | "frame_number"
+                        | "clock_delta"
+                        | "version"
+                ),
+                None => matches!(self.lookup(s), Some(Value::Num(Num::Float(_)))),
+            },
+            _ => false,
+        })
+    }
+
+    fn parse_warp(&mut self, span: Span) -> PResult<Warp> {
+        self.expect(Punct::LBrace)?;
+        let k = self.peek_kw()?;
+        let w = match k {
+            Some("turbulence") => {
+                self.bump();
+                let t = self.parse_vector()?;
+                let (mut octaves, mut omega, mut lambda) = (6, 0.5, 2.0);
+                loop {
+                    match self.peek_kw()? {
+                        Some("octaves") => {
+                            self.bump();
+                            octaves = self.parse_float()?.clamp(1.0, 10.0) as u32;
+                        }
+                        Some("omega") => {
+                            self.bump();
+                            omega = self.parse_float()?;
+                        }
+                        Some("lambda") => {
+                            self.bump();
+                            lambda = self.parse_float()?;
+                        }
+                        _ => break,
+                    }
+                }
+                Warp::Turbulence {
+                    turbulence: t,
+                    octaves,
+                    omega,
+                    lambda,
+                }
+            }
+            Some("repeat") => {
+                self.bump();
+                let direction = self.parse_vector()?;
+                let (mut offset, mut flip) = (DVec3::ZERO, DVec3::ZERO);
+                loop {
+                    match self.peek_kw()? {
+                        Some("offset") => {
+                            self.bump();
+                            offset = self.parse_vector()?;
+                        }
+                        Some("flip") => {
+                            self.bump();
+                            flip = self.parse_vector()?;
+                        }
+                        _ => break,
+                    }
+                }
+                Warp::Repeat {
+                    direction,
+                    offset,
+                    flip,
+                }
+            }
+            Some("black_hole") => {
+                self.bump();
+                let center = self.parse_vector()?;
+                self.expect(Punct::Comma)?;
+                let radius = self.parse_float()?;
+                let (mut strength, mut falloff, mut inverse, mut repeat, mut turbulence) =
+                    (1.0, 2.0, false, None, None);
+                loop {
+                    match self.peek_kw()? {
+                        Some("strength") => {
+                            self.bump();
+                            strength = self.parse_float()?;
+                        }
+                        Some("falloff") => {
+                            self.bump();
+                            falloff = self.parse_float()?;
+                        }
+                        Some("inverse") => {
+                            self.bump();
+                            inverse = true;
+                        }
+                        Some("repeat") => {
+                            self.bump();
+                            repeat = Some(self.parse_vector()?);
+                        }
+                        Some("turbulence") => {
+                            self.bump();
+                            turbulence = Some(self.parse_vector()?);
+                        }
+                        _ => break,
+                    }
+                }
+                Warp::BlackHole {
+                    center,
+                    radius,
+                    strength,
+                    falloff,
+                    inverse,
+                    repeat,
+                    turbulence,
+                }
+            }
+            Some(m @ ("cylindrical" | "spherical" | "toroidal" | "planar")) => {
+                self.bump();
+                let (mut orientation, mut dist_exp, mut major_radius, mut offset) =
+                    (DVec3::Z, 0.0, 1.0, 0.0);
+                if m == "planar" && self.starts_vector()? {
+                    orientation = self.parse_vector()?;
+                    if self.eat(Punct::Comma)? {
+                        offset = self.parse_float()?;
+                    }
+                }
+                loop {
+                    match self.peek_kw()? {
+                        Some("orientation") => {
+                            self.bump();
+                            orientation = self.parse_vector()?;
+                        }
+                        Some("dist_exp") => {
+                            self.bump();
+                            dist_exp = self.parse_float()?;
+                        }
+                        Some("major_radius") => {
+                            self.bump();
+                            major_radius = self.parse_float()?;
+                        }
+                        _ => break,
+                    }
+                }
+                match m {
+                    "cylindrical" => Warp::Cylindrical {
+                        orientation,
+                        dist_exp,
+                    },
+                    "spherical" => Warp::Spherical {
+                        orientation,
+                        dist_exp,
+                    },
+                    "toroidal" => Warp::Toroidal {
+                        orientation,
+                        dist_exp,
+                        major_radius,
+                    },
+                    _ => Warp::Planar {
+                        orientation,
+                        offset,
+                    },
+                }
+            }
+            Some("cubic") => {
+                self.bump();
+                Warp::Cubic
+            }
+            _ => return Err(self.err(span, "expected a warp type")),
+        };
+        self.expect(Punct::RBrace)?;
+        Ok(w)
+    }
+
+    fn starts_vector(&mut self) -> PResult<bool> {
+        Ok(match self.peek()? {
+            Tok::P(Punct::Lt | Punct::Minus) | Tok::Num(_) => true,
+            Tok::Ident(s) => match Interner::keyword(s) {
+                Some(k) => matches!(k, "x" | "y" | "z"),
+                None => matches!(self.lookup(s), Some(Value::Num(_))),
+            },
+            _ => false,
+        })
+    }
+
+    // ----- image maps ----------------------------------------------------
+
+    /// `{ [TYPE] "file" [map_type N] [interpolate N] [once] ... }` after
+    /// `image_map`, `image_pattern` or `bump_map`.
+    pub fn parse_image_map(&mut self, span: Span) -> PResult<ImageMap> {
+        self.expect(Punct::LBrace)?;
+        if let Some(k) = self.peek_kw()? {
+            if IMAGE_TYPES.contains(&k) {
+                self.bump();
+            } else if k == "function" {
+                self.bump();
+                self.unsupported("function image maps", span);
+                self.parse_float()?;
+                self.expect(Punct::Comma)?;
+                self.parse_float()?;
+                self.skip_block(span, "function")?;
+                self.skip_rest_of_block(span)?;
+                return Ok(empty_image(""));
+            }
+        }
+        let name = self.parse_string()?;
+        let path = match self.find_readable(&name, span, &[]) {
+            Ok(p) => p.to_string_lossy().to_string(),
+            Err(e) if e.message.contains("outside the permitted") => return Err(e),
+            Err(_) => {
+                self.warn(span, format!("image file '{name}' not found"));
+                name.to_string()
+            }
+        };
+        let mut im = empty_image(&path);
+        loop {
+            if self.eat(Punct::RBrace)? {
+                return Ok(im);
+            }
+            let Some(k) = self.peek_kw()? else {
+                return self.unexpected("an image_map modifier or '}'");
+            };
+            self.bump();
+            match k {
+                "map_type" => im.map_type = self.parse_float()? as u32,
+                "interpolate" => im.interpolate = self.parse_float()? as u32,
+                "once" => im.once = true,
+                "use_alpha" => im.use_alpha = true,
+                "use_color" | "use_colour" | "use_index" | "premultiplied" => {}
+                "gamma" => {
+                    im.gamma = Some(if self.eat_kw("srgb")? {
+                        -1.0
+                    } else {
+                        self.parse_float()?
+                    });
+                }
+                "filter" | "transmit" => {
+                    let all = self.eat_kw("all")?;
+                    if all {
+                        let v = self.parse_float()?;
+                        if k == "filter" {
+                            im.filter_all = Some(v);
+                        } else {
+                            im.transmit_all = Some(v);
+                        }
+                    } else {
+                        let i = self.parse_float()? as u32;
+                        self.expect(Punct::Comma)?;
+                        let v = self.parse_float()?;
+                        if k == "filter" {
+                            im.filter.push((i, v));
+                        } else {
+                            im.transmit.push((i, v));
+                        }
+                    }
+                }
+                "bump_size" => {
+                    self.parse_float()?;
+                }
+                _ => {
+                    return Err(self.err(
+                        self.last_span(),
+                        format!("unexpected '{k}' in an image map"),
+                    ))
+                }
+            }
+        }
+    }
+
+    // ----- normal --------------------------------------------------------
+
+    pub fn parse_normal_body(&mut self) -> PResult<Normal> {
+        self.parse_normal_body_from(None)
+    }
+
+    pub fn parse_normal_body_from(&mut self, base: Option<Normal>) -> PResult<Normal> {
+        let open = self.expect(Punct::LBrace)?;
+        self.enter(open)?;
+        let r = self.normal_contents(base, Punct::RBrace);
+        self.leave();
+        r
+    }
+
+    fn normal_contents(&mut self, base: Option<Normal>, close: Punct) -> PResult<Normal> {
+        let mut n: Option<Normal> = None;
+        let span = self.span()?;
+        match self.take_ident_value()? {
+            Some(Value::Normal(x)) => n = Some((*x).clone()),
+            Some(other) => {
+                return Err(self.err(
+                    span,
+                    format!("expected a normal but found a {}", other.type_name()),
+                ))
+            }
+            None => {}
+        }
+        if n.is_none() {
+            if let Some(k) = self.peek_kw()? {
+                if k == "bump_map" {
+                    let span = self.bump().span;
+                    let im = self.parse_image_map(span)?;
+                    n = Some(Normal {
+                        kind: NormalKind::BumpMap {
+                            image: Box::new(im),
+                            bump_size: 1.0,
+                            use_index: false,
+                        },
+                        bump_size: 1.0,
+                        accuracy: 0.02,
+                        transform: Transform::IDENTITY,
+                    });
+                } else if let Some(spec) = self.parse_pattern(k)? {
+                    let block = self.block_items(&spec.pattern, BlockKind::Normal)?;
+                    let mut bump_size = 0.5;
+                    if self.at(Punct::Comma)? {
+                        self.bump();
+                    }
+                    if self.starts_float()? {
+                        bump_size = self.parse_float()?;
+                    }
+                    let kind = match block {
+                        MapSel::Normals(map) => NormalKind::NormalMapped { pattern: spec, map },
+                        _ => NormalKind::Pattern {
+                            pattern: spec,
+                            slope_map: Vec::new(),
+                        },
+                    };
+                    n = Some(Normal {
+                        kind,
+                        bump_size,
+                        accuracy: 0.02,
+                        transform: Transform::IDENTITY,
+                    });
+                }
+            }
+        }
+        let mut n = n.or(base).unwrap_or_else(|| Normal {
+            kind: NormalKind::Pattern {
+                pattern: PatternSpec::new(Pattern::Unsupported("no pattern")),
+                slope_map: Vec::new(),
+            },
+            bump_size: 0.0,
+            accuracy: 0.02,
+            transform: Transform::IDENTITY,
+        });
+        loop {
+            if self.eat(close)? {
+                return Ok(n);
+            }
+            if let Some(m) = self.parse_transform_item()? {
+                n.transform(&m);
+                continue;
+            }
+            match self.peek_kw()? {
+                Some("bump_size") => {
+                    self.bump();
+                    n.bump_size = self.parse_float()?;
+                }
+                Some("accuracy") => {
+                    self.bump();
+                    n.accuracy = self.parse_float()?;
+                }
+                Some("no_bump_scale") => {
+                    self.bump();
+                }
+                Some("slope_map") => {
+                    self.bump();
+                    let m = self.slope_map_body()?;
+                    if let NormalKind::Pattern { slope_map, .. } = &mut n.kind {
+                        *slope_map = m;
+                    }
+                }
+                Some("normal_map") => {
+                    self.bump();
+                    let m = self.normal_map_body()?;
+                    n.kind = match std::mem::replace(&mut n.kind, dummy_normal_kind()) {
+                        NormalKind::Pattern { pattern, .. }
+                        | NormalKind::NormalMapped { pattern, .. } => {
+                            NormalKind::NormalMapped { pattern, map: m }
+                        }
+                        other => other,
+                    };
+                }
+                _ => {
+                    let applied = match &mut n.kind {
+                        NormalKind::Pattern { pattern, .. }
+                        | NormalKind::NormalMapped { pattern, .. } => {
+                            self.pattern_modifier(pattern)?
+                        }
+                        NormalKind::BumpMap { .. } => {
+                            let mut dummy = PatternSpec::new(Pattern::Planar);
+                            self.pattern_modifier(&mut dummy)?
+                        }
+                    };
+                    if !applied {
+                        return self.unexpected("a normal modifier or '}'");
+                    }
+                }
+            }
+        }
+    }
+
+    // ----- finish --------------------------------------------------------
+
+    /// `{ ... }` of a finish, modifying `base` (or the default finish).
+    pub fn parse_finish_body(&mut self, base: Option<Finish>) -> PResult<Finish> {
+        self.expect(Punct::LBrace)?;
+        let mut f = base.unwrap_or_default();
+        let span = self.span()?;
+        match self.take_ident_value()? {
+            Some(Value::Finish(x)) => f = (*x).clone(),
+            Some(other) => {
+                return Err(self.err(
+                    span,
+                    format!("expected a finish but found a {}", other.type_name()),
+                ))
+            }
+            None => {}
+        }
+        loop {
+            if self.eat(Punct::RBrace)? {
+                return Ok(f);
+            }
+            let span = self.span()?;
+            let Some(k) = self.peek_kw()? else {
+                return self.unexpected("a finish item or '}'");
+            };
+            self.bump();
+            match k {
+                "ambient" => f.ambient = self.parse_color()?,
+                "emission" => f.emission = self.parse_color()?,
+                "diffuse" => {
+                    f.diffuse_albedo = self.eat_kw("albedo")?;
+                    f.diffuse = self.parse_float()?;
+                    if self.eat(Punct::Comma)? {
+                        f.diffuse_back = self.parse_float()?;
+                    }
+                }
+                "brilliance" => f.brilliance = self.parse_float()?,
+                "phong" => {
+                    self.eat_kw("albedo")?;
+                    f.phong = self.parse_float()?;
+                }
+                "phong_size" => f.phong_size = self.parse_float()?,
+                "specular" => {
+                    self.eat_kw("albedo")?;
+                    f.specular = self.parse_float()?;
+                }
+                "roughness" => f.roughness = self.parse_float()?,
+                "metallic" => {
+                    f.metallic = if self.starts_float()? {
+                        self.parse_float()?
+                    } else {
+                        1.0
+                    };
+                }
+                "reflection" => {
+                    if self.at(Punct::LBrace)? {
+                        self.bump();
+                        f.reflection = self.reflection_block(f.reflection.clone())?;
+                    } else {
+                        // Old syntax: `reflection C` sets both ends.
+                        let c = self.parse_color()?;
+                        f.reflection.min = c;
+                        f.reflection.max = c;
+                    }
+                }
+                "reflection_exponent" => f.reflection.exponent = self.parse_float()?,
+                "conserve_energy" => f.conserve_energy = self.opt_bool()?,
+                "crand" => f.crand = self.parse_float()?,
+                "irid" => {
+                    self.expect(Punct::LBrace)?;
+                    let amount = self.parse_float()?;
+                    let (mut thickness, mut turb) = (0.0, 0.0);
+                    loop {
+                        if self.eat(Punct::RBrace)? {
+                            break;
+                        }
+                        match self.peek_kw()? {
+                            Some("thickness") => {
+                                self.bump();
+                                thickness = self.parse_float()?;
+                            }
+                            Some("turbulence") => {
+                                self.bump();
+                                turb = self.parse_vector()?.x;
+                            }
+                            _ => return self.unexpected("thickness, turbulence or '}'"),
+                        }
+                    }
+                    f.irid = Some((amount, thickness, turb));
+                }
+                "subsurface" => {
+                    self.unsupported("subsurface", span);
+                    self.skip_block(span, k)?;
+                    f.subsurface = true;
+                }
+                "fresnel" => {
+                    f.reflection.fresnel = self.opt_bool()?;
+                }
+                "refraction" | "ior" | "caustics" | "fade_distance" | "fade_power" => {
+                    self.warn_once(
+                        "finish-interior",
+                        span,
+                        format!(
+                            "'{k}' in finish is obsolete (POV-Ray 3.0); put it in interior {{ }}"
+                        ),
+                    );
+                    self.parse_float()?;
+                }
+                _ => return Err(self.err(span, format!("unexpected '{k}' in a finish"))),
+            }
+        }
+    }
+
+    fn reflection_block(&mut self, mut r: Reflection) -> PResult<Reflection> {
+        if self.is_color_start()?
+            && !matches!(
+                self.peek_kw()?,
+                Some("fresnel" | "falloff" | "exponent" | "metallic")
+            )
+        {
+            let a = self.parse_color()?;
+            let comma = self.eat(Punct::Comma)?;
+            if comma
+                || (self.is_color_start()?
+                    && !matches!(
+                        self.peek_kw()?,
+                        Some("fresnel" | "falloff" | "exponent" | "metallic")
+                    ))
+            {
+                r.min = a;
+                r.max = self.parse_color()?;
+            } else {
+                r.min = a;
+                r.max = a;
+            }
+        }
+        loop {
+            if self.eat(Punct::RBrace)? {
+                return Ok(r);
+            }
+            match self.peek_kw()? {
+                Some("fresnel") => {
+                    self.bump();
+                    r.fresnel = self.opt_bool()?;
+                }
+                Some("falloff") => {
+                    self.bump();
+                    r.falloff = self.parse_float()?;
+                }
+                Some("exponent") => {
+                    self.bump();
+                    r.exponent = self.parse_float()?;
+                }
+                Some("metallic") => {
+                    self.bump();
+                    r.metallic = if self.starts_float()? {
+                        self.parse_float()?
+                    } else {
+                        1.0
+                    };
+                }
+                _ => return self.unexpected("a reflection item or '}'"),
+            }
+        }
+    }
+
+    // ----- interior ------------------------------------------------------
+
+    pub fn parse_interior_body(&mut self, base: Option<Interior>) -> PResult<Interior> {
+        self.expect(Punct::LBrace)?;
+        let mut i = base.unwrap_or_default();
+        let t = self.peek_token()?;
+        if let Tok::Ident(s) = t.tok {
+            if let Some(Value::Interior(x)) = self.lookup(s) {
+                i = (**x).clone();
+                self.bump();
+            }
+        }
+        loop {
+            if self.eat(Punct::RBrace)? {
+                return Ok(i);
+            }
+            let span = self.span()?;
+            let Some(k) = self.peek_kw()? else {
+                return self.unexpected("an interior item or '}'");
+            };
+            self.bump();
+            match k {
+                "ior" => i.ior = self.parse_float()?,
+                "caustics" => i.caustics = self.parse_float()?,
+                "dispersion" => i.dispersion = self.parse_float()?,
+                "dispersion_samples" => i.dispersion_samples = self.parse_float()?.max(2.0) as u32,
+                "fade_distance" => i.fade_distance = self.parse_float()?,
+                "fade_power" => i.fade_power = self.parse_float()?,
+                "fade_color" | "fade_colour" => i.fade_color = self.parse_color()?,
+                "media" => {
+                    self.unsupported("media", span);
+                    self.skip_block(span, k)?;
+                }
+                _ => return Err(self.err(span, format!("unexpected '{k}' in an interior"))),
+            }
+        }
+    }
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum BlockKind {
+    Pigment,
+    Normal,
+    Texture,
+}
+
+fn is_pattern_modifier(k: &str) -> bool {
+    matches!(
+        k,
+        "turbulence"
+            | "octaves"
+            | "omega"
+            | "lambda"
+            | "frequency"
+            | "phase"
+            | "ramp_wave"
+            | "triangle_wave"
+            | "sine_wave"
+            | "scallop_wave"
+            | "cubic_wave"
+            | "poly_wave"
+            | "warp"
+            | "noise_generator"
+    )
+}
+
+fn dummy_normal_kind() -> NormalKind {
+    NormalKind::Pattern {
+        pattern: PatternSpec::new(Pattern::Planar),
+        slope_map: Vec::new(),
+    }
+}
+
+fn empty_image(path: &str) -> ImageMap {
+    ImageMap {
+        path: path.to_string(),
+        map_type: 0,
+        interpolate: 0,
+        once: false,
+        filter_all: None,
+        transmit_all: None,
+        filter: Vec::new(),
+        transmit: Vec::new(),
+        gamma: None,
+        use_alpha: false,
+    }
+}

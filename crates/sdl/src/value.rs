@@ -1,0 +1,246 @@
+//! Values an identifier can hold (`#declare X = ...`) and numeric values
+//! with POV-Ray's promotion rules: a float promotes to a vector of any size
+//! by copying itself into every component; a shorter vector promotes to a
+//! longer one by padding with zeros. Colours are five-component vectors
+//! (red, green, blue, filter, transmit).
+
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use scene::{
+    Camera, Color, ColorMap, DAffine3, DVec3, Finish, Fog, Interior, LightSource, Normal, Object,
+    Pigment, Rainbow, SkySphere, Texture,
+};
+
+use crate::lexer::Sym;
+use crate::source::Span;
+
+/// A float or a 2- to 5-component vector.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Num {
+    Float(f64),
+    Vec(u8, [f64; 5]),
+}
+
+impl Num {
+    pub fn vec3(v: DVec3) -> Num {
+        Num::Vec(3, [v.x, v.y, v.z, 0.0, 0.0])
+    }
+
+    pub fn color(c: Color) -> Num {
+        Num::Vec(5, [c.r, c.g, c.b, c.f, c.t])
+    }
+
+    /// Components after promotion to `n` components.
+    pub fn components(self, n: usize) -> [f64; 5] {
+        match self {
+            Num::Float(f) => {
+                // A float fills only the components asked for: `rgb 0.8` has
+                // no filter or transmit, `color 0.8` (five) sets all of them.
+                let mut out = [0.0; 5];
+                out[..n.min(5)].fill(f);
+                out
+            }
+            Num::Vec(k, v) => {
+                let mut out = [0.0; 5];
+                out[..n.min(k as usize)].copy_from_slice(&v[..n.min(k as usize)]);
+                out
+            }
+        }
+    }
+
+    pub fn size(self) -> usize {
+        match self {
+            Num::Float(_) => 1,
+            Num::Vec(n, _) => n as usize,
+        }
+    }
+
+    pub fn to_vec3(self) -> DVec3 {
+        let c = self.components(3);
+        DVec3::new(c[0], c[1], c[2])
+    }
+
+    pub fn to_color(self) -> Color {
+        let c = self.components(5);
+        Color::rgbft(c[0], c[1], c[2], c[3], c[4])
+    }
+
+    /// Applies `f` component-wise after promoting both to the larger size.
+    pub fn zip(self, o: Num, f: impl Fn(f64, f64) -> f64) -> Num {
+        match (self, o) {
+            (Num::Float(a), Num::Float(b)) => Num::Float(f(a, b)),
+            _ => {
+                let n = self.size().max(o.size());
+                let a = self.components(n);
+                let b = o.components(n);
+                let mut out = [0.0; 5];
+                for i in 0..n {
+                    out[i] = f(a[i], b[i]);
+                }
+                Num::Vec(n as u8, out)
+            }
+        }
+    }
+
+    pub fn map(self, f: impl Fn(f64) -> f64) -> Num {
+        match self {
+            Num::Float(a) => Num::Float(f(a)),
+            Num::Vec(n, mut v) => {
+                for x in v.iter_mut().take(n as usize) {
+                    *x = f(*x);
+                }
+                Num::Vec(n, v)
+            }
+        }
+    }
+}
+
+/// An array value (`array[3][2]`); elements start undefined.
+#[derive(Clone, Debug)]
+pub struct Array {
+    pub dims: Vec<usize>,
+    pub data: Vec<Option<Value>>,
+}
+
+/// A `#macro` definition: its body is replayed from the file's tokens.
+#[derive(Debug)]
+pub struct Macro {
+    pub name: Sym,
+    /// Parameter names; `true` when declared `optional`.
+    pub params: Vec<(Sym, bool)>,
+    pub file_tokens: Rc<[crate::lexer::Token]>,
+    pub body_start: usize,
+    pub body_end: usize,
+    pub span: Span,
+}
+
+/// `spline { }`: sorted control points and an interpolation kind.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spline {
+    pub kind: SplineKind,
+    pub points: Vec<(f64, [f64; 5], u8)>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SplineKind {
+    Linear,
+    Quadratic,
+    Cubic,
+    Natural,
+}
+
+/// An object value as the parser carries it: the scene object (absent for a
+/// bare light) plus any light sources inside it, which move with it.
+#[derive(Clone, Debug)]
+pub struct Obj {
+    pub object: Option<Object>,
+    pub lights: Vec<LightSource>,
+}
+
+impl Obj {
+    pub fn transform(&mut self, m: &DAffine3) {
+        if let Some(o) = &mut self.object {
+            o.transform(m);
+        }
+        for l in &mut self.lights {
+            l.transform(m);
+        }
+    }
+}
+
+/// `material { texture interior }`.
+#[derive(Clone, Debug, Default)]
+pub struct Material {
+    pub texture: Option<Texture>,
+    pub interior_texture: Option<Texture>,
+    pub interior: Option<Interior>,
+}
+
+/// An open `#fopen` file.
+#[derive(Debug)]
+pub struct FileHandle {
+    pub path: std::path::PathBuf,
+    pub write: Option<std::fs::File>,
+    /// Remaining text of a file opened for reading, and the read offset.
+    pub text: String,
+    pub pos: usize,
+}
+
+#[derive(Clone, Debug)]
+pub enum Value {
+    Num(Num),
+    Str(Rc<str>),
+    Array(Rc<Array>),
+    Object(Rc<Obj>),
+    Texture(Rc<Texture>),
+    Pigment(Rc<Pigment>),
+    Normal(Rc<Normal>),
+    Finish(Rc<Finish>),
+    Interior(Rc<Interior>),
+    Material(Rc<Material>),
+    Camera(Rc<Camera>),
+    Transform(DAffine3),
+    ColorMap(Rc<ColorMap>),
+    PigmentMap(Rc<Vec<(f64, Pigment)>>),
+    NormalMap(Rc<Vec<(f64, Normal)>>),
+    TextureMap(Rc<Vec<(f64, Texture)>>),
+    SlopeMap(Rc<Vec<(f64, (f64, f64))>>),
+    Spline(Rc<Spline>),
+    Function(Rc<scene::function::Function>),
+    Fog(Rc<Fog>),
+    Rainbow(Rc<Rainbow>),
+    SkySphere(Rc<SkySphere>),
+    Macro(Rc<Macro>),
+    File(Rc<RefCell<FileHandle>>),
+    /// A by-reference macro parameter: the caller's identifier in the
+    /// symbol table at that depth.
+    Alias(usize, Sym),
+    /// A value of a feature strahl parses but does not model (media,
+    /// density, photons blocks, ...); using it is allowed and does nothing.
+    Unsupported(&'static str),
+}
+
+impl Value {
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            Value::Num(Num::Float(_)) => "float",
+            Value::Num(Num::Vec(5, _)) => "color",
+            Value::Num(Num::Vec(..)) => "vector",
+            Value::Str(_) => "string",
+            Value::Array(_) => "array",
+            Value::Object(_) => "object",
+            Value::Texture(_) => "texture",
+            Value::Pigment(_) => "pigment",
+            Value::Normal(_) => "normal",
+            Value::Finish(_) => "finish",
+            Value::Interior(_) => "interior",
+            Value::Material(_) => "material",
+            Value::Camera(_) => "camera",
+            Value::Transform(_) => "transform",
+            Value::ColorMap(_) => "color_map",
+            Value::PigmentMap(_) => "pigment_map",
+            Value::NormalMap(_) => "normal_map",
+            Value::TextureMap(_) => "texture_map",
+            Value::SlopeMap(_) => "slope_map",
+            Value::Spline(_) => "spline",
+            Value::Function(_) => "function",
+            Value::Fog(_) => "fog",
+            Value::Rainbow(_) => "rainbow",
+            Value::SkySphere(_) => "sky_sphere",
+            Value::Macro(_) => "macro",
+            Value::File(_) => "file",
+            Value::Alias(..) => "reference",
+            Value::Unsupported(n) => n,
+        }
+    }
+
+    /// Rough heap size, for the memory budget.
+    pub fn approx_size(&self) -> u64 {
+        match self {
+            Value::Str(s) => s.len() as u64 + 16,
+            Value::Array(a) => a.data.len() as u64 * 48,
+            _ => 48,
+        }
+    }
+}

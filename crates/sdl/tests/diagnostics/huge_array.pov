@@ -1,0 +1,2 @@
+#version 3.7;
+#declare A = array[2000000000];

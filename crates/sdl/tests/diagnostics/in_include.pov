@@ -1,0 +1,2 @@
+#version 3.7;
+#include "bad_include.inc"

@@ -1,0 +1,171 @@
+//! The language core: expressions, directives, macros and objects, checked
+//! through `#debug` output and the built scene.
+
+use sdl::{parse_str, ParseOptions};
+
+fn debug(src: &str) -> Vec<String> {
+    match parse_str("t.pov", src, &ParseOptions::default()) {
+        Ok(p) => p.debug_output,
+        Err(f) => panic!("{}", f.error.render(&f.sources)),
+    }
+}
+
+fn one(src: &str) -> String {
+    debug(src).concat()
+}
+
+#[test]
+fn arithmetic_precedence_and_promotion() {
+    assert_eq!(one("#debug str(2 + 3 * 4 - -1, 0, 1)"), "15.0");
+    assert_eq!(
+        one("#declare V = <1,2,3> + 1; #debug vstr(3, V, \",\", 0, 0)"),
+        "2,3,4"
+    );
+    assert_eq!(one("#debug str((1 < 2 ? 5 : 6), 0, 0)"), "5");
+    assert_eq!(one("#debug str((1 & 0) | 1, 0, 0)"), "1");
+    assert_eq!(one("#debug str(<1,2,3>.y, 0, 0)"), "2");
+    assert_eq!(
+        one("#declare W = <1,2> + <1,2,3,4>; #debug vstr(4, W, \",\", 0, 0)"),
+        "2,4,3,4"
+    );
+}
+
+#[test]
+fn colour_rules_match_povray() {
+    // Results checked against POV-Ray 3.7 `#debug` output.
+    assert_eq!(
+        one("#declare C = color 0.5; #debug vstr(5, C, \",\", 0, 1)"),
+        "0.5,0.5,0.5,0.5,0.5"
+    );
+    assert_eq!(
+        one("#declare C = rgb <1,1,1>*0.5 + 1; #debug vstr(5, C, \",\", 0, 1)"),
+        "1.5,1.5,1.5,0.0,0.0"
+    );
+    assert_eq!(
+        one("#declare C = rgb 1 + <1,2,3>; #debug vstr(5, C, \",\", 0, 0)"),
+        "2,3,4,0,0"
+    );
+    assert_eq!(
+        one("#declare C = color red 1 green 0.5; #debug vstr(5, C, \",\", 0, 1)"),
+        "1.0,0.5,0.0,0.0,0.0"
+    );
+    assert_eq!(
+        one("#declare C = rgbf <1,2,3,4> red 7; #debug vstr(5, C, \",\", 0, 0)"),
+        "7,2,3,4,0"
+    );
+    assert_eq!(
+        one("#declare C = rgbt <1,2,3,4>; #debug str(C.transmit, 0, 0)"),
+        "4"
+    );
+}
+
+#[test]
+fn loops_conditionals_and_switch() {
+    let src = "#declare I = 0; #while (I < 3) #debug str(I,0,0) #declare I = I + 1; #end
+               #for (J, 1, 7, 3) #debug str(J,0,0) #end
+               #if (0) #debug \"no\" #elseif (1) #debug \"yes\" #else #debug \"no\" #end
+               #switch (2) #case (1) #debug \"a\" #break #range (2, 3) #debug \"b\" #break #else #debug \"c\" #end";
+    assert_eq!(one(src), "012147yesb");
+}
+
+#[test]
+fn macros_locals_and_references() {
+    let src = "#declare A = 1;
+               #macro Add(P, Q) #declare P = P + Q; #end
+               Add(A, 10)
+               #macro Sq(X) (X * X) #end
+               #local L = 5;
+               #macro Fact(N) #if (N <= 1) 1 #else N * Fact(N - 1) #end #end
+               #debug concat(str(A,0,0), \" \", str(Sq(3) + 1, 0, 0), \" \", str(Fact(5), 0, 0))";
+    assert_eq!(one(src), "11 10 120");
+}
+
+#[test]
+fn declare_without_semicolon_before_directive() {
+    let src = "#macro Two() 2 #end
+               #local T = Two()
+               #if (T = 2) #debug \"two\" #end";
+    assert_eq!(one(src), "two");
+}
+
+#[test]
+fn arrays_and_strings() {
+    let src = "#declare A = array[2][2] { {1, 2}, {3, 4} };
+               #declare A[1][0] = 7;
+               #declare S = array[3];
+               #debug concat(str(A[1][0] + A[0][1], 0, 0), \" \", str(dimension_size(A, 2), 0, 0), \" \",
+                   substr(\"hello\", 2, 3), strupr(\"ab\"), \" \", str(strlen(\"abc\"), 0, 0))
+               #ifdef (S[0]) #debug \"!\" #end";
+    assert_eq!(one(src), "9 2 ellAB 3");
+}
+
+#[test]
+fn objects_transforms_and_default_texture() {
+    let src = "#default { finish { ambient 0.3 } }
+               #declare S = sphere { 0, 1 }
+               object { S translate x*2 }
+               union { box { 0, 1 } cylinder { 0, y, 1 open } pigment { rgb 1 } }
+               light_source { <0, 10, 0>, rgb 1 spotlight point_at 0 }";
+    let p = parse_str("t.pov", src, &ParseOptions::default()).unwrap();
+    assert_eq!(p.scene.objects.len(), 2);
+    assert_eq!(p.scene.lights.len(), 1);
+    let o = &p.scene.objects[0];
+    assert_eq!(o.transform.world_from_local.translation.x, 2.0);
+    match o.texture.as_ref().unwrap() {
+        scene::Texture::Plain(t) => assert_eq!(t.finish.ambient.r, 0.3),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn camera_look_at_keeps_lengths() {
+    let src = "camera { location <0, 0, -10> right x*4/3 up y angle 90 look_at <10, 0, -10> }";
+    let p = parse_str("t.pov", src, &ParseOptions::default()).unwrap();
+    let c = &p.scene.camera;
+    let want = 0.5 * (4.0 / 3.0) / (45f64).to_radians().tan();
+    assert!((c.direction.length() - want).abs() < 1e-9);
+    assert!((c.direction.normalize() - scene::DVec3::X).length() < 1e-9);
+    assert!((c.right.normalize() - -scene::DVec3::Z).length() < 1e-9);
+}
+
+#[test]
+fn functions_compile_and_evaluate() {
+    let src = "#declare F = function(a, b) { max(a, b) * 2 + (a < b) }
+               #declare G = function { x*x + y*y + z*z - 1 }
+               #debug concat(str(F(1, 3), 0, 0), \" \", str(G(1, 1, 1), 0, 0))";
+    assert_eq!(one(src), "7 2");
+}
+
+#[test]
+fn nesting_limits_give_errors_not_crashes() {
+    let deep = format!("#declare X = {}1{};", "(".repeat(5000), ")".repeat(5000));
+    let e = parse_str("t.pov", &deep, &ParseOptions::default()).unwrap_err();
+    assert!(e.error.message.contains("nesting"), "{}", e.error.message);
+    let objs = format!("{}{}", "union { ".repeat(3000), "}".repeat(3000));
+    assert!(parse_str("t.pov", &objs, &ParseOptions::default()).is_err());
+}
+
+#[test]
+fn standard_include_files_parse() {
+    let dir = std::path::Path::new("/usr/share/povray-3.7/include");
+    if !dir.is_dir() {
+        eprintln!("skipped: {} is absent", dir.display());
+        return;
+    }
+    let mut failed = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap().flatten() {
+        let p = e.path();
+        if p.extension().is_none_or(|x| x != "inc") {
+            continue;
+        }
+        // Several includes use colors.inc and shapes.inc without including them.
+        let src = format!(
+            "#version 3.7;\n#include \"colors.inc\"\n#include \"shapes.inc\"\n#include \"{}\"\n",
+            p.display()
+        );
+        if let Err(f) = parse_str("inc.pov", &src, &ParseOptions::default()) {
+            failed.push(f.error.render(&f.sources));
+        }
+    }
+    assert!(failed.is_empty(), "{}", failed.join("\n"));
+}

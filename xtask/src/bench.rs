@@ -1,0 +1,483 @@
+//! `cargo xtask bench`: strahl's speed against POV-Ray's on a fixed list of
+//! scenes.
+//!
+//! Render mode times whole renders (640x480, `+A0.3`, all threads by
+//! default); `--parse` mode times parsing alone: `strahl check` against
+//! the `Parse Time` POV-Ray reports in its statistics for a 1x1 render.
+//! The two renderers run alternately, so slow drift in the machine's speed
+//! affects both alike; each number is the median of the runs.
+
+use crate::args::{self, Arg, Args};
+use crate::conformance::resolve_program;
+use crate::process::{self, Exit, Sandbox};
+use crate::runner::{self, Engine, RenderSettings, Status};
+use crate::scenes;
+use anyhow::{bail, Context, Result};
+use std::ffi::OsString;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Duration;
+
+pub const USAGE: &str = "\
+cargo xtask bench [OPTIONS]
+
+Times strahl against POV-Ray, alternating them, median of N runs.
+
+  --scenes FILE    scene list (default xtask/bench-scenes.txt): paths relative
+                   to the repository or to the sample scenes folder; a line
+                   may be a glob within the repository (tests/scenes/*.pov)
+  --runs N         runs per renderer and scene (default 5)
+  --size WxH       image size (default 640x480)
+  --threads N      +WT<N> for both (default: number of cores)
+  --parse          time parsing only: `strahl check FILE -L DIR...` against
+                   the Parse Time POV-Ray reports for a 1x1 render
+  --timeout S      per-run time limit in seconds (default 600)
+  --strahl PATH    strahl binary (default target/release/strahl)
+  --povray PATH    POV-Ray binary (default: povray on PATH)
+  --samples DIR    sample scenes (default /usr/share/povray-3.7/scenes)
+  --include DIR    POV-Ray include files (default /usr/share/povray-3.7/include)
+";
+
+struct Options {
+    list: PathBuf,
+    runs: usize,
+    width: u32,
+    height: u32,
+    threads: usize,
+    parse: bool,
+    timeout: Duration,
+    strahl: PathBuf,
+    povray: PathBuf,
+    samples: PathBuf,
+    include: PathBuf,
+}
+
+fn parse_options(mut args: Args) -> Result<Options> {
+    let root = crate::repo_root();
+    let mut o = Options {
+        list: root.join("xtask/bench-scenes.txt"),
+        runs: 5,
+        width: 640,
+        height: 480,
+        threads: crate::cores(),
+        parse: false,
+        timeout: Duration::from_secs(600),
+        strahl: root.join("target/release/strahl"),
+        povray: PathBuf::from("povray"),
+        samples: PathBuf::from(scenes::DEFAULT_SCENES_DIR),
+        include: PathBuf::from(scenes::DEFAULT_INCLUDE_DIR),
+    };
+    while let Some(arg) = args.next_arg() {
+        let Arg::Flag(flag, inline) = arg else {
+            bail!("unexpected argument {arg:?}\n\n{USAGE}");
+        };
+        match flag.as_str() {
+            "scenes" => o.list = args.value(&flag, inline)?.into(),
+            "runs" => o.runs = args.parsed::<usize>(&flag, inline)?.max(1),
+            "size" => (o.width, o.height) = args::parse_size(&args.value(&flag, inline)?)?,
+            "threads" => o.threads = args.parsed::<usize>(&flag, inline)?.max(1),
+            "parse" => {
+                args::no_value(&flag, &inline)?;
+                o.parse = true;
+            }
+            "timeout" => {
+                let s: f64 = args.parsed(&flag, inline)?;
+                if !(s > 0.0 && s.is_finite()) {
+                    bail!("--timeout must be a positive number of seconds");
+                }
+                o.timeout = Duration::from_secs_f64(s);
+            }
+            "strahl" => o.strahl = args.value(&flag, inline)?.into(),
+            "povray" => o.povray = args.value(&flag, inline)?.into(),
+            "samples" => o.samples = args.value(&flag, inline)?.into(),
+            "include" => o.include = args.value(&flag, inline)?.into(),
+            "help" => {
+                print!("{USAGE}");
+                std::process::exit(0);
+            }
+            _ => bail!("unknown option --{flag}\n\n{USAGE}"),
+        }
+    }
+    Ok(o)
+}
+
+/// A scene to time: how the table names it, and where it is.
+struct BenchScene {
+    label: String,
+    path: PathBuf,
+}
+
+/// Resolves list entries against the repository, then the sample scenes.
+fn resolve_scenes(entries: &[String], root: &Path, samples: &Path) -> Vec<BenchScene> {
+    let mut out = Vec::new();
+    for entry in entries {
+        if entry.contains(['*', '?', '[']) {
+            let found = expand_glob(root, entry);
+            if found.is_empty() {
+                eprintln!("note: {entry} matches no file yet");
+            }
+            out.extend(found);
+            continue;
+        }
+        let candidates = [root.join(entry), samples.join(entry)];
+        match candidates.into_iter().find(|p| p.is_file()) {
+            Some(path) => out.push(BenchScene {
+                label: entry.clone(),
+                path,
+            }),
+            None => eprintln!(
+                "warning: {entry} is neither in the repository nor a sample scene; skipped"
+            ),
+        }
+    }
+    out
+}
+
+/// Files matching `pattern` (`dir/sub/*.pov`: globs in the file name only)
+/// under `root`, sorted.
+fn expand_glob(root: &Path, pattern: &str) -> Vec<BenchScene> {
+    let (dir, file_pattern) = pattern.rsplit_once('/').unwrap_or((".", pattern));
+    let Ok(entries) = std::fs::read_dir(root.join(dir)) else {
+        return Vec::new();
+    };
+    let mut found: Vec<BenchScene> = entries
+        .filter_map(|e| e.ok())
+        .filter_map(|e| {
+            let name = e.file_name().into_string().ok()?;
+            (scenes::glob_match(file_pattern, &name) && e.path().is_file()).then(|| BenchScene {
+                label: format!("{dir}/{name}"),
+                path: e.path(),
+            })
+        })
+        .collect();
+    found.sort_by(|a, b| a.label.cmp(&b.label));
+    found
+}
+
+pub fn main(args: Args) -> Result<ExitCode> {
+    let o = parse_options(args)?;
+    let root = crate::repo_root();
+    let entries = scenes::read_list(&o.list)?;
+    let list = resolve_scenes(&entries, &root, &o.samples);
+    if list.is_empty() {
+        bail!("no scenes to time in {}", o.list.display());
+    }
+    let strahl = resolve_program(&o.strahl).with_context(|| {
+        "no strahl binary; build it with `cargo build --release -p strahl` or pass --strahl PATH"
+    })?;
+    let povray = resolve_program(&o.povray).with_context(|| scenes::INSTALL_HINT)?;
+    let version = runner::povray_version(&povray)?;
+    let logs = Sandbox::empty()?;
+    if o.parse {
+        parse_bench(&o, &list, &strahl, &povray, &version, logs.path())
+    } else {
+        render_bench(&o, &list, &strahl, &povray, &version, logs.path())
+    }
+}
+
+fn render_bench(
+    o: &Options,
+    list: &[BenchScene],
+    strahl: &Path,
+    povray: &Path,
+    version: &str,
+    scratch: &Path,
+) -> Result<ExitCode> {
+    let settings = RenderSettings {
+        width: o.width,
+        height: o.height,
+        antialias: Some(0.3),
+        threads: o.threads,
+        include_dirs: vec![o.include.clone()],
+        timeout: o.timeout,
+    };
+    println!(
+        "bench: {} scenes, {} runs, {}; strahl {} vs {version}",
+        list.len(),
+        o.runs,
+        settings.signature(),
+        strahl.display()
+    );
+    let mut rows = Vec::new();
+    for scene in list {
+        let mut times = [Vec::new(), Vec::new()];
+        let mut failed = [None, None];
+        for run in 0..o.runs {
+            for (i, (engine, program)) in [(Engine::Strahl, strahl), (Engine::Povray, povray)]
+                .into_iter()
+                .enumerate()
+            {
+                if failed[i].is_some() {
+                    continue;
+                }
+                let image = scratch.join(format!("{}.png", engine.name()));
+                let log = scratch.join(format!("{}.log", engine.name()));
+                let outcome =
+                    runner::render(engine, program, &scene.path, &settings, &image, &log)?;
+                if outcome.status == Status::Ok {
+                    times[i].push(outcome.seconds);
+                } else {
+                    eprintln!(
+                        "{}: {} {} on run {}{}",
+                        scene.label,
+                        engine.name(),
+                        outcome.status.as_str(),
+                        run + 1,
+                        outcome
+                            .messages
+                            .first()
+                            .map_or(String::new(), |m| format!(": {m}"))
+                    );
+                    failed[i] = Some(outcome.status);
+                }
+            }
+        }
+        let row = Row {
+            label: scene.label.clone(),
+            strahl: median_or_failure(&mut times[0], failed[0]),
+            povray: median_or_failure(&mut times[1], failed[1]),
+        };
+        println!("  {}", row.line());
+        rows.push(row);
+    }
+    print_table(&["strahl s", "povray s"], &rows);
+    Ok(ExitCode::SUCCESS)
+}
+
+fn parse_bench(
+    o: &Options,
+    list: &[BenchScene],
+    strahl: &Path,
+    povray: &Path,
+    version: &str,
+    scratch: &Path,
+) -> Result<ExitCode> {
+    let settings = RenderSettings {
+        width: 1,
+        height: 1,
+        antialias: None,
+        threads: 1,
+        include_dirs: vec![o.include.clone()],
+        timeout: o.timeout,
+    };
+    println!(
+        "bench --parse: {} scenes, {} runs; `strahl check` vs {version} Parse Time at 1x1",
+        list.len(),
+        o.runs
+    );
+    let mut rows = Vec::new();
+    for scene in list {
+        let mut times = [Vec::new(), Vec::new()];
+        let mut failed = [None, None];
+        for _ in 0..o.runs {
+            if failed[0].is_none() {
+                match strahl_check(strahl, &scene.path, &o.include, o.timeout, scratch)? {
+                    Ok(seconds) => times[0].push(seconds),
+                    Err(status) => failed[0] = Some(status),
+                }
+            }
+            if failed[1].is_none() {
+                let log = scratch.join("povray.log");
+                let outcome = runner::render(
+                    Engine::Povray,
+                    povray,
+                    &scene.path,
+                    &settings,
+                    &scratch.join("povray.png"),
+                    &log,
+                )?;
+                let text =
+                    String::from_utf8_lossy(&std::fs::read(&log).unwrap_or_default()).into_owned();
+                match (outcome.status, povray_parse_seconds(&text)) {
+                    (Status::Ok, Some(seconds)) => times[1].push(seconds),
+                    (status, _) => failed[1] = Some(status),
+                }
+            }
+        }
+        let row = Row {
+            label: scene.label.clone(),
+            strahl: median_or_failure(&mut times[0], failed[0]),
+            povray: median_or_failure(&mut times[1], failed[1]),
+        };
+        println!("  {}", row.line());
+        rows.push(row);
+    }
+    print_table(&["check s", "parse s"], &rows);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Wall time of `strahl check FILE -L <include> -L <scene folder>`, or how
+/// it failed.
+fn strahl_check(
+    strahl: &Path,
+    scene: &Path,
+    include: &Path,
+    timeout: Duration,
+    scratch: &Path,
+) -> Result<Result<f64, Status>> {
+    let scene_dir = scene.parent().unwrap_or(Path::new("."));
+    let sandbox = Sandbox::copy_of(scene_dir)?;
+    let file_name = scene.file_name().unwrap_or_default();
+    let args: Vec<OsString> = vec![
+        "check".into(),
+        file_name.into(),
+        "-L".into(),
+        include.into(),
+        "-L".into(),
+        scene_dir.into(),
+    ];
+    let log = scratch.join("strahl-check.log");
+    let finished = process::run(strahl, &args, sandbox.path(), &log, timeout)?;
+    Ok(match finished.exit {
+        Exit::Code(0) => Ok(finished.seconds),
+        Exit::Code(1) => Err(Status::ParseError),
+        Exit::Timeout => Err(Status::Timeout),
+        _ => Err(Status::Crash),
+    })
+}
+
+/// The seconds in POV-Ray's `Parse Time: 0 hours 0 minutes 0 seconds
+/// (0.021 seconds)` statistics line.
+pub fn povray_parse_seconds(log: &str) -> Option<f64> {
+    let line = log
+        .lines()
+        .find(|l| l.trim_start().starts_with("Parse Time:"))?;
+    let inner = line.rsplit_once('(')?.1;
+    inner.split_whitespace().next()?.parse().ok()
+}
+
+/// A median, or the status that stopped the runs.
+type Timing = Result<f64, Status>;
+
+fn median_or_failure(times: &mut [f64], failed: Option<Status>) -> Timing {
+    match failed {
+        Some(status) => Err(status),
+        None => median(times).ok_or(Status::RenderError),
+    }
+}
+
+pub fn median(times: &mut [f64]) -> Option<f64> {
+    if times.is_empty() {
+        return None;
+    }
+    times.sort_by(f64::total_cmp);
+    let mid = times.len() / 2;
+    Some(if times.len() % 2 == 1 {
+        times[mid]
+    } else {
+        (times[mid - 1] + times[mid]) / 2.0
+    })
+}
+
+struct Row {
+    label: String,
+    strahl: Timing,
+    povray: Timing,
+}
+
+impl Row {
+    fn ratio(&self) -> Option<f64> {
+        match (self.strahl, self.povray) {
+            (Ok(s), Ok(p)) if p > 0.0 => Some(s / p),
+            _ => None,
+        }
+    }
+
+    fn line(&self) -> String {
+        let t = |t: &Timing| match t {
+            Ok(s) => format!("{s:.3}"),
+            Err(status) => status.as_str().to_string(),
+        };
+        format!(
+            "{:<44} {:>12} {:>12} {:>8}",
+            self.label,
+            t(&self.strahl),
+            t(&self.povray),
+            self.ratio().map_or("-".into(), |r| format!("{r:.3}"))
+        )
+    }
+}
+
+/// Geometric mean of the ratios that exist.
+fn geometric_mean(values: impl Iterator<Item = f64>) -> Option<f64> {
+    let (sum, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v.ln(), n + 1));
+    (n > 0).then(|| (sum / n as f64).exp())
+}
+
+fn print_table(columns: &[&str; 2], rows: &[Row]) {
+    println!();
+    println!(
+        "{:<44} {:>12} {:>12} {:>8}",
+        "scene", columns[0], columns[1], "ratio"
+    );
+    for row in rows {
+        println!("{}", row.line());
+    }
+    let compared = rows.iter().filter(|r| r.ratio().is_some()).count();
+    match geometric_mean(rows.iter().filter_map(Row::ratio)) {
+        Some(g) => println!(
+            "geometric-mean ratio strahl/povray over {compared} of {} scenes: {g:.3}",
+            rows.len()
+        ),
+        None => println!("no scene ran with both renderers"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn medians() {
+        assert_eq!(median(&mut []), None);
+        assert_eq!(median(&mut [3.0, 1.0, 2.0]), Some(2.0));
+        assert_eq!(median(&mut [4.0, 1.0, 2.0, 3.0]), Some(2.5));
+    }
+
+    #[test]
+    fn geometric_means() {
+        let g = geometric_mean([2.0, 8.0].into_iter()).unwrap();
+        assert!((g - 4.0).abs() < 1e-12);
+        assert_eq!(geometric_mean(std::iter::empty()), None);
+    }
+
+    #[test]
+    fn parse_time_from_povray_stats() {
+        let log =
+            "Parser Time\n  Parse Time:       0 hours  0 minutes  0 seconds (0.021 seconds)\n\
+                   \x20             using 1 thread(s) with 0.010 CPU-seconds total\n";
+        assert_eq!(povray_parse_seconds(log), Some(0.021));
+        assert_eq!(povray_parse_seconds("no stats"), None);
+    }
+
+    #[test]
+    fn list_entries_resolve_in_repo_then_samples() {
+        let root = crate::testutil::temp_dir("bench-root");
+        let samples = crate::testutil::temp_dir("bench-samples");
+        std::fs::create_dir_all(root.join("tests/scenes")).unwrap();
+        std::fs::write(root.join("tests/scenes/b.pov"), "").unwrap();
+        std::fs::write(root.join("tests/scenes/a.pov"), "").unwrap();
+        std::fs::write(root.join("tests/scenes/a.inc"), "").unwrap();
+        std::fs::create_dir_all(samples.join("advanced")).unwrap();
+        std::fs::write(samples.join("advanced/chess2.pov"), "").unwrap();
+        let entries = [
+            "tests/scenes/*.pov",
+            "advanced/chess2.pov",
+            "missing.pov",
+            "none/*.pov",
+        ]
+        .map(String::from);
+        let labels: Vec<String> = resolve_scenes(&entries, &root, &samples)
+            .into_iter()
+            .map(|s| s.label)
+            .collect();
+        assert_eq!(
+            labels,
+            [
+                "tests/scenes/a.pov",
+                "tests/scenes/b.pov",
+                "advanced/chess2.pov"
+            ]
+        );
+    }
+}
