@@ -42,7 +42,11 @@ CONF
 [ -f /etc/munge/munge.key ] || mungekey -c
 chown munge:munge /etc/munge/munge.key; chmod 400 /etc/munge/munge.key
 mkdir -p /run/munge /var/log/munge /var/lib/munge; chown munge:munge /run/munge /var/log/munge /var/lib/munge
-pgrep -x munged >/dev/null || munged --force 2>/dev/null || munged
+started_munge=0
+if ! pgrep -x munged >/dev/null; then
+  munged --force 2>/dev/null || munged
+  started_munge=1
+fi
 slurmctld
 slurmd
 
@@ -54,6 +58,7 @@ stop() {
   for f in "$work/slurmd.pid" "$work/slurmctld.pid"; do
     [ -f "$f" ] && kill -9 "$(cat "$f")" 2>/dev/null || true
   done
+  [ "$started_munge" = 1 ] && pkill -x munged || true
 }
 trap stop EXIT
 
