@@ -54,6 +54,7 @@ POV-Ray style options (also as Key=Value in .ini files):
   +V / -V         progress and summary / quiet
   --allow-read DIR, --allow-write DIR   widen the file-access policy
   --allow-shellout                      allow .ini shell-out commands
+  --max-memory BYTES                    memory budget for scene and image (default 4G)
 ";
 
 #[derive(Parser)]
@@ -94,6 +95,9 @@ struct CommonArgs {
     /// Allow the scene to write files below DIR.
     #[arg(long = "allow-write", value_name = "DIR")]
     allow_write: Vec<PathBuf>,
+    /// Memory budget for the scene and the image, e.g. 512M or 8G (default 4G).
+    #[arg(long = "max-memory", value_name = "BYTES", value_parser = parse_bytes)]
+    max_memory: Option<u64>,
 }
 
 #[derive(Args)]
@@ -155,6 +159,34 @@ struct Policy {
     allow_read: Vec<PathBuf>,
     allow_write: Vec<PathBuf>,
     allow_shellout: bool,
+    /// Memory budget in bytes for what a scene may allocate (arrays,
+    /// strings, meshes) and for the image; `None` is the default budget.
+    max_memory: Option<u64>,
+}
+
+impl Policy {
+    fn max_memory(&self) -> u64 {
+        self.max_memory
+            .unwrap_or_else(|| sdl::ParseOptions::default().max_memory)
+    }
+}
+
+/// Parses a byte count with an optional K, M, G or T suffix (powers of 1024).
+fn parse_bytes(s: &str) -> Result<u64> {
+    let t = s.trim();
+    let (num, shift) = match t.chars().last().map(|c| c.to_ascii_uppercase()) {
+        Some('K') => (&t[..t.len() - 1], 10),
+        Some('M') => (&t[..t.len() - 1], 20),
+        Some('G') => (&t[..t.len() - 1], 30),
+        Some('T') => (&t[..t.len() - 1], 40),
+        _ => (t, 0),
+    };
+    let n: u64 = num
+        .trim()
+        .parse()
+        .map_err(|_| anyhow!("invalid byte count '{s}' (e.g. 512M, 8G)"))?;
+    n.checked_mul(1u64 << shift)
+        .ok_or_else(|| anyhow!("byte count '{s}' is too large"))
 }
 
 fn main() -> ExitCode {
@@ -224,6 +256,7 @@ fn run_subcommand() -> Result<ExitCode> {
                 allow_read: a.common.allow_read,
                 allow_write: a.common.allow_write,
                 allow_shellout: false,
+                max_memory: a.common.max_memory,
             };
             render(&s, &policy)
         }
@@ -241,6 +274,7 @@ fn run_subcommand() -> Result<ExitCode> {
                 allow_read: a.common.allow_read,
                 allow_write: a.common.allow_write,
                 allow_shellout: false,
+                max_memory: a.common.max_memory,
             };
             check(&s, &policy)
         }
@@ -264,6 +298,12 @@ fn run_povray_style(args: &[String]) -> Result<ExitCode> {
                     .into(),
             ),
             "--allow-shellout" => policy.allow_shellout = true,
+            "--max-memory" => {
+                policy.max_memory = Some(parse_bytes(
+                    it.next()
+                        .ok_or_else(|| anyhow!("--max-memory needs a size"))?,
+                )?)
+            }
             "--shard" => {
                 s.shard = Some(farm::parse_shard(
                     it.next().ok_or_else(|| anyhow!("--shard needs K/N"))?,
@@ -298,6 +338,7 @@ fn parse_options(s: &Settings, policy: &Policy, frame: Option<Frame>) -> sdl::Pa
     o.declares = s.declares.clone();
     o.allow_read = policy.allow_read.clone();
     o.allow_write = policy.allow_write.clone();
+    o.max_memory = policy.max_memory();
     if let Some(out) = s.output_path() {
         let dir = out
             .parent()
@@ -365,7 +406,7 @@ fn render(s: &Settings, policy: &Policy) -> Result<ExitCode> {
     }
     // Four f32 channels per pixel plus encoding: refuse absurd sizes up front.
     let bytes = s.width as u64 * s.height as u64 * 24;
-    let budget = sdl::ParseOptions::default().max_memory;
+    let budget = policy.max_memory();
     if bytes > budget {
         bail!(
             "image size {}x{} needs about {} MiB, more than the memory budget of {} MiB",

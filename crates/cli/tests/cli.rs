@@ -422,3 +422,29 @@ fn ini_files_set_options() {
     let r = dec.read_info().unwrap();
     assert_eq!((r.info().width, r.info().height), (16, 12));
 }
+
+#[test]
+fn memory_budget_gives_located_errors() {
+    let d = tempdir("memory");
+    std::fs::write(d.join("huge.pov"), "#declare A = array[2000000000];\n").unwrap();
+    let start = std::time::Instant::now();
+    let o = strahl(&d, &["+Ihuge.pov", "+W8", "+H8", "-V"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("huge.pov:1:"), "{}", stderr(&o));
+    assert!(start.elapsed().as_secs() < 10);
+    std::fs::write(d.join("mid.pov"), "#declare A = array[10000000];\n").unwrap();
+    let o = strahl(&d, &["+Imid.pov", "+Ook.png", "+W8", "+H8", "-V"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = strahl(
+        &d,
+        &["+Imid.pov", "+W8", "+H8", "-V", "--max-memory", "16M"],
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("mid.pov:1:"), "{}", stderr(&o));
+    let o = strahl(
+        &d,
+        &["+Imid.pov", "+W4000", "+H4000", "-V", "--max-memory", "64M"],
+    );
+    assert!(stderr(&o).contains("memory budget"), "{}", stderr(&o));
+    assert!(!d.join("mid.png").exists());
+}
