@@ -320,6 +320,8 @@ fn run_povray_style(args: &[String]) -> Result<ExitCode> {
 
 fn parse_options(s: &Settings, policy: &Policy, frame: Option<Frame>) -> sdl::ParseOptions {
     let mut o = sdl::ParseOptions::default();
+    o.allow_read.extend(s.allow_read.iter().cloned());
+    o.allow_write.extend(s.allow_write.iter().cloned());
     o.library_paths = s.library_paths.clone();
     o.clock = s.clock;
     let anim = &s.animation;
@@ -336,8 +338,8 @@ fn parse_options(s: &Settings, policy: &Policy, frame: Option<Frame>) -> sdl::Pa
     o.image_width = s.width;
     o.image_height = s.height;
     o.declares = s.declares.clone();
-    o.allow_read = policy.allow_read.clone();
-    o.allow_write = policy.allow_write.clone();
+    o.allow_read.extend(policy.allow_read.iter().cloned());
+    o.allow_write.extend(policy.allow_write.iter().cloned());
     o.max_memory = policy.max_memory();
     if let Some(out) = s.output_path() {
         let dir = out
@@ -397,7 +399,7 @@ pub fn software_text() -> Vec<(&'static str, String)> {
 }
 
 fn render(s: &Settings, policy: &Policy) -> Result<ExitCode> {
-    if !s.shellouts.is_empty() && !policy.allow_shellout {
+    if !s.shellouts.is_empty() && !(policy.allow_shellout || s.allow_shellout) {
         let (k, v) = &s.shellouts[0];
         bail!("shell-out command {k}={v} refused: scenes may not run programs unless --allow-shellout is given");
     }
@@ -422,6 +424,35 @@ fn render(s: &Settings, policy: &Policy) -> Result<ExitCode> {
     let out_path = s
         .output_path()
         .ok_or_else(|| anyhow!("no input scene given (use +Iscene.pov)"))?;
+    shell_out(s, "pre_scene_command")?;
+    let code = render_frames(s, policy, &out_path)?;
+    if code == ExitCode::SUCCESS {
+        shell_out(s, "post_scene_command")?;
+    }
+    Ok(code)
+}
+
+/// Runs the .ini shell-out command `key` (e.g. `Pre_Scene_Command`) with
+/// `sh -c`, when the scene's .ini named one; `render` has already refused
+/// them unless they are allowed.
+fn shell_out(s: &Settings, key: &str) -> Result<()> {
+    for (k, cmd) in &s.shellouts {
+        if k.eq_ignore_ascii_case(key) {
+            let status = std::process::Command::new("sh")
+                .arg("-c")
+                .arg(cmd)
+                .status()
+                .with_context(|| format!("cannot run {k}"))?;
+            if !status.success() {
+                bail!("{k} '{cmd}' failed with {status}");
+            }
+        }
+    }
+    Ok(())
+}
+
+fn render_frames(s: &Settings, policy: &Policy, out_path: &std::path::Path) -> Result<ExitCode> {
+    let out_path = out_path.to_path_buf();
     if !s.animation.is_on() {
         let window = match s.shard {
             Some((k, n)) => Some(farm::shard_window(k, n, s.width, s.height)),
@@ -437,6 +468,7 @@ fn render(s: &Settings, policy: &Policy) -> Result<ExitCode> {
     }
     let window = s.window().map_err(|e| anyhow!("{e}"))?;
     for f in frames {
+        shell_out(s, "pre_frame_command")?;
         let code = render_frame(
             s,
             policy,
@@ -447,6 +479,7 @@ fn render(s: &Settings, policy: &Policy) -> Result<ExitCode> {
         if code != ExitCode::SUCCESS {
             return Ok(code);
         }
+        shell_out(s, "post_frame_command")?;
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -39,6 +39,11 @@ pub struct Settings {
     pub shellouts: Vec<(String, String)>,
     /// `+C`: continue an interrupted render from its saved state.
     pub continue_render: bool,
+    /// File-access policy widened from an .ini file (`Allow_Read=DIR`,
+    /// `Allow_Write=DIR`, `Allow_Shellout=on`); the command line adds to it.
+    pub allow_read: Vec<PathBuf>,
+    pub allow_write: Vec<PathBuf>,
+    pub allow_shellout: bool,
     /// `--shard K/N`.
     pub shard: Option<(u32, u32)>,
     pub animation: Animation,
@@ -147,6 +152,9 @@ impl Default for Settings {
             cols: (None, None),
             shellouts: Vec::new(),
             continue_render: false,
+            allow_read: Vec::new(),
+            allow_write: Vec::new(),
+            allow_shellout: false,
             shard: None,
             animation: Animation::default(),
         }
@@ -377,6 +385,9 @@ impl Settings {
             "subset_start_frame" => self.animation.subset_start = Some(num(key, v)?),
             "subset_end_frame" => self.animation.subset_end = Some(num(key, v)?),
             "continue_trace" => self.continue_render = boolean(key, v)?,
+            "allow_read" => self.allow_read.push(dir.join(v)),
+            "allow_write" => self.allow_write.push(dir.join(v)),
+            "allow_shellout" => self.allow_shellout = boolean(key, v)?,
             "start_row" => self.rows.0 = Some(num(key, v)?),
             "end_row" => self.rows.1 = Some(num(key, v)?),
             "start_column" => self.cols.0 = Some(num(key, v)?),

@@ -395,6 +395,10 @@ fn shell_out_commands_are_refused() {
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("refused"), "{}", stderr(&o));
     assert!(!d.join("pwned").exists());
+    // Allowed explicitly, the command runs.
+    let o = strahl(&d, &["r.ini", "-V", "--allow-shellout"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(d.join("pwned").exists());
 }
 
 #[test]
