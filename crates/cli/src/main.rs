@@ -165,6 +165,17 @@ struct Policy {
 }
 
 impl Policy {
+    /// The policy the subcommands' long options give (shell-out commands
+    /// come only from .ini files, which the subcommands do not read).
+    fn from_args(a: &CommonArgs) -> Self {
+        Policy {
+            allow_read: a.allow_read.clone(),
+            allow_write: a.allow_write.clone(),
+            allow_shellout: false,
+            max_memory: a.max_memory,
+        }
+    }
+
     fn max_memory(&self) -> u64 {
         self.max_memory
             .unwrap_or_else(|| sdl::ParseOptions::default().max_memory)
@@ -251,13 +262,8 @@ fn run_subcommand() -> Result<ExitCode> {
             s.verbose = !a.quiet;
             s.shard = a.shard.as_deref().map(farm::parse_shard).transpose()?;
             s.continue_render = a.continue_render;
+            let policy = Policy::from_args(&a.common);
             s.library_paths = a.common.library_path;
-            let policy = Policy {
-                allow_read: a.common.allow_read,
-                allow_write: a.common.allow_write,
-                allow_shellout: false,
-                max_memory: a.common.max_memory,
-            };
             render(&s, &policy)
         }
         Command::Merge(a) => {
@@ -265,16 +271,11 @@ fn run_subcommand() -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Check(a) => {
+            let policy = Policy::from_args(&a.common);
             let s = Settings {
                 input: Some(a.scene),
                 library_paths: a.common.library_path,
                 ..Default::default()
-            };
-            let policy = Policy {
-                allow_read: a.common.allow_read,
-                allow_write: a.common.allow_write,
-                allow_shellout: false,
-                max_memory: a.common.max_memory,
             };
             check(&s, &policy)
         }
