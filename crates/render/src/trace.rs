@@ -27,6 +27,14 @@ pub struct Radiance {
     pub transparency: f64,
 }
 
+impl Radiance {
+    /// Where a camera shoots no ray: black and transparent, as in POV-Ray.
+    pub const NO_RAY: Radiance = Radiance {
+        color: DVec3::ZERO,
+        transparency: 1.0,
+    };
+}
+
 struct PreparedLight {
     location: DVec3,
     color: DVec3,
@@ -41,35 +49,95 @@ struct PreparedLight {
     parallel: bool,
     shadowless: bool,
     fade: Option<(f64, f64)>,
-    /// Sample offsets of an area light (one zero offset for point lights).
-    samples: Vec<DVec3>,
+    area: Option<AreaGrid>,
+    /// `projected_through { }`: only light passing through this object
+    /// arrives.
+    projected_through: Option<Geometry>,
+}
+
+/// An area light's array of point lights, used for shadows only: as in
+/// POV-Ray, a surface is lit as by a point light at the centre, dimmed by
+/// the fraction of the array it sees.
+struct AreaGrid {
+    axis1: DVec3,
+    axis2: DVec3,
+    size1: u32,
+    size2: u32,
+    /// `adaptive N`: the number of forced subdivisions before the corners
+    /// of a cell may be trusted; `None` tests every point of the array.
+    adaptive: Option<u32>,
+    jitter: bool,
+    circular: bool,
+    orient: bool,
+}
+
+impl AreaGrid {
+    /// The position of array point (`i`, `j`) relative to the light's
+    /// centre, for a point lit at `towards` (for `orient`) and a jitter
+    /// seed.
+    fn offset(&self, i: u32, j: u32, frame: (DVec3, DVec3), seed: u64) -> DVec3 {
+        let cell = |n: u32, k: u32| {
+            if n > 1 {
+                k as f64 / (n - 1) as f64 - 0.5
+            } else {
+                0.0
+            }
+        };
+        let (mut a, mut b) = (cell(self.size1, i), cell(self.size2, j));
+        if self.jitter {
+            let (ja, jb) = hash2(seed ^ ((i as u64) << 32 | j as u64));
+            if self.size1 > 1 {
+                a += (ja - 0.5) / (self.size1 - 1) as f64;
+            }
+            if self.size2 > 1 {
+                b += (jb - 0.5) / (self.size2 - 1) as f64;
+            }
+        }
+        if self.circular {
+            // Squash the square onto the disc it encloses, along rays from
+            // the centre.
+            let r = a.hypot(b);
+            if r > 1e-12 {
+                let k = a.abs().max(b.abs()) / r;
+                a *= k;
+                b *= k;
+            }
+        }
+        frame.0 * a + frame.1 * b
+    }
+
+    /// The array's axes, turned to face `dir` (unit, from the light to the
+    /// lit point) with `orient`.
+    fn frame(&self, dir: DVec3) -> (DVec3, DVec3) {
+        if !self.orient {
+            return (self.axis1, self.axis2);
+        }
+        let len = self.axis1.length();
+        let mut u = dir.cross(self.axis2).normalize_or_zero();
+        if u == DVec3::ZERO {
+            u = dir.any_orthonormal_vector();
+        }
+        let v = dir.cross(u).normalize_or_zero();
+        // POV-Ray requires (and corrects to) equal axis lengths here.
+        (u * len, v * len)
+    }
 }
 
 impl PreparedLight {
     fn new(l: &LightSource) -> Self {
         let spot_dir = (l.point_at - l.location).normalize_or_zero();
-        let samples = match &l.area {
-            Some(a) if a.size1 * a.size2 > 1 => {
-                let mut s = Vec::with_capacity((a.size1 * a.size2) as usize);
-                for j in 0..a.size2 {
-                    for i in 0..a.size1 {
-                        let fi = if a.size1 > 1 {
-                            i as f64 / (a.size1 - 1) as f64 - 0.5
-                        } else {
-                            0.0
-                        };
-                        let fj = if a.size2 > 1 {
-                            j as f64 / (a.size2 - 1) as f64 - 0.5
-                        } else {
-                            0.0
-                        };
-                        s.push(a.axis1 * fi + a.axis2 * fj);
-                    }
-                }
-                s
-            }
-            _ => vec![DVec3::ZERO],
-        };
+        let area = l.area.as_ref().and_then(|a| {
+            (a.size1 * a.size2 > 1).then_some(AreaGrid {
+                axis1: a.axis1,
+                axis2: a.axis2,
+                size1: a.size1,
+                size2: a.size2,
+                adaptive: a.adaptive,
+                jitter: a.jitter,
+                circular: a.circular,
+                orient: a.orient,
+            })
+        });
         let fade = match (l.fade_distance, l.fade_power) {
             (Some(d), Some(p)) if d > 0.0 && p > 0.0 => Some((d, p)),
             _ => None,
@@ -87,7 +155,11 @@ impl PreparedLight {
             parallel: l.parallel,
             shadowless: l.shadowless,
             fade,
-            samples,
+            area,
+            projected_through: l
+                .projected_through
+                .as_ref()
+                .map(|o| Geometry::build(std::slice::from_ref(&**o))),
         }
     }
 
@@ -230,16 +302,56 @@ impl Tracer {
                 .unwrap_or(scene.global.max_trace_level)
                 .max(1),
             adc_bailout: scene.global.adc_bailout,
-            camera: PreparedCamera::new(&scene.camera, width, height),
+            camera: PreparedCamera::new(&scene.camera, width, height, &texture_ctx),
         }
     }
 
-    /// Traces the camera ray through image position (`x`, `y`).
+    /// Traces the camera ray through image position (`x`, `y`): with focal
+    /// blur, the mean of rays through the lens; with a mesh camera of
+    /// several rays per pixel, the mean of the rays that exist.
     pub fn trace_pixel(&self, x: f64, y: f64, ctx: &mut TraceContext) -> Radiance {
-        match self.camera.ray(x, y) {
-            Some(ray) => self.trace(&ray, 1, 1.0, RayKind::Camera, ctx).0,
-            None => Radiance::default(),
+        if let Some(blur) = &self.camera.blur {
+            return crate::focal_blur::trace(self, blur, x, y, ctx);
         }
+        let n = self.camera.rays_per_pixel();
+        if n > 1 {
+            let mut sum = Radiance::default();
+            let mut shot = 0;
+            for i in 0..n {
+                if let Some(ray) = self.camera.mesh_ray(x, y, i) {
+                    let r = self.trace_camera_ray(&ray, ctx);
+                    sum.color += r.color;
+                    sum.transparency += r.transparency;
+                    shot += 1;
+                }
+            }
+            if shot == 0 {
+                return Radiance::NO_RAY;
+            }
+            sum.color /= shot as f64;
+            sum.transparency /= shot as f64;
+            return sum;
+        }
+        match self.camera.ray(x, y) {
+            Some(ray) => self.trace_camera_ray(&ray, ctx),
+            None => Radiance::NO_RAY,
+        }
+    }
+
+    /// Traces one primary ray (limited to a mesh camera's max distance).
+    pub(crate) fn trace_camera_ray(&self, ray: &Ray, ctx: &mut TraceContext) -> Radiance {
+        let max_t = self.camera.max_distance();
+        if max_t.is_finite() {
+            ctx.rays += 1;
+            let hit = self
+                .geometry
+                .intersect(ray, T_MIN, max_t, RayKind::Camera, &mut ctx.scratch);
+            return match hit {
+                None => self.miss(ray),
+                Some(h) => self.shade(ray, &h, 1, 1.0, ctx),
+            };
+        }
+        self.trace(ray, 1, 1.0, RayKind::Camera, ctx).0
     }
 
     fn miss(&self, ray: &Ray) -> Radiance {
@@ -393,48 +505,42 @@ impl Tracer {
         if wants_diffuse || wants_highlight {
             let metal_tint = DVec3::ONE.lerp(rgb, finish.metallic.clamp(0.0, 1.0));
             for light in &self.lights {
-                let samples = light.samples.len() as f64;
-                for offset in &light.samples {
-                    let (l_dir, dist, mut intensity) =
-                        self.light_towards(light, *offset, hit.point);
+                let (l_dir, dist, mut intensity) = self.light_towards(light, hit.point);
+                if intensity.max_element() <= 0.0 {
+                    continue;
+                }
+                let mut cos_i = n.dot(l_dir);
+                if cos_i <= 0.0 {
+                    // double_illuminate lights the side facing away too.
+                    if !double_illuminate {
+                        continue;
+                    }
+                    cos_i = -cos_i;
+                }
+                if !light.shadowless || light.projected_through.is_some() {
+                    intensity *= self.light_visibility(light, hit.point, l_dir, dist, ctx);
                     if intensity.max_element() <= 0.0 {
                         continue;
                     }
-                    let mut cos_i = n.dot(l_dir);
-                    if cos_i <= 0.0 {
-                        // double_illuminate lights the side facing away too.
-                        if !double_illuminate {
-                            continue;
-                        }
-                        cos_i = -cos_i;
+                }
+                if wants_diffuse {
+                    out += rgb
+                        * intensity
+                        * (finish.diffuse * opacity * cos_i.powf(finish.brilliance));
+                }
+                if finish.phong != 0.0 {
+                    let cos_r = reflect_dir.dot(l_dir);
+                    if cos_r > 0.0 {
+                        out +=
+                            intensity * metal_tint * (finish.phong * cos_r.powf(finish.phong_size));
                     }
-                    if !light.shadowless {
-                        intensity *= self.shadow_filter(hit.point, l_dir, dist, ctx);
-                        if intensity.max_element() <= 0.0 {
-                            continue;
-                        }
-                    }
-                    intensity /= samples;
-                    if wants_diffuse {
-                        out += rgb
-                            * intensity
-                            * (finish.diffuse * opacity * cos_i.powf(finish.brilliance));
-                    }
-                    if finish.phong != 0.0 {
-                        let cos_r = reflect_dir.dot(l_dir);
-                        if cos_r > 0.0 {
-                            out += intensity
-                                * metal_tint
-                                * (finish.phong * cos_r.powf(finish.phong_size));
-                        }
-                    }
-                    if finish.specular != 0.0 {
-                        let h = (l_dir - ray.dir).normalize_or_zero();
-                        let cos_h = n.dot(h);
-                        if cos_h > 0.0 {
-                            let e = 1.0 / finish.roughness.max(1e-6);
-                            out += intensity * metal_tint * (finish.specular * cos_h.powf(e));
-                        }
+                }
+                if finish.specular != 0.0 {
+                    let h = (l_dir - ray.dir).normalize_or_zero();
+                    let cos_h = n.dot(h);
+                    if cos_h > 0.0 {
+                        let e = 1.0 / finish.roughness.max(1e-6);
+                        out += intensity * metal_tint * (finish.specular * cos_h.powf(e));
                     }
                 }
             }
@@ -523,8 +629,8 @@ impl Tracer {
     }
 
     /// Direction, distance and unshadowed intensity of a light at a point.
-    fn light_towards(&self, light: &PreparedLight, offset: DVec3, p: DVec3) -> (DVec3, f64, DVec3) {
-        let pos = light.location + offset;
+    fn light_towards(&self, light: &PreparedLight, p: DVec3) -> (DVec3, f64, DVec3) {
+        let pos = light.location;
         let (l_dir, dist) = if light.parallel {
             let d = -light.spot_dir;
             // Parallel light comes from the plane through the light's position.
@@ -542,6 +648,88 @@ impl Tracer {
             k *= 2.0 / (1.0 + (dist / fd).powf(fp));
         }
         (l_dir, dist, light.color * k)
+    }
+
+    /// How much of `light` reaches `p` (direction `l_dir` and distance
+    /// `dist` to the light's centre): the shadow test, averaged over an
+    /// area light's array.
+    fn light_visibility(
+        &self,
+        light: &PreparedLight,
+        p: DVec3,
+        l_dir: DVec3,
+        dist: f64,
+        ctx: &mut TraceContext,
+    ) -> DVec3 {
+        let Some(area) = &light.area else {
+            return self.visibility_towards(light, p, p + l_dir * dist, ctx);
+        };
+        let frame = area.frame(-l_dir);
+        let seed = point_seed(p);
+        let centre = if light.parallel {
+            // A parallel area light: its array lies in the plane through
+            // the light facing the lit point.
+            p + l_dir * dist
+        } else {
+            light.location
+        };
+        let mut sample = |i: u32, j: u32, ctx: &mut TraceContext| {
+            let q = centre + area.offset(i, j, frame, seed);
+            self.visibility_towards(light, p, q, ctx)
+        };
+        let (n1, n2) = (area.size1, area.size2);
+        match area.adaptive {
+            None => {
+                let mut sum = DVec3::ZERO;
+                for j in 0..n2 {
+                    for i in 0..n1 {
+                        sum += sample(i, j, ctx);
+                    }
+                }
+                sum / (n1 * n2) as f64
+            }
+            Some(level) => {
+                let corners = [
+                    sample(0, 0, ctx),
+                    sample(n1 - 1, 0, ctx),
+                    sample(0, n2 - 1, ctx),
+                    sample(n1 - 1, n2 - 1, ctx),
+                ];
+                adaptive_cell(&mut sample, (0, 0, n1 - 1, n2 - 1), corners, level, ctx)
+            }
+        }
+    }
+
+    /// The shadow test from `p` to the light point `q`, through a
+    /// projected_through object if the light has one.
+    fn visibility_towards(
+        &self,
+        light: &PreparedLight,
+        p: DVec3,
+        q: DVec3,
+        ctx: &mut TraceContext,
+    ) -> DVec3 {
+        let v = q - p;
+        let dist = v.length();
+        if dist <= 0.0 {
+            return DVec3::ONE;
+        }
+        let dir = v / dist;
+        let mut reach = dist;
+        if let Some(through) = &light.projected_through {
+            // Only light that passed through the object arrives, and
+            // nothing between it and the light casts a shadow.
+            ctx.rays += 1;
+            let ray = Ray::new(p, dir);
+            match through.intersect(&ray, T_MIN, dist, RayKind::Shadow, &mut ctx.scratch) {
+                Some(h) => reach = h.t,
+                None => return DVec3::ZERO,
+            }
+            if light.shadowless {
+                return DVec3::ONE;
+            }
+        }
+        self.shadow_filter(p, dir, reach, ctx)
     }
 
     /// The fraction of light passing from `p` towards a light at `dist`:
@@ -584,6 +772,72 @@ impl Tracer {
         }
         factor
     }
+}
+
+/// POV-Ray's adaptive area-light sampling of the grid cell
+/// (`i0`, `j0`)–(`i1`, `j1`) with its corner results `c` (in the order
+/// (i0,j0), (i1,j0), (i0,j1), (i1,j1)): while `force` is above zero, or the
+/// corners disagree, the cell is split in four at its middle points, until
+/// cells are one grid step wide.
+fn adaptive_cell(
+    sample: &mut impl FnMut(u32, u32, &mut TraceContext) -> DVec3,
+    (i0, j0, i1, j1): (u32, u32, u32, u32),
+    c: [DVec3; 4],
+    force: u32,
+    ctx: &mut TraceContext,
+) -> DVec3 {
+    let mean = (c[0] + c[1] + c[2] + c[3]) * 0.25;
+    let splittable = i1 - i0 > 1 || j1 - j0 > 1;
+    let agree = c
+        .iter()
+        .all(|x| (*x - c[0]).abs().max_element() < 1.0 / 128.0);
+    if !splittable || (force == 0 && agree) {
+        return mean;
+    }
+    let im = (i0 + i1) / 2;
+    let jm = (j0 + j1) / 2;
+    let top = sample(im, j0, ctx);
+    let left = sample(i0, jm, ctx);
+    let mid = sample(im, jm, ctx);
+    let right = sample(i1, jm, ctx);
+    let bottom = sample(im, j1, ctx);
+    let f = force.saturating_sub(1);
+    let cells = [
+        ((i0, j0, im, jm), [c[0], top, left, mid]),
+        ((im, j0, i1, jm), [top, c[1], mid, right]),
+        ((i0, jm, im, j1), [left, mid, c[2], bottom]),
+        ((im, jm, i1, j1), [mid, right, bottom, c[3]]),
+    ];
+    let mut sum = DVec3::ZERO;
+    for (cell, corners) in cells {
+        sum += adaptive_cell(sample, cell, corners, f, ctx);
+    }
+    sum * 0.25
+}
+
+/// A seed for area-light jitter from the bits of the lit point: the same
+/// point always gets the same jitter, whatever thread shades it.
+fn point_seed(p: DVec3) -> u64 {
+    let mut h = 0x243F_6A88_85A3_08D3u64;
+    for c in [p.x, p.y, p.z] {
+        h = (h ^ c.to_bits()).wrapping_mul(0x1000_0000_01B3);
+        h ^= h >> 29;
+    }
+    h
+}
+
+/// Two numbers in [0, 1) from a 64-bit seed (splitmix64 finaliser).
+fn hash2(seed: u64) -> (f64, f64) {
+    let mut h = seed;
+    let mut next = || {
+        h = h.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = h;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (next(), next())
 }
 
 /// Schlick-free exact Fresnel reflectance for unpolarised light going from

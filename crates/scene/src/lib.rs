@@ -9,6 +9,7 @@
 //! transform of their own.
 
 pub mod function;
+pub mod noise;
 pub mod texture;
 
 pub use glam::{DAffine3, DMat3, DVec2, DVec3};
@@ -181,6 +182,20 @@ pub enum CameraKind {
     Panoramic,
     Cylinder(u8),
     Spherical,
+    /// `mesh_camera { }`: the rays come from the faces in `Camera::mesh`.
+    Mesh,
+}
+
+/// `mesh_camera { rays_per_pixel distribution [max_distance] mesh { } ... }`
+/// with the meshes in world space.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct MeshCamera {
+    pub rays_per_pixel: u32,
+    pub distribution: u32,
+    pub max_distance: f64,
+    pub meshes: Vec<Mesh>,
+    /// `smooth`: interpolate the vertex normals (distribution 3).
+    pub smooth: bool,
 }
 
 /// The camera after all its modifiers were applied in scene order: the
@@ -202,6 +217,12 @@ pub struct Camera {
     pub focal_point: DVec3,
     pub confidence: f64,
     pub variance: f64,
+    /// The last `look_at` point (POV-Ray's default is `<0,0,1>`); an
+    /// orthographic camera with `angle` sizes its view by the distance to it.
+    pub look_at: DVec3,
+    /// `normal { }`: perturbs the camera rays.
+    pub normal: Option<Normal>,
+    pub mesh: Option<MeshCamera>,
     pub span: Span,
 }
 
@@ -221,6 +242,9 @@ impl Default for Camera {
             focal_point: DVec3::new(0.0, 0.0, 1.0),
             confidence: 0.9,
             variance: 1.0 / 128.0,
+            look_at: DVec3::Z,
+            normal: None,
+            mesh: None,
             span: Span::default(),
         }
     }
@@ -240,7 +264,8 @@ pub struct AreaLight {
     pub axis2: DVec3,
     pub size1: u32,
     pub size2: u32,
-    pub adaptive: u32,
+    /// `adaptive N`; `None` samples the whole array.
+    pub adaptive: Option<u32>,
     pub jitter: bool,
     pub circular: bool,
     pub orient: bool,
@@ -374,6 +399,31 @@ pub enum Shape {
         points: Vec<DVec3>,
     },
     Mesh(Box<Mesh>),
+    Lathe(Box<Lathe>),
+    Prism(Box<Prism>),
+    Sor(Box<Sor>),
+    /// `superellipsoid { <e, n> }`.
+    Superellipsoid {
+        e: f64,
+        n: f64,
+    },
+    Blob(Box<Blob>),
+    HeightField(Box<HeightField>),
+    Text(Box<Text>),
+    JuliaFractal(Box<JuliaFractal>),
+    Isosurface(Box<Isosurface>),
+    Parametric(Box<Parametric>),
+    /// `poly`, `cubic`, `quartic` and `quadric`: the zero set of a polynomial
+    /// in x, y, z.
+    Poly(Box<Poly>),
+    BicubicPatch(Box<BicubicPatch>),
+    SphereSweep(Box<SphereSweep>),
+    /// `ovus { bottom_radius, top_radius }`.
+    Ovus {
+        bottom_radius: f64,
+        top_radius: f64,
+    },
+    Lemon(Box<Lemon>),
     Union(Vec<Object>),
     Merge(Vec<Object>),
     Intersection(Vec<Object>),
@@ -400,6 +450,205 @@ pub struct MeshFace {
     pub uv: Option<[u32; 3]>,
     /// Index into `Mesh::textures`, or up to three for per-vertex textures.
     pub tex: Option<[u32; 3]>,
+}
+
+/// The curve kinds of `lathe` and `prism`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum SplineKind {
+    #[default]
+    Linear,
+    Quadratic,
+    Cubic,
+    Bezier,
+}
+
+/// `lathe { [SPLINE] n, <r, y>... }`: a 2-D curve turned around the y axis.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Lathe {
+    pub spline: SplineKind,
+    pub points: Vec<DVec2>,
+}
+
+/// `prism { [SPLINE] [SWEEP] h1, h2, n, <x, z>... [open] }`.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Prism {
+    pub spline: SplineKind,
+    /// `conic_sweep`: the curves scale with y from the origin.
+    pub conic: bool,
+    pub height1: f64,
+    pub height2: f64,
+    pub points: Vec<DVec2>,
+    pub open: bool,
+}
+
+/// `sor { n, <r, y>... [open] }`.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Sor {
+    pub points: Vec<DVec2>,
+    pub open: bool,
+}
+
+/// `blob { threshold T sphere {..} cylinder {..} ... }`.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Blob {
+    pub threshold: f64,
+    pub components: Vec<BlobComponent>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct BlobComponent {
+    /// A sphere has `a == b`.
+    pub a: DVec3,
+    pub b: DVec3,
+    pub radius: f64,
+    pub strength: f64,
+    /// Maps the component's own space into the blob's.
+    pub blob_from_component: DAffine3,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum HeightFieldSource {
+    /// An image file, already resolved on the include path.
+    Image(String),
+    /// `function W, H { f(x, y, z) }`, sampled at x, y in [0, 1].
+    Function {
+        width: u32,
+        height: u32,
+        function: function::Function,
+    },
+}
+
+/// `height_field { png "f.png" [smooth] [water_level W] }`: the unit box,
+/// heights along y.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeightField {
+    pub source: HeightFieldSource,
+    pub smooth: bool,
+    pub water_level: f64,
+}
+
+/// `text { ttf "font.ttf" "string" thickness, <offset> }`.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Text {
+    /// The font file, resolved on the include path.
+    pub font: String,
+    pub string: String,
+    pub thickness: f64,
+    pub offset: DVec3,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum JuliaFunction {
+    #[default]
+    Sqr,
+    Cube,
+    Exp,
+    Reciprocal,
+    Sin,
+    Asin,
+    Sinh,
+    Asinh,
+    Cos,
+    Acos,
+    Cosh,
+    Acosh,
+    Tan,
+    Atan,
+    Tanh,
+    Atanh,
+    Ln,
+    Pwr(f64, f64),
+}
+
+/// `julia_fractal { <c4> [quaternion|hypercomplex] [FUNCTION] max_iteration N
+/// precision P slice <n4>, d }`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JuliaFractal {
+    pub c: [f64; 4],
+    pub hypercomplex: bool,
+    pub function: JuliaFunction,
+    pub max_iteration: u32,
+    pub precision: f64,
+    pub slice: [f64; 4],
+    pub slice_distance: f64,
+}
+
+/// The region an isosurface or parametric lives in.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ContainedBy {
+    Box { corner1: DVec3, corner2: DVec3 },
+    Sphere { center: DVec3, radius: f64 },
+}
+
+/// `isosurface { function {..} contained_by {..} threshold T accuracy A
+/// max_gradient G [evaluate a,b,c] [open] [max_trace N | all_intersections] }`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Isosurface {
+    pub function: function::Function,
+    pub contained_by: ContainedBy,
+    pub threshold: f64,
+    pub accuracy: f64,
+    pub max_gradient: f64,
+    pub evaluate: Option<[f64; 3]>,
+    pub open: bool,
+    pub max_trace: u32,
+    pub all_intersections: bool,
+}
+
+/// `parametric { function {x(u,v)} function {y(u,v)} function {z(u,v)}
+/// <u1,v1>, <u2,v2> [contained_by {..}] [accuracy A] [precompute ..] }`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parametric {
+    pub functions: [function::Function; 3],
+    pub uv_min: DVec2,
+    pub uv_max: DVec2,
+    pub contained_by: ContainedBy,
+    pub accuracy: f64,
+}
+
+/// A polynomial surface: `coefficients` in POV-Ray's `poly` order (the
+/// powers of x descending, then of y, then of z).
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Poly {
+    pub order: u32,
+    pub coefficients: Vec<f64>,
+}
+
+/// `bicubic_patch { type T [flatness F] u_steps U v_steps V <16 points> }`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BicubicPatch {
+    pub patch_type: u32,
+    pub flatness: f64,
+    pub u_steps: u32,
+    pub v_steps: u32,
+    pub points: [DVec3; 16],
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum SweepKind {
+    #[default]
+    Linear,
+    BSpline,
+    CubicSpline,
+}
+
+/// `sphere_sweep { linear_spline | b_spline | cubic_spline n, <c>, r ... }`.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct SphereSweep {
+    pub kind: SweepKind,
+    pub spheres: Vec<(DVec3, f64)>,
+    pub tolerance: f64,
+}
+
+/// `lemon { <base>, base_radius, <cap>, cap_radius, inner_radius [open] }`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lemon {
+    pub base: DVec3,
+    pub base_radius: f64,
+    pub cap: DVec3,
+    pub cap_radius: f64,
+    pub inner_radius: f64,
+    pub open: bool,
 }
 
 /// An object of the scene: a shape with its material, flags and modifiers.

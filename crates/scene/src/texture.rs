@@ -254,12 +254,13 @@ pub enum Pattern {
         interior: (u32, f64),
         exterior: (u32, f64),
     },
-    /// `function { ... }` pattern; index into the scene's function table.
-    Function(u32),
     /// `function { ... }` pattern carrying its compiled function.
     UserFunction(std::sync::Arc<crate::function::Function>),
     Object(Box<Object>),
     ImagePattern(Box<ImageMap>),
+    /// `pigment_pattern { pigment }`: the pigment's grey value, with the
+    /// pigment in pattern space.
+    PigmentPattern(Box<Pigment>),
     DensityFile {
         path: String,
         interpolate: u32,
@@ -459,5 +460,73 @@ impl Default for Finish {
             irid: None,
             subsurface: false,
         }
+    }
+}
+
+/// The colour map POV-Ray 3.7 gives a pattern used in a pigment without
+/// one (measured with `function { pigment { P } }`): most patterns get a
+/// black-to-white ramp; agate, bozo, marble, radial and wood have colours
+/// of their own, and block patterns their default block colours.
+pub fn default_color_map(p: &Pattern) -> ColorMap {
+    let c = Color::rgb;
+    match p {
+        Pattern::Agate { .. } => vec![
+            (0.0, c(1.0, 1.0, 1.0)),
+            (0.5, c(0.95, 0.75, 0.5)),
+            (0.5, c(0.9, 0.7, 0.5)),
+            (0.6, c(0.9, 0.7, 0.4)),
+            (0.6, c(1.0, 0.7, 0.4)),
+            (1.0, c(0.6, 0.3, 0.0)),
+        ],
+        Pattern::Bozo => vec![
+            (0.0, c(1.0, 1.0, 1.0)),
+            (0.4, c(1.0, 1.0, 1.0)),
+            (0.4, c(0.0, 1.0, 0.0)),
+            (0.6, c(0.0, 1.0, 0.0)),
+            (0.6, c(0.0, 0.0, 1.0)),
+            (0.8, c(0.0, 0.0, 1.0)),
+            (0.8, c(1.0, 0.0, 0.0)),
+            (1.0, c(1.0, 0.0, 0.0)),
+        ],
+        Pattern::Marble => vec![
+            (0.0, c(0.9, 0.8, 0.8)),
+            (0.9, c(0.9, 0.08, 0.08)),
+            (0.9, c(0.0, 0.0, 0.0)),
+            (1.0, c(0.0, 0.0, 0.0)),
+        ],
+        Pattern::Radial => vec![
+            (0.0, c(0.0, 1.0, 1.0)),
+            (1.0 / 3.0, c(1.0, 1.0, 0.0)),
+            (2.0 / 3.0, c(1.0, 0.0, 1.0)),
+            (1.0, c(0.0, 1.0, 1.0)),
+        ],
+        Pattern::Wood => vec![
+            (0.0, c(0.666, 0.312, 0.2)),
+            (0.6, c(0.666, 0.312, 0.2)),
+            (0.6, c(0.4, 0.1333, 0.066)),
+            (1.0, c(0.4, 0.1333, 0.066)),
+        ],
+        Pattern::Checker => vec![(0.0, c(0.0, 0.0, 1.0)), (1.0, c(0.0, 1.0, 0.0))],
+        Pattern::Hexagon => vec![
+            (0.0, c(0.0, 0.0, 1.0)),
+            (1.0, c(0.0, 1.0, 0.0)),
+            (2.0, c(1.0, 0.0, 0.0)),
+        ],
+        Pattern::Brick { .. } => vec![(0.0, c(0.5, 0.5, 0.5)), (1.0, c(0.6, 0.15, 0.15))],
+        Pattern::Square => vec![
+            (0.0, c(1.0, 0.0, 0.0)),
+            (1.0, c(0.0, 0.0, 1.0)),
+            (2.0, c(1.0, 1.0, 0.0)),
+            (3.0, c(0.0, 1.0, 0.0)),
+        ],
+        Pattern::Triangular => vec![
+            (0.0, c(1.0, 0.0, 0.0)),
+            (1.0, c(0.0, 0.0, 1.0)),
+            (2.0, c(0.0, 1.0, 1.0)),
+            (3.0, c(1.0, 0.0, 1.0)),
+            (4.0, c(1.0, 1.0, 0.0)),
+            (5.0, c(0.0, 1.0, 0.0)),
+        ],
+        _ => vec![(0.0, Color::BLACK), (1.0, c(1.0, 1.0, 1.0))],
     }
 }

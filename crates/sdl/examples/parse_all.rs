@@ -3,8 +3,12 @@
 //! error of each failing file.
 //!
 //! ```text
-//! cargo run -p sdl --example parse_all [-- FOLDER] [-v]
+//! cargo run -p sdl --example parse_all [-- FOLDER] [-v] [--size=WxH]
 //! ```
+//!
+//! `--size` sets `image_width`/`image_height` (default 320x240); compare
+//! parse times with POV-Ray's `+W1 +H1` runs using `--size=1x1`, since some
+//! scenes build a mesh per pixel.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -27,6 +31,11 @@ fn collect(dir: &Path, ext: &str, out: &mut Vec<PathBuf>) {
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let verbose = args.iter().any(|a| a == "-v");
+    let size = args
+        .iter()
+        .find_map(|a| a.strip_prefix("--size="))
+        .and_then(|s| s.split_once('x'))
+        .and_then(|(w, h)| Some((w.parse::<u32>().ok()?, h.parse::<u32>().ok()?)));
     let root = args
         .iter()
         .find(|a| !a.starts_with('-'))
@@ -39,6 +48,10 @@ fn main() {
     let start = Instant::now();
     for f in &files {
         let mut opts = sdl::ParseOptions::default();
+        if let Some((w, h)) = size {
+            opts.image_width = w;
+            opts.image_height = h;
+        }
         if let Some(d) = f.parent() {
             opts.library_paths.push(d.to_path_buf());
         }

@@ -87,9 +87,72 @@ fn bounds(o: &Object) -> Option<(DVec3, DVec3)> {
             return acc;
         }
         Shape::Difference(c) => return c.first().and_then(bounds),
-        Shape::Plane { .. } | Shape::Unsupported(_) => None,
+        Shape::Lathe(l) => revolved(&l.points),
+        Shape::Sor(s) => revolved(&s.points),
+        Shape::Prism(p) => {
+            let (lo, hi) = points2_box(&p.points)?;
+            let (y0, y1) = (p.height1.min(p.height2), p.height1.max(p.height2));
+            if p.conic {
+                let k = y0.abs().max(y1.abs());
+                let r = lo.abs().max(hi.abs()) * k;
+                Some((DVec3::new(-r.x, y0, -r.y), DVec3::new(r.x, y1, r.y)))
+            } else {
+                Some((DVec3::new(lo.x, y0, lo.y), DVec3::new(hi.x, y1, hi.y)))
+            }
+        }
+        Shape::Superellipsoid { .. } => Some((DVec3::splat(-1.0), DVec3::splat(1.0))),
+        Shape::Blob(b) => b
+            .components
+            .iter()
+            .filter(|c| c.strength > 0.0)
+            .map(|c| {
+                let r = DVec3::splat(c.radius);
+                corners_box(&c.blob_from_component, (c.a.min(c.b) - r, c.a.max(c.b) + r))
+            })
+            .fold(None, |acc, b| union_box(acc, Some(b))),
+        Shape::HeightField(_) => Some((DVec3::ZERO, DVec3::ONE)),
+        // Glyphs are about 1 unit high and at most about as wide.
+        Shape::Text(t) => {
+            let n = t.string.chars().count() as f64;
+            let o = t.offset * (n - 1.0).max(0.0);
+            Some((
+                DVec3::new(0.0, -0.25, 0.0).min(o),
+                DVec3::new(n, 1.0, t.thickness).max(o + DVec3::new(1.0, 1.0, t.thickness)),
+            ))
+        }
+        Shape::JuliaFractal(_) => Some((DVec3::splat(-2.0), DVec3::splat(2.0))),
+        Shape::Isosurface(i) => Some(container_box(&i.contained_by)),
+        Shape::Parametric(p) => Some(container_box(&p.contained_by)),
+        Shape::BicubicPatch(b) => b
+            .points
+            .iter()
+            .fold(None, |acc, p| union_box(acc, Some((*p, *p)))),
+        Shape::SphereSweep(s) => s
+            .spheres
+            .iter()
+            .map(|&(c, r)| (c - DVec3::splat(r), c + DVec3::splat(r)))
+            .fold(None, |acc, b| union_box(acc, Some(b))),
+        Shape::Ovus {
+            bottom_radius,
+            top_radius,
+        } => {
+            let r = bottom_radius.max(*top_radius);
+            Some((
+                DVec3::new(-r, -bottom_radius, -r),
+                DVec3::new(r, bottom_radius + 2.0 * top_radius, r),
+            ))
+        }
+        Shape::Lemon(l) => {
+            let r = DVec3::splat(l.base_radius.max(l.cap_radius).max(l.inner_radius));
+            Some((l.base.min(l.cap) - r, l.base.max(l.cap) + r))
+        }
+        Shape::Plane { .. } | Shape::Poly(_) | Shape::Unsupported(_) => None,
     }?;
-    let m = o.transform.world_from_local;
+    Some(corners_box(&o.transform.world_from_local, local))
+}
+
+/// The box around a box's eight corners after an affine map.
+fn corners_box(m: &scene::DAffine3, local: (DVec3, DVec3)) -> (DVec3, DVec3) {
     let mut lo = DVec3::splat(f64::INFINITY);
     let mut hi = DVec3::splat(f64::NEG_INFINITY);
     for i in 0..8 {
@@ -102,7 +165,34 @@ fn bounds(o: &Object) -> Option<(DVec3, DVec3)> {
         lo = lo.min(w);
         hi = hi.max(w);
     }
-    Some((lo, hi))
+    (lo, hi)
+}
+
+fn points2_box(points: &[scene::DVec2]) -> Option<(scene::DVec2, scene::DVec2)> {
+    let first = *points.first()?;
+    Some(
+        points
+            .iter()
+            .fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p))),
+    )
+}
+
+/// The box of a curve of (radius, height) points turned around y.
+fn revolved(points: &[scene::DVec2]) -> Option<(DVec3, DVec3)> {
+    let (lo, hi) = points2_box(points)?;
+    let r = lo.x.abs().max(hi.x.abs());
+    Some((DVec3::new(-r, lo.y, -r), DVec3::new(r, hi.y, r)))
+}
+
+fn container_box(c: &scene::ContainedBy) -> (DVec3, DVec3) {
+    match *c {
+        scene::ContainedBy::Box { corner1, corner2 } => {
+            (corner1.min(corner2), corner1.max(corner2))
+        }
+        scene::ContainedBy::Sphere { center, radius } => {
+            (center - DVec3::splat(radius), center + DVec3::splat(radius))
+        }
+    }
 }
 
 /// Whether a world-space point is inside an object value.

@@ -254,7 +254,13 @@ impl<'o> Parser<'o> {
                 self.expect(Punct::LParen)?;
                 let o = self.parse_object_arg()?;
                 self.expect(Punct::RParen)?;
-                let (lo, hi) = crate::bounds::object_bounds(&o);
+                let (lo, hi) = match self.prepared_object(&o) {
+                    // POV-Ray reports unbounded objects with huge extents.
+                    Some(g) => g
+                        .bounds()
+                        .unwrap_or((DVec3::splat(-1e10), DVec3::splat(1e10))),
+                    None => crate::bounds::object_bounds(&o),
+                };
                 Num::vec3(if k == "min_extent" { lo } else { hi })
             }
             "inside" => {
@@ -263,11 +269,11 @@ impl<'o> Parser<'o> {
                 self.expect(Punct::Comma)?;
                 let p = self.parse_full()?.to_vec3();
                 self.expect(Punct::RParen)?;
-                Num::Float(if crate::bounds::inside(&o, p) {
-                    1.0
-                } else {
-                    0.0
-                })
+                let inside = match self.prepared_object(&o) {
+                    Some(g) => g.inside(p),
+                    None => crate::bounds::inside(&o, p),
+                };
+                Num::Float(if inside { 1.0 } else { 0.0 })
             }
             "trace" => {
                 self.expect(Punct::LParen)?;
@@ -276,7 +282,10 @@ impl<'o> Parser<'o> {
                 let p = self.parse_full()?.to_vec3();
                 self.expect(Punct::Comma)?;
                 let d = self.parse_full()?.to_vec3();
-                let hit = crate::bounds::trace(&o, p, d);
+                let hit = match self.prepared_object(&o) {
+                    Some(g) => g.trace(p, d),
+                    None => crate::bounds::trace(&o, p, d),
+                };
                 if self.eat(Punct::Comma)? {
                     let t = self.peek_token()?;
                     let Tok::Ident(s) = t.tok else {
@@ -318,6 +327,27 @@ impl<'o> Parser<'o> {
             ));
         }
         Ok(a)
+    }
+
+    /// The caller's prepared geometry for an object value, made once per
+    /// value; `None` when no geometry was supplied or the value holds no
+    /// object (a bare light source).
+    fn prepared_object(
+        &mut self,
+        o: &Rc<crate::value::Obj>,
+    ) -> Option<&dyn crate::queries::PreparedObject> {
+        let geometry = self.opts.geometry.as_ref()?;
+        let key = Rc::as_ptr(o);
+        if !self.prepared.contains_key(&key) {
+            let prepared = o.object.as_ref().map(|obj| geometry.0.prepare(obj));
+            // Scenes that build a new object per call would grow the cache
+            // without bound; start afresh instead.
+            if self.prepared.len() >= 4096 {
+                self.prepared.clear();
+            }
+            self.prepared.insert(key, (o.clone(), prepared));
+        }
+        self.prepared.get(&key)?.1.as_deref()
     }
 
     /// An object argument of `min_extent`, `trace`, `inside`.
@@ -559,7 +589,9 @@ pub fn axis_rotation(axis: DVec3, deg: f64) -> DAffine3 {
     DAffine3::from_mat3(DMat3::from_axis_angle(a, deg.to_radians()))
 }
 
-/// Evaluates a spline at `t`, clamping outside the control points.
+/// Evaluates a spline at `t` as POV-Ray 3.7 does (measured with `povray`,
+/// see docs/sdl.md "Splines"). Points are sorted by `t`; the result has
+/// the largest vector size among the points.
 pub fn eval_spline(s: &Spline, t: f64) -> Num {
     let p = &s.points;
     let n = p.iter().map(|q| q.2).max().unwrap_or(3);
@@ -573,44 +605,162 @@ pub fn eval_spline(s: &Spline, t: f64) -> Num {
     if p.is_empty() {
         return out([0.0; 5]);
     }
-    if t <= p[0].0 || p.len() == 1 {
-        return out(p[0].1);
-    }
-    if t >= p[p.len() - 1].0 {
-        return out(p[p.len() - 1].1);
-    }
-    let i = p
-        .iter()
-        .rposition(|q| q.0 <= t)
-        .unwrap_or(0)
-        .min(p.len() - 2);
-    let (t0, a) = (p[i].0, p[i].1);
-    let (t1, b) = (p[i + 1].0, p[i + 1].1);
-    let u = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
-    let mut c = [0.0; 5];
-    match s.kind {
-        SplineKind::Linear | SplineKind::Quadratic => {
-            for k in 0..5 {
-                c[k] = a[k] + (b[k] - a[k]) * u;
-            }
-        }
-        SplineKind::Cubic | SplineKind::Natural => {
-            // Catmull-Rom through the neighbouring points.
-            let pm = if i > 0 { p[i - 1].1 } else { a };
-            let pn = if i + 2 < p.len() { p[i + 2].1 } else { b };
-            for k in 0..5 {
-                let m0 = (b[k] - pm[k]) * 0.5;
-                let m1 = (pn[k] - a[k]) * 0.5;
-                let u2 = u * u;
-                let u3 = u2 * u;
-                c[k] = (2.0 * u3 - 3.0 * u2 + 1.0) * a[k]
-                    + (u3 - 2.0 * u2 + u) * m0
-                    + (-2.0 * u3 + 3.0 * u2) * b[k]
-                    + (u3 - u2) * m1;
-            }
-        }
-    }
+    let c = match s.kind {
+        SplineKind::Linear => linear_spline(p, t),
+        SplineKind::Quadratic => quadratic_spline(p, t),
+        SplineKind::Cubic => cubic_spline(p, t),
+        SplineKind::Natural => natural_spline(p, t),
+    };
     out(c)
+}
+
+type SplinePoint = (f64, [f64; 5], u8);
+
+/// The segment `i` with `p[i].0 <= t < p[i+1].0` among `lo..=hi-1`.
+fn segment(p: &[SplinePoint], t: f64, lo: usize, hi: usize) -> usize {
+    let k = p[lo..=hi].partition_point(|q| q.0 <= t);
+    (lo + k.saturating_sub(1)).min(hi - 1)
+}
+
+fn lerp5(a: &[f64; 5], b: &[f64; 5], u: f64) -> [f64; 5] {
+    std::array::from_fn(|k| a[k] + (b[k] - a[k]) * u)
+}
+
+/// Straight segments, clamped to the end points outside their range.
+fn linear_spline(p: &[SplinePoint], t: f64) -> [f64; 5] {
+    let last = p.len() - 1;
+    if last == 0 || t <= p[0].0 {
+        return p[0].1;
+    }
+    if t >= p[last].0 {
+        return p[last].1;
+    }
+    let i = segment(p, t, 0, last);
+    let h = p[i + 1].0 - p[i].0;
+    let u = if h > 0.0 { (t - p[i].0) / h } else { 0.0 };
+    lerp5(&p[i].1, &p[i + 1].1, u)
+}
+
+/// Each segment `i` follows the parabola through points `i-1, i, i+1`
+/// (the first one through points 0, 1, 2); clamped outside.
+fn quadratic_spline(p: &[SplinePoint], t: f64) -> [f64; 5] {
+    let last = p.len() - 1;
+    if last < 2 {
+        return linear_spline(p, t);
+    }
+    if t <= p[0].0 {
+        return p[0].1;
+    }
+    if t >= p[last].0 {
+        return p[last].1;
+    }
+    let i = segment(p, t, 0, last).max(1);
+    let (a, b, c) = (&p[i - 1], &p[i], &p[i + 1]);
+    // Newton form with divided differences.
+    std::array::from_fn(|k| {
+        let d1 = divided(a.1[k], b.1[k], a.0, b.0);
+        let d2 = divided(b.1[k], c.1[k], b.0, c.0);
+        let d12 = divided(d1, d2, a.0, c.0);
+        a.1[k] + (t - a.0) * (d1 + (t - b.0) * d12)
+    })
+}
+
+fn divided(fa: f64, fb: f64, ta: f64, tb: f64) -> f64 {
+    if tb != ta {
+        (fb - fa) / (tb - ta)
+    } else {
+        0.0
+    }
+}
+
+/// Cubic Hermite segments between the second and the next-to-last point
+/// (the end points only shape the slopes); the slope at a point is the
+/// mean of the slopes of its two neighbouring chords. Clamped to the
+/// second and next-to-last point outside; with two points, their mean.
+fn cubic_spline(p: &[SplinePoint], t: f64) -> [f64; 5] {
+    let n = p.len();
+    match n {
+        1 => return p[0].1,
+        2 => return lerp5(&p[0].1, &p[1].1, 0.5),
+        _ => {}
+    }
+    if t <= p[1].0 || n == 3 {
+        return p[1].1;
+    }
+    if t >= p[n - 2].0 {
+        return p[n - 2].1;
+    }
+    let i = segment(p, t, 1, n - 2);
+    let h = p[i + 1].0 - p[i].0;
+    let u = if h > 0.0 { (t - p[i].0) / h } else { 0.0 };
+    let (u2, u3) = (u * u, u * u * u);
+    let (h00, h10, h01, h11) = (
+        2.0 * u3 - 3.0 * u2 + 1.0,
+        u3 - 2.0 * u2 + u,
+        -2.0 * u3 + 3.0 * u2,
+        u3 - u2,
+    );
+    std::array::from_fn(|k| {
+        let chord = |j: usize| divided(p[j].1[k], p[j + 1].1[k], p[j].0, p[j + 1].0);
+        let m0 = 0.5 * (chord(i - 1) + chord(i));
+        let m1 = 0.5 * (chord(i) + chord(i + 1));
+        h00 * p[i].1[k] + h10 * h * m0 + h01 * p[i + 1].1[k] + h11 * h * m1
+    })
+}
+
+/// The natural cubic spline through all points (zero second derivative
+/// at both ends); clamped outside.
+fn natural_spline(p: &[SplinePoint], t: f64) -> [f64; 5] {
+    let n = p.len();
+    if n < 3 {
+        return linear_spline(p, t);
+    }
+    if t <= p[0].0 {
+        return p[0].1;
+    }
+    if t >= p[n - 1].0 {
+        return p[n - 1].1;
+    }
+    let i = segment(p, t, 0, n - 1);
+    let h = |j: usize| p[j + 1].0 - p[j].0;
+    std::array::from_fn(|k| {
+        // Second derivatives by the tridiagonal (Thomas) solve.
+        let mut m = vec![0.0; n];
+        let mut diag = vec![0.0; n];
+        let mut rhs = vec![0.0; n];
+        for j in 1..n - 1 {
+            let r = 6.0
+                * (divided(p[j].1[k], p[j + 1].1[k], p[j].0, p[j + 1].0)
+                    - divided(p[j - 1].1[k], p[j].1[k], p[j - 1].0, p[j].0));
+            let mut d = 2.0 * (h(j - 1) + h(j));
+            let mut r = r;
+            if j > 1 {
+                let w = h(j - 1) / diag[j - 1];
+                d -= w * h(j - 1);
+                r -= w * rhs[j - 1];
+            }
+            diag[j] = d;
+            rhs[j] = r;
+        }
+        for j in (1..n - 1).rev() {
+            let next = if j + 1 < n - 1 { h(j) * m[j + 1] } else { 0.0 };
+            m[j] = if diag[j] != 0.0 {
+                (rhs[j] - next) / diag[j]
+            } else {
+                0.0
+            };
+        }
+        let hh = h(i);
+        if hh <= 0.0 {
+            return p[i].1[k];
+        }
+        let a = p[i + 1].0 - t;
+        let b = t - p[i].0;
+        m[i] * a * a * a / (6.0 * hh)
+            + m[i + 1] * b * b * b / (6.0 * hh)
+            + (p[i].1[k] / hh - m[i] * hh / 6.0) * a
+            + (p[i + 1].1[k] / hh - m[i + 1] * hh / 6.0) * b
+    })
 }
 
 #[cfg(test)]
@@ -623,6 +773,55 @@ mod tests {
         assert_eq!(format_float(5.0, -4, 0), "0005");
         assert_eq!(format_float(5.0, 4, 0), "   5");
         assert_eq!(format_float(-5.0, -4, 0), "-005");
+    }
+
+    /// Values printed by POV-Ray 3.7 (`str(S(T).x, 0, 12)`) for the points
+    /// t = 0 1 3 4 7 8, v = 0 1 4 2 5 3.
+    #[test]
+    fn splines_match_povray() {
+        let ts = [0.0, 1.0, 3.0, 4.0, 7.0, 8.0];
+        let vs = [0.0, 1.0, 4.0, 2.0, 5.0, 3.0];
+        let make = |kind, n: usize| Spline {
+            kind,
+            points: (0..n)
+                .map(|i| (ts[i], [vs[i], 0.0, 0.0, 0.0, 0.0], 2))
+                .collect(),
+        };
+        let at = [-0.5, 1.25, 3.0, 4.75, 6.5, 8.25];
+        let check = |s: &Spline, want: [f64; 6]| {
+            for (t, w) in at.iter().zip(want) {
+                let got = eval_spline(s, *t).components(5)[0];
+                assert!((got - w).abs() < 1e-11, "{:?} at {t}: {got} != {w}", s.kind);
+            }
+        };
+        check(
+            &make(SplineKind::Linear, 6),
+            [0.0, 1.375, 4.0, 2.75, 4.5, 3.0],
+        );
+        check(
+            &make(SplineKind::Quadratic, 6),
+            [0.0, 1.302083333333, 4.0, 1.484375, 3.5625, 3.0],
+        );
+        check(
+            &make(SplineKind::Cubic, 6),
+            [1.0, 1.375, 4.0, 2.328125, 4.916666666667, 5.0],
+        );
+        check(
+            &make(SplineKind::Natural, 6),
+            [
+                0.0,
+                1.486547167056,
+                4.0,
+                1.985105140187,
+                4.928348909657,
+                3.0,
+            ],
+        );
+        check(
+            &make(SplineKind::Natural, 3),
+            [0.0, 1.306640625, 4.0, 4.0, 4.0, 4.0],
+        );
+        check(&make(SplineKind::Cubic, 2), [0.5; 6]);
     }
 
     #[test]

@@ -9,10 +9,10 @@
 //! A file is lexed once in full; macro and loop bodies are replayed by
 //! index from the cached token vector, never re-lexed or copied.
 
-use std::collections::HashMap;
 use std::rc::Rc;
 
 use crate::diag::Diagnostic;
+use crate::fxhash::FxHashMap;
 use crate::keywords::KEYWORDS;
 use crate::source::{FileId, Span};
 
@@ -22,14 +22,14 @@ pub type Sym = u32;
 /// Interns identifiers and string literals. Keywords come first.
 #[derive(Debug)]
 pub struct Interner {
-    map: HashMap<Rc<str>, Sym>,
+    map: FxHashMap<Rc<str>, Sym>,
     strs: Vec<Rc<str>>,
 }
 
 impl Default for Interner {
     fn default() -> Self {
         let mut i = Interner {
-            map: HashMap::new(),
+            map: FxHashMap::default(),
             strs: Vec::new(),
         };
         for k in KEYWORDS {
@@ -214,10 +214,9 @@ pub fn lex(file: FileId, text: &str, interner: &mut Interner) -> Result<Vec<Toke
                 let ws = c.pos;
                 c.eat_while(is_ident_char);
                 if ws == c.pos {
-                    return Err(Diagnostic::error(
-                        span(start, start + 1),
-                        "expected a directive name after '#'",
-                    ));
+                    // POV-Ray drops a '#' that no name follows
+                    // (`look_at <0,2,0>#` in image_size.pov).
+                    continue;
                 }
                 Tok::Directive(interner.intern(&text[ws..c.pos]))
             }

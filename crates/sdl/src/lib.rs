@@ -15,9 +15,11 @@ pub mod bounds;
 pub mod builtins;
 pub mod diag;
 pub mod function;
+pub mod fxhash;
 pub mod keywords;
 pub mod lexer;
 pub mod parse;
+pub mod queries;
 pub mod rand;
 pub mod source;
 pub mod value;
@@ -60,6 +62,14 @@ pub struct ParseOptions {
     pub allow_write: Vec<PathBuf>,
     /// Byte budget for arrays, strings and meshes.
     pub max_memory: u64,
+    /// The renderer's geometry for `trace`, `inside` and `min_extent`
+    /// (see `queries`); without it the analytic shapes of `bounds` answer.
+    pub geometry: Option<queries::Geometry>,
+    /// Stop with an error after this many tokens have been read (macro and
+    /// loop bodies count each time they run). An endless `#while` is the
+    /// scene's right, so the default is unlimited; fuzzing and corpus runs
+    /// set a bound.
+    pub max_tokens: u64,
 }
 
 impl Default for ParseOptions {
@@ -80,6 +90,8 @@ impl Default for ParseOptions {
             allow_read: Vec::new(),
             allow_write: Vec::new(),
             max_memory: 4 << 30,
+            geometry: None,
+            max_tokens: u64::MAX,
         }
     }
 }
@@ -131,7 +143,7 @@ impl std::error::Error for Failure {}
 pub fn parse_file(path: &Path, opts: &ParseOptions) -> Result<Parsed, Failure> {
     let name = path.display().to_string();
     let text = match std::fs::read(path) {
-        Ok(b) => String::from_utf8_lossy(&b).into_owned(),
+        Ok(b) => source::decode(b),
         Err(e) => {
             let mut sources = SourceMap::new();
             let id = sources.add(name.clone(), path.to_path_buf(), "".into());

@@ -67,7 +67,7 @@ impl Num {
     }
 
     /// Applies `f` component-wise after promoting both to the larger size.
-    pub fn zip(self, o: Num, f: impl Fn(f64, f64) -> f64) -> Num {
+    pub fn zip(self, o: Num, mut f: impl FnMut(f64, f64) -> f64) -> Num {
         match (self, o) {
             (Num::Float(a), Num::Float(b)) => Num::Float(f(a, b)),
             _ => {
@@ -244,3 +244,50 @@ impl Value {
         }
     }
 }
+
+/// Rough bytes of a deep copy of an object value, charged to the memory
+/// budget when a declared object is copied (`object { Ident }`): a loop
+/// that keeps copying a large CSG or mesh must hit the budget, not the
+/// machine's memory.
+pub fn object_cost(o: &Obj) -> u64 {
+    o.object.as_ref().map_or(0, scene_object_cost) + 128 * o.lights.len() as u64
+}
+
+fn scene_object_cost(o: &scene::Object) -> u64 {
+    let children: u64 = o
+        .bounded_by
+        .iter()
+        .chain(&o.clipped_by)
+        .map(scene_object_cost)
+        .sum();
+    let shape = match &o.shape {
+        scene::Shape::Union(c)
+        | scene::Shape::Merge(c)
+        | scene::Shape::Intersection(c)
+        | scene::Shape::Difference(c) => c.iter().map(scene_object_cost).sum(),
+        scene::Shape::Mesh(m) => {
+            24 * (m.vertices.len() + m.normals.len()) as u64
+                + 16 * m.uvs.len() as u64
+                + 48 * m.faces.len() as u64
+                + TEXTURE_COST * m.textures.len() as u64
+        }
+        scene::Shape::Blob(b) => {
+            (std::mem::size_of::<scene::BlobComponent>() * b.components.len()) as u64
+        }
+        scene::Shape::Polygon { points } => 24 * points.len() as u64,
+        scene::Shape::Lathe(l) => 16 * l.points.len() as u64,
+        scene::Shape::Prism(p) => 16 * p.points.len() as u64,
+        scene::Shape::Sor(s) => 16 * s.points.len() as u64,
+        scene::Shape::SphereSweep(s) => 32 * s.spheres.len() as u64,
+        _ => 0,
+    };
+    let own = std::mem::size_of::<scene::Object>() as u64
+        + TEXTURE_COST
+            * (u64::from(o.texture.is_some()) + u64::from(o.interior_texture.is_some()));
+    own + shape + children
+}
+
+/// A texture's heap part (pattern, maps, boxed layers): measured RSS per
+/// copied textured primitive was about 2 KiB.
+const TEXTURE_COST: u64 = 2048;
+

@@ -6,29 +6,53 @@
 //! parameter of that ray, which `geometry` keeps equal to the world-space
 //! distance. Hits are reported with `t_min < t < t_max` only.
 
+pub mod blob;
 pub mod box_shape;
 pub mod cone;
 pub mod cylinder;
 pub mod disc;
+pub mod height_field;
+pub mod isosurface;
+pub mod julia;
+pub mod lathe;
 pub mod mesh;
 pub mod plane;
+pub mod poly;
 pub mod polygon;
+pub mod prism;
 pub mod roots;
+pub mod sor;
 pub mod sphere;
+pub mod sphere_sweep;
+pub mod spline;
+pub mod superellipsoid;
+pub mod tessellate;
+pub mod text;
 pub mod torus;
 pub mod triangle;
 
 use glam::{DVec2, DVec3};
 
 use crate::math::{Aabb, Ray};
+pub use blob::Blob;
 pub use box_shape::BoxShape;
 pub use cone::Cone;
 pub use cylinder::Cylinder;
 pub use disc::Disc;
+pub use height_field::HeightField;
+pub use isosurface::Isosurface;
+pub use julia::Julia;
+pub use lathe::Lathe;
 pub use mesh::MeshShape;
 pub use plane::Plane;
+pub use poly::Poly;
 pub use polygon::Polygon;
+pub use prism::Prism;
+pub use sor::Sor;
 pub use sphere::Sphere;
+pub use sphere_sweep::SphereSweep;
+pub use superellipsoid::Superellipsoid;
+pub use text::Text;
 pub use torus::Torus;
 pub use triangle::{SmoothTriangle, Triangle};
 
@@ -67,6 +91,17 @@ pub enum Primitive {
     SmoothTriangle(Box<SmoothTriangle>),
     Polygon(Box<Polygon>),
     Mesh(Box<MeshShape>),
+    Lathe(Box<Lathe>),
+    Prism(Box<Prism>),
+    Sor(Box<Sor>),
+    Superellipsoid(Box<Superellipsoid>),
+    Blob(Box<Blob>),
+    HeightField(Box<HeightField>),
+    Isosurface(Box<Isosurface>),
+    Poly(Box<Poly>),
+    Julia(Box<Julia>),
+    SphereSweep(Box<SphereSweep>),
+    Text(Box<Text>),
     /// Degenerate or unsupported shapes: never hit, never inside.
     Empty,
 }
@@ -121,8 +156,24 @@ impl Primitive {
                 Polygon::new(points).map_or(Primitive::Empty, |p| Primitive::Polygon(Box::new(p)))
             }
             S::Mesh(m) => Primitive::Mesh(Box::new(MeshShape::new(m))),
+            S::Lathe(l) => boxed(Lathe::new(l.spline, &l.points), Primitive::Lathe),
+            S::Prism(p) => boxed(Prism::new(p), Primitive::Prism),
+            S::Sor(s) => boxed(Sor::new(&s.points, s.open), Primitive::Sor),
+            S::Superellipsoid { e, n } => {
+                boxed(Superellipsoid::new(*e, *n), Primitive::Superellipsoid)
+            }
+            S::Blob(b) => boxed(Blob::new(b), Primitive::Blob),
+            S::HeightField(h) => boxed(HeightField::new(h), Primitive::HeightField),
+            S::Isosurface(i) => Primitive::Isosurface(Box::new(Isosurface::new(i))),
+            S::Poly(p) => boxed(Poly::new(p.order, &p.coefficients), Primitive::Poly),
+            S::JuliaFractal(j) => boxed(Julia::new(j), Primitive::Julia),
+            S::SphereSweep(s) => boxed(SphereSweep::new(s), Primitive::SphereSweep),
+            S::Text(t) => boxed(Text::new(t), Primitive::Text),
+            S::BicubicPatch(b) => mesh(&tessellate::bicubic_mesh(b)),
+            S::Parametric(p) => mesh(&tessellate::parametric_mesh(p)),
             S::Unsupported(_) => Primitive::Empty,
             S::Union(_) | S::Merge(_) | S::Intersection(_) | S::Difference(_) => return None,
+            _ => Primitive::Empty,
         })
     }
 
@@ -141,6 +192,17 @@ impl Primitive {
             Primitive::SmoothTriangle(s) => s.intersect(ray, t_min, t_max, out),
             Primitive::Polygon(s) => s.intersect(ray, t_min, t_max, out),
             Primitive::Mesh(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Lathe(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Prism(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Sor(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Superellipsoid(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Blob(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::HeightField(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Isosurface(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Poly(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Julia(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::SphereSweep(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Text(s) => s.intersect(ray, t_min, t_max, out),
             Primitive::Empty => {}
         }
     }
@@ -154,8 +216,10 @@ impl Primitive {
         t_max: f64,
         scratch: &mut Vec<LocalHit>,
     ) -> Option<LocalHit> {
-        if let Primitive::Mesh(m) = self {
-            return m.nearest(ray, t_min, t_max);
+        match self {
+            Primitive::Mesh(m) => return m.nearest(ray, t_min, t_max),
+            Primitive::HeightField(m) => return m.nearest(ray, t_min, t_max),
+            _ => {}
         }
         let start = scratch.len();
         self.intersect(ray, t_min, t_max, scratch);
@@ -179,6 +243,17 @@ impl Primitive {
             Primitive::Torus(s) => s.inside(p),
             Primitive::Disc(s) => s.inside(p),
             Primitive::Mesh(s) => s.inside(p),
+            Primitive::Lathe(s) => s.inside(p),
+            Primitive::Prism(s) => s.inside(p),
+            Primitive::Sor(s) => s.inside(p),
+            Primitive::Superellipsoid(s) => s.inside(p),
+            Primitive::Blob(s) => s.inside(p),
+            Primitive::HeightField(s) => s.inside(p),
+            Primitive::Isosurface(s) => s.inside(p),
+            Primitive::Poly(s) => s.inside(p),
+            Primitive::Julia(s) => s.inside(p),
+            Primitive::SphereSweep(s) => s.inside(p),
+            Primitive::Text(s) => s.inside(p),
             Primitive::Triangle(_)
             | Primitive::SmoothTriangle(_)
             | Primitive::Polygon(_)
@@ -201,9 +276,34 @@ impl Primitive {
             Primitive::SmoothTriangle(s) => s.bounds(),
             Primitive::Polygon(s) => s.bounds(),
             Primitive::Mesh(s) => s.bounds(),
+            Primitive::Lathe(s) => s.bounds(),
+            Primitive::Prism(s) => s.bounds(),
+            Primitive::Sor(s) => s.bounds(),
+            Primitive::Superellipsoid(s) => s.bounds(),
+            Primitive::Blob(s) => s.bounds(),
+            Primitive::HeightField(s) => s.bounds(),
+            Primitive::Isosurface(s) => s.bounds(),
+            Primitive::Julia(s) => s.bounds(),
+            Primitive::SphereSweep(s) => s.bounds(),
+            Primitive::Text(s) => s.bounds(),
+            Primitive::Poly(_) => return None,
             Primitive::Empty => Aabb::EMPTY,
         })
     }
+}
+
+/// A mesh primitive, or `Empty` when no face is left.
+fn mesh(m: &scene::Mesh) -> Primitive {
+    if m.faces.is_empty() {
+        Primitive::Empty
+    } else {
+        Primitive::Mesh(Box::new(MeshShape::new(m)))
+    }
+}
+
+/// A boxed primitive, or `Empty` for a degenerate shape.
+fn boxed<T>(shape: Option<T>, wrap: impl FnOnce(Box<T>) -> Primitive) -> Primitive {
+    shape.map_or(Primitive::Empty, |s| wrap(Box::new(s)))
 }
 
 #[cfg(test)]
@@ -272,10 +372,172 @@ mod tests {
                     minor: 0.45,
                 },
             ),
+            (
+                "linear lathe",
+                S::Lathe(Box::new(scene::Lathe {
+                    spline: scene::SplineKind::Linear,
+                    points: pts(&[(0.5, -1.0), (1.0, -0.5), (1.2, 0.5), (0.3, 1.0), (0.5, -1.0)]),
+                })),
+            ),
+            (
+                "cubic lathe",
+                S::Lathe(Box::new(scene::Lathe {
+                    spline: scene::SplineKind::Cubic,
+                    points: pts(&[
+                        (0.3, 1.0),
+                        (0.5, -1.0),
+                        (1.0, -0.5),
+                        (1.2, 0.5),
+                        (0.3, 1.0),
+                        (0.5, -1.0),
+                        (1.0, -0.5),
+                    ]),
+                })),
+            ),
+            (
+                "linear prism with a hole",
+                S::Prism(Box::new(scene::Prism {
+                    spline: scene::SplineKind::Linear,
+                    conic: false,
+                    height1: -0.5,
+                    height2: 0.8,
+                    points: pts(&[
+                        (-1.0, -1.0),
+                        (1.0, -1.0),
+                        (0.5, 1.0),
+                        (-1.0, 1.0),
+                        (-1.0, -1.0),
+                        (-0.3, -0.3),
+                        (0.3, -0.3),
+                        (0.3, 0.3),
+                        (-0.3, 0.3),
+                    ]),
+                    open: false,
+                })),
+            ),
+            (
+                "bezier conic prism",
+                S::Prism(Box::new(scene::Prism {
+                    spline: scene::SplineKind::Bezier,
+                    conic: true,
+                    height1: 0.2,
+                    height2: 1.0,
+                    points: pts(&[
+                        (-1.0, 0.0),
+                        (-1.0, 1.5),
+                        (1.0, 1.5),
+                        (1.0, 0.0),
+                        (1.0, 0.0),
+                        (1.0, -1.0),
+                        (-1.0, -1.0),
+                        (-1.0, 0.0),
+                    ]),
+                    open: false,
+                })),
+            ),
+            (
+                "sor",
+                S::Sor(Box::new(scene::Sor {
+                    points: pts(&[
+                        (0.0, -1.5),
+                        (0.6, -1.0),
+                        (1.0, -0.3),
+                        (0.4, 0.4),
+                        (0.7, 1.0),
+                        (0.9, 1.4),
+                    ]),
+                    open: false,
+                })),
+            ),
+            ("superellipsoid", S::Superellipsoid { e: 0.4, n: 0.7 }),
+            (
+                "blob",
+                S::Blob(Box::new(scene::Blob {
+                    threshold: 0.5,
+                    components: vec![
+                        blob_part(v(0.0, 0.0, 0.0), v(0.0, 0.0, 0.0), 1.0),
+                        blob_part(v(0.8, 0.2, 0.0), v(0.8, 0.2, 0.0), 0.8),
+                        blob_part(v(-0.5, -0.5, 0.2), v(0.5, -0.8, 0.4), 0.5),
+                    ],
+                })),
+            ),
+            (
+                "linear sphere sweep",
+                S::SphereSweep(Box::new(scene::SphereSweep {
+                    kind: scene::SweepKind::Linear,
+                    spheres: vec![
+                        (v(-1.0, 0.0, 0.0), 0.5),
+                        (v(0.0, 0.8, 0.2), 0.2),
+                        (v(1.0, 0.0, -0.3), 0.6),
+                    ],
+                    tolerance: 1e-6,
+                })),
+            ),
+            (
+                "b_spline sphere sweep",
+                S::SphereSweep(Box::new(scene::SphereSweep {
+                    kind: scene::SweepKind::BSpline,
+                    spheres: vec![
+                        (v(-1.5, 0.0, 0.0), 0.3),
+                        (v(-0.5, 1.0, 0.0), 0.4),
+                        (v(0.5, -1.0, 0.5), 0.2),
+                        (v(1.5, 0.5, 0.0), 0.5),
+                        (v(1.0, 1.0, 1.0), 0.3),
+                    ],
+                    tolerance: 1e-6,
+                })),
+            ),
+            (
+                "isosurface",
+                S::Isosurface(Box::new(scene::Isosurface {
+                    function: ball_function(0.8),
+                    contained_by: scene::ContainedBy::Box {
+                        corner1: v(-1.0, -1.0, -0.5),
+                        corner2: v(1.0, 1.0, 1.0),
+                    },
+                    threshold: 0.0,
+                    accuracy: 1e-7,
+                    max_gradient: 2.1,
+                    evaluate: None,
+                    open: false,
+                    max_trace: 1,
+                    all_intersections: true,
+                })),
+            ),
         ]
         .into_iter()
         .map(|(name, s)| (name, Primitive::from_scene(&s).unwrap()))
         .collect()
+    }
+
+    /// x² + y² + z² - r², as the front end would compile it.
+    fn ball_function(r2: f64) -> scene::function::Function {
+        use scene::function::Op;
+        let sq = |i| [Op::Arg(i), Op::Arg(i), Op::Mul];
+        let mut code: Vec<Op> = sq(0).into();
+        code.extend(sq(1));
+        code.push(Op::Add);
+        code.extend(sq(2));
+        code.extend([Op::Add, Op::Const(r2), Op::Sub]);
+        scene::function::Function {
+            params: vec!["x".into(), "y".into(), "z".into()],
+            code,
+            max_stack: 3,
+        }
+    }
+
+    fn pts(p: &[(f64, f64)]) -> Vec<DVec2> {
+        p.iter().map(|&(x, y)| DVec2::new(x, y)).collect()
+    }
+
+    fn blob_part(a: DVec3, b: DVec3, radius: f64) -> scene::BlobComponent {
+        scene::BlobComponent {
+            a,
+            b,
+            radius,
+            strength: 1.0,
+            blob_from_component: glam::DAffine3::IDENTITY,
+        }
     }
 
     fn all_hits(p: &Primitive, ray: &Ray) -> Vec<LocalHit> {
@@ -387,8 +649,11 @@ mod tests {
                 let origin = target + rng.unit() * 6.0;
                 let ray = Ray::new(origin, target - origin);
                 let hits = all_hits(&p, &ray);
+                // Isosurfaces are found to `accuracy` only, which a grazing
+                // ray stretches along itself.
+                let tol = if name == "isosurface" { 1e-4 } else { 1e-7 };
                 assert!(
-                    hits.iter().any(|h| (h.t - 1.0).abs() < 1e-7)
+                    hits.iter().any(|h| (h.t - 1.0).abs() < tol)
                         || hits.first().is_some_and(|h| h.t < 1.0),
                     "{name}: missed {target} from {origin}: {hits:?}"
                 );

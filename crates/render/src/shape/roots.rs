@@ -9,8 +9,8 @@
 //! interval, never a spurious one, and needs no tolerance tuning — the
 //! robustness POV-Ray gets from Sturm sequences, at a similar cost.
 
-/// The highest degree handled (POV-Ray's `poly` goes up to order 15).
-pub const MAX_DEGREE: usize = 15;
+/// The highest degree handled (POV-Ray's `poly` goes up to order 35).
+pub const MAX_DEGREE: usize = 35;
 
 /// Evaluates `c[0] + c[1] x + ... + c[n] x^n`.
 #[inline]

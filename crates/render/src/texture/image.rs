@@ -139,22 +139,25 @@ impl Image {
 /// Image coordinates of a pattern-space point for a map type, or `None`
 /// where a `once` image does not cover the point.
 pub fn map_point(p: DVec3, map: &ImageMap) -> Option<(f64, f64)> {
+    // Around the y axis u grows from +x towards +z, so a left-handed
+    // viewer looking along +z sees the image unmirrored (checked against
+    // POV-Ray with test.png on a sphere).
     let (u, v) = match map.map_type {
         1 => {
             let r = p.length();
             if r == 0.0 {
                 return Some((0.0, 0.5));
             }
-            let u = (-p.z).atan2(p.x) / TAU;
+            let u = p.z.atan2(p.x) / TAU;
             let u = if u < 0.0 { u + 1.0 } else { u };
             (u, 1.0 - (p.y / r).clamp(-1.0, 1.0).acos() / PI)
         }
         2 => {
-            let u = (-p.z).atan2(p.x) / TAU;
+            let u = p.z.atan2(p.x) / TAU;
             (if u < 0.0 { u + 1.0 } else { u }, p.y)
         }
         5 => {
-            let u = (-p.z).atan2(p.x) / TAU;
+            let u = p.z.atan2(p.x) / TAU;
             let ring = p.x.hypot(p.z) - 1.0;
             let v = p.y.atan2(ring) / TAU;
             (
@@ -170,6 +173,30 @@ pub fn map_point(p: DVec3, map: &ImageMap) -> Option<(f64, f64)> {
     Some((u - u.floor(), v - v.floor()))
 }
 
+/// Spreads the pixels of a PNG with 1, 2 or 4 bits per sample (one
+/// sample: grey or palette index) to one byte each; grey levels are
+/// stretched to 0..=255, palette indices kept.
+fn unpack_bits(buf: &[u8], frame: &png::OutputInfo) -> Vec<u8> {
+    let bits = frame.bit_depth as usize;
+    let (w, h) = (frame.width as usize, frame.height as usize);
+    let per_byte = 8 / bits;
+    let mask = (1u8 << bits) - 1;
+    let scale = if frame.color_type == png::ColorType::Grayscale {
+        255 / mask
+    } else {
+        1
+    };
+    let mut out = Vec::with_capacity(w * h);
+    for row in buf.chunks(frame.line_size).take(h) {
+        for x in 0..w {
+            let byte = row[x / per_byte];
+            let shift = 8 - bits * (x % per_byte + 1);
+            out.push(((byte >> shift) & mask) * scale);
+        }
+    }
+    out
+}
+
 fn decode_png(bytes: &[u8]) -> Result<(Image, Option<f64>), String> {
     let mut decoder = png::Decoder::new(bytes);
     decoder.set_transformations(png::Transformations::STRIP_16);
@@ -180,14 +207,19 @@ fn decode_png(bytes: &[u8]) -> Result<(Image, Option<f64>), String> {
     } else {
         info.gama_chunk.map(|g| 1.0 / g.into_value() as f64)
     };
-    let palette_indices =
-        info.color_type == png::ColorType::Indexed && info.bit_depth == png::BitDepth::Eight;
     let palette = info.palette.as_ref().map(|p| p.to_vec());
     let trns = info.trns.as_ref().map(|t| t.to_vec());
     let mut buf = vec![0u8; reader.output_buffer_size()];
     let frame = reader.next_frame(&mut buf).map_err(|e| e.to_string())?;
     let (w, h) = (frame.width as usize, frame.height as usize);
-    let data = &buf[..frame.buffer_size()];
+    let unpacked;
+    let data = match frame.bit_depth {
+        png::BitDepth::One | png::BitDepth::Two | png::BitDepth::Four => {
+            unpacked = unpack_bits(&buf, &frame);
+            &unpacked[..]
+        }
+        _ => &buf[..frame.buffer_size()],
+    };
     let mut pixels = Vec::with_capacity(w * h);
     let mut indices = None;
     let n = |v: u8| v as f32 / 255.0;
@@ -207,12 +239,10 @@ fn decode_png(bytes: &[u8]) -> Result<(Image, Option<f64>), String> {
         ),
         png::ColorType::Indexed => {
             let pal = palette.ok_or("indexed PNG without palette")?;
-            if !palette_indices {
-                return Err(
-                    "palette PNGs below 8 bits per pixel are not read yet (issue 4)".into(),
-                );
-            }
             for &i in data {
+                if i as usize * 3 + 2 >= pal.len() {
+                    return Err("palette index out of range".into());
+                }
                 let k = i as usize * 3;
                 let a = trns
                     .as_ref()

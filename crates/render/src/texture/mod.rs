@@ -11,10 +11,13 @@
 //! ```
 
 pub mod image;
-pub mod noise;
 pub mod normal;
 pub mod pattern;
 pub mod warp;
+
+/// POV-Ray's noise lives in `scene` (pure math the scene language's
+/// functions use too).
+pub use scene::noise;
 
 use glam::{DAffine3, DVec3};
 use image::{map_point, Image};
@@ -100,7 +103,12 @@ impl PreparedPigment {
         match &p.kind {
             PigmentKind::Solid(c) => PreparedPigment::Solid(*c),
             PigmentKind::ColorMapped { pattern, map } => {
-                let prepared = PreparedPattern::new(pattern, ctx.noise_generator);
+                let prepared = PreparedPattern::with_context(pattern, ctx);
+                let map = if map.is_empty() {
+                    &scene::texture::default_color_map(&pattern.pattern)
+                } else {
+                    map
+                };
                 if let Pattern::ImagePattern(im) = &pattern.pattern {
                     return match ctx.image(im) {
                         Some(image) => PreparedPigment::ImagePattern {
@@ -126,7 +134,7 @@ impl PreparedPigment {
                     return PreparedPigment::Average(map);
                 }
                 PreparedPigment::PigmentMapped {
-                    pattern: PreparedPattern::new(pattern, ctx.noise_generator),
+                    pattern: PreparedPattern::with_context(pattern, ctx),
                     map,
                 }
             }
@@ -333,7 +341,7 @@ impl PreparedTexture {
                 l.iter().rev().map(|p| PreparedPlain::new(p, ctx)).collect(),
             ),
             Texture::Patterned(p) => PreparedTexture::Patterned {
-                pattern: Box::new(PreparedPattern::new(&p.pattern, ctx.noise_generator)),
+                pattern: Box::new(PreparedPattern::with_context(&p.pattern, ctx)),
                 map: p
                     .map
                     .iter()
@@ -360,6 +368,16 @@ impl PreparedTexture {
                 out.stacks.push((weight, start, out.layers.len()));
             }
             PreparedTexture::Patterned { pattern, map } => {
+                if matches!(pattern.pattern, Pattern::Average) {
+                    // `average`: every entry shaded, weighted by its value.
+                    let total: f64 = map.iter().map(|(w, _)| *w).sum();
+                    if total != 0.0 {
+                        for (w, t) in map {
+                            t.evaluate(p, n, weight * w / total, out);
+                        }
+                    }
+                    return;
+                }
                 let v = pattern.value(p, n);
                 if pattern.block {
                     if let Some((_, t)) = block_entry(map, v) {

@@ -46,13 +46,13 @@ impl PreparedNormal {
     pub fn new(n: &Normal, ctx: &TextureContext) -> Self {
         match &n.kind {
             NormalKind::Pattern { pattern, slope_map } => PreparedNormal::Pattern {
-                pattern: PreparedPattern::new(pattern, ctx.noise_generator),
+                pattern: PreparedPattern::with_context(pattern, ctx),
                 slope_map: slope_map.clone(),
                 bump_size: n.bump_size,
                 accuracy: if n.accuracy > 0.0 { n.accuracy } else { 0.02 },
             },
             NormalKind::NormalMapped { pattern, map } => PreparedNormal::Mapped {
-                pattern: PreparedPattern::new(pattern, ctx.noise_generator),
+                pattern: PreparedPattern::with_context(pattern, ctx),
                 map: map
                     .iter()
                     .map(|(v, m)| (*v, PreparedNormal::new(m, ctx)))
@@ -81,12 +81,6 @@ impl PreparedNormal {
 
     /// The perturbed unit normal at world point `p` for unit normal `n`.
     pub fn perturb(&self, p: DVec3, n: DVec3) -> DVec3 {
-        let perturbed = n + self.offset(p, n);
-        perturbed.try_normalize().unwrap_or(n)
-    }
-
-    /// The vector added to the normal (before renormalising).
-    fn offset(&self, p: DVec3, n: DVec3) -> DVec3 {
         match self {
             PreparedNormal::Pattern {
                 pattern,
@@ -94,51 +88,41 @@ impl PreparedNormal {
                 bump_size,
                 accuracy,
             } => {
-                let local = pattern.local_point(p);
-                let to_world = |v: DVec3| pattern.world_gradient_from_pattern * v;
-                match &pattern.pattern {
-                    Pattern::Bumps => to_world(dnoise(local)) * *bump_size,
-                    Pattern::Dents => {
-                        let k = noise(local, pattern.generator()).powi(3) * bump_size;
-                        to_world(dnoise(local)) * k
-                    }
-                    Pattern::Wrinkles => {
-                        let mut v = DVec3::ZERO;
-                        let (mut l, mut o) = (1.0, 1.0);
-                        for _ in 0..10 {
-                            v += o * dnoise(local * l);
-                            l *= 2.0;
-                            o *= 0.5;
-                        }
-                        to_world(v) * *bump_size
-                    }
-                    Pattern::Ripples | Pattern::Waves => {
-                        let (freq, phase) = pattern.frequency_phase();
-                        let waves = matches!(pattern.pattern, Pattern::Waves);
-                        let mut v = DVec3::ZERO;
-                        for (i, s) in super::pattern::wave_sources().iter().enumerate() {
-                            let d = local - *s;
-                            let len = d.length();
-                            if len == 0.0 {
-                                continue;
-                            }
-                            let f = if waves {
-                                super::pattern::wave_frequency(i)
-                            } else {
-                                1.0
-                            };
-                            let k = (TAU * (len * freq * f + phase)).cos() / len;
-                            v += d * (if waves { k / f } else { k });
-                        }
-                        to_world(v) * (*bump_size / super::pattern::WAVE_SOURCES as f64)
-                    }
-                    _ => {
-                        let height = |q: DVec3| slope_height(slope_map, pattern.value(q, n));
-                        -gradient(height, p, *accuracy) * *bump_size
-                    }
-                }
+                // POV-Ray perturbs in pattern space: the normal is taken
+                // there and made unit, so scaling a normal pattern does not
+                // change how steep its bumps look (measured).
+                let n_pattern = (pattern.pattern_normal_from_world * n)
+                    .try_normalize()
+                    .unwrap_or(n);
+                let q = pattern.local_point(p);
+                let bent = n_pattern + pattern_offset(pattern, slope_map, q, n, *accuracy) * *bump_size;
+                (pattern.world_gradient_from_pattern * bent)
+                    .try_normalize()
+                    .unwrap_or(n)
             }
+            PreparedNormal::Mapped { .. } | PreparedNormal::BumpMap { .. } => {
+                (n + self.offset(p, n)).try_normalize().unwrap_or(n)
+            }
+            PreparedNormal::Unperturbed => n,
+        }
+    }
+
+    /// The vector added to the world normal (before renormalising).
+    fn offset(&self, p: DVec3, n: DVec3) -> DVec3 {
+        match self {
+            PreparedNormal::Pattern { .. } => self.perturb(p, n) - n,
             PreparedNormal::Mapped { pattern, map } => {
+                if matches!(pattern.pattern, Pattern::Average) {
+                    // `average`: the entries' normals weighted by their map
+                    // values.
+                    let total: f64 = map.iter().map(|(w, _)| *w).sum();
+                    if total == 0.0 {
+                        return DVec3::ZERO;
+                    }
+                    return map
+                        .iter()
+                        .fold(DVec3::ZERO, |acc, (w, m)| acc + m.offset(p, n) * (*w / total));
+                }
                 let v = pattern.value(p, n);
                 if pattern.block {
                     let i = (v.max(0.0) as usize).min(map.len().saturating_sub(1));
@@ -178,6 +162,67 @@ impl PreparedNormal {
                 -(*world_gradient_from_pattern * g) * *bump_size
             }
             PreparedNormal::Unperturbed => DVec3::ZERO,
+        }
+    }
+}
+
+/// The pattern-space vector a normal pattern adds to the unit pattern-space
+/// normal at pattern point `q`, per unit of `bump_size`. Bumps, dents,
+/// wrinkles, ripples and waves have their own vector functions; any other
+/// pattern is sampled at the corners of a tetrahedron `accuracy` away and
+/// its height gradient taken (POV-Ray scales that gradient by 0.1,
+/// measured with `gradient x`).
+fn pattern_offset(
+    pattern: &PreparedPattern,
+    slope_map: &[(f64, (f64, f64))],
+    q: DVec3,
+    n: DVec3,
+    accuracy: f64,
+) -> DVec3 {
+    match &pattern.pattern {
+        Pattern::Bumps => dnoise(q),
+        Pattern::Dents => dnoise(q) * noise(q, pattern.generator()).powi(3),
+        Pattern::Wrinkles => {
+            // Ten octaves of the vector noise, each component taken as its
+            // magnitude (measured: POV-Ray's wrinkles only tilt towards +x,
+            // +y, +z in pattern space).
+            let mut v = DVec3::ZERO;
+            let (mut l, mut o) = (1.0, 1.0);
+            for _ in 0..10 {
+                v += o * dnoise(q * l).abs();
+                l *= 2.0;
+                o *= 0.5;
+            }
+            v
+        }
+        Pattern::Ripples | Pattern::Waves => {
+            // Each source tilts the normal along its unit direction by the
+            // sine of its wave (measured for ripples; frequency and phase
+            // act once here).
+            let (freq, phase) = pattern.frequency_phase();
+            let waves = matches!(pattern.pattern, Pattern::Waves);
+            let mut v = DVec3::ZERO;
+            for (i, s) in super::pattern::wave_sources().iter().enumerate() {
+                let d = q - *s;
+                let len = d.length();
+                if len == 0.0 {
+                    continue;
+                }
+                let f = if waves {
+                    super::pattern::wave_frequency(i)
+                } else {
+                    1.0
+                };
+                let k = (TAU * (len * freq * f + phase)).sin() / len;
+                v += d * (if waves { k / f } else { k });
+            }
+            v / super::pattern::WAVE_SOURCES as f64
+        }
+        _ => {
+            let height = |x: DVec3| slope_height(slope_map, pattern.value_at_local(x, n));
+            // Σ height(q + accuracy·d̂ᵢ)·d̂ᵢ / accuracy over the four unit
+            // corner directions d̂ᵢ is 4/3 of the gradient.
+            -0.1 * (4.0 / 3.0) * gradient(height, q, accuracy / 3f64.sqrt())
         }
     }
 }

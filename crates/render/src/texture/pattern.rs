@@ -19,7 +19,9 @@ use super::noise::{
 };
 use super::warp::PreparedWarp;
 use glam::{DAffine3, DMat3, DVec3};
-use scene::{Pattern, PatternSpec, WaveType};
+use super::{PreparedPigment, TextureContext};
+use scene::{Color, Pattern, PatternSpec, WaveType};
+use std::sync::Arc;
 use std::f64::consts::{PI, TAU};
 use std::sync::OnceLock;
 
@@ -54,6 +56,8 @@ pub struct PreparedPattern {
     /// Takes a world-space gradient (or normal) into pattern space's dual:
     /// `transpose(pattern_from_world)` maps pattern gradients to world.
     pub world_gradient_from_pattern: DMat3,
+    /// Takes a world normal into pattern space (`transpose(world_from_pattern)`).
+    pub pattern_normal_from_world: DMat3,
     warps: Vec<PreparedWarp>,
     turbulence: Option<Turbulence>,
     generator: NoiseGenerator,
@@ -61,6 +65,8 @@ pub struct PreparedPattern {
     phase: f64,
     wave: WaveType,
     pub block: bool,
+    /// The pigment of a `pigment_pattern`, prepared by `with_context`.
+    pigment: Option<Arc<PreparedPigment>>,
 }
 
 impl PreparedPattern {
@@ -76,6 +82,7 @@ impl PreparedPattern {
             pattern,
             pattern_from_world,
             world_gradient_from_pattern: pattern_from_world.matrix3.transpose(),
+            pattern_normal_from_world: spec.transform.world_from_local.matrix3.transpose(),
             warps: spec.warps.iter().rev().map(PreparedWarp::new).collect(),
             turbulence: spec
                 .turbulence
@@ -88,7 +95,18 @@ impl PreparedPattern {
             frequency: spec.frequency as f32 as f64,
             phase: spec.phase as f32 as f64,
             wave: spec.wave,
+            pigment: None,
         }
+    }
+
+    /// Prepares a pattern whose evaluation needs more of the scene than
+    /// the noise generator (`pigment_pattern`'s pigment).
+    pub fn with_context(spec: &PatternSpec, ctx: &TextureContext) -> Self {
+        let mut prepared = PreparedPattern::new(spec, ctx.noise_generator);
+        if let Pattern::PigmentPattern(pg) = &spec.pattern {
+            prepared.pigment = Some(Arc::new(PreparedPigment::new(pg, ctx)));
+        }
+        prepared
     }
 
     /// The pattern-space point for a world point (before the classic
@@ -105,7 +123,11 @@ impl PreparedPattern {
     /// in [0, 1] for continuous patterns, the block index for block
     /// patterns.
     pub fn value(&self, p_world: DVec3, n_world: DVec3) -> f64 {
-        let p = self.local_point(p_world);
+        self.value_at_local(self.local_point(p_world), n_world)
+    }
+
+    /// The value at a pattern-space point (after warps), as `value` gives it.
+    pub fn value_at_local(&self, p: DVec3, n_world: DVec3) -> f64 {
         let raw = self.raw_at_local(p, n_world);
         if self.block {
             return raw;
@@ -275,13 +297,19 @@ impl PreparedPattern {
                 ..
             } => escape_time(0.0, 0.0, p.x, p.y, *iterations, *exponent),
             Pattern::Magnet { iterations, .. } => escape_time(0.0, 0.0, p.x, p.y, *iterations, 2.0),
-            Pattern::UserFunction(f) => f.eval(&[p.x, p.y, p.z]).clamp(0.0, 1.0),
+            // Measured: values above 1 wrap as gradient's do.
+            Pattern::UserFunction(f) => fold_above_one(f.eval(&[p.x, p.y, p.z])),
+            Pattern::PigmentPattern(_) if self.pigment.is_some() => {
+                let c = self.pigment.as_ref().map_or(Color::BLACK, |pg| pg.color_at(p));
+                // POV-Ray's grey value of a colour.
+                0.297 * c.r + 0.589 * c.g + 0.114 * c.b
+            }
             Pattern::Tiling(_)
             | Pattern::Pavement { .. }
             | Pattern::Average
-            | Pattern::Function(_)
             | Pattern::Object(_)
             | Pattern::ImagePattern(_)
+            | Pattern::PigmentPattern(_)
             | Pattern::DensityFile { .. }
             | Pattern::Unsupported(_) => 0.0,
         }
@@ -436,46 +464,41 @@ fn crackle(p: DVec3, form: DVec3, metric: f64, offset: f64, solid: bool) -> f64 
 /// Bricks in x (length), y (courses) and z; every other course is shifted
 /// by half a brick in x and z. Mortar is 0, brick 1.
 fn brick(p: DVec3, size: DVec3, mortar: f64) -> f64 {
-    let m = mortar * 0.5;
-    let course = (p.y / size.y).floor();
-    let layer = (p.z / size.z).floor();
-    let shift_x = if (course + layer).rem_euclid(2.0) == 1.0 {
-        size.x * 0.5
+    // Measured layout: courses of height size.y; even courses are shifted
+    // half a brick along z, odd ones half a brick along x; the mortar is
+    // the last `mortar` of each period on every axis.
+    let odd_course = (p.y / size.y).floor().rem_euclid(2.0) == 1.0;
+    let mut q = p;
+    if odd_course {
+        q.x += size.x * 0.5;
     } else {
-        0.0
-    };
-    let shift_z = if course.rem_euclid(2.0) == 1.0 {
-        size.z * 0.5
-    } else {
-        0.0
-    };
-    let x = (p.x + shift_x).rem_euclid(size.x);
-    let y = p.y.rem_euclid(size.y);
-    let z = (p.z + shift_z).rem_euclid(size.z);
-    let in_mortar = |v: f64, s: f64| v < m || v > s - m;
-    if in_mortar(x, size.x) || in_mortar(y, size.y) || in_mortar(z, size.z) {
+        q.z += size.z * 0.5;
+    }
+    let in_mortar = |v: f64, s: f64| v.rem_euclid(s) >= s - mortar;
+    if in_mortar(q.x, size.x) || in_mortar(q.y, size.y) || in_mortar(q.z, size.z) {
         0.0
     } else {
         1.0
     }
 }
 
-/// Hexagons of unit side in the x-z plane; three colours around each
-/// vertex (0 at the origin).
+/// Hexagons of circumradius 1 in the x-z plane with corners on the x axis,
+/// one centred at the origin (colour 0); the hexagon at (0, √3) has colour
+/// 1 and the one at (1.5, √3/2) colour 2 (measured).
 fn hexagon(p: DVec3) -> f64 {
-    let s3 = 3f64.sqrt();
-    // Axial coordinates of a pointy-side hex grid with centres spaced √3.
-    let q = p.x * s3 / 3.0 - p.z / 3.0;
-    let r = p.z * 2.0 / 3.0;
-    let (mut rx, ry, mut rz) = (q.round(), (-q - r).round(), r.round());
-    let (dx, dy, dz) = ((rx - q).abs(), (ry + q + r).abs(), (rz - r).abs());
-    // Round to the nearest hexagon centre in cube coordinates.
-    if dx > dy && dx > dz {
-        rx = -ry - rz;
-    } else if dy <= dz {
-        rz = -rx - ry;
+    // Axial coordinates of a flat-topped hexagon grid, rounded to the
+    // nearest centre in cube coordinates.
+    let q = p.x * (2.0 / 3.0);
+    let r = -p.x / 3.0 + p.z * (3f64.sqrt() / 3.0);
+    let s = -q - r;
+    let (mut rq, rs, mut rr) = (q.round(), s.round(), r.round());
+    let (dq, ds, dr) = ((rq - q).abs(), (rs - s).abs(), (rr - r).abs());
+    if dq > ds && dq > dr {
+        rq = -rs - rr;
+    } else if ds <= dr {
+        rr = -rq - rs;
     }
-    (rx - rz).rem_euclid(3.0)
+    (2.0 * rq + rr).rem_euclid(3.0)
 }
 
 fn triangular(p: DVec3) -> f64 {

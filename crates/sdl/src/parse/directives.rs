@@ -614,10 +614,14 @@ impl<'o> Parser<'o> {
                     }
                     continue;
                 }
-                if !self.at(Punct::RParen)? {
+                // POV-Ray makes the comma between arguments optional, as
+                // between vector components: `Align(Obj -y, <0,0,0>)`.
+                if self.at(Punct::RParen)? {
+                    break;
+                }
+                if self.peek()? == Tok::Eof {
                     return self.unexpected("',' or ')' in the macro call");
                 }
-                break;
             }
         }
         // The ')' is consumed without fetching past it.

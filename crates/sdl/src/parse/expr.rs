@@ -20,7 +20,7 @@ use scene::{Color, DVec2, DVec3};
 use super::{PResult, Parser};
 use crate::lexer::{Interner, Punct, Tok};
 use crate::source::Span;
-use crate::value::{Array, Num, Value};
+use crate::value::{Array, Num, SplineKind, Value};
 
 const EPSILON: f64 = 1e-10;
 
@@ -230,14 +230,32 @@ impl<'o> Parser<'o> {
                 Tok::P(p @ (Punct::Star | Punct::Slash)) => p,
                 _ => return Ok(l),
             };
-            self.bump();
+            let at = self.bump().span;
             let r = self.unary()?;
             l = if op == Punct::Star {
                 l.zip(r, |a, b| a * b)
             } else {
-                l.zip(r, |a, b| a / b)
+                self.divide(l, r, at)
             };
         }
+    }
+
+    /// `l / r` as POV-Ray computes it: dividing by zero warns and gives
+    /// `+inf` whatever the sign of the dividend (checked with `povray`).
+    fn divide(&mut self, l: Num, r: Num, at: Span) -> Num {
+        let mut by_zero = false;
+        let q = l.zip(r, |a, b| {
+            if b == 0.0 {
+                by_zero = true;
+                f64::INFINITY
+            } else {
+                a / b
+            }
+        });
+        if by_zero {
+            self.warn(at, "divide by zero");
+        }
+        q
     }
 
     fn unary(&mut self) -> PResult<Num> {
@@ -378,12 +396,7 @@ impl<'o> Parser<'o> {
     fn ident_primary(&mut self, s: crate::lexer::Sym, span: Span) -> PResult<Num> {
         let v = match self.lookup(s) {
             Some(v) => v.clone(),
-            None => {
-                return Err(self.err(
-                    span,
-                    format!("undeclared identifier '{}'", self.interner.str(s)),
-                ))
-            }
+            None => return Err(self.undeclared(span, s)),
         };
         self.bump();
         let v = self.index_value(v, s, span)?;
@@ -449,11 +462,27 @@ impl<'o> Parser<'o> {
                 self.expect(Punct::LParen)?;
                 let t = self.parse_full_float()?;
                 // An optional spline type after the parameter overrides it.
+                let mut kind = sp.kind;
                 if self.eat(Punct::Comma)? {
+                    kind = match self.peek_kw()? {
+                        Some("linear_spline") => SplineKind::Linear,
+                        Some("quadratic_spline") => SplineKind::Quadratic,
+                        Some("cubic_spline") => SplineKind::Cubic,
+                        Some("natural_spline") => SplineKind::Natural,
+                        _ => return self.unexpected("a spline type"),
+                    };
                     self.bump();
                 }
                 self.expect(Punct::RParen)?;
-                Ok(crate::builtins::eval_spline(&sp, t))
+                if kind == sp.kind {
+                    Ok(crate::builtins::eval_spline(&sp, t))
+                } else {
+                    let other = crate::value::Spline {
+                        kind,
+                        points: sp.points.clone(),
+                    };
+                    Ok(crate::builtins::eval_spline(&other, t))
+                }
             }
             other => Err(self.err(
                 span,
@@ -601,12 +630,7 @@ impl<'o> Parser<'o> {
                     None => {
                         let v = match self.lookup(s) {
                             Some(v) => v.clone(),
-                            None => {
-                                return Err(self.err(
-                                    t.span,
-                                    format!("undeclared identifier '{}'", self.interner.str(s)),
-                                ))
-                            }
+                            None => return Err(self.undeclared(t.span, s)),
                         };
                         self.bump();
                         let v = if matches!(v, Value::Array(_))
@@ -653,12 +677,7 @@ impl<'o> Parser<'o> {
                 } else {
                     let v = match self.lookup(s) {
                         Some(v) => v.clone(),
-                        None => {
-                            return Err(self.err(
-                                t.span,
-                                format!("undeclared identifier '{}'", self.interner.str(s)),
-                            ))
-                        }
+                        None => return Err(self.undeclared(t.span, s)),
                     };
                     let numeric_like =
                         matches!(v, Value::Num(_) | Value::Function(_) | Value::Spline(_));
@@ -726,12 +745,12 @@ impl<'o> Parser<'o> {
     fn continue_additive(&mut self, first: Num) -> PResult<Num> {
         let mut l = first;
         while let Tok::P(op @ (Punct::Star | Punct::Slash)) = self.peek()? {
-            self.bump();
+            let at = self.bump().span;
             let r = self.unary()?;
             l = if op == Punct::Star {
                 l.zip(r, |a, b| a * b)
             } else {
-                l.zip(r, |a, b| a / b)
+                self.divide(l, r, at)
             };
         }
         loop {

@@ -9,7 +9,8 @@
 //! spline { cubic_spline 0, <0,0,0> 1, <1,1,0> }
 //! ```
 //!
-//! Camera modifiers apply in order, as in POV-Ray: `look_at` turns the
+//! Camera modifiers apply in order, as in POV-Ray, except transforms, which
+//! apply at the end of the block: `look_at` turns the
 //! direction towards the point keeping the lengths of direction, right and
 //! up, using `sky` for up, and keeps the handedness of the vectors before
 //! it; `angle` sets the direction's length from the right vector's length
@@ -17,7 +18,9 @@
 
 use std::rc::Rc;
 
-use scene::{Camera, CameraKind, Color, DVec3, Fog, Rainbow, SkySphere, Transform};
+use scene::{
+    Camera, CameraKind, Color, DAffine3, DVec3, Fog, MeshCamera, Rainbow, SkySphere, Transform,
+};
 
 use super::object::is_object_keyword;
 use super::{PResult, Parser};
@@ -56,7 +59,7 @@ impl<'o> Parser<'o> {
                                     v.type_name()
                                 ),
                             ),
-                            None => self.err(t.span, format!("undeclared identifier '{name}'")),
+                            None => self.undeclared(t.span, s),
                         });
                     }
                 },
@@ -242,16 +245,24 @@ impl<'o> Parser<'o> {
                 self.bump();
             }
         }
+        // An orthographic camera with `angle` is sized at the end, from the
+        // distance to the final look_at point (measured with POV-Ray: the
+        // order of angle and look_at does not matter).
+        let mut ortho_angle = None;
+        // POV-Ray applies the camera's transforms after everything else,
+        // whatever their place in the block (measured: `rotate` before
+        // `look_at` still turns the looked-at view).
+        let mut transform = DAffine3::IDENTITY;
         loop {
             if self.eat(Punct::RBrace)? {
+                if let (CameraKind::Orthographic, Some(a)) = (c.kind, ortho_angle) {
+                    orthographic_angle(&mut c, a);
+                }
+                transform_camera(&mut c, &transform);
                 return Ok(c);
             }
             if let Some(m) = self.parse_transform_item()? {
-                c.location = m.transform_point3(c.location);
-                c.direction = m.transform_vector3(c.direction);
-                c.right = m.transform_vector3(c.right);
-                c.up = m.transform_vector3(c.up);
-                c.focal_point = m.transform_point3(c.focal_point);
+                transform = m * transform;
                 continue;
             }
             let kspan = self.span()?;
@@ -271,8 +282,13 @@ impl<'o> Parser<'o> {
                     c.kind = CameraKind::Cylinder(self.parse_float()?.clamp(1.0, 4.0) as u8)
                 }
                 "mesh_camera" => {
-                    self.unsupported("mesh_camera", kspan);
-                    self.skip_block(kspan, k)?;
+                    c.kind = CameraKind::Mesh;
+                    c.mesh = Some(self.parse_mesh_camera()?);
+                }
+                "smooth" => {
+                    if let Some(m) = &mut c.mesh {
+                        m.smooth = true;
+                    }
                 }
                 "location" => c.location = self.parse_vector()?,
                 "direction" => c.direction = self.parse_vector()?,
@@ -281,24 +297,44 @@ impl<'o> Parser<'o> {
                 "sky" => c.sky = self.parse_vector()?,
                 "look_at" => {
                     let at = self.parse_vector()?;
+                    c.look_at = at;
                     look_at(&mut c, at);
                 }
                 "angle" => {
-                    let a = self.parse_float()?;
-                    c.angle = Some(a);
-                    if self.starts_float()? || self.at(Punct::Comma)? {
-                        self.eat(Punct::Comma)?;
-                        c.v_angle = Some(self.parse_float()?);
-                    }
-                    if c.kind == CameraKind::Perspective {
-                        if !(0.0..180.0).contains(&a) || a == 0.0 {
-                            return Err(self.err(
-                                kspan.to(self.last_span()),
-                                "a perspective camera's angle must be between 0 and 180 degrees",
-                            ));
+                    // `angle` alone is allowed for orthographic cameras: it
+                    // then keeps the view of the perspective camera.
+                    let a = if self.starts_float()? {
+                        Some(self.parse_float()?)
+                    } else {
+                        None
+                    };
+                    if let Some(a) = a {
+                        c.angle = Some(a);
+                        if self.starts_float()? || self.at(Punct::Comma)? {
+                            self.eat(Punct::Comma)?;
+                            c.v_angle = Some(self.parse_float()?);
                         }
-                        let len = 0.5 * c.right.length() / (a.to_radians() / 2.0).tan();
-                        c.direction = c.direction.normalize_or_zero() * len;
+                    }
+                    match c.kind {
+                        CameraKind::Perspective => {
+                            let a = a.unwrap_or(0.0);
+                            if !(0.0..180.0).contains(&a) || a == 0.0 {
+                                return Err(self.err(
+                                    kspan.to(self.last_span()),
+                                    "a perspective camera's angle must be between 0 and 180 degrees",
+                                ));
+                            }
+                            let len = 0.5 * c.right.length() / (a.to_radians() / 2.0).tan();
+                            c.direction = c.direction.normalize_or_zero() * len;
+                        }
+                        CameraKind::Orthographic => {
+                            let default = 2.0
+                                * (0.5 * c.right.length())
+                                    .atan2(c.direction.length())
+                                    .to_degrees();
+                            ortho_angle = Some(a.unwrap_or(default));
+                        }
+                        _ => {}
                     }
                 }
                 "aperture" => c.aperture = self.parse_float()?,
@@ -306,19 +342,77 @@ impl<'o> Parser<'o> {
                     let a = self.parse_float()?;
                     if self.eat(Punct::Comma)? {
                         let b = self.parse_float()?;
-                        c.blur_samples = (a as u32, b as u32);
+                        c.blur_samples = (a.max(0.0) as u32, b.max(0.0) as u32);
                     } else {
-                        c.blur_samples = (a as u32, a as u32);
+                        // POV-Ray's default minimum: 4, or 7 from 7 samples on.
+                        let max = a.max(0.0) as u32;
+                        c.blur_samples = (if max < 7 { 4 } else { 7 }, max);
                     }
                 }
                 "focal_point" => c.focal_point = self.parse_vector()?,
                 "confidence" => c.confidence = self.parse_float()?,
                 "variance" => c.variance = self.parse_float()?,
-                "normal" | "bokeh" => {
-                    self.unsupported(&format!("camera {k}"), kspan);
+                "normal" => {
+                    let n = self.parse_normal_body()?;
+                    c.normal = Some(n);
+                }
+                "bokeh" => {
+                    self.unsupported("camera bokeh", kspan);
                     self.skip_block(kspan, k)?;
                 }
                 _ => return Err(self.err(kspan, format!("unexpected '{k}' in a camera"))),
+            }
+        }
+    }
+
+    /// `mesh_camera { RAYS DISTRIBUTION [DISTANCE] mesh { Ident TRANSFORMS } ... }`
+    /// after the keyword.
+    fn parse_mesh_camera(&mut self) -> PResult<MeshCamera> {
+        self.expect(Punct::LBrace)?;
+        let mut m = MeshCamera {
+            rays_per_pixel: self.parse_float()?.max(1.0) as u32,
+            ..Default::default()
+        };
+        self.eat(Punct::Comma)?;
+        m.distribution = self.parse_float()?.clamp(0.0, 3.0) as u32;
+        self.eat(Punct::Comma)?;
+        if self.starts_float()? {
+            m.max_distance = self.parse_float()?;
+        }
+        loop {
+            if self.eat(Punct::RBrace)? {
+                return Ok(m);
+            }
+            let kspan = self.span()?;
+            if self.peek_kw()? != Some("mesh") {
+                return self.unexpected("mesh { } or '}' in mesh_camera");
+            }
+            self.bump();
+            self.expect(Punct::LBrace)?;
+            let t = self.peek_token()?;
+            let mut object = match t.tok {
+                Tok::Ident(s) => match self.lookup(s) {
+                    Some(Value::Object(o)) => o.object.clone(),
+                    _ => None,
+                },
+                _ => None,
+            };
+            let Some(mut o) = object.take() else {
+                return self.unexpected("a declared mesh identifier");
+            };
+            self.bump();
+            loop {
+                if self.eat(Punct::RBrace)? {
+                    break;
+                }
+                match self.parse_transform_item()? {
+                    Some(t) => o.transform(&t),
+                    None => return self.unexpected("a transform or '}'"),
+                }
+            }
+            match o.shape {
+                scene::Shape::Mesh(mesh) => m.meshes.push(*mesh),
+                _ => return Err(self.err(kspan, "mesh_camera needs mesh or mesh2 objects")),
             }
         }
     }
@@ -574,6 +668,33 @@ impl<'o> Parser<'o> {
             self.eat(Punct::Comma)?;
             self.charge(56, span)?;
         }
+    }
+}
+
+fn transform_camera(c: &mut Camera, m: &DAffine3) {
+    if *m == DAffine3::IDENTITY {
+        return;
+    }
+    c.location = m.transform_point3(c.location);
+    c.direction = m.transform_vector3(c.direction);
+    c.right = m.transform_vector3(c.right);
+    c.up = m.transform_vector3(c.up);
+    c.sky = m.transform_vector3(c.sky);
+    c.focal_point = m.transform_point3(c.focal_point);
+    c.look_at = m.transform_point3(c.look_at);
+}
+
+/// `orthographic` with `angle`: the view spans what a perspective camera
+/// with that angle sees at the look_at distance (right and up keep their
+/// ratio).
+fn orthographic_angle(c: &mut Camera, angle: f64) {
+    let dist = (c.look_at - c.location).length();
+    let width = 2.0 * dist * (angle.to_radians() / 2.0).tan();
+    let rl = c.right.length();
+    if rl > 0.0 && width > 0.0 {
+        let k = width / rl;
+        c.right *= k;
+        c.up *= k;
     }
 }
 

@@ -19,6 +19,8 @@ mod object;
 mod texture;
 
 use std::collections::{HashMap, HashSet};
+
+use crate::fxhash::FxHashMap;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
@@ -106,7 +108,7 @@ pub struct Parser<'o> {
     file_cache: HashMap<PathBuf, (FileId, Rc<[Token]>)>,
     frames: Vec<Frame>,
     conds: Vec<Cond>,
-    scopes: Vec<HashMap<Sym, Value>>,
+    scopes: Vec<FxHashMap<Sym, Value>>,
     cur: Option<Token>,
     /// A token handed back to the stream (a directive that ended a value).
     pushback: Option<Token>,
@@ -124,6 +126,11 @@ pub struct Parser<'o> {
     pub scene_dir: PathBuf,
     /// Random streams made by `seed()`, indexed by the float it returns.
     pub rand_streams: Vec<u32>,
+    /// Tokens read so far, against `ParseOptions::max_tokens`.
+    tokens_read: u64,
+    /// Objects prepared by `ParseOptions::geometry`, by value identity (the
+    /// `Rc` is kept so that the address stays unique).
+    pub(crate) prepared: HashMap<*const crate::value::Obj, PreparedEntry>,
     pub functions_warned: bool,
 }
 
@@ -136,7 +143,7 @@ impl<'o> Parser<'o> {
             file_cache: HashMap::new(),
             frames: Vec::new(),
             conds: Vec::new(),
-            scopes: vec![HashMap::new()],
+            scopes: vec![FxHashMap::default()],
             cur: None,
             pushback: None,
             last_span: Span::default(),
@@ -154,6 +161,8 @@ impl<'o> Parser<'o> {
             mem_used: 0,
             scene_dir,
             rand_streams: Vec::new(),
+            tokens_read: 0,
+            prepared: HashMap::new(),
             functions_warned: false,
         }
     }
@@ -185,6 +194,40 @@ impl<'o> Parser<'o> {
         let mut d = Diagnostic::error(span, msg);
         self.add_backtrace(&mut d);
         Box::new(d)
+    }
+
+    /// `undeclared identifier 'X'`, with the nearest keyword or declared
+    /// identifier as a hint (`spher` -> `sphere`).
+    pub fn undeclared(&self, span: Span, s: Sym) -> Box<Diagnostic> {
+        let name = self.interner.str(s);
+        let mut d = Diagnostic::error(span, format!("undeclared identifier '{name}'"));
+        if let Some(best) = self.similar_name(name) {
+            d = d.with_note(format!("did you mean '{best}'?"), None);
+        }
+        self.add_backtrace(&mut d);
+        Box::new(d)
+    }
+
+    /// The keyword or visible identifier closest to `name` by edit distance
+    /// (at most 1 for short names, 2 otherwise); ties go to the smaller name.
+    fn similar_name(&self, name: &str) -> Option<String> {
+        let limit = if name.len() <= 4 { 1 } else { 2 };
+        let declared = self
+            .scopes
+            .iter()
+            .flat_map(|m| m.keys())
+            .map(|&k| self.interner.str(k));
+        let mut best: Option<(usize, &str)> = None;
+        for cand in crate::keywords::KEYWORDS.iter().copied().chain(declared) {
+            if cand == name || cand.len().abs_diff(name.len()) > limit {
+                continue;
+            }
+            let d = edit_distance(name.as_bytes(), cand.as_bytes());
+            if d <= limit && best.is_none_or(|(bd, bc)| (d, cand) < (bd, bc)) {
+                best = Some((d, cand));
+            }
+        }
+        best.map(|(_, c)| c.to_string())
     }
 
     fn add_backtrace(&self, d: &mut Diagnostic) {
@@ -288,6 +331,13 @@ impl<'o> Parser<'o> {
                 if t.tok != Tok::Eof {
                     f.pos += 1;
                 }
+                self.tokens_read += 1;
+                if self.tokens_read > self.opts.max_tokens {
+                    return Err(self.err(
+                        t.span,
+                        format!("the scene read more than {} tokens", self.opts.max_tokens),
+                    ));
+                }
                 return Ok(t);
             }
             if n == 1 {
@@ -386,7 +436,7 @@ impl<'o> Parser<'o> {
             cond_base: self.conds.len(),
             scoped: true,
         });
-        self.scopes.push(HashMap::new());
+        self.scopes.push(FxHashMap::default());
         Ok(())
     }
 
@@ -657,7 +707,7 @@ impl<'o> Parser<'o> {
         }
         let text = std::fs::read(path)
             .map_err(|e| self.err(span, format!("cannot read {}: {e}", path.display())))?;
-        let text: std::sync::Arc<str> = String::from_utf8_lossy(&text).into();
+        let text: std::sync::Arc<str> = crate::source::decode(text).into();
         self.charge(text.len() as u64, span)?;
         let id = self
             .sources
@@ -717,7 +767,8 @@ impl<'o> Parser<'o> {
             roots.extend(self.opts.all_library_paths());
             roots.extend(self.opts.allow_read.iter().cloned());
         }
-        let ok = roots.iter().any(|r| canon.starts_with(canonical(r)));
+        let ok = roots.iter().any(|r| canon.starts_with(canonical(r)))
+            || (!write && in_standard_include_folder(path));
         if ok {
             Ok(canon)
         } else {
@@ -737,8 +788,44 @@ impl<'o> Parser<'o> {
     }
 }
 
+/// Levenshtein distance between two short byte strings.
+fn edit_distance(a: &[u8], b: &[u8]) -> usize {
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    let mut cur = vec![0; b.len() + 1];
+    for (i, &ca) in a.iter().enumerate() {
+        cur[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let sub = prev[j] + usize::from(ca != cb);
+            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        std::mem::swap(&mut prev, &mut cur);
+    }
+    prev[b.len()]
+}
+
+/// A cached prepared object and the value it was made from.
+pub(crate) type PreparedEntry = (
+    Rc<crate::value::Obj>,
+    Option<Box<dyn crate::queries::PreparedObject>>,
+);
+
 fn d_box(d: Diagnostic) -> Box<Diagnostic> {
     Box::new(d)
+}
+
+/// Whether `path` names an entry of a standard include folder. Those
+/// folders belong to the POV-Ray installation, and their entries may be
+/// symbolic links into the system's font folder (`cyrvetic.ttf` ->
+/// `/usr/share/fonts/truetype/povray/`), so only the folders on the way
+/// are resolved, not the entry itself.
+fn in_standard_include_folder(path: &Path) -> bool {
+    let (Some(parent), Some(_)) = (path.parent(), path.file_name()) else {
+        return false;
+    };
+    let parent = canonical(parent);
+    crate::STANDARD_INCLUDES
+        .iter()
+        .any(|d| Path::new(d).is_dir() && parent == canonical(Path::new(d)))
 }
 
 /// Resolves `..` and symbolic links; for a missing file, of its parent.

@@ -18,21 +18,61 @@
 //!   no_image | no_reflection | hollow [B] | double_illuminate | inverse | sturm
 //! ```
 //!
+//! The shapes with a syntax of their own (defaults in brackets):
+//!
+//! ```pov
+//! lathe { [linear_spline|quadratic_spline|cubic_spline|bezier_spline] n, <r,y>... }
+//! prism { [SPLINE] [linear_sweep|conic_sweep] h1, h2, n, <x,z>... [open] }
+//! sor { n, <r,y>... [open] }            superellipsoid { <e, n> }
+//! blob { [threshold 1] sphere { C, r, [strength] s } cylinder { A, B, r, s }
+//!        component s, r, C }
+//! height_field { [png|tga|pgm|ppm|...] "file" | function W, H { f } [smooth]
+//!                [water_level 0] }
+//! text { ttf "font.ttf" "string" thickness, <offset> }
+//! julia_fractal { <c4> [quaternion|hypercomplex] [sqr|cube|...|pwr(x,y)]
+//!                 [max_iteration 20] [precision 20] [slice <0,0,0,1>, 0] }
+//! isosurface { function { f } [contained_by { box {-1,1} }] [threshold 0]
+//!              [accuracy 0.001] [max_gradient 1.1] [evaluate a,b,c] [open]
+//!              [max_trace 1 | all_intersections] }
+//! parametric { function {fx} function {fy} function {fz} <u1,v1>, <u2,v2>
+//!              [contained_by {..}] [accuracy 0.001] [precompute n x,y,z] }
+//! quadric { <A,B,C>, <D,E,F>, <G,H,I>, J }    cubic { <20 floats> }
+//! quartic { <35 floats> }                     poly { order, <coefficients> }
+//! bicubic_patch { type T [flatness F] [u_steps 3] [v_steps 3] <16 points> }
+//! sphere_sweep { linear_spline|b_spline|cubic_spline n, <C>, r ... [tolerance t] }
+//! ovus { bottom_radius, top_radius }
+//! lemon { <base>, base_radius, <cap>, cap_radius, inner_radius [open] }
+//! ```
+//!
 //! Transforms fold eagerly into the object (`scene::Object::transform`).
-//! Shapes strahl does not draw yet are read in full (their blocks are read
-//! through the token stream, so loops and macros inside them still run) and
-//! become `Shape::Unsupported` with one warning per kind.
+//! `polynomial { }` (the xyz() term form) is read in full (through the token
+//! stream, so loops and macros inside still run) and becomes
+//! `Shape::Unsupported` with one warning.
 
 use std::rc::Rc;
 
-use scene::{DAffine3, DVec3, LightKind, LightSource, Mesh, MeshFace, Object, Shape, Texture};
+use scene::{
+    BicubicPatch, Blob, BlobComponent, ContainedBy, DAffine3, DVec2, DVec3, HeightField,
+    HeightFieldSource, Isosurface, JuliaFractal, JuliaFunction, Lathe, Lemon, LightKind,
+    LightSource, Mesh, MeshFace, Object, Parametric, Poly, Prism, Shape, Sor, SphereSweep,
+    SplineKind, SweepKind, Text, Texture,
+};
 
 use super::{PResult, Parser};
 use crate::lexer::{Interner, Punct, Tok};
 use crate::source::Span;
 use crate::value::{Material, Obj, Value};
 
-const UNSUPPORTED_SHAPES: &[&str] = &[
+/// POV-Ray's highest `poly` order.
+const MAX_POLY_ORDER: u32 = 35;
+
+/// Image types a height_field may name before its file.
+const HEIGHT_FIELD_TYPES: &[&str] = &[
+    "gif", "tga", "iff", "ppm", "pgm", "png", "jpeg", "tiff", "sys", "exr", "hdr",
+];
+
+/// Shapes with a syntax of their own, read by `parse_special_shape`.
+const SPECIAL_SHAPES: &[&str] = &[
     "lathe",
     "prism",
     "sor",
@@ -47,7 +87,6 @@ const UNSUPPORTED_SHAPES: &[&str] = &[
     "cubic",
     "quartic",
     "poly",
-    "polynomial",
     "bicubic_patch",
     "sphere_sweep",
     "ovus",
@@ -76,7 +115,8 @@ pub fn is_object_keyword(k: &str) -> bool {
             | "object"
             | "light_source"
             | "light_group"
-    ) || UNSUPPORTED_SHAPES.contains(&k)
+    ) || k == "polynomial"
+        || SPECIAL_SHAPES.contains(&k)
 }
 
 impl<'o> Parser<'o> {
@@ -105,13 +145,20 @@ impl<'o> Parser<'o> {
             }
             "mesh" => self.parse_mesh(span)?,
             "mesh2" => self.parse_mesh2(span)?,
-            _ if UNSUPPORTED_SHAPES.contains(&k) => {
+            "polynomial" => {
                 self.unsupported(k, span);
                 self.skip_rest_of_block(span)?;
                 return Ok(Obj {
                     object: Some(Object::new(Shape::Unsupported(k), span)),
                     lights: vec![],
                 });
+            }
+            _ if SPECIAL_SHAPES.contains(&k) => {
+                let shape = self.parse_special_shape(k, span)?;
+                Obj {
+                    object: Some(Object::new(shape, span)),
+                    lights: vec![],
+                }
             }
             _ => {
                 let shape = self.parse_shape_params(k, span)?;
@@ -141,7 +188,10 @@ impl<'o> Parser<'o> {
                         self.bump();
                         let v = self.index_value(v, s, t.span)?;
                         match v {
-                            Value::Object(o) => Ok(Rc::unwrap_or_clone(o)),
+                            Value::Object(o) => {
+                                self.charge(crate::value::object_cost(&o), t.span)?;
+                                Ok(Rc::unwrap_or_clone(o))
+                            }
                             other => Err(self.err(
                                 t.span,
                                 format!(
@@ -152,10 +202,7 @@ impl<'o> Parser<'o> {
                             )),
                         }
                     }
-                    None => Err(self.err(
-                        t.span,
-                        format!("undeclared identifier '{}'", self.interner.str(s)),
-                    )),
+                    None => Err(self.undeclared(t.span, s)),
                 }
             }
             _ => self.unexpected("an object identifier"),
@@ -272,6 +319,666 @@ impl<'o> Parser<'o> {
                 Shape::Polygon { points }
             }
             _ => return Err(self.err(span, format!("'{k}' is not an object"))),
+        })
+    }
+
+    /// The shapes with a body of their own syntax (lathe, prism, blob, ...),
+    /// after `{`, up to their modifiers.
+    fn parse_special_shape(&mut self, k: &'static str, span: Span) -> PResult<Shape> {
+        Ok(match k {
+            "lathe" => {
+                let spline = self.spline_kind()?.unwrap_or_default();
+                let points = self.point_list2(span)?;
+                Shape::Lathe(Box::new(Lathe { spline, points }))
+            }
+            "prism" => {
+                let mut p = Prism::default();
+                loop {
+                    if let Some(s) = self.spline_kind()? {
+                        p.spline = s;
+                    } else if self.eat_kw("linear_sweep")? {
+                        p.conic = false;
+                    } else if self.eat_kw("conic_sweep")? {
+                        p.conic = true;
+                    } else {
+                        break;
+                    }
+                }
+                p.height1 = self.parse_float()?;
+                self.comma()?;
+                p.height2 = self.parse_float()?;
+                self.comma()?;
+                p.points = self.point_list2(span)?;
+                Shape::Prism(Box::new(p))
+            }
+            "sor" => {
+                let points = self.point_list2(span)?;
+                Shape::Sor(Box::new(Sor {
+                    points,
+                    open: false,
+                }))
+            }
+            "superellipsoid" => {
+                let v = self.parse_vec2()?;
+                Shape::Superellipsoid { e: v.x, n: v.y }
+            }
+            "blob" => Shape::Blob(Box::new(self.parse_blob_items(span)?)),
+            "height_field" => self.parse_height_field(span)?,
+            "text" => {
+                let font = if self.eat_kw("ttf")? {
+                    let name = self.parse_string()?;
+                    match self.find_readable(&name, span, &[".ttf"]) {
+                        Ok(p) => p.to_string_lossy().to_string(),
+                        Err(e) if e.message.contains("outside the permitted") => return Err(e),
+                        Err(_) => {
+                            self.warn(span, format!("font file '{name}' not found"));
+                            name.to_string()
+                        }
+                    }
+                } else if self.eat_kw("internal")? {
+                    // POV-Ray's built-in font 0 is timrom.ttf.
+                    self.parse_float()?;
+                    match self.find_readable("timrom.ttf", span, &[]) {
+                        Ok(p) => p.to_string_lossy().to_string(),
+                        Err(_) => String::new(),
+                    }
+                } else {
+                    return self.unexpected("ttf or internal");
+                };
+                self.comma()?;
+                let string = self.parse_string()?.to_string();
+                self.comma()?;
+                let thickness = self.parse_float()?;
+                self.comma()?;
+                let offset = self.parse_num()?.components(3);
+                Shape::Text(Box::new(Text {
+                    font,
+                    string,
+                    thickness,
+                    offset: DVec3::new(offset[0], offset[1], offset[2]),
+                }))
+            }
+            "julia_fractal" => Shape::JuliaFractal(Box::new(self.parse_julia()?)),
+            "isosurface" => Shape::Isosurface(Box::new(self.parse_isosurface(span)?)),
+            "parametric" => Shape::Parametric(Box::new(self.parse_parametric(span)?)),
+            "quadric" => {
+                let a = self.parse_vector()?;
+                self.comma()?;
+                let b = self.parse_vector()?;
+                self.comma()?;
+                let c = self.parse_vector()?;
+                self.comma()?;
+                let j = self.parse_float()?;
+                // A x² + B y² + C z² + D xy + E xz + F yz + G x + H y + I z + J
+                // in poly order: x², xy, xz, x, y², yz, y, z², z, 1.
+                Shape::Poly(Box::new(Poly {
+                    order: 2,
+                    coefficients: vec![a.x, b.x, b.y, c.x, a.y, b.z, c.y, a.z, c.z, j],
+                }))
+            }
+            "cubic" | "quartic" | "poly" => {
+                let order = match k {
+                    "cubic" => 3,
+                    "quartic" => 4,
+                    _ => {
+                        let n = self.parse_float()?;
+                        self.comma()?;
+                        if !(2.0..=MAX_POLY_ORDER as f64).contains(&n) {
+                            return Err(self.err(
+                                span,
+                                format!("poly order must be 2 to {MAX_POLY_ORDER}, not {n}"),
+                            ));
+                        }
+                        n as u32
+                    }
+                };
+                let want = ((order + 1) * (order + 2) * (order + 3) / 6) as usize;
+                let coefficients = self.float_list_in_angles(span)?;
+                if coefficients.len() != want {
+                    return Err(self.err(
+                        span.to(self.last_span()),
+                        format!(
+                            "a {k} of order {order} needs {want} coefficients, not {}",
+                            coefficients.len()
+                        ),
+                    ));
+                }
+                Shape::Poly(Box::new(Poly {
+                    order,
+                    coefficients,
+                }))
+            }
+            "bicubic_patch" => {
+                let mut patch = BicubicPatch {
+                    patch_type: 0,
+                    flatness: 0.0,
+                    u_steps: 3,
+                    v_steps: 3,
+                    points: [DVec3::ZERO; 16],
+                };
+                loop {
+                    match self.peek_kw()? {
+                        Some("type") => {
+                            self.bump();
+                            patch.patch_type = self.parse_float()? as u32;
+                        }
+                        Some("flatness") => {
+                            self.bump();
+                            patch.flatness = self.parse_float()?;
+                        }
+                        Some("u_steps") => {
+                            self.bump();
+                            patch.u_steps = self.parse_float()?.clamp(0.0, 10.0) as u32;
+                        }
+                        Some("v_steps") => {
+                            self.bump();
+                            patch.v_steps = self.parse_float()?.clamp(0.0, 10.0) as u32;
+                        }
+                        Some("accuracy") => {
+                            self.bump();
+                            self.parse_float()?;
+                        }
+                        _ => break,
+                    }
+                    self.eat(Punct::Comma)?;
+                }
+                for (i, p) in patch.points.iter_mut().enumerate() {
+                    if i > 0 {
+                        self.comma()?;
+                    }
+                    *p = self.parse_vector()?;
+                }
+                Shape::BicubicPatch(Box::new(patch))
+            }
+            "sphere_sweep" => {
+                let kind = match self.peek_kw()? {
+                    Some("linear_spline") => SweepKind::Linear,
+                    Some("b_spline") => SweepKind::BSpline,
+                    Some("cubic_spline") => SweepKind::CubicSpline,
+                    _ => return self.unexpected("linear_spline, b_spline or cubic_spline"),
+                };
+                self.bump();
+                let n = self.parse_int()?;
+                if n < 0 {
+                    return Err(self.err(span, "negative sphere count"));
+                }
+                self.charge(n as u64 * 32, span)?;
+                let mut spheres = Vec::new();
+                for _ in 0..n {
+                    self.comma()?;
+                    let c = self.parse_vector()?;
+                    self.comma()?;
+                    let r = self.parse_float()?;
+                    spheres.push((c, r));
+                }
+                let mut tolerance = 1e-6;
+                if self.eat_kw("tolerance")? {
+                    tolerance = self.parse_float()?;
+                }
+                Shape::SphereSweep(Box::new(SphereSweep {
+                    kind,
+                    spheres,
+                    tolerance,
+                }))
+            }
+            "ovus" => {
+                let bottom_radius = self.parse_float()?;
+                self.comma()?;
+                let top_radius = self.parse_float()?;
+                Shape::Ovus {
+                    bottom_radius,
+                    top_radius,
+                }
+            }
+            "lemon" => {
+                let base = self.parse_vector()?;
+                self.comma()?;
+                let base_radius = self.parse_float()?;
+                self.comma()?;
+                let cap = self.parse_vector()?;
+                self.comma()?;
+                let cap_radius = self.parse_float()?;
+                self.comma()?;
+                let inner_radius = self.parse_float()?;
+                Shape::Lemon(Box::new(Lemon {
+                    base,
+                    base_radius,
+                    cap,
+                    cap_radius,
+                    inner_radius,
+                    open: false,
+                }))
+            }
+            _ => return Err(self.err(span, format!("'{k}' is not an object"))),
+        })
+    }
+
+    fn spline_kind(&mut self) -> PResult<Option<SplineKind>> {
+        let s = match self.peek_kw()? {
+            Some("linear_spline") => SplineKind::Linear,
+            Some("quadratic_spline") => SplineKind::Quadratic,
+            Some("cubic_spline") => SplineKind::Cubic,
+            Some("bezier_spline") => SplineKind::Bezier,
+            _ => return Ok(None),
+        };
+        self.bump();
+        Ok(Some(s))
+    }
+
+    /// `n, <a, b>, <c, d>, ...` (commas optional between points).
+    fn point_list2(&mut self, span: Span) -> PResult<Vec<DVec2>> {
+        let n = self.parse_int()?;
+        if n < 0 {
+            return Err(self.err(span, "negative point count"));
+        }
+        self.charge(n as u64 * 16, span)?;
+        let mut points = Vec::new();
+        for _ in 0..n {
+            self.comma()?;
+            points.push(self.parse_vec2()?);
+        }
+        Ok(points)
+    }
+
+    /// `<f1, f2, ...>` of any length (poly coefficients).
+    fn float_list_in_angles(&mut self, span: Span) -> PResult<Vec<f64>> {
+        self.expect(Punct::Lt)?;
+        let mut v = Vec::new();
+        loop {
+            v.push(self.parse_float()?);
+            self.charge(8, span)?;
+            if !self.eat(Punct::Comma)? && self.at(Punct::Gt)? {
+                break;
+            }
+            if self.at(Punct::Gt)? {
+                break;
+            }
+        }
+        self.expect(Punct::Gt)?;
+        Ok(v)
+    }
+
+    /// The components and `threshold` of a blob, up to its first modifier.
+    fn parse_blob_items(&mut self, span: Span) -> PResult<Blob> {
+        let mut blob = Blob {
+            threshold: 1.0,
+            components: Vec::new(),
+        };
+        loop {
+            match self.peek_kw()? {
+                Some("threshold") => {
+                    self.bump();
+                    blob.threshold = self.parse_float()?;
+                }
+                Some("hierarchy") => {
+                    self.bump();
+                    self.opt_bool()?;
+                }
+                Some("component") => {
+                    self.bump();
+                    let strength = self.parse_float()?;
+                    self.comma()?;
+                    let radius = self.parse_float()?;
+                    self.comma()?;
+                    let c = self.parse_vector()?;
+                    blob.components.push(BlobComponent {
+                        a: c,
+                        b: c,
+                        radius,
+                        strength,
+                        blob_from_component: DAffine3::IDENTITY,
+                    });
+                }
+                Some(k @ ("sphere" | "cylinder")) => {
+                    let cspan = self.bump().span;
+                    self.expect(Punct::LBrace)?;
+                    let a = self.parse_vector()?;
+                    self.comma()?;
+                    let b = if k == "cylinder" {
+                        let b = self.parse_vector()?;
+                        self.comma()?;
+                        b
+                    } else {
+                        a
+                    };
+                    let radius = self.parse_float()?;
+                    self.comma()?;
+                    self.eat_kw("strength")?;
+                    let strength = self.parse_float()?;
+                    let mut m = DAffine3::IDENTITY;
+                    loop {
+                        if self.eat(Punct::RBrace)? {
+                            break;
+                        }
+                        if let Some(t) = self.parse_transform_item()? {
+                            m = t * m;
+                            continue;
+                        }
+                        match self.peek_kw()? {
+                            Some("texture") => {
+                                self.bump();
+                                self.parse_texture_body()?;
+                            }
+                            Some("pigment") => {
+                                self.bump();
+                                self.parse_pigment_body_from(None)?;
+                            }
+                            Some("normal") => {
+                                self.bump();
+                                self.parse_normal_body_from(None)?;
+                            }
+                            Some("finish") => {
+                                self.bump();
+                                self.parse_finish_body(None)?;
+                            }
+                            _ => return self.unexpected("a blob component modifier or '}'"),
+                        }
+                        self.warn_once(
+                            "blob component textures",
+                            cspan,
+                            "textures of single blob components are not supported yet; \
+                             the blob's texture is used",
+                        );
+                    }
+                    blob.components.push(BlobComponent {
+                        a,
+                        b,
+                        radius,
+                        strength,
+                        blob_from_component: m,
+                    });
+                }
+                _ => break,
+            }
+            self.eat(Punct::Comma)?;
+        }
+        let _ = span;
+        Ok(blob)
+    }
+
+    fn parse_height_field(&mut self, span: Span) -> PResult<Shape> {
+        let source = if self.eat_kw("function")? {
+            let w = self.parse_float()?;
+            self.comma()?;
+            let h = self.parse_float()?;
+            let f = self.parse_function_body(span)?;
+            HeightFieldSource::Function {
+                width: w.clamp(2.0, 65536.0) as u32,
+                height: h.clamp(2.0, 65536.0) as u32,
+                function: (*f).clone(),
+            }
+        } else {
+            if let Some(k) = self.peek_kw()? {
+                if HEIGHT_FIELD_TYPES.contains(&k) {
+                    self.bump();
+                }
+            }
+            let name = self.parse_string()?;
+            let path = match self.find_readable(&name, span, &[]) {
+                Ok(p) => p.to_string_lossy().to_string(),
+                Err(e) if e.message.contains("outside the permitted") => return Err(e),
+                Err(_) => {
+                    self.warn(span, format!("height_field file '{name}' not found"));
+                    name.to_string()
+                }
+            };
+            HeightFieldSource::Image(path)
+        };
+        // `gamma` and `premultiplied` do not change heights.
+        loop {
+            if self.eat_kw("gamma")? {
+                self.parse_float()?;
+            } else if self.eat_kw("premultiplied")? {
+                self.opt_bool()?;
+            } else {
+                break;
+            }
+        }
+        Ok(Shape::HeightField(Box::new(HeightField {
+            source,
+            smooth: false,
+            water_level: 0.0,
+        })))
+    }
+
+    fn parse_julia(&mut self) -> PResult<JuliaFractal> {
+        let c = self.parse_num()?.components(4);
+        let mut j = JuliaFractal {
+            c: [c[0], c[1], c[2], c[3]],
+            hypercomplex: false,
+            function: JuliaFunction::Sqr,
+            max_iteration: 20,
+            precision: 20.0,
+            slice: [0.0, 0.0, 0.0, 1.0],
+            slice_distance: 0.0,
+        };
+        loop {
+            let Some(k) = self.peek_kw()? else { break };
+            let f = match k {
+                "quaternion" => {
+                    self.bump();
+                    j.hypercomplex = false;
+                    continue;
+                }
+                "hypercomplex" => {
+                    self.bump();
+                    j.hypercomplex = true;
+                    continue;
+                }
+                "max_iteration" => {
+                    self.bump();
+                    j.max_iteration = self.parse_float()?.max(1.0) as u32;
+                    continue;
+                }
+                "precision" => {
+                    self.bump();
+                    j.precision = self.parse_float()?.max(1.0);
+                    continue;
+                }
+                "slice" => {
+                    self.bump();
+                    let s = self.parse_num()?.components(4);
+                    self.comma()?;
+                    j.slice = [s[0], s[1], s[2], s[3]];
+                    j.slice_distance = self.parse_float()?;
+                    continue;
+                }
+                "pwr" => {
+                    self.bump();
+                    self.expect(Punct::LParen)?;
+                    let x = self.parse_float()?;
+                    self.comma()?;
+                    let y = self.parse_float()?;
+                    self.expect(Punct::RParen)?;
+                    j.function = JuliaFunction::Pwr(x, y);
+                    continue;
+                }
+                "sqr" => JuliaFunction::Sqr,
+                "cube" => JuliaFunction::Cube,
+                "exp" => JuliaFunction::Exp,
+                "reciprocal" => JuliaFunction::Reciprocal,
+                "sin" => JuliaFunction::Sin,
+                "asin" => JuliaFunction::Asin,
+                "sinh" => JuliaFunction::Sinh,
+                "asinh" => JuliaFunction::Asinh,
+                "cos" => JuliaFunction::Cos,
+                "acos" => JuliaFunction::Acos,
+                "cosh" => JuliaFunction::Cosh,
+                "acosh" => JuliaFunction::Acosh,
+                "tan" => JuliaFunction::Tan,
+                "atan" => JuliaFunction::Atan,
+                "tanh" => JuliaFunction::Tanh,
+                "atanh" => JuliaFunction::Atanh,
+                "ln" => JuliaFunction::Ln,
+                _ => break,
+            };
+            self.bump();
+            j.function = f;
+        }
+        Ok(j)
+    }
+
+    /// `contained_by { box { A, B } | sphere { C, R } }` after the keyword.
+    fn parse_contained_by(&mut self, span: Span) -> PResult<ContainedBy> {
+        self.expect(Punct::LBrace)?;
+        let c = self.parse_object_statement()?;
+        self.expect(Punct::RBrace)?;
+        let Some(o) = c.object else {
+            return Err(self.err(span, "contained_by needs a box or a sphere"));
+        };
+        // The container's own transform is applied to its defining points,
+        // which is exact for translations and uniform scales.
+        let m = o.transform.world_from_local;
+        Ok(match o.shape {
+            Shape::Box { corner1, corner2 } => {
+                let a = m.transform_point3(corner1);
+                let b = m.transform_point3(corner2);
+                ContainedBy::Box {
+                    corner1: a.min(b),
+                    corner2: a.max(b),
+                }
+            }
+            Shape::Sphere { center, radius } => ContainedBy::Sphere {
+                center: m.transform_point3(center),
+                radius: radius * m.matrix3.x_axis.length(),
+            },
+            _ => return Err(self.err(span, "contained_by needs a box or a sphere")),
+        })
+    }
+
+    fn parse_isosurface(&mut self, span: Span) -> PResult<Isosurface> {
+        let mut iso = Isosurface {
+            function: scene::function::Function {
+                params: Vec::new(),
+                code: vec![scene::function::Op::Const(1.0)],
+                max_stack: 1,
+            },
+            contained_by: ContainedBy::Box {
+                corner1: DVec3::splat(-1.0),
+                corner2: DVec3::splat(1.0),
+            },
+            threshold: 0.0,
+            accuracy: 0.001,
+            max_gradient: 1.1,
+            evaluate: None,
+            open: false,
+            max_trace: 1,
+            all_intersections: false,
+        };
+        loop {
+            let kspan = self.span()?;
+            match self.peek_kw()? {
+                Some("function") => {
+                    self.bump();
+                    iso.function = (*self.parse_function_body(kspan)?).clone();
+                }
+                Some("contained_by") => {
+                    self.bump();
+                    iso.contained_by = self.parse_contained_by(kspan)?;
+                }
+                Some("threshold") => {
+                    self.bump();
+                    iso.threshold = self.parse_float()?;
+                }
+                Some("accuracy") => {
+                    self.bump();
+                    iso.accuracy = self.parse_float()?.max(1e-9);
+                }
+                Some("max_gradient") => {
+                    self.bump();
+                    iso.max_gradient = self.parse_float()?;
+                }
+                Some("evaluate") => {
+                    self.bump();
+                    let a = self.parse_float()?;
+                    self.comma()?;
+                    let b = self.parse_float()?;
+                    self.comma()?;
+                    let c = self.parse_float()?;
+                    iso.evaluate = Some([a, b, c]);
+                }
+                Some("open") => {
+                    self.bump();
+                    iso.open = true;
+                }
+                Some("max_trace") => {
+                    self.bump();
+                    iso.max_trace = self.parse_float()?.max(1.0) as u32;
+                }
+                Some("all_intersections") => {
+                    self.bump();
+                    iso.all_intersections = true;
+                }
+                Some("polarity") => {
+                    self.bump();
+                    self.opt_bool()?;
+                    self.unsupported("isosurface polarity", kspan);
+                }
+                _ => break,
+            }
+        }
+        let _ = span;
+        Ok(iso)
+    }
+
+    fn parse_parametric(&mut self, span: Span) -> PResult<Parametric> {
+        let mut fs = Vec::new();
+        for _ in 0..3 {
+            let kspan = self.span()?;
+            if !self.eat_kw("function")? {
+                return self.unexpected("function");
+            }
+            fs.push((*self.parse_function_body(kspan)?).clone());
+        }
+        let uv_min = self.parse_vec2()?;
+        self.comma()?;
+        let uv_max = self.parse_vec2()?;
+        let mut p = Parametric {
+            functions: [fs[0].clone(), fs[1].clone(), fs[2].clone()],
+            uv_min,
+            uv_max,
+            contained_by: ContainedBy::Box {
+                corner1: DVec3::splat(-1.0),
+                corner2: DVec3::splat(1.0),
+            },
+            accuracy: 0.001,
+        };
+        loop {
+            let kspan = self.span()?;
+            match self.peek_kw()? {
+                Some("contained_by") => {
+                    self.bump();
+                    p.contained_by = self.parse_contained_by(kspan)?;
+                }
+                Some("max_gradient") => {
+                    self.bump();
+                    self.parse_float()?;
+                }
+                Some("accuracy") => {
+                    self.bump();
+                    p.accuracy = self.parse_float()?;
+                }
+                Some("precompute") => {
+                    self.bump();
+                    self.parse_float()?;
+                    // The axis list: `x, y, z` in any subset.
+                    while matches!(self.peek_kw()?, Some("x" | "y" | "z")) || self.at_xyz()? {
+                        self.bump();
+                        self.eat(Punct::Comma)?;
+                    }
+                }
+                _ => break,
+            }
+        }
+        let _ = span;
+        Ok(p)
+    }
+
+    fn at_xyz(&mut self) -> PResult<bool> {
+        let t = self.peek_token()?;
+        Ok(match t.tok {
+            Tok::Ident(s) => matches!(self.interner.str(s), "x" | "y" | "z"),
+            _ => false,
         })
     }
 
@@ -481,9 +1188,13 @@ impl<'o> Parser<'o> {
                 self.bump();
                 self.expect(Punct::LBrace)?;
                 let mut list = Vec::new();
-                // `clipped_by { bounded_by }` reuses the bounding objects.
+                // `clipped_by { bounded_by }` reuses the bounding objects,
+                // `bounded_by { clipped_by }` the clipping ones.
                 if kw == "clipped_by" && self.eat_kw("bounded_by")? {
                     list = o.bounded_by.clone();
+                    self.expect(Punct::RBrace)?;
+                } else if kw == "bounded_by" && self.eat_kw("clipped_by")? {
+                    list = o.clipped_by.clone();
                     self.expect(Punct::RBrace)?;
                 } else {
                     while !self.eat(Punct::RBrace)? {
@@ -534,10 +1245,39 @@ impl<'o> Parser<'o> {
                 self.bump();
                 match &mut o.shape {
                     Shape::Cylinder { open, .. } | Shape::Cone { open, .. } => *open = true,
+                    Shape::Prism(p) => p.open = true,
+                    Shape::Sor(p) => p.open = true,
+                    Shape::Lemon(p) => p.open = true,
+                    Shape::Isosurface(p) => p.open = true,
                     _ => self.warn(span, format!("'open' has no effect on {k}")),
                 }
             }
             "global_lights" => {
+                self.bump();
+                self.opt_bool()?;
+            }
+            "smooth" if matches!(o.shape, Shape::HeightField(_)) => {
+                self.bump();
+                if let Shape::HeightField(h) = &mut o.shape {
+                    h.smooth = true;
+                }
+            }
+            "water_level" => {
+                self.bump();
+                let w = self.parse_float()?;
+                match &mut o.shape {
+                    Shape::HeightField(h) => h.water_level = w,
+                    _ => self.warn(span, format!("'water_level' has no effect on {k}")),
+                }
+            }
+            "threshold" if matches!(o.shape, Shape::Blob(_)) => {
+                self.bump();
+                let v = self.parse_float()?;
+                if let Shape::Blob(b) = &mut o.shape {
+                    b.threshold = v;
+                }
+            }
+            "hierarchy" => {
                 self.bump();
                 self.opt_bool()?;
             }
@@ -721,6 +1461,17 @@ impl<'o> Parser<'o> {
     }
 
     fn parse_mesh(&mut self, span: Span) -> PResult<Obj> {
+        // `mesh { MeshIdent modifiers }` copies a declared mesh (POV-Ray
+        // accepts no triangles after it).
+        if let Tok::Ident(s) = self.peek()? {
+            if let Some(Value::Object(o)) = self.lookup(s) {
+                if matches!(o.object.as_ref().map(|o| &o.shape), Some(Shape::Mesh(_))) {
+                    let o = Rc::unwrap_or_clone(o.clone());
+                    self.bump();
+                    return Ok(o);
+                }
+            }
+        }
         let mut mesh = Mesh::default();
         let mut index = std::collections::HashMap::<[u64; 3], u32>::new();
         let mut vid = |mesh: &mut Mesh, p: DVec3| -> u32 {
@@ -871,7 +1622,7 @@ impl<'o> Parser<'o> {
                         let mut tex = Vec::new();
                         while tex.len() < 3
                             && self.at(Punct::Comma)?
-                            && self.raw_peek() != Some(Tok::P(Punct::Lt))
+                            && !matches!(self.raw_peek(), Some(Tok::P(Punct::Lt | Punct::RBrace)))
                         {
                             self.bump();
                             tex.push(self.parse_float()? as u32);
@@ -946,7 +1697,7 @@ impl<'o> Parser<'o> {
             return Err(self.err(span, format!("invalid element count {n}")));
         }
         self.charge(n as u64 * elem, span)?;
-        Ok((n as usize).min(1 << 16))
+        Ok(n as usize)
     }
 
     fn index3(&mut self) -> PResult<[u32; 3]> {
@@ -1051,7 +1802,7 @@ impl<'o> Parser<'o> {
                         axis2,
                         size1,
                         size2,
-                        adaptive: 0,
+                        adaptive: None,
                         jitter: false,
                         circular: false,
                         orient: false,
@@ -1066,7 +1817,7 @@ impl<'o> Parser<'o> {
                     };
                     match l.area.as_mut() {
                         Some(a) => match k {
-                            "adaptive" => a.adaptive = v.max(0.0) as u32,
+                            "adaptive" => a.adaptive = Some(v.max(0.0) as u32),
                             "jitter" => a.jitter = v != 0.0,
                             "circular" => a.circular = v != 0.0,
                             _ => a.orient = v != 0.0,

@@ -747,8 +747,7 @@ impl<'o> Parser<'o> {
         Ok(match k {
             "function" => {
                 let f = self.parse_function_body(span)?;
-                self.scene.functions.push((*f).clone());
-                Pattern::Function((self.scene.functions.len() - 1) as u32)
+                Pattern::UserFunction(std::sync::Arc::new((*f).clone()))
             }
             "object" => {
                 self.expect(Punct::LBrace)?;
@@ -775,11 +774,7 @@ impl<'o> Parser<'o> {
                     interpolate,
                 }
             }
-            "pigment_pattern" => {
-                self.unsupported("pigment_pattern", span);
-                self.skip_block(span, k)?;
-                Pattern::Unsupported("pigment_pattern")
-            }
+            "pigment_pattern" => Pattern::PigmentPattern(Box::new(self.parse_pigment_body()?)),
             "cubic" => {
                 self.unsupported("the cubic pattern", span);
                 Pattern::Unsupported("cubic")

@@ -1,5 +1,7 @@
 //! POV-Ray 3.7's solid noise, vector noise and turbulence, reproduced value
-//! for value (the algorithm is described in `docs/noise.md`).
+//! for value (the algorithm is described in `docs/noise.md`). Pure math:
+//! the renderer's patterns and the scene language's `f_noise3d` and
+//! friends share it.
 //!
 //! ```pov
 //! global_settings { noise_generator 2 }          // 1, 2 (default) or 3

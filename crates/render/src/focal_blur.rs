@@ -1,0 +1,214 @@
+//! Focal blur: many rays per pixel through a round lens.
+//!
+//! ```pov
+//! camera { ... aperture 0.4 blur_samples [MIN,] MAX focal_point <0,0,5>
+//!          confidence 0.9 variance 1/128 }
+//! ```
+//!
+//! As POV-Ray's manual describes it: each ray starts at a point of a lens
+//! of diameter `aperture` centred on the camera location, and passes
+//! through the point where the pinhole ray meets the plane in focus (the
+//! plane through `focal_point` facing the camera). Lens points come from a
+//! hexagonal pattern when `blur_samples` is 4, 7, 19 or 37 and from a
+//! Halton sequence in the disc otherwise; each ray is also jittered inside
+//! its pixel. After `MIN` samples, sampling stops as soon as the mean is
+//! within `variance` of the true colour with probability `confidence`.
+//!
+//! Determinism: the lens sequence is fixed and the jitter is a hash of the
+//! pixel and sample number, so the image does not depend on tile order.
+
+use crate::camera::FocalBlur;
+use crate::trace::{Radiance, TraceContext, Tracer};
+use glam::{DVec2, DVec3};
+use std::f64::consts::TAU;
+
+/// The mean colour of the pixel at (`x`, `y`) over lens samples.
+pub fn trace(
+    tracer: &Tracer,
+    blur: &FocalBlur,
+    x: f64,
+    y: f64,
+    ctx: &mut TraceContext,
+) -> Radiance {
+    let n_max = blur.max_samples.max(1);
+    let z = confidence_z(blur.confidence);
+    let (px, py) = (x.floor() as i64 as u64, y.floor() as i64 as u64);
+    let mut sum = DVec3::ZERO;
+    let mut sum_sq = DVec3::ZERO;
+    let mut transparency = 0.0;
+    let mut n = 0u32;
+    while n < n_max {
+        let lens = lens_point(n, n_max);
+        let (jx, jy) = hash2(px, py, n as u64);
+        // The first ray goes through the pixel position itself.
+        let (sx, sy) = if n == 0 {
+            (x, y)
+        } else {
+            (x.floor() + jx, y.floor() + jy)
+        };
+        let r = match tracer.camera.ray_through_lens(sx, sy, lens) {
+            Some(ray) => tracer.trace_camera_ray(&ray, ctx),
+            None => Radiance::NO_RAY,
+        };
+        let c = r.color.clamp(DVec3::ZERO, DVec3::ONE);
+        sum += c;
+        sum_sq += c * c;
+        transparency += r.transparency;
+        n += 1;
+        if n >= blur.min_samples.max(2) {
+            let nf = n as f64;
+            let mean = sum / nf;
+            let var = ((sum_sq / nf - mean * mean) * (nf / (nf - 1.0))).max(DVec3::ZERO);
+            // Half width of the confidence interval of the mean, squared.
+            let spread = var * (z * z / nf);
+            if spread.max_element() <= blur.variance {
+                break;
+            }
+        }
+    }
+    Radiance {
+        color: sum / n as f64,
+        transparency: transparency / n as f64,
+    }
+}
+
+/// The two-sided normal quantile for a confidence in [0, 1).
+fn confidence_z(confidence: f64) -> f64 {
+    let p = confidence.clamp(0.0, 0.999_999);
+    // Inverse error function by Newton's method on erf(z/√2) = p.
+    let mut z: f64 = 1.0;
+    for _ in 0..50 {
+        let f = erf(z / std::f64::consts::SQRT_2) - p;
+        let df = (2.0 / std::f64::consts::PI).sqrt() * (-z * z / 2.0).exp();
+        let step = f / df.max(1e-12);
+        z -= step;
+        if step.abs() < 1e-12 {
+            break;
+        }
+    }
+    z.max(0.0)
+}
+
+/// Abramowitz–Stegun 7.1.26 (error below 1.5e-7, enough for a threshold).
+fn erf(x: f64) -> f64 {
+    let t = 1.0 / (1.0 + 0.327_591_1 * x.abs());
+    let y = 1.0
+        - (((((1.061_405_429 * t - 1.453_152_027) * t) + 1.421_413_741) * t - 0.284_496_736) * t
+            + 0.254_829_592)
+            * t
+            * (-x * x).exp();
+    if x >= 0.0 {
+        y
+    } else {
+        -y
+    }
+}
+
+/// The `i`-th lens point in the unit disc for `total` samples.
+fn lens_point(i: u32, total: u32) -> DVec2 {
+    if let Some(rings) = hex_rings(total) {
+        return hex_point(i, rings);
+    }
+    if i == 0 {
+        return DVec2::ZERO;
+    }
+    let r = halton(i, 2).sqrt();
+    let a = TAU * halton(i, 3);
+    DVec2::new(r * a.cos(), r * a.sin())
+}
+
+/// Sample counts that fill whole hexagonal rings: 7 = 1 + 6, 19 = 7 + 12,
+/// 37 = 19 + 18 (4 is the centre and a triangle).
+fn hex_rings(total: u32) -> Option<u32> {
+    match total {
+        4 => Some(0),
+        7 => Some(1),
+        19 => Some(2),
+        37 => Some(3),
+        _ => None,
+    }
+}
+
+fn hex_point(i: u32, rings: u32) -> DVec2 {
+    if i == 0 {
+        return DVec2::ZERO;
+    }
+    if rings == 0 {
+        let a = TAU * (i - 1) as f64 / 3.0 + TAU / 4.0;
+        return DVec2::new(a.cos(), a.sin());
+    }
+    // Ring k holds 6k points; walk the hexagon's sides.
+    let mut k = 1;
+    let mut j = i - 1;
+    while j >= 6 * k {
+        j -= 6 * k;
+        k += 1;
+    }
+    let side = j / k;
+    let step = j % k;
+    let corner = |s: u32| {
+        let a = TAU * s as f64 / 6.0;
+        DVec2::new(a.cos(), a.sin())
+    };
+    let p = corner(side) * k as f64 + (corner(side + 1) - corner(side)) * step as f64;
+    p / rings as f64
+}
+
+/// Van der Corput radical inverse of `i` in `base`.
+fn halton(mut i: u32, base: u32) -> f64 {
+    let mut f = 1.0;
+    let mut r = 0.0;
+    while i > 0 {
+        f /= base as f64;
+        r += f * (i % base) as f64;
+        i /= base;
+    }
+    r
+}
+
+/// Two numbers in [0, 1) from a pixel and sample number.
+fn hash2(x: u64, y: u64, i: u64) -> (f64, f64) {
+    let mut h = x.wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        ^ y.wrapping_mul(0xC2B2_AE3D_27D4_EB4F)
+        ^ i.wrapping_mul(0x1656_67B1_9E37_79F9)
+        ^ 0x5851_F42D_4C95_7F2D;
+    let mut next = || {
+        h ^= h >> 33;
+        h = h.wrapping_mul(0xFF51_AFD7_ED55_8CCD);
+        h ^= h >> 33;
+        h = h.wrapping_mul(0xC4CE_B9FE_1A85_EC53);
+        h ^= h >> 33;
+        (h >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (next(), next())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lens_points_lie_in_the_disc() {
+        for total in [4, 7, 19, 37, 10, 100] {
+            for i in 0..total {
+                assert!(lens_point(i, total).length() <= 1.0 + 1e-12, "{total} {i}");
+            }
+        }
+    }
+
+    #[test]
+    fn hexagonal_rings_are_distinct() {
+        let pts: Vec<DVec2> = (0..37).map(|i| hex_point(i, 3)).collect();
+        for (a, p) in pts.iter().enumerate() {
+            for q in &pts[a + 1..] {
+                assert!((*p - *q).length() > 0.1);
+            }
+        }
+    }
+
+    #[test]
+    fn confidence_quantiles() {
+        assert!((confidence_z(0.9) - 1.6449).abs() < 1e-3);
+        assert!((confidence_z(0.95) - 1.96).abs() < 1e-3);
+    }
+}

@@ -1,0 +1,213 @@
+//! Polynomial surfaces: `quadric { <A,B,C>, <D,E,F>, <G,H,I>, J }`,
+//! `cubic { <20 coefficients> }`, `quartic { <35 coefficients> }` and
+//! `poly { Order, <coefficients> }` (order 2 to 35), all the zero set of
+//! one polynomial f(x, y, z); inside is where f < 0. `sturm` is accepted and
+//! changes nothing (`roots` is always the robust solver).
+//!
+//! The coefficients come in POV-Ray's order: the terms x^i y^j z^k sorted by
+//! the power of x descending, then of y, then of z (so a quartic begins x⁴,
+//! x³y, x³z, x³, x²y², ... and ends with the constant). These surfaces are
+//! unbounded: scenes bound them with `bounded_by` or `clipped_by`.
+
+use glam::{DVec2, DVec3};
+
+use super::roots::{roots_in, MAX_DEGREE};
+use super::LocalHit;
+use crate::math::Ray;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Poly {
+    order: usize,
+    /// The non-zero terms: coefficient and powers of x, y, z.
+    terms: Vec<(f64, [u8; 3])>,
+}
+
+impl Poly {
+    /// `None` for an order above [`MAX_DEGREE`], a wrong coefficient count or
+    /// a polynomial without terms.
+    pub fn new(order: u32, coefficients: &[f64]) -> Option<Poly> {
+        let order = order as usize;
+        if !(1..=MAX_DEGREE).contains(&order) {
+            return None;
+        }
+        let mut terms = Vec::new();
+        let mut it = coefficients.iter();
+        for i in (0..=order).rev() {
+            for j in (0..=order - i).rev() {
+                for k in (0..=order - i - j).rev() {
+                    let c = *it.next()?;
+                    if c != 0.0 {
+                        terms.push((c, [i as u8, j as u8, k as u8]));
+                    }
+                }
+            }
+        }
+        (it.next().is_none() && !terms.is_empty()).then_some(Poly { order, terms })
+    }
+
+    pub fn eval(&self, p: DVec3) -> f64 {
+        self.terms
+            .iter()
+            .map(|&(c, [i, j, k])| c * p.x.powi(i as i32) * p.y.powi(j as i32) * p.z.powi(k as i32))
+            .sum()
+    }
+
+    pub fn gradient(&self, p: DVec3) -> DVec3 {
+        let pw = |v: f64, e: u8| if e == 0 { 1.0 } else { v.powi(e as i32) };
+        let dpw = |v: f64, e: u8| {
+            if e == 0 {
+                0.0
+            } else {
+                e as f64 * pw(v, e - 1)
+            }
+        };
+        let mut g = DVec3::ZERO;
+        for &(c, [i, j, k]) in &self.terms {
+            let (xi, yj, zk) = (pw(p.x, i), pw(p.y, j), pw(p.z, k));
+            g.x += c * dpw(p.x, i) * yj * zk;
+            g.y += c * xi * dpw(p.y, j) * zk;
+            g.z += c * xi * yj * dpw(p.z, k);
+        }
+        g
+    }
+
+    pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
+        let len = ray.dir.length();
+        if len == 0.0 {
+            return;
+        }
+        // Solve in the unit-speed parameter s measured from the ray's point
+        // nearest the origin, where the coefficients are smallest: that is
+        // what keeps high-order roots accurate for far-away cameras.
+        let d = ray.dir / len;
+        let u0 = -ray.origin.dot(d);
+        let p0 = ray.origin + d * u0;
+        let n = self.order;
+        // powers[a][e]: the polynomial (p0[a] + d[a]·s)^e in s.
+        let mut powers = [[[0.0f64; MAX_DEGREE + 1]; MAX_DEGREE + 1]; 3];
+        for a in 0..3 {
+            powers[a][0][0] = 1.0;
+            for e in 1..=n {
+                let (prev, cur) = powers[a].split_at_mut(e);
+                let prev = &prev[e - 1];
+                let cur = &mut cur[0];
+                for m in 0..e {
+                    cur[m] += prev[m] * p0[a];
+                    cur[m + 1] += prev[m] * d[a];
+                }
+            }
+        }
+        let mut c = [0.0f64; MAX_DEGREE + 1];
+        let mut xy = [0.0f64; MAX_DEGREE + 1];
+        for &(k, [i, j, l]) in &self.terms {
+            let (i, j, l) = (i as usize, j as usize, l as usize);
+            xy[..=i + j].fill(0.0);
+            for a in 0..=i {
+                for b in 0..=j {
+                    xy[a + b] += powers[0][i][a] * powers[1][j][b];
+                }
+            }
+            for a in 0..=i + j {
+                for b in 0..=l {
+                    c[a + b] += k * xy[a] * powers[2][l][b];
+                }
+            }
+        }
+        let mut roots = [0.0; MAX_DEGREE];
+        let count = roots_in(&c[..=n], t_min * len - u0, t_max * len - u0, &mut roots);
+        for &s in &roots[..count] {
+            let t = (s + u0) / len;
+            if t > t_min && t < t_max {
+                let p = p0 + d * s;
+                out.push(LocalHit::new(t, self.gradient(p), DVec2::ZERO));
+            }
+        }
+    }
+
+    pub fn inside(&self, p: DVec3) -> bool {
+        self.eval(p) < 0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The unit sphere as a quadric: x² + y² + z² - 1.
+    fn sphere() -> Poly {
+        Poly::new(2, &[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, -1.0]).unwrap()
+    }
+
+    #[test]
+    fn quadric_sphere_is_hit_twice() {
+        let mut out = Vec::new();
+        sphere().intersect(
+            &Ray::new(DVec3::new(0.0, 0.0, -5.0), DVec3::new(0.0, 0.0, 2.0)),
+            0.0,
+            f64::INFINITY,
+            &mut out,
+        );
+        out.sort_by(|a, b| a.t.total_cmp(&b.t));
+        assert_eq!(out.len(), 2);
+        assert!((out[0].t - 2.0).abs() < 1e-12 && (out[1].t - 3.0).abs() < 1e-12);
+        assert!(out[0].normal.normalize().abs_diff_eq(-DVec3::Z, 1e-12));
+    }
+
+    #[test]
+    fn quartic_torus_matches_the_torus_equation() {
+        // (x² + y² + z² + R² - r²)² - 4R²(x² + z²), R = 1, r = 0.25, as in
+        // shapesq.inc's torus-like quartics, written out term by term.
+        let (r2, s2) = (1.0f64, 0.0625f64);
+        let k = r2 - s2;
+        let mut c = vec![0.0; 35];
+        // Index of x^i y^j z^k in POV-Ray's order.
+        let idx = |i: usize, j: usize, l: usize| {
+            let mut n = 0;
+            for a in (0..=4usize).rev() {
+                for b in (0..=4 - a).rev() {
+                    for d in (0..=4 - a - b).rev() {
+                        if (a, b, d) == (i, j, l) {
+                            return n;
+                        }
+                        n += 1;
+                    }
+                }
+            }
+            unreachable!()
+        };
+        c[idx(4, 0, 0)] = 1.0;
+        c[idx(0, 4, 0)] = 1.0;
+        c[idx(0, 0, 4)] = 1.0;
+        c[idx(2, 2, 0)] = 2.0;
+        c[idx(2, 0, 2)] = 2.0;
+        c[idx(0, 2, 2)] = 2.0;
+        c[idx(2, 0, 0)] = 2.0 * k - 4.0 * r2;
+        c[idx(0, 2, 0)] = 2.0 * k;
+        c[idx(0, 0, 2)] = 2.0 * k - 4.0 * r2;
+        c[idx(0, 0, 0)] = k * k;
+        let p = Poly::new(4, &c).unwrap();
+        let mut out = Vec::new();
+        p.intersect(
+            &Ray::new(DVec3::new(-5.0, 0.0, 0.0), DVec3::X),
+            0.0,
+            f64::INFINITY,
+            &mut out,
+        );
+        out.sort_by(|a, b| a.t.total_cmp(&b.t));
+        let ts: Vec<f64> = out.iter().map(|h| h.t).collect();
+        let want = [3.75, 4.25, 5.75, 6.25];
+        assert_eq!(ts.len(), 4, "{ts:?}");
+        for (a, b) in ts.iter().zip(want) {
+            assert!((a - b).abs() < 1e-9, "{ts:?}");
+        }
+        assert!(p.inside(DVec3::new(1.0, 0.0, 0.0)));
+        assert!(!p.inside(DVec3::ZERO));
+    }
+
+    #[test]
+    fn wrong_coefficient_counts_are_rejected() {
+        assert!(Poly::new(3, &[1.0; 19]).is_none());
+        assert!(Poly::new(3, &[1.0; 20]).is_some());
+        assert!(Poly::new(2, &[0.0; 10]).is_none());
+    }
+}

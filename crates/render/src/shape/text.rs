@@ -1,0 +1,193 @@
+//! `text { ttf "font.ttf" "string" Thickness, <Offset> }`: the string's
+//! glyphs in the x-y plane, baseline on y = 0, starting at the origin and
+//! extruded from z = 0 to z = Thickness. Glyphs are scaled so the font's em
+//! is one unit. The first glyph's left edge is put at x = 0 (measured with
+//! `povray`); each next glyph follows by the previous one's advance width
+//! plus `Offset` (a float offset is <Offset, Offset, Offset>, as any float
+//! promoted to a vector).
+//!
+//! Each glyph's outline (lines and quadratic or cubic Bézier curves, read
+//! with `ttf-parser`) is one `prism` with bezier segments, intersected
+//! directly, so curves stay exact at any size. Contours that overlap make
+//! holes by the even-odd rule, which is what TrueType's hole contours
+//! (wound the other way) give for well-formed fonts.
+
+use glam::{DVec2, DVec3};
+
+use super::prism::Prism;
+use super::spline::Segment;
+use super::LocalHit;
+use crate::math::{Aabb, Ray};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Text {
+    /// One prism per glyph, in prism space: (x, z, y) of text space.
+    glyphs: Vec<(Prism, Aabb)>,
+    bounds: Aabb,
+}
+
+/// Text space and the glyph prisms' space differ by swapping y and z.
+fn swap(v: DVec3) -> DVec3 {
+    DVec3::new(v.x, v.z, v.y)
+}
+
+struct Outline {
+    scale: f64,
+    shift: DVec2,
+    start: DVec2,
+    last: DVec2,
+    segments: Vec<Segment>,
+}
+
+impl Outline {
+    fn p(&self, x: f32, y: f32) -> DVec2 {
+        DVec2::new(f64::from(x), f64::from(y)) * self.scale + self.shift
+    }
+}
+
+impl ttf_parser::OutlineBuilder for Outline {
+    fn move_to(&mut self, x: f32, y: f32) {
+        self.start = self.p(x, y);
+        self.last = self.start;
+    }
+    fn line_to(&mut self, x: f32, y: f32) {
+        let p = self.p(x, y);
+        if p != self.last {
+            self.segments.push(Segment::linear(self.last, p));
+        }
+        self.last = p;
+    }
+    fn quad_to(&mut self, x1: f32, y1: f32, x: f32, y: f32) {
+        let (c, p) = (self.p(x1, y1), self.p(x, y));
+        // The quadratic as a cubic: control points 1/3 and 2/3 on.
+        let c1 = self.last + (c - self.last) * (2.0 / 3.0);
+        let c2 = p + (c - p) * (2.0 / 3.0);
+        self.segments.push(Segment::bezier(self.last, c1, c2, p));
+        self.last = p;
+    }
+    fn curve_to(&mut self, x1: f32, y1: f32, x2: f32, y2: f32, x: f32, y: f32) {
+        let (c1, c2, p) = (self.p(x1, y1), self.p(x2, y2), self.p(x, y));
+        self.segments.push(Segment::bezier(self.last, c1, c2, p));
+        self.last = p;
+    }
+    fn close(&mut self) {
+        if self.last != self.start {
+            self.segments.push(Segment::linear(self.last, self.start));
+        }
+        self.last = self.start;
+    }
+}
+
+impl Text {
+    /// `None` when the font cannot be read or no glyph has an outline.
+    pub fn new(t: &scene::Text) -> Option<Text> {
+        let data = std::fs::read(&t.font).ok()?;
+        let face = ttf_parser::Face::parse(&data, 0).ok()?;
+        let scale = 1.0 / f64::from(face.units_per_em());
+        let mut pen = DVec3::ZERO;
+        let mut glyphs = Vec::new();
+        for ch in t.string.chars() {
+            let Some(id) = face.glyph_index(ch) else {
+                pen.x += 0.5;
+                continue;
+            };
+            // POV-Ray starts the string at the first glyph's left edge, not
+            // at its origin (measured with `povray`).
+            if glyphs.is_empty() && pen.x == 0.0 {
+                pen.x = -face
+                    .glyph_bounding_box(id)
+                    .map_or(0.0, |b| f64::from(b.x_min) * scale);
+            }
+            let mut outline = Outline {
+                scale,
+                shift: DVec2::new(pen.x, pen.y),
+                start: DVec2::ZERO,
+                last: DVec2::ZERO,
+                segments: Vec::new(),
+            };
+            face.outline_glyph(id, &mut outline);
+            let (z0, z1) = (pen.z, pen.z + t.thickness);
+            if let Some(p) = Prism::from_segments(outline.segments, z0, z1, false, false) {
+                let b = p.bounds().padded(1e-9);
+                glyphs.push((p, b));
+            }
+            let advance = face.glyph_hor_advance(id).map_or(0.5, |a| f64::from(a) * scale);
+            pen += DVec3::new(advance, 0.0, 0.0) + t.offset;
+        }
+        let bounds = glyphs
+            .iter()
+            .fold(Aabb::EMPTY, |a, g| a.union(g.1));
+        (!glyphs.is_empty()).then(|| Text {
+            bounds: Aabb::new(swap(bounds.min), swap(bounds.max)),
+            glyphs,
+        })
+    }
+
+    pub fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+
+    pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
+        let r = Ray::new(swap(ray.origin), swap(ray.dir));
+        let inv = r.dir.recip();
+        for (g, b) in &self.glyphs {
+            if b.hit(r.origin, inv, t_min, t_max).is_none() {
+                continue;
+            }
+            let from = out.len();
+            g.intersect(&r, t_min, t_max, out);
+            for h in &mut out[from..] {
+                h.normal = swap(h.normal);
+            }
+        }
+    }
+
+    pub fn inside(&self, p: DVec3) -> bool {
+        let q = swap(p);
+        self.glyphs
+            .iter()
+            .any(|(g, b)| b.contains(q) && g.inside(q))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn povray_fonts_make_solid_glyphs() {
+        let font = "/usr/share/povray-3.7/include/timrom.ttf";
+        if !std::path::Path::new(font).exists() {
+            return;
+        }
+        let t = Text::new(&scene::Text {
+            font: font.into(),
+            string: "O".into(),
+            thickness: 0.5,
+            offset: DVec3::ZERO,
+        })
+        .unwrap();
+        let b = t.bounds();
+        assert!(b.max.y > 0.6 && b.max.y < 1.0 && b.min.z >= -1e-6 && b.max.z <= 0.5 + 1e-6);
+        // The O's ring is solid, its middle is a hole.
+        let mid = DVec3::new((b.min.x + b.max.x) / 2.0, (b.min.y + b.max.y) / 2.0, 0.25);
+        assert!(!t.inside(mid));
+        assert!(t.inside(DVec3::new(b.min.x + 0.03, mid.y, 0.25)));
+        let mut hits = Vec::new();
+        t.intersect(
+            &Ray::new(DVec3::new(mid.x, mid.y, -5.0), DVec3::Z),
+            0.0,
+            f64::INFINITY,
+            &mut hits,
+        );
+        assert!(hits.is_empty());
+        t.intersect(
+            &Ray::new(DVec3::new(b.min.x - 1.0, mid.y, 0.25), DVec3::X),
+            0.0,
+            f64::INFINITY,
+            &mut hits,
+        );
+        assert_eq!(hits.len(), 4);
+        assert!(hits[0].normal.normalize().x < -0.9);
+    }
+}

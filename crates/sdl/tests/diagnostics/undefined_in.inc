@@ -1,0 +1,1 @@
+#declare Offset = <1, 2, 3> + Missing;

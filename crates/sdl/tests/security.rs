@@ -1,0 +1,247 @@
+//! The file-access policy and the limits of issue 9 (docs/security.md):
+//! each denied access or exceeded limit is a located error, and nothing is
+//! written.
+
+use std::path::{Path, PathBuf};
+
+use sdl::{parse_file, ParseOptions};
+
+/// A fresh folder tree `ROOT/scenes/NAME` with a sibling `ROOT/outside`.
+fn sandbox(name: &str) -> (PathBuf, PathBuf) {
+    let root = std::env::temp_dir().join(format!("strahl-sec-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let scene = root.join("scenes").join(name);
+    let outside = root.join("outside");
+    std::fs::create_dir_all(&scene).unwrap();
+    std::fs::create_dir_all(&outside).unwrap();
+    std::fs::write(outside.join("secret.inc"), "#declare Secret = 42;\n").unwrap();
+    (scene, outside)
+}
+
+/// Parses `text` as `DIR/scene.pov` and returns the rendered error.
+fn error_of(dir: &Path, text: &str, opts: &ParseOptions) -> String {
+    let path = dir.join("scene.pov");
+    std::fs::write(&path, text).unwrap();
+    match parse_file(&path, opts) {
+        Ok(_) => panic!("the scene should fail:\n{text}"),
+        Err(f) => f.error.render(&f.sources),
+    }
+}
+
+fn parses(dir: &Path, text: &str, opts: &ParseOptions) {
+    let path = dir.join("scene.pov");
+    std::fs::write(&path, text).unwrap();
+    if let Err(f) = parse_file(&path, opts) {
+        panic!("{}", f.error.render(&f.sources));
+    }
+}
+
+/// The error is located on `line:col` of the scene and says `what`.
+fn assert_located(err: &str, line_col: &str, what: &str) {
+    let first = err.lines().next().unwrap_or("");
+    assert!(
+        first.contains(&format!("scene.pov:{line_col}: error: ")) && first.contains(what),
+        "expected `scene.pov:{line_col}: error: ...{what}...`, got:\n{err}"
+    );
+}
+
+#[test]
+fn include_by_traversal_is_refused() {
+    let (scene, _) = sandbox("traversal");
+    let e = error_of(
+        &scene,
+        "#version 3.7;\n#include \"../../outside/secret.inc\"\n",
+        &ParseOptions::default(),
+    );
+    assert_located(&e, "2:1", "is outside the permitted folders");
+    assert!(e.contains("outside/secret.inc"), "{e}");
+}
+
+#[test]
+fn absolute_paths_are_refused() {
+    let (scene, outside) = sandbox("absolute");
+    let src = format!(
+        "#version 3.7;\n#include \"{}\"\n",
+        outside.join("secret.inc").display()
+    );
+    let e = error_of(&scene, &src, &ParseOptions::default());
+    assert_located(&e, "2:1", "reading");
+    // The same file is fine once its folder is allowed.
+    let opts = ParseOptions {
+        allow_read: vec![outside.clone()],
+        ..ParseOptions::default()
+    };
+    parses(&scene, &src, &opts);
+}
+
+#[cfg(unix)]
+#[test]
+fn symbolic_link_out_of_the_scene_folder_is_refused() {
+    let (scene, outside) = sandbox("symlink");
+    std::os::unix::fs::symlink(outside.join("secret.inc"), scene.join("link.inc")).unwrap();
+    std::os::unix::fs::symlink(&outside, scene.join("linkdir")).unwrap();
+    let e = error_of(
+        &scene,
+        "#version 3.7;\n#include \"link.inc\"\n",
+        &ParseOptions::default(),
+    );
+    assert_located(&e, "2:1", "is outside the permitted folders");
+    let e = error_of(
+        &scene,
+        "#version 3.7;\n#fopen F \"linkdir/new.txt\" write\n",
+        &ParseOptions::default(),
+    );
+    assert_located(&e, "2:1", "writing");
+    assert!(!outside.join("new.txt").exists());
+}
+
+#[test]
+fn reading_with_fopen_outside_is_refused() {
+    let (scene, _) = sandbox("fopen_read");
+    let e = error_of(
+        &scene,
+        "#version 3.7;\n#fopen F \"../../outside/secret.inc\" read\n",
+        &ParseOptions::default(),
+    );
+    assert_located(&e, "2:1", "reading");
+}
+
+#[test]
+fn writes_outside_are_refused_and_nothing_is_written() {
+    let (scene, outside) = sandbox("write");
+    for mode in ["write", "append"] {
+        let target = outside.join(format!("{mode}.txt"));
+        let src = format!(
+            "#version 3.7;\n#fopen F \"{}\" {mode}\n#write(F, \"x\")\n",
+            target.display()
+        );
+        let e = error_of(&scene, &src, &ParseOptions::default());
+        assert_located(&e, "2:1", "writing");
+        assert!(!target.exists(), "{} was created", target.display());
+    }
+    let e = error_of(
+        &scene,
+        "#version 3.7;\n#fopen F \"../../outside/t.txt\" write\n",
+        &ParseOptions::default(),
+    );
+    assert_located(&e, "2:1", "writing");
+    assert!(!outside.join("t.txt").exists());
+    // Inside the scene folder, and in an allowed folder, writing works.
+    parses(
+        &scene,
+        "#version 3.7;\n#fopen F \"ok.txt\" write\n#write(F, \"x\")\n#fclose F\n",
+        &ParseOptions::default(),
+    );
+    assert!(scene.join("ok.txt").exists());
+    let opts = ParseOptions {
+        allow_write: vec![outside.clone()],
+        ..ParseOptions::default()
+    };
+    parses(
+        &scene,
+        "#version 3.7;\n#fopen F \"../../outside/ok.txt\" write\n#fclose F\n",
+        &opts,
+    );
+    assert!(outside.join("ok.txt").exists());
+}
+
+#[test]
+fn image_files_outside_are_refused() {
+    let (scene, outside) = sandbox("image");
+    std::fs::write(outside.join("a.png"), b"not really a png").unwrap();
+    let e = error_of(
+        &scene,
+        "#version 3.7;\nplane { y, 0 pigment { image_map { png \"../../outside/a.png\" } } }\n",
+        &ParseOptions::default(),
+    );
+    assert!(
+        e.contains(": error: ") && e.contains("outside the permitted"),
+        "{e}"
+    );
+}
+
+#[test]
+fn huge_array_is_a_located_error() {
+    let (scene, _) = sandbox("array");
+    let e = error_of(
+        &scene,
+        "#version 3.7;\n#declare A = array[2000000000];\n",
+        &ParseOptions::default(),
+    );
+    assert_located(&e, "2:14", "memory budget");
+    let e = error_of(
+        &scene,
+        "#version 3.7;\n#declare A = array[100000][100000];\n",
+        &ParseOptions::default(),
+    );
+    assert_located(&e, "2:14", "memory budget");
+}
+
+#[test]
+fn string_growth_is_bounded_by_the_budget() {
+    let (scene, _) = sandbox("string");
+    let opts = ParseOptions {
+        max_memory: 64 << 20,
+        ..ParseOptions::default()
+    };
+    let e = error_of(
+        &scene,
+        "#version 3.7;\n#declare S = \"0123456789abcdef\";\n#while (1)\n  #declare S = concat(S, S);\n#end\n",
+        &opts,
+    );
+    assert_located(&e, "4:3", "memory budget");
+}
+
+#[test]
+fn macro_recursion_is_a_located_error() {
+    let (scene, _) = sandbox("recursion");
+    let e = error_of(
+        &scene,
+        "#version 3.7;\n#macro R(N) R(N + 1) #end\nR(0)\n",
+        &ParseOptions::default(),
+    );
+    assert_located(&e, "2:13", "nested deeper than 200 levels");
+    assert!(e.contains("note: in macro R"), "{e}");
+}
+
+#[test]
+fn include_recursion_is_a_located_error() {
+    let (scene, _) = sandbox("include_depth");
+    std::fs::write(scene.join("self.inc"), "#include \"self.inc\"\n").unwrap();
+    let path = scene.join("scene.pov");
+    std::fs::write(&path, "#version 3.7;\n#include \"self.inc\"\n").unwrap();
+    let f = parse_file(&path, &ParseOptions::default()).expect_err("endless include");
+    let e = f.error.render(&f.sources);
+    assert!(
+        e.starts_with("self.inc:1:1: error: macro calls and includes nested deeper than 200"),
+        "{e}"
+    );
+    assert!(e.contains("note: included from"), "{e}");
+}
+
+#[test]
+fn included_text_counts_against_the_budget() {
+    let (scene, _) = sandbox("include_budget");
+    std::fs::write(scene.join("big.inc"), "// ".repeat(100_000)).unwrap();
+    let opts = ParseOptions {
+        max_memory: 100_000,
+        ..ParseOptions::default()
+    };
+    let e = error_of(&scene, "#version 3.7;\n#include \"big.inc\"\n", &opts);
+    assert_located(&e, "2:1", "memory budget of 100000 bytes");
+}
+
+#[test]
+fn deep_nesting_is_a_located_error_not_a_stack_overflow() {
+    let (scene, _) = sandbox("nesting");
+    let src = format!(
+        "#version 3.7;\n#declare X = {}1{};\n",
+        "(".repeat(5000),
+        ")".repeat(5000)
+    );
+    let e = error_of(&scene, &src, &ParseOptions::default());
+    assert_located(&e, "2:514", "nesting deeper than 500 levels");
+    let src = format!("#version 3.7;\n{}", "union { ".repeat(5000));
+    let e = error_of(&scene, &src, &ParseOptions::default());
+    assert!(e.contains("nesting deeper than 500 levels"), "{e}");
+}

@@ -1,0 +1,18 @@
+//! The whole front end accepts any text: a scene or a located diagnostic,
+//! never a panic, a stack overflow or an unbounded run (the token budget
+//! stands in for the scene's right to loop forever).
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    let text = String::from_utf8_lossy(data);
+    let opts = sdl::ParseOptions {
+        max_tokens: 200_000,
+        max_memory: 64 << 20,
+        ..sdl::ParseOptions::default()
+    };
+    if let Err(e) = sdl::parse_str("fuzz.pov", &text, &opts) {
+        assert!(!e.error.message.contains("panicked"), "{}", e.error.message);
+    }
+});

@@ -1,0 +1,19 @@
+// A bicubic patch.
+#version 3.7;
+global_settings { assumed_gamma 1.0 }
+camera { location <0, 3, -7> look_at <0, 0.8, 0> angle 45 }
+light_source { <-5, 8, -6> color rgb 1 }
+light_source { <6, 4, -3> color rgb 0.4 }
+background { color rgb <0.2, 0.25, 0.3> }
+plane { y, -0.01 pigment { checker color rgb 0.8 color rgb 0.3 } }
+#declare Red = pigment { color rgb <0.9, 0.2, 0.1> };
+#declare Blue = pigment { color rgb <0.2, 0.4, 0.9> };
+#declare Green = pigment { color rgb <0.2, 0.8, 0.3> };
+#declare Shiny = finish { phong 0.6 phong_size 40 };
+
+bicubic_patch { type 1 flatness 0 u_steps 4 v_steps 4
+  <0,0,0>, <1,0,0>, <2,0,0>, <3,0,0>,
+  <0,1,1>, <1,3,1>, <2,-1,1>, <3,1,1>,
+  <0,1,2>, <1,-1,2>, <2,3,2>, <3,1,2>,
+  <0,0,3>, <1,0,3>, <2,0,3>, <3,0,3>
+  pigment { checker color rgb <0.9,0.2,0.1> color rgb 1 scale 0.25 } translate <-1.5,0,-1.5> }

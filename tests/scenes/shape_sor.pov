@@ -1,0 +1,15 @@
+// Surfaces of revolution, closed and open.
+#version 3.7;
+global_settings { assumed_gamma 1.0 }
+camera { location <0, 3, -7> look_at <0, 0.8, 0> angle 45 }
+light_source { <-5, 8, -6> color rgb 1 }
+light_source { <6, 4, -3> color rgb 0.4 }
+background { color rgb <0.2, 0.25, 0.3> }
+plane { y, -0.01 pigment { checker color rgb 0.8 color rgb 0.3 } }
+#declare Red = pigment { color rgb <0.9, 0.2, 0.1> };
+#declare Blue = pigment { color rgb <0.2, 0.4, 0.9> };
+#declare Green = pigment { color rgb <0.2, 0.8, 0.3> };
+#declare Shiny = finish { phong 0.6 phong_size 40 };
+
+sor { 7, <0,0>, <0.6,0>, <1.1,0.5>, <0.4,1.1>, <0.35,1.5>, <0.6,1.9>, <0.7,2.1> pigment { Red } finish { Shiny } translate <-1.3,0,0> }
+sor { 6, <0,-0.2>, <0.8,0>, <0.4,0.8>, <0.8,1.6>, <0.5,2>, <0.4,2.2> open pigment { Blue } finish { Shiny } translate <1.3,0,0> }
