@@ -216,8 +216,16 @@ const ANTIALIAS_GAMMA: f64 = 2.5;
 /// Whether two samples differ by more than the threshold: the sum of the
 /// absolute rgb differences, in anti-aliasing gamma space.
 fn differs(a: &Radiance, b: &Radiance, threshold: f64) -> bool {
-    let enc = |c: DVec3| c.clamp(DVec3::ZERO, DVec3::ONE).powf(1.0 / ANTIALIAS_GAMMA);
-    let d = (enc(a.color) - enc(b.color)).abs();
+    differs_in_aa_space(aa_space(a.color), aa_space(b.color), threshold)
+}
+
+/// A colour in anti-aliasing gamma space.
+fn aa_space(c: DVec3) -> DVec3 {
+    c.clamp(DVec3::ZERO, DVec3::ONE).powf(1.0 / ANTIALIAS_GAMMA)
+}
+
+fn differs_in_aa_space(a: DVec3, b: DVec3, threshold: f64) -> bool {
+    let d = (a - b).abs();
     d.x + d.y + d.z > threshold
 }
 
@@ -254,20 +262,27 @@ fn render_tile_adaptive(
             centre.push(tracer.trace_pixel(x as f64 + 0.5, y as f64 + 0.5, ctx));
         }
     }
-    let at = |x: i64, y: i64| centre[(y - by0) as usize * bw + (x - bx0) as usize];
+    // Colours are compared in anti-aliasing space; convert each sample once.
+    let centre_aa: Vec<DVec3> = centre.iter().map(|r| aa_space(r.color)).collect();
+    let at_index = |x: i64, y: i64| (y - by0) as usize * bw + (x - bx0) as usize;
+    let at = |x: i64, y: i64| centre[at_index(x, y)];
+    let at_aa = |x: i64, y: i64| centre_aa[at_index(x, y)];
     let tw = (tile.x1 - tile.x0) as usize;
     let idx = |x: u32, y: u32| (y - tile.y0) as usize * tw + (x - tile.x0) as usize;
     let mut fin: Vec<Radiance> = Vec::with_capacity(tw * (tile.y1 - tile.y0) as usize);
+    let mut fin_aa: Vec<DVec3> = Vec::with_capacity(fin.capacity());
     let mut n_samples: Vec<u32> = Vec::with_capacity(fin.capacity());
     for y in tile.y0..tile.y1 {
         for x in tile.x0..tile.x1 {
             fin.push(at(x as i64, y as i64));
+            fin_aa.push(at_aa(x as i64, y as i64));
             n_samples.push(1);
         }
     }
     let supersample = |x: u32,
                        y: u32,
                        fin: &mut Vec<Radiance>,
+                       fin_aa: &mut Vec<DVec3>,
                        n_samples: &mut Vec<u32>,
                        ctx: &mut TraceContext| {
         let i = idx(x, y);
@@ -294,21 +309,22 @@ fn render_tile_adaptive(
             color: sum.color / total as f64,
             transparency: sum.transparency / total as f64,
         };
+        fin_aa[i] = aa_space(fin[i].color);
         n_samples[i] = total;
     };
     for y in tile.y0..tile.y1 {
         for x in tile.x0..tile.x1 {
             let (xi, yi) = (x as i64, y as i64);
-            let c = at(xi, yi);
+            let c = at_aa(xi, yi);
             let mut refine = aa.threshold <= 0.0;
             for (nx, ny) in [(xi - 1, yi), (xi, yi - 1)] {
                 let inside = nx >= tile.x0 as i64 && ny >= tile.y0 as i64;
                 if inside {
-                    if differs(&c, &fin[idx(nx as u32, ny as u32)], aa.threshold) {
+                    if differs_in_aa_space(c, fin_aa[idx(nx as u32, ny as u32)], aa.threshold) {
                         refine = true;
-                        supersample(nx as u32, ny as u32, &mut fin, &mut n_samples, ctx);
+                        supersample(nx as u32, ny as u32, &mut fin, &mut fin_aa, &mut n_samples, ctx);
                     }
-                } else if differs(&c, &at(nx, ny), aa.threshold) {
+                } else if differs_in_aa_space(c, at_aa(nx, ny), aa.threshold) {
                     refine = true;
                 }
             }
@@ -316,12 +332,12 @@ fn render_tile_adaptive(
                 (xi + 1, yi, x + 1 >= tile.x1),
                 (xi, yi + 1, y + 1 >= tile.y1),
             ] {
-                if ok && differs(&c, &at(nx, ny), aa.threshold) {
+                if ok && differs_in_aa_space(c, at_aa(nx, ny), aa.threshold) {
                     refine = true;
                 }
             }
             if refine {
-                supersample(x, y, &mut fin, &mut n_samples, ctx);
+                supersample(x, y, &mut fin, &mut fin_aa, &mut n_samples, ctx);
             }
         }
     }

@@ -208,6 +208,15 @@ impl PreparedLight {
     }
 }
 
+/// `cos^brilliance`, without a `powf` for the default brilliance of 1.
+fn brilliance(cos: f64, b: f64) -> f64 {
+    if b == 1.0 {
+        cos
+    } else {
+        cos.powf(b)
+    }
+}
+
 fn smoothstep(a: f64, b: f64, x: f64) -> f64 {
     if b <= a {
         return if x >= b { 1.0 } else { 0.0 };
@@ -526,7 +535,7 @@ impl Tracer {
                 if wants_diffuse {
                     out += rgb
                         * intensity
-                        * (finish.diffuse * opacity * cos_i.powf(finish.brilliance));
+                        * (finish.diffuse * opacity * brilliance(cos_i, finish.brilliance));
                 }
                 if finish.phong != 0.0 {
                     let cos_r = reflect_dir.dot(l_dir);

@@ -240,29 +240,67 @@ pub fn call2(f: Fn2, a: f64, c: f64) -> f64 {
 }
 
 /// The internal functions behind functions.inc, by number. Arguments are
-/// `x, y, z` then the function's own parameters. Numbers not modelled yet
-/// evaluate to 0 (the front end warns once per scene).
+/// `x, y, z` then the function's own parameters. Each formula here was
+/// checked against values printed by POV-Ray 3.7 (`sdl` tests); numbers
+/// not modelled yet evaluate to 0 (the front end warns once per scene).
 pub fn internal(id: u16, a: &[f64]) -> f64 {
     let g = |i: usize| a.get(i).copied().unwrap_or(0.0);
     let (x, y, z) = (g(0), g(1), g(2));
+    // Functions with a field strength are clipped below at POV-Ray's
+    // field limit of -10.
+    let field = |v: f64| v.max(-10.0);
     match id {
-        // f_sphere(x,y,z, radius)
-        61 => (x * x + y * y + z * z).sqrt() - g(3),
-        // f_torus(x,y,z, major, minor)
-        70 => {
-            let r = (x * x + z * z).sqrt() - g(3);
-            (r * r + y * y).sqrt() - g(4)
+        // f_ellipsoid(x,y,z, inverse scales sx, sy, sz)
+        17 => ((x * g(3)).powi(2) + (y * g(4)).powi(2) + (z * g(5)).powi(2)).sqrt(),
+        // f_heart(x,y,z, field strength)
+        23 => {
+            let s = 2.0 * x * x + y * y + z * z - 1.0;
+            field(-g(3) * (s * s * s - 0.1 * x * x * z * z * z - y * y * z * z * z))
         }
-        // f_rounded_box(x,y,z, radius, sx, sy, sz)
+        // f_paraboloid(x,y,z, field strength)
+        45 => g(3) * (y - x * x - z * z),
+        // f_ph(x,y,z): the latitude angle from +y
+        47 => {
+            let r = (x * x + y * y + z * z).sqrt();
+            if r > 0.0 {
+                (y / r).acos()
+            } else {
+                0.0
+            }
+        }
+        // f_r(x,y,z): the distance from the origin
+        57 => (x * x + y * y + z * z).sqrt(),
+        // f_rounded_box(x,y,z, radius, sx, sy, sz); POV-Ray's values are
+        // 1e-6 below the exact distance.
         60 => {
             let r = g(3);
             let qx = (x.abs() - g(4) + r).max(0.0);
             let qy = (y.abs() - g(5) + r).max(0.0);
             let qz = (z.abs() - g(6) + r).max(0.0);
-            (qx * qx + qy * qy + qz * qz).sqrt() - r
+            (qx * qx + qy * qy + qz * qz).sqrt() - r - 1e-6
+        }
+        // f_sphere(x,y,z, radius)
+        61 => (x * x + y * y + z * z).sqrt() - g(3),
+        // f_th(x,y,z): the longitude angle about +y
+        69 => x.atan2(z),
+        // f_torus(x,y,z, major, minor)
+        70 => {
+            let r = (x * x + z * z).sqrt() - g(3);
+            (r * r + y * y).sqrt() - g(4)
+        }
+        // f_torus2(x,y,z, field strength, major, minor)
+        71 => {
+            let (major, minor) = (g(4), g(5));
+            let s = x * x + y * y + z * z + major * major - minor * minor;
+            field(-g(3) * (s * s - 4.0 * major * major * (x * x + z * z)))
         }
         _ => 0.0,
     }
+}
+
+/// Whether `internal` models function number `id`.
+pub fn internal_supported(id: u16) -> bool {
+    matches!(id, 17 | 23 | 45 | 47 | 57 | 60 | 61 | 69 | 70 | 71)
 }
 
 #[cfg(test)]

@@ -466,7 +466,8 @@ impl Default for Finish {
 /// The colour map POV-Ray 3.7 gives a pattern used in a pigment without
 /// one (measured with `function { pigment { P } }`): most patterns get a
 /// black-to-white ramp; agate, bozo, marble, radial and wood have colours
-/// of their own, and block patterns their default block colours.
+/// of their own, and block patterns their default block colours. (The
+/// triangular colours follow the manual's list; not measured.)
 pub fn default_color_map(p: &Pattern) -> ColorMap {
     let c = Color::rgb;
     match p {
@@ -515,9 +516,9 @@ pub fn default_color_map(p: &Pattern) -> ColorMap {
         Pattern::Brick { .. } => vec![(0.0, c(0.5, 0.5, 0.5)), (1.0, c(0.6, 0.15, 0.15))],
         Pattern::Square => vec![
             (0.0, c(1.0, 0.0, 0.0)),
-            (1.0, c(0.0, 0.0, 1.0)),
-            (2.0, c(1.0, 1.0, 0.0)),
-            (3.0, c(0.0, 1.0, 0.0)),
+            (1.0, c(0.0, 1.0, 0.0)),
+            (2.0, c(0.0, 0.0, 1.0)),
+            (3.0, c(1.0, 1.0, 0.0)),
         ],
         Pattern::Triangular => vec![
             (0.0, c(1.0, 0.0, 0.0)),

@@ -61,7 +61,7 @@ fn main() {
                 ok += 1;
                 if verbose {
                     println!(
-                        "ok   {} ({} objects, {} warnings, {:.0} ms)",
+                        "ok   {} ({} objects, {} warnings, {:.2} ms)",
                         f.display(),
                         p.scene.objects.len(),
                         p.warnings.len(),

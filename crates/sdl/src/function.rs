@@ -394,7 +394,7 @@ impl<'o> Parser<'o> {
                 if !(0.0..=u16::MAX as f64).contains(&id) {
                     return Err(self.err(span, "invalid internal function number"));
                 }
-                if !matches!(id as u16, 60 | 61 | 70) {
+                if !scene::function::internal_supported(id as u16) {
                     self.warn_once(
                         &format!("internal{}", id as u16),
                         span,

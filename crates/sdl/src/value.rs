@@ -282,12 +282,10 @@ fn scene_object_cost(o: &scene::Object) -> u64 {
         _ => 0,
     };
     let own = std::mem::size_of::<scene::Object>() as u64
-        + TEXTURE_COST
-            * (u64::from(o.texture.is_some()) + u64::from(o.interior_texture.is_some()));
+        + TEXTURE_COST * (u64::from(o.texture.is_some()) + u64::from(o.interior_texture.is_some()));
     own + shape + children
 }
 
 /// A texture's heap part (pattern, maps, boxed layers): measured RSS per
 /// copied textured primitive was about 2 KiB.
 const TEXTURE_COST: u64 = 2048;
-

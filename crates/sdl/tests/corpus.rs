@@ -42,26 +42,30 @@ fn corpus() -> Vec<PathBuf> {
     files
 }
 
+/// Larger corpus files are skipped.
+const MAX_FILE: usize = 256 << 10;
+
 /// Bytes that most often change the meaning of a scene.
 const MUTANTS: &[u8] = b"{}()<>[]#\"/*;,.-0e\n\xff";
 
-/// The deterministic variants of one scene: prefixes every 64 bytes, byte
-/// replacements at scattered offsets, and the scene with one line removed.
-fn variants(text: &[u8]) -> Vec<Vec<u8>> {
-    let mut out = Vec::new();
-    for end in (0..text.len()).step_by(64) {
-        out.push(text[..end].to_vec());
-    }
-    if !text.is_empty() {
-        for k in 0..48usize {
-            let mut v = text.to_vec();
-            let at = (k * 7919 + 13) % v.len();
-            v[at] = MUTANTS[k % MUTANTS.len()];
-            out.push(v);
-        }
-    }
+/// The deterministic variants of one scene, made one at a time: prefixes
+/// every 64 bytes (at most 256 of them, spread evenly over a large file),
+/// byte replacements at scattered offsets, and the scene with one line
+/// removed (every fifth line, at most 256 of them).
+fn variants(text: &[u8]) -> impl Iterator<Item = Vec<u8>> + '_ {
+    let step = (text.len() / 256).max(64);
+    let prefixes = (0..text.len())
+        .step_by(step)
+        .map(|end| text[..end].to_vec());
+    let flips = (0..if text.is_empty() { 0 } else { 48usize }).map(|k| {
+        let mut v = text.to_vec();
+        let at = (k * 7919 + 13) % v.len();
+        v[at] = MUTANTS[k % MUTANTS.len()];
+        v
+    });
     let lines: Vec<&[u8]> = text.split(|&b| b == b'\n').collect();
-    for skip in (0..lines.len()).step_by(5) {
+    let line_step = (lines.len() / 256).max(5);
+    let removals = (0..lines.len()).step_by(line_step).map(move |skip| {
         let mut v = Vec::with_capacity(text.len());
         for (i, l) in lines.iter().enumerate() {
             if i != skip {
@@ -69,9 +73,9 @@ fn variants(text: &[u8]) -> Vec<Vec<u8>> {
                 v.push(b'\n');
             }
         }
-        out.push(v);
-    }
-    out
+        v
+    });
+    prefixes.chain(flips).chain(removals)
 }
 
 #[test]
@@ -90,8 +94,13 @@ fn mutated_and_truncated_scenes_never_panic() {
     let mut runs = 0usize;
     for f in &files {
         let text = std::fs::read(f).expect("corpus file");
+        // Generated meshes (the mesh_camera demos write 14 MB includes)
+        // would take minutes per variant and test nothing new.
+        if text.len() > MAX_FILE {
+            continue;
+        }
         let verbose = std::env::var_os("STRAHL_CORPUS").is_some();
-        for (i, v) in variants(&text).into_iter().enumerate() {
+        for (i, v) in variants(&text).enumerate() {
             if verbose {
                 eprintln!("{} variant {i}", f.display());
             }

@@ -169,3 +169,113 @@ fn standard_include_files_parse() {
     }
     assert!(failed.is_empty(), "{}", failed.join("\n"));
 }
+
+/// functions.inc internals against values printed by POV-Ray 3.7
+/// (`str(f_xxx(...), 0, 12)`).
+#[test]
+fn functions_inc_internals_match_povray() {
+    let cases = [
+        ("f_r(-1.3, -1.2, 0.7)", 1.902629759044),
+        ("f_th(-0.7, 0.2, 0.9)", -0.661043168851),
+        ("f_ph(-1.3, -1.2, 0.7)", 2.253258967306),
+        ("f_ellipsoid(-0.7, 0.2, 0.9, 1.5, 2, 0.5)", 1.210371843691),
+        ("f_paraboloid(-1.3, -1.2, 0.7, 1.3)", -4.394),
+        ("f_torus2(-0.7, 0.2, 0.9, 1.2, 1, 0.3)", 0.165),
+        ("f_torus2(-1.3, -1.2, 0.7, 1.2, 1, 0.3)", -10.0),
+        ("f_heart(-0.7, 0.2, 0.9, 1.1)", -0.5575966),
+        (
+            "f_rounded_box(-0.7, 0.2, 0.9, 0.1, 0.5, 0.6, 0.7)",
+            0.324263068712,
+        ),
+        (
+            "f_rounded_box(-1.3, -1.2, 0.7, 0.1, 0.5, 0.6, 0.7)",
+            1.044551314226,
+        ),
+        ("f_sphere(-1.3, -1.2, 0.7, 0.7)", 1.202629759044),
+        ("f_torus(-0.7, 0.2, 0.9, 1, 0.3)", -0.055768245714),
+    ];
+    let mut src = String::from("#include \"functions.inc\"\n");
+    for (call, _) in &cases {
+        src.push_str(&format!("#debug concat(str({call}, 0, 12), \"\\n\")\n"));
+    }
+    let out = one(&src);
+    for ((call, want), got) in cases.iter().zip(out.lines()) {
+        let got: f64 = got.parse().unwrap();
+        assert!((got - want).abs() < 2e-12, "{call}: {got} != {want}");
+    }
+}
+
+/// `trace`, `inside` and the extents ask the caller's geometry when one is
+/// given, preparing each object value once.
+#[test]
+fn geometry_queries_use_the_supplied_geometry() {
+    use sdl::queries::{Geometry, PreparedObject, SceneQueries};
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::sync::Arc;
+
+    struct Fake(AtomicUsize);
+    struct Unit;
+    impl PreparedObject for Unit {
+        fn trace(
+            &self,
+            _o: scene::DVec3,
+            _d: scene::DVec3,
+        ) -> Option<(scene::DVec3, scene::DVec3)> {
+            Some((scene::DVec3::new(7.0, 8.0, 9.0), scene::DVec3::Y))
+        }
+        fn inside(&self, p: scene::DVec3) -> bool {
+            p.length() < 5.0
+        }
+        fn bounds(&self) -> Option<(scene::DVec3, scene::DVec3)> {
+            Some((scene::DVec3::splat(-2.0), scene::DVec3::splat(3.0)))
+        }
+    }
+    impl SceneQueries for Fake {
+        fn prepare(&self, _o: &scene::Object) -> Box<dyn PreparedObject> {
+            self.0.fetch_add(1, Ordering::Relaxed);
+            Box::new(Unit)
+        }
+    }
+    let fake = Arc::new(Fake(AtomicUsize::new(0)));
+    let opts = ParseOptions {
+        geometry: Some(Geometry(fake.clone())),
+        ..ParseOptions::default()
+    };
+    let src = "#declare O = sphere { 0, 1 }\n\
+        #declare N = <0, 0, 0>;\n\
+        #declare P = trace(O, <0, 10, 0>, -y, N);\n\
+        #declare Q = trace(O, <0, 10, 0>, -y);\n\
+        #debug concat(vstr(3, P, \",\", 0, 0), \" \", vstr(3, N, \",\", 0, 0), \" \")\n\
+        #debug concat(str(inside(O, <4, 0, 0>), 0, 0), str(inside(O, <6, 0, 0>), 0, 0), \" \")\n\
+        #debug vstr(3, max_extent(O), \",\", 0, 0)\n";
+    let p = parse_str("t.pov", src, &opts).unwrap_or_else(|f| panic!("{f}"));
+    assert_eq!(p.debug_output.concat(), "7,8,9 0,1,0 10 3,3,3");
+    assert_eq!(fake.0.load(Ordering::Relaxed), 1);
+}
+
+/// Sloppy syntax POV-Ray accepts (checked with `povray`): a `#` that no
+/// name follows, macro arguments without commas, `mesh { MeshIdent }`,
+/// and division by zero (a warning and +inf).
+#[test]
+fn povray_leniencies() {
+    assert_eq!(one("#declare A = 1; #\n#debug str(A, 0, 0)"), "1");
+    assert_eq!(
+        one("#macro M(A, B, C) #debug vstr(3, B + C, \",\", 0, 0) #end M(1 y z)"),
+        "0,1,1"
+    );
+    assert_eq!(
+        one("#macro O() sphere { 0, 1 } #end\n\
+             #macro M(A, B, C) #debug vstr(3, B, \",\", 0, 0) #end M(O() -y, <1, 2, 3>)"),
+        "-0,-1,-0"
+    );
+    let p = parse_str(
+        "t.pov",
+        "#declare M = mesh { triangle { 0, x, y } }\nmesh { M translate z }\n\
+         #declare D = -1 / 0;\n#debug str((D > 1e300), 0, 0)",
+        &ParseOptions::default(),
+    )
+    .unwrap_or_else(|f| panic!("{f}"));
+    assert_eq!(p.scene.objects.len(), 1);
+    assert_eq!(p.debug_output.concat(), "1");
+    assert!(p.warnings.iter().any(|w| w.message == "divide by zero"));
+}

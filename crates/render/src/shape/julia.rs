@@ -14,8 +14,8 @@
 //!
 //! Search: outside the set a ray marches by the distance bound G / 2|∇G| of
 //! the escape potential G = ln|h_n| (the classic |h| ln|h| / 2|h'| for
-//! `sqr`), never by less than a tenth of 1/precision nor more than
-//! 1/precision; inside, by 1/precision. A change of inside is narrowed by bisection. Normals are the
+//! `sqr`), from a tenth of 1/precision to four times it; inside, by
+//! 1/precision. A change of inside is narrowed by bisection. Normals are the
 //! potential's gradient.
 
 use glam::{DVec2, DVec3, DVec4};
@@ -214,17 +214,17 @@ impl Julia {
             let mut escaped = false;
             for n in 0..self.max_iteration + 8 {
                 let r2 = h.length_squared();
-                if r2 > BAILOUT2 {
+                if r2 > BAILOUT2 && n < self.max_iteration {
                     escaped = true;
                 }
-                if r2 > 1e8 || (n >= self.max_iteration && !escaped) {
+                if r2 > 1e8 || !r2.is_finite() || (n >= self.max_iteration && !escaped) {
                     break;
                 }
                 let r = r2.sqrt();
                 dh *= if k == 2 { 2.0 * r } else { 3.0 * r2 };
                 h = self.f(h) + self.c;
             }
-            if !escaped && h.length_squared() <= BAILOUT2 {
+            if !escaped {
                 return 0.0;
             }
             let r = h.length();
@@ -275,7 +275,9 @@ impl Julia {
             return;
         }
         let (mut u, u1) = ((-b - disc.sqrt()).max(t_min * len), (-b + disc.sqrt()).min(t_max * len));
-        let mut was_in = self.inside(o + d * u);
+        // One orbit per step: the distance bound is 0 exactly inside.
+        let mut dist = self.distance(o + d * u);
+        let mut was_in = dist == 0.0;
         let floor = self.step * 0.1;
         while u < u1 {
             // Outside, march by the distance bound; inside (a refracted or
@@ -283,10 +285,11 @@ impl Julia {
             let step = if was_in {
                 self.step
             } else {
-                self.distance(o + d * u).clamp(floor, self.step)
+                dist.clamp(floor, 4.0 * self.step)
             };
             let un = (u + step).min(u1);
-            let now_in = self.inside(o + d * un);
+            dist = self.distance(o + d * un);
+            let now_in = dist == 0.0;
             if now_in != was_in {
                 let (mut a, mut c) = (u, un);
                 for _ in 0..40 {

@@ -312,17 +312,20 @@ pub struct Layer<'a> {
 
 /// The layers to shade at a point, each stack weighted (texture maps blend
 /// the shading of two textures).
+///
+/// Kept inline (no heap allocation per ray) for up to two stacks of four
+/// layers, which covers nearly every texture.
 pub struct SurfaceLayers<'a> {
     /// (weight, start, end) into `layers`.
-    pub stacks: Vec<(f64, usize, usize)>,
-    pub layers: Vec<Layer<'a>>,
+    pub stacks: smallvec::SmallVec<[(f64, usize, usize); 2]>,
+    pub layers: smallvec::SmallVec<[Layer<'a>; 4]>,
 }
 
 impl<'a> SurfaceLayers<'a> {
     pub fn new() -> Self {
         SurfaceLayers {
-            stacks: Vec::with_capacity(2),
-            layers: Vec::with_capacity(4),
+            stacks: smallvec::SmallVec::new(),
+            layers: smallvec::SmallVec::new(),
         }
     }
 }

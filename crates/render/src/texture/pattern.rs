@@ -258,8 +258,15 @@ impl PreparedPattern {
                 0.5 * (a + b)
             }
             Pattern::Square => {
+                // Measured: cells with odd x read 3 or 2 (z even, odd),
+                // cells with even x read 0 or 1.
                 let q = (p + DVec3::splat(1e-10)).floor();
-                q.x.rem_euclid(2.0) + 2.0 * q.z.rem_euclid(2.0)
+                let z_odd = q.z.rem_euclid(2.0);
+                if q.x.rem_euclid(2.0) == 0.0 {
+                    z_odd
+                } else {
+                    3.0 - z_odd
+                }
             }
             Pattern::Triangular => triangular(p),
             Pattern::Wood => {

@@ -1618,9 +1618,12 @@ impl<'o> Parser<'o> {
                             v,
                             ..Default::default()
                         };
-                        // Up to three texture indices may follow the face.
+                        // Up to three texture indices may follow the face,
+                        // only when there is a texture_list (shapes.inc
+                        // writes faces as `F1+A, F2+A`).
                         let mut tex = Vec::new();
                         while tex.len() < 3
+                            && !mesh.textures.is_empty()
                             && self.at(Punct::Comma)?
                             && !matches!(self.raw_peek(), Some(Tok::P(Punct::Lt | Punct::RBrace)))
                         {
