@@ -5,6 +5,7 @@
 //! anti-aliased pixels and `output` writes image files.
 
 pub mod accel;
+pub mod atmosphere;
 pub mod camera;
 pub mod film;
 pub mod focal_blur;

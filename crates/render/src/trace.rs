@@ -250,6 +250,9 @@ pub struct TraceOptions {
 pub struct Tracer {
     geometry: Geometry,
     textures: Vec<PreparedTexture>,
+    /// Per texture: whether no point of it lets light through, so that a
+    /// shadow ray hitting it is blocked without evaluating it.
+    texture_opaque: Vec<bool>,
     default_texture: PreparedTexture,
     interiors: Vec<Interior>,
     lights: Vec<PreparedLight>,
@@ -265,16 +268,26 @@ pub struct Tracer {
 
 impl Tracer {
     pub fn new(scene: &Scene, width: u32, height: u32, opts: &TraceOptions) -> Self {
-        let mut objects = scene.objects.clone();
-        for l in &scene.lights {
-            if let Some(o) = &l.looks_like {
-                let mut o = (**o).clone();
+        // looks_like objects join the scene at their lights, casting no
+        // shadows; the scene's own objects are not copied unless needed.
+        let looks_like: Vec<scene::Object> = scene
+            .lights
+            .iter()
+            .filter_map(|l| {
+                let mut o = (**l.looks_like.as_ref()?).clone();
                 o.transform(&DAffine3::from_translation(l.location));
                 o.flags.no_shadow = true;
-                objects.push(o);
-            }
-        }
-        let geometry = Geometry::build(&objects);
+                Some(o)
+            })
+            .collect();
+        let geometry = if looks_like.is_empty() {
+            Geometry::build(&scene.objects)
+        } else {
+            let mut objects = scene.objects.clone();
+            objects.extend(looks_like);
+            Geometry::build(&objects)
+        };
+        let texture_opaque = geometry.textures().iter().map(|t| !texture_may_transmit(t)).collect();
         let texture_ctx = TextureContext::new(scene);
         let textures = geometry
             .textures()
@@ -296,6 +309,7 @@ impl Tracer {
         Tracer {
             geometry,
             textures,
+            texture_opaque,
             default_texture,
             interiors,
             lights: scene.lights.iter().map(PreparedLight::new).collect(),
@@ -412,7 +426,7 @@ impl Tracer {
             Some(h) => (self.shade(ray, &h, depth, weight, ctx), h.t),
         };
         for fog in &self.fogs {
-            apply_fog(fog, dist, &mut r);
+            crate::atmosphere::apply_fog(fog, ray, dist, &mut r);
         }
         (r, dist)
     }
@@ -761,6 +775,10 @@ impl Tracer {
                 return factor;
             };
             let mat = &self.geometry.materials()[h.material as usize];
+            // The default texture is opaque black.
+            if mat.texture.is_none_or(|i| self.texture_opaque[i as usize]) {
+                return DVec3::ZERO;
+            }
             let mut layers = SurfaceLayers::new();
             self.texture_of(mat.texture)
                 .evaluate(h.point, h.normal, 1.0, &mut layers);
@@ -780,6 +798,26 @@ impl Tracer {
             remaining -= h.t;
         }
         factor
+    }
+}
+
+/// Whether any point of a texture may let light through (filter or
+/// transmit above zero). Conservative: image maps may.
+fn texture_may_transmit(t: &scene::Texture) -> bool {
+    fn pigment(p: &scene::Pigment) -> bool {
+        let see_through = |c: &Color| c.f > 0.0 || c.t > 0.0;
+        match &p.kind {
+            scene::PigmentKind::Solid(c) => see_through(c),
+            scene::PigmentKind::ColorMapped { map, .. } => map.iter().any(|(_, c)| see_through(c)),
+            scene::PigmentKind::PigmentMapped { map, .. } => map.iter().any(|(_, p)| pigment(p)),
+            scene::PigmentKind::Image(_) => true,
+        }
+    }
+    match t {
+        scene::Texture::Plain(p) => pigment(&p.pigment),
+        // Light passes a layered texture only where every layer lets it.
+        scene::Texture::Layered(l) => l.iter().all(|p| pigment(&p.pigment)),
+        scene::Texture::Patterned(p) => p.map.iter().any(|(_, t)| texture_may_transmit(t)),
     }
 }
 
@@ -860,22 +898,6 @@ fn fresnel(cos_i: f64, ior: f64) -> f64 {
     let a = (g - cos_i) / (g + cos_i);
     let b = (cos_i * (g + cos_i) - 1.0) / (cos_i * (g - cos_i) + 1.0);
     0.5 * a * a * (1.0 + b * b)
-}
-
-fn apply_fog(fog: &scene::Fog, dist: f64, r: &mut Radiance) {
-    if fog.distance <= 0.0 {
-        return;
-    }
-    let k = if dist.is_finite() {
-        (-dist / fog.distance).exp()
-    } else {
-        0.0
-    };
-    let fog_rgb = fog.color.rgb_vec();
-    // The fog colour's transmit lets that much of the scene through anyway.
-    let k = k + (1.0 - k) * fog.color.t.clamp(0.0, 1.0);
-    r.color = r.color * k + fog_rgb * (1.0 - k);
-    r.transparency *= k;
 }
 
 #[cfg(test)]

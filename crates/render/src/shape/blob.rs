@@ -63,7 +63,11 @@ impl Blob {
             let local_from_blob = m.inverse();
             let ab = c.b - c.a;
             let length = ab.length();
-            let axis = if length > 0.0 { ab / length } else { DVec3::ZERO };
+            let axis = if length > 0.0 {
+                ab / length
+            } else {
+                DVec3::ZERO
+            };
             if c.strength > 0.0 {
                 let r = DVec3::splat(c.radius);
                 let local = Aabb::new(c.a.min(c.b) - r, c.a.max(c.b) + r);

@@ -119,9 +119,7 @@ impl HeightField {
             for i in 0..width - 1 {
                 let (a, b, c, d) = (idx(i, j), idx(i + 1, j), idx(i, j + 1), idx(i + 1, j + 1));
                 for tri in [[a, b, d], [a, d, c]] {
-                    let low = tri
-                        .iter()
-                        .all(|&k| heights[k as usize] <= hf.water_level);
+                    let low = tri.iter().all(|&k| heights[k as usize] <= hf.water_level);
                     if hf.water_level > 0.0 && low {
                         continue;
                     }
@@ -147,7 +145,9 @@ impl HeightField {
     }
 
     pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<LocalHit> {
-        self.mesh.nearest(ray, t_min, t_max).map(|h| self.with_uv(ray, h))
+        self.mesh
+            .nearest(ray, t_min, t_max)
+            .map(|h| self.with_uv(ray, h))
     }
 
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {

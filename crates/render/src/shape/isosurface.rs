@@ -85,7 +85,9 @@ impl Isosurface {
             ContainedBy::Box { corner1, corner2 } => {
                 p.cmpge(corner1.min(corner2)).all() && p.cmple(corner1.max(corner2)).all()
             }
-            ContainedBy::Sphere { center, radius } => (p - center).length_squared() <= radius * radius,
+            ContainedBy::Sphere { center, radius } => {
+                (p - center).length_squared() <= radius * radius
+            }
         }
     }
 
@@ -99,7 +101,7 @@ impl Isosurface {
                 let t1 = (hi - ray.origin) * inv;
                 let (near, far) = (t0.min(t1), t0.max(t1));
                 let (a, b) = (near.max_element(), far.min_element());
-                if !(a <= b) {
+                if a > b || a.is_nan() || b.is_nan() {
                     return None;
                 }
                 let axis_n = |v: DVec3, t: f64, sign: f64| {

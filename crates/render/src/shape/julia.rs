@@ -260,7 +260,8 @@ impl Julia {
     }
 
     pub fn inside(&self, p: DVec3) -> bool {
-        p.length_squared() <= RADIUS * RADIUS && self.orbit(p, self.max_iteration).0 == self.max_iteration
+        p.length_squared() <= RADIUS * RADIUS
+            && self.orbit(p, self.max_iteration).0 == self.max_iteration
     }
 
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
@@ -274,7 +275,10 @@ impl Julia {
         if disc < 0.0 {
             return;
         }
-        let (mut u, u1) = ((-b - disc.sqrt()).max(t_min * len), (-b + disc.sqrt()).min(t_max * len));
+        let (mut u, u1) = (
+            (-b - disc.sqrt()).max(t_min * len),
+            (-b + disc.sqrt()).min(t_max * len),
+        );
         // One orbit per step: the distance bound is 0 exactly inside.
         let mut dist = self.distance(o + d * u);
         let mut was_in = dist == 0.0;

@@ -195,10 +195,7 @@ impl Lathe {
                 continue;
             }
             let n = seg.solve_y(q.y, &mut roots);
-            crossings += roots[..n]
-                .iter()
-                .filter(|&&s| seg.at(s).x > q.x)
-                .count();
+            crossings += roots[..n].iter().filter(|&&s| seg.at(s).x > q.x).count();
         }
         crossings % 2 == 1
     }

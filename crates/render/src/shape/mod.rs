@@ -172,8 +172,9 @@ impl Primitive {
             S::BicubicPatch(b) => mesh(&tessellate::bicubic_mesh(b)),
             S::Parametric(p) => mesh(&tessellate::parametric_mesh(p)),
             S::Unsupported(_) => Primitive::Empty,
+            // Not drawn yet; the front end has warned.
+            S::Ovus { .. } | S::Lemon(_) => Primitive::Empty,
             S::Union(_) | S::Merge(_) | S::Intersection(_) | S::Difference(_) => return None,
-            _ => Primitive::Empty,
         })
     }
 
@@ -376,7 +377,13 @@ mod tests {
                 "linear lathe",
                 S::Lathe(Box::new(scene::Lathe {
                     spline: scene::SplineKind::Linear,
-                    points: pts(&[(0.5, -1.0), (1.0, -0.5), (1.2, 0.5), (0.3, 1.0), (0.5, -1.0)]),
+                    points: pts(&[
+                        (0.5, -1.0),
+                        (1.0, -0.5),
+                        (1.2, 0.5),
+                        (0.3, 1.0),
+                        (0.5, -1.0),
+                    ]),
                 })),
             ),
             (

@@ -118,8 +118,7 @@ impl Prism {
         );
         let (flo, fhi) = (q0.min(q1), q0.max(q1));
         for (seg, b) in self.segments.iter().zip(&self.boxes) {
-            if !self.conic && (fhi.x < b.0.x || flo.x > b.1.x || fhi.y < b.0.y || flo.y > b.1.y)
-            {
+            if !self.conic && (fhi.x < b.0.x || flo.x > b.1.x || fhi.y < b.0.y || flo.y > b.1.y) {
                 continue;
             }
             let k = seg.degree();
@@ -133,8 +132,8 @@ impl Prism {
             } else {
                 (d.z, -d.x, d.x * o.z - d.z * o.x)
             };
-            for i in 0..=k {
-                c[i] = cx * seg.x[i] + cz * seg.y[i];
+            for (ci, (x, z)) in c.iter_mut().zip(seg.x.iter().zip(&seg.y)).take(k + 1) {
+                *ci = cx * x + cz * z;
             }
             c[0] += c0;
             let n = roots_in(&c[..=k], 0.0, 1.0, &mut roots);
@@ -177,11 +176,7 @@ impl Prism {
                 // Orient outwards: the side a little along n is outside.
                 let e = 1e-7 * (1.0 + q.length());
                 let probe = DVec2::new(n.x, n.z).normalize_or_zero() * e;
-                let qs = if self.conic {
-                    q
-                } else {
-                    DVec2::new(p.x, p.z)
-                };
+                let qs = if self.conic { q } else { DVec2::new(p.x, p.z) };
                 if self.inside_section(qs + probe) {
                     n = -n;
                 }

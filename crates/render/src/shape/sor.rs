@@ -38,8 +38,9 @@ fn solve4(mut m: [[f64; 4]; 4], mut b: [f64; 4]) -> Option<[f64; 4]> {
         b.swap(col, piv);
         for r in col + 1..4 {
             let f = m[r][col] / m[col][col];
-            for c in col..4 {
-                m[r][c] -= f * m[col][c];
+            let pivot = m[col];
+            for (x, p) in m[r].iter_mut().zip(pivot).skip(col) {
+                *x -= f * p;
             }
             b[r] -= f * b[col];
         }
@@ -177,7 +178,10 @@ impl Sor {
         if self.open || d.y == 0.0 {
             return;
         }
-        for (y, r, ny) in [(self.base.0, self.base.1, -1.0), (self.cap.0, self.cap.1, 1.0)] {
+        for (y, r, ny) in [
+            (self.base.0, self.base.1, -1.0),
+            (self.cap.0, self.cap.1, 1.0),
+        ] {
             let s = (y - o.y) / d.y;
             let t = u0 + s / len;
             if t > t_min && t < t_max {

@@ -86,7 +86,11 @@ fn samples(kind: SweepKind, s: &[(DVec3, f64)]) -> Vec<(DVec3, f64)> {
 
 impl SphereSweep {
     pub fn new(sweep: &scene::SphereSweep) -> Option<SphereSweep> {
-        let min = if sweep.kind == SweepKind::Linear { 2 } else { 4 };
+        let min = if sweep.kind == SweepKind::Linear {
+            2
+        } else {
+            4
+        };
         if sweep.spheres.len() < min {
             return None;
         }

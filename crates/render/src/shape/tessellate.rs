@@ -29,7 +29,12 @@ fn bernstein(t: f64) -> [f64; 4] {
 
 fn bernstein_d(t: f64) -> [f64; 4] {
     let s = 1.0 - t;
-    [-3.0 * s * s, 3.0 * s * s - 6.0 * t * s, 6.0 * t * s - 3.0 * t * t, 3.0 * t * t]
+    [
+        -3.0 * s * s,
+        3.0 * s * s - 6.0 * t * s,
+        6.0 * t * s - 3.0 * t * t,
+        3.0 * t * t,
+    ]
 }
 
 /// A (rows+1)×(cols+1) vertex grid as a mesh: vertices, normals and uvs
@@ -162,8 +167,14 @@ mod tests {
             points,
         });
         assert_eq!(m.faces.len(), 2 * 4 * 8);
-        assert!(m.vertices.iter().all(|p| p.y == 0.0 && p.x <= 3.0 && p.z <= 3.0));
-        assert!(m.normals.iter().all(|n| n.normalize().abs_diff_eq(-DVec3::Y, 1e-9)
-            || n.normalize().abs_diff_eq(DVec3::Y, 1e-9)));
+        assert!(m
+            .vertices
+            .iter()
+            .all(|p| p.y == 0.0 && p.x <= 3.0 && p.z <= 3.0));
+        assert!(m
+            .normals
+            .iter()
+            .all(|n| n.normalize().abs_diff_eq(-DVec3::Y, 1e-9)
+                || n.normalize().abs_diff_eq(DVec3::Y, 1e-9)));
     }
 }

@@ -111,12 +111,12 @@ impl Text {
                 let b = p.bounds().padded(1e-9);
                 glyphs.push((p, b));
             }
-            let advance = face.glyph_hor_advance(id).map_or(0.5, |a| f64::from(a) * scale);
+            let advance = face
+                .glyph_hor_advance(id)
+                .map_or(0.5, |a| f64::from(a) * scale);
             pen += DVec3::new(advance, 0.0, 0.0) + t.offset;
         }
-        let bounds = glyphs
-            .iter()
-            .fold(Aabb::EMPTY, |a, g| a.union(g.1));
+        let bounds = glyphs.iter().fold(Aabb::EMPTY, |a, g| a.union(g.1));
         (!glyphs.is_empty()).then(|| Text {
             bounds: Aabb::new(swap(bounds.min), swap(bounds.max)),
             glyphs,

@@ -95,7 +95,8 @@ impl PreparedNormal {
                     .try_normalize()
                     .unwrap_or(n);
                 let q = pattern.local_point(p);
-                let bent = n_pattern + pattern_offset(pattern, slope_map, q, n, *accuracy) * *bump_size;
+                let bent =
+                    n_pattern + pattern_offset(pattern, slope_map, q, n, *accuracy) * *bump_size;
                 (pattern.world_gradient_from_pattern * bent)
                     .try_normalize()
                     .unwrap_or(n)
@@ -119,9 +120,9 @@ impl PreparedNormal {
                     if total == 0.0 {
                         return DVec3::ZERO;
                     }
-                    return map
-                        .iter()
-                        .fold(DVec3::ZERO, |acc, (w, m)| acc + m.offset(p, n) * (*w / total));
+                    return map.iter().fold(DVec3::ZERO, |acc, (w, m)| {
+                        acc + m.offset(p, n) * (*w / total)
+                    });
                 }
                 let v = pattern.value(p, n);
                 if pattern.block {

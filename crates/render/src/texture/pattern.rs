@@ -18,11 +18,11 @@ use super::noise::{
     dnoise, dturbulence, noise, stretched_noise, turbulence, NoiseGenerator, Turbulence,
 };
 use super::warp::PreparedWarp;
-use glam::{DAffine3, DMat3, DVec3};
 use super::{PreparedPigment, TextureContext};
+use glam::{DAffine3, DMat3, DVec3};
 use scene::{Color, Pattern, PatternSpec, WaveType};
-use std::sync::Arc;
 use std::f64::consts::{PI, TAU};
+use std::sync::Arc;
 use std::sync::OnceLock;
 
 /// Block patterns choose a map entry by index instead of blending.
@@ -307,7 +307,10 @@ impl PreparedPattern {
             // Measured: values above 1 wrap as gradient's do.
             Pattern::UserFunction(f) => fold_above_one(f.eval(&[p.x, p.y, p.z])),
             Pattern::PigmentPattern(_) if self.pigment.is_some() => {
-                let c = self.pigment.as_ref().map_or(Color::BLACK, |pg| pg.color_at(p));
+                let c = self
+                    .pigment
+                    .as_ref()
+                    .map_or(Color::BLACK, |pg| pg.color_at(p));
                 // POV-Ray's grey value of a colour.
                 0.297 * c.r + 0.589 * c.g + 0.114 * c.b
             }

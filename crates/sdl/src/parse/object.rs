@@ -522,6 +522,7 @@ impl<'o> Parser<'o> {
                 }))
             }
             "ovus" => {
+                self.unsupported("ovus", span);
                 let bottom_radius = self.parse_float()?;
                 self.comma()?;
                 let top_radius = self.parse_float()?;
@@ -531,6 +532,7 @@ impl<'o> Parser<'o> {
                 }
             }
             "lemon" => {
+                self.unsupported("lemon", span);
                 let base = self.parse_vector()?;
                 self.comma()?;
                 let base_radius = self.parse_float()?;
@@ -752,8 +754,7 @@ impl<'o> Parser<'o> {
             slice: [0.0, 0.0, 0.0, 1.0],
             slice_distance: 0.0,
         };
-        loop {
-            let Some(k) = self.peek_kw()? else { break };
+        while let Some(k) = self.peek_kw()? {
             let f = match k {
                 "quaternion" => {
                     self.bump();

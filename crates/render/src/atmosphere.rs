@@ -1,0 +1,141 @@
+//! Atmosphere: `fog`, constant and ground fog, blended over what a ray
+//! sees.
+//!
+//! ```pov
+//! fog { distance 150 color rgb <0.3, 0.5, 0.2> }                 // fog_type 1
+//! fog { fog_type 2 distance 300 color rgbt <1, 1, 1, 0.2>
+//!       fog_offset 0.1 fog_alt 1.5 up y }                        // ground fog
+//! ```
+//!
+//! POV-Ray's rules (manual, section "Fog"): a ray of length d keeps
+//! `exp(-d·ρ̄/D)` of what it sees, where D is `distance` and ρ̄ the mean
+//! fog density along it. Constant fog has density 1 everywhere; ground
+//! fog has density 1 at heights (along `up`) up to `fog_offset` and
+//! `1/(1 + (h − fog_offset)/fog_alt)²` above, integrated between the
+//! heights of the ray's ends. The fog colour's transmit is a floor on how
+//! much of the scene shows through. (Fog turbulence is not applied yet,
+//! issue 4.)
+
+use crate::math::Ray;
+use crate::trace::Radiance;
+use glam::DVec3;
+use scene::Fog;
+
+/// The fraction of the light a ray segment of length `dist` (infinite for
+/// a ray that leaves the scene) keeps through `fog`.
+pub fn fog_transmittance(fog: &Fog, ray: &Ray, dist: f64) -> f64 {
+    if fog.distance <= 0.0 {
+        return 1.0;
+    }
+    let len = ray.dir.length();
+    if len == 0.0 {
+        return 1.0;
+    }
+    let optical = if fog.fog_type == 2 {
+        ground_fog_depth(fog, ray.origin, ray.dir / len, dist * len)
+    } else {
+        dist * len
+    };
+    if optical.is_finite() {
+        (-optical / fog.distance).exp()
+    } else {
+        0.0
+    }
+}
+
+/// Blends `fog`'s colour into what the ray saw.
+pub fn apply_fog(fog: &Fog, ray: &Ray, dist: f64, r: &mut Radiance) {
+    if fog.distance <= 0.0 {
+        return;
+    }
+    let k = fog_transmittance(fog, ray, dist);
+    let k = k + (1.0 - k) * fog.color.t.clamp(0.0, 1.0);
+    let fog_rgb = fog.color.rgb_vec();
+    r.color = r.color * k + fog_rgb * (1.0 - k);
+    r.transparency *= k;
+}
+
+/// ∫ density dt along the unit direction `dir` from `origin` for `length`.
+fn ground_fog_depth(fog: &Fog, origin: DVec3, dir: DVec3, length: f64) -> f64 {
+    let up = fog.up.try_normalize().unwrap_or(DVec3::Y);
+    let h0 = origin.dot(up);
+    let rate = dir.dot(up);
+    let density = |h: f64| density_at(fog, h);
+    if rate.abs() < 1e-9 {
+        return length * density(h0);
+    }
+    let h1 = if length.is_finite() {
+        h0 + rate * length
+    } else if rate > 0.0 {
+        f64::INFINITY
+    } else {
+        return f64::INFINITY;
+    };
+    (height_integral(fog, h1) - height_integral(fog, h0)) / rate
+}
+
+fn density_at(fog: &Fog, h: f64) -> f64 {
+    if h <= fog.fog_offset || fog.fog_alt <= 0.0 {
+        return if h <= fog.fog_offset { 1.0 } else { 0.0 };
+    }
+    let u = 1.0 + (h - fog.fog_offset) / fog.fog_alt;
+    1.0 / (u * u)
+}
+
+/// An antiderivative of the ground fog density over height.
+fn height_integral(fog: &Fog, h: f64) -> f64 {
+    let alt = fog.fog_alt;
+    if h <= fog.fog_offset {
+        // Linear below the offset; continuous with the part above, which
+        // starts at −alt.
+        return (h - fog.fog_offset) - alt;
+    }
+    if alt <= 0.0 {
+        return 0.0;
+    }
+    if h.is_infinite() {
+        return 0.0;
+    }
+    -alt / (1.0 + (h - fog.fog_offset) / alt)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use scene::Color;
+
+    fn ground() -> Fog {
+        Fog {
+            fog_type: 2,
+            distance: 10.0,
+            color: Color::BLACK,
+            fog_offset: 1.0,
+            fog_alt: 2.0,
+            up: DVec3::Y,
+            turbulence: None,
+            turb_depth: 0.5,
+            warp: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn ground_fog_is_dense_below_its_offset_and_thin_above() {
+        let f = ground();
+        let flat_low = Ray::new(DVec3::ZERO, DVec3::X);
+        assert!((fog_transmittance(&f, &flat_low, 10.0) - (-1.0f64).exp()).abs() < 1e-12);
+        // At offset + alt the density is a quarter.
+        let flat_high = Ray::new(DVec3::new(0.0, 3.0, 0.0), DVec3::X);
+        assert!((fog_transmittance(&f, &flat_high, 10.0) - (-0.25f64).exp()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn rising_ray_integrates_the_density() {
+        let f = ground();
+        // From height 1 straight up to 3: ∫ 1/(1 + (h-1)/2)² dh = 1.
+        let up = Ray::new(DVec3::new(0.0, 1.0, 0.0), DVec3::Y);
+        assert!((fog_transmittance(&f, &up, 2.0) - (-0.1f64).exp()).abs() < 1e-12);
+        // Up to infinity: 2.
+        let k = fog_transmittance(&f, &up, f64::INFINITY);
+        assert!((k - (-0.2f64).exp()).abs() < 1e-12);
+    }
+}
