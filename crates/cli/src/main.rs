@@ -9,6 +9,7 @@
 //! The only crate that prints and calls `process::exit`.
 
 mod farm;
+mod queries;
 mod settings;
 
 use anyhow::{anyhow, bail, Context, Result};
@@ -321,6 +322,9 @@ fn run_povray_style(args: &[String]) -> Result<ExitCode> {
 
 fn parse_options(s: &Settings, policy: &Policy, frame: Option<Frame>) -> sdl::ParseOptions {
     let mut o = sdl::ParseOptions::default();
+    o.geometry = Some(sdl::queries::Geometry(std::sync::Arc::new(
+        queries::RenderQueries,
+    )));
     o.allow_read.extend(s.allow_read.iter().cloned());
     o.allow_write.extend(s.allow_write.iter().cloned());
     o.library_paths = s.library_paths.clone();

@@ -452,3 +452,22 @@ fn memory_budget_gives_located_errors() {
     assert!(stderr(&o).contains("memory budget"), "{}", stderr(&o));
     assert!(!d.join("mid.png").exists());
 }
+
+#[test]
+fn trace_inside_and_extents_use_the_renderers_geometry() {
+    let d = tempdir("queries");
+    std::fs::write(
+        d.join("q.pov"),
+        "#declare S = union { sphere { 0, 1 } box { <2,-1,-1>, <3,1,1> } }\n#declare N = <0,0,0>;\n\
+         #declare P = trace(S, <0,0,-5>, <0,0,1>, N);\n\
+         #debug concat(\"P=\", vstr(3, P, \",\", 0, 3), \" N=\", vstr(3, N, \",\", 0, 3), \" in=\", str(inside(S, <2.5,0,0>),0,0), \" max=\", vstr(3, max_extent(S), \",\", 0, 1), \"\\n\")\n",
+    )
+    .unwrap();
+    let o = strahl(&d, &["check", "q.pov"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("P=0.000,0.000,-1.000 N=0.000,0.000,-1.000 in=1 max=3.0,1.0,1.0"),
+        "{}",
+        stderr(&o)
+    );
+}
