@@ -541,15 +541,21 @@ fn render_frame(
         y1: s.height,
     };
     let win = window.unwrap_or(full);
-    let checksum = farm::checksum(&parsed.scene, &pixel_options(s, None));
-    let state_checksum = farm::checksum(&parsed.scene, &pixel_options(s, Some(win)));
+    // Checksums hash the whole parsed scene, which is slow for big meshes:
+    // computed only when a part, a saved state or +C needs one.
+    let checksum = || farm::checksum(&parsed.scene, &pixel_options(s, None));
+    let state_checksum_cell = std::sync::OnceLock::new();
+    let state_checksum = || {
+        *state_checksum_cell
+            .get_or_init(|| farm::checksum(&parsed.scene, &pixel_options(s, Some(win))))
+    };
     let state_path = farm::state_path(out_path);
 
     // Tiles finished by an earlier, interrupted run.
     let mut done: Vec<render::film::TileResult> = Vec::new();
     if s.continue_render {
         if let Some(state) = farm::load_state(&state_path)? {
-            if state.checksum != state_checksum {
+            if state.checksum != state_checksum() {
                 bail!(
                     "{} was saved for another scene or other options; remove it or render without +C",
                     state_path.display()
@@ -613,7 +619,7 @@ fn render_frame(
                 let _ = farm::save_state(
                     &state_path,
                     &farm::State {
-                        checksum: state_checksum,
+                        checksum: state_checksum(),
                         tiles: fin.clone(),
                     },
                 );
@@ -633,7 +639,7 @@ fn render_frame(
         farm::save_state(
             &state_path,
             &farm::State {
-                checksum: state_checksum,
+                checksum: state_checksum(),
                 tiles: finished,
             },
         )?;
@@ -662,7 +668,7 @@ fn render_frame(
             }
             text.push((farm::SIZE_KEY, format!("{}x{}", s.width, s.height)));
             text.push((farm::WINDOW_KEY, farm::window_text(&win)));
-            text.push((farm::CHECKSUM_KEY, format!("{checksum:016x}")));
+            text.push((farm::CHECKSUM_KEY, format!("{:016x}", checksum())));
         }
         render::output::write(out_path, &encoded, format, &text)?;
     }
