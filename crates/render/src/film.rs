@@ -322,7 +322,14 @@ fn render_tile_adaptive(
                 if inside {
                     if differs_in_aa_space(c, fin_aa[idx(nx as u32, ny as u32)], aa.threshold) {
                         refine = true;
-                        supersample(nx as u32, ny as u32, &mut fin, &mut fin_aa, &mut n_samples, ctx);
+                        supersample(
+                            nx as u32,
+                            ny as u32,
+                            &mut fin,
+                            &mut fin_aa,
+                            &mut n_samples,
+                            ctx,
+                        );
                     }
                 } else if differs_in_aa_space(c, at_aa(nx, ny), aa.threshold) {
                     refine = true;

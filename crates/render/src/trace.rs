@@ -287,7 +287,11 @@ impl Tracer {
             objects.extend(looks_like);
             Geometry::build(&objects)
         };
-        let texture_opaque = geometry.textures().iter().map(|t| !texture_may_transmit(t)).collect();
+        let texture_opaque = geometry
+            .textures()
+            .iter()
+            .map(|t| !texture_may_transmit(t))
+            .collect();
         let texture_ctx = TextureContext::new(scene);
         let textures = geometry
             .textures()
