@@ -270,6 +270,12 @@ pub fn internal(id: u16, a: &[f64]) -> f64 {
         }
         // f_r(x,y,z): the distance from the origin
         57 => (x * x + y * y + z * z).sqrt(),
+        // f_noise3d(x,y,z): POV-Ray's solid noise with the default
+        // generator (the one bozo uses), in [0, 1].
+        76 => crate::noise::noise(
+            glam::DVec3::new(x, y, z),
+            crate::noise::NoiseGenerator::default(),
+        ),
         // f_rounded_box(x,y,z, radius, sx, sy, sz); POV-Ray's values are
         // 1e-6 below the exact distance.
         60 => {
@@ -300,12 +306,24 @@ pub fn internal(id: u16, a: &[f64]) -> f64 {
 
 /// Whether `internal` models function number `id`.
 pub fn internal_supported(id: u16) -> bool {
-    matches!(id, 17 | 23 | 45 | 47 | 57 | 60 | 61 | 69 | 70 | 71)
+    matches!(id, 17 | 23 | 45 | 47 | 57 | 60 | 61 | 69 | 70 | 71 | 76)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn f_noise3d_matches_povray() {
+        // Measured with POV-Ray 3.7: #debug str(f_noise3d(x, y, z), 0, 10).
+        for (p, v) in [
+            ([0.3, 0.7, 1.1], 0.6895852173),
+            ([-2.1, 5.3, 0.2], 0.4330293267),
+            ([10.5, -3.3, 7.7], 0.5906852729),
+        ] {
+            assert!((internal(76, &p) - v).abs() < 1e-9, "{p:?}");
+        }
+    }
 
     #[test]
     fn evaluates_postfix() {
