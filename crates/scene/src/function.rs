@@ -50,6 +50,39 @@ pub enum Fn1 {
     Tanh,
 }
 
+impl Fn1 {
+    /// The one-argument function a POV-Ray keyword names (`sin`, `sqrt`, ...),
+    /// shared by the parser's evaluator and the function compiler.
+    pub fn from_keyword(k: &str) -> Option<Fn1> {
+        match k {
+            "abs" => Some(Fn1::Abs),
+            "acos" => Some(Fn1::Acos),
+            "acosh" => Some(Fn1::Acosh),
+            "asin" => Some(Fn1::Asin),
+            "asinh" => Some(Fn1::Asinh),
+            "atan" => Some(Fn1::Atan),
+            "atanh" => Some(Fn1::Atanh),
+            "ceil" => Some(Fn1::Ceil),
+            "cos" => Some(Fn1::Cos),
+            "cosh" => Some(Fn1::Cosh),
+            "degrees" => Some(Fn1::Degrees),
+            "exp" => Some(Fn1::Exp),
+            "floor" => Some(Fn1::Floor),
+            "int" => Some(Fn1::Int),
+            "ln" => Some(Fn1::Ln),
+            "log" => Some(Fn1::Log),
+            "radians" => Some(Fn1::Radians),
+            "sin" => Some(Fn1::Sin),
+            "sinh" => Some(Fn1::Sinh),
+            "sqr" => Some(Fn1::Sqr),
+            "sqrt" => Some(Fn1::Sqrt),
+            "tan" => Some(Fn1::Tan),
+            "tanh" => Some(Fn1::Tanh),
+            _ => None,
+        }
+    }
+}
+
 /// Built-in functions of two arguments.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Fn2 {

@@ -24,32 +24,7 @@ impl<'o> Parser<'o> {
     /// keyword is not a numeric function.
     pub(crate) fn builtin_call(&mut self, k: &str, span: Span) -> PResult<Option<Num>> {
         use scene::function::{call1, call2, Fn1, Fn2};
-        let f1 = match k {
-            "abs" => Some(Fn1::Abs),
-            "acos" => Some(Fn1::Acos),
-            "acosh" => Some(Fn1::Acosh),
-            "asin" => Some(Fn1::Asin),
-            "asinh" => Some(Fn1::Asinh),
-            "atan" => Some(Fn1::Atan),
-            "atanh" => Some(Fn1::Atanh),
-            "ceil" => Some(Fn1::Ceil),
-            "cos" => Some(Fn1::Cos),
-            "cosh" => Some(Fn1::Cosh),
-            "degrees" => Some(Fn1::Degrees),
-            "exp" => Some(Fn1::Exp),
-            "floor" => Some(Fn1::Floor),
-            "int" => Some(Fn1::Int),
-            "ln" => Some(Fn1::Ln),
-            "log" => Some(Fn1::Log),
-            "radians" => Some(Fn1::Radians),
-            "sin" => Some(Fn1::Sin),
-            "sinh" => Some(Fn1::Sinh),
-            "sqr" => Some(Fn1::Sqr),
-            "sqrt" => Some(Fn1::Sqrt),
-            "tan" => Some(Fn1::Tan),
-            "tanh" => Some(Fn1::Tanh),
-            _ => None,
-        };
+        let f1 = Fn1::from_keyword(k);
         if let Some(f) = f1 {
             let a = self.fargs(1, 1, span)?;
             return Ok(Some(Num::Float(call1(f, a[0]))));

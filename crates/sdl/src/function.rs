@@ -309,32 +309,7 @@ impl<'o> Parser<'o> {
     }
 
     fn fn_keyword(&mut self, c: &mut Code, k: &'static str, span: Span) -> PResult<()> {
-        let f1 = match k {
-            "abs" => Some(Fn1::Abs),
-            "acos" => Some(Fn1::Acos),
-            "acosh" => Some(Fn1::Acosh),
-            "asin" => Some(Fn1::Asin),
-            "asinh" => Some(Fn1::Asinh),
-            "atan" => Some(Fn1::Atan),
-            "atanh" => Some(Fn1::Atanh),
-            "ceil" => Some(Fn1::Ceil),
-            "cos" => Some(Fn1::Cos),
-            "cosh" => Some(Fn1::Cosh),
-            "degrees" => Some(Fn1::Degrees),
-            "exp" => Some(Fn1::Exp),
-            "floor" => Some(Fn1::Floor),
-            "int" => Some(Fn1::Int),
-            "ln" => Some(Fn1::Ln),
-            "log" => Some(Fn1::Log),
-            "radians" => Some(Fn1::Radians),
-            "sin" => Some(Fn1::Sin),
-            "sinh" => Some(Fn1::Sinh),
-            "sqr" => Some(Fn1::Sqr),
-            "sqrt" => Some(Fn1::Sqrt),
-            "tan" => Some(Fn1::Tan),
-            "tanh" => Some(Fn1::Tanh),
-            _ => None,
-        };
+        let f1 = Fn1::from_keyword(k);
         let f2 = match k {
             "atan2" => Some(Fn2::Atan2),
             "mod" => Some(Fn2::Mod),
