@@ -180,11 +180,28 @@ impl<'o> Parser<'o> {
     }
 
     fn texture_map_body(&mut self) -> PResult<Vec<(f64, Texture)>> {
+        self.map_body(
+            |v| match v {
+                Value::TextureMap(m) => Some((**m).clone()),
+                _ => None,
+            },
+            |p| p.texture_contents(Punct::RBrack),
+        )
+    }
+
+    /// `{ [value ENTRY] ... }` or `{ DeclaredMap }`: the body shared by
+    /// texture_map, pigment_map and normal_map. `declared` picks a map of
+    /// the right kind out of an identifier's value; `entry` parses one
+    /// entry's contents up to its `]`.
+    fn map_body<T>(
+        &mut self,
+        declared: impl Fn(&Value) -> Option<Vec<(f64, T)>>,
+        mut entry: impl FnMut(&mut Self) -> PResult<T>,
+    ) -> PResult<Vec<(f64, T)>> {
         self.expect(Punct::LBrace)?;
         let t = self.peek_token()?;
         if let Tok::Ident(s) = t.tok {
-            if let Some(Value::TextureMap(m)) = self.lookup(s) {
-                let m = (**m).clone();
+            if let Some(m) = self.lookup(s).and_then(&declared) {
                 self.bump();
                 self.expect(Punct::RBrace)?;
                 return Ok(m);
@@ -194,8 +211,7 @@ impl<'o> Parser<'o> {
         while self.eat(Punct::LBrack)? {
             let v = self.map_entry_value()?;
             self.eat(Punct::Comma)?;
-            let tx = self.texture_contents(Punct::RBrack)?;
-            out.push((v, tx));
+            out.push((v, entry(self)?));
         }
         self.expect(Punct::RBrace)?;
         Ok(out)
@@ -420,47 +436,23 @@ impl<'o> Parser<'o> {
     }
 
     fn pigment_map_body(&mut self) -> PResult<Vec<(f64, Pigment)>> {
-        self.expect(Punct::LBrace)?;
-        let t = self.peek_token()?;
-        if let Tok::Ident(s) = t.tok {
-            if let Some(Value::PigmentMap(m)) = self.lookup(s) {
-                let m = (**m).clone();
-                self.bump();
-                self.expect(Punct::RBrace)?;
-                return Ok(m);
-            }
-        }
-        let mut out = Vec::new();
-        while self.eat(Punct::LBrack)? {
-            let v = self.map_entry_value()?;
-            self.eat(Punct::Comma)?;
-            let p = self.pigment_contents(None, Punct::RBrack)?;
-            out.push((v, p));
-        }
-        self.expect(Punct::RBrace)?;
-        Ok(out)
+        self.map_body(
+            |v| match v {
+                Value::PigmentMap(m) => Some((**m).clone()),
+                _ => None,
+            },
+            |p| p.pigment_contents(None, Punct::RBrack),
+        )
     }
 
     fn normal_map_body(&mut self) -> PResult<Vec<(f64, Normal)>> {
-        self.expect(Punct::LBrace)?;
-        let t = self.peek_token()?;
-        if let Tok::Ident(s) = t.tok {
-            if let Some(Value::NormalMap(m)) = self.lookup(s) {
-                let m = (**m).clone();
-                self.bump();
-                self.expect(Punct::RBrace)?;
-                return Ok(m);
-            }
-        }
-        let mut out = Vec::new();
-        while self.eat(Punct::LBrack)? {
-            let v = self.map_entry_value()?;
-            self.eat(Punct::Comma)?;
-            let n = self.normal_contents(None, Punct::RBrack)?;
-            out.push((v, n));
-        }
-        self.expect(Punct::RBrace)?;
-        Ok(out)
+        self.map_body(
+            |v| match v {
+                Value::NormalMap(m) => Some((**m).clone()),
+                _ => None,
+            },
+            |p| p.normal_contents(None, Punct::RBrack),
+        )
     }
 
     /// The value of a map entry; `average` maps may omit it (weight 1).
