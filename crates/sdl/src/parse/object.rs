@@ -40,14 +40,14 @@
 //! quartic { <35 floats> }                     poly { order, <coefficients> }
 //! bicubic_patch { type T [flatness F] [u_steps 3] [v_steps 3] <16 points> }
 //! sphere_sweep { linear_spline|b_spline|cubic_spline n, <C>, r ... [tolerance t] }
+//! polynomial { order, xyz(i,j,k): value ... }
 //! ovus { bottom_radius, top_radius }
 //! lemon { <base>, base_radius, <cap>, cap_radius, inner_radius [open] }
 //! ```
 //!
 //! Transforms fold eagerly into the object (`scene::Object::transform`).
-//! `polynomial { }` (the xyz() term form) is read in full (through the token
-//! stream, so loops and macros inside still run) and becomes
-//! `Shape::Unsupported` with one warning.
+//! `polynomial { Order, xyz(i,j,k): value ... }` takes its terms in any
+//! order and becomes the same `Shape::Poly` as `poly`.
 
 use std::rc::Rc;
 
@@ -145,14 +145,13 @@ impl<'o> Parser<'o> {
             }
             "mesh" => self.parse_mesh(span)?,
             "mesh2" => self.parse_mesh2(span)?,
-            "polynomial" => {
-                self.unsupported(k, span);
-                self.skip_rest_of_block(span)?;
-                return Ok(Obj {
-                    object: Some(Object::new(Shape::Unsupported(k), span)),
-                    lights: vec![],
-                });
-            }
+            "polynomial" => Obj {
+                object: Some(Object::new(
+                    Shape::Poly(Box::new(self.parse_polynomial()?)),
+                    span,
+                )),
+                lights: vec![],
+            },
             _ if SPECIAL_SHAPES.contains(&k) => {
                 let shape = self.parse_special_shape(k, span)?;
                 Obj {
@@ -552,6 +551,67 @@ impl<'o> Parser<'o> {
                 }))
             }
             _ => return Err(self.err(span, format!("'{k}' is not an object"))),
+        })
+    }
+
+    /// `polynomial { Order, xyz(i, j, k): value ... }`: terms in any order,
+    /// a repeated term keeps its last value, missing terms are 0.
+    fn parse_polynomial(&mut self) -> PResult<Poly> {
+        let at = self.span()?;
+        let n = self.parse_float()?;
+        if !(2.0..=MAX_POLY_ORDER as f64).contains(&n) {
+            return Err(self.err(
+                at.to(self.last_span()),
+                format!("polynomial order must be 2 to {MAX_POLY_ORDER}, not {n}"),
+            ));
+        }
+        let order = n as u32;
+        self.comma()?;
+        let mut coefficients = vec![0.0; poly_term_count(order)];
+        loop {
+            let t = self.peek_token()?;
+            // `xyz` is not a reserved word of the lexer; only here does it
+            // open a term.
+            let Tok::Ident(s) = t.tok else { break };
+            if Interner::keyword(s).is_some() || self.interner.str(s) != "xyz" {
+                break;
+            }
+            self.bump();
+            self.expect(Punct::LParen)?;
+            let mut powers = [0u32; 3];
+            for (i, p) in powers.iter_mut().enumerate() {
+                if i > 0 {
+                    self.expect(Punct::Comma)?;
+                }
+                let at = self.span()?;
+                let v = self.parse_float()?;
+                if v < 0.0 || v.fract() != 0.0 {
+                    return Err(self.err(
+                        at.to(self.last_span()),
+                        format!("a polynomial term's power must be a whole number >= 0, not {v}"),
+                    ));
+                }
+                *p = v as u32;
+            }
+            self.expect(Punct::RParen)?;
+            let term_span = t.span.to(self.last_span());
+            self.expect(Punct::Colon)?;
+            let value = self.parse_float()?;
+            let Some(index) = poly_term_index(order, powers) else {
+                return Err(self.err(
+                    term_span,
+                    format!(
+                        "xyz({},{},{}) has a degree above the polynomial's order {order}",
+                        powers[0], powers[1], powers[2]
+                    ),
+                ));
+            };
+            coefficients[index] = value;
+            self.comma()?;
+        }
+        Ok(Poly {
+            order,
+            coefficients,
         })
     }
 
@@ -1961,4 +2021,28 @@ fn set_top_layer(t: &mut Texture, top: Option<scene::PlainTexture>) {
         }
         Texture::Patterned(_) => {}
     }
+}
+
+/// How many terms a polynomial of `order` in x, y, z has.
+fn poly_term_count(order: u32) -> usize {
+    ((order + 1) * (order + 2) * (order + 3) / 6) as usize
+}
+
+/// The position of x^i y^j z^k in POV-Ray's `poly` coefficient order (the
+/// power of x descending, then of y, then of z); `None` above `order`.
+fn poly_term_index(order: u32, [i, j, k]: [u32; 3]) -> Option<usize> {
+    if i + j + k > order {
+        return None;
+    }
+    // Before x^i come the terms with a higher power of x: those of x^a hold
+    // every y, z term of degree up to order - a.
+    let mut index: usize = (i + 1..=order)
+        .map(|a| ((order - a + 1) * (order - a + 2) / 2) as usize)
+        .sum();
+    // Within x^i, y^j' for j' > j comes first, with r - j' + 1 terms each.
+    let r = order - i;
+    index += (j + 1..=r).map(|jj| (r - jj + 1) as usize).sum::<usize>();
+    // Within x^i y^j, z descends from r - j.
+    index += (r - j - k) as usize;
+    Some(index)
 }
