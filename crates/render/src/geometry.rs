@@ -60,6 +60,17 @@ impl RayKind {
     }
 }
 
+/// What a shadow ray meets on its way to a light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Occlusion {
+    /// Nothing: the light arrives whole.
+    Clear,
+    /// An opaque surface: no light arrives.
+    Opaque,
+    /// Only transparent surfaces; the nearest one.
+    Transparent(SurfaceHit),
+}
+
 /// What a visible leaf is made of, with inheritance already resolved.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LeafMaterial {
@@ -288,6 +299,96 @@ impl Geometry {
         best.map(|h| self.surface_hit(ray, &h))
     }
 
+    /// The shadow query between `t_min` and `t_max`: whether an opaque
+    /// surface (one whose material `opaque` accepts) lies anywhere on the
+    /// segment, and otherwise the nearest (transparent) hit, from which the
+    /// caller continues. Unlike [`Geometry::intersect`] it stops at the
+    /// first opaque surface found, in any order: light crossing the segment
+    /// is zero wherever that surface is. `hint` is a top-level object to try
+    /// first (the last blocker; `u32::MAX` for none); it is updated to the
+    /// object that blocked.
+    pub fn occlusion(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        kind: RayKind,
+        scratch: &mut Scratch,
+        opaque: impl Fn(u32) -> bool,
+        hint: &mut u32,
+    ) -> Occlusion {
+        let wray = WorldRay {
+            ray,
+            inv_dir: ray.dir.recip(),
+        };
+        let mut best: Option<CsgHit> = None;
+        let mut blocked = false;
+        let tried = *hint;
+        if tried != u32::MAX {
+            if let Some(h) = self.nearest_in(tried, &wray, t_min, t_max, kind, scratch) {
+                if opaque(self.hit_material(&h)) {
+                    return Occlusion::Opaque;
+                }
+                best = Some(h);
+            }
+        }
+        let mut test = |id: u32, best: &mut Option<CsgHit>, scratch: &mut Scratch| -> bool {
+            if id == tried {
+                return false;
+            }
+            let Some(h) = self.nearest_in(id, &wray, t_min, t_max, kind, scratch) else {
+                return false;
+            };
+            if opaque(self.hit_material(&h)) {
+                *hint = id;
+                return true;
+            }
+            if best.is_none_or(|b| h.local.t < b.local.t) {
+                *best = Some(h);
+            }
+            false
+        };
+        for &id in &self.unbounded {
+            if test(id, &mut best, scratch) {
+                return Occlusion::Opaque;
+            }
+        }
+        self.bvh.traverse(
+            ray.origin,
+            wray.inv_dir,
+            t_min,
+            t_max,
+            |first, count, t_end| {
+                for slot in first..first + count {
+                    if test(self.bvh_nodes[slot as usize], &mut best, scratch) {
+                        blocked = true;
+                        // Ends the traversal: no box is nearer than -inf.
+                        return f64::NEG_INFINITY;
+                    }
+                }
+                t_end
+            },
+        );
+        if blocked {
+            return Occlusion::Opaque;
+        }
+        match best {
+            Some(h) => Occlusion::Transparent(self.surface_hit(ray, &h)),
+            None => Occlusion::Clear,
+        }
+    }
+
+    /// The material index of a recorded hit (per-face for meshes).
+    fn hit_material(&self, h: &CsgHit) -> u32 {
+        let leaf = self.leaf(h.leaf);
+        match &leaf.prim {
+            Primitive::Mesh(m) => m
+                .face_texture(h.local.face)
+                .map_or(leaf.material, |k| leaf.face_materials + k),
+            _ => leaf.material,
+        }
+    }
+
     /// Whether a world point is inside any top-level object.
     pub fn inside(&self, p: DVec3) -> bool {
         self.top.iter().any(|&(id, _)| self.inside_node(id, p))
@@ -327,12 +428,7 @@ impl Geometry {
         if h.flip {
             normal = -normal;
         }
-        let material = match &leaf.prim {
-            Primitive::Mesh(m) => m
-                .face_texture(h.local.face)
-                .map_or(leaf.material, |k| leaf.face_materials + k),
-            _ => leaf.material,
-        };
+        let material = self.hit_material(h);
         SurfaceHit {
             t: h.local.t,
             point,

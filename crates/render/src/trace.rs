@@ -10,7 +10,7 @@
 //! when a ray's weight falls below `adc_bailout`.
 
 use crate::camera::PreparedCamera;
-use crate::geometry::{Geometry, RayKind, Scratch, SurfaceHit};
+use crate::geometry::{Geometry, Occlusion, RayKind, Scratch, SurfaceHit};
 use crate::math::Ray;
 use crate::texture::{PreparedPigment, PreparedTexture, SurfaceLayers, TextureContext};
 use glam::{DAffine3, DVec3};
@@ -234,6 +234,14 @@ struct PreparedSky {
 #[derive(Default)]
 pub struct TraceContext {
     scratch: Scratch,
+    /// Per light: the top-level object that last blocked a shadow ray
+    /// towards it (`u32::MAX`: none), tried first by the next one.
+    blockers: Vec<u32>,
+    /// Adaptive area-light samples of the current lit point, by grid cell,
+    /// valid where the stamp equals `area_stamp`: cells share their edge
+    /// samples, which are computed once.
+    area_samples: Vec<(u64, DVec3)>,
+    area_stamp: u64,
     pub rays: u64,
 }
 
@@ -531,7 +539,7 @@ impl Tracer {
         let wants_highlight = finish.phong != 0.0 || finish.specular != 0.0;
         if wants_diffuse || wants_highlight {
             let metal_tint = DVec3::ONE.lerp(rgb, finish.metallic.clamp(0.0, 1.0));
-            for light in &self.lights {
+            for (li, light) in self.lights.iter().enumerate() {
                 let (l_dir, dist, mut intensity) = self.light_towards(light, hit.point);
                 if intensity.max_element() <= 0.0 {
                     continue;
@@ -545,7 +553,7 @@ impl Tracer {
                     cos_i = -cos_i;
                 }
                 if !light.shadowless || light.projected_through.is_some() {
-                    intensity *= self.light_visibility(light, hit.point, l_dir, dist, ctx);
+                    intensity *= self.light_visibility(li, light, hit.point, l_dir, dist, ctx);
                     if intensity.max_element() <= 0.0 {
                         continue;
                     }
@@ -682,6 +690,7 @@ impl Tracer {
     /// area light's array.
     fn light_visibility(
         &self,
+        li: usize,
         light: &PreparedLight,
         p: DVec3,
         l_dir: DVec3,
@@ -689,7 +698,7 @@ impl Tracer {
         ctx: &mut TraceContext,
     ) -> DVec3 {
         let Some(area) = &light.area else {
-            return self.visibility_towards(light, p, p + l_dir * dist, ctx);
+            return self.visibility_towards(li, light, p, p + l_dir * dist, ctx);
         };
         let frame = area.frame(-l_dir);
         let seed = point_seed(p);
@@ -700,11 +709,24 @@ impl Tracer {
         } else {
             light.location
         };
-        let mut sample = |i: u32, j: u32, ctx: &mut TraceContext| {
-            let q = centre + area.offset(i, j, frame, seed);
-            self.visibility_towards(light, p, q, ctx)
-        };
         let (n1, n2) = (area.size1, area.size2);
+        let cells = (n1 * n2) as usize;
+        if ctx.area_samples.len() < cells {
+            ctx.area_samples.resize(cells, (0, DVec3::ZERO));
+        }
+        ctx.area_stamp += 1;
+        let stamp = ctx.area_stamp;
+        let mut sample = |i: u32, j: u32, ctx: &mut TraceContext| {
+            let k = (j * n1 + i) as usize;
+            let (s, v) = ctx.area_samples[k];
+            if s == stamp {
+                return v;
+            }
+            let q = centre + area.offset(i, j, frame, seed);
+            let v = self.visibility_towards(li, light, p, q, ctx);
+            ctx.area_samples[k] = (stamp, v);
+            v
+        };
         match area.adaptive {
             None => {
                 let mut sum = DVec3::ZERO;
@@ -731,6 +753,7 @@ impl Tracer {
     /// projected_through object if the light has one.
     fn visibility_towards(
         &self,
+        li: usize,
         light: &PreparedLight,
         p: DVec3,
         q: DVec3,
@@ -756,33 +779,50 @@ impl Tracer {
                 return DVec3::ONE;
             }
         }
-        self.shadow_filter(p, dir, reach, ctx)
+        self.shadow_filter(li, p, dir, reach, ctx)
     }
 
     /// The fraction of light passing from `p` towards a light at `dist`:
     /// zero behind an opaque object, tinted by `filter·C + transmit` through
     /// each transparent surface.
-    fn shadow_filter(&self, p: DVec3, dir: DVec3, dist: f64, ctx: &mut TraceContext) -> DVec3 {
+    fn shadow_filter(
+        &self,
+        li: usize,
+        p: DVec3,
+        dir: DVec3,
+        dist: f64,
+        ctx: &mut TraceContext,
+    ) -> DVec3 {
+        if ctx.blockers.len() < self.lights.len() {
+            ctx.blockers.resize(self.lights.len(), u32::MAX);
+        }
         let mut factor = DVec3::ONE;
         let mut origin = p;
         let mut remaining = dist;
+        let materials = self.geometry.materials();
+        // The default texture is opaque black.
+        let opaque = |m: u32| {
+            materials[m as usize]
+                .texture
+                .is_none_or(|i| self.texture_opaque[i as usize])
+        };
         for _ in 0..64 {
             ctx.rays += 1;
             let ray = Ray::new(origin, dir);
-            let Some(h) = self.geometry.intersect(
+            let h = match self.geometry.occlusion(
                 &ray,
                 T_MIN,
                 remaining - T_MIN,
                 RayKind::Shadow,
                 &mut ctx.scratch,
-            ) else {
-                return factor;
+                opaque,
+                &mut ctx.blockers[li],
+            ) {
+                Occlusion::Clear => return factor,
+                Occlusion::Opaque => return DVec3::ZERO,
+                Occlusion::Transparent(h) => h,
             };
-            let mat = &self.geometry.materials()[h.material as usize];
-            // The default texture is opaque black.
-            if mat.texture.is_none_or(|i| self.texture_opaque[i as usize]) {
-                return DVec3::ZERO;
-            }
+            let mat = &materials[h.material as usize];
             let mut layers = SurfaceLayers::new();
             self.texture_of(mat.texture)
                 .evaluate(h.point, h.normal, 1.0, &mut layers);
