@@ -248,9 +248,11 @@ pub enum Pattern {
         interior: (u32, f64),
         exterior: (u32, f64),
     },
+    /// `magnet 1|2 mandel N` (`julia: None`) or `magnet 1|2 julia C, N`.
     Magnet {
         kind: u32,
         iterations: u32,
+        julia: Option<(f64, f64)>,
         interior: (u32, f64),
         exterior: (u32, f64),
     },

@@ -296,14 +296,42 @@ impl PreparedPattern {
                 c,
                 iterations,
                 exponent,
-                ..
-            } => escape_time(p.x, p.y, c.0, c.1, *iterations, *exponent),
+                interior,
+                exterior,
+            } => Fractal {
+                iterations: *iterations,
+                interior: *interior,
+                exterior: *exterior,
+            }
+            .power(p.x, p.y, c.0, c.1, *exponent),
             Pattern::Mandel {
                 iterations,
                 exponent,
-                ..
-            } => escape_time(0.0, 0.0, p.x, p.y, *iterations, *exponent),
-            Pattern::Magnet { iterations, .. } => escape_time(0.0, 0.0, p.x, p.y, *iterations, 2.0),
+                interior,
+                exterior,
+            } => Fractal {
+                iterations: *iterations,
+                interior: *interior,
+                exterior: *exterior,
+            }
+            .power(p.x, p.y, p.x, p.y, *exponent),
+            Pattern::Magnet {
+                kind,
+                iterations,
+                julia,
+                interior,
+                exterior,
+            } => {
+                let f = Fractal {
+                    iterations: *iterations,
+                    interior: *interior,
+                    exterior: *exterior,
+                };
+                match julia {
+                    Some(c) => f.magnet(*kind, p.x, p.y, c.0, c.1),
+                    None => f.magnet(*kind, 0.0, 0.0, p.x, p.y),
+                }
+            }
             // Measured: values above 1 wrap as gradient's do.
             Pattern::UserFunction(f) => fold_above_one(f.eval(&[p.x, p.y, p.z])),
             Pattern::PigmentPattern(_) if self.pigment.is_some() => {
@@ -532,24 +560,110 @@ fn quilted(p: DVec3, c0: f64, c1: f64) -> f64 {
     3.0 * it * it * t * c0 + 3.0 * it * t * t * c1 + t * t * t
 }
 
-/// Normalised escape time of `z → z^e + c`.
-fn escape_time(zx: f64, zy: f64, cx: f64, cy: f64, iterations: u32, exponent: f64) -> f64 {
-    let (mut x, mut y) = (zx, zy);
-    let n = iterations.max(1);
-    for i in 0..n {
-        if x * x + y * y > 4.0 {
-            return i as f64 / n as f64;
+/// The escape-time fractals (julia, mandel, magnet) with POV-Ray's
+/// interior and exterior colourings (measured, docs/noise.md).
+struct Fractal {
+    iterations: u32,
+    interior: (u32, f64),
+    exterior: (u32, f64),
+}
+
+impl Fractal {
+    /// `z → z^exponent + c` from `z = z0`, escaping at `|z|² > 4`.
+    /// Mandel starts at `z0 = c`; the exponent is an integer power.
+    fn power(&self, zx: f64, zy: f64, cx: f64, cy: f64, exponent: f64) -> f64 {
+        let e = (exponent as i32).clamp(2, 33);
+        let (mut x, mut y) = (zx, zy);
+        let mut min_r2 = x * x + y * y;
+        for i in 0..self.iterations {
+            let (mut px, mut py) = (x, y);
+            for _ in 1..e {
+                (px, py) = (px * x - py * y, px * y + py * x);
+            }
+            x = px + cx;
+            y = py + cy;
+            let r2 = x * x + y * y;
+            min_r2 = min_r2.min(r2);
+            if r2 > 4.0 {
+                return self.exterior_value(i, x, y);
+            }
         }
-        if exponent == 2.0 {
-            let t = x * x - y * y + cx;
-            y = 2.0 * x * y + cy;
-            x = t;
-        } else {
-            let r = (x * x + y * y).sqrt().powf(exponent);
-            let a = y.atan2(x) * exponent;
-            x = r * a.cos() + cx;
-            y = r * a.sin() + cy;
+        self.interior_value(x, y, min_r2)
+    }
+
+    /// Magnet type 1: `z → ((z² + c − 1) / (2z + c − 2))²`; type 2:
+    /// `z → ((z³ + 3(c−1)z + (c−1)(c−2)) / (3z² + 3(c−2)z + (c−1)(c−2) + 1))²`.
+    /// A point is outside once `|z|² > 10⁴` or `|z − 1|² < 10⁻⁴` (the
+    /// attracting fixed point 1), as measured.
+    fn magnet(&self, kind: u32, zx: f64, zy: f64, cx: f64, cy: f64) -> f64 {
+        let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
+        let div = |a: (f64, f64), b: (f64, f64)| {
+            let d = b.0 * b.0 + b.1 * b.1;
+            ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
+        };
+        let c = (cx, cy);
+        let c1 = (cx - 1.0, cy);
+        let c2 = (cx - 2.0, cy);
+        let mut z = (zx, zy);
+        let mut min_r2 = z.0 * z.0 + z.1 * z.1;
+        for i in 0..self.iterations {
+            let q = if kind == 2 {
+                let z2 = mul(z, z);
+                let z3 = mul(z2, z);
+                let c12 = mul(c1, c2);
+                let a = mul((3.0, 0.0), mul(c1, z));
+                let num = (z3.0 + a.0 + c12.0, z3.1 + a.1 + c12.1);
+                let b = mul((3.0, 0.0), mul(c2, z));
+                let den = (3.0 * z2.0 + b.0 + c12.0 + 1.0, 3.0 * z2.1 + b.1 + c12.1);
+                div(num, den)
+            } else {
+                let z2 = mul(z, z);
+                let num = (z2.0 + c.0 - 1.0, z2.1 + c.1);
+                let den = (2.0 * z.0 + c.0 - 2.0, 2.0 * z.1 + c.1);
+                div(num, den)
+            };
+            z = mul(q, q);
+            let r2 = z.0 * z.0 + z.1 * z.1;
+            min_r2 = min_r2.min(r2);
+            let d1 = (z.0 - 1.0) * (z.0 - 1.0) + z.1 * z.1;
+            if r2 > 1e4 || d1 < 1e-4 {
+                return self.exterior_value(i, z.0, z.1);
+            }
+        }
+        self.interior_value(z.0, z.1, min_r2)
+    }
+
+    /// Exterior type 1 is the escape iteration over the iteration count
+    /// (not scaled by the factor); 0 is the factor itself.
+    fn exterior_value(&self, i: u32, x: f64, y: f64) -> f64 {
+        let (kind, factor) = self.exterior;
+        match kind {
+            1 => i as f64 / self.iterations as f64,
+            6 => factor * x.hypot(y),
+            _ => orbit_value(kind, factor, x, y),
         }
     }
-    1.0
+
+    /// Interior type 1 is the smallest |z| of the orbit; type 6 reads
+    /// `x² + factor·y²` of the last point (measured: POV-Ray scales only
+    /// the imaginary term, and exterior 6 reads `factor·|z|`).
+    fn interior_value(&self, x: f64, y: f64, min_r2: f64) -> f64 {
+        let (kind, factor) = self.interior;
+        match kind {
+            1 => factor * min_r2.sqrt(),
+            6 => x * x + factor * y * y,
+            _ => orbit_value(kind, factor, x, y),
+        }
+    }
+}
+
+/// The colourings shared by the interior and the exterior.
+fn orbit_value(kind: u32, factor: f64, x: f64, y: f64) -> f64 {
+    match kind {
+        2 => factor * x,
+        3 => factor * y,
+        4 => factor * x * x,
+        5 => factor * y * y,
+        _ => factor,
+    }
 }

@@ -213,3 +213,67 @@ fn checker_alternates_and_slope_reads_the_normal() {
     assert!((s.value(DVec3::ZERO, DVec3::Y) - 1.0).abs() < 1e-9);
     assert!((s.value(DVec3::ZERO, DVec3::X) - 0.5).abs() < 1e-9);
 }
+
+/// The patterns of `testdata/fractals.list`, in its order.
+fn fractal_specs() -> Vec<PatternSpec> {
+    let mandel = |iterations, exponent, interior, exterior| {
+        spec(Pattern::Mandel {
+            iterations,
+            exponent,
+            interior,
+            exterior,
+        })
+    };
+    let julia = |c, iterations, exponent, interior, exterior| {
+        spec(Pattern::Julia {
+            c,
+            iterations,
+            exponent,
+            interior,
+            exterior,
+        })
+    };
+    let magnet = |kind, julia, interior, exterior| {
+        spec(Pattern::Magnet {
+            kind,
+            iterations: 40,
+            julia,
+            interior,
+            exterior,
+        })
+    };
+    let mut v = vec![mandel(30, 2.0, (0, 1.0), (1, 1.0))];
+    for e in 0..7 {
+        v.push(mandel(30, 2.0, (e, 0.41), (e, 0.37)));
+    }
+    v.extend([
+        mandel(30, 3.0, (0, 1.0), (1, 1.0)),
+        mandel(20, 5.0, (1, 1.0), (1, 1.0)),
+        julia((0.3, 0.4), 30, 2.0, (0, 1.0), (1, 1.0)),
+        julia((-0.5, 0.5), 20, 4.0, (2, 1.0), (6, 0.1)),
+        magnet(1, None, (0, 1.0), (1, 1.0)),
+        magnet(2, None, (0, 1.0), (1, 1.0)),
+        magnet(1, Some((0.3, 0.4)), (1, 1.0), (1, 1.0)),
+        magnet(2, Some((0.3, 0.4)), (0, 1.0), (2, 1.0)),
+    ]);
+    v
+}
+
+#[test]
+fn fractal_patterns_and_their_colourings_match_povray() {
+    let names: Vec<&str> = include_str!("testdata/fractals.list").lines().collect();
+    let specs = fractal_specs();
+    assert_eq!(names.len(), specs.len());
+    for (k, (name, s)) in names.iter().zip(&specs).enumerate() {
+        let pat = PreparedPattern::new(s, NoiseGenerator::RangeCorrected);
+        for r in rows(include_str!("testdata/fractals.txt")) {
+            let p = DVec3::new(r[0], r[1], r[2]);
+            let got = pat.value(p, DVec3::Y);
+            assert!(
+                (got - r[3 + k]).abs() < 1e-9,
+                "{name} at {p}: {got}, POV-Ray {}",
+                r[3 + k]
+            );
+        }
+    }
+}

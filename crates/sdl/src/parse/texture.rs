@@ -624,19 +624,20 @@ impl<'o> Parser<'o> {
                 c: (0.0, 0.0),
                 iterations: 0,
                 exponent: 2.0,
-                interior: (1, 1.0),
+                interior: (0, 1.0),
                 exterior: (1, 1.0),
             },
             "mandel" => Pattern::Mandel {
                 iterations: 0,
                 exponent: 2.0,
-                interior: (1, 1.0),
+                interior: (0, 1.0),
                 exterior: (1, 1.0),
             },
             "magnet" => Pattern::Magnet {
                 kind: 1,
                 iterations: 0,
-                interior: (1, 1.0),
+                julia: None,
+                interior: (0, 1.0),
                 exterior: (1, 1.0),
             },
             "function" | "object" | "image_pattern" | "density_file" | "pigment_pattern"
@@ -685,17 +686,18 @@ impl<'o> Parser<'o> {
                 interior, exterior, ..
             } => {
                 let kind = self.parse_float()? as u32;
-                let it = if self.eat_kw("julia")? {
-                    self.parse_vec2()?;
+                let (julia, it) = if self.eat_kw("julia")? {
+                    let c = self.parse_vec2()?;
                     self.eat(Punct::Comma)?;
-                    self.parse_float()? as u32
+                    (Some((c.x, c.y)), self.parse_float()? as u32)
                 } else {
                     self.eat_kw("mandel")?;
-                    self.parse_float()? as u32
+                    (None, self.parse_float()? as u32)
                 };
                 Pattern::Magnet {
                     kind,
                     iterations: it,
+                    julia,
                     interior,
                     exterior,
                 }
@@ -841,7 +843,7 @@ impl<'o> Parser<'o> {
             }
             "noise_generator" => {
                 self.bump();
-                self.parse_float()?;
+                p.noise_generator = Some(self.parse_float()? as u32);
             }
             "agate_turb" => {
                 self.bump();
@@ -932,6 +934,11 @@ impl<'o> Parser<'o> {
                     | Pattern::Magnet {
                         interior, exterior, ..
                     } => {
+                        if v > 6 {
+                            return Err(
+                                self.err(span, format!("fractal {k} types are 0 to 6, not {v}"))
+                            );
+                        }
                         let pair = (v, second.unwrap_or(1.0));
                         if k == "exterior" {
                             *exterior = pair;
