@@ -136,10 +136,13 @@ fn bounds(o: &Object) -> Option<(DVec3, DVec3)> {
             bottom_radius,
             top_radius,
         } => {
-            let r = bottom_radius.max(*top_radius);
+            // The joining arc has radius 2·max(radii) around a centre on
+            // the far side of the axis (docs/geometry.md), so it stays
+            // within that radius of the axis.
+            let r = 2.0 * bottom_radius.max(*top_radius);
             Some((
                 DVec3::new(-r, -bottom_radius, -r),
-                DVec3::new(r, bottom_radius + 2.0 * top_radius, r),
+                DVec3::new(r, bottom_radius + top_radius, r),
             ))
         }
         Shape::Lemon(l) => {

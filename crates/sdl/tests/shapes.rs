@@ -88,3 +88,24 @@ fn polynomial_errors_are_located() {
         assert!(f.error.span.start > 0, "{src}");
     }
 }
+
+#[test]
+fn plane_keeps_its_distance_when_the_normal_is_normalised() {
+    // Measured with povray: plane { 2*y, 0.5 } lies at y = 0.5.
+    match shape("plane { 2*y, 0.5 }") {
+        Shape::Plane { normal, distance } => {
+            assert_eq!(normal, scene::DVec3::Y);
+            assert_eq!(distance, 0.5);
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn ovus_warns_when_it_is_a_sphere() {
+    // `lemon` is not a keyword of POV-Ray 3.7 (nor of the lexer yet).
+    for (src, warns) in [("ovus { 1, 0.5 }", false), ("ovus { 0.5, 1 }", true)] {
+        let p = parse_str("t.pov", src, &ParseOptions::default()).unwrap();
+        assert_eq!(!p.warnings.is_empty(), warns, "{src}: {:?}", p.warnings);
+    }
+}

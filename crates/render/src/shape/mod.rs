@@ -16,6 +16,7 @@ pub mod isosurface;
 pub mod julia;
 pub mod lathe;
 pub mod mesh;
+pub mod ovus;
 pub mod plane;
 pub mod poly;
 pub mod polygon;
@@ -44,6 +45,7 @@ pub use isosurface::Isosurface;
 pub use julia::Julia;
 pub use lathe::Lathe;
 pub use mesh::MeshShape;
+pub use ovus::{Lemon, Ovus};
 pub use plane::Plane;
 pub use poly::Poly;
 pub use polygon::Polygon;
@@ -102,6 +104,8 @@ pub enum Primitive {
     Julia(Box<Julia>),
     SphereSweep(Box<SphereSweep>),
     Text(Box<Text>),
+    Ovus(Box<Ovus>),
+    Lemon(Box<Lemon>),
     /// Degenerate or unsupported shapes: never hit, never inside.
     Empty,
 }
@@ -172,8 +176,11 @@ impl Primitive {
             S::BicubicPatch(b) => mesh(&tessellate::bicubic_mesh(b)),
             S::Parametric(p) => mesh(&tessellate::parametric_mesh(p)),
             S::Unsupported(_) => Primitive::Empty,
-            // Not drawn yet; the front end has warned.
-            S::Ovus { .. } | S::Lemon(_) => Primitive::Empty,
+            S::Ovus {
+                bottom_radius,
+                top_radius,
+            } => boxed(Ovus::new(*bottom_radius, *top_radius), Primitive::Ovus),
+            S::Lemon(l) => boxed(Lemon::new(l), Primitive::Lemon),
             S::Union(_) | S::Merge(_) | S::Intersection(_) | S::Difference(_) => return None,
         })
     }
@@ -204,6 +211,8 @@ impl Primitive {
             Primitive::Julia(s) => s.intersect(ray, t_min, t_max, out),
             Primitive::SphereSweep(s) => s.intersect(ray, t_min, t_max, out),
             Primitive::Text(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Ovus(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Lemon(s) => s.intersect(ray, t_min, t_max, out),
             Primitive::Empty => {}
         }
     }
@@ -255,6 +264,8 @@ impl Primitive {
             Primitive::Julia(s) => s.inside(p),
             Primitive::SphereSweep(s) => s.inside(p),
             Primitive::Text(s) => s.inside(p),
+            Primitive::Ovus(s) => s.inside(p),
+            Primitive::Lemon(s) => s.inside(p),
             Primitive::Triangle(_)
             | Primitive::SmoothTriangle(_)
             | Primitive::Polygon(_)
@@ -287,6 +298,8 @@ impl Primitive {
             Primitive::Julia(s) => s.bounds(),
             Primitive::SphereSweep(s) => s.bounds(),
             Primitive::Text(s) => s.bounds(),
+            Primitive::Ovus(s) => s.bounds(),
+            Primitive::Lemon(s) => s.bounds(),
             Primitive::Poly(_) => return None,
             Primitive::Empty => Aabb::EMPTY,
         })
@@ -457,6 +470,31 @@ mod tests {
                 })),
             ),
             ("superellipsoid", S::Superellipsoid { e: 0.4, n: 0.7 }),
+            (
+                "ovus",
+                S::Ovus {
+                    bottom_radius: 1.0,
+                    top_radius: 0.6,
+                },
+            ),
+            (
+                "wide ovus",
+                S::Ovus {
+                    bottom_radius: 0.6,
+                    top_radius: 1.0,
+                },
+            ),
+            (
+                "lemon",
+                S::Lemon(Box::new(scene::Lemon {
+                    base: v(0.0, -1.0, 0.2),
+                    base_radius: 0.3,
+                    cap: v(0.3, 1.0, 0.0),
+                    cap_radius: 0.1,
+                    inner_radius: 1.4,
+                    open: false,
+                })),
+            ),
             (
                 "blob",
                 S::Blob(Box::new(scene::Blob {

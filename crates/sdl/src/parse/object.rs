@@ -224,10 +224,11 @@ impl<'o> Parser<'o> {
                 if len == 0.0 {
                     return Err(self.err(span, "plane normal has zero length"));
                 }
-                // POV-Ray normalizes the normal and scales the distance with it.
+                // POV-Ray normalizes the normal and keeps the distance:
+                // `plane { 2*y, 0.5 }` lies at y = 0.5 (measured).
                 Shape::Plane {
                     normal: normal / len,
-                    distance: distance * len,
+                    distance,
                 }
             }
             "box" => {
@@ -521,17 +522,22 @@ impl<'o> Parser<'o> {
                 }))
             }
             "ovus" => {
-                self.unsupported("ovus", span);
                 let bottom_radius = self.parse_float()?;
                 self.comma()?;
                 let top_radius = self.parse_float()?;
+                if top_radius >= 2.0 * bottom_radius {
+                    // POV-Ray warns too, and draws the same sphere.
+                    self.warn(
+                        span.to(self.last_span()),
+                        "an ovus whose top radius is at least twice its bottom radius is a sphere",
+                    );
+                }
                 Shape::Ovus {
                     bottom_radius,
                     top_radius,
                 }
             }
             "lemon" => {
-                self.unsupported("lemon", span);
                 let base = self.parse_vector()?;
                 self.comma()?;
                 let base_radius = self.parse_float()?;
@@ -541,6 +547,13 @@ impl<'o> Parser<'o> {
                 let cap_radius = self.parse_float()?;
                 self.comma()?;
                 let inner_radius = self.parse_float()?;
+                let chord = DVec2::new(cap_radius - base_radius, (cap - base).length());
+                if chord.y == 0.0 || inner_radius < chord.length() / 2.0 {
+                    self.warn(
+                        span.to(self.last_span()),
+                        "this lemon's inner radius cannot reach from its base to its cap; it draws nothing",
+                    );
+                }
                 Shape::Lemon(Box::new(Lemon {
                     base,
                     base_radius,
