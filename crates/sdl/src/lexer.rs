@@ -6,8 +6,12 @@
 //! the word become one token), punctuation and operators. Comments are `//`
 //! to end of line and `/* */`, which nest (POV-Ray allows nesting).
 //!
-//! A file is lexed once in full; macro and loop bodies are replayed by
-//! index from the cached token vector, never re-lexed or copied.
+//! The lexer is a cursor over the text: [`next_token`] reads the one token
+//! at a byte offset and moves the offset past it. The parser keeps the text
+//! and an offset per open file, never a token vector for a whole file (the
+//! tokens of a 47 MB mesh file would take about 900 MB). [`skip_token`]
+//! reads the same token without interning anything, for skipped `#if`
+//! branches; [`lex`] collects a whole text (tests and fuzzing).
 
 use std::rc::Rc;
 
@@ -18,6 +22,9 @@ use crate::source::{FileId, Span};
 
 /// An interned identifier, keyword or string.
 pub type Sym = u32;
+
+/// The symbol that [`skip_token`] gives names it did not intern.
+pub const NOT_INTERNED: Sym = Sym::MAX;
 
 /// Interns identifiers and string literals. Keywords come first.
 #[derive(Debug)]
@@ -32,6 +39,7 @@ impl Default for Interner {
             map: FxHashMap::default(),
             strs: Vec::new(),
         };
+        i.map.reserve(KEYWORDS.len() * 2);
         for k in KEYWORDS {
             i.intern(k);
         }
@@ -151,29 +159,69 @@ pub struct Token {
     pub span: Span,
 }
 
-struct Cursor<'a> {
-    bytes: &'a [u8],
-    pos: usize,
+/// What the lexer does with names and strings: intern them (tokens the
+/// parser reads) or only look names up (tokens a skipped branch passes).
+trait Names {
+    /// Whether string literals are built (their escapes processed).
+    const STRINGS: bool;
+    fn name(&mut self, s: &str) -> Sym;
 }
 
-impl Cursor<'_> {
-    fn first(&self) -> u8 {
-        self.bytes.get(self.pos).copied().unwrap_or(0)
+impl Names for Interner {
+    const STRINGS: bool = true;
+    #[inline]
+    fn name(&mut self, s: &str) -> Sym {
+        self.intern(s)
     }
-    fn second(&self) -> u8 {
-        self.bytes.get(self.pos + 1).copied().unwrap_or(0)
+}
+
+/// Looks names up without interning: a skipped branch only needs to know
+/// which directives it passes.
+struct LookUp<'a>(&'a Interner);
+
+impl Names for LookUp<'_> {
+    const STRINGS: bool = false;
+    #[inline]
+    fn name(&mut self, s: &str) -> Sym {
+        self.0.get(s).unwrap_or(NOT_INTERNED)
     }
-    fn bump(&mut self) -> u8 {
-        let c = self.first();
-        self.pos += 1;
-        c
-    }
-    fn at_end(&self) -> bool {
-        self.pos >= self.bytes.len()
-    }
-    fn eat_while(&mut self, f: impl Fn(u8) -> bool) {
-        while !self.at_end() && f(self.first()) {
-            self.pos += 1;
+}
+
+/// Reads the token at or after byte `*pos` of `text` (after whitespace and
+/// comments) and moves `*pos` past it. At the end of the text it returns
+/// `Eof` and leaves `*pos` at the end.
+#[inline]
+pub fn next_token(
+    file: FileId,
+    text: &str,
+    pos: &mut usize,
+    interner: &mut Interner,
+) -> Result<Token, Diagnostic> {
+    scan(file, text, pos, interner)
+}
+
+/// [`next_token`] for text that is passed over: identifiers and strings are
+/// not interned (their symbol is [`NOT_INTERNED`] unless already known) and
+/// string escapes are not processed, but every error is the same.
+#[inline]
+pub fn skip_token(
+    file: FileId,
+    text: &str,
+    pos: &mut usize,
+    interner: &Interner,
+) -> Result<Token, Diagnostic> {
+    scan(file, text, pos, &mut LookUp(interner))
+}
+
+/// Lexes a whole text. The result always ends with an `Eof` token.
+pub fn lex(file: FileId, text: &str, interner: &mut Interner) -> Result<Vec<Token>, Diagnostic> {
+    let mut pos = 0;
+    let mut out = Vec::new();
+    loop {
+        let t = next_token(file, text, &mut pos, interner)?;
+        out.push(t);
+        if t.tok == Tok::Eof {
+            return Ok(out);
         }
     }
 }
@@ -186,46 +234,67 @@ fn is_ident_char(c: u8) -> bool {
     c.is_ascii_alphanumeric() || c == b'_'
 }
 
-/// Lexes a whole file. The result always ends with an `Eof` token.
-pub fn lex(file: FileId, text: &str, interner: &mut Interner) -> Result<Vec<Token>, Diagnostic> {
-    let mut c = Cursor {
-        bytes: text.as_bytes(),
-        pos: 0,
-    };
-    let mut out = Vec::with_capacity(text.len() / 4);
+/// Index of the first byte at or after `i` for which `f` is false.
+#[inline]
+fn eat_while(b: &[u8], mut i: usize, f: impl Fn(u8) -> bool) -> usize {
+    while i < b.len() && f(b[i]) {
+        i += 1;
+    }
+    i
+}
+
+fn scan<N: Names>(
+    file: FileId,
+    text: &str,
+    pos: &mut usize,
+    names: &mut N,
+) -> Result<Token, Diagnostic> {
+    let b = text.as_bytes();
     let span = |s: usize, e: usize| Span::new(file, s as u32, e as u32);
     loop {
-        skip_trivia(&mut c, file)?;
-        let start = c.pos;
-        if c.at_end() {
-            out.push(Token {
+        let start = skip_trivia(b, *pos, file)?;
+        *pos = start;
+        let Some(&ch) = b.get(start) else {
+            return Ok(Token {
                 tok: Tok::Eof,
                 span: span(start, start),
             });
-            return Ok(out);
-        }
-        let ch = c.bump();
+        };
+        let mut i = start + 1;
         let tok = match ch {
-            b'0'..=b'9' => lex_number(&mut c, start, text),
-            b'.' if c.first().is_ascii_digit() => lex_number(&mut c, start, text),
-            b'"' => Tok::Str(lex_string(&mut c, start, file, text, interner)?),
+            b'0'..=b'9' => {
+                let (v, e) = lex_number(b, start);
+                i = e;
+                Tok::Num(v)
+            }
+            b'.' if b.get(i).is_some_and(u8::is_ascii_digit) => {
+                let (v, e) = lex_number(b, start);
+                i = e;
+                Tok::Num(v)
+            }
+            b'"' => {
+                let (s, e) = lex_string(b, text, start, file, names)?;
+                i = e;
+                Tok::Str(s)
+            }
             b'#' => {
-                c.eat_while(|b| b.is_ascii_whitespace());
-                let ws = c.pos;
-                c.eat_while(is_ident_char);
-                if ws == c.pos {
+                let ws = eat_while(b, i, |c| c.is_ascii_whitespace());
+                i = eat_while(b, ws, is_ident_char);
+                if ws == i {
                     // POV-Ray drops a '#' that no name follows
                     // (`look_at <0,2,0>#` in image_size.pov).
+                    *pos = i;
                     continue;
                 }
-                Tok::Directive(interner.intern(&text[ws..c.pos]))
+                Tok::Directive(names.name(&text[ws..i]))
             }
             _ if is_ident_start(ch) => {
-                c.eat_while(is_ident_char);
-                Tok::Ident(interner.intern(&text[start..c.pos]))
+                i = eat_while(b, i, is_ident_char);
+                Tok::Ident(names.name(&text[start..i]))
             }
             _ => {
                 use Punct::*;
+                let next_is_eq = b.get(i) == Some(&b'=');
                 let p = match ch {
                     b'{' => LBrace,
                     b'}' => RBrace,
@@ -233,18 +302,9 @@ pub fn lex(file: FileId, text: &str, interner: &mut Interner) -> Result<Vec<Toke
                     b')' => RParen,
                     b'[' => LBrack,
                     b']' => RBrack,
-                    b'<' if c.first() == b'=' => {
-                        c.bump();
-                        Le
-                    }
-                    b'>' if c.first() == b'=' => {
-                        c.bump();
-                        Ge
-                    }
-                    b'!' if c.first() == b'=' => {
-                        c.bump();
-                        Ne
-                    }
+                    b'<' if next_is_eq => Le,
+                    b'>' if next_is_eq => Ge,
+                    b'!' if next_is_eq => Ne,
                     b'<' => Lt,
                     b'>' => Gt,
                     b'=' => Eq,
@@ -269,131 +329,206 @@ pub fn lex(file: FileId, text: &str, interner: &mut Interner) -> Result<Vec<Toke
                         ));
                     }
                 };
+                if matches!(p, Le | Ge | Ne) {
+                    i += 1;
+                }
                 Tok::P(p)
             }
         };
-        out.push(Token {
+        *pos = i;
+        return Ok(Token {
             tok,
-            span: span(start, c.pos),
+            span: span(start, i),
         });
     }
 }
 
-fn skip_trivia(c: &mut Cursor, file: FileId) -> Result<(), Diagnostic> {
+/// The offset of the first byte at or after `i` that is not whitespace or
+/// part of a comment.
+fn skip_trivia(b: &[u8], mut i: usize, file: FileId) -> Result<usize, Diagnostic> {
     loop {
-        match c.first() {
-            b' ' | b'\t' | b'\n' | b'\r' | 0x0c | 0x0b => {
-                c.bump();
-            }
-            // A stray NUL or end-of-file marker (DOS files end in ^Z).
-            0x1a => {
-                c.bump();
-            }
-            b'/' if c.second() == b'/' => c.eat_while(|b| b != b'\n'),
-            b'/' if c.second() == b'*' => {
-                let start = c.pos;
-                c.pos += 2;
-                let mut depth = 1;
-                while depth > 0 {
-                    if c.at_end() {
-                        return Err(Diagnostic::error(
-                            Span::new(file, start as u32, start as u32 + 2),
-                            "unterminated comment",
-                        ));
-                    }
-                    if c.first() == b'*' && c.second() == b'/' {
-                        depth -= 1;
-                        c.pos += 2;
-                    } else if c.first() == b'/' && c.second() == b'*' {
-                        depth += 1;
-                        c.pos += 2;
-                    } else {
-                        c.bump();
+        match b.get(i) {
+            // A stray end-of-file marker (DOS files end in ^Z) is blank too.
+            Some(b' ' | b'\t' | b'\n' | b'\r' | 0x0c | 0x0b | 0x1a) => i += 1,
+            Some(b'/') => match b.get(i + 1) {
+                Some(b'/') => i = eat_while(b, i, |c| c != b'\n'),
+                Some(b'*') => {
+                    let start = i;
+                    i += 2;
+                    let mut depth = 1u32;
+                    while depth > 0 {
+                        match (b.get(i), b.get(i + 1)) {
+                            (None, _) => {
+                                return Err(Diagnostic::error(
+                                    Span::new(file, start as u32, start as u32 + 2),
+                                    "unterminated comment",
+                                ))
+                            }
+                            (Some(b'*'), Some(b'/')) => {
+                                depth -= 1;
+                                i += 2;
+                            }
+                            (Some(b'/'), Some(b'*')) => {
+                                depth += 1;
+                                i += 2;
+                            }
+                            _ => i += 1,
+                        }
                     }
                 }
+                _ => return Ok(i),
+            },
+            _ => return Ok(i),
+        }
+    }
+}
+
+/// Exact powers of ten as doubles (10^22 is the largest).
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// Reads the number starting at `start`; returns its value and end.
+///
+/// Most numbers in scene files (mesh data above all) have few digits: when
+/// the digits form an integer below 2^53 and the decimal exponent is at
+/// most 22 either way, both are exact doubles and one correctly rounded
+/// multiplication or division gives the correctly rounded value (Clinger's
+/// fast path). Anything else goes to the standard library's parser.
+fn lex_number(b: &[u8], start: usize) -> (f64, usize) {
+    let mut i = start;
+    let mut mantissa: u64 = 0;
+    let mut digits = 0u32;
+    let mut exp10: i32 = 0;
+    while let Some(&c) = b.get(i).filter(|c| c.is_ascii_digit()) {
+        if digits < 19 {
+            mantissa = mantissa * 10 + u64::from(c - b'0');
+            if mantissa != 0 {
+                digits += 1;
             }
-            0 if c.at_end() => return Ok(()),
-            _ => return Ok(()),
-        }
-    }
-}
-
-fn lex_number(c: &mut Cursor, start: usize, text: &str) -> Tok {
-    c.eat_while(|b| b.is_ascii_digit());
-    if c.first() == b'.' {
-        c.bump();
-        c.eat_while(|b| b.is_ascii_digit());
-    }
-    if matches!(c.first(), b'e' | b'E') {
-        let save = c.pos;
-        c.bump();
-        if matches!(c.first(), b'+' | b'-') {
-            c.bump();
-        }
-        if c.first().is_ascii_digit() {
-            c.eat_while(|b| b.is_ascii_digit());
         } else {
-            c.pos = save;
+            digits += 1;
+        }
+        i += 1;
+    }
+    if b.get(i) == Some(&b'.') {
+        i += 1;
+        while let Some(&c) = b.get(i).filter(|c| c.is_ascii_digit()) {
+            if digits < 19 {
+                mantissa = mantissa * 10 + u64::from(c - b'0');
+                if mantissa != 0 {
+                    digits += 1;
+                }
+                exp10 -= 1;
+            } else {
+                digits += 1;
+            }
+            i += 1;
         }
     }
-    let s = &text[start..c.pos];
+    let mut exp_ok = true;
+    if matches!(b.get(i), Some(b'e' | b'E')) {
+        let mut j = i + 1;
+        let negative = match b.get(j) {
+            Some(b'-') => {
+                j += 1;
+                true
+            }
+            Some(b'+') => {
+                j += 1;
+                false
+            }
+            _ => false,
+        };
+        if b.get(j).is_some_and(u8::is_ascii_digit) {
+            let mut e: i32 = 0;
+            while let Some(&c) = b.get(j).filter(|c| c.is_ascii_digit()) {
+                e = e.saturating_mul(10).saturating_add(i32::from(c - b'0'));
+                j += 1;
+            }
+            if e > 100_000 {
+                exp_ok = false;
+            }
+            exp10 = if negative {
+                exp10.saturating_sub(e)
+            } else {
+                exp10.saturating_add(e)
+            };
+            i = j;
+        }
+    }
+    if digits <= 15 && exp_ok && (-22..=22).contains(&exp10) {
+        let m = mantissa as f64;
+        let v = if exp10 < 0 {
+            m / POW10[(-exp10) as usize]
+        } else {
+            m * POW10[exp10 as usize]
+        };
+        return (v, i);
+    }
+    // The slow path: many digits or a large exponent.
+    let s = std::str::from_utf8(&b[start..i]).unwrap_or("0");
     let s = s.strip_suffix('.').unwrap_or(s);
-    Tok::Num(s.parse::<f64>().unwrap_or(0.0))
+    (s.parse::<f64>().unwrap_or(0.0), i)
 }
 
-fn lex_string(
-    c: &mut Cursor,
+/// Reads the string literal whose `"` is at `start`; returns its symbol and
+/// the offset after the closing quote.
+fn lex_string<N: Names>(
+    b: &[u8],
+    text: &str,
     start: usize,
     file: FileId,
-    text: &str,
-    interner: &mut Interner,
-) -> Result<Sym, Diagnostic> {
+    names: &mut N,
+) -> Result<(Sym, usize), Diagnostic> {
+    let mut i = start + 1;
     let mut s = String::new();
-    let mut run = c.pos;
+    let mut run = i;
     loop {
-        if c.at_end() {
+        let Some(&c) = b.get(i) else {
             return Err(Diagnostic::error(
                 Span::new(file, start as u32, start as u32 + 1),
                 "unterminated string",
             ));
-        }
-        match c.first() {
+        };
+        match c {
             b'"' => {
-                s.push_str(&text[run..c.pos]);
-                c.bump();
-                return Ok(interner.intern(&s));
+                if !N::STRINGS {
+                    return Ok((NOT_INTERNED, i + 1));
+                }
+                let sym = if s.is_empty() {
+                    names.name(&text[run..i])
+                } else {
+                    s.push_str(&text[run..i]);
+                    names.name(&s)
+                };
+                return Ok((sym, i + 1));
             }
             b'\\' => {
-                s.push_str(&text[run..c.pos]);
-                c.bump();
-                let e = c.first();
-                let rep = match e {
-                    b'\\' => Some('\\'),
-                    b'"' => Some('"'),
-                    b'\'' => Some('\''),
-                    b'n' => Some('\n'),
-                    b't' => Some('\t'),
-                    b'r' => Some('\r'),
-                    b'a' => Some('\u{7}'),
-                    b'b' => Some('\u{8}'),
-                    b'f' => Some('\u{c}'),
-                    b'v' => Some('\u{b}'),
-                    b'0' => Some('\0'),
+                let rep = match b.get(i + 1) {
+                    Some(b'\\') => Some('\\'),
+                    Some(b'"') => Some('"'),
+                    Some(b'\'') => Some('\''),
+                    Some(b'n') => Some('\n'),
+                    Some(b't') => Some('\t'),
+                    Some(b'r') => Some('\r'),
+                    Some(b'a') => Some('\u{7}'),
+                    Some(b'b') => Some('\u{8}'),
+                    Some(b'f') => Some('\u{c}'),
+                    Some(b'v') => Some('\u{b}'),
+                    Some(b'0') => Some('\0'),
                     _ => None,
                 };
-                match rep {
-                    Some(ch) => {
-                        s.push(ch);
-                        c.bump();
-                    }
+                if N::STRINGS {
+                    s.push_str(&text[run..i]);
                     // Unknown escapes keep the backslash (Windows paths).
-                    None => s.push('\\'),
+                    s.push(rep.unwrap_or('\\'));
                 }
-                run = c.pos;
+                i += if rep.is_some() { 2 } else { 1 };
+                run = i;
             }
-            _ => {
-                c.bump();
-            }
+            _ => i += 1,
         }
     }
 }
@@ -438,6 +573,104 @@ mod tests {
         assert_eq!(Interner::keyword(s), Some("sphere"));
         let Tok::Ident(f) = t[3].tok else { panic!() };
         assert_eq!(Interner::keyword(f), None);
+    }
+
+    /// The fast path must give the standard library's correctly rounded
+    /// value for every number it takes.
+    #[test]
+    fn numbers_are_correctly_rounded() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut texts: Vec<String> = [
+            "0.1",
+            "0.2",
+            "0.3",
+            "1.7976931348623157",
+            "9007199254740993",
+            "123456789012345",
+            "0.000000000000000000001",
+            "4.35e-21",
+            "1e22",
+            "1e23",
+            "7e-23",
+            "00012.500",
+            "2.",
+            "3",
+            "0.12345",
+            "1e308",
+            "1e-320",
+            "1e400",
+            "12345678901234567890123",
+        ]
+        .map(String::from)
+        .to_vec();
+        for _ in 0..20_000 {
+            let r = next();
+            let digits = 1 + (r % 17) as usize;
+            let mut s: String = (0..digits)
+                .map(|k| char::from(b'0' + ((r >> (k * 3 + 8)) % 10) as u8))
+                .collect();
+            let point = (r >> 60) as usize % (digits + 1);
+            s.insert(point, '.');
+            if r & 1 == 1 {
+                s.push_str(&format!("e{}", (r >> 20) as i64 % 30 - 15));
+            }
+            if s.starts_with('.') && s.len() == 1 {
+                continue;
+            }
+            texts.push(s);
+        }
+        for s in &texts {
+            let want: f64 = s.strip_suffix('.').unwrap_or(s).parse().unwrap();
+            let (got, end) = lex_number(s.as_bytes(), 0);
+            assert_eq!(end, s.len(), "{s}");
+            assert_eq!(got.to_bits(), want.to_bits(), "{s}");
+        }
+    }
+
+    #[test]
+    fn skipping_interns_nothing_but_finds_directives() {
+        let mut i = Interner::default();
+        let text = "Foo \"bar\\n\" #end // x\n#Baz";
+        let before = i.strs.len();
+        let mut pos = 0;
+        let mut seen = Vec::new();
+        loop {
+            let t = skip_token(0, text, &mut pos, &i).unwrap();
+            if t.tok == Tok::Eof {
+                break;
+            }
+            seen.push(t);
+        }
+        assert_eq!(i.strs.len(), before);
+        assert_eq!(seen[0].tok, Tok::Ident(NOT_INTERNED));
+        assert_eq!(seen[1].tok, Tok::Str(NOT_INTERNED));
+        assert_eq!(seen[2].tok, Tok::Directive(i.get("end").unwrap()));
+        assert_eq!(seen[3].tok, Tok::Directive(NOT_INTERNED));
+        // The same spans as the interning lexer.
+        let all = lex(0, text, &mut i).unwrap();
+        let spans: Vec<Span> = all[..4].iter().map(|t| t.span).collect();
+        assert_eq!(spans, seen.iter().map(|t| t.span).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn cursor_reads_one_token_at_a_time() {
+        let mut i = Interner::default();
+        let text = "  a /* c */ 1.5";
+        let mut pos = 0;
+        let a = next_token(0, text, &mut pos, &mut i).unwrap();
+        assert_eq!((a.span.start, a.span.end, pos), (2, 3, 3));
+        let n = next_token(0, text, &mut pos, &mut i).unwrap();
+        assert_eq!(n.tok, Tok::Num(1.5));
+        let e = next_token(0, text, &mut pos, &mut i).unwrap();
+        assert_eq!((e.tok, pos), (Tok::Eof, text.len()));
+        let e = next_token(0, text, &mut pos, &mut i).unwrap();
+        assert_eq!((e.tok, pos), (Tok::Eof, text.len()));
     }
 
     #[test]

@@ -13,8 +13,9 @@
 //! #fopen F "name" read|write|append   #read (F, A, B)   #write (F, "x", A)   #fclose F
 //! ```
 //!
-//! Skipped branches are scanned by token index without evaluation, counting
-//! nested blocks. A `#while` is re-run by jumping back to its directive.
+//! Skipped branches are scanned without evaluation (and, in a file, without
+//! interning), counting nested blocks. A `#while` is re-run by jumping back
+//! to its directive, a `#for` to the token after its `)`.
 
 use std::io::Write;
 use std::rc::Rc;
@@ -70,13 +71,15 @@ impl<'o> Parser<'o> {
             "elseif" | "else" => self.else_in_running_block(name, span),
             "end" => self.end(span),
             "while" => {
-                let pos = self.frame_pos() - 1;
+                let pos = self.frames.last().map_or(0, |f| f.src.last_pos(span));
                 let c = self.cond_float()?;
                 if c {
                     self.conds.push(Cond::While { pos, span });
                     Ok(())
                 } else {
-                    self.skip(Skip::ToEnd, span).map(|_| ())
+                    self.skip(Skip::ToEnd, span)?;
+                    self.loop_finished();
+                    Ok(())
                 }
             }
             "for" => self.for_loop(span),
@@ -135,13 +138,33 @@ impl<'o> Parser<'o> {
         self.directive(d, span)
     }
 
+    /// Position of the next token in the current frame.
     fn frame_pos(&self) -> usize {
-        self.frames.last().map_or(0, |f| f.pos)
+        self.frames.last().map_or(0, |f| f.src.next_pos())
     }
 
-    fn set_frame_pos(&mut self, pos: usize) {
+    /// Continues the current frame at `pos` (a loop's start).
+    fn set_frame_pos(&mut self, pos: usize) -> PResult<()> {
         if let Some(f) = self.frames.last_mut() {
-            f.pos = pos;
+            if let Err(mut d) = f.src.jump(pos, &mut self.interner) {
+                self.add_backtrace(&mut d);
+                return Err(d);
+            }
+        }
+        Ok(())
+    }
+
+    /// After a loop ended: when no other loop of the frame runs, its replay
+    /// log is dropped.
+    fn loop_finished(&mut self) {
+        let Some(f) = self.frames.last_mut() else {
+            return;
+        };
+        let running = self.conds[f.cond_base.min(self.conds.len())..]
+            .iter()
+            .any(|c| matches!(c, Cond::While { .. } | Cond::For { .. }));
+        if !running {
+            f.src.drop_log(&mut self.interner);
         }
     }
 
@@ -225,10 +248,7 @@ impl<'o> Parser<'o> {
             return Err(self.err(span, "#end without a block to close"));
         }
         match self.conds.pop() {
-            Some(Cond::While { pos, .. }) => {
-                self.set_frame_pos(pos);
-                Ok(())
-            }
+            Some(Cond::While { pos, .. }) => self.set_frame_pos(pos),
             Some(Cond::For {
                 pos,
                 var,
@@ -250,9 +270,11 @@ impl<'o> Parser<'o> {
                         step,
                         span: fspan,
                     });
-                    self.set_frame_pos(pos);
+                    self.set_frame_pos(pos)
+                } else {
+                    self.loop_finished();
+                    Ok(())
                 }
-                Ok(())
             }
             _ => Ok(()),
         }
@@ -296,7 +318,9 @@ impl<'o> Parser<'o> {
             });
             Ok(())
         } else {
-            self.skip(Skip::ToEnd, span).map(|_| ())
+            self.skip(Skip::ToEnd, span)?;
+            self.loop_finished();
+            Ok(())
         }
     }
 
@@ -385,6 +409,7 @@ impl<'o> Parser<'o> {
         for _ in 0..n {
             self.skip(Skip::ToEnd, span)?;
         }
+        self.loop_finished();
         Ok(())
     }
 
@@ -392,29 +417,65 @@ impl<'o> Parser<'o> {
     /// counting nested blocks; returns the directive that stopped it and its
     /// span, with the frame positioned after it.
     fn skip(&mut self, mode: Skip, from: Span) -> PResult<(&'static str, Span)> {
+        self.skip_collecting(mode, from, None)
+    }
+
+    /// `skip`, pushing the tokens passed (not the stop) to `body`.
+    fn skip_collecting(
+        &mut self,
+        mode: Skip,
+        from: Span,
+        mut body: Option<&mut Vec<crate::lexer::Token>>,
+    ) -> PResult<(&'static str, Span)> {
         let Some(f) = self.frames.last_mut() else {
             return Ok(("end", from));
         };
+        let intern = body.is_some();
         let mut depth = 0u32;
-        while f.pos < f.end {
-            let t = f.toks[f.pos];
-            f.pos += 1;
-            let Tok::Directive(d) = t.tok else { continue };
-            let Some(k) = Interner::keyword(d) else {
-                continue;
+        let result = loop {
+            let t = match f.src.fetch_skipping(&mut self.interner, intern) {
+                Ok(t) => t,
+                Err(e) => break Err(e),
             };
-            match k {
-                "if" | "ifdef" | "ifndef" | "while" | "for" | "switch" | "macro" => depth += 1,
-                "end" if depth > 0 => depth -= 1,
-                "end" => return Ok(("end", t.span)),
-                "else" | "elseif" if depth == 0 && mode == Skip::Branch => return Ok((k, t.span)),
-                "case" | "range" | "else" if depth == 0 && mode == Skip::Case => {
-                    return Ok((k, t.span))
+            let stop = match t.tok {
+                Tok::Eof => {
+                    break Err(Box::new(crate::diag::Diagnostic::error(
+                        from,
+                        "this block has no #end",
+                    )))
                 }
-                _ => {}
+                Tok::Directive(d) => match Interner::keyword(d) {
+                    Some("if" | "ifdef" | "ifndef" | "while" | "for" | "switch" | "macro") => {
+                        depth += 1;
+                        None
+                    }
+                    Some("end") if depth > 0 => {
+                        depth -= 1;
+                        None
+                    }
+                    Some("end") => Some("end"),
+                    Some(k @ ("else" | "elseif")) if depth == 0 && mode == Skip::Branch => Some(k),
+                    Some(k @ ("case" | "range" | "else")) if depth == 0 && mode == Skip::Case => {
+                        Some(k)
+                    }
+                    _ => None,
+                },
+                _ => None,
+            };
+            match stop {
+                Some(k) => break Ok((k, t.span)),
+                None => {
+                    if let Some(b) = body.as_deref_mut() {
+                        b.push(t);
+                    }
+                }
             }
-        }
-        Err(self.err(from, "this block has no #end"))
+        };
+        f.src.end_skip(&mut self.interner);
+        result.map_err(|mut d| {
+            self.add_backtrace(&mut d);
+            d
+        })
     }
 
     fn declare(&mut self, local: bool, span: Span) -> PResult<()> {
@@ -521,9 +582,14 @@ impl<'o> Parser<'o> {
     fn include(&mut self, span: Span) -> PResult<()> {
         let name = self.parse_string()?;
         let path = self.find_readable(&name, span, &[".inc", ".pov"])?;
-        let (_, toks) = self.load_file(&path, &name, span)?;
-        let end = toks.len().saturating_sub(1);
-        self.push_frame(toks, 0, end, FrameKind::Include { at: span }, span)
+        let (file, text) = self.load_file(&path, &name, span)?;
+        let cursor = super::stream::TextCursor::new(file, text, &mut self.interner);
+        self.push_frame(
+            super::stream::Source::Text(cursor),
+            file,
+            FrameKind::Include { at: span },
+            span,
+        )
     }
 
     fn define_macro(&mut self, span: Span) -> PResult<()> {
@@ -563,18 +629,33 @@ impl<'o> Parser<'o> {
                 }
             }
         }
-        let (toks, start) = match self.frames.last() {
-            Some(f) => (f.toks.clone(), f.pos),
-            None => return Ok(()),
+        let Some(f) = self.frames.last() else {
+            return Ok(());
         };
-        let (_, end_span) = self.skip(Skip::ToEnd, span)?;
-        let body_end = self.frame_pos() - 1;
-        let _ = end_span;
+        // A macro defined in a macro body is a slice of that body; one in a
+        // file gets its tokens collected.
+        let (file_tokens, body_start, body_end) = match f.src.tokens() {
+            Some(toks) => {
+                let start = f.src.next_pos();
+                let (_, end_span) = self.skip(Skip::ToEnd, span)?;
+                let end = self
+                    .frames
+                    .last()
+                    .map_or(start, |f| f.src.last_pos(end_span));
+                (toks, start, end)
+            }
+            None => {
+                let mut body = Vec::new();
+                self.skip_collecting(Skip::ToEnd, span, Some(&mut body))?;
+                let n = body.len();
+                (Rc::from(body), 0, n)
+            }
+        };
         let m = Macro {
             name,
             params,
-            file_tokens: toks,
-            body_start: start,
+            file_tokens,
+            body_start,
             body_end,
             span: t.span,
         };
@@ -650,9 +731,12 @@ impl<'o> Parser<'o> {
             }
         }
         self.push_frame(
-            m.file_tokens.clone(),
-            m.body_start,
-            m.body_end,
+            super::stream::Source::Tokens {
+                toks: m.file_tokens.clone(),
+                pos: m.body_start,
+                end: m.body_end,
+            },
+            m.span.file,
             FrameKind::Macro { name: m.name, at },
             at,
         )?;

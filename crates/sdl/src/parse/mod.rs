@@ -1,8 +1,10 @@
 //! The evaluating recursive-descent parser and its token stream.
 //!
 //! Tokens come from a stack of frames (the scene file, include files, macro
-//! bodies), each an index range into a file's cached token vector, so loop
-//! and macro bodies are replayed without copying. Directives (`#declare`,
+//! bodies). A file frame is a lexer cursor over the file's text, so memory
+//! grows with the text and the live values, not with the number of tokens;
+//! a macro body is a slice of tokens collected when the macro was defined,
+//! and loop bodies are replayed from a log (see `stream`). Directives (`#declare`,
 //! `#if`, `#while`, `#macro`, `#include`, ...) are expanded while the next
 //! token is fetched, so they may appear anywhere, even in the middle of an
 //! expression, as in POV-Ray.
@@ -16,6 +18,7 @@ mod directives;
 mod expr;
 mod items;
 mod object;
+mod stream;
 mod texture;
 
 use std::collections::{HashMap, HashSet};
@@ -23,11 +26,12 @@ use std::collections::{HashMap, HashSet};
 use crate::fxhash::FxHashMap;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
+use std::sync::Arc;
 
 use scene::{PlainTexture, Scene};
 
 use crate::diag::Diagnostic;
-use crate::lexer::{lex, Interner, Punct, Sym, Tok, Token};
+use crate::lexer::{Interner, Punct, Sym, Tok, Token};
 use crate::source::{FileId, SourceMap, Span};
 use crate::value::{Num, Value};
 use crate::ParseOptions;
@@ -47,9 +51,9 @@ enum FrameKind {
 }
 
 struct Frame {
-    toks: Rc<[Token]>,
-    pos: usize,
-    end: usize,
+    src: stream::Source,
+    /// The file the tokens come from (a macro's: where it was defined).
+    file: FileId,
     kind: FrameKind,
     /// Length of the conditional stack when the frame was entered.
     cond_base: usize,
@@ -62,7 +66,7 @@ struct Frame {
 enum Cond {
     /// Inside the taken branch of an `#if`; an `#else` skips to `#end`.
     If { span: Span },
-    /// Inside a `#while`, whose directive starts at token `pos`.
+    /// Inside a `#while`, whose directive is at frame position `pos`.
     While { pos: usize, span: Span },
     For {
         pos: usize,
@@ -105,7 +109,7 @@ pub struct Parser<'o> {
     pub opts: &'o ParseOptions,
     pub sources: SourceMap,
     pub interner: Interner,
-    file_cache: HashMap<PathBuf, (FileId, Rc<[Token]>)>,
+    file_cache: HashMap<PathBuf, (FileId, Arc<str>)>,
     frames: Vec<Frame>,
     conds: Vec<Cond>,
     scopes: Vec<FxHashMap<Sym, Value>>,
@@ -167,15 +171,13 @@ impl<'o> Parser<'o> {
         }
     }
 
-    /// Lexes `text` as the main file and makes it the bottom frame.
-    pub fn start(&mut self, name: &str, path: PathBuf, text: std::sync::Arc<str>) -> PResult<()> {
+    /// Makes `text` the main file, the bottom frame.
+    pub fn start(&mut self, name: &str, path: PathBuf, text: Arc<str>) -> PResult<()> {
         let id = self.sources.add(name.to_string(), path, text.clone());
-        let toks: Rc<[Token]> = lex(id, &text, &mut self.interner).map_err(Box::new)?.into();
-        let end = toks.len();
+        let cursor = stream::TextCursor::new(id, text, &mut self.interner);
         self.frames.push(Frame {
-            toks,
-            pos: 0,
-            end,
+            src: stream::Source::Text(cursor),
+            file: id,
             kind: FrameKind::File,
             cond_base: 0,
             scoped: false,
@@ -322,48 +324,41 @@ impl<'o> Parser<'o> {
                     span: self.last_span,
                 });
             };
-            if f.pos < f.end {
-                let t = f.toks[f.pos];
-                if t.tok == Tok::Eof && n > 1 {
-                    f.pos = f.end;
-                    continue;
-                }
-                if t.tok != Tok::Eof {
-                    f.pos += 1;
-                }
-                self.tokens_read += 1;
-                if self.tokens_read > self.opts.max_tokens {
-                    return Err(self.err(
-                        t.span,
-                        format!("the scene read more than {} tokens", self.opts.max_tokens),
-                    ));
-                }
-                return Ok(t);
+            if n > 1 && f.src.at_end() {
+                self.pop_frame()?;
+                continue;
             }
-            if n == 1 {
-                let t = f.toks.last().copied().unwrap_or(Token {
-                    tok: Tok::Eof,
-                    span: self.last_span,
-                });
-                return Ok(Token {
-                    tok: Tok::Eof,
-                    span: t.span,
-                });
+            let t = match f.src.fetch(&mut self.interner) {
+                Ok(t) => t,
+                Err(mut d) => {
+                    self.add_backtrace(&mut d);
+                    return Err(d);
+                }
+            };
+            self.tokens_read += 1;
+            if self.tokens_read > self.opts.max_tokens {
+                return Err(self.err(
+                    t.span,
+                    format!("the scene read more than {} tokens", self.opts.max_tokens),
+                ));
             }
-            self.pop_frame()?;
+            return Ok(t);
         }
     }
 
     /// The next raw token without consuming it (looks through frame ends).
+    /// `None` when the next token is a lexing error (`raw_next` reports it).
     fn raw_peek(&self) -> Option<Tok> {
         if let Some(t) = self.pushback {
             return Some(t.tok);
         }
-        self.frames
-            .iter()
-            .rev()
-            .find(|f| f.pos < f.end)
-            .map(|f| f.toks[f.pos].tok)
+        for (i, f) in self.frames.iter().enumerate().rev() {
+            match f.src.peek() {
+                Some(Tok::Eof) if i > 0 => continue,
+                other => return other,
+            }
+        }
+        None
     }
 
     /// The keyword that comes next, by raw lookahead, when nothing is loaded.
@@ -416,9 +411,8 @@ impl<'o> Parser<'o> {
 
     fn push_frame(
         &mut self,
-        toks: Rc<[Token]>,
-        start: usize,
-        end: usize,
+        src: stream::Source,
+        file: FileId,
         kind: FrameKind,
         at: Span,
     ) -> PResult<()> {
@@ -429,9 +423,8 @@ impl<'o> Parser<'o> {
             ));
         }
         self.frames.push(Frame {
-            toks,
-            pos: start,
-            end,
+            src,
+            file,
             kind,
             cond_base: self.conds.len(),
             scoped: true,
@@ -695,48 +688,33 @@ impl<'o> Parser<'o> {
 
     // ----- files ---------------------------------------------------------
 
-    /// Lexes (once per path) and returns a file's tokens.
+    /// Reads (once per path) and returns a file's text.
     pub fn load_file(
         &mut self,
         path: &Path,
         name: &str,
         span: Span,
-    ) -> PResult<(FileId, Rc<[Token]>)> {
+    ) -> PResult<(FileId, Arc<str>)> {
         if let Some(c) = self.file_cache.get(path) {
             return Ok(c.clone());
         }
         let text = std::fs::read(path)
             .map_err(|e| self.err(span, format!("cannot read {}: {e}", path.display())))?;
-        let text: std::sync::Arc<str> = crate::source::decode(text).into();
+        let text: Arc<str> = crate::source::decode(text).into();
         self.charge(text.len() as u64, span)?;
         let id = self
             .sources
             .add(name.to_string(), path.to_path_buf(), text.clone());
-        let toks: Rc<[Token]> = lex(id, &text, &mut self.interner)
-            .map_err(|d| {
-                let mut d = *d_box(d);
-                self.add_backtrace(&mut d);
-                d.notes.insert(
-                    0,
-                    crate::diag::Note {
-                        message: "included from".into(),
-                        span: Some(span),
-                    },
-                );
-                Box::new(d)
-            })?
-            .into();
         self.file_cache
-            .insert(path.to_path_buf(), (id, toks.clone()));
-        Ok((id, toks))
+            .insert(path.to_path_buf(), (id, text.clone()));
+        Ok((id, text))
     }
 
     /// Folder of the file the current token comes from.
     pub fn current_dir(&self) -> Option<PathBuf> {
         let f = self.frames.last()?;
-        let file = f.toks.first()?.span.file;
         self.sources
-            .file(file)?
+            .file(f.file)?
             .path
             .parent()
             .map(|p| p.to_path_buf())
@@ -808,10 +786,6 @@ pub(crate) type PreparedEntry = (
     Rc<crate::value::Obj>,
     Option<Box<dyn crate::queries::PreparedObject>>,
 );
-
-fn d_box(d: Diagnostic) -> Box<Diagnostic> {
-    Box::new(d)
-}
 
 /// Whether `path` names an entry of a standard include folder. Those
 /// folders belong to the POV-Ray installation, and their entries may be
