@@ -2,7 +2,7 @@
 //! dedicated bump functions.
 //!
 //! ```pov
-//! normal { bumps 0.4 scale 0.2 }              // also dents, wrinkles, ripples, waves
+//! normal { bumps 0.4 scale 0.2 }              // also dents, wrinkles, ripples, waves, quilted
 //! normal { granite 0.5 accuracy 0.02 }        // any pattern, sampled around the point
 //! normal { gradient x slope_map { [0 <0,1>] [0.5 <1,0>] [1 <0,-1>] } }
 //! normal { gradient x normal_map { [0 bumps 1] [1 dents 1] } }
@@ -169,7 +169,7 @@ impl PreparedNormal {
 
 /// The pattern-space vector a normal pattern adds to the unit pattern-space
 /// normal at pattern point `q`, per unit of `bump_size`. Bumps, dents,
-/// wrinkles, ripples and waves have their own vector functions; any other
+/// wrinkles, quilted, ripples and waves have their own vector functions; any other
 /// pattern is sampled at the corners of a tetrahedron `accuracy` away and
 /// its height gradient taken (POV-Ray scales that gradient by 0.1,
 /// measured with `gradient x`).
@@ -195,6 +195,13 @@ fn pattern_offset(
                 o *= 0.5;
             }
             v
+        }
+        Pattern::Quilted { c0, c1 } => {
+            // Measured: the normal leans away from the cell's centre by
+            // `2/√3 · Q(|v|) · v`, `v` the point relative to the centre and
+            // `Q` the pattern's control cubic.
+            let v = q - q.floor() - DVec3::splat(0.5);
+            v * (super::pattern::quilt_cubic(v.length(), *c0, *c1) * 2.0 / 3f64.sqrt())
         }
         Pattern::Ripples | Pattern::Waves => {
             // Each source tilts the normal along its unit direction by the

@@ -550,14 +550,21 @@ fn triangular(p: DVec3) -> f64 {
     ((2.0 * col + row * 2.0 + if upper { 1.0 } else { 0.0 }).rem_euclid(6.0)).floor()
 }
 
-/// The quilted cushion: distance to the nearest cell face, shaped by the
-/// two control values of a cubic curve.
+/// The quilted cushion, as measured: with `v` the point relative to its
+/// unit cell's centre, the value is `|v|₁ · Q(|v|) / (1.5·√3)` (see
+/// `quilt_cubic`).
 fn quilted(p: DVec3, c0: f64, c1: f64) -> f64 {
-    let f = p - p.floor() - DVec3::splat(0.5);
-    let t = (f.abs().max_element() * 2.0).min(1.0);
-    // Bézier-like curve through (0,0) and (1,1) with end slopes set by the controls.
+    let v = p - p.floor() - DVec3::splat(0.5);
+    (v.x.abs() + v.y.abs() + v.z.abs()) * quilt_cubic(v.length(), c0, c1) / (1.5 * 3f64.sqrt())
+}
+
+/// `Q(t) = t³ + 3t(1−t)²·c0 + 3t²(1−t)·c1`, the cubic through 0 and 1
+/// whose end slopes quilted's controls set (POV-Ray keeps them in single
+/// precision).
+pub(crate) fn quilt_cubic(t: f64, c0: f64, c1: f64) -> f64 {
+    let (c0, c1) = (c0 as f32 as f64, c1 as f32 as f64);
     let it = 1.0 - t;
-    3.0 * it * it * t * c0 + 3.0 * it * t * t * c1 + t * t * t
+    t * t * t + 3.0 * t * it * it * c0 + 3.0 * t * t * it * c1
 }
 
 /// The escape-time fractals (julia, mandel, magnet) with POV-Ray's

@@ -78,6 +78,8 @@ fn named(name: &str) -> Option<PatternSpec> {
         "boxed" => spec(Pattern::Boxed),
         "planar" => spec(Pattern::Planar),
         "checker" => spec(Pattern::Checker),
+        "quilted" => spec(Pattern::Quilted { c0: 1.0, c1: 1.0 }),
+        "quilted control0 0.2 control1 0.9" => spec(Pattern::Quilted { c0: 0.2, c1: 0.9 }),
         "gradient <1,2,0>" => spec(Pattern::Gradient(DVec3::new(1.0, 2.0, 0.0))),
         "granite noise_generator 1" => {
             let mut s = spec(Pattern::Granite);
@@ -275,5 +277,34 @@ fn fractal_patterns_and_their_colourings_match_povray() {
                 r[3 + k]
             );
         }
+    }
+}
+
+/// `testdata/quilted_normal.txt`: points of the plane `y = 0.3` and the
+/// unit normal POV-Ray shades there with `normal { quilted 0.4 control0 0.3
+/// control1 0.8 scale 0.7 }`, read from a 16-bit render lit by three
+/// parallel lights (one per normal component).
+#[test]
+fn quilted_normal_matches_povray() {
+    let mut s = spec(Pattern::Quilted { c0: 0.3, c1: 0.8 });
+    s.transform = scene::Transform::new(glam::DAffine3::from_scale(DVec3::splat(0.7)));
+    let normal = scene::Normal {
+        kind: scene::NormalKind::Pattern {
+            pattern: s,
+            slope_map: Vec::new(),
+        },
+        bump_size: 0.4,
+        accuracy: 0.02,
+        transform: scene::Transform::IDENTITY,
+    };
+    let prepared = super::normal::PreparedNormal::new(&normal, &super::TextureContext::default());
+    for r in rows(include_str!("testdata/quilted_normal.txt")) {
+        let p = DVec3::new(r[0], r[1], r[2]);
+        let want = DVec3::new(r[3], r[4], r[5]);
+        let got = prepared.perturb(p, DVec3::Y);
+        assert!(
+            (got - want).length() < 2e-3,
+            "at {p}: {got}, POV-Ray {want}"
+        );
     }
 }

@@ -602,7 +602,7 @@ impl<'o> Parser<'o> {
                 form: 0,
             },
             "planar" => Pattern::Planar,
-            "quilted" => Pattern::Quilted { c0: 0.0, c1: 1.0 },
+            "quilted" => Pattern::Quilted { c0: 1.0, c1: 1.0 },
             "radial" => Pattern::Radial,
             "ripples" => Pattern::Ripples,
             "slope" => Pattern::Slope {
