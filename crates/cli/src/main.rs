@@ -202,6 +202,7 @@ fn parse_bytes(s: &str) -> Result<u64> {
 }
 
 fn main() -> ExitCode {
+    render::pattern_fn::install();
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("render") | Some("check") | Some("merge") | Some("help") => run_subcommand(),

@@ -12,6 +12,7 @@ pub mod focal_blur;
 pub mod geometry;
 pub mod math;
 pub mod output;
+pub mod pattern_fn;
 pub mod shape;
 pub mod texture;
 pub mod trace;

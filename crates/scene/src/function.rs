@@ -5,8 +5,18 @@
 //! stack and pushes its result. Evaluation allocates nothing when the
 //! function needs at most [`INLINE_STACK`] stack slots (the front end
 //! computes `max_stack`), so the renderer may call it per ray.
+//!
+//! Pattern and pigment functions (`function { pattern { agate } }`,
+//! `function { pigment { ... } }`) hold the scene's pattern or pigment data;
+//! the renderer, which owns pattern evaluation, installs a
+//! [`TextureBackend`] at start-up (`render::pattern_fn::install`). Each
+//! pattern is prepared once, on first evaluation, and then evaluated
+//! without allocation.
 
-use std::sync::Arc;
+use std::fmt;
+use std::sync::{Arc, OnceLock};
+
+use crate::{Color, PatternSpec, Pigment};
 
 /// `Op::Internal` argument count meaning "the enclosing function's arguments".
 pub const ARGS_OF_CALLER: u8 = 255;
@@ -125,9 +135,214 @@ pub enum Op {
     /// arguments taken from the stack, or with the function's own arguments
     /// when `n` is [`ARGS_OF_CALLER`] (the body `function { internal(61) }`).
     Internal(u16, u8),
+    /// `function { pattern { ... } }`: the pattern's value at the point
+    /// popped from the stack (x, y, z).
+    Pattern(Arc<PatternFunction>),
+    /// One component of a pigment function's colour at the point popped
+    /// from the stack (`F(x, y, z).red`).
+    Pigment(Arc<PigmentFunction>, Component),
+}
+
+/// The member selecting a float from a pigment function's colour.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Component {
+    Red,
+    Green,
+    Blue,
+    Filter,
+    Transmit,
+    Gray,
+}
+
+impl Component {
+    /// The member names POV-Ray accepts after a pigment function call
+    /// (measured: `.x .u` are red, `.y .v` green, `.z` blue, `.t` filter).
+    pub fn from_member(name: &str) -> Option<Component> {
+        Some(match name {
+            "red" | "x" | "u" => Component::Red,
+            "green" | "y" | "v" => Component::Green,
+            "blue" | "z" => Component::Blue,
+            "filter" | "t" => Component::Filter,
+            "transmit" => Component::Transmit,
+            "gray" | "grey" => Component::Gray,
+            _ => return None,
+        })
+    }
+
+    pub fn of(self, c: Color) -> f64 {
+        match self {
+            Component::Red => c.r,
+            Component::Green => c.g,
+            Component::Blue => c.b,
+            Component::Filter => c.f,
+            Component::Transmit => c.t,
+            Component::Gray => gray(c),
+        }
+    }
+}
+
+/// POV-Ray 3.7's grey value of a colour (measured with `.gray`).
+pub fn gray(c: Color) -> f64 {
+    0.297 * c.r + 0.589 * c.g + 0.114 * c.b
+}
+
+/// Evaluates patterns and pigments for functions; implemented by the
+/// renderer, which owns pattern evaluation.
+pub trait TextureBackend: Send + Sync {
+    fn prepare_pattern(&self, spec: &PatternSpec) -> Box<dyn PatternEval>;
+    fn prepare_pigment(&self, pigment: &Pigment) -> Box<dyn PigmentEval>;
+}
+
+/// A prepared pattern: its value in [0, 1] (the block index for block
+/// patterns) at a point in the function's space.
+pub trait PatternEval: Send + Sync {
+    fn value(&self, p: glam::DVec3) -> f64;
+}
+
+/// A prepared pigment: its colour at a point in the function's space.
+pub trait PigmentEval: Send + Sync {
+    fn color(&self, p: glam::DVec3) -> Color;
+}
+
+static BACKEND: OnceLock<Box<dyn TextureBackend>> = OnceLock::new();
+
+/// Installs the evaluator of pattern and pigment functions; the first
+/// installation wins (it is process-wide). Returns whether this one did.
+pub fn set_backend(backend: Box<dyn TextureBackend>) -> bool {
+    BACKEND.set(backend).is_ok()
+}
+
+/// Whether pattern and pigment functions can be evaluated (a backend is
+/// installed). Without one they evaluate to 0.
+pub fn has_backend() -> bool {
+    BACKEND.get().is_some()
+}
+
+/// The pattern of `function { pattern { ... } }`, prepared on first use.
+pub struct PatternFunction {
+    pub spec: PatternSpec,
+    prepared: OnceLock<Option<Box<dyn PatternEval>>>,
+}
+
+impl PatternFunction {
+    pub fn new(spec: PatternSpec) -> Self {
+        PatternFunction {
+            spec,
+            prepared: OnceLock::new(),
+        }
+    }
+
+    pub fn value(&self, p: glam::DVec3) -> f64 {
+        let prepared = self
+            .prepared
+            .get_or_init(|| BACKEND.get().map(|b| b.prepare_pattern(&self.spec)));
+        prepared.as_ref().map_or(0.0, |e| e.value(p))
+    }
+}
+
+impl PartialEq for PatternFunction {
+    fn eq(&self, o: &Self) -> bool {
+        self.spec == o.spec
+    }
+}
+
+impl fmt::Debug for PatternFunction {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_tuple("PatternFunction").field(&self.spec).finish()
+    }
+}
+
+/// The pigment of `function { pigment { ... } }`, prepared on first use.
+pub struct PigmentFunction {
+    pub pigment: Pigment,
+    prepared: OnceLock<Option<Box<dyn PigmentEval>>>,
+}
+
+impl PigmentFunction {
+    pub fn new(pigment: Pigment) -> Self {
+        PigmentFunction {
+            pigment,
+            prepared: OnceLock::new(),
+        }
+    }
+
+    pub fn color(&self, p: glam::DVec3) -> Color {
+        let prepared = self
+            .prepared
+            .get_or_init(|| BACKEND.get().map(|b| b.prepare_pigment(&self.pigment)));
+        prepared.as_ref().map_or(Color::BLACK, |e| e.color(p))
+    }
+}
+
+impl PartialEq for PigmentFunction {
+    fn eq(&self, o: &Self) -> bool {
+        self.pigment == o.pigment
+    }
+}
+
+impl fmt::Debug for PigmentFunction {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_tuple("PigmentFunction")
+            .field(&self.pigment)
+            .finish()
+    }
 }
 
 impl Function {
+    /// `function { pattern { ... } }` over the parameters (the first three
+    /// are the point).
+    pub fn pattern(params: Vec<String>, spec: PatternSpec) -> Function {
+        Function {
+            params,
+            code: vec![
+                Op::Arg(0),
+                Op::Arg(1),
+                Op::Arg(2),
+                Op::Pattern(Arc::new(PatternFunction::new(spec))),
+            ],
+            max_stack: 3,
+        }
+    }
+
+    /// `function { pigment { ... } }`; as a float it is the colour's grey.
+    pub fn pigment(params: Vec<String>, pigment: Pigment) -> Function {
+        Function {
+            params,
+            code: vec![
+                Op::Arg(0),
+                Op::Arg(1),
+                Op::Arg(2),
+                Op::Pigment(Arc::new(PigmentFunction::new(pigment)), Component::Gray),
+            ],
+            max_stack: 3,
+        }
+    }
+
+    /// The pigment of a pigment function (one built by [`Function::pigment`]).
+    pub fn as_pigment(&self) -> Option<&Arc<PigmentFunction>> {
+        match self.code.as_slice() {
+            [Op::Arg(0), Op::Arg(1), Op::Arg(2), Op::Pigment(p, _)] => Some(p),
+            _ => None,
+        }
+    }
+
+    /// A pigment function's colour at the point given by `args`.
+    pub fn eval_color(&self, args: &[f64]) -> Option<Color> {
+        let g = |i: usize| args.get(i).copied().unwrap_or(0.0);
+        self.as_pigment()
+            .map(|p| p.color(glam::DVec3::new(g(0), g(1), g(2))))
+    }
+
+    /// An internal function number this function uses (directly or through
+    /// the functions it calls) that [`internal`] does not model.
+    pub fn unsupported_internal(&self) -> Option<u16> {
+        self.code.iter().find_map(|op| match op {
+            Op::Internal(id, _) if !internal_supported(*id) => Some(*id),
+            Op::Call(f, _) => f.unsupported_internal(),
+            _ => None,
+        })
+    }
+
     /// Evaluates with `args` bound to the parameters (missing ones are 0).
     pub fn eval(&self, args: &[f64]) -> f64 {
         if self.max_stack <= INLINE_STACK {
@@ -187,6 +402,14 @@ impl Function {
                     f.eval(&stack[sp..sp + n])
                 }
                 Op::Internal(id, ARGS_OF_CALLER) => internal(*id, args),
+                Op::Pattern(f) => {
+                    sp -= 3;
+                    f.value(glam::DVec3::new(stack[sp], stack[sp + 1], stack[sp + 2]))
+                }
+                Op::Pigment(f, c) => {
+                    sp -= 3;
+                    c.of(f.color(glam::DVec3::new(stack[sp], stack[sp + 1], stack[sp + 2])))
+                }
                 Op::Internal(id, n) => {
                     let n = *n as usize;
                     sp -= n;

@@ -14,7 +14,8 @@
 use std::rc::Rc;
 use std::sync::Arc;
 
-use scene::function::{Fn1, Fn2, Function, Op, ARGS_OF_CALLER};
+use scene::function::{Component, Fn1, Fn2, Function, Op, ARGS_OF_CALLER};
+use scene::PigmentKind;
 
 use crate::lexer::{Interner, Punct, Sym, Tok};
 use crate::parse::{PResult, Parser};
@@ -64,20 +65,38 @@ impl<'o> Parser<'o> {
             .iter()
             .map(|p| self.interner.str(*p).to_string())
             .collect();
-        if matches!(
-            self.peek_kw()?,
-            Some("pigment" | "pattern" | "spline" | "transform")
-        ) {
-            let k = self.peek_kw()?.unwrap_or("");
-            self.unsupported(&format!("function {{ {k} }}"), span);
-            self.bump();
-            self.skip_block(span, k)?;
-            self.expect(Punct::RBrace)?;
-            return Ok(Rc::new(Function {
-                params: names,
-                code: vec![Op::Const(0.0)],
-                max_stack: 1,
-            }));
+        match self.peek_kw()? {
+            Some("pattern") => {
+                let kspan = self.bump().span;
+                let pigment = self.parse_pigment_body()?;
+                self.expect(Punct::RBrace)?;
+                let spec = match pigment.kind {
+                    PigmentKind::ColorMapped { pattern, .. }
+                    | PigmentKind::PigmentMapped { pattern, .. } => pattern,
+                    _ => return Err(self.err(kspan, "a pattern function needs a pattern")),
+                };
+                self.warn_without_backend(kspan);
+                return Ok(Rc::new(Function::pattern(names, spec)));
+            }
+            Some("pigment") => {
+                let kspan = self.bump().span;
+                let pigment = self.parse_pigment_body()?;
+                self.expect(Punct::RBrace)?;
+                self.warn_without_backend(kspan);
+                return Ok(Rc::new(Function::pigment(names, pigment)));
+            }
+            Some(k @ ("spline" | "transform")) => {
+                self.unsupported(&format!("function {{ {k} }}"), span);
+                self.bump();
+                self.skip_block(span, k)?;
+                self.expect(Punct::RBrace)?;
+                return Ok(Rc::new(Function {
+                    params: names,
+                    code: vec![Op::Const(0.0)],
+                    max_stack: 1,
+                }));
+            }
+            _ => {}
         }
         let mut code = Code {
             ops: Vec::new(),
@@ -281,6 +300,7 @@ impl<'o> Parser<'o> {
                 }
             }
             Value::Function(f) => {
+                self.warn_unsupported_internal(&f, span);
                 let n = if self.at(Punct::LParen)? {
                     self.fn_args(c)?
                 } else {
@@ -289,15 +309,23 @@ impl<'o> Parser<'o> {
                 if n > 254 {
                     return Err(self.err(span, "too many arguments"));
                 }
+                if let Some(pigment) = f.as_pigment() {
+                    if n > 3 {
+                        return Err(self.err(span, "a pigment function takes 3 arguments"));
+                    }
+                    // A pigment function's colour needs a member: `.red`.
+                    let component = self.fn_color_member(span)?;
+                    for _ in n..3 {
+                        c.push(Op::Const(0.0), 0);
+                    }
+                    c.push(Op::Pigment(pigment.clone(), component), 3);
+                    return Ok(());
+                }
                 let f: Arc<Function> = Arc::new((*f).clone());
                 c.push(Op::Call(f, n as u8), n);
-                // `.x`, `.gray`: components of pigment/vector functions, which are
-                // not modelled yet (they evaluate to their float value).
                 if self.at(Punct::Dot)? {
-                    self.bump();
-                    self.unsupported("vector-valued functions", span);
-                    self.peek()?;
-                    self.bump();
+                    let at = self.span()?;
+                    return Err(self.err(at, "a float function has no components ('.' after it)"));
                 }
                 Ok(())
             }
@@ -305,6 +333,61 @@ impl<'o> Parser<'o> {
                 span,
                 format!("a {} cannot be used in a function", other.type_name()),
             )),
+        }
+    }
+
+    /// `.red`, `.gray`, ... after a pigment function call in a function.
+    fn fn_color_member(&mut self, call: Span) -> PResult<Component> {
+        if !self.eat(Punct::Dot)? {
+            return Err(self.err(
+                call,
+                "a pigment function used in a function needs a component: \
+                 .red, .green, .blue, .filter, .transmit or .gray",
+            ));
+        }
+        let t = self.peek_token()?;
+        let name = match t.tok {
+            Tok::Ident(s) => self.interner.str(s).to_string(),
+            _ => String::new(),
+        };
+        match Component::from_member(&name) {
+            Some(k) => {
+                self.bump();
+                Ok(k)
+            }
+            None => Err(self.err(
+                t.span,
+                format!("'{name}' is not a component of a pigment function's colour"),
+            )),
+        }
+    }
+
+    /// One warning where a scene uses a function that needs an internal
+    /// function strahl does not model.
+    pub(crate) fn warn_unsupported_internal(&mut self, f: &Function, span: Span) {
+        if let Some(id) = f.unsupported_internal() {
+            self.warn_once(
+                &format!("internal{id}"),
+                span,
+                format!("internal function {id} (functions.inc) is not supported yet; it evaluates to 0"),
+            );
+        }
+    }
+
+    /// Whether `span` lies in POV-Ray's functions.inc.
+    fn in_functions_inc(&self, span: Span) -> bool {
+        self.sources
+            .file(span.file)
+            .is_some_and(|f| f.path.file_name().is_some_and(|n| n == "functions.inc"))
+    }
+
+    fn warn_without_backend(&mut self, span: Span) {
+        if !scene::function::has_backend() {
+            self.warn_once(
+                "function-backend",
+                span,
+                "pattern and pigment functions cannot be evaluated here; they evaluate to 0",
+            );
         }
     }
 
@@ -369,7 +452,9 @@ impl<'o> Parser<'o> {
                 if !(0.0..=u16::MAX as f64).contains(&id) {
                     return Err(self.err(span, "invalid internal function number"));
                 }
-                if !scene::function::internal_supported(id as u16) {
+                // Unsupported numbers warn where a scene uses them, not in
+                // functions.inc, which declares them all.
+                if !scene::function::internal_supported(id as u16) && !self.in_functions_inc(span) {
                     self.warn_once(
                         &format!("internal{}", id as u16),
                         span,

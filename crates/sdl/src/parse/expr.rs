@@ -456,6 +456,11 @@ impl<'o> Parser<'o> {
                 } else {
                     Vec::new()
                 };
+                self.warn_unsupported_internal(&f, span);
+                // A pigment function gives its colour (`P(1,2,3).red`).
+                if let Some(c) = f.eval_color(&args) {
+                    return Ok(Num::color(c));
+                }
                 Ok(Num::Float(f.eval(&args)))
             }
             Value::Spline(sp) => {
