@@ -269,6 +269,8 @@ pub struct Tracer {
     background: Color,
     alpha: bool,
     ambient_light: DVec3,
+    /// `irid_wavelength`: the wavelengths iridescence assumes for r, g, b.
+    irid_wavelength: DVec3,
     max_trace_level: u32,
     adc_bailout: f64,
     pub camera: PreparedCamera,
@@ -332,6 +334,7 @@ impl Tracer {
                 .unwrap_or(Color::rgbft(0.0, 0.0, 0.0, 0.0, 1.0)),
             alpha: opts.alpha,
             ambient_light: scene.global.ambient_light.rgb_vec(),
+            irid_wavelength: scene.global.irid_wavelength.rgb_vec(),
             max_trace_level: opts
                 .max_trace_level
                 .unwrap_or(scene.global.max_trace_level)
@@ -559,9 +562,21 @@ impl Tracer {
                     }
                 }
                 if wants_diffuse {
-                    out += rgb
-                        * intensity
-                        * (finish.diffuse * opacity * brilliance(cos_i, finish.brilliance));
+                    let mut k = finish.diffuse * brilliance(cos_i, finish.brilliance);
+                    if finish.crand > 0.0 {
+                        // crand: a random darkening of each light's diffuse
+                        // term, uniform in [0, crand]·C·L whatever the
+                        // angle (measured). POV-Ray's is truly random; ours
+                        // is a hash of the point, the same on every run.
+                        let seed = point_seed(hit.point) ^ (li as u64).wrapping_mul(0x9E37_79B9);
+                        k -= finish.crand * hash2(seed).0;
+                    }
+                    let mut lit = rgb * intensity * (k * opacity);
+                    if let Some((amount, thickness, turbulence)) = finish.irid {
+                        lit *=
+                            self.iridescence(hit, n, ray.dir, cos_i, amount, thickness, turbulence);
+                    }
+                    out += lit;
                 }
                 if finish.phong != 0.0 {
                     let cos_r = reflect_dir.dot(l_dir);
@@ -613,6 +628,39 @@ impl Tracer {
             }
         }
         (out, see_through)
+    }
+
+    /// Thin-film interference (`irid { amount thickness T turbulence U }`)
+    /// as a factor on a light's diffuse term: per channel
+    /// `1 + amount·cos(2π·d·(cos_light + cos_view)/λ)`, with `λ` from
+    /// `irid_wavelength` (measured against POV-Ray at normal and oblique
+    /// light and view). Turbulence varies the film thickness `d` with the
+    /// solid noise of the point.
+    #[allow(clippy::too_many_arguments)]
+    fn iridescence(
+        &self,
+        hit: &SurfaceHit,
+        n: DVec3,
+        view: DVec3,
+        cos_light: f64,
+        amount: f64,
+        thickness: f64,
+        turbulence: f64,
+    ) -> DVec3 {
+        let mut d = thickness;
+        if turbulence != 0.0 {
+            let noise =
+                scene::noise::noise(hit.object_point, scene::noise::NoiseGenerator::default());
+            d += turbulence * (noise - 0.5);
+        }
+        let cos_view = view.dot(n).abs();
+        let phase = std::f64::consts::TAU * d * (cos_light + cos_view);
+        let l = self.irid_wavelength.max(DVec3::splat(1e-6));
+        DVec3::new(
+            1.0 + amount * (phase / l.x).cos(),
+            1.0 + amount * (phase / l.y).cos(),
+            1.0 + amount * (phase / l.z).cos(),
+        )
     }
 
     /// The light arriving through the surface: refracted when the interior

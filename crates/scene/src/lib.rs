@@ -163,7 +163,7 @@ impl Default for GlobalSettings {
             max_trace_level: 5,
             adc_bailout: 1.0 / 255.0,
             ambient_light: Color::WHITE,
-            irid_wavelength: Color::rgb(0.25, 0.18, 0.14),
+            irid_wavelength: Color::rgb(0.70, 0.52, 0.48),
             number_of_waves: 10,
             noise_generator: 2,
             charset_utf8: false,

@@ -410,26 +410,10 @@ impl PreparedPlain {
         }
     }
 
-    /// The layer's colour, with `crand` graininess: a darkening by up to
-    /// `crand` that depends only on the point, so renders are reproducible.
+    /// The layer's colour (`crand` graininess darkens the diffuse light,
+    /// in the tracer).
     fn color_at(&self, p: DVec3, n: DVec3) -> Color {
-        let c = self.pigment.color_at_normal(p, n);
-        if self.finish.crand <= 0.0 {
-            return c;
-        }
-        let bits = p.x.to_bits() ^ p.y.to_bits().rotate_left(21) ^ p.z.to_bits().rotate_left(42);
-        let mut h = bits.wrapping_mul(0x9E37_79B9_7F4A_7C15);
-        h ^= h >> 31;
-        h = h.wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        h ^= h >> 29;
-        let r = (h >> 11) as f64 / (1u64 << 53) as f64;
-        let k = 1.0 - self.finish.crand * r;
-        Color {
-            r: c.r * k,
-            g: c.g * k,
-            b: c.b * k,
-            ..c
-        }
+        self.pigment.color_at_normal(p, n)
     }
 }
 
