@@ -716,7 +716,45 @@ fn look_at(c: &mut Camera, at: DVec3) {
     c.direction = d * dl;
     c.right = r * rl;
     c.up = u * ul;
-    if handed < 0.0 {
+    // POV-Ray's test (measured over every axis and sign of right, up and
+    // direction): only a positive triple product keeps the left-handed view;
+    // a degenerate set (up or right along the direction, as in `up z` with
+    // the default direction) turns into a right-handed one.
+    if handed <= 0.0 {
         c.right = -c.right;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn looked(right: DVec3, up: DVec3, direction: DVec3) -> Camera {
+        let mut c = Camera {
+            right,
+            up,
+            direction,
+            ..Default::default()
+        };
+        look_at(&mut c, DVec3::new(1.0, 2.0, 3.0));
+        c
+    }
+
+    /// The handedness POV-Ray keeps through look_at (measured over every
+    /// axis and sign of right and up): the sign of (up x direction) . right,
+    /// with a degenerate set turning right-handed.
+    #[test]
+    fn look_at_handedness() {
+        let triple = |c: &Camera| c.up.cross(c.direction).dot(c.right);
+        let left = looked(DVec3::X, DVec3::Y, DVec3::Z);
+        assert!(triple(&left) > 0.0);
+        assert!(triple(&looked(-DVec3::X, DVec3::Y, DVec3::Z)) < 0.0);
+        assert!(triple(&looked(DVec3::X, -DVec3::Y, DVec3::Z)) < 0.0);
+        assert!(triple(&looked(DVec3::X, DVec3::Y, -DVec3::Z)) < 0.0);
+        // `up z` with the default direction (objects/prism3.inc).
+        let degenerate = looked(DVec3::X * 4.0 / 3.0, DVec3::Z, DVec3::Z);
+        assert!(triple(&degenerate) < 0.0);
+        assert!((degenerate.right.length() - 4.0 / 3.0).abs() < 1e-12);
+        assert!((degenerate.up.dot(degenerate.direction)).abs() < 1e-12);
     }
 }
