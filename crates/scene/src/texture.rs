@@ -220,10 +220,15 @@ pub enum Pattern {
     },
     Radial,
     Ripples,
+    /// `slope { <direction> [, low, high] [altitude <a> [, low, high]] }`,
+    /// or with `point_at`, `direction` is the reference point.
     Slope {
         direction: DVec3,
         low: f64,
         high: f64,
+        point_at: bool,
+        /// `altitude` direction and its gradient's range.
+        altitude: Option<(DVec3, f64, f64)>,
     },
     Spherical,
     Spiral1(f64),

@@ -232,15 +232,37 @@ impl PreparedPattern {
                 direction,
                 low,
                 high,
+                point_at,
+                altitude,
             } => {
-                let n_local = (self.pattern_from_world.matrix3 * n_world).normalize_or_zero();
-                let d = direction.normalize_or_zero();
-                let v = 0.5 * (1.0 + n_local.dot(d));
-                if high > low {
-                    ((v - low) / (high - low)).clamp(0.0, 1.0)
+                // Measured: the slope is linear in the angle between the
+                // normal and the direction (1 along it, 0.5 across, 0
+                // against), mapped from [low, high] without clamping; values
+                // above 1 wrap as gradient's do.
+                let n_local = (self.pattern_normal_from_world * n_world).normalize_or_zero();
+                let d = if *point_at {
+                    (*direction - p).normalize_or_zero()
                 } else {
-                    v
+                    direction.normalize_or_zero()
+                };
+                let mut v = 1.0 - n_local.dot(d).clamp(-1.0, 1.0).acos() / PI;
+                if high != low {
+                    v = (v - low) / (high - low);
                 }
+                let v = match altitude {
+                    // The slope and the gradient along `a` over [lo, hi],
+                    // weighted by the lengths of the two vectors.
+                    Some((a, lo, hi)) if *a != DVec3::ZERO && !*point_at => {
+                        let (ws, wa) = (direction.length(), a.length());
+                        let mut g = p.dot(*a / wa);
+                        if hi != lo {
+                            g = (g - lo) / (hi - lo);
+                        }
+                        (ws * v + wa * g) / (ws + wa)
+                    }
+                    _ => v,
+                };
+                fold_above_one(v)
             }
             Pattern::Spherical => 1.0 - p.length().min(1.0),
             Pattern::Spiral1(arms) => {

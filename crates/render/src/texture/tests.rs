@@ -209,6 +209,8 @@ fn checker_alternates_and_slope_reads_the_normal() {
             direction: DVec3::Y,
             low: 0.0,
             high: 0.0,
+            point_at: false,
+            altitude: None,
         }),
         NoiseGenerator::RangeCorrected,
     );

@@ -609,6 +609,8 @@ impl<'o> Parser<'o> {
                 direction: DVec3::Y,
                 low: 0.0,
                 high: 1.0,
+                point_at: false,
+                altitude: None,
             },
             "spherical" => Pattern::Spherical,
             "spiral1" => Pattern::Spiral1(1.0),
@@ -710,6 +712,7 @@ impl<'o> Parser<'o> {
 
     fn slope_params(&mut self) -> PResult<Pattern> {
         let braced = self.eat(Punct::LBrace)?;
+        let point_at = braced && self.eat_kw("point_at")?;
         let direction = self.parse_vector()?;
         let (mut low, mut high) = (0.0, 1.0);
         if self.eat(Punct::Comma)? {
@@ -717,14 +720,17 @@ impl<'o> Parser<'o> {
             self.expect(Punct::Comma)?;
             high = self.parse_float()?;
         }
+        let mut altitude = None;
         if braced {
-            if self.eat_kw("altitude")? {
-                self.parse_vector()?;
+            if !point_at && self.eat_kw("altitude")? {
+                let a = self.parse_vector()?;
+                let (mut lo, mut hi) = (0.0, 1.0);
                 if self.eat(Punct::Comma)? {
-                    self.parse_float()?;
+                    lo = self.parse_float()?;
                     self.expect(Punct::Comma)?;
-                    self.parse_float()?;
+                    hi = self.parse_float()?;
                 }
+                altitude = Some((a, lo, hi));
             }
             self.expect(Punct::RBrace)?;
         }
@@ -732,6 +738,8 @@ impl<'o> Parser<'o> {
             direction,
             low,
             high,
+            point_at,
+            altitude,
         })
     }
 
