@@ -107,17 +107,26 @@ fn round_up(x: f64) -> f32 {
 impl Bvh {
     /// Builds over finite, non-empty boxes.
     pub fn build(bounds: &[Aabb]) -> (Bvh, Vec<u32>) {
+        Bvh::build_with(bounds.len(), |i| bounds[i])
+    }
+
+    /// Builds over `n` items whose boxes `bounds_of` gives, so that callers
+    /// with many items (a mesh's faces) need not keep a box per item.
+    pub fn build_with(n: usize, bounds_of: impl Fn(usize) -> Aabb) -> (Bvh, Vec<u32>) {
         let down = |v: DVec3| Vec3A::new(round_down(v.x), round_down(v.y), round_down(v.z));
         let up = |v: DVec3| Vec3A::new(round_up(v.x), round_up(v.y), round_up(v.z));
-        let mut refs: Vec<PrimRef> = bounds
-            .iter()
-            .map(|b| PrimRef {
-                min: down(b.min),
-                max: up(b.max),
+        let mut refs: Vec<PrimRef> = (0..n)
+            .map(|i| {
+                let b = bounds_of(i);
+                PrimRef {
+                    min: down(b.min),
+                    max: up(b.max),
+                }
             })
             .collect();
-        let mut ids: Vec<u32> = (0..bounds.len() as u32).collect();
-        let mut nodes = Vec::with_capacity(bounds.len());
+        let mut ids: Vec<u32> = (0..n as u32).collect();
+        // Leaves hold two items or more but for odd splits: about n nodes.
+        let mut nodes = Vec::with_capacity(n + n / 4);
         if !refs.is_empty() {
             let ext = Extent::of(&refs);
             build_node(
@@ -132,6 +141,7 @@ impl Bvh {
                 &mut nodes,
             );
         }
+        nodes.shrink_to_fit();
         (Bvh { nodes }, ids)
     }
 

@@ -10,8 +10,12 @@
 //! that vector crosses the mesh an odd number of times (as POV-Ray does;
 //! meaningful for closed meshes only).
 //!
-//! Storage is compact: vertices once, each face as three indices in BVH
-//! leaf order, so a leaf's triangles sit together in memory.
+//! Storage is compact: the vertex, normal and uv arrays once, each face as
+//! three vertex indices in BVH leaf order (so a leaf's triangles sit
+//! together in memory), and per-face normal, uv and texture indices only
+//! where the mesh has them and they differ from the vertex indices (a
+//! `mesh2` whose normals follow its vertices stores no normal indices).
+//! The BVH is built straight from the faces, without a box per face.
 
 use glam::{DVec2, DVec3};
 
@@ -27,17 +31,52 @@ pub struct MeshShape {
     uvs: Vec<DVec2>,
     /// Vertex indices per face, in BVH slot order.
     tris: Vec<[u32; 3]>,
-    /// The remaining per-face data, in the same order.
-    faces: Vec<FaceExtra>,
+    normal_tris: FaceIndices,
+    uv_tris: FaceIndices,
+    /// Per slot, the index into `scene::Mesh::textures` or `NONE`; empty
+    /// when no face has a texture of its own.
+    textures: Vec<u32>,
     bvh: Bvh,
     inside_vector: Option<DVec3>,
 }
 
-#[derive(Clone, Copy, Debug)]
-struct FaceExtra {
-    normals: Option<[u32; 3]>,
-    uvs: Option<[u32; 3]>,
-    texture: Option<u32>,
+/// Marks a face without normals, uv or texture in the per-slot arrays.
+const NONE: u32 = u32::MAX;
+
+/// Which normals (or uvs) a face's corners use.
+#[derive(Clone, Debug, PartialEq)]
+enum FaceIndices {
+    /// No face has any.
+    None,
+    /// Every face uses those of its vertices.
+    ByVertex,
+    /// Per slot; `[NONE; 3]` for a face without.
+    PerSlot(Vec<[u32; 3]>),
+}
+
+impl FaceIndices {
+    /// The kind a mesh needs, from each face's own indices.
+    fn kind<'a>(faces: impl Iterator<Item = (&'a [u32; 3], Option<&'a [u32; 3]>)>) -> FaceIndices {
+        let (mut any, mut all_by_vertex) = (false, true);
+        for (v, idx) in faces {
+            any |= idx.is_some();
+            all_by_vertex &= idx == Some(v);
+        }
+        match (any, all_by_vertex) {
+            (false, _) => FaceIndices::None,
+            (true, true) => FaceIndices::ByVertex,
+            (true, false) => FaceIndices::PerSlot(Vec::new()),
+        }
+    }
+
+    #[inline]
+    fn get(&self, slot: u32, tri: [u32; 3]) -> Option<[u32; 3]> {
+        match self {
+            FaceIndices::None => None,
+            FaceIndices::ByVertex => Some(tri),
+            FaceIndices::PerSlot(v) => Some(v[slot as usize]).filter(|i| i[0] != NONE),
+        }
+    }
 }
 
 impl MeshShape {
@@ -48,38 +87,71 @@ impl MeshShape {
         let in_range = |idx: &Option<[u32; 3]>, len: usize| {
             idx.is_none_or(|i| i.iter().all(|&k| (k as usize) < len))
         };
-        let mut tris = Vec::with_capacity(mesh.faces.len());
-        let mut faces = Vec::with_capacity(mesh.faces.len());
-        let mut bounds = Vec::with_capacity(mesh.faces.len());
-        for f in &mesh.faces {
-            if f.v.iter().any(|&k| k >= nv)
-                || !in_range(&f.n, mesh.normals.len())
-                || !in_range(&f.uv, mesh.uvs.len())
-            {
-                continue;
-            }
-            let [a, b, c] = f.v.map(|k| mesh.vertices[k as usize]);
-            if (b - a).cross(c - a) == DVec3::ZERO {
-                continue;
-            }
-            tris.push(f.v);
-            faces.push(FaceExtra {
-                normals: f.n,
-                uvs: f.uv,
-                texture: f
-                    .tex
-                    .map(|t| t[0])
-                    .filter(|&t| (t as usize) < mesh.textures.len()),
-            });
-            bounds.push(Aabb::from_points([a, b, c]));
-        }
-        let (bvh, order) = Bvh::build(&bounds);
+        let usable: Vec<u32> = (0..mesh.faces.len() as u32)
+            .filter(|&i| {
+                let f = &mesh.faces[i as usize];
+                if f.v.iter().any(|&k| k >= nv)
+                    || !in_range(&f.n, mesh.normals.len())
+                    || !in_range(&f.uv, mesh.uvs.len())
+                {
+                    return false;
+                }
+                let [a, b, c] = f.v.map(|k| mesh.vertices[k as usize]);
+                (b - a).cross(c - a) != DVec3::ZERO
+            })
+            .collect();
+        let face = |k: u32| &mesh.faces[usable[k as usize] as usize];
+        let (bvh, order) = Bvh::build_with(usable.len(), |k| {
+            Aabb::from_points(face(k as u32).v.map(|i| mesh.vertices[i as usize]))
+        });
+        let used = || usable.iter().map(|&i| &mesh.faces[i as usize]);
+        let per_slot =
+            |kind: FaceIndices, pick: fn(&scene::MeshFace) -> Option<[u32; 3]>| match kind {
+                FaceIndices::PerSlot(_) => FaceIndices::PerSlot(
+                    order
+                        .iter()
+                        .map(|&k| pick(face(k)).unwrap_or([NONE; 3]))
+                        .collect(),
+                ),
+                other => other,
+            };
+        let normal_tris = per_slot(
+            FaceIndices::kind(used().map(|f| (&f.v, f.n.as_ref()))),
+            |f| f.n,
+        );
+        let uv_tris = per_slot(
+            FaceIndices::kind(used().map(|f| (&f.v, f.uv.as_ref()))),
+            |f| f.uv,
+        );
+        let texture_of = |f: &scene::MeshFace| {
+            f.tex
+                .map(|t| t[0])
+                .filter(|&t| (t as usize) < mesh.textures.len())
+        };
+        let textures = if used().any(|f| texture_of(f).is_some()) {
+            order
+                .iter()
+                .map(|&k| texture_of(face(k)).unwrap_or(NONE))
+                .collect()
+        } else {
+            Vec::new()
+        };
         MeshShape {
             vertices: mesh.vertices.clone(),
-            normals: mesh.normals.clone(),
-            uvs: mesh.uvs.clone(),
-            tris: order.iter().map(|&k| tris[k as usize]).collect(),
-            faces: order.iter().map(|&k| faces[k as usize]).collect(),
+            normals: if normal_tris == FaceIndices::None {
+                Vec::new()
+            } else {
+                mesh.normals.clone()
+            },
+            uvs: if uv_tris == FaceIndices::None {
+                Vec::new()
+            } else {
+                mesh.uvs.clone()
+            },
+            tris: order.iter().map(|&k| face(k).v).collect(),
+            normal_tris,
+            uv_tris,
+            textures,
             bvh,
             inside_vector: mesh.inside_vector.and_then(|v| v.try_normalize()),
         }
@@ -97,7 +169,10 @@ impl MeshShape {
 
     /// The index into `scene::Mesh::textures` of the face a hit landed on.
     pub fn face_texture(&self, face: u32) -> Option<u32> {
-        self.faces[face as usize].texture
+        self.textures
+            .get(face as usize)
+            .copied()
+            .filter(|&t| t != NONE)
     }
 
     #[inline]
@@ -108,14 +183,15 @@ impl MeshShape {
     }
 
     fn local_hit(&self, slot: u32, t: f64, b1: f64, b2: f64) -> LocalHit {
-        let [a, b, c] = self.tris[slot as usize].map(|k| self.vertices[k as usize]);
-        let extra = &self.faces[slot as usize];
+        let tri = self.tris[slot as usize];
+        let [a, b, c] = tri.map(|k| self.vertices[k as usize]);
         let flat = (b - a).cross(c - a);
-        let normal = extra
-            .normals
+        let normal = self
+            .normal_tris
+            .get(slot, tri)
             .and_then(|n| interpolate_normal(&n.map(|k| self.normals[k as usize]), b1, b2))
             .unwrap_or(flat);
-        let uv = extra.uvs.map_or(DVec2::ZERO, |i| {
+        let uv = self.uv_tris.get(slot, tri).map_or(DVec2::ZERO, |i| {
             let [ua, ub, uc] = i.map(|k| self.uvs[k as usize]);
             ua * (1.0 - b1 - b2) + ub * b1 + uc * b2
         });

@@ -53,9 +53,9 @@ use std::rc::Rc;
 
 use scene::{
     BicubicPatch, Blob, BlobComponent, ContainedBy, DAffine3, DVec2, DVec3, HeightField,
-    HeightFieldSource, Isosurface, JuliaFractal, JuliaFunction, Lathe, Lemon, LightKind,
-    LightSource, Mesh, MeshFace, Object, Parametric, Poly, Prism, Shape, Sor, SphereSweep,
-    SplineKind, SweepKind, Text, Texture,
+    HeightFieldSource, Isosurface, JuliaFractal, JuliaFunction, Lathe, Lemon, LightGroup,
+    LightKind, LightSource, Mesh, MeshFace, Object, Parametric, Poly, Prism, Shape, Sor,
+    SphereSweep, SplineKind, SweepKind, Text, Texture,
 };
 
 use super::{PResult, Parser};
@@ -1145,11 +1145,26 @@ impl<'o> Parser<'o> {
             _ => Shape::Union(children),
         };
         if k == "light_group" {
-            self.warn_once(
-                "light_group",
-                span,
-                "light_group is read as a union; its lights light the whole scene",
-            );
+            // The group's lights light only its objects; the tags of
+            // groups nested inside gain this group's id.
+            let id = o
+                .light_group
+                .as_ref()
+                .and_then(|g| g.ids.first().copied())
+                .unwrap_or_else(next_light_group);
+            for l in &mut lights {
+                l.light_group.get_or_insert(id);
+            }
+            let g = o.light_group.get_or_insert_with(LightGroup::default);
+            if g.ids.is_empty() {
+                g.ids.push(id);
+            }
+            let global = g.global_lights;
+            if let Shape::Union(c) = &mut o.shape {
+                for child in c {
+                    add_enclosing_group(child, id, global);
+                }
+            }
         }
         let empty_union = matches!(&o.shape, Shape::Union(c) if c.is_empty());
         Ok(Obj {
@@ -1328,7 +1343,14 @@ impl<'o> Parser<'o> {
             }
             "global_lights" => {
                 self.bump();
-                self.opt_bool()?;
+                let on = self.opt_bool()?;
+                if k == "light_group" || o.light_group.is_some() {
+                    o.light_group
+                        .get_or_insert_with(LightGroup::default)
+                        .global_lights = on;
+                } else {
+                    self.warn(span, "'global_lights' outside a light_group is ignored");
+                }
             }
             "smooth" if matches!(o.shape, Shape::HeightField(_)) => {
                 self.bump();
@@ -1658,6 +1680,7 @@ impl<'o> Parser<'o> {
                     self.bump();
                     self.expect(Punct::LBrace)?;
                     let n = self.count(kspan, 16)?;
+                    mesh.uvs.reserve_exact(n);
                     for _ in 0..n {
                         self.comma()?;
                         let uv = self.parse_vec2()?;
@@ -1685,6 +1708,7 @@ impl<'o> Parser<'o> {
                     self.bump();
                     self.expect(Punct::LBrace)?;
                     let n = self.count(kspan, 48)?;
+                    mesh.faces.reserve_exact(n);
                     for _ in 0..n {
                         self.comma()?;
                         let v = self.index3()?;
@@ -2058,4 +2082,29 @@ fn poly_term_index(order: u32, [i, j, k]: [u32; 3]) -> Option<usize> {
     // Within x^i y^j, z descends from r - j.
     index += (r - j - k) as usize;
     Some(index)
+}
+
+/// A process-wide fresh light_group id (ids only need to differ).
+fn next_light_group() -> u32 {
+    use std::sync::atomic::{AtomicU32, Ordering};
+    static NEXT: AtomicU32 = AtomicU32::new(0);
+    NEXT.fetch_add(1, Ordering::Relaxed)
+}
+
+/// Adds an enclosing group's id to every light_group tag in a subtree: a
+/// nested group is lit by its parents' lights, the global ones included
+/// when a parent has `global_lights on` (measured).
+fn add_enclosing_group(o: &mut Object, id: u32, global: bool) {
+    if let Some(g) = &mut o.light_group {
+        g.ids.push(id);
+        g.global_lights |= global;
+    }
+    match &mut o.shape {
+        Shape::Union(c) | Shape::Merge(c) | Shape::Intersection(c) | Shape::Difference(c) => {
+            for child in c {
+                add_enclosing_group(child, id, global);
+            }
+        }
+        _ => {}
+    }
 }
