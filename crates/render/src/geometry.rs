@@ -79,6 +79,9 @@ pub struct LeafMaterial {
     pub interior_texture: Option<u32>,
     /// Index into `Geometry::interiors()`.
     pub interior: Option<u32>,
+    /// Index into `Geometry::light_groups()`: the innermost light_group
+    /// the leaf is in; `None` for objects outside every group.
+    pub light_group: Option<u32>,
     /// Effective flags: the `no_shadow`, `no_image`, `no_reflection`,
     /// `double_illuminate` and `hollow` of enclosing CSG objects apply to
     /// their children.
@@ -186,6 +189,7 @@ struct WorldRay<'a> {
 /// Inherited properties while walking the scene's object tree.
 #[derive(Clone, Copy, Default)]
 struct Inherited {
+    light_group: Option<u32>,
     texture: Option<u32>,
     interior_texture: Option<u32>,
     interior: Option<u32>,
@@ -200,6 +204,7 @@ pub struct Geometry {
     links: Vec<u32>,
     textures: Vec<scene::Texture>,
     interiors: Vec<scene::Interior>,
+    light_groups: Vec<scene::LightGroup>,
     materials: Vec<LeafMaterial>,
     /// Top-level objects (after splitting unions) with their interiors.
     top: Vec<(u32, Option<u32>)>,
@@ -246,6 +251,11 @@ impl Geometry {
 
     pub fn interiors(&self) -> &[scene::Interior] {
         &self.interiors
+    }
+
+    /// The light groups leaves refer to (`LeafMaterial::light_group`).
+    pub fn light_groups(&self) -> &[scene::LightGroup] {
+        &self.light_groups
     }
 
     pub fn materials(&self) -> &[LeafMaterial] {
@@ -622,7 +632,15 @@ impl Geometry {
     /// What children of `o` inherit from it.
     fn inherit(&mut self, o: &scene::Object, inh: Inherited) -> Inherited {
         let f = &o.flags;
+        let light_group = match &o.light_group {
+            Some(g) => {
+                self.light_groups.push(g.clone());
+                Some(self.light_groups.len() as u32 - 1)
+            }
+            None => inh.light_group,
+        };
         Inherited {
+            light_group,
             texture: o
                 .texture
                 .clone()
@@ -760,6 +778,7 @@ impl Geometry {
                     texture: inh.texture,
                     interior_texture: inh.interior_texture,
                     interior: inh.interior,
+                    light_group: inh.light_group,
                     flags: inh.flags,
                 };
                 self.materials.push(base);

@@ -264,6 +264,9 @@ pub struct Tracer {
     default_texture: PreparedTexture,
     interiors: Vec<Interior>,
     lights: Vec<PreparedLight>,
+    /// Per light group of the geometry, plus one for objects outside every
+    /// group (index 0): which lights light its objects.
+    lit_by: Vec<Vec<bool>>,
     sky: Option<PreparedSky>,
     fogs: Vec<scene::Fog>,
     background: Color,
@@ -320,7 +323,26 @@ impl Tracer {
         });
         let default_texture =
             PreparedTexture::new(&scene::Texture::Plain(Box::default()), &texture_ctx);
+        let global: Vec<bool> = scene
+            .lights
+            .iter()
+            .map(|l| l.light_group.is_none())
+            .collect();
+        let mut lit_by = vec![global.clone()];
+        for g in geometry.light_groups() {
+            lit_by.push(
+                scene
+                    .lights
+                    .iter()
+                    .map(|l| match l.light_group {
+                        Some(id) => g.ids.contains(&id),
+                        None => g.global_lights,
+                    })
+                    .collect(),
+            );
+        }
         Tracer {
+            lit_by,
             geometry,
             textures,
             texture_opaque,
@@ -536,13 +558,16 @@ impl Tracer {
 
         let reflect_dir = ray.dir - n * (2.0 * ray.dir.dot(n));
         let wants_diffuse = finish.diffuse != 0.0 && opacity > 0.0;
-        let double_illuminate = self.geometry.materials()[hit.material as usize]
-            .flags
-            .double_illuminate;
+        let material = &self.geometry.materials()[hit.material as usize];
+        let double_illuminate = material.flags.double_illuminate;
+        let lit_by = &self.lit_by[material.light_group.map_or(0, |g| g as usize + 1)];
         let wants_highlight = finish.phong != 0.0 || finish.specular != 0.0;
         if wants_diffuse || wants_highlight {
             let metal_tint = DVec3::ONE.lerp(rgb, finish.metallic.clamp(0.0, 1.0));
             for (li, light) in self.lights.iter().enumerate() {
+                if !lit_by[li] {
+                    continue;
+                }
                 let (l_dir, dist, mut intensity) = self.light_towards(light, hit.point);
                 if intensity.max_element() <= 0.0 {
                     continue;

@@ -290,6 +290,10 @@ pub struct LightSource {
     pub projected_through: Option<Box<Object>>,
     pub media_interaction: bool,
     pub media_attenuation: bool,
+    /// The innermost `light_group` the light belongs to: it lights only the
+    /// objects of that group (and of groups nested in it). `None`: a global
+    /// light.
+    pub light_group: Option<u32>,
     pub span: Span,
 }
 
@@ -312,6 +316,7 @@ impl Default for LightSource {
             projected_through: None,
             media_interaction: true,
             media_attenuation: false,
+            light_group: None,
             span: Span::default(),
         }
     }
@@ -665,7 +670,18 @@ pub struct Object {
     pub flags: ObjectFlags,
     pub bounded_by: Vec<Object>,
     pub clipped_by: Vec<Object>,
+    /// Set on a `light_group`'s object: the groups whose lights light it
+    /// (objects below inherit it, an inner group's own tag wins).
+    pub light_group: Option<LightGroup>,
     pub span: Span,
+}
+
+/// A `light_group`'s membership: the ids of the group and of the groups
+/// enclosing it (their lights light its objects), and `global_lights`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LightGroup {
+    pub ids: Vec<u32>,
+    pub global_lights: bool,
 }
 
 impl Object {
@@ -679,6 +695,7 @@ impl Object {
             flags: ObjectFlags::default(),
             bounded_by: Vec::new(),
             clipped_by: Vec::new(),
+            light_group: None,
             span,
         }
     }
