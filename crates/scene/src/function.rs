@@ -502,9 +502,9 @@ pub fn call2(f: Fn2, a: f64, c: f64) -> f64 {
 pub fn internal(id: u16, a: &[f64]) -> f64 {
     let g = |i: usize| a.get(i).copied().unwrap_or(0.0);
     let (x, y, z) = (g(0), g(1), g(2));
-    // Functions with a field strength are clipped below at POV-Ray's
-    // field limit of -10.
-    let field = |v: f64| v.max(-10.0);
+    // Functions with a field strength are clipped to POV-Ray's field
+    // limit of 10 either side (measured).
+    let field = |v: f64| v.clamp(-10.0, 10.0);
     match id {
         // f_ellipsoid(x,y,z, inverse scales sx, sy, sz)
         17 => ((x * g(3)).powi(2) + (y * g(4)).powi(2) + (z * g(5)).powi(2)).sqrt(),
@@ -556,13 +556,382 @@ pub fn internal(id: u16, a: &[f64]) -> f64 {
             let s = x * x + y * y + z * z + major * major - minor * minor;
             field(-g(3) * (s * s - 4.0 * major * major * (x * x + z * z)))
         }
+        // f_crossed_trough(x,y,z, field strength)
+        11 => field(g(3) * poly(x, y, z, CROSSED_TROUGH)),
+        // f_cubic_saddle(x,y,z, field strength)
+        12 => field(g(3) * poly(x, y, z, CUBIC_SADDLE)),
+        // f_cushion(x,y,z, field strength)
+        13 => field(g(3) * poly(x, y, z, CUSHION)),
+        // f_devils_curve(x,y,z, field strength)
+        14 => field(g(3) * poly(x, y, z, DEVILS_CURVE)),
+        // f_glob(x,y,z, field strength)
+        22 => field(g(3) * poly(x, y, z, GLOB)),
+        // f_hunt_surface(x,y,z, field strength)
+        30 => field(g(3) * poly(x, y, z, HUNT_SURFACE)),
+        // f_klein_bottle(x,y,z, field strength)
+        35 => field(g(3) * poly(x, y, z, KLEIN_BOTTLE)),
+        // f_kummer_surface_v1(x,y,z, field strength)
+        36 => field(g(3) * poly(x, y, z, KUMMER_SURFACE_V1)),
+        // f_lemniscate_of_gerono(x,y,z, field strength)
+        38 => field(g(3) * poly(x, y, z, LEMNISCATE_OF_GERONO)),
+        // f_mitre(x,y,z, field strength)
+        41 => field(g(3) * poly(x, y, z, MITRE)),
+        // f_nodal_cubic(x,y,z, field strength)
+        42 => field(g(3) * poly(x, y, z, NODAL_CUBIC)),
+        // f_odd(x,y,z, field strength)
+        43 => field(g(3) * poly(x, y, z, ODD)),
+        // f_pillow(x,y,z, field strength)
+        48 => field(g(3) * poly(x, y, z, PILLOW)),
+        // f_piriform(x,y,z, field strength)
+        49 => field(g(3) * poly(x, y, z, PIRIFORM)),
+        // f_quartic_paraboloid(x,y,z, field strength)
+        54 => field(g(3) * poly(x, y, z, QUARTIC_PARABOLOID)),
+        // f_quartic_saddle(x,y,z, field strength)
+        55 => field(g(3) * poly(x, y, z, QUARTIC_SADDLE)),
+        // f_steiners_roman(x,y,z, field strength)
+        65 => field(g(3) * poly(x, y, z, STEINERS_ROMAN)),
+        // f_torus_gumdrop(x,y,z, field strength)
+        72 => field(g(3) * poly(x, y, z, TORUS_GUMDROP)),
+        // f_umbrella(x,y,z, field strength)
+        73 => field(g(3) * poly(x, y, z, UMBRELLA)),
+        // f_hex_x(x,y,z, unused): the hexagonal distance (sides facing
+        // +-x and +-60 degrees) from the nearest centre of a lattice
+        // spanned by <sqrt 3, 0> and <sqrt 3 / 2, 1.5> in the xy plane.
+        27 => hex_x(x, y),
+        // f_hex_y(x,y,z, unused): the distance to the nearest line of a
+        // triangular grid (lines 1.5 apart at 0, 60 and 120 degrees).
+        28 => {
+            let line = |d: f64| (d - 1.5 * (d / 1.5).round()).abs();
+            let (s, c) = (3f64.sqrt() / 2.0, 0.5);
+            line(y).min(line(s * x - c * y)).min(line(s * x + c * y))
+        }
+        // f_superellipsoid(x,y,z, e, n): 1 - the superquadric "radius"
+        // ((|x|^(2/e) + |y|^(2/e))^(e/n) + |z|^(2/n))^(n/2).
+        68 => {
+            let (e, n) = (g(3), g(4));
+            let s =
+                (x.abs().powf(2.0 / e) + y.abs().powf(2.0 / e)).powf(e / n) + z.abs().powf(2.0 / n);
+            1.0 - s.powf(n / 2.0)
+        }
+        // f_ridged_mf(x,y,z, H, lacunarity, octaves, offset, gain,
+        // generator): Musgrave's ridged multifractal (docs/sdl.md).
+        59 => ridged_mf(
+            glam::DVec3::new(x, y, z),
+            g(3),
+            g(4),
+            g(5),
+            g(6),
+            g(7),
+            generator(g(8)),
+        ),
+        // f_noise_generator(x,y,z, generator): f_noise3d with generator
+        // 1, 2 or 3.
+        78 => crate::noise::noise(
+            glam::DVec3::new(x, y, z),
+            crate::noise::NoiseGenerator::from_number(g(3) as u32),
+        ),
         _ => 0.0,
     }
 }
 
+/// The noise generator a multifractal's parameter names: 0 and 1 are the
+/// original generator (measured), 2 range-corrected, 3 Perlin.
+fn generator(n: f64) -> crate::noise::NoiseGenerator {
+    match n as i64 {
+        2 => crate::noise::NoiseGenerator::RangeCorrected,
+        3 => crate::noise::NoiseGenerator::Perlin,
+        _ => crate::noise::NoiseGenerator::Original,
+    }
+}
+
+/// Musgrave's ridged multifractal over POV-Ray's noise taken to [-1, 1].
+/// Octave i (from 0) adds `(offset - |noise|)^2`, weighted by the previous
+/// octave's signal times `gain` (clamped to [0, 1]) and by `lacunarity^(-i H)`;
+/// octaves continue while `i < octaves`.
+fn ridged_mf(
+    p: glam::DVec3,
+    h: f64,
+    lacunarity: f64,
+    octaves: f64,
+    offset: f64,
+    gain: f64,
+    gen: crate::noise::NoiseGenerator,
+) -> f64 {
+    let snoise = |q: glam::DVec3| 2.0 * crate::noise::noise(q, gen) - 1.0;
+    let mut signal = offset - snoise(p).abs();
+    signal *= signal;
+    let mut result = signal;
+    let (mut q, mut freq) = (p, 1.0);
+    let mut i = 1.0;
+    // At most 64 octaves: beyond that the weights vanish.
+    while i < octaves && i < 64.0 {
+        q *= lacunarity;
+        freq *= lacunarity;
+        let weight = (signal * gain).clamp(0.0, 1.0);
+        signal = offset - snoise(q).abs();
+        signal *= signal * weight;
+        result += signal * freq.powf(-h);
+        i += 1.0;
+    }
+    result
+}
+
+/// A polynomial given as (coefficient, x, y, z exponents) terms.
+fn poly(x: f64, y: f64, z: f64, terms: &[(f64, i32, i32, i32)]) -> f64 {
+    terms
+        .iter()
+        .map(|&(k, a, b, c)| k * x.powi(a) * y.powi(b) * z.powi(c))
+        .sum()
+}
+
+// The algebraic surfaces of functions.inc, as polynomials fitted exactly
+// (residual below 1e-10) to POV-Ray's values at 400 points with field
+// strength 0.001 (tools/functions-inc/fit.py).
+/// f_crossed_trough: measured coefficients (x, y, z exponents).
+const CROSSED_TROUGH: &[(f64, i32, i32, i32)] = &[(-1.0, 0, 1, 0), (1.0, 2, 0, 2)];
+/// f_cubic_saddle: measured coefficients (x, y, z exponents).
+const CUBIC_SADDLE: &[(f64, i32, i32, i32)] = &[(1.0, 0, 0, 1), (1.0, 0, 3, 0), (-1.0, 3, 0, 0)];
+/// f_cushion: measured coefficients (x, y, z exponents).
+const CUSHION: &[(f64, i32, i32, i32)] = &[
+    (-2.0, 0, 0, 2),
+    (1.0, 0, 2, 0),
+    (1.0, 2, 0, 0),
+    (2.0, 0, 0, 3),
+    (2.0, 0, 2, 1),
+    (-1.0, 0, 0, 4),
+    (-1.0, 0, 2, 2),
+    (-1.0, 0, 4, 0),
+    (1.0, 2, 0, 2),
+    (-2.0, 2, 2, 0),
+    (-1.0, 4, 0, 0),
+];
+/// f_devils_curve: measured coefficients (x, y, z exponents).
+const DEVILS_CURVE: &[(f64, i32, i32, i32)] = &[
+    (-0.25, 0, 2, 0),
+    (0.36, 2, 0, 0),
+    (-1.0, 0, 0, 4),
+    (1.0, 0, 4, 0),
+    (-2.0, 2, 0, 2),
+    (-1.0, 4, 0, 0),
+];
+/// f_glob: measured coefficients (x, y, z exponents).
+const GLOB: &[(f64, i32, i32, i32)] = &[
+    (-1.0, 0, 0, 2),
+    (-1.0, 0, 2, 0),
+    (0.5, 4, 0, 0),
+    (0.5, 5, 0, 0),
+];
+/// f_hunt_surface: measured coefficients (x, y, z exponents).
+const HUNT_SURFACE: &[(f64, i32, i32, i32)] = &[
+    (4900.0, 0, 0, 0),
+    (-4620.0, 0, 0, 2),
+    (-1380.0, 0, 2, 0),
+    (-84.0, 2, 0, 0),
+    (-276.0, 0, 0, 4),
+    (528.0, 0, 2, 2),
+    (129.0, 0, 4, 0),
+    (960.0, 2, 0, 2),
+    (150.0, 2, 2, 0),
+    (-87.0, 4, 0, 0),
+    (-4.0, 0, 0, 6),
+    (-12.0, 0, 2, 4),
+    (-12.0, 0, 4, 2),
+    (-4.0, 0, 6, 0),
+    (-12.0, 2, 0, 4),
+    (-24.0, 2, 2, 2),
+    (-12.0, 2, 4, 0),
+    (-12.0, 4, 0, 2),
+    (-12.0, 4, 2, 0),
+    (-4.0, 6, 0, 0),
+];
+/// f_klein_bottle: measured coefficients (x, y, z exponents).
+const KLEIN_BOTTLE: &[(f64, i32, i32, i32)] = &[
+    (1.0, 0, 0, 0),
+    (2.0, 0, 1, 0),
+    (-11.0, 0, 0, 2),
+    (-7.0, 0, 2, 0),
+    (16.0, 1, 0, 1),
+    (-3.0, 2, 0, 0),
+    (12.0, 0, 1, 2),
+    (-12.0, 0, 3, 0),
+    (32.0, 1, 1, 1),
+    (-4.0, 2, 1, 0),
+    (11.0, 0, 0, 4),
+    (18.0, 0, 2, 2),
+    (7.0, 0, 4, 0),
+    (-16.0, 1, 0, 3),
+    (-16.0, 1, 2, 1),
+    (14.0, 2, 0, 2),
+    (10.0, 2, 2, 0),
+    (-16.0, 3, 0, 1),
+    (3.0, 4, 0, 0),
+    (2.0, 0, 1, 4),
+    (4.0, 0, 3, 2),
+    (2.0, 0, 5, 0),
+    (4.0, 2, 1, 2),
+    (4.0, 2, 3, 0),
+    (2.0, 4, 1, 0),
+    (-1.0, 0, 0, 6),
+    (-3.0, 0, 2, 4),
+    (-3.0, 0, 4, 2),
+    (-1.0, 0, 6, 0),
+    (-3.0, 2, 0, 4),
+    (-6.0, 2, 2, 2),
+    (-3.0, 2, 4, 0),
+    (-3.0, 4, 0, 2),
+    (-3.0, 4, 2, 0),
+    (-1.0, 6, 0, 0),
+];
+/// f_kummer_surface_v1: measured coefficients (x, y, z exponents).
+const KUMMER_SURFACE_V1: &[(f64, i32, i32, i32)] = &[
+    (-1.0, 0, 0, 0),
+    (1.0, 0, 0, 2),
+    (1.0, 0, 2, 0),
+    (1.0, 2, 0, 0),
+    (-1.0, 0, 0, 4),
+    (1.0, 0, 2, 2),
+    (-1.0, 0, 4, 0),
+    (1.0, 2, 0, 2),
+    (1.0, 2, 2, 0),
+    (-1.0, 4, 0, 0),
+];
+/// f_lemniscate_of_gerono: measured coefficients (x, y, z exponents).
+const LEMNISCATE_OF_GERONO: &[(f64, i32, i32, i32)] = &[
+    (-1.0, 0, 0, 2),
+    (-1.0, 0, 2, 0),
+    (1.0, 2, 0, 0),
+    (-1.0, 4, 0, 0),
+];
+/// f_mitre: measured coefficients (x, y, z exponents).
+const MITRE: &[(f64, i32, i32, i32)] = &[
+    (1.0, 0, 2, 0),
+    (-1.0, 0, 2, 2),
+    (-1.0, 0, 4, 0),
+    (-4.0, 2, 0, 2),
+    (-4.0, 2, 2, 0),
+    (-4.0, 4, 0, 0),
+];
+/// f_nodal_cubic: measured coefficients (x, y, z exponents).
+const NODAL_CUBIC: &[(f64, i32, i32, i32)] = &[(6.0, 0, 1, 1), (-1.0, 0, 0, 3), (-1.0, 0, 3, 0)];
+/// f_odd: measured coefficients (x, y, z exponents).
+const ODD: &[(f64, i32, i32, i32)] = &[
+    (-2.0, 0, 0, 2),
+    (1.0, 0, 2, 0),
+    (1.0, 2, 0, 0),
+    (2.0, 0, 0, 3),
+    (2.0, 0, 2, 1),
+    (-1.0, 0, 0, 4),
+    (-1.0, 0, 2, 2),
+    (-1.0, 0, 4, 0),
+    (1.0, 2, 0, 2),
+    (-2.0, 2, 2, 0),
+    (-1.0, 4, 0, 0),
+];
+/// f_pillow: measured coefficients (x, y, z exponents).
+const PILLOW: &[(f64, i32, i32, i32)] = &[
+    (-1.0, 0, 0, 2),
+    (-1.0, 0, 2, 0),
+    (-1.0, 2, 0, 0),
+    (1.0, 0, 0, 4),
+    (1.0, 0, 4, 0),
+    (1.0, 4, 0, 0),
+];
+/// f_piriform: measured coefficients (x, y, z exponents).
+const PIRIFORM: &[(f64, i32, i32, i32)] = &[
+    (1.0, 0, 0, 2),
+    (1.0, 0, 2, 0),
+    (-1.0, 3, 0, 0),
+    (1.0, 4, 0, 0),
+];
+/// f_quartic_paraboloid: measured coefficients (x, y, z exponents).
+const QUARTIC_PARABOLOID: &[(f64, i32, i32, i32)] =
+    &[(1.0, 0, 1, 0), (-1.0, 0, 0, 4), (-1.0, 4, 0, 0)];
+/// f_quartic_saddle: measured coefficients (x, y, z exponents).
+const QUARTIC_SADDLE: &[(f64, i32, i32, i32)] = &[(1.0, 0, 1, 0), (1.0, 0, 0, 4), (-1.0, 4, 0, 0)];
+/// f_steiners_roman: measured coefficients (x, y, z exponents).
+const STEINERS_ROMAN: &[(f64, i32, i32, i32)] = &[
+    (-1.0, 1, 1, 1),
+    (-1.0, 0, 2, 2),
+    (-1.0, 2, 0, 2),
+    (-1.0, 2, 2, 0),
+];
+/// f_torus_gumdrop: measured coefficients (x, y, z exponents).
+const TORUS_GUMDROP: &[(f64, i32, i32, i32)] = &[
+    (-17.0, 0, 0, 0),
+    (20.0, 0, 0, 2),
+    (20.0, 0, 2, 0),
+    (20.0, 2, 0, 0),
+    (-4.0, 0, 0, 4),
+    (-8.0, 0, 2, 2),
+    (-4.0, 0, 4, 0),
+    (-17.0, 2, 0, 2),
+    (-17.0, 2, 2, 0),
+    (-4.0, 4, 0, 0),
+];
+/// f_umbrella: measured coefficients (x, y, z exponents).
+const UMBRELLA: &[(f64, i32, i32, i32)] = &[(-1.0, 2, 0, 0), (1.0, 0, 1, 2)];
+
+fn hex_x(x: f64, y: f64) -> f64 {
+    let s3 = 3f64.sqrt();
+    // Lattice coordinates along <sqrt 3, 0> and <sqrt 3 / 2, 1.5>.
+    let j = (y / 1.5).round();
+    let i = ((x - j * s3 / 2.0) / s3).round();
+    let mut best = f64::INFINITY;
+    for dj in -1..=1 {
+        for di in -1..=1 {
+            let (jj, ii) = (j + dj as f64, i + di as f64);
+            let cx = ii * s3 + jj * s3 / 2.0;
+            let cy = jj * 1.5;
+            let (dx, dy) = (x - cx, y - cy);
+            let d = dx
+                .abs()
+                .max((0.5 * dx + s3 / 2.0 * dy).abs())
+                .max((0.5 * dx - s3 / 2.0 * dy).abs());
+            best = best.min(d);
+        }
+    }
+    best
+}
+
 /// Whether `internal` models function number `id`.
 pub fn internal_supported(id: u16) -> bool {
-    matches!(id, 17 | 23 | 45 | 47 | 57 | 60 | 61 | 69 | 70 | 71 | 76)
+    matches!(
+        id,
+        11 | 12
+            | 13
+            | 14
+            | 17
+            | 22
+            | 23
+            | 27
+            | 28
+            | 30
+            | 35
+            | 36
+            | 38
+            | 41
+            | 42
+            | 43
+            | 45
+            | 47
+            | 48
+            | 49
+            | 54
+            | 55
+            | 57
+            | 59
+            | 60
+            | 61
+            | 65
+            | 68
+            | 69
+            | 70
+            | 71
+            | 72
+            | 73
+            | 76
+            | 78
+    )
 }
 
 #[cfg(test)]
