@@ -14,11 +14,13 @@
 //! place in the scene) → the pattern → frequency, phase, the fold into
 //! [0, 1] and the wave form (not for block patterns). See `docs/noise.md`.
 
+use super::density::DensityGrid;
 use super::noise::{
     dnoise, dturbulence, noise, stretched_noise, turbulence, NoiseGenerator, Turbulence,
 };
 use super::warp::PreparedWarp;
 use super::{PreparedPigment, TextureContext};
+use crate::geometry::Geometry;
 use glam::{DAffine3, DMat3, DVec3};
 use scene::{Color, Pattern, PatternSpec, WaveType};
 use std::f64::consts::{PI, TAU};
@@ -67,6 +69,10 @@ pub struct PreparedPattern {
     pub block: bool,
     /// The pigment of a `pigment_pattern`, prepared by `with_context`.
     pigment: Option<Arc<PreparedPigment>>,
+    /// The voxels of a `density_file`, loaded by `with_context`.
+    density: Option<Arc<DensityGrid>>,
+    /// The object of an `object` pattern, prepared for inside tests.
+    object: Option<Arc<Geometry>>,
 }
 
 impl PreparedPattern {
@@ -96,15 +102,29 @@ impl PreparedPattern {
             phase: spec.phase as f32 as f64,
             wave: spec.wave,
             pigment: None,
+            density: None,
+            object: match &spec.pattern {
+                Pattern::Object(o) => Some(Arc::new(Geometry::build(std::slice::from_ref(o)))),
+                _ => None,
+            },
         }
     }
 
     /// Prepares a pattern whose evaluation needs more of the scene than
-    /// the noise generator (`pigment_pattern`'s pigment).
+    /// the noise generator (`pigment_pattern`'s pigment, `density_file`'s
+    /// voxels; a file that cannot be read is reported in `ctx.errors` and
+    /// reads 0).
     pub fn with_context(spec: &PatternSpec, ctx: &TextureContext) -> Self {
         let mut prepared = PreparedPattern::new(spec, ctx.noise_generator);
-        if let Pattern::PigmentPattern(pg) = &spec.pattern {
-            prepared.pigment = Some(Arc::new(PreparedPigment::new(pg, ctx)));
+        match &spec.pattern {
+            Pattern::PigmentPattern(pg) => {
+                prepared.pigment = Some(Arc::new(PreparedPigment::new(pg, ctx)));
+            }
+            Pattern::DensityFile { path, .. } => match DensityGrid::load(path) {
+                Ok(grid) => prepared.density = Some(Arc::new(grid)),
+                Err(e) => ctx.errors.borrow_mut().push(e),
+            },
+            _ => {}
         }
         prepared
     }
@@ -364,13 +384,20 @@ impl PreparedPattern {
                 // POV-Ray's grey value of a colour.
                 0.297 * c.r + 0.589 * c.g + 0.114 * c.b
             }
+            Pattern::DensityFile { interpolate, .. } => self
+                .density
+                .as_ref()
+                .map_or(0.0, |g| g.sample(p, *interpolate)),
+            // Block 0 outside the object, 1 inside.
+            Pattern::Object(_) => match &self.object {
+                Some(g) if g.inside(p) => 1.0,
+                _ => 0.0,
+            },
             Pattern::Tiling(_)
             | Pattern::Pavement { .. }
             | Pattern::Average
-            | Pattern::Object(_)
             | Pattern::ImagePattern(_)
             | Pattern::PigmentPattern(_)
-            | Pattern::DensityFile { .. }
             | Pattern::Unsupported(_) => 0.0,
         }
     }

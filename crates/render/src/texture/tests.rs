@@ -310,3 +310,18 @@ fn quilted_normal_matches_povray() {
         );
     }
 }
+
+/// `testdata/density.txt`: POV-Ray's `density_file` values for
+/// `testdata/density.df3` (made by `tests/scenes/tex_density_df3.py`)
+/// without interpolation, trilinear and tricubic.
+#[test]
+fn density_file_matches_povray() {
+    let grid = super::density::DensityGrid::parse(include_bytes!("testdata/density.df3")).unwrap();
+    for r in rows(include_str!("testdata/density.txt")) {
+        let p = DVec3::new(r[0], r[1], r[2]);
+        assert!((grid.sample(p, 0) - r[3]).abs() < 1e-6, "nearest at {p}");
+        assert!((grid.sample(p, 1) - r[4]).abs() < 1e-6, "trilinear at {p}");
+        // Where the tricubic stencil wraps POV-Ray's values differ a little.
+        assert!((grid.sample(p, 2) - r[5]).abs() < 0.015, "tricubic at {p}");
+    }
+}

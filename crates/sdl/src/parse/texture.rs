@@ -507,6 +507,7 @@ impl<'o> Parser<'o> {
             Pattern::Hexagon => 3,
             Pattern::Square => 4,
             Pattern::Triangular => 6,
+            Pattern::Object(_) => 2,
             _ => return Ok(MapSel::None),
         };
         let mut colors = Vec::new();
@@ -538,6 +539,9 @@ impl<'o> Parser<'o> {
                 _ => break,
             }
             i += 1;
+        }
+        if i > 0 && matches!(p, Pattern::Object(_)) {
+            self.expect(Punct::RBrace)?;
         }
         Ok(if !pigs.is_empty() {
             // Mixed colours and pigments: colours become solid pigments.
@@ -651,7 +655,16 @@ impl<'o> Parser<'o> {
             Pattern::Gradient(_) => Pattern::Gradient(self.parse_vector()?),
             Pattern::Spiral1(_) => Pattern::Spiral1(self.parse_float()?),
             Pattern::Spiral2(_) => Pattern::Spiral2(self.parse_float()?),
-            Pattern::Tiling(_) => Pattern::Tiling(self.parse_float()? as u32),
+            Pattern::Tiling(_) => {
+                // Issue 4: the 27 tilings are not reproduced; the pattern reads 0.
+                self.unsupported("the tiling pattern", span);
+                Pattern::Tiling(self.parse_float()? as u32)
+            }
+            Pattern::Pavement { .. } => {
+                // Issue 4: the pavings are not reproduced; the pattern reads 0.
+                self.unsupported("the pavement pattern", span);
+                pattern
+            }
             Pattern::Slope { .. } => self.slope_params()?,
             Pattern::Julia {
                 exponent,
@@ -752,9 +765,11 @@ impl<'o> Parser<'o> {
                 Pattern::UserFunction(std::sync::Arc::new((*f).clone()))
             }
             "object" => {
+                // `object { OBJECT [LIST_ITEM_A, LIST_ITEM_B] }`: the items
+                // and the closing brace are read by `block_items`.
                 self.expect(Punct::LBrace)?;
-                let mut o = self.parse_object_statement()?;
-                self.object_modifiers(&mut o, "object")?;
+                let o = self.parse_object_statement()?;
+                self.eat(Punct::RBrace)?;
                 match o.object {
                     Some(obj) => Pattern::Object(Box::new(obj)),
                     None => Pattern::Unsupported("object"),
@@ -766,7 +781,15 @@ impl<'o> Parser<'o> {
             }
             "density_file" => {
                 self.eat_kw("df3")?;
-                let path = self.parse_string()?;
+                let name = self.parse_string()?;
+                let path = match self.find_readable(&name, span, &[]) {
+                    Ok(p) => p.to_string_lossy().to_string(),
+                    Err(e) if e.message.contains("outside the permitted") => return Err(e),
+                    Err(_) => {
+                        self.warn(span, format!("density file '{name}' not found"));
+                        name.to_string()
+                    }
+                };
                 let mut interpolate = 0;
                 if self.eat_kw("interpolate")? {
                     interpolate = self.parse_float()? as u32;
