@@ -11,12 +11,16 @@ import numpy as np
 names=sys.argv[1].split(',')
 deg=int(sys.argv[2]) if len(sys.argv)>2 else 8
 P0=0.001
+# FIT_PARAMS='0.001,3' gives all parameters (the first one is divided out).
+import os
+PARAMS=os.environ.get('FIT_PARAMS', str(P0))
+P0=float(PARAMS.split(',')[0])
 random.seed(1)
 pts=[(random.uniform(-1.2,1.2),random.uniform(-1.2,1.2),random.uniform(-1.2,1.2)) for _ in range(400)]
 lines=['#include "functions.inc"']
 for n in names:
     for i,p in enumerate(pts):
-        lines.append(f'#debug concat("{n} {i} ", str({n}({p[0]!r},{p[1]!r},{p[2]!r},{P0}),0,15), "\\n")')
+        lines.append(f'#debug concat("{n} {i} ", str({n}({p[0]!r},{p[1]!r},{p[2]!r},{PARAMS}),0,15), "\\n")')
 open('/tmp/fn/fit.pov','w').write('\n'.join(lines)+'\n')
 r=subprocess.run(['povray','+I/tmp/fn/fit.pov','+W1','+H1','-D','-V','+L/usr/share/povray-3.7/include','-O/tmp/fn/p.png'],capture_output=True,text=True)
 vals={}

@@ -594,6 +594,87 @@ pub fn internal(id: u16, a: &[f64]) -> f64 {
         72 => field(g(3) * poly(x, y, z, TORUS_GUMDROP)),
         // f_umbrella(x,y,z, field strength)
         73 => field(g(3) * poly(x, y, z, UMBRELLA)),
+        // f_bicorn(x,y,z, field strength, a): y^2 (a^2 - rho) - (rho + 2ay - a^2)^2
+        // with rho = x^2 + z^2.
+        4 => {
+            let (a, rho) = (g(4), x * x + z * z);
+            let q = rho + 2.0 * a * y - a * a;
+            field(g(3) * (y * y * (a * a - rho) - q * q))
+        }
+        // f_bifolia(x,y,z, field strength, a): a y (x^2 + z^2) - r^4.
+        5 => {
+            let r2 = x * x + y * y + z * z;
+            field(g(3) * (g(4) * y * (x * x + z * z) - r2 * r2))
+        }
+        // f_boy_surface(x,y,z, field strength, scale): the scale multiplies
+        // the whole polynomial (measured).
+        8 => field(g(3) * g(4) * poly(x, y, z, BOY_SURFACE)),
+        // f_folium_surface(x,y,z, field strength, neck a, divergence b).
+        20 => {
+            let (a, b) = (g(4), g(5));
+            let s = y * y + z * z;
+            field(g(3) * (s * (1.0 - (4.0 * a - b) * x) + (1.0 + b) * x * x))
+        }
+        // f_hyperbolic_torus(x,y,z, field strength, major R, minor r).
+        31 => {
+            let (r2, m2) = (g(4) * g(4), g(5) * g(5));
+            let q = x * x + y * y - z * z;
+            field(
+                g(3) * (-q * q + 2.0 * (r2 + m2) * (x * x - z * z)
+                    - 2.0 * (r2 - m2) * y * y
+                    - (r2 - m2) * (r2 - m2)),
+            )
+        }
+        // f_kampyle_of_eudoxus(x,y,z, field strength, a, b):
+        // b^2 x^4 - (a b)^2 x^2 - y^2 - z^2.
+        33 => {
+            let (a, b) = (g(4), g(5));
+            field(g(3) * (b * b * x.powi(4) - (a * b).powi(2) * x * x - y * y - z * z))
+        }
+        // f_kummer_surface_v2(x,y,z, field strength, a, b, c):
+        // 1 - a r^2 - c xyz - (x^4 + y^4 + z^4) - b (x^2y^2 + y^2z^2 + z^2x^2).
+        37 => {
+            let (a, b, c) = (g(4), g(5), g(6));
+            let (x2, y2, z2) = (x * x, y * y, z * z);
+            field(
+                g(3) * (1.0
+                    - a * (x2 + y2 + z2)
+                    - c * x * y * z
+                    - (x2 * x2 + y2 * y2 + z2 * z2)
+                    - b * (x2 * y2 + y2 * z2 + z2 * x2)),
+            )
+        }
+        // f_ovals_of_cassini(x,y,z, field strength, major a, filling b,
+        // thickness c).
+        44 => {
+            let (a2, b, c) = (g(4) * g(4), g(5), g(6));
+            let r2 = x * x + y * y + z * z;
+            field(
+                g(3) * (-r2 * r2 - 2.0 * a2 * y * y + a2 * (c - 2.0) * (x * x + z * z) - a2 * a2
+                    + b * b),
+            )
+        }
+        // f_parabolic_torus(x,y,z, field strength, major R, minor r).
+        46 => {
+            let (r2, m2) = (g(4) * g(4), g(5) * g(5));
+            let s = x * x + y * y;
+            field(
+                g(3) * (-s * s + 2.0 * z * s - z * z + (r2 + m2) * (x * x - z)
+                    - (r2 - m2) * y * y
+                    - (r2 - m2) * (r2 - m2)),
+            )
+        }
+        // f_quartic_cylinder(x,y,z, field strength, diameter a, width b).
+        56 => {
+            let (a, b) = (g(4), g(5));
+            let rho = x * x + z * z;
+            field(g(3) * (b * b * (a * a - rho) - y * y * rho))
+        }
+        // f_strophoid(x,y,z, field strength, size a, sharpness b, flatness c).
+        66 => {
+            let (a, b, c) = (g(4), g(5), g(6));
+            field(g(3) * (c * c * x * x * (x + a) + (x - b) * (y * y + z * z)))
+        }
         // f_hex_x(x,y,z, unused): the hexagonal distance (sides facing
         // +-x and +-60 degrees) from the nearest centre of a lattice
         // spanned by <sqrt 3, 0> and <sqrt 3 / 2, 1.5> in the xy plane.
@@ -871,6 +952,39 @@ const TORUS_GUMDROP: &[(f64, i32, i32, i32)] = &[
 /// f_umbrella: measured coefficients (x, y, z exponents).
 const UMBRELLA: &[(f64, i32, i32, i32)] = &[(-1.0, 2, 0, 0), (1.0, 0, 1, 2)];
 
+const SQRT_2: f64 = std::f64::consts::SQRT_2;
+
+/// f_boy_surface at scale 1: measured coefficients (x, y, z exponents).
+const BOY_SURFACE: &[(f64, i32, i32, i32)] = &[
+    (64.0, 0, 0, 3),
+    (-288.0, 0, 0, 4),
+    (-144.0, 0, 2, 2),
+    (-144.0, 2, 0, 2),
+    (432.0, 0, 0, 5),
+    (432.0 * SQRT_2, 0, 3, 2),
+    (324.0, 0, 4, 1),
+    (-1296.0 * SQRT_2, 2, 1, 2),
+    (648.0, 2, 2, 1),
+    (324.0, 4, 0, 1),
+    (-216.0, 0, 0, 6),
+    (324.0, 0, 2, 4),
+    (-432.0 * SQRT_2, 0, 3, 3),
+    (-810.0, 0, 4, 2),
+    (-729.0, 0, 6, 0),
+    (648.0 * SQRT_2, 1, 2, 3),
+    (-2916.0 * SQRT_2, 1, 4, 1),
+    (324.0, 2, 0, 4),
+    (1296.0 * SQRT_2, 2, 1, 3),
+    (-1620.0, 2, 2, 2),
+    (-2187.0, 2, 4, 0),
+    (-216.0 * SQRT_2, 3, 0, 3),
+    (-1944.0 * SQRT_2, 3, 2, 1),
+    (-810.0, 4, 0, 2),
+    (-2187.0, 4, 2, 0),
+    (972.0 * SQRT_2, 5, 0, 1),
+    (-729.0, 6, 0, 0),
+];
+
 fn hex_x(x: f64, y: f64) -> f64 {
     let s3 = 3f64.sqrt();
     // Lattice coordinates along <sqrt 3, 0> and <sqrt 3 / 2, 1.5>.
@@ -897,32 +1011,43 @@ fn hex_x(x: f64, y: f64) -> f64 {
 pub fn internal_supported(id: u16) -> bool {
     matches!(
         id,
-        11 | 12
+        4 | 5
+            | 8
+            | 11
+            | 12
             | 13
             | 14
             | 17
+            | 20
             | 22
             | 23
             | 27
             | 28
             | 30
+            | 31
+            | 33
             | 35
             | 36
+            | 37
             | 38
             | 41
             | 42
             | 43
+            | 44
             | 45
+            | 46
             | 47
             | 48
             | 49
             | 54
             | 55
+            | 56
             | 57
             | 59
             | 60
             | 61
             | 65
+            | 66
             | 68
             | 69
             | 70
