@@ -675,6 +675,73 @@ pub fn internal(id: u16, a: &[f64]) -> f64 {
             let (a, b, c) = (g(4), g(5), g(6));
             field(g(3) * (c * c * x * x * (x + a) + (x - b) * (y * y + z * z)))
         }
+        // f_algbr_cyl1..4(x,y,z, field strength, field limit, SOR switch,
+        // SOR offset, SOR angle): plane curves, clipped at the field limit.
+        0..=3 => {
+            let (u, v) = sor_uv(x, y, z, g(5), g(6), g(7));
+            let curve = match id {
+                0 => v * v - u * u + u.abs().powi(3),
+                1 => 2.0 * v.powi(3) + 3.0 * u * u * v - v * v - v.powi(4) - 2.0 * u.powi(4),
+                2 => -v * v + u * v * v + 2.0 * u * u * v - u * u * v * v - u.powi(4),
+                _ => {
+                    let r2 = u * u + v * v;
+                    v.powi(3) - 3.0 * u * u * v - r2 * r2
+                }
+            };
+            let limit = g(4).abs();
+            (g(3) * curve).clamp(-limit, limit)
+        }
+        // f_devils_curve_2d(x,y,z, field strength, a, b, SOR switch,
+        // offset, angle): v^4 - u^4 + a^2 u^2 - b^2 v^2.
+        15 => {
+            let (a, b) = (g(4), g(5));
+            let (u, v) = sor_uv(x, y, z, g(6), g(7), g(8));
+            field(g(3) * (v.powi(4) - u.powi(4) + a * a * u * u - b * b * v * v))
+        }
+        // f_folium_surface_2d(x,y,z, field strength, neck a, divergence b,
+        // SOR switch, offset, angle).
+        21 => {
+            let (a, b) = (g(4), g(5));
+            let (u, v) = sor_uv(x, y, z, g(6), g(7), g(8));
+            field(-g(3) * (v * v * (1.0 - (4.0 * a - b) * u) + (1.0 + b) * u * u))
+        }
+        // f_kampyle_of_eudoxus_2d(x,y,z, field strength, a, b, SOR switch,
+        // offset, angle): b^2 u^4 - a b^3 u^2 - v^2.
+        34 => {
+            let (a, b) = (g(4), g(5));
+            let (u, v) = sor_uv(x, y, z, g(6), g(7), g(8));
+            field(g(3) * (b * b * u.powi(4) - a * b.powi(3) * u * u - v * v))
+        }
+        // f_lemniscate_of_gerono_2d(x,y,z, field strength, a, b, SOR switch,
+        // offset, angle): (a b)^2 u^2 - b^2 u^4 - v^2.
+        39 => {
+            let (a, b) = (g(4), g(5));
+            let (u, v) = sor_uv(x, y, z, g(6), g(7), g(8));
+            field(g(3) * ((a * b).powi(2) * u * u - b * b * u.powi(4) - v * v))
+        }
+        // f_piriform_2d(x,y,z, field strength, a, b, c, SOR switch, offset,
+        // angle): a c^2 u^3 + b c^2 u^4 - v^2.
+        50 => {
+            let (a, b, c) = (g(4), g(5), g(6));
+            let (u, v) = sor_uv(x, y, z, g(7), g(8), g(9));
+            field(g(3) * (c * c * u.powi(3) * (a + b * u) - v * v))
+        }
+        // f_strophoid_2d(x,y,z, field strength, a, b, c, SOR switch,
+        // offset, angle): f_strophoid's curve in the plane.
+        67 => {
+            let (a, b, c) = (g(4), g(5), g(6));
+            let (u, v) = sor_uv(x, y, z, g(7), g(8), g(9));
+            field(g(3) * (c * c * u * u * (u + a) + (u - b) * v * v))
+        }
+        // f_witch_of_agnesi(x,y,z, field strength, a): a (1 - y) - y (x^2 + z^2).
+        74 => field(g(3) * (g(4) * (1.0 - y) - y * (x * x + z * z))),
+        // f_witch_of_agnesi_2d(x,y,z, field strength, a, b, SOR switch,
+        // offset, angle): b - v (u^2 + a^2).
+        75 => {
+            let (a, b) = (g(4), g(5));
+            let (u, v) = sor_uv(x, y, z, g(6), g(7), g(8));
+            field(g(3) * (b - v * (u * u + a * a)))
+        }
         // f_hex_x(x,y,z, unused): the hexagonal distance (sides facing
         // +-x and +-60 degrees) from the nearest centre of a lattice
         // spanned by <sqrt 3, 0> and <sqrt 3 / 2, 1.5> in the xy plane.
@@ -952,6 +1019,19 @@ const TORUS_GUMDROP: &[(f64, i32, i32, i32)] = &[
 /// f_umbrella: measured coefficients (x, y, z exponents).
 const UMBRELLA: &[(f64, i32, i32, i32)] = &[(-1.0, 2, 0, 0), (1.0, 0, 1, 2)];
 
+/// The plane coordinates (u, v) of a 2-D curve function: the curve is
+/// extruded along z, or, with the SOR switch on (> 0), swept about the y
+/// axis after being shifted by `offset` along x and rotated by `angle`
+/// degrees about z (measured).
+fn sor_uv(x: f64, y: f64, z: f64, switch: f64, offset: f64, angle: f64) -> (f64, f64) {
+    if switch <= 0.0 {
+        return (x, y);
+    }
+    let u = (x * x + z * z).sqrt() - offset;
+    let (s, c) = angle.to_radians().sin_cos();
+    (c * u - s * y, s * u + c * y)
+}
+
 const SQRT_2: f64 = std::f64::consts::SQRT_2;
 
 /// f_boy_surface at scale 1: measured coefficients (x, y, z exponents).
@@ -1011,14 +1091,20 @@ fn hex_x(x: f64, y: f64) -> f64 {
 pub fn internal_supported(id: u16) -> bool {
     matches!(
         id,
-        4 | 5
+        0 | 1
+            | 2
+            | 3
+            | 4
+            | 5
             | 8
             | 11
             | 12
             | 13
             | 14
+            | 15
             | 17
             | 20
+            | 21
             | 22
             | 23
             | 27
@@ -1026,10 +1112,12 @@ pub fn internal_supported(id: u16) -> bool {
             | 30
             | 31
             | 33
+            | 34
             | 35
             | 36
             | 37
             | 38
+            | 39
             | 41
             | 42
             | 43
@@ -1039,6 +1127,7 @@ pub fn internal_supported(id: u16) -> bool {
             | 47
             | 48
             | 49
+            | 50
             | 54
             | 55
             | 56
@@ -1048,12 +1137,15 @@ pub fn internal_supported(id: u16) -> bool {
             | 61
             | 65
             | 66
+            | 67
             | 68
             | 69
             | 70
             | 71
             | 72
             | 73
+            | 74
+            | 75
             | 76
             | 78
     )
