@@ -12,8 +12,8 @@
 //! (checked with `povray`). A function gives the height at (x, z) as
 //! f(x, 1 - z, 0), as if it were drawn into such an image (also measured). `smooth` gives
 //! the triangles normals interpolated from the grid's slopes;
-//! `water_level` drops the triangles below it. Inside is under the surface
-//! and above y = 0.
+//! `water_level` drops the triangles below it. Inside is under the surface,
+//! at any depth (measured with inside() in `povray`).
 
 use glam::{DVec2, DVec3};
 
@@ -168,8 +168,10 @@ impl HeightField {
 
     /// Below the surface (on the same two triangles per square the surface
     /// uses) and above y = 0.
+    /// Under the surface, within the unit square in x-z, however far down:
+    /// `povray`'s inside() says so for points below y = 0 too.
     pub fn inside(&self, p: DVec3) -> bool {
-        if !(0.0..=1.0).contains(&p.x) || !(0.0..=1.0).contains(&p.z) || p.y < 0.0 {
+        if !(0.0..=1.0).contains(&p.x) || !(0.0..=1.0).contains(&p.z) {
             return false;
         }
         let fx = p.x * (self.width - 1) as f64;

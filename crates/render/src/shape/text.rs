@@ -78,6 +78,28 @@ impl ttf_parser::OutlineBuilder for Outline {
     }
 }
 
+/// The glyph for `ch`: from a Unicode character map, else (fonts such as
+/// povlogo.ttf have none) from a Windows symbol map, where symbol fonts put
+/// their characters at 0xF000 + code, or a Macintosh Roman one.
+fn glyph_index(face: &ttf_parser::Face, ch: char) -> Option<ttf_parser::GlyphId> {
+    if let Some(id) = face.glyph_index(ch) {
+        return Some(id);
+    }
+    let code = ch as u32;
+    let cmap = face.tables().cmap?;
+    cmap.subtables.into_iter().find_map(|t| {
+        use ttf_parser::PlatformId;
+        match (t.platform_id, t.encoding_id) {
+            (PlatformId::Windows, 0) => {
+                t.glyph_index(0xF000 + code).or_else(|| t.glyph_index(code))
+            }
+            (PlatformId::Macintosh, 0) if code < 128 => t.glyph_index(code),
+            _ => None,
+        }
+        .filter(|id| id.0 != 0)
+    })
+}
+
 impl Text {
     /// `None` when the font cannot be read or no glyph has an outline.
     pub fn new(t: &scene::Text) -> Option<Text> {
@@ -87,7 +109,7 @@ impl Text {
         let mut pen = DVec3::ZERO;
         let mut glyphs = Vec::new();
         for ch in t.string.chars() {
-            let Some(id) = face.glyph_index(ch) else {
+            let Some(id) = glyph_index(&face, ch) else {
                 pen.x += 0.5;
                 continue;
             };
@@ -189,5 +211,21 @@ mod tests {
         );
         assert_eq!(hits.len(), 4);
         assert!(hits[0].normal.normalize().x < -0.9);
+    }
+
+    #[test]
+    fn symbol_fonts_find_their_glyphs() {
+        // povlogo.ttf has only a symbol character map.
+        let font = "/usr/share/povray-3.7/include/povlogo.ttf";
+        if !std::path::Path::new(font).exists() {
+            return;
+        }
+        let t = Text::new(&scene::Text {
+            font: font.into(),
+            string: "P".into(),
+            thickness: 0.5,
+            offset: DVec3::ZERO,
+        });
+        assert!(t.is_some_and(|t| t.bounds().max.y > 0.5));
     }
 }
