@@ -31,6 +31,8 @@
 //! - cylinder 1: `sin φ R̂ + cos φ D̂ + y·U`, `φ = x·angle`; cylinder 2:
 //!   `x·R + sin θ Û + cos θ D̂`, `θ = y·angle`; cylinder 3 and 4 are 1 and 2
 //!   with the viewpoint moved along the axis (`y·U`, `x·R`) instead.
+//! - omnimax: a fisheye with a quintic polar angle, shifted down on a wide
+//!   image so that the zenith is at the top edge (see `omnimax`).
 //!
 //! A position that has no ray (outside the fisheye circle, a mesh face that
 //! does not exist) renders black and transparent, as in POV-Ray.
@@ -41,6 +43,13 @@ use crate::texture::TextureContext;
 use glam::{DVec2, DVec3};
 use scene::{Camera, CameraKind, MeshCamera};
 use std::f64::consts::PI;
+
+/// Omnimax polar angle `a1·r + a3·r³ + a5·r⁵` (radians) of the radius on
+/// the image, fitted to POV-Ray 3.7's rays to 2e-5 over 801x801 pixels.
+const OMNIMAX_POLAR: [f64; 3] = [1.411_269_3, -0.094_391_4, 0.256_741_1];
+/// Vertical shift of a wide omnimax view, in half-heights: the bottom edge
+/// then sits 45° below the horizon (`OMNIMAX_POLAR` of `(1-c)/(1+c)` is π/4).
+const OMNIMAX_SHIFT: f64 = 0.283_458_2;
 
 #[derive(Clone, Debug)]
 pub struct PreparedCamera {
@@ -257,25 +266,35 @@ impl PreparedCamera {
         }
     }
 
-    /// Omnimax: a 180° fisheye whose centre lies below the image centre, so
-    /// that the zenith is at the top edge (measured, docs/cameras.md).
+    /// Omnimax (measured, docs/cameras.md): a fisheye whose polar angle is
+    /// the odd quintic `OMNIMAX_POLAR` of the radius. With `X = 2x`,
+    /// `Y = 2y`: a tall or square view uses `(X, Y·|U|/|R|)`; a wide one
+    /// `(X·|R|/|U|, Y + c) / (1 + c)`, which puts the zenith at the top edge
+    /// and 45° below the horizon at the bottom edge. Directions more than 45°
+    /// below the horizon, and radii over 1, shoot no ray.
     fn omnimax(&self, x: f64, y: f64) -> Option<Ray> {
         let (lx, ly) = (self.right.length(), self.up.length());
-        let (mut x0, mut y0) = (2.0 * x, 2.0 * y);
-        if lx > ly {
-            y0 *= ly / lx;
+        let (x0, y0) = (2.0 * x, 2.0 * y);
+        let (u, w) = if lx > ly {
+            let c = OMNIMAX_SHIFT;
+            (x0 * lx / ly / (1.0 + c), (y0 + c) / (1.0 + c))
         } else {
-            x0 *= lx / ly;
-        }
-        let r = x0.hypot(y0);
+            (x0, y0 * ly / lx)
+        };
+        let r = u.hypot(w);
         if r > 1.0 {
             return None;
         }
-        let theta = r * PI * 0.5;
-        let phi = y0.atan2(x0);
-        let d = self.r_hat * (theta.sin() * phi.cos())
-            + self.u_hat * (theta.sin() * phi.sin())
-            + self.d_hat * theta.cos();
+        let [a1, a3, a5] = OMNIMAX_POLAR;
+        let r2 = r * r;
+        let theta = r * (a1 + r2 * (a3 + r2 * a5));
+        let phi = w.atan2(u);
+        let (st, ct) = theta.sin_cos();
+        let (up, right) = (st * phi.sin(), st * phi.cos());
+        if up + ct < 0.0 {
+            return None;
+        }
+        let d = self.r_hat * right + self.u_hat * up + self.d_hat * ct;
         Some(Ray::new(self.location, d.normalize()))
     }
 
@@ -434,5 +453,67 @@ impl PreparedMeshCamera {
         }
         let dir = if self.reverse { -n } else { n };
         Some(Ray::new(point + n * self.offset, dir))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn camera(kind: CameraKind, right: DVec3, up: DVec3, w: u32, h: u32) -> PreparedCamera {
+        let c = Camera {
+            kind,
+            right,
+            up,
+            ..Default::default()
+        };
+        PreparedCamera::new(&c, w, h, &TextureContext::default())
+    }
+
+    /// Elevation of a ray above the right/direction plane, in degrees.
+    fn elevation(r: &Ray) -> f64 {
+        r.dir.y.asin().to_degrees()
+    }
+
+    #[test]
+    fn omnimax_wide_view_spans_zenith_to_45_below() {
+        let cam = camera(
+            CameraKind::Omnimax,
+            DVec3::X * 4.0 / 3.0,
+            DVec3::Y,
+            400,
+            300,
+        );
+        // The image's vertical centre line, top edge to bottom edge.
+        let top = cam.ray(200.0, 0.0).unwrap();
+        let bottom = cam.ray(200.0, 300.0).unwrap();
+        assert!((elevation(&top) - 90.0).abs() < 0.2, "{top:?}");
+        assert!((elevation(&bottom) + 45.0).abs() < 0.01, "{bottom:?}");
+        // The straight-ahead ray lies below the image centre.
+        let centre = cam.ray(200.0, 150.0).unwrap();
+        assert!(elevation(&centre) > 10.0);
+        // The bottom corners are more than 45° down: no ray.
+        assert!(cam.ray(1.0, 299.0).is_none());
+    }
+
+    #[test]
+    fn omnimax_square_view_is_cut_45_below_the_horizon() {
+        let cam = camera(CameraKind::Omnimax, DVec3::X, DVec3::Y, 200, 200);
+        let centre = cam.ray(100.0, 100.0).unwrap();
+        assert!((centre.dir - DVec3::Z).length() < 1e-12);
+        // Straight down from the centre, rays stop at 45° below.
+        let mut lowest = 0.0f64;
+        for row in 100..200 {
+            if let Some(r) = cam.ray(100.0, row as f64 + 0.5) {
+                lowest = lowest.min(elevation(&r));
+            }
+        }
+        assert!((-45.0..-44.0).contains(&lowest), "{lowest}");
+        // Right edge: the polar angle is about 90° at the rim; where it
+        // passes 90° (r = 1 exactly) the ray points backwards and, being
+        // below the 45° cut, is dropped.
+        let rim = cam.ray(199.5, 100.0).unwrap();
+        assert!(rim.dir.z > 0.0 && rim.dir.z < 0.01, "{rim:?}");
+        assert!(cam.ray(200.0, 100.0).is_none());
     }
 }
