@@ -2,21 +2,23 @@
 //! scenes.
 //!
 //! Render mode times whole renders (640x480, `+A0.3`, all threads by
-//! default); `--parse` mode times parsing alone: `strahl check` against
-//! the `Parse Time` POV-Ray reports in its statistics for a 1x1 render.
-//! The two renderers run alternately, so slow drift in the machine's speed
-//! affects both alike; each number is the median of the runs.
+//! default); `--parse` mode times parsing alone, like with like: the
+//! `Parse Time` POV-Ray reports in its statistics for a 1x1 render leaves
+//! out its start-up, so strahl's figure leaves out its own (see
+//! [`PARSE_HELP`]). The two renderers run alternately, so slow drift in the
+//! machine's speed affects both alike; each number is the median of the
+//! runs.
 
 use crate::args::{self, Arg, Args};
 use crate::conformance::resolve_program;
-use crate::process::{self, Exit, Sandbox};
+use crate::process::{Exit, Finished, Sandbox};
 use crate::runner::{self, Engine, RenderSettings, Status};
 use crate::scenes;
 use anyhow::{bail, Context, Result};
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 pub const USAGE: &str = "\
 cargo xtask bench [OPTIONS]
@@ -29,13 +31,31 @@ Times strahl against POV-Ray, alternating them, median of N runs.
   --runs N         runs per renderer and scene (default 5)
   --size WxH       image size (default 640x480)
   --threads N      +WT<N> for both (default: number of cores)
-  --parse          time parsing only: `strahl check FILE -L DIR...` against
-                   the Parse Time POV-Ray reports for a 1x1 render
+  --parse          time parsing only (see below)
   --timeout S      per-run time limit in seconds (default 600)
   --strahl PATH    strahl binary (default target/release/strahl)
   --povray PATH    POV-Ray binary (default: povray on PATH)
   --samples DIR    sample scenes (default /usr/share/povray-3.7/scenes)
   --include DIR    POV-Ray include files (default /usr/share/povray-3.7/include)
+  --over R         with --parse: list the scenes whose ratio is above R
+                   (default 0.5, the target: half POV-Ray's parse time)
+";
+
+/// How `--parse` compares, printed with `--help`.
+pub const PARSE_HELP: &str = "\
+Parse times (--parse):
+  POV-Ray: the `Parse Time` of its statistics for a 1x1 render (+W1 +H1 -A
+    +WT1). POV-Ray starts that clock when it begins to read the scene, after
+    its own start-up and include-path set-up, and stops it before bounding.
+  strahl: rendered with the same options (the scene sees the same
+    image_width and image_height). The parse time is the one strahl's
+    summary line reports (`strahl: out.png 1x1: parse 0.0123s, ...`) when it
+    gives at least four decimals; otherwise that figure when it is at
+    least 0.1 s, and below that the render's wall time less strahl's
+    start-up, the median wall time of rendering an empty scene the same
+    way, measured first (printed in the header).
+  Processes are timed to about 0.1 ms. Ratios are strahl / POV-Ray; the
+  summary gives their geometric mean and the scenes above --over.
 ";
 
 struct Options {
@@ -50,6 +70,7 @@ struct Options {
     povray: PathBuf,
     samples: PathBuf,
     include: PathBuf,
+    over: f64,
 }
 
 fn parse_options(mut args: Args) -> Result<Options> {
@@ -66,6 +87,7 @@ fn parse_options(mut args: Args) -> Result<Options> {
         povray: PathBuf::from("povray"),
         samples: PathBuf::from(scenes::DEFAULT_SCENES_DIR),
         include: PathBuf::from(scenes::DEFAULT_INCLUDE_DIR),
+        over: 0.5,
     };
     while let Some(arg) = args.next_arg() {
         let Arg::Flag(flag, inline) = arg else {
@@ -91,8 +113,9 @@ fn parse_options(mut args: Args) -> Result<Options> {
             "povray" => o.povray = args.value(&flag, inline)?.into(),
             "samples" => o.samples = args.value(&flag, inline)?.into(),
             "include" => o.include = args.value(&flag, inline)?.into(),
+            "over" => o.over = args.parsed(&flag, inline)?,
             "help" => {
-                print!("{USAGE}");
+                print!("{USAGE}\n{PARSE_HELP}");
                 std::process::exit(0);
             }
             _ => bail!("unknown option --{flag}\n\n{USAGE}"),
@@ -260,10 +283,12 @@ fn parse_bench(
         include_dirs: vec![o.include.clone()],
         timeout: o.timeout,
     };
+    let clock = StrahlClock::new(strahl, &settings, o.runs, scratch)?;
     println!(
-        "bench --parse: {} scenes, {} runs; `strahl check` vs {version} Parse Time at 1x1",
+        "bench --parse: {} scenes, {} runs; {} vs {version} Parse Time at 1x1",
         list.len(),
-        o.runs
+        o.runs,
+        clock.describe()
     );
     let mut rows = Vec::new();
     for scene in list {
@@ -271,7 +296,7 @@ fn parse_bench(
         let mut failed = [None, None];
         for _ in 0..o.runs {
             if failed[0].is_none() {
-                match strahl_check(strahl, &scene.path, &o.include, o.timeout, scratch)? {
+                match clock.parse_seconds(&scene.path)? {
                     Ok(seconds) => times[0].push(seconds),
                     Err(status) => failed[0] = Some(status),
                 }
@@ -302,38 +327,167 @@ fn parse_bench(
         println!("  {}", row.line());
         rows.push(row);
     }
-    print_table(&["check s", "parse s"], &rows);
+    print_table(&["strahl s", "povray s"], &rows);
+    let over: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.ratio().is_some_and(|q| q > o.over))
+        .collect();
+    println!(
+        "{} of {} compared scenes above ratio {}{}",
+        over.len(),
+        rows.iter().filter(|r| r.ratio().is_some()).count(),
+        o.over,
+        if over.is_empty() { "" } else { ":" }
+    );
+    for r in over {
+        println!("  {}", r.line());
+    }
     Ok(ExitCode::SUCCESS)
 }
 
-/// Wall time of `strahl check FILE -L <include> -L <scene folder>`, or how
-/// it failed.
-fn strahl_check(
-    strahl: &Path,
-    scene: &Path,
-    include: &Path,
+/// How strahl's parse time is measured: its own report, or wall time less
+/// start-up.
+struct StrahlClock {
+    program: PathBuf,
+    settings: RenderSettings,
+    /// The render summary line gives the parse time to 0.1 ms or better.
+    reports: bool,
+    /// Median wall time of rendering an empty scene.
+    startup: f64,
+}
+
+impl StrahlClock {
+    fn new(
+        program: &Path,
+        settings: &RenderSettings,
+        runs: usize,
+        scratch: &Path,
+    ) -> Result<StrahlClock> {
+        let mut clock = StrahlClock {
+            program: program.to_path_buf(),
+            settings: settings.clone(),
+            reports: false,
+            startup: 0.0,
+        };
+        let empty = scratch.join("bench-empty");
+        std::fs::create_dir_all(&empty)?;
+        std::fs::write(empty.join("empty.pov"), "")?;
+        let mut times = Vec::new();
+        for _ in 0..runs.max(5) {
+            let (finished, log) = clock.render(&empty.join("empty.pov"))?;
+            if finished.exit == Exit::Code(0) {
+                times.push(finished.seconds);
+                clock.reports = strahl_parse_seconds(&log).is_some_and(|(_, digits)| digits >= 4);
+            }
+        }
+        clock.startup = median(&mut times)
+            .context("strahl cannot render an empty scene; cannot time its start-up")?;
+        Ok(clock)
+    }
+
+    fn describe(&self) -> String {
+        if self.reports {
+            format!("strahl's own parse time ({})", self.program.display())
+        } else {
+            format!(
+                "{} wall time less {:.1} ms start-up",
+                self.program.display(),
+                self.startup * 1e3
+            )
+        }
+    }
+
+    /// Renders `scene` with POV-Ray's settings in a copy of its folder;
+    /// returns how it ended and its output.
+    fn render(&self, scene: &Path) -> Result<(Finished, String)> {
+        let scene_dir = scene.parent().unwrap_or(Path::new("."));
+        let sandbox = Sandbox::copy_of(scene_dir)?;
+        let file_name = scene.file_name().and_then(|n| n.to_str()).unwrap_or("");
+        let out = sandbox.path().join("strahl-out.png");
+        let args = self
+            .settings
+            .args(Engine::Strahl, file_name, &out, scene_dir);
+        let log = sandbox.path().join("strahl-bench.log");
+        let finished = run_timed(
+            &self.program,
+            &args,
+            sandbox.path(),
+            &log,
+            self.settings.timeout,
+        )?;
+        let text = String::from_utf8_lossy(&std::fs::read(&log).unwrap_or_default()).into_owned();
+        Ok((finished, text))
+    }
+
+    /// strahl's parse time for `scene`, or how the render failed.
+    fn parse_seconds(&self, scene: &Path) -> Result<Result<f64, Status>> {
+        let (finished, log) = self.render(scene)?;
+        Ok(match finished.exit {
+            Exit::Code(0) => Ok(match strahl_parse_seconds(&log) {
+                Some((seconds, _)) if self.reports => seconds,
+                // Two decimals are precise enough from 0.1 s on, and leave
+                // out the render's set-up.
+                Some((seconds, _)) if seconds >= 0.1 => seconds,
+                // Below the clock's resolution a ratio means nothing.
+                _ => (finished.seconds - self.startup).max(1e-4),
+            }),
+            Exit::Code(1) if log.contains(": error:") => Err(Status::ParseError),
+            Exit::Code(_) => Err(Status::RenderError),
+            Exit::Timeout => Err(Status::Timeout),
+            Exit::Signal(_) => Err(Status::Crash),
+        })
+    }
+}
+
+/// The parse seconds of strahl's render summary line (`strahl: out.png
+/// 1x1: parse 0.0123s, render ...`) and how many decimals they have.
+pub fn strahl_parse_seconds(log: &str) -> Option<(f64, usize)> {
+    let line = log.lines().find(|l| l.starts_with("strahl: "))?;
+    let figure = line.split(": parse ").nth(1)?.split('s').next()?;
+    let digits = figure.split_once('.').map_or(0, |(_, d)| d.len());
+    Some((figure.parse().ok()?, digits))
+}
+
+/// `process::run` with a finer clock: short scenes parse in a few
+/// milliseconds, so the child is polled every 100 us.
+fn run_timed(
+    program: &Path,
+    args: &[OsString],
+    cwd: &Path,
+    log: &Path,
     timeout: Duration,
-    scratch: &Path,
-) -> Result<Result<f64, Status>> {
-    let scene_dir = scene.parent().unwrap_or(Path::new("."));
-    let sandbox = Sandbox::copy_of(scene_dir)?;
-    let file_name = scene.file_name().unwrap_or_default();
-    let args: Vec<OsString> = vec![
-        "check".into(),
-        file_name.into(),
-        "-L".into(),
-        include.into(),
-        "-L".into(),
-        scene_dir.into(),
-    ];
-    let log = scratch.join("strahl-check.log");
-    let finished = process::run(strahl, &args, sandbox.path(), &log, timeout)?;
-    Ok(match finished.exit {
-        Exit::Code(0) => Ok(finished.seconds),
-        Exit::Code(1) => Err(Status::ParseError),
-        Exit::Timeout => Err(Status::Timeout),
-        _ => Err(Status::Crash),
-    })
+) -> Result<Finished> {
+    let out = std::fs::File::create(log).with_context(|| format!("creating {}", log.display()))?;
+    let err = out.try_clone()?;
+    let start = Instant::now();
+    let mut child = std::process::Command::new(program)
+        .args(args)
+        .current_dir(cwd)
+        .stdin(std::process::Stdio::null())
+        .stdout(out)
+        .stderr(err)
+        .spawn()
+        .with_context(|| format!("starting {}", program.display()))?;
+    loop {
+        if let Some(status) = child.try_wait()? {
+            let seconds = start.elapsed().as_secs_f64();
+            use std::os::unix::process::ExitStatusExt;
+            let exit = match (status.code(), status.signal()) {
+                (Some(c), _) => Exit::Code(c),
+                (None, s) => Exit::Signal(s.unwrap_or(0)),
+            };
+            return Ok(Finished { exit, seconds });
+        }
+        if start.elapsed() >= timeout {
+            let _ = child.kill();
+            let _ = child.wait();
+            return Ok(Finished {
+                exit: Exit::Timeout,
+                seconds: start.elapsed().as_secs_f64(),
+            });
+        }
+        std::thread::sleep(Duration::from_micros(100));
+    }
 }
 
 /// The seconds in POV-Ray's `Parse Time: 0 hours 0 minutes 0 seconds
@@ -448,6 +602,15 @@ mod tests {
                    \x20             using 1 thread(s) with 0.010 CPU-seconds total\n";
         assert_eq!(povray_parse_seconds(log), Some(0.021));
         assert_eq!(povray_parse_seconds("no stats"), None);
+    }
+
+    #[test]
+    fn parse_time_from_strahl_summary() {
+        let log = "x.pov:1:1: warning: w\nstrahl: o.png 1x1: parse 0.0123s, render 0.01s, 1 rays\n";
+        assert_eq!(strahl_parse_seconds(log), Some((0.0123, 4)));
+        let coarse = "strahl: o.png 1x1: parse 0.00s, render 0.01s, 1 rays, 80 rays/s\n";
+        assert_eq!(strahl_parse_seconds(coarse), Some((0.0, 2)));
+        assert_eq!(strahl_parse_seconds("x.pov:1:1: error: e"), None);
     }
 
     #[test]
