@@ -109,3 +109,22 @@ fn ovus_warns_when_it_is_a_sphere() {
         assert_eq!(!p.warnings.is_empty(), warns, "{src}: {:?}", p.warnings);
     }
 }
+
+#[test]
+fn quaternion_julia_takes_only_sqr_and_cube() {
+    for (src, ok) in [
+        ("julia_fractal { <0.4,0.2,0.1,0> cube }", true),
+        ("julia_fractal { <0.4,0.2,0.1,0> exp hypercomplex }", true),
+        ("julia_fractal { <0.4,0.2,0.1,0> exp }", false),
+        (
+            "julia_fractal { <0.4,0.2,0.1,0> hypercomplex sin quaternion }",
+            false,
+        ),
+    ] {
+        assert_eq!(
+            parse_str("t.pov", src, &ParseOptions::default()).is_ok(),
+            ok,
+            "{src}"
+        );
+    }
+}

@@ -398,7 +398,7 @@ impl<'o> Parser<'o> {
                     offset: DVec3::new(offset[0], offset[1], offset[2]),
                 }))
             }
-            "julia_fractal" => Shape::JuliaFractal(Box::new(self.parse_julia()?)),
+            "julia_fractal" => Shape::JuliaFractal(Box::new(self.parse_julia(span)?)),
             "isosurface" => Shape::Isosurface(Box::new(self.parse_isosurface(span)?)),
             "parametric" => Shape::Parametric(Box::new(self.parse_parametric(span)?)),
             "quadric" => {
@@ -816,7 +816,7 @@ impl<'o> Parser<'o> {
         })))
     }
 
-    fn parse_julia(&mut self) -> PResult<JuliaFractal> {
+    fn parse_julia(&mut self, span: Span) -> PResult<JuliaFractal> {
         let c = self.parse_num()?.components(4);
         let mut j = JuliaFractal {
             c: [c[0], c[1], c[2], c[3]],
@@ -888,6 +888,14 @@ impl<'o> Parser<'o> {
             };
             self.bump();
             j.function = f;
+        }
+        // POV-Ray refuses the other functions with quaternions, whatever
+        // the order of the keywords (measured).
+        if !j.hypercomplex && !matches!(j.function, JuliaFunction::Sqr | JuliaFunction::Cube) {
+            return Err(self.err(
+                span.to(self.last_span()),
+                "only sqr and cube work with quaternion julia fractals; add hypercomplex",
+            ));
         }
         Ok(j)
     }
