@@ -21,6 +21,37 @@ impl BoxShape {
     }
 
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
+        let Some(slabs) = self.slabs(ray) else {
+            return;
+        };
+        for (t, axis, sign) in slabs {
+            if t > t_min && t < t_max {
+                out.push(self.hit(ray, t, axis, sign));
+            }
+        }
+    }
+
+    /// The nearest crossing in `(t_min, t_max)`, without a list.
+    pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<LocalHit> {
+        let slabs = self.slabs(ray)?;
+        let (t, axis, sign) = slabs
+            .into_iter()
+            .find(|&(t, _, _)| t > t_min && t < t_max)?;
+        Some(self.hit(ray, t, axis, sign))
+    }
+
+    fn hit(&self, ray: &Ray, t: f64, axis: usize, sign: f64) -> LocalHit {
+        let mut n = DVec3::ZERO;
+        // Entering through a face means moving against its normal.
+        n[axis] = sign * ray.dir[axis].signum();
+        let p = ray.at(t);
+        LocalHit::new(t, n, self.uv(p, n))
+    }
+
+    /// The entry and exit (ray parameter, face axis, sign) of the slabs
+    /// test, or `None` when the ray misses.
+    #[inline]
+    fn slabs(&self, ray: &Ray) -> Option<[(f64, usize, f64); 2]> {
         let mut near = f64::NEG_INFINITY;
         let mut far = f64::INFINITY;
         let (mut near_axis, mut far_axis) = (0, 0);
@@ -29,7 +60,7 @@ impl BoxShape {
             if d == 0.0 {
                 // Parallel to this pair of faces: inside the slab or a miss.
                 if o < self.min[i] || o > self.max[i] {
-                    return;
+                    return None;
                 }
                 continue;
             }
@@ -47,17 +78,9 @@ impl BoxShape {
             }
         }
         if near > far {
-            return;
+            return None;
         }
-        for (t, axis, sign) in [(near, near_axis, -1.0), (far, far_axis, 1.0)] {
-            if t > t_min && t < t_max {
-                let mut n = DVec3::ZERO;
-                // Entering through a face means moving against its normal.
-                n[axis] = sign * ray.dir[axis].signum();
-                let p = ray.at(t);
-                out.push(LocalHit::new(t, n, self.uv(p, n)));
-            }
-        }
+        Some([(near, near_axis, -1.0), (far, far_axis, 1.0)])
     }
 
     /// POV-Ray's box uv map (checked against `povray`): the faces unfolded

@@ -229,6 +229,9 @@ impl Primitive {
         match self {
             Primitive::Mesh(m) => return m.nearest(ray, t_min, t_max),
             Primitive::HeightField(m) => return m.nearest(ray, t_min, t_max),
+            Primitive::Sphere(s) => return s.nearest(ray, t_min, t_max),
+            Primitive::Plane(s) => return s.nearest(ray, t_min, t_max),
+            Primitive::Box(s) => return s.nearest(ray, t_min, t_max),
             _ => {}
         }
         let start = scratch.len();

@@ -34,6 +34,16 @@ impl Plane {
         }
     }
 
+    /// The crossing in `(t_min, t_max)`, if any.
+    pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<LocalHit> {
+        let denom = self.normal.dot(ray.dir);
+        if denom == 0.0 {
+            return None;
+        }
+        let t = (self.distance - self.normal.dot(ray.origin)) / denom;
+        (t > t_min && t < t_max).then(|| LocalHit::new(t, self.normal, DVec2::ZERO))
+    }
+
     /// The plane itself belongs to the inside, as in POV-Ray.
     pub fn inside(&self, p: DVec3) -> bool {
         self.normal.dot(p) <= self.distance

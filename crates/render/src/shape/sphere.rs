@@ -13,6 +13,35 @@ pub struct Sphere {
 
 impl Sphere {
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
+        let Some((t0, t1)) = self.roots(ray) else {
+            return;
+        };
+        for t in [t0, t1] {
+            if t > t_min && t < t_max {
+                let p = ray.at(t) - self.center;
+                out.push(LocalHit::new(t, p, self.uv(p)));
+            }
+        }
+    }
+
+    /// The nearest crossing in `(t_min, t_max)`: the same as the first hit
+    /// `intersect` reports, without a list (the common query).
+    pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<LocalHit> {
+        let (t0, t1) = self.roots(ray)?;
+        let t = if t0 > t_min && t0 < t_max {
+            t0
+        } else if t1 > t_min && t1 < t_max {
+            t1
+        } else {
+            return None;
+        };
+        let p = ray.at(t) - self.center;
+        Some(LocalHit::new(t, p, self.uv(p)))
+    }
+
+    /// Both ray parameters where the ray meets the sphere, in order.
+    #[inline]
+    fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
         let oc = ray.origin - self.center;
         let a = ray.dir.length_squared();
         let b = oc.dot(ray.dir);
@@ -22,17 +51,12 @@ impl Sphere {
         let l = oc - ray.dir * (b / a);
         let disc = a * (r2 - l.length_squared());
         if disc < 0.0 || r2 <= 0.0 {
-            return;
+            return None;
         }
         let q = -b - disc.sqrt().copysign(b);
         let c = oc.length_squared() - r2;
         let (t0, t1) = if q == 0.0 { (0.0, 0.0) } else { (c / q, q / a) };
-        for t in [t0.min(t1), t0.max(t1)] {
-            if t > t_min && t < t_max {
-                let p = ray.at(t) - self.center;
-                out.push(LocalHit::new(t, p, self.uv(p)));
-            }
-        }
+        Some((t0.min(t1), t0.max(t1)))
     }
 
     /// POV-Ray's spherical uv (checked against `povray`): `u` is the
