@@ -193,13 +193,13 @@ impl Ovus {
                 y_bottom,
                 y_top,
             } => {
-                let start = out.len();
+                let first = out.len();
                 Sphere {
                     center: DVec3::ZERO,
                     radius: bottom,
                 }
                 .intersect(ray, t_min, t_max, out);
-                retain_from(out, start, |h| ray.at(h.t).y <= y_bottom);
+                retain_from(out, first, |h| ray.at(h.t).y <= y_bottom);
                 let start = out.len();
                 if top > 0.0 {
                     Sphere {
@@ -210,8 +210,8 @@ impl Ovus {
                     retain_from(out, start, |h| ray.at(h.t).y >= y_top);
                 }
                 arc.intersect(ray, t_min, t_max, |q| q.y > y_bottom && q.y < y_top, out);
-                for h in &mut out[start..] {
-                    h.uv = sphere_like_uv(ray.at(h.t), bottom, top);
+                for h in &mut out[first..] {
+                    h.uv = ovus_uv(ray.at(h.t), top);
                 }
             }
         }
@@ -267,12 +267,15 @@ fn retain_from(out: &mut Vec<LocalHit>, start: usize, keep: impl Fn(&LocalHit) -
     out.truncate(w);
 }
 
-/// A longitude/latitude uv around the ovus's middle: u from +x through +z,
-/// v from the bottom pole (0) to the top (1).
-fn sphere_like_uv(p: DVec3, bottom: f64, top: f64) -> DVec2 {
-    use std::f64::consts::TAU;
+/// POV-Ray's ovus uv (measured with `uv_mapping` gradients in `povray`):
+/// u is the longitude around y, 0 at +x rising through +z (the front,
+/// -z, is 0.75); v the latitude seen from the point (0, Rt/2, 0), 0 at the
+/// bottom and 1 at the top.
+fn ovus_uv(p: DVec3, top: f64) -> DVec2 {
+    use std::f64::consts::{PI, TAU};
     let u = (p.z.atan2(p.x) / TAU).rem_euclid(1.0);
-    let v = ((p.y + bottom) / (2.0 * bottom + top).max(1e-300)).clamp(0.0, 1.0);
+    let r = (p.x * p.x + p.z * p.z).sqrt();
+    let v = (p.y - top / 2.0).atan2(r) / PI + 0.5;
     DVec2::new(u, v)
 }
 
@@ -451,6 +454,35 @@ mod tests {
             let r = ovus_profile(&o, y);
             assert!((r - last).abs() < 0.06, "step at {y}: {last} -> {r}");
             last = r;
+        }
+    }
+
+    /// uv measured with `povray` (uv_mapping gradient x / y, 400 px) on the
+    /// front of `ovus { 1, 0.6 }`, seen along +z.
+    #[test]
+    fn ovus_uv_matches_povray() {
+        let o = Ovus::new(1.0, 0.6).unwrap();
+        for (x, y, u, v) in [
+            (0.0, -0.9, 0.75, 0.110),
+            (0.0, 0.0, 0.75, 0.404),
+            (0.0, 1.0, 0.75, 0.737),
+            (0.0, 1.4, 0.75, 0.875),
+            (-0.5, 0.0, 0.667, 0.404),
+            (0.8, 0.3, 0.902, 0.498),
+        ] {
+            let mut hits = Vec::new();
+            o.intersect(
+                &Ray::new(DVec3::new(x, y, -5.0), DVec3::Z),
+                0.0,
+                f64::INFINITY,
+                &mut hits,
+            );
+            let h = hits.iter().min_by(|a, b| a.t.total_cmp(&b.t)).unwrap();
+            assert!(
+                (h.uv.x - u).abs() < 0.01 && (h.uv.y - v).abs() < 0.01,
+                "({x}, {y}): {:?} vs ({u}, {v})",
+                h.uv
+            );
         }
     }
 
