@@ -4,9 +4,10 @@
 //! changes nothing. Inside is decided by the even-odd rule in the (r, y)
 //! plane, so a closed curve makes a solid.
 //!
-//! uv: u is the angle around y (0 at +x, turning towards +z... as POV-Ray's
-//! `uv_mapping` for lathes), v the position along the curve, segment by
-//! segment, from 0 to 1.
+//! uv, measured with `uv_mapping` gradients in `povray`: u is the angle
+//! around y, 0 at +x rising through +z (so -z, facing the default camera,
+//! is 0.75); v the position along the curve, an equal share per segment,
+//! from 0 to 1.
 //!
 //! A ray o + t·d meets the surface where x² + z² = r(s)² and y = y(s).
 //! Eliminating t through y gives one polynomial in s of twice the spline
@@ -118,7 +119,7 @@ impl Lathe {
             if self.inside(p + probe) && !self.inside(p - probe) {
                 n = -n;
             }
-            let u = (-p.z).atan2(p.x).rem_euclid(TAU) / TAU;
+            let u = p.z.atan2(p.x).rem_euclid(TAU) / TAU;
             let v = (seg as f64 + s) / nseg;
             out.push(LocalHit::new(t, n, DVec2::new(u, v)));
         };

@@ -709,6 +709,52 @@ mod tests {
         }
     }
 
+    /// uv on the front (-z) of a lathe and a sor, measured with `povray`
+    /// (uv_mapping gradient x / y, orthographic, 400 px).
+    #[test]
+    fn lathe_and_sor_uv_match_povray() {
+        let lathe = S::Lathe(Box::new(scene::Lathe {
+            spline: scene::SplineKind::Linear,
+            points: pts(&[(0.5, -0.5), (1.0, 0.0), (0.6, 1.5), (0.3, 2.0)]),
+        }));
+        let sor = S::Sor(Box::new(scene::Sor {
+            points: pts(&[(0.2, -0.8), (0.5, -0.5), (1.0, 0.3), (0.6, 1.5), (0.5, 2.2)]),
+            open: false,
+        }));
+        let cases: [(&S, &[(f64, f64, f64, f64)]); 2] = [
+            (
+                &lathe,
+                &[
+                    (0.0, -0.2, 0.75, 0.196),
+                    (0.0, 0.5, 0.75, 0.443),
+                    (0.0, 1.8, 0.75, 0.863),
+                    (0.4, 0.5, 0.827, 0.443),
+                ],
+            ),
+            (
+                &sor,
+                &[
+                    (0.0, -0.2, 0.75, 0.184),
+                    (0.0, 0.5, 0.75, 0.580),
+                    (0.0, 1.4, 0.75, 0.957),
+                    (0.4, 0.5, 0.816, 0.580),
+                ],
+            ),
+        ];
+        for (shape, points) in cases {
+            let p = Primitive::from_scene(shape).unwrap();
+            for &(x, y, u, v) in points {
+                let ray = Ray::new(DVec3::new(x, y, -5.0), DVec3::Z);
+                let h = all_hits(&p, &ray)[0];
+                assert!(
+                    (h.uv.x - u).abs() < 0.01 && (h.uv.y - v).abs() < 0.01,
+                    "{shape:?} at ({x}, {y}): {:?} vs ({u}, {v})",
+                    h.uv
+                );
+            }
+        }
+    }
+
     #[test]
     fn degenerate_shapes_are_empty() {
         let v = DVec3::new;

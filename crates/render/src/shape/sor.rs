@@ -7,8 +7,8 @@
 //! `open`, flat caps close it at the lowest and highest on-curve points.
 //! Inside: between the caps and within the radius. `sturm` changes nothing.
 //!
-//! uv: u is the angle around y, v the height from the bottom cap (0) to the
-//! top (1).
+//! uv (measured with `povray`): u is the angle around y, v runs from the
+//! bottom cap (0) to the top (1), an equal share per segment.
 
 use glam::{DVec2, DVec3};
 use std::f64::consts::TAU;
@@ -112,9 +112,21 @@ impl Sor {
         Some(super::roots::eval(&seg.2, y))
     }
 
+    /// POV-Ray's sor uv (measured with `uv_mapping` gradients): u the angle
+    /// from +x through +z (-z is 0.75), v rising by 1/segments per segment,
+    /// linearly with the height within each.
     fn uv(&self, p: DVec3) -> DVec2 {
-        let u = (-p.z).atan2(p.x).rem_euclid(TAU) / TAU;
-        let v = (p.y - self.base.0) / (self.cap.0 - self.base.0);
+        let u = p.z.atan2(p.x).rem_euclid(TAU) / TAU;
+        let n = self.segments.len();
+        let k = self
+            .segments
+            .iter()
+            .position(|s| p.y <= s.1)
+            .unwrap_or(n.saturating_sub(1));
+        let v = self.segments.get(k).map_or(0.0, |&(y0, y1, _)| {
+            let s = if y1 > y0 { (p.y - y0) / (y1 - y0) } else { 0.0 };
+            (k as f64 + s.clamp(0.0, 1.0)) / n as f64
+        });
         DVec2::new(u, v)
     }
 
