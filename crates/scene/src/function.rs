@@ -742,6 +742,46 @@ pub fn internal(id: u16, a: &[f64]) -> f64 {
             let (u, v) = sor_uv(x, y, z, g(6), g(7), g(8));
             field(g(3) * (b - v * (u * u + a * a)))
         }
+        // f_helix1(x,y,z, count, period, minor r, major R, shape, cross
+        // section type, cross section angle): `count` strands; strand k
+        // lies at angle pi (2k + 1) / count - period y. The cross section
+        // is measured in (rho - R, angle offset / (period shape)), rotated
+        // by the angle, never more than rho + R - r (measured).
+        25 => {
+            let (n, period, r, major) = (g(3), g(4), g(5), g(6));
+            let rho = x.hypot(z);
+            let spacing = std::f64::consts::TAU / n;
+            let mut d = (z.atan2(x) - (std::f64::consts::PI / n - period * y)).rem_euclid(spacing);
+            if d > spacing / 2.0 {
+                d -= spacing;
+            }
+            let scale = period * g(7);
+            let b = if scale != 0.0 { d / scale } else { 0.0 };
+            let (s, c) = g(9).to_radians().sin_cos();
+            let a = rho - major;
+            let dist = cross_section(c * a - s * b, s * a + c * b, g(8));
+            (dist - r).min(rho + major - r)
+        }
+        // f_polytubes(x,y,z, count, c0..c4): `count` tubes about the y
+        // axis, tube k at angle pi/2 + 2 pi k / count and at distance
+        // c0 + c1 y + ... + c4 y^4 from the axis (the opposite side when
+        // negative); the value is the distance to the nearest tube's centre
+        // in the horizontal plane (measured).
+        52 => {
+            let c = g(4) + y * (g(5) + y * (g(6) + y * (g(7) + y * g(8))));
+            let mut centre = std::f64::consts::FRAC_PI_2;
+            if c < 0.0 {
+                centre += std::f64::consts::PI;
+            }
+            let spacing = std::f64::consts::TAU / g(3);
+            let mut d = (z.atan2(x) - centre).rem_euclid(spacing);
+            if d > spacing / 2.0 {
+                d -= spacing;
+            }
+            let rho = x.hypot(z);
+            let (s, co) = d.sin_cos();
+            (rho * s).hypot(rho * co - c.abs())
+        }
         // f_hex_x(x,y,z, unused): the hexagonal distance (sides facing
         // +-x and +-60 degrees) from the nearest centre of a lattice
         // spanned by <sqrt 3, 0> and <sqrt 3 / 2, 1.5> in the xy plane.
@@ -1032,6 +1072,20 @@ fn sor_uv(x: f64, y: f64, z: f64, switch: f64, offset: f64, angle: f64) -> (f64,
     (c * u - s * y, s * u + c * y)
 }
 
+/// The size of (a, b) in a helix or spiral cross section of type `t`:
+/// the norm (|a|^n + |b|^n)^(1/n) with n = 2 / t, so 0 is a square, 1 a
+/// circle, 2 a diamond and 3 a concave diamond (measured).
+fn cross_section(a: f64, b: f64, t: f64) -> f64 {
+    if t <= 0.0 {
+        return a.abs().max(b.abs());
+    }
+    if t == 1.0 {
+        return a.hypot(b);
+    }
+    let n = 2.0 / t;
+    (a.abs().powf(n) + b.abs().powf(n)).powf(1.0 / n)
+}
+
 const SQRT_2: f64 = std::f64::consts::SQRT_2;
 
 /// f_boy_surface at scale 1: measured coefficients (x, y, z exponents).
@@ -1107,6 +1161,7 @@ pub fn internal_supported(id: u16) -> bool {
             | 21
             | 22
             | 23
+            | 25
             | 27
             | 28
             | 30
@@ -1128,6 +1183,7 @@ pub fn internal_supported(id: u16) -> bool {
             | 48
             | 49
             | 50
+            | 52
             | 54
             | 55
             | 56
