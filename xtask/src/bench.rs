@@ -39,6 +39,8 @@ Times strahl against POV-Ray, alternating them, median of N runs.
   --include DIR    POV-Ray include files (default /usr/share/povray-3.7/include)
   --over R         with --parse: list the scenes whose ratio is above R
                    (default 0.5, the target: half POV-Ray's parse time)
+  --cpu            with --parse: compare CPU time, not wall time (for a
+                   loaded machine)
 ";
 
 /// How `--parse` compares, printed with `--help`.
@@ -54,6 +56,9 @@ Parse times (--parse):
     least 0.1 s, and below that the render's wall time less strahl's
     start-up, the median wall time of rendering an empty scene the same
     way, measured first (printed in the header).
+  --cpu: POV-Ray's parse CPU-seconds (the line below Parse Time) against
+    the CPU time of strahl's process less that of the empty scene. On a
+    busy machine wall times of a few milliseconds are mostly waiting.
   Processes are timed to about 0.1 ms. Ratios are strahl / POV-Ray; the
   summary gives their geometric mean and the scenes above --over.
 ";
@@ -71,6 +76,7 @@ struct Options {
     samples: PathBuf,
     include: PathBuf,
     over: f64,
+    cpu: bool,
 }
 
 fn parse_options(mut args: Args) -> Result<Options> {
@@ -88,6 +94,7 @@ fn parse_options(mut args: Args) -> Result<Options> {
         samples: PathBuf::from(scenes::DEFAULT_SCENES_DIR),
         include: PathBuf::from(scenes::DEFAULT_INCLUDE_DIR),
         over: 0.5,
+        cpu: false,
     };
     while let Some(arg) = args.next_arg() {
         let Arg::Flag(flag, inline) = arg else {
@@ -114,6 +121,10 @@ fn parse_options(mut args: Args) -> Result<Options> {
             "samples" => o.samples = args.value(&flag, inline)?.into(),
             "include" => o.include = args.value(&flag, inline)?.into(),
             "over" => o.over = args.parsed(&flag, inline)?,
+            "cpu" => {
+                args::no_value(&flag, &inline)?;
+                o.cpu = true;
+            }
             "help" => {
                 print!("{USAGE}\n{PARSE_HELP}");
                 std::process::exit(0);
@@ -283,7 +294,7 @@ fn parse_bench(
         include_dirs: vec![o.include.clone()],
         timeout: o.timeout,
     };
-    let clock = StrahlClock::new(strahl, &settings, o.runs, scratch)?;
+    let clock = StrahlClock::new(strahl, &settings, o.runs, o.cpu, scratch)?;
     println!(
         "bench --parse: {} scenes, {} runs; {} vs {version} Parse Time at 1x1",
         list.len(),
@@ -313,7 +324,12 @@ fn parse_bench(
                 )?;
                 let text =
                     String::from_utf8_lossy(&std::fs::read(&log).unwrap_or_default()).into_owned();
-                match (outcome.status, povray_parse_seconds(&text)) {
+                let seconds = if o.cpu {
+                    povray_parse_cpu_seconds(&text)
+                } else {
+                    povray_parse_seconds(&text)
+                };
+                match (outcome.status, seconds) {
                     (Status::Ok, Some(seconds)) => times[1].push(seconds),
                     (status, _) => failed[1] = Some(status),
                 }
@@ -354,6 +370,8 @@ struct StrahlClock {
     reports: bool,
     /// Median wall time of rendering an empty scene.
     startup: f64,
+    /// Compare CPU time; `startup` is then CPU time too.
+    cpu: bool,
 }
 
 impl StrahlClock {
@@ -361,6 +379,7 @@ impl StrahlClock {
         program: &Path,
         settings: &RenderSettings,
         runs: usize,
+        cpu: bool,
         scratch: &Path,
     ) -> Result<StrahlClock> {
         let mut clock = StrahlClock {
@@ -368,15 +387,16 @@ impl StrahlClock {
             settings: settings.clone(),
             reports: false,
             startup: 0.0,
+            cpu,
         };
         let empty = scratch.join("bench-empty");
         std::fs::create_dir_all(&empty)?;
         std::fs::write(empty.join("empty.pov"), "")?;
         let mut times = Vec::new();
         for _ in 0..runs.max(5) {
-            let (finished, log) = clock.render(&empty.join("empty.pov"))?;
+            let (finished, cpu_seconds, log) = clock.render(&empty.join("empty.pov"))?;
             if finished.exit == Exit::Code(0) {
-                times.push(finished.seconds);
+                times.push(if cpu { cpu_seconds } else { finished.seconds });
                 clock.reports = strahl_parse_seconds(&log).is_some_and(|(_, digits)| digits >= 4);
             }
         }
@@ -386,7 +406,13 @@ impl StrahlClock {
     }
 
     fn describe(&self) -> String {
-        if self.reports {
+        if self.cpu {
+            format!(
+                "{} CPU time less {:.1} ms start-up, against POV-Ray's parse CPU-seconds",
+                self.program.display(),
+                self.startup * 1e3
+            )
+        } else if self.reports {
             format!("strahl's own parse time ({})", self.program.display())
         } else {
             format!(
@@ -398,8 +424,8 @@ impl StrahlClock {
     }
 
     /// Renders `scene` with POV-Ray's settings in a copy of its folder;
-    /// returns how it ended and its output.
-    fn render(&self, scene: &Path) -> Result<(Finished, String)> {
+    /// returns how it ended, its CPU seconds and its output.
+    fn render(&self, scene: &Path) -> Result<(Finished, f64, String)> {
         let scene_dir = scene.parent().unwrap_or(Path::new("."));
         let sandbox = Sandbox::copy_of(scene_dir)?;
         let file_name = scene.file_name().and_then(|n| n.to_str()).unwrap_or("");
@@ -408,7 +434,7 @@ impl StrahlClock {
             .settings
             .args(Engine::Strahl, file_name, &out, scene_dir);
         let log = sandbox.path().join("strahl-bench.log");
-        let finished = run_timed(
+        let (finished, cpu) = run_timed(
             &self.program,
             &args,
             sandbox.path(),
@@ -416,13 +442,14 @@ impl StrahlClock {
             self.settings.timeout,
         )?;
         let text = String::from_utf8_lossy(&std::fs::read(&log).unwrap_or_default()).into_owned();
-        Ok((finished, text))
+        Ok((finished, cpu, text))
     }
 
     /// strahl's parse time for `scene`, or how the render failed.
     fn parse_seconds(&self, scene: &Path) -> Result<Result<f64, Status>> {
-        let (finished, log) = self.render(scene)?;
+        let (finished, cpu, log) = self.render(scene)?;
         Ok(match finished.exit {
+            Exit::Code(0) if self.cpu => Ok((cpu - self.startup).max(1e-4)),
             Exit::Code(0) => Ok(match strahl_parse_seconds(&log) {
                 Some((seconds, _)) if self.reports => seconds,
                 // Two decimals are precise enough from 0.1 s on, and leave
@@ -449,14 +476,16 @@ pub fn strahl_parse_seconds(log: &str) -> Option<(f64, usize)> {
 }
 
 /// `process::run` with a finer clock: short scenes parse in a few
-/// milliseconds, so the child is polled every 100 us.
+/// milliseconds, so the child is polled every 100 us. Also returns the
+/// child's CPU time (user and system).
 fn run_timed(
     program: &Path,
     args: &[OsString],
     cwd: &Path,
     log: &Path,
     timeout: Duration,
-) -> Result<Finished> {
+) -> Result<(Finished, f64)> {
+    let cpu_before = children_cpu_seconds();
     let out = std::fs::File::create(log).with_context(|| format!("creating {}", log.display()))?;
     let err = out.try_clone()?;
     let start = Instant::now();
@@ -476,18 +505,63 @@ fn run_timed(
                 (Some(c), _) => Exit::Code(c),
                 (None, s) => Exit::Signal(s.unwrap_or(0)),
             };
-            return Ok(Finished { exit, seconds });
+            let cpu = children_cpu_seconds() - cpu_before;
+            return Ok((Finished { exit, seconds }, cpu));
         }
         if start.elapsed() >= timeout {
             let _ = child.kill();
             let _ = child.wait();
-            return Ok(Finished {
+            let cpu = children_cpu_seconds() - cpu_before;
+            let finished = Finished {
                 exit: Exit::Timeout,
                 seconds: start.elapsed().as_secs_f64(),
-            });
+            };
+            return Ok((finished, cpu));
         }
         std::thread::sleep(Duration::from_micros(100));
     }
+}
+
+/// User and system CPU seconds of all the children waited for so far
+/// (`getrusage(RUSAGE_CHILDREN)`), to the microsecond.
+fn children_cpu_seconds() -> f64 {
+    #[repr(C)]
+    struct Timeval {
+        sec: i64,
+        usec: i64,
+    }
+    #[repr(C)]
+    struct Rusage {
+        utime: Timeval,
+        stime: Timeval,
+        rest: [i64; 14],
+    }
+    extern "C" {
+        fn getrusage(who: i32, usage: *mut Rusage) -> i32;
+    }
+    const RUSAGE_CHILDREN: i32 = -1;
+    let mut r = Rusage {
+        utime: Timeval { sec: 0, usec: 0 },
+        stime: Timeval { sec: 0, usec: 0 },
+        rest: [0; 14],
+    };
+    // SAFETY: `r` is a writable `struct rusage` of the C layout (Linux,
+    // 64-bit), which getrusage fills and does not keep.
+    if unsafe { getrusage(RUSAGE_CHILDREN, &mut r) } != 0 {
+        return 0.0;
+    }
+    let t = |v: &Timeval| v.sec as f64 + v.usec as f64 * 1e-6;
+    t(&r.utime) + t(&r.stime)
+}
+
+/// The CPU seconds of POV-Ray's parse, from the `using 1 thread(s) with
+/// 0.010 CPU-seconds total` line under `Parse Time`.
+pub fn povray_parse_cpu_seconds(log: &str) -> Option<f64> {
+    let mut lines = log.lines();
+    lines.find(|l| l.trim_start().starts_with("Parse Time:"))?;
+    let next = lines.next()?;
+    let before = next.split(" CPU-seconds").next()?;
+    before.split_whitespace().last()?.parse().ok()
 }
 
 /// The seconds in POV-Ray's `Parse Time: 0 hours 0 minutes 0 seconds
@@ -601,7 +675,20 @@ mod tests {
             "Parser Time\n  Parse Time:       0 hours  0 minutes  0 seconds (0.021 seconds)\n\
                    \x20             using 1 thread(s) with 0.010 CPU-seconds total\n";
         assert_eq!(povray_parse_seconds(log), Some(0.021));
+        assert_eq!(povray_parse_cpu_seconds(log), Some(0.010));
+        assert_eq!(povray_parse_cpu_seconds("Parse Time: (1 seconds)\n"), None);
         assert_eq!(povray_parse_seconds("no stats"), None);
+    }
+
+    #[test]
+    fn children_cpu_time_grows() {
+        let before = children_cpu_seconds();
+        let spin = "i=0; while [ $i -lt 20000 ]; do i=$((i+1)); done";
+        std::process::Command::new("sh")
+            .args(["-c", spin])
+            .status()
+            .unwrap();
+        assert!(children_cpu_seconds() > before);
     }
 
     #[test]
