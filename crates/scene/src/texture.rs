@@ -474,7 +474,7 @@ impl Default for Finish {
 /// one (measured with `function { pigment { P } }`): most patterns get a
 /// black-to-white ramp; agate, bozo, marble, radial and wood have colours
 /// of their own, and block patterns their default block colours. (The
-/// triangular colours follow the manual's list; not measured.)
+/// triangular colours were measured by rendering.)
 pub fn default_color_map(p: &Pattern) -> ColorMap {
     let c = Color::rgb;
     match p {
@@ -529,11 +529,11 @@ pub fn default_color_map(p: &Pattern) -> ColorMap {
         ],
         Pattern::Triangular => vec![
             (0.0, c(1.0, 0.0, 0.0)),
-            (1.0, c(0.0, 0.0, 1.0)),
-            (2.0, c(0.0, 1.0, 1.0)),
-            (3.0, c(1.0, 0.0, 1.0)),
-            (4.0, c(1.0, 1.0, 0.0)),
-            (5.0, c(0.0, 1.0, 0.0)),
+            (1.0, c(0.0, 1.0, 0.0)),
+            (2.0, c(0.0, 0.0, 1.0)),
+            (3.0, c(1.0, 1.0, 0.0)),
+            (4.0, c(0.0, 1.0, 1.0)),
+            (5.0, c(1.0, 0.0, 1.0)),
         ],
         _ => vec![(0.0, Color::BLACK), (1.0, c(1.0, 1.0, 1.0))],
     }

@@ -111,7 +111,11 @@ impl PreparedPigment {
                     map
                 };
                 if let Pattern::ImagePattern(im) = &pattern.pattern {
-                    return match ctx.image(im) {
+                    // Measured: image_pattern reads the file's values as
+                    // they are, without decoding their gamma.
+                    let mut raw = (**im).clone();
+                    raw.gamma = raw.gamma.or(Some(1.0));
+                    return match ctx.image(&raw) {
                         Some(image) => PreparedPigment::ImagePattern {
                             image,
                             map: im.clone(),
@@ -218,7 +222,8 @@ impl PreparedPigment {
                 let value = if map.use_alpha {
                     c[3] as f64
                 } else {
-                    (0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]) as f64
+                    // POV-Ray's grey value of a colour.
+                    (0.297 * c[0] + 0.589 * c[1] + 0.114 * c[2]) as f64
                 };
                 map_lookup(colors, pattern.shape(value), |a, b, k| a.lerp(*b, k))
                     .unwrap_or(Color::BLACK)

@@ -588,15 +588,28 @@ fn hexagon(p: DVec3) -> f64 {
     (2.0 * rq + rr).rem_euclid(3.0)
 }
 
+/// Equilateral triangles of side 1 in rows of height √3/2 along z
+/// (measured): in even rows the up-pointing triangles stand on [k, k+1]
+/// and read 0, 4, 2 for k mod 3 = 0, 1, 2, the down-pointing ones centred
+/// on x = k read 1, 3, 5; odd rows are shifted half a triangle, with
+/// up-pointing triangles centred on x = k reading 4, 2, 0 and down-pointing
+/// ones on [k, k+1] reading 5, 1, 3.
 fn triangular(p: DVec3) -> f64 {
-    let s3 = 3f64.sqrt();
-    let row = (p.z / (s3 * 0.5)).floor();
-    let x = p.x - row * 0.5;
-    let col = x.floor();
-    let fx = x - col;
-    let fz = p.z / (s3 * 0.5) - row;
-    let upper = fx + fz > 1.0;
-    ((2.0 * col + row * 2.0 + if upper { 1.0 } else { 0.0 }).rem_euclid(6.0)).floor()
+    let zr = p.z / (3f64.sqrt() / 2.0);
+    let row = zr.floor();
+    let fz = zr - row;
+    let odd = row.rem_euclid(2.0) == 1.0;
+    let x = if odd { p.x + 0.5 } else { p.x };
+    let k = x.floor();
+    let fx = x - k;
+    let up = (fx - 0.5).abs() < 0.5 * (1.0 - fz);
+    let pick = |table: [f64; 3], v: f64| table[v.rem_euclid(3.0) as usize % 3];
+    match (odd, up) {
+        (false, true) => pick([0.0, 4.0, 2.0], k),
+        (false, false) => pick([1.0, 3.0, 5.0], if fx < 0.5 { k } else { k + 1.0 }),
+        (true, true) => pick([4.0, 2.0, 0.0], k),
+        (true, false) => pick([5.0, 1.0, 3.0], if fx < 0.5 { k - 1.0 } else { k }),
+    }
 }
 
 /// The quilted cushion, as measured: with `v` the point relative to its

@@ -325,3 +325,66 @@ fn density_file_matches_povray() {
         assert!((grid.sample(p, 2) - r[5]).abs() < 0.015, "tricubic at {p}");
     }
 }
+
+/// `testdata/warps.txt`: for random points, where POV-Ray evaluates the
+/// pattern under each warp of `testdata/warps.list` (read back through
+/// `gradient` patterns spanning ±50 at 14 decimals).
+#[test]
+fn mapping_and_black_hole_warps_match_povray() {
+    use scene::Warp;
+    let warps = [
+        Warp::Cylindrical {
+            orientation: DVec3::Z,
+            dist_exp: 0.0,
+        },
+        Warp::Cylindrical {
+            orientation: DVec3::Y,
+            dist_exp: 1.0,
+        },
+        Warp::Spherical {
+            orientation: DVec3::Z,
+            dist_exp: 0.5,
+        },
+        Warp::Spherical {
+            orientation: DVec3::X,
+            dist_exp: 0.0,
+        },
+        Warp::Toroidal {
+            orientation: DVec3::Z,
+            dist_exp: 1.0,
+            major_radius: 0.3,
+        },
+        Warp::BlackHole {
+            center: DVec3::new(0.1, 0.0, 0.0),
+            radius: 0.9,
+            strength: 1.5,
+            falloff: 2.0,
+            inverse: false,
+            repeat: None,
+            turbulence: None,
+        },
+        Warp::BlackHole {
+            center: DVec3::new(0.0, 0.2, 0.0),
+            radius: 1.2,
+            strength: 1.0,
+            falloff: 3.0,
+            inverse: true,
+            repeat: None,
+            turbulence: None,
+        },
+    ];
+    let names: Vec<&str> = include_str!("testdata/warps.list").lines().collect();
+    assert_eq!(names.len(), warps.len());
+    for r in rows(include_str!("testdata/warps.txt")) {
+        let p = DVec3::new(r[0], r[1], r[2]);
+        for (k, w) in warps.iter().enumerate() {
+            let want = DVec3::new(r[3 + 3 * k], r[4 + 3 * k], r[5 + 3 * k]);
+            let got = super::warp::PreparedWarp::new(w).apply(p);
+            assert!(
+                (got - want).length() < 1e-6,
+                "{} at {p}: {got}, POV-Ray {want}",
+                names[k]
+            );
+        }
+    }
+}

@@ -118,14 +118,14 @@ impl PreparedWarp {
                 orientation,
                 dist_exp,
             } => PreparedWarp::Cylindrical {
-                frame: frame_for(*orientation),
+                frame: mapping_frame(*orientation),
                 dist_exp: *dist_exp,
             },
             Warp::Spherical {
                 orientation,
                 dist_exp,
             } => PreparedWarp::Spherical {
-                frame: frame_for(*orientation),
+                frame: mapping_frame(*orientation),
                 dist_exp: *dist_exp,
             },
             Warp::Toroidal {
@@ -133,7 +133,7 @@ impl PreparedWarp {
                 dist_exp,
                 major_radius,
             } => PreparedWarp::Toroidal {
-                frame: frame_for(*orientation),
+                frame: mapping_frame(*orientation),
                 dist_exp: *dist_exp,
                 major_radius: *major_radius,
             },
@@ -196,42 +196,43 @@ impl PreparedWarp {
                 let closeness = 1.0 - len / radius;
                 // Movement is clipped to the distance from the centre.
                 let k = (closeness.powf(*falloff) * strength).min(1.0);
+                // Measured: the point is pushed away from the centre (so the
+                // pattern looks drawn in), towards it with `inverse`.
                 if *inverse {
-                    p + d * k
-                } else {
                     p - d * k
+                } else {
+                    p + d * k
                 }
             }
+            // Measured: the mapping warps work around the y axis of the
+            // unwarped point, with the angle u = atan2(z, x)/2π in [0, 1);
+            // `dist_exp` scales u (and v) by the distance to the power
+            // given, and the result is then turned by the orientation's
+            // frame.
             PreparedWarp::Cylindrical { frame, dist_exp } => {
-                let q = frame.transform_point3(p);
-                let u = q.y.atan2(q.x) / TAU;
-                let u = if u < 0.0 { u + 1.0 } else { u };
-                let r = q.x.hypot(q.y);
-                DVec3::new(u, q.z, dist_factor(r, *dist_exp))
+                let d = p.x.hypot(p.z);
+                let k = d.powf(*dist_exp);
+                frame.transform_point3(DVec3::new(angle_xz(p) * k, p.y, d))
             }
             PreparedWarp::Spherical { frame, dist_exp } => {
-                let q = frame.transform_point3(p);
-                let r = q.length();
+                let r = p.length();
                 if r == 0.0 {
-                    return DVec3::ZERO;
+                    return frame.transform_point3(DVec3::ZERO);
                 }
-                let u = q.y.atan2(q.x) / TAU;
-                let u = if u < 0.0 { u + 1.0 } else { u };
-                let v = (q.z / r).clamp(-1.0, 1.0).acos() / PI;
-                DVec3::new(u, 1.0 - v, dist_factor(r, *dist_exp))
+                let k = r.powf(*dist_exp);
+                let v = 0.5 + (p.y / r).clamp(-1.0, 1.0).asin() / PI;
+                frame.transform_point3(DVec3::new(angle_xz(p) * k, v * k, r))
             }
             PreparedWarp::Toroidal {
                 frame,
                 dist_exp,
                 major_radius,
             } => {
-                let q = frame.transform_point3(p);
-                let u = q.y.atan2(q.x) / TAU;
-                let u = if u < 0.0 { u + 1.0 } else { u };
-                let ring = q.x.hypot(q.y) - major_radius;
-                let v = q.z.atan2(ring) / TAU;
-                let v = if v < 0.0 { v + 1.0 } else { v };
-                DVec3::new(u, v, dist_factor(ring.hypot(q.z), *dist_exp))
+                let ring = p.x.hypot(p.z) - major_radius;
+                let d = ring.hypot(p.y);
+                let k = d.powf(*dist_exp);
+                let v = 0.5 + p.y.atan2(ring) / TAU;
+                frame.transform_point3(DVec3::new(angle_xz(p) * k, v * k, d))
             }
             PreparedWarp::Planar { frame, offset } => {
                 let q = frame.transform_point3(p);
@@ -243,16 +244,38 @@ impl PreparedWarp {
     }
 }
 
-fn dist_factor(r: f64, dist_exp: f64) -> f64 {
-    if dist_exp == 0.0 {
-        0.0
+/// The angle around the y axis, from +x towards +z, in [0, 1).
+fn angle_xz(p: DVec3) -> f64 {
+    let u = p.z.atan2(p.x) / TAU;
+    if u < 0.0 {
+        u + 1.0
     } else {
-        r.powf(dist_exp)
+        u
+    }
+}
+
+/// The frame the mapping warps' result is turned by (measured for the
+/// axes: orientation z leaves it, y takes (a, b, c) to (a, −c, b), x to
+/// (c, b, −a)); other orientations use the shortest turn taking the
+/// orientation to +z (not measured, issue 4).
+fn mapping_frame(orientation: DVec3) -> DAffine3 {
+    let o = orientation.normalize_or_zero();
+    let cols = |x: DVec3, y: DVec3, z: DVec3| DAffine3::from_mat3(glam::DMat3::from_cols(x, y, z));
+    if o == DVec3::Z || o == DVec3::ZERO {
+        DAffine3::IDENTITY
+    } else if o == DVec3::Y {
+        cols(DVec3::X, DVec3::Z, -DVec3::Y)
+    } else if o == DVec3::X {
+        cols(-DVec3::Z, DVec3::Y, DVec3::X)
+    } else {
+        frame_for(o)
     }
 }
 
 /// The box uv-mapping of a cube around the origin: each face gets one cell
-/// of a 4×3 layout of the unit square (the cross of an unfolded cube).
+/// of a 4×3 layout of the unit square (the cross of an unfolded cube;
+/// measured: −x, +z, +x, −z along the middle row, −y below and +y above
+/// the +z cell).
 fn cubic_map(p: DVec3) -> DVec3 {
     let a = p.abs();
     let (u, v, cu, cv) = if a.x >= a.y && a.x >= a.z {
@@ -268,14 +291,19 @@ fn cubic_map(p: DVec3) -> DVec3 {
             (p.x / a.y, p.z / a.y, 1.0, 0.0)
         }
     } else if p.z > 0.0 {
-        (-p.x / a.z, p.y / a.z, 3.0, 1.0)
-    } else {
         (p.x / a.z, p.y / a.z, 1.0, 1.0)
+    } else {
+        (-p.x / a.z, p.y / a.z, 3.0, 1.0)
     };
     if !u.is_finite() {
         return DVec3::ZERO;
     }
-    DVec3::new((cu + 0.5 + 0.5 * u) / 4.0, (cv + 0.5 + 0.5 * v) / 3.0, 0.0)
+    // Measured: the third coordinate is the largest distance along an axis.
+    DVec3::new(
+        (cu + 0.5 + 0.5 * u) / 4.0,
+        (cv + 0.5 + 0.5 * v) / 3.0,
+        a.max_element(),
+    )
 }
 
 #[cfg(test)]
@@ -294,7 +322,7 @@ mod tests {
     }
 
     #[test]
-    fn black_hole_pulls_points_in() {
+    fn black_hole_pushes_points_out() {
         let w = PreparedWarp::new(&Warp::BlackHole {
             center: DVec3::ZERO,
             radius: 1.0,
@@ -304,8 +332,9 @@ mod tests {
             repeat: None,
             turbulence: None,
         });
+        // POV-Ray reads the pattern at 0.5·(1 + 0.5²) here.
         let q = w.apply(DVec3::new(0.5, 0.0, 0.0));
-        assert!((q.x - 0.375).abs() < 1e-12);
+        assert!((q.x - 0.625).abs() < 1e-12);
         assert_eq!(
             w.apply(DVec3::new(2.0, 0.0, 0.0)),
             DVec3::new(2.0, 0.0, 0.0)
