@@ -89,3 +89,34 @@ fn a_pigment_function_needs_a_component_in_a_function() {
     let f = parse_str("t.pov", &src, &ParseOptions::default()).unwrap_err();
     assert!(f.error.message.contains("component"), "{}", f.error.message);
 }
+
+#[test]
+fn an_unsupported_internal_warns_where_the_scene_calls_it() {
+    let dir = std::env::temp_dir().join(format!("strahl-fn-warn-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // A stand-in for POV-Ray's functions.inc: declarations alone are quiet.
+    std::fs::write(
+        dir.join("functions.inc"),
+        "#declare f_blob = function { internal(6) }\n\
+         #declare f_spiral = function { internal(64) }\n",
+    )
+    .unwrap();
+    let scene = dir.join("t.pov");
+    std::fs::write(
+        &scene,
+        "#include \"functions.inc\"\n\
+         #declare F = function { f_blob(x, y, z, 1, 1, 1, 1, 1) }\n\
+         #declare G = function { f_blob(x, y, z, 1, 1, 1, 1, 1) + 1 }\n",
+    )
+    .unwrap();
+    let parsed = sdl::parse_file(&scene, &ParseOptions::default()).expect("parses");
+    let warnings: Vec<String> = parsed
+        .warnings
+        .iter()
+        .map(|w| parsed.sources.location(w.span) + ": " + &w.message)
+        .filter(|w| w.contains("internal"))
+        .collect();
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings[0].contains("t.pov:2:"), "{warnings:?}");
+}

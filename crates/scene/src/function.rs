@@ -782,6 +782,18 @@ pub fn internal(id: u16, a: &[f64]) -> f64 {
             let (s, co) = d.sin_cos();
             (rho * s).hypot(rho * co - c.abs())
         }
+        // f_blob2(x,y,z, separation, inverse size k, strength c, threshold
+        // t): t - c (exp(-k r1^2) + exp(-k r2^2)), the second component at
+        // x = separation.
+        7 => {
+            let (sep, k, c, t) = (g(3), g(4), g(5), g(6));
+            let r1 = x * x + y * y + z * z;
+            let r2 = (x - sep).powi(2) + y * y + z * z;
+            t - c * ((-k * r1).exp() + (-k * r2).exp())
+        }
+        // f_poly4(x,y,z, c0..c4): the distance from the y axis minus
+        // c0 + c1 y + ... + c4 y^4.
+        51 => x.hypot(z) - (g(3) + y * (g(4) + y * (g(5) + y * (g(6) + y * g(7))))),
         // f_hex_x(x,y,z, unused): the hexagonal distance (sides facing
         // +-x and +-60 degrees) from the nearest centre of a lattice
         // spanned by <sqrt 3, 0> and <sqrt 3 / 2, 1.5> in the xy plane.
@@ -1150,6 +1162,7 @@ pub fn internal_supported(id: u16) -> bool {
             | 3
             | 4
             | 5
+            | 7
             | 8
             | 11
             | 12
@@ -1183,6 +1196,7 @@ pub fn internal_supported(id: u16) -> bool {
             | 48
             | 49
             | 50
+            | 51
             | 52
             | 54
             | 55

@@ -15,7 +15,7 @@ use std::rc::Rc;
 use std::sync::Arc;
 
 use scene::function::{Component, Fn1, Fn2, Function, Op, ARGS_OF_CALLER};
-use scene::PigmentKind;
+use scene::{Pattern, PatternSpec, Pigment, PigmentKind};
 
 use crate::lexer::{Interner, Punct, Sym, Tok};
 use crate::parse::{PResult, Parser};
@@ -34,6 +34,29 @@ impl Code {
         self.depth = self.depth.saturating_sub(pops) + 1;
         self.max = self.max.max(self.depth);
         self.ops.push(op);
+    }
+}
+
+/// Functions are prepared away from the scene, so their patterns take the
+/// noise generator global_settings gives before them (func_gradient.pov
+/// sets 1), unless they name their own.
+fn set_generator(spec: &mut PatternSpec, global: u32) {
+    spec.noise_generator.get_or_insert(global);
+    if let Pattern::PigmentPattern(p) = &mut spec.pattern {
+        set_pigment_generator(p, global);
+    }
+}
+
+fn set_pigment_generator(p: &mut Pigment, global: u32) {
+    match &mut p.kind {
+        PigmentKind::ColorMapped { pattern, .. } => set_generator(pattern, global),
+        PigmentKind::PigmentMapped { pattern, map } => {
+            set_generator(pattern, global);
+            for (_, m) in map {
+                set_pigment_generator(m, global);
+            }
+        }
+        _ => {}
     }
 }
 
@@ -70,17 +93,19 @@ impl<'o> Parser<'o> {
                 let kspan = self.bump().span;
                 let pigment = self.parse_pigment_body()?;
                 self.expect(Punct::RBrace)?;
-                let spec = match pigment.kind {
+                let mut spec = match pigment.kind {
                     PigmentKind::ColorMapped { pattern, .. }
                     | PigmentKind::PigmentMapped { pattern, .. } => pattern,
                     _ => return Err(self.err(kspan, "a pattern function needs a pattern")),
                 };
+                set_generator(&mut spec, self.scene.global.noise_generator);
                 self.warn_without_backend(kspan);
                 return Ok(Rc::new(Function::pattern(names, spec)));
             }
             Some("pigment") => {
                 let kspan = self.bump().span;
-                let pigment = self.parse_pigment_body()?;
+                let mut pigment = self.parse_pigment_body()?;
+                set_pigment_generator(&mut pigment, self.scene.global.noise_generator);
                 self.expect(Punct::RBrace)?;
                 self.warn_without_backend(kspan);
                 return Ok(Rc::new(Function::pigment(names, pigment)));
