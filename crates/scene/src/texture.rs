@@ -265,6 +265,11 @@ pub enum Pattern {
     UserFunction(std::sync::Arc<crate::function::Function>),
     Object(Box<Object>),
     ImagePattern(Box<ImageMap>),
+    /// `material_map { png "file" TEXTURE... }`: a block pattern whose
+    /// value is the image's palette index (or its grey level 0..255)
+    /// where the image is mapped; indices past the last texture take the
+    /// last (measured).
+    MaterialMap(Box<ImageMap>),
     /// `pigment_pattern { pigment }`: the pigment's grey value, with the
     /// pigment in pattern space.
     PigmentPattern(Box<Pigment>),

@@ -15,6 +15,7 @@
 //! [0, 1] and the wave form (not for block patterns). See `docs/noise.md`.
 
 use super::density::DensityGrid;
+use super::image::{map_point, Image};
 use super::noise::{
     dnoise, dturbulence, noise, stretched_noise, turbulence, NoiseGenerator, Turbulence,
 };
@@ -37,6 +38,7 @@ pub fn is_block(p: &Pattern) -> bool {
             | Pattern::Square
             | Pattern::Triangular
             | Pattern::Object(_)
+            | Pattern::MaterialMap(_)
     )
 }
 
@@ -73,6 +75,8 @@ pub struct PreparedPattern {
     density: Option<Arc<DensityGrid>>,
     /// The object of an `object` pattern, prepared for inside tests.
     object: Option<Arc<Geometry>>,
+    /// The image of a `material_map`, loaded by `with_context`.
+    image: Option<Arc<Image>>,
 }
 
 impl PreparedPattern {
@@ -103,6 +107,7 @@ impl PreparedPattern {
             wave: spec.wave,
             pigment: None,
             density: None,
+            image: None,
             object: match &spec.pattern {
                 Pattern::Object(o) => Some(Arc::new(Geometry::build(std::slice::from_ref(o)))),
                 _ => None,
@@ -120,6 +125,7 @@ impl PreparedPattern {
             Pattern::PigmentPattern(pg) => {
                 prepared.pigment = Some(Arc::new(PreparedPigment::new(pg, ctx)));
             }
+            Pattern::MaterialMap(im) => prepared.image = ctx.image(im),
             Pattern::DensityFile { path, .. } => match DensityGrid::load(path) {
                 Ok(grid) => prepared.density = Some(Arc::new(grid)),
                 Err(e) => ctx.errors.borrow_mut().push(e),
@@ -391,6 +397,16 @@ impl PreparedPattern {
             // Block 0 outside the object, 1 inside.
             Pattern::Object(_) => match &self.object {
                 Some(g) if g.inside(p) => 1.0,
+                _ => 0.0,
+            },
+            Pattern::MaterialMap(im) => match (&self.image, map_point(p, im)) {
+                (Some(image), Some((u, v))) => match image.index_at(u, v) {
+                    Some(i) => i as f64,
+                    None => {
+                        let c = image.sample(u, v, 0);
+                        (255.0 * (0.297 * c[0] + 0.589 * c[1] + 0.114 * c[2]) as f64).round()
+                    }
+                },
                 _ => 0.0,
             },
             Pattern::Tiling(_)

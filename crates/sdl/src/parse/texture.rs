@@ -92,9 +92,7 @@ impl<'o> Parser<'o> {
                     })));
                 } else if k == "material_map" {
                     let span = self.bump().span;
-                    self.unsupported("material_map", span);
-                    self.skip_block(span, k)?;
-                    tex = Some(Texture::Plain(Box::new(self.default_texture.clone())));
+                    tex = Some(self.parse_material_map(span)?);
                 } else if let Some(spec) = self.parse_pattern(k)? {
                     let map = self.block_items(&spec.pattern, BlockKind::Texture)?;
                     let map = match map {
@@ -1239,6 +1237,73 @@ impl<'o> Parser<'o> {
 
     /// `{ [TYPE] "file" [map_type N] [interpolate N] [once] ... }` after
     /// `image_map`, `image_pattern` or `bump_map`.
+    /// `material_map { TYPE "file" [map_type N] [once] [interpolate N]
+    /// TEXTURE... [TRANSFORMATIONS] }`.
+    fn parse_material_map(&mut self, span: Span) -> PResult<Texture> {
+        self.expect(Punct::LBrace)?;
+        if let Some(k) = self.peek_kw()? {
+            if IMAGE_TYPES.contains(&k) {
+                self.bump();
+            }
+        }
+        let name = self.parse_string()?;
+        let path = match self.find_readable(&name, span, &[]) {
+            Ok(p) => p.to_string_lossy().to_string(),
+            Err(e) if e.message.contains("outside the permitted") => return Err(e),
+            Err(_) => {
+                self.warn(span, format!("image file '{name}' not found"));
+                name.to_string()
+            }
+        };
+        let mut im = empty_image(&path);
+        let mut map = Vec::new();
+        let mut transform = Transform::IDENTITY;
+        loop {
+            if self.eat(Punct::RBrace)? {
+                break;
+            }
+            if let Some(m) = self.parse_transform_item()? {
+                transform = transform.then(&m);
+                continue;
+            }
+            match self.peek_kw()? {
+                Some("map_type") => {
+                    self.bump();
+                    im.map_type = self.parse_float()? as u32;
+                }
+                Some("interpolate") => {
+                    self.bump();
+                    im.interpolate = self.parse_float()? as u32;
+                }
+                Some("once") => {
+                    self.bump();
+                    im.once = true;
+                }
+                Some("texture") => {
+                    self.bump();
+                    let t = self.parse_texture_body()?;
+                    map.push((map.len() as f64, t));
+                }
+                _ => return self.unexpected("a texture, a material_map modifier or '}'"),
+            }
+        }
+        if map.is_empty() {
+            return Err(self.err(span, "a material_map needs at least one texture"));
+        }
+        let mut spec = PatternSpec::new(Pattern::MaterialMap(Box::new(im)));
+        spec.transform = transform;
+        let mut tex = Texture::Patterned(Box::new(PatternedTexture {
+            pattern: PatternSpec::new(Pattern::Checker),
+            map,
+        }));
+        // The transforms inside the map move the image and its textures.
+        tex.transform(&transform.world_from_local);
+        if let Texture::Patterned(p) = &mut tex {
+            p.pattern = spec;
+        }
+        Ok(tex)
+    }
+
     pub fn parse_image_map(&mut self, span: Span) -> PResult<ImageMap> {
         self.expect(Punct::LBrace)?;
         if let Some(k) = self.peek_kw()? {
