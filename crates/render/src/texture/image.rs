@@ -71,9 +71,30 @@ impl Image {
             (decode_pnm(&bytes).map_err(decode_err)?, None)
         } else if lower.ends_with(".tga") {
             (decode_tga(&bytes).map_err(decode_err)?, None)
+        } else if bytes.starts_with(&[0xFF, 0xD8]) {
+            let d = super::jpeg::decode(&bytes).map_err(decode_err)?;
+            let pixels = d
+                .rgb
+                .iter()
+                .map(|p| {
+                    [
+                        p[0] as f32 / 255.0,
+                        p[1] as f32 / 255.0,
+                        p[2] as f32 / 255.0,
+                        1.0,
+                    ]
+                })
+                .collect();
+            let img = Image {
+                width: d.width,
+                height: d.height,
+                pixels,
+                indices: None,
+            };
+            (img, None)
         } else {
             return Err(decode_err(
-                "unsupported format (strahl reads PNG, PPM/PGM and TGA; issue 4)".into(),
+                "unsupported format (strahl reads PNG, JPEG, PPM/PGM and TGA; issue 4)".into(),
             ));
         };
         let decode = |v: f32| -> f32 {

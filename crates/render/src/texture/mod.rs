@@ -12,6 +12,7 @@
 
 pub mod density;
 pub mod image;
+pub mod jpeg;
 pub mod normal;
 pub mod pattern;
 pub mod warp;

@@ -388,3 +388,25 @@ fn mapping_and_black_hole_warps_match_povray() {
         }
     }
 }
+
+/// `testdata/slopemt_dat_36.jpg` is a POV-Ray sample height-field image (a
+/// baseline JPEG); `slopemt_dat_36.txt` holds every 7th pixel of every 7th
+/// row as libjpeg decodes it. Integer and float inverse DCTs may differ by
+/// one level.
+#[test]
+fn jpeg_decodes_like_libjpeg() {
+    let d = super::jpeg::decode(include_bytes!("testdata/slopemt_dat_36.jpg")).unwrap();
+    assert_eq!((d.width, d.height), (160, 120));
+    let mut worst = 0;
+    for (j, row) in rows(include_str!("testdata/slopemt_dat_36.txt"))
+        .iter()
+        .enumerate()
+    {
+        for (i, want) in row.iter().enumerate() {
+            let p = d.rgb[(j * 7) * 160 + i * 7];
+            assert_eq!(p[0], p[2], "grey image decodes grey");
+            worst = worst.max((p[0] as i32 - *want as i32).abs());
+        }
+    }
+    assert!(worst <= 1, "differs from libjpeg by up to {worst}");
+}
