@@ -21,7 +21,7 @@ mod object;
 mod stream;
 mod texture;
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 
 use crate::fxhash::FxHashMap;
 use std::path::{Path, PathBuf};
@@ -120,7 +120,7 @@ pub struct Parser<'o> {
     pub(crate) decl_guard: Option<DeclGuard>,
     pub scene: Scene,
     pub warnings: Vec<Diagnostic>,
-    warned: HashSet<String>,
+    warned: crate::fxhash::FxHashSet<String>,
     pub debug_output: Vec<String>,
     pub default_texture: PlainTexture,
     pub version: f64,
@@ -136,11 +136,68 @@ pub struct Parser<'o> {
     /// `Rc` is kept so that the address stays unique).
     pub(crate) prepared: HashMap<*const crate::value::Obj, PreparedEntry>,
     pub functions_warned: bool,
+    /// The folders and roots of the file policy, resolved once per parse
+    /// (resolving paths was most of the parse time of scenes with many
+    /// `text` objects or image maps).
+    access: AccessRoots,
+}
+
+/// The include search path and the policy's folders, canonical.
+struct AccessRoots {
+    /// The scene's folder, then the library paths (as given, for search).
+    search: Vec<PathBuf>,
+    read: Vec<PathBuf>,
+    write: Vec<PathBuf>,
+    standard: Vec<PathBuf>,
+    /// Canonical forms of the paths checked so far.
+    canonical: std::cell::RefCell<HashMap<PathBuf, PathBuf>>,
+}
+
+impl AccessRoots {
+    fn new(opts: &ParseOptions, scene_dir: &Path) -> Self {
+        let mut search = vec![scene_dir.to_path_buf()];
+        search.extend(opts.all_library_paths());
+        let read = search
+            .iter()
+            .chain(&opts.allow_read)
+            .map(|p| canonical(p))
+            .collect();
+        let write = std::iter::once(&scene_dir.to_path_buf())
+            .chain(&opts.allow_write)
+            .map(|p| canonical(p))
+            .collect();
+        let standard = crate::STANDARD_INCLUDES
+            .iter()
+            .map(Path::new)
+            .filter(|d| d.is_dir())
+            .map(canonical)
+            .collect();
+        AccessRoots {
+            search,
+            read,
+            write,
+            standard,
+            canonical: Default::default(),
+        }
+    }
+
+    fn canonical(&self, p: &Path) -> PathBuf {
+        if let Some(c) = self.canonical.borrow().get(p) {
+            return c.clone();
+        }
+        let c = canonical(p);
+        self.canonical
+            .borrow_mut()
+            .insert(p.to_path_buf(), c.clone());
+        c
+    }
 }
 
 impl<'o> Parser<'o> {
     pub fn new(opts: &'o ParseOptions, scene_dir: PathBuf) -> Self {
+        let access = AccessRoots::new(opts, &scene_dir);
         Parser {
+            access,
             opts,
             sources: SourceMap::new(),
             interner: Interner::default(),
@@ -157,7 +214,7 @@ impl<'o> Parser<'o> {
                 ..Default::default()
             },
             warnings: Vec::new(),
-            warned: HashSet::new(),
+            warned: Default::default(),
             debug_output: Vec::new(),
             default_texture: PlainTexture::default(),
             version: 3.7,
@@ -273,7 +330,10 @@ impl<'o> Parser<'o> {
 
     /// Warns once per `key` for the whole parse (unsupported features).
     pub fn warn_once(&mut self, key: &str, span: Span, msg: impl Into<String>) {
-        if self.warned.insert(key.to_string()) {
+        // Checked before the key is copied: a warning inside a loop is
+        // asked for on every pass.
+        if !self.warned.contains(key) {
+            self.warned.insert(key.to_string());
             self.warn(span, msg);
         }
     }
@@ -722,10 +782,9 @@ impl<'o> Parser<'o> {
 
     /// Finds a file named by the scene and checks the read policy.
     pub fn find_readable(&mut self, name: &str, span: Span, exts: &[&str]) -> PResult<PathBuf> {
-        let mut dirs = vec![self.scene_dir.clone()];
-        dirs.extend(self.opts.all_library_paths());
         let here = self.current_dir();
-        let Some(p) = crate::source::resolve(name, here.as_deref(), &dirs, exts) else {
+        let Some(p) = crate::source::resolve(name, here.as_deref(), &self.access.search, exts)
+        else {
             return Err(self.err(span, format!("cannot find file '{name}'")));
         };
         self.check_access(&p, false, span)?;
@@ -737,16 +796,11 @@ impl<'o> Parser<'o> {
     /// `allow_write`. Paths are canonicalized first (for a file that does
     /// not exist yet, its parent).
     pub fn check_access(&self, path: &Path, write: bool, span: Span) -> PResult<PathBuf> {
-        let canon = canonical(path);
-        let mut roots: Vec<PathBuf> = vec![self.scene_dir.clone()];
-        if write {
-            roots.extend(self.opts.allow_write.iter().cloned());
-        } else {
-            roots.extend(self.opts.all_library_paths());
-            roots.extend(self.opts.allow_read.iter().cloned());
-        }
-        let ok = roots.iter().any(|r| canon.starts_with(canonical(r)))
-            || (!write && in_standard_include_folder(path));
+        let a = &self.access;
+        let canon = a.canonical(path);
+        let roots = if write { &a.write } else { &a.read };
+        let ok = roots.iter().any(|r| canon.starts_with(r))
+            || (!write && self.in_standard_include_folder(path));
         if ok {
             Ok(canon)
         } else {
@@ -763,6 +817,19 @@ impl<'o> Parser<'o> {
 
     pub fn intern(&mut self, s: &str) -> Sym {
         self.interner.intern(s)
+    }
+
+    /// Whether `path` names an entry of a standard include folder. Those
+    /// folders belong to the POV-Ray installation, and their entries may be
+    /// symbolic links into the system's font folder (`cyrvetic.ttf` ->
+    /// `/usr/share/fonts/truetype/povray/`), so only the folders on the way
+    /// are resolved, not the entry itself.
+    fn in_standard_include_folder(&self, path: &Path) -> bool {
+        let (Some(parent), Some(_)) = (path.parent(), path.file_name()) else {
+            return false;
+        };
+        let parent = self.access.canonical(parent);
+        self.access.standard.contains(&parent)
     }
 }
 
@@ -786,21 +853,6 @@ pub(crate) type PreparedEntry = (
     Rc<crate::value::Obj>,
     Option<Box<dyn crate::queries::PreparedObject>>,
 );
-
-/// Whether `path` names an entry of a standard include folder. Those
-/// folders belong to the POV-Ray installation, and their entries may be
-/// symbolic links into the system's font folder (`cyrvetic.ttf` ->
-/// `/usr/share/fonts/truetype/povray/`), so only the folders on the way
-/// are resolved, not the entry itself.
-fn in_standard_include_folder(path: &Path) -> bool {
-    let (Some(parent), Some(_)) = (path.parent(), path.file_name()) else {
-        return false;
-    };
-    let parent = canonical(parent);
-    crate::STANDARD_INCLUDES
-        .iter()
-        .any(|d| Path::new(d).is_dir() && parent == canonical(Path::new(d)))
-}
 
 /// Resolves `..` and symbolic links; for a missing file, of its parent.
 pub fn canonical(p: &Path) -> PathBuf {
