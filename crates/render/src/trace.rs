@@ -738,13 +738,8 @@ impl Tracer {
         // Light travelling inside an interior with fade_distance is absorbed.
         let inside_after = dir.dot(hit.normal) < 0.0;
         if let Some(i) = interior {
-            if inside_after && i.fade_distance > 0.0 && dist.is_finite() {
-                let att = if i.fade_power >= 1000.0 {
-                    (-dist / i.fade_distance).exp()
-                } else {
-                    1.0 / (1.0 + (dist / i.fade_distance).powf(i.fade_power.max(0.0)))
-                };
-                r.color *= DVec3::splat(att) + i.fade_color.rgb_vec() * (1.0 - att);
+            if inside_after && dist.is_finite() {
+                r.color *= fade(i, dist);
             }
         }
         r
@@ -949,6 +944,16 @@ impl Tracer {
                 through += f * w;
             }
             factor *= through;
+            // Leaving a solid whose interior fades light: the stretch from
+            // the previous surface (or the lit point) was inside it. POV-Ray
+            // leaves shadows alone when fade_power is 0 (measured).
+            if dir.dot(h.normal) > 0.0 {
+                if let Some(i) = mat.interior.and_then(|i| self.interiors.get(i as usize)) {
+                    if i.fade_power > 0.0 {
+                        factor *= fade(i, h.t);
+                    }
+                }
+            }
             if factor.max_element() < 1e-4 {
                 return DVec3::ZERO;
             }
@@ -1075,6 +1080,20 @@ mod tests {
         assert_eq!(smoothstep(0.0, 1.0, 2.0), 1.0);
         assert!((smoothstep(0.0, 1.0, 0.5) - 0.5).abs() < 1e-12);
     }
+}
+
+/// The part of light left after `dist` inside `interior` (`fade_distance`,
+/// `fade_power`, `fade_color`); 1 when the interior does not fade.
+fn fade(interior: &Interior, dist: f64) -> DVec3 {
+    if interior.fade_distance <= 0.0 {
+        return DVec3::ONE;
+    }
+    let att = if interior.fade_power >= 1000.0 {
+        (-dist / interior.fade_distance).exp()
+    } else {
+        1.0 / (1.0 + (dist / interior.fade_distance).powf(interior.fade_power.max(0.0)))
+    };
+    DVec3::splat(att) + interior.fade_color.rgb_vec() * (1.0 - att)
 }
 
 /// The share of each of r, g, b that falls into sample `k` of `n` equal
