@@ -794,6 +794,42 @@ pub fn internal(id: u16, a: &[f64]) -> f64 {
         // f_poly4(x,y,z, c0..c4): the distance from the y axis minus
         // c0 + c1 y + ... + c4 y^4.
         51 => x.hypot(z) - (g(3) + y * (g(4) + y * (g(5) + y * (g(6) + y * g(7))))),
+        // f_mesh1(x,y,z, x spacing, z spacing, xz thickness, weave
+        // amplitude, y thickness): threads along x at z = k dz and along z
+        // at x = k dx, thread k of family f raised by (-1)^(k+f) amplitude
+        // cos(pi u / spacing along it); the value is the distance to the
+        // nearest thread with offsets scaled by the thicknesses (measured).
+        40 => {
+            let (dx, dz, tx, amp, ty) = (g(3), g(4), g(5), g(6), g(7));
+            let mut best = f64::INFINITY;
+            for (family, u, w, du, dw) in [(0, x, z, dx, dz), (1, z, x, dz, dx)] {
+                let k = (w / dw).round();
+                for kk in [k - 1.0, k, k + 1.0] {
+                    let sign = if (kk as i64 + family).rem_euclid(2) == 0 {
+                        1.0
+                    } else {
+                        -1.0
+                    };
+                    let yc = amp * sign * (std::f64::consts::PI * u / du).cos();
+                    best = best.min(((w - kk * dw) * tx).hypot((y - yc) * ty));
+                }
+            }
+            best
+        }
+        // f_spiral(x,y,z, winding distance w, thickness, outer radius,
+        // unused, unused, cross section type): an Archimedean spiral in the
+        // xz plane whose windings cross +x at w/2 + k w, the cross section
+        // in (radial offset, y), no further out than the outer radius
+        // (measured).
+        64 => {
+            let (w, t, outer) = (g(3), g(4), g(5));
+            let rho = x.hypot(z);
+            let mut d = (rho + w * z.atan2(x) / std::f64::consts::TAU - w / 2.0).rem_euclid(w);
+            if d > w / 2.0 {
+                d -= w;
+            }
+            (cross_section(d, y, g(8)) - t).max((x * x + y * y + z * z).sqrt() - outer)
+        }
         // f_hex_x(x,y,z, unused): the hexagonal distance (sides facing
         // +-x and +-60 degrees) from the nearest centre of a lattice
         // spanned by <sqrt 3, 0> and <sqrt 3 / 2, 1.5> in the xy plane.
@@ -1186,6 +1222,7 @@ pub fn internal_supported(id: u16) -> bool {
             | 37
             | 38
             | 39
+            | 40
             | 41
             | 42
             | 43
@@ -1205,6 +1242,7 @@ pub fn internal_supported(id: u16) -> bool {
             | 59
             | 60
             | 61
+            | 64
             | 65
             | 66
             | 67
