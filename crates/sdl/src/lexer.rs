@@ -164,13 +164,20 @@ pub struct Token {
 trait Names {
     /// Whether string literals are built (their escapes processed).
     const STRINGS: bool;
+    /// A directive's name.
     fn name(&mut self, s: &str) -> Sym;
+    /// An identifier or keyword.
+    fn ident(&mut self, s: &str) -> Sym;
 }
 
 impl Names for Interner {
     const STRINGS: bool = true;
     #[inline]
     fn name(&mut self, s: &str) -> Sym {
+        self.intern(s)
+    }
+    #[inline]
+    fn ident(&mut self, s: &str) -> Sym {
         self.intern(s)
     }
 }
@@ -184,6 +191,11 @@ impl Names for LookUp<'_> {
     #[inline]
     fn name(&mut self, s: &str) -> Sym {
         self.0.get(s).unwrap_or(NOT_INTERNED)
+    }
+    /// A skipped branch only looks at directives.
+    #[inline]
+    fn ident(&mut self, _: &str) -> Sym {
+        NOT_INTERNED
     }
 }
 
@@ -200,9 +212,10 @@ pub fn next_token(
     scan(file, text, pos, interner)
 }
 
-/// [`next_token`] for text that is passed over: identifiers and strings are
-/// not interned (their symbol is [`NOT_INTERNED`] unless already known) and
-/// string escapes are not processed, but every error is the same.
+/// [`next_token`] for text that is passed over: identifiers and strings get
+/// the symbol [`NOT_INTERNED`], directives their symbol if the name is
+/// known (else `NOT_INTERNED`), nothing is interned and string escapes are
+/// not processed; spans and errors are the same.
 #[inline]
 pub fn skip_token(
     file: FileId,
@@ -290,7 +303,7 @@ fn scan<N: Names>(
             }
             _ if is_ident_start(ch) => {
                 i = eat_while(b, i, is_ident_char);
-                Tok::Ident(names.name(&text[start..i]))
+                Tok::Ident(names.ident(&text[start..i]))
             }
             _ => {
                 use Punct::*;
