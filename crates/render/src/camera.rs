@@ -342,9 +342,12 @@ struct MeshFaceCamera {
 }
 
 impl MeshFaceCamera {
+    /// The face normal a mesh camera shoots along: `(v2 - v0) × (v1 - v0)`,
+    /// measured (meshcam_macros.inc's faces, listed clockwise as seen from
+    /// the camera, look forwards).
     fn normal(&self) -> DVec3 {
-        (self.v[1] - self.v[0])
-            .cross(self.v[2] - self.v[0])
+        (self.v[2] - self.v[0])
+            .cross(self.v[1] - self.v[0])
             .normalize_or_zero()
     }
 }
@@ -384,7 +387,13 @@ impl PreparedMeshCamera {
     /// The `i`-th ray of the pixel at (`px`, `py`) by the distribution rules
     /// of POV-Ray's manual (section 3.4.2.2.3).
     fn ray_n(&self, px: f64, py: f64, w: f64, h: f64, i: u32) -> Option<Ray> {
-        let (xi, yi) = (px.floor().max(0.0), py.floor().max(0.0));
+        // POV-Ray picks the face one row up: row 0 and row 1 of the image
+        // both show the first row of faces, and the last row of faces is
+        // never used (measured with meshcam_macros.inc's cameras). As if
+        // the row were `(int)(y - 1)`, truncated towards zero, with `y` at
+        // the pixel centre.
+        let py = py - 1.0;
+        let (xi, yi) = (px.floor().max(0.0), py.trunc().max(0.0));
         let pixel = (yi * w + xi) as usize;
         let (wi, hi) = (w as usize, h as usize);
         let face = match self.distribution {
@@ -405,10 +414,16 @@ impl PreparedMeshCamera {
                 let n = self.meshes.len().max(1);
                 let block = (wi / n).max(1);
                 let which = (xi as usize / block).min(n - 1);
-                let local = yi as usize * block + xi as usize - which * block;
+                // The face is `row · block + x` with the image column `x`,
+                // not the column within the block: block k shows the faces
+                // k rows further down (measured with 2 and 3 blocks).
+                let local = yi as usize * block + xi as usize;
                 self.meshes.get(which)?.get(local)?
             }
-            _ => return self.uv_ray(px / w, 1.0 - py / h),
+            // Distribution 3 maps the image to uv with the pixel centres
+            // half a pixel up and left of ours: (0, 0) is the centre of the
+            // top-left pixel (measured with meshcam_macros.inc's uv meshes).
+            _ => return self.uv_ray((px - 0.5) / w, 1.0 - (py + 0.5) / h),
         };
         let centroid = (face.v[0] + face.v[1] + face.v[2]) / 3.0;
         let n = match (&face.n, self.smooth) {
@@ -515,5 +530,71 @@ mod tests {
         let rim = cam.ray(199.5, 100.0).unwrap();
         assert!(rim.dir.z > 0.0 && rim.dir.z < 0.01, "{rim:?}");
         assert!(cam.ray(200.0, 100.0).is_none());
+    }
+
+    /// A mesh of one face per cell of a `w`×`h` grid, face `k` centred at
+    /// x = k, listed clockwise as seen from -z (so it shoots towards +z).
+    fn grid_mesh(faces: usize) -> scene::Mesh {
+        let mut m = scene::Mesh::default();
+        for k in 0..faces {
+            let c = DVec3::new(k as f64, 0.0, 0.0);
+            let base = m.vertices.len() as u32;
+            m.vertices.push(c + DVec3::new(0.0, 0.2, 0.0));
+            m.vertices.push(c + DVec3::new(0.1, -0.1, 0.0));
+            m.vertices.push(c + DVec3::new(-0.1, -0.1, 0.0));
+            m.faces.push(scene::MeshFace {
+                v: [base, base + 1, base + 2],
+                ..Default::default()
+            });
+        }
+        m
+    }
+
+    fn mesh_camera(distribution: u32, meshes: Vec<scene::Mesh>, w: u32, h: u32) -> PreparedCamera {
+        let c = Camera {
+            kind: CameraKind::Mesh,
+            mesh: Some(MeshCamera {
+                rays_per_pixel: 1,
+                distribution,
+                meshes,
+                ..Default::default()
+            }),
+            ..Default::default()
+        };
+        PreparedCamera::new(&c, w, h, &TextureContext::default())
+    }
+
+    /// Which face (by its x) the pixel's ray starts on.
+    fn face_of(cam: &PreparedCamera, x: u32, y: u32) -> Option<f64> {
+        cam.ray(x as f64 + 0.5, y as f64 + 0.5).map(|r| {
+            assert!((r.dir - DVec3::Z).length() < 1e-12, "{r:?}");
+            r.origin.x.round()
+        })
+    }
+
+    #[test]
+    fn mesh_camera_rows_are_one_up_as_in_povray() {
+        // 3x3 image, 9 faces: rows 0 and 1 show face row 0, row 2 face row 1.
+        let cam = mesh_camera(0, vec![grid_mesh(9)], 3, 3);
+        assert_eq!(face_of(&cam, 1, 0), Some(1.0));
+        assert_eq!(face_of(&cam, 1, 1), Some(1.0));
+        assert_eq!(face_of(&cam, 2, 2), Some(5.0));
+    }
+
+    #[test]
+    fn mesh_camera_blocks_index_by_image_column() {
+        // Distribution 2, 4x2 image, two meshes: block k shows the faces k
+        // rows further down (the face is row * block + image column).
+        let cam = mesh_camera(2, vec![grid_mesh(8), grid_mesh(8)], 4, 2);
+        assert_eq!(face_of(&cam, 0, 0), Some(0.0));
+        assert_eq!(face_of(&cam, 3, 0), Some(3.0));
+        assert_eq!(face_of(&cam, 3, 1), Some(3.0));
+        // Distribution 1: the faces of both meshes in one list.
+        let cam = mesh_camera(1, vec![grid_mesh(2), grid_mesh(8)], 2, 2);
+        assert_eq!(face_of(&cam, 1, 0), Some(1.0));
+        assert_eq!(face_of(&cam, 0, 1), Some(0.0));
+        // Past the last face there is no ray.
+        let cam = mesh_camera(0, vec![grid_mesh(3)], 2, 3);
+        assert_eq!(face_of(&cam, 1, 2), None);
     }
 }

@@ -365,7 +365,7 @@ impl<'o> Parser<'o> {
         }
     }
 
-    /// `mesh_camera { RAYS DISTRIBUTION [DISTANCE] mesh { Ident TRANSFORMS } ... }`
+    /// `mesh_camera { RAYS DISTRIBUTION [DISTANCE] mesh { Ident TRANSFORMS } ... [smooth] }`
     /// after the keyword.
     fn parse_mesh_camera(&mut self) -> PResult<MeshCamera> {
         self.expect(Punct::LBrace)?;
@@ -384,8 +384,15 @@ impl<'o> Parser<'o> {
                 return Ok(m);
             }
             let kspan = self.span()?;
+            // `smooth` may also stand inside the block, after the meshes
+            // (camera/mesh_camera/meshcam_persp_demo_uv.pov; POV-Ray accepts it).
+            if self.peek_kw()? == Some("smooth") {
+                self.bump();
+                m.smooth = true;
+                continue;
+            }
             if self.peek_kw()? != Some("mesh") {
-                return self.unexpected("mesh { } or '}' in mesh_camera");
+                return self.unexpected("mesh { }, smooth or '}' in mesh_camera");
             }
             self.bump();
             self.expect(Punct::LBrace)?;
@@ -411,7 +418,21 @@ impl<'o> Parser<'o> {
                 }
             }
             match o.shape {
-                scene::Shape::Mesh(mesh) => m.meshes.push(*mesh),
+                scene::Shape::Mesh(mut mesh) => {
+                    // The object keeps its transform apart from the mesh
+                    // data; the camera needs the faces where they are.
+                    let world = o.transform.world_from_local;
+                    if world != DAffine3::IDENTITY {
+                        let normal_from_local = world.matrix3.inverse().transpose();
+                        for v in &mut mesh.vertices {
+                            *v = world.transform_point3(*v);
+                        }
+                        for n in &mut mesh.normals {
+                            *n = normal_from_local * *n;
+                        }
+                    }
+                    m.meshes.push(*mesh)
+                }
                 _ => return Err(self.err(kspan, "mesh_camera needs mesh or mesh2 objects")),
             }
         }
