@@ -343,7 +343,11 @@ impl Pigment {
                     p.transform(m);
                 }
             }
-            PigmentKind::Image(_) => {}
+            PigmentKind::Image(im) => {
+                if let Some(spec) = &mut im.modifiers {
+                    spec.transform = spec.transform.then(m);
+                }
+            }
         }
     }
 }
@@ -361,6 +365,10 @@ pub struct ImageMap {
     pub transmit: Vec<(u32, f64)>,
     pub gamma: Option<f64>,
     pub use_alpha: bool,
+    /// `turbulence` and `warp`s given to an `image_map` pigment: the
+    /// pigment's placement as a pattern would have it (its transform
+    /// included), or `None` when the pigment has neither.
+    pub modifiers: Option<Box<PatternSpec>>,
 }
 
 #[derive(Clone, Debug, PartialEq)]

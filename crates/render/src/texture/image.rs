@@ -447,6 +447,7 @@ mod tests {
             transmit: Vec::new(),
             gamma: None,
             use_alpha: false,
+            modifiers: None,
         };
         assert_eq!(
             map_point(DVec3::new(0.5, 0.25, 3.0), &map),

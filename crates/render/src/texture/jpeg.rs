@@ -70,22 +70,17 @@ struct Bits<'a> {
 impl<'a> Bits<'a> {
     fn bit(&mut self) -> Result<u32, String> {
         if self.n == 0 {
-            let mut b = 0u32;
-            if self.pos < self.data.len() {
-                b = self.data[self.pos] as u32;
-                if b == 0xFF {
-                    match self.data.get(self.pos + 1) {
-                        Some(0) => self.pos += 1,
-                        // A marker: the data is over; pad with ones.
-                        _ => {
-                            b = 0xFF;
-                            self.pos -= 1;
-                        }
+            // Past the end, or at a marker, the data is over: pad with ones.
+            let mut b = 0xFF;
+            if let Some(&byte) = self.data.get(self.pos) {
+                match (byte, self.data.get(self.pos + 1)) {
+                    (0xFF, Some(0)) => self.pos += 2,
+                    (0xFF, _) => {}
+                    _ => {
+                        b = byte as u32;
+                        self.pos += 1;
                     }
                 }
-                self.pos += 1;
-            } else {
-                b = 0xFF;
             }
             self.acc = b;
             self.n = 8;

@@ -88,6 +88,8 @@ pub enum PreparedPigment {
         image: Arc<Image>,
         map: Box<ImageMap>,
         pattern_from_world: DAffine3,
+        /// The pigment's turbulence and warps, when it has any.
+        modifiers: Option<Box<PreparedPattern>>,
     },
     /// `image_pattern`: the image's grey value (or alpha) through a map.
     ImagePattern {
@@ -149,6 +151,10 @@ impl PreparedPigment {
                     image,
                     map: im.clone(),
                     pattern_from_world: p.transform.world_from_local.inverse(),
+                    modifiers: im
+                        .modifiers
+                        .as_ref()
+                        .map(|s| Box::new(PreparedPattern::new(s, ctx.noise_generator))),
                 },
                 None => PreparedPigment::Missing,
             },
@@ -202,8 +208,13 @@ impl PreparedPigment {
                 image,
                 map,
                 pattern_from_world,
+                modifiers,
             } => {
-                let Some((u, v)) = map_point(pattern_from_world.transform_point3(p), map) else {
+                let q = match modifiers {
+                    Some(m) => m.displaced(m.local_point(p)),
+                    None => pattern_from_world.transform_point3(p),
+                };
+                let Some((u, v)) = map_point(q, map) else {
                     // Outside a `once` image the surface is clear.
                     return Color::rgbft(1.0, 1.0, 1.0, 0.0, 1.0);
                 };

@@ -161,6 +161,15 @@ impl PreparedPattern {
         self.shape(raw)
     }
 
+    /// A pattern-space point moved by the classic `turbulence` (image
+    /// maps use it to place the image).
+    pub fn displaced(&self, p: DVec3) -> DVec3 {
+        match &self.turbulence {
+            Some(t) => p + t.amount * dturbulence(p, t),
+            None => p,
+        }
+    }
+
     /// The raw pattern value at a pattern-space point (turbulence included).
     pub fn raw_at_local(&self, p: DVec3, n_world: DVec3) -> f64 {
         let p = match &self.turbulence {

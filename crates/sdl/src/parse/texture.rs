@@ -367,6 +367,20 @@ impl<'o> Parser<'o> {
                         | PigmentKind::PigmentMapped { pattern, .. } => {
                             self.pattern_modifier(pattern)?
                         }
+                        PigmentKind::Image(im) => {
+                            // Turbulence and warps move the image as they
+                            // would a pattern.
+                            let mut spec = im.modifiers.take().unwrap_or_else(|| {
+                                let mut s = PatternSpec::new(Pattern::Planar);
+                                s.transform = pig.transform;
+                                Box::new(s)
+                            });
+                            let applied = self.pattern_modifier(&mut spec)?;
+                            if applied {
+                                im.modifiers = Some(spec);
+                            }
+                            applied
+                        }
                         _ => {
                             let mut dummy = PatternSpec::new(Pattern::Planar);
                             self.pattern_modifier(&mut dummy)?
@@ -1758,6 +1772,7 @@ fn dummy_normal_kind() -> NormalKind {
 
 fn empty_image(path: &str) -> ImageMap {
     ImageMap {
+        modifiers: None,
         path: path.to_string(),
         map_type: 0,
         interpolate: 0,
