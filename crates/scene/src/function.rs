@@ -830,6 +830,28 @@ pub fn internal(id: u16, a: &[f64]) -> f64 {
             }
             (cross_section(d, y, g(8)) - t).max((x * x + y * y + z * z).sqrt() - outer)
         }
+        // f_spikes_2d(x,y,z, height, x frequency, z frequency, rate):
+        // y - height cos(fx x) cos(fz z) exp(-rate (x^2 + z^2)).
+        63 => {
+            let damp = (-g(6) * (x * x + z * z)).exp();
+            y - g(3) * (g(4) * x).cos() * (g(5) * z).cos() * damp
+        }
+        // f_cross_ellipsoids / f_isect_ellipsoids(x,y,z, eccentricity e,
+        // inverse size k, diameter c, threshold t): t - c times the largest
+        // (union) or smallest (intersection) of exp(-k (x^2 + e (y^2 + z^2)))
+        // and its two rotations (measured).
+        10 | 32 => {
+            let (e, k, c, t) = (g(3), g(4), g(5), g(6));
+            let (x2, y2, z2) = (x * x, y * y, z * z);
+            let q = [x2 + e * (y2 + z2), y2 + e * (x2 + z2), z2 + e * (x2 + y2)];
+            let v = q.map(|q| (-k * q).exp());
+            let pick = if id == 10 {
+                v[0].max(v[1]).max(v[2])
+            } else {
+                v[0].min(v[1]).min(v[2])
+            };
+            t - c * pick
+        }
         // f_hex_x(x,y,z, unused): the hexagonal distance (sides facing
         // +-x and +-60 degrees) from the nearest centre of a lattice
         // spanned by <sqrt 3, 0> and <sqrt 3 / 2, 1.5> in the xy plane.
@@ -1200,6 +1222,7 @@ pub fn internal_supported(id: u16) -> bool {
             | 5
             | 7
             | 8
+            | 10
             | 11
             | 12
             | 13
@@ -1215,6 +1238,7 @@ pub fn internal_supported(id: u16) -> bool {
             | 28
             | 30
             | 31
+            | 32
             | 33
             | 34
             | 35
@@ -1242,6 +1266,7 @@ pub fn internal_supported(id: u16) -> bool {
             | 59
             | 60
             | 61
+            | 63
             | 64
             | 65
             | 66
