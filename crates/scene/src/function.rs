@@ -839,14 +839,17 @@ pub fn internal(id: u16, a: &[f64]) -> f64 {
         // f_cross_ellipsoids / f_isect_ellipsoids(x,y,z, eccentricity e,
         // inverse size k, diameter c, threshold t): t - c times the largest
         // (union) or smallest (intersection) of exp(-k (x^2 + e (y^2 + z^2)))
-        // and its two rotations (measured).
-        10 | 32 => {
+        // and its two rotations; f_flange_cover(x,y,z, spikiness e, inverse
+        // size k, flange c, threshold t): t - c times their sum (measured).
+        10 | 19 | 32 => {
             let (e, k, c, t) = (g(3), g(4), g(5), g(6));
             let (x2, y2, z2) = (x * x, y * y, z * z);
             let q = [x2 + e * (y2 + z2), y2 + e * (x2 + z2), z2 + e * (x2 + y2)];
             let v = q.map(|q| (-k * q).exp());
             let pick = if id == 10 {
                 v[0].max(v[1]).max(v[2])
+            } else if id == 19 {
+                v[0] + v[1] + v[2]
             } else {
                 v[0].min(v[1]).min(v[2])
             };
@@ -1229,6 +1232,7 @@ pub fn internal_supported(id: u16) -> bool {
             | 14
             | 15
             | 17
+            | 19
             | 20
             | 21
             | 22
