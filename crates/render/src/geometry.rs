@@ -764,7 +764,8 @@ impl Geometry {
         let world = &o.transform.world_from_local;
         let surface = prim.bounds().map(|b| b.transformed(world));
         let solid = match &prim {
-            Primitive::Plane(_) | Primitive::Disc(_) => None,
+            // A height field is solid below its surface at any depth.
+            Primitive::Plane(_) | Primitive::Disc(_) | Primitive::HeightField(_) => None,
             Primitive::Triangle(_)
             | Primitive::SmoothTriangle(_)
             | Primitive::Polygon(_)

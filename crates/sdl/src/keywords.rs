@@ -223,6 +223,7 @@ pub const KEYWORDS: &[&str] = &[
     "julia_fractal",
     "lambda",
     "lathe",
+    "lemon",
     "leopard",
     "light_group",
     "light_source",
