@@ -12,14 +12,15 @@
 //!   on a depth×depth grid, and so is that neighbour. Across the block edge
 //!   (and the image edge) the pixel is compared with the centre samples of
 //!   the pixels beyond it, on all four sides, and only it is refined. These
-//!   rules were found by rendering test patterns with POV-Ray (docs/antialiasing.md).
+//!   rules were found by rendering test patterns with POV-Ray.
 //!   The pixel is the mean
 //!   of its centre sample and the grid (measured against POV-Ray: +R3 gives
 //!   ten samples, the grid at (i + 0.5)/3). Colours are compared in
 //!   anti-aliasing gamma space (see `differs`).
 //! - Method 2 (`+AM2`, adaptive, recursive): rays at the pixel corners; while
 //!   the corners of a (sub-)pixel differ by more than the threshold and the
-//!   depth allows, it is split in four.
+//!   depth allows, it is split in four, at most `depth - 1` times (measured:
+//!   POV-Ray's +R1 never splits, +R3 resolves quarter pixels).
 
 use crate::trace::{Radiance, TraceContext, Tracer};
 use glam::DVec3;
@@ -370,7 +371,11 @@ fn render_tile_recursive(
     for y in tile.y0..tile.y1 {
         for x in tile.x0..tile.x1 {
             let c = [at(x, y), at(x + 1, y), at(x, y + 1), at(x + 1, y + 1)];
-            let r = subdivide(tracer, x as f64, y as f64, 1.0, c, aa.depth, aa, ctx);
+            // POV-Ray's `+Rn` splits a pixel at most n - 1 times with method 2
+            // (measured on a horizontal edge at known sub-pixel heights: +R1
+            // gives the corners' mean, +R3 resolves quarter pixels).
+            let levels = aa.depth.saturating_sub(1);
+            let r = subdivide(tracer, x as f64, y as f64, 1.0, c, levels, aa, ctx);
             out.push(to_pixel(r, 1.0));
         }
     }
