@@ -57,8 +57,11 @@ Parse times (--parse):
     start-up, the median wall time of rendering an empty scene the same
     way, measured first (printed in the header).
   --cpu: POV-Ray's parse CPU-seconds (the line below Parse Time) against
-    the CPU time of strahl's process less that of the empty scene. On a
-    busy machine wall times of a few milliseconds are mostly waiting.
+    the CPU time of `strahl check FILE -L DIR...` less that of the empty
+    scene. On a busy machine wall times of a few milliseconds are mostly
+    waiting. `check` has no image size option: scenes see its default
+    image_width and image_height (800x600), not 1x1, which matters only
+    to scenes that loop over the image size (mesh_camera/ess/ess-*.pov).
   Processes are timed to about 0.1 ms. Ratios are strahl / POV-Ray; the
   summary gives their geometric mean and the scenes above --over.
 ";
@@ -430,9 +433,18 @@ impl StrahlClock {
         let sandbox = Sandbox::copy_of(scene_dir)?;
         let file_name = scene.file_name().and_then(|n| n.to_str()).unwrap_or("");
         let out = sandbox.path().join("strahl-out.png");
-        let args = self
-            .settings
-            .args(Engine::Strahl, file_name, &out, scene_dir);
+        let args = if self.cpu {
+            // Parsing alone: a render's set-up would count in its CPU time.
+            let mut args: Vec<OsString> = vec!["check".into(), file_name.into()];
+            for dir in self.settings.include_dirs.iter().map(PathBuf::as_path) {
+                args.extend(["-L".into(), dir.as_os_str().to_owned()]);
+            }
+            args.extend(["-L".into(), scene_dir.as_os_str().to_owned()]);
+            args
+        } else {
+            self.settings
+                .args(Engine::Strahl, file_name, &out, scene_dir)
+        };
         let log = sandbox.path().join("strahl-bench.log");
         let (finished, cpu) = run_timed(
             &self.program,
