@@ -68,33 +68,18 @@ impl Image {
         } else if bytes.first() == Some(&b'P')
             && matches!(bytes.get(1), Some(b'2' | b'3' | b'5' | b'6'))
         {
-            (decode_pnm(&bytes).map_err(decode_err)?, None)
+            // POV-Ray 3.7 reads PPM/PGM values as linear (measured: 128
+            // shows as linear 0.502).
+            (decode_pnm(&bytes).map_err(decode_err)?, Some(1.0))
         } else if lower.ends_with(".tga") {
             (decode_tga(&bytes).map_err(decode_err)?, None)
         } else if bytes.starts_with(&[0xFF, 0xD8]) {
-            let d = super::jpeg::decode(&bytes).map_err(decode_err)?;
-            let pixels = d
-                .rgb
-                .iter()
-                .map(|p| {
-                    [
-                        p[0] as f32 / 255.0,
-                        p[1] as f32 / 255.0,
-                        p[2] as f32 / 255.0,
-                        1.0,
-                    ]
-                })
-                .collect();
-            let img = Image {
-                width: d.width,
-                height: d.height,
-                pixels,
-                indices: None,
-            };
-            (img, None)
+            (decode_jpeg(&bytes).map_err(decode_err)?, None)
+        } else if bytes.starts_with(b"GIF8") {
+            (decode_gif(&bytes).map_err(decode_err)?, None)
         } else {
             return Err(decode_err(
-                "unsupported format (strahl reads PNG, JPEG, PPM/PGM and TGA; issue 4)".into(),
+                "unsupported format (strahl reads PNG, JPEG, GIF, PPM/PGM and TGA)".into(),
             ));
         };
         let decode = |v: f32| -> f32 {
@@ -460,4 +445,69 @@ mod tests {
     fn srgb_decoding_matches_the_standard_curve() {
         assert!((srgb_to_linear(0.5) - 0.214041).abs() < 1e-5);
     }
+}
+
+/// JPEG through zune-jpeg (baseline and progressive), as 8-bit RGB.
+pub(super) fn decode_jpeg(bytes: &[u8]) -> Result<Image, String> {
+    use zune_jpeg::zune_core::bytestream::ZCursor;
+    use zune_jpeg::zune_core::colorspace::ColorSpace;
+    use zune_jpeg::zune_core::options::DecoderOptions;
+    let options = DecoderOptions::default().jpeg_set_out_colorspace(ColorSpace::RGB);
+    let mut decoder = zune_jpeg::JpegDecoder::new_with_options(ZCursor::new(bytes), options);
+    let rgb = decoder.decode().map_err(|e| format!("{e:?}"))?;
+    let (width, height) = decoder
+        .dimensions()
+        .ok_or_else(|| "JPEG without a frame header".to_string())?;
+    let pixels = rgb
+        .chunks_exact(3)
+        .map(|p| {
+            [
+                p[0] as f32 / 255.0,
+                p[1] as f32 / 255.0,
+                p[2] as f32 / 255.0,
+                1.0,
+            ]
+        })
+        .collect();
+    Ok(Image {
+        width,
+        height,
+        pixels,
+        indices: None,
+    })
+}
+
+/// GIF through the gif crate: the first frame, with its palette indices
+/// kept for `use_index` (and the transparent index as transmit 1).
+fn decode_gif(bytes: &[u8]) -> Result<Image, String> {
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::Indexed);
+    let mut decoder = options.read_info(bytes).map_err(|e| e.to_string())?;
+    let global = decoder.global_palette().map(|p| p.to_vec());
+    let frame = decoder
+        .read_next_frame()
+        .map_err(|e| e.to_string())?
+        .ok_or_else(|| "GIF without an image".to_string())?;
+    let palette = frame
+        .palette
+        .clone()
+        .or(global)
+        .ok_or_else(|| "GIF without a palette".to_string())?;
+    let (width, height) = (frame.width as usize, frame.height as usize);
+    let transparent = frame.transparent;
+    let mut pixels = Vec::with_capacity(width * height);
+    let mut indices = Vec::with_capacity(width * height);
+    for &i in frame.buffer.iter() {
+        let k = i as usize * 3;
+        let c = |j: usize| palette.get(k + j).copied().unwrap_or(0) as f32 / 255.0;
+        let t = if transparent == Some(i) { 1.0 } else { 0.0 };
+        pixels.push([c(0), c(1), c(2), 1.0 - t]);
+        indices.push(i);
+    }
+    Ok(Image {
+        width,
+        height,
+        pixels,
+        indices: Some(indices),
+    })
 }

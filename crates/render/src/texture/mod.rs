@@ -12,7 +12,6 @@
 
 pub mod density;
 pub mod image;
-pub mod jpeg;
 pub mod normal;
 pub mod pattern;
 pub mod warp;

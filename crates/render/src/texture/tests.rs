@@ -395,7 +395,7 @@ fn mapping_and_black_hole_warps_match_povray() {
 /// one level.
 #[test]
 fn jpeg_decodes_like_libjpeg() {
-    let d = super::jpeg::decode(include_bytes!("testdata/slopemt_dat_36.jpg")).unwrap();
+    let d = super::image::decode_jpeg(include_bytes!("testdata/slopemt_dat_36.jpg")).unwrap();
     assert_eq!((d.width, d.height), (160, 120));
     let mut worst = 0;
     for (j, row) in rows(include_str!("testdata/slopemt_dat_36.txt"))
@@ -403,9 +403,9 @@ fn jpeg_decodes_like_libjpeg() {
         .enumerate()
     {
         for (i, want) in row.iter().enumerate() {
-            let p = d.rgb[(j * 7) * 160 + i * 7];
+            let p = d.pixels[(j * 7) * 160 + i * 7].map(|v| (v * 255.0).round() as i32);
             assert_eq!(p[0], p[2], "grey image decodes grey");
-            worst = worst.max((p[0] as i32 - *want as i32).abs());
+            worst = worst.max((p[0] - *want as i32).abs());
         }
     }
     assert!(worst <= 1, "differs from libjpeg by up to {worst}");
