@@ -677,7 +677,7 @@ fn render_frame(
     if s.verbose {
         let secs = render_time.as_secs_f64();
         eprintln!(
-            "strahl: {} {}x{}: parse {:.2}s, render {:.2}s, {} rays, {:.0} rays/s",
+            "strahl: {} {}x{}: parse {:.4}s, render {:.2}s, {} rays, {:.0} rays/s",
             out_path.display(),
             s.width,
             s.height,
