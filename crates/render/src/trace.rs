@@ -494,7 +494,7 @@ impl Tracer {
             (false, Some(i)) => self.texture_of(Some(i)),
             _ => self.texture_of(mat.texture),
         };
-        let mut layers = SurfaceLayers::new();
+        let mut layers = SurfaceLayers::at_uv(hit.uv);
         texture.evaluate(hit.point, n, 1.0, &mut layers);
 
         let mut color = DVec3::ZERO;
@@ -932,7 +932,7 @@ impl Tracer {
                 Occlusion::Transparent(h) => h,
             };
             let mat = &materials[h.material as usize];
-            let mut layers = SurfaceLayers::new();
+            let mut layers = SurfaceLayers::at_uv(h.uv);
             self.texture_of(mat.texture)
                 .evaluate(h.point, h.normal, 1.0, &mut layers);
             let mut through = DVec3::ZERO;

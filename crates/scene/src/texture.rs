@@ -310,6 +310,9 @@ pub struct Pigment {
     /// their own in `PatternSpec`).
     pub transform: Transform,
     pub quick_color: Option<Color>,
+    /// `uv_mapping`: the pigment is evaluated at the surface's (u, v, 0);
+    /// the object's transforms no longer move it.
+    pub uv_mapping: bool,
 }
 
 impl Default for Pigment {
@@ -319,6 +322,7 @@ impl Default for Pigment {
             kind: PigmentKind::Solid(Color::BLACK),
             transform: Transform::IDENTITY,
             quick_color: None,
+            uv_mapping: false,
         }
     }
 }
@@ -331,6 +335,10 @@ impl Pigment {
         }
     }
     pub fn transform(&mut self, m: &DAffine3) {
+        if self.uv_mapping {
+            // Lives in the surface's uv space.
+            return;
+        }
         self.transform = self.transform.then(m);
         match &mut self.kind {
             PigmentKind::Solid(_) => {}

@@ -30,7 +30,7 @@ impl Plane {
         }
         let t = (self.distance - self.normal.dot(ray.origin)) / denom;
         if t > t_min && t < t_max {
-            out.push(LocalHit::new(t, self.normal, DVec2::ZERO));
+            out.push(LocalHit::new(t, self.normal, Self::uv(ray.at(t))));
         }
     }
 
@@ -41,7 +41,13 @@ impl Plane {
             return None;
         }
         let t = (self.distance - self.normal.dot(ray.origin)) / denom;
-        (t > t_min && t < t_max).then(|| LocalHit::new(t, self.normal, DVec2::ZERO))
+        (t > t_min && t < t_max).then(|| LocalHit::new(t, self.normal, Self::uv(ray.at(t))))
+    }
+
+    /// POV-Ray's plane uv: the object-space x and y of the point (measured
+    /// with `uv_mapping gradient x` and `gradient y` on `plane { y, -1 }`).
+    fn uv(p: DVec3) -> DVec2 {
+        DVec2::new(p.x, p.y)
     }
 
     /// The plane itself belongs to the inside, as in POV-Ray.

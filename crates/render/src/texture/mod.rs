@@ -20,7 +20,7 @@ pub mod warp;
 /// functions use too).
 pub use scene::noise;
 
-use glam::{DAffine3, DVec3};
+use glam::{DAffine3, DVec2, DVec3};
 use image::{map_point, Image};
 use noise::NoiseGenerator;
 use normal::PreparedNormal;
@@ -304,6 +304,8 @@ fn map_lookup<T: Copy>(map: &[(f64, T)], v: f64, lerp: impl Fn(&T, &T, f64) -> T
 #[derive(Clone, Debug)]
 pub struct PreparedPlain {
     pub pigment: PreparedPigment,
+    /// The pigment has `uv_mapping`: it reads the surface's (u, v, 0).
+    pub uv_mapping: bool,
     pub normal: Option<PreparedNormal>,
     pub finish: Finish,
 }
@@ -336,13 +338,21 @@ pub struct SurfaceLayers<'a> {
     /// (weight, start, end) into `layers`.
     pub stacks: smallvec::SmallVec<[(f64, usize, usize); 2]>,
     pub layers: smallvec::SmallVec<[Layer<'a>; 4]>,
+    /// The surface coordinates of the point, for `uv_mapping` pigments.
+    pub uv: DVec2,
 }
 
 impl<'a> SurfaceLayers<'a> {
     pub fn new() -> Self {
+        Self::at_uv(DVec2::ZERO)
+    }
+
+    /// Layers for a surface point with coordinates `uv`.
+    pub fn at_uv(uv: DVec2) -> Self {
         SurfaceLayers {
             stacks: smallvec::SmallVec::new(),
             layers: smallvec::SmallVec::new(),
+            uv,
         }
     }
 }
@@ -377,10 +387,11 @@ impl PreparedTexture {
         match self {
             PreparedTexture::Layers(layers) => {
                 let start = out.layers.len();
+                let uv = DVec3::new(out.uv.x, out.uv.y, 0.0);
                 out.layers.extend(layers.iter().map(|l| {
                     let normal = l.normal.as_ref().map_or(n, |pn| pn.perturb(p, n));
                     Layer {
-                        color: l.color_at(p, normal),
+                        color: l.color_at(if l.uv_mapping { uv } else { p }, normal),
                         finish: &l.finish,
                         normal,
                     }
@@ -422,6 +433,7 @@ impl PreparedPlain {
     fn new(p: &scene::PlainTexture, ctx: &TextureContext) -> Self {
         PreparedPlain {
             pigment: PreparedPigment::new(&p.pigment, ctx),
+            uv_mapping: p.pigment.uv_mapping,
             normal: p.normal.as_ref().map(|n| PreparedNormal::new(n, ctx)),
             finish: p.finish.clone(),
         }

@@ -107,8 +107,22 @@ impl<'o> Parser<'o> {
             }
         }
         let mut tex = tex.unwrap_or_else(|| Texture::Plain(Box::new(self.default_texture.clone())));
+        let mut uv_mapping: Option<Span> = None;
         loop {
             if self.eat(close)? {
+                if let Some(span) = uv_mapping {
+                    match &mut tex {
+                        Texture::Plain(p) => p.pigment.uv_mapping = true,
+                        Texture::Layered(l) => {
+                            l.iter_mut().for_each(|p| p.pigment.uv_mapping = true)
+                        }
+                        Texture::Patterned(_) => self.warn_once(
+                            "uv_mapping texture_map",
+                            span,
+                            "uv_mapping on a patterned texture is not supported yet; ignored",
+                        ),
+                    }
+                }
                 return Ok(tex);
             }
             if let Some(m) = self.parse_transform_item()? {
@@ -116,6 +130,10 @@ impl<'o> Parser<'o> {
                 continue;
             }
             let span = self.span()?;
+            if self.eat_kw("uv_mapping")? {
+                uv_mapping = Some(span);
+                continue;
+            }
             match (&mut tex, self.peek_kw()?) {
                 (Texture::Plain(p), Some("pigment")) => {
                     self.bump();
@@ -151,9 +169,6 @@ impl<'o> Parser<'o> {
                     if !self.pattern_modifier(&mut pt.pattern)? {
                         return self.unexpected("a texture modifier");
                     }
-                }
-                (_, Some("uv_mapping")) => {
-                    self.bump();
                 }
                 (Texture::Plain(p), Some(k)) if is_pattern_modifier(k) => {
                     // Pattern modifiers on a plain texture (old syntax) apply to its pigment.
@@ -261,14 +276,8 @@ impl<'o> Parser<'o> {
 
     fn pigment_contents(&mut self, base: Option<Pigment>, close: Punct) -> PResult<Pigment> {
         let mut pig: Option<Pigment> = None;
+        let mut uv_mapping = self.eat_kw("uv_mapping")?;
         let span = self.span()?;
-        if self.eat_kw("uv_mapping")? {
-            self.warn_once(
-                "uv_mapping",
-                span,
-                "uv_mapping is not supported yet; ignored",
-            );
-        }
         match self.take_ident_value()? {
             Some(Value::Pigment(p)) => pig = Some((*p).clone()),
             Some(Value::Num(n)) => pig = Some(Pigment::solid(self.color_continuing(n)?)),
@@ -309,8 +318,12 @@ impl<'o> Parser<'o> {
             }
         }
         let mut pig = pig.or(base).unwrap_or_default();
+        // The pigment's own transforms apply in uv space too; only the
+        // object's, later, do not.
+        uv_mapping |= std::mem::take(&mut pig.uv_mapping);
         loop {
             if self.eat(close)? {
+                pig.uv_mapping = uv_mapping;
                 return Ok(pig);
             }
             if let Some(m) = self.parse_transform_item()? {
@@ -355,11 +368,7 @@ impl<'o> Parser<'o> {
                 }
                 Some("uv_mapping") => {
                     self.bump();
-                    self.warn_once(
-                        "uv_mapping",
-                        span,
-                        "uv_mapping is not supported yet; ignored",
-                    );
+                    uv_mapping = true;
                 }
                 _ => {
                     let applied = match &mut pig.kind {
