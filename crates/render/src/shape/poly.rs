@@ -83,8 +83,30 @@ impl Poly {
         let u0 = -ray.origin.dot(d);
         let p0 = ray.origin + d * u0;
         let n = self.order;
+        // Zeroing tables sized for degree 35 on every ray dominated the time
+        // of low-order polynomials (chess2's quartics): size them to fit.
+        let c = match n {
+            0..=4 => self.coefficients::<5>(p0, d),
+            5..=8 => self.coefficients::<9>(p0, d),
+            _ => self.coefficients::<{ MAX_DEGREE + 1 }>(p0, d),
+        };
+        let mut roots = [0.0; MAX_DEGREE];
+        let count = roots_in(&c[..=n], t_min * len - u0, t_max * len - u0, &mut roots);
+        for &s in &roots[..count] {
+            let t = (s + u0) / len;
+            if t > t_min && t < t_max {
+                let p = p0 + d * s;
+                out.push(LocalHit::new(t, self.gradient(p), DVec2::ZERO));
+            }
+        }
+    }
+
+    /// The coefficients in `s` of the polynomial along `p0 + d·s`, for an
+    /// order below `N`.
+    fn coefficients<const N: usize>(&self, p0: DVec3, d: DVec3) -> [f64; MAX_DEGREE + 1] {
+        let n = self.order;
         // powers[a][e]: the polynomial (p0[a] + d[a]·s)^e in s.
-        let mut powers = [[[0.0f64; MAX_DEGREE + 1]; MAX_DEGREE + 1]; 3];
+        let mut powers = [[[0.0f64; N]; N]; 3];
         for a in 0..3 {
             powers[a][0][0] = 1.0;
             for e in 1..=n {
@@ -98,7 +120,7 @@ impl Poly {
             }
         }
         let mut c = [0.0f64; MAX_DEGREE + 1];
-        let mut xy = [0.0f64; MAX_DEGREE + 1];
+        let mut xy = [0.0f64; N];
         for &(k, [i, j, l]) in &self.terms {
             let (i, j, l) = (i as usize, j as usize, l as usize);
             xy[..=i + j].fill(0.0);
@@ -113,15 +135,7 @@ impl Poly {
                 }
             }
         }
-        let mut roots = [0.0; MAX_DEGREE];
-        let count = roots_in(&c[..=n], t_min * len - u0, t_max * len - u0, &mut roots);
-        for &s in &roots[..count] {
-            let t = (s + u0) / len;
-            if t > t_min && t < t_max {
-                let p = p0 + d * s;
-                out.push(LocalHit::new(t, self.gradient(p), DVec2::ZERO));
-            }
-        }
+        c
     }
 
     pub fn inside(&self, p: DVec3) -> bool {
