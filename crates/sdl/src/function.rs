@@ -346,11 +346,25 @@ impl<'o> Parser<'o> {
                     c.push(Op::Pigment(pigment.clone(), component), 3);
                     return Ok(());
                 }
+                // `function { spline { } }` / `{ transform { } }` are vector
+                // functions strahl does not evaluate yet: they were declared
+                // as the constant 0 with a warning, and their components
+                // (`F(x).y`) read that 0.
+                let placeholder = matches!(f.code.as_slice(), [Op::Const(v)] if *v == 0.0);
                 let f: Arc<Function> = Arc::new((*f).clone());
                 c.push(Op::Call(f, n as u8), n);
                 if self.at(Punct::Dot)? {
                     let at = self.span()?;
-                    return Err(self.err(at, "a float function has no components ('.' after it)"));
+                    if !placeholder {
+                        return Err(
+                            self.err(at, "a float function has no components ('.' after it)")
+                        );
+                    }
+                    self.bump();
+                    if !matches!(self.peek()?, Tok::Ident(_)) {
+                        return self.unexpected("a component name");
+                    }
+                    self.bump();
                 }
                 Ok(())
             }
