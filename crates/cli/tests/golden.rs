@@ -69,6 +69,9 @@ fn golden_images_match_povray() {
             .arg(format!("+O{}", out.display()))
             .args(["+W160", "+H120", "-D", "-V"])
             .args(&extra)
+            // Lets a scene draw what POV-Ray 3.7 lacks (lemon) where the
+            // reference draws an equivalent construction.
+            .arg("Declare=STRAHL=1")
             .output()
             .expect("run strahl");
         if !status.status.success() {
