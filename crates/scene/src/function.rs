@@ -1074,20 +1074,9 @@ const MITRE: &[(f64, i32, i32, i32)] = &[
 ];
 /// f_nodal_cubic: measured coefficients (x, y, z exponents).
 const NODAL_CUBIC: &[(f64, i32, i32, i32)] = &[(6.0, 0, 1, 1), (-1.0, 0, 0, 3), (-1.0, 0, 3, 0)];
-/// f_odd: measured coefficients (x, y, z exponents).
-const ODD: &[(f64, i32, i32, i32)] = &[
-    (-2.0, 0, 0, 2),
-    (1.0, 0, 2, 0),
-    (1.0, 2, 0, 0),
-    (2.0, 0, 0, 3),
-    (2.0, 0, 2, 1),
-    (-1.0, 0, 0, 4),
-    (-1.0, 0, 2, 2),
-    (-1.0, 0, 4, 0),
-    (1.0, 2, 0, 2),
-    (-2.0, 2, 2, 0),
-    (-1.0, 4, 0, 0),
-];
+/// f_odd: measured equal to f_cushion (POV-Ray gives both the same
+/// values: internal 43 and internal 13).
+const ODD: &[(f64, i32, i32, i32)] = CUSHION;
 /// f_pillow: measured coefficients (x, y, z exponents).
 const PILLOW: &[(f64, i32, i32, i32)] = &[
     (-1.0, 0, 0, 2),

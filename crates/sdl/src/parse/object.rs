@@ -788,15 +788,7 @@ impl<'o> Parser<'o> {
                     self.bump();
                 }
             }
-            let name = self.parse_string()?;
-            let path = match self.find_readable(&name, span, &[]) {
-                Ok(p) => p.to_string_lossy().to_string(),
-                Err(e) if e.message.contains("outside the permitted") => return Err(e),
-                Err(_) => {
-                    self.warn(span, format!("height_field file '{name}' not found"));
-                    name.to_string()
-                }
-            };
+            let path = self.file_path(span, "height_field")?;
             HeightFieldSource::Image(path)
         };
         // `gamma` and `premultiplied` do not change heights.

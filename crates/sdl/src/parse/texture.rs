@@ -802,15 +802,7 @@ impl<'o> Parser<'o> {
             }
             "density_file" => {
                 self.eat_kw("df3")?;
-                let name = self.parse_string()?;
-                let path = match self.find_readable(&name, span, &[]) {
-                    Ok(p) => p.to_string_lossy().to_string(),
-                    Err(e) if e.message.contains("outside the permitted") => return Err(e),
-                    Err(_) => {
-                        self.warn(span, format!("density file '{name}' not found"));
-                        name.to_string()
-                    }
-                };
+                let path = self.file_path(span, "density")?;
                 let mut interpolate = 0;
                 if self.eat_kw("interpolate")? {
                     interpolate = self.parse_float()? as u32;
@@ -1269,15 +1261,7 @@ impl<'o> Parser<'o> {
                 self.bump();
             }
         }
-        let name = self.parse_string()?;
-        let path = match self.find_readable(&name, span, &[]) {
-            Ok(p) => p.to_string_lossy().to_string(),
-            Err(e) if e.message.contains("outside the permitted") => return Err(e),
-            Err(_) => {
-                self.warn(span, format!("image file '{name}' not found"));
-                name.to_string()
-            }
-        };
+        let path = self.file_path(span, "image")?;
         let mut im = empty_image(&path);
         let mut map = Vec::new();
         let mut transform = Transform::IDENTITY;
@@ -1327,6 +1311,21 @@ impl<'o> Parser<'o> {
         Ok(tex)
     }
 
+    /// A data file's name (image, height field, density), resolved against
+    /// the search path. A missing file is only warned about (the render
+    /// shows it as missing); one outside the permitted folders is an error.
+    pub(crate) fn file_path(&mut self, span: Span, what: &str) -> PResult<String> {
+        let name = self.parse_string()?;
+        Ok(match self.find_readable(&name, span, &[]) {
+            Ok(p) => p.to_string_lossy().to_string(),
+            Err(e) if e.message.contains("outside the permitted") => return Err(e),
+            Err(_) => {
+                self.warn(span, format!("{what} file '{name}' not found"));
+                name.to_string()
+            }
+        })
+    }
+
     pub fn parse_image_map(&mut self, span: Span) -> PResult<ImageMap> {
         self.expect(Punct::LBrace)?;
         if let Some(k) = self.peek_kw()? {
@@ -1343,15 +1342,7 @@ impl<'o> Parser<'o> {
                 return Ok(empty_image(""));
             }
         }
-        let name = self.parse_string()?;
-        let path = match self.find_readable(&name, span, &[]) {
-            Ok(p) => p.to_string_lossy().to_string(),
-            Err(e) if e.message.contains("outside the permitted") => return Err(e),
-            Err(_) => {
-                self.warn(span, format!("image file '{name}' not found"));
-                name.to_string()
-            }
-        };
+        let path = self.file_path(span, "image")?;
         let mut im = empty_image(&path);
         loop {
             if self.eat(Punct::RBrace)? {
