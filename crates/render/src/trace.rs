@@ -152,7 +152,9 @@ impl PreparedLight {
             radius: l.radius,
             falloff: l.falloff,
             tightness: l.tightness,
-            parallel: l.parallel,
+            // A cylinder light's rays run along its axis, as a parallel
+            // light's do (measured against POV-Ray 3.7).
+            parallel: l.parallel || l.kind == LightKind::Cylinder,
             shadowless: l.shadowless,
             fade,
             area,
@@ -606,6 +608,11 @@ impl Tracer {
                     }
                     out += lit;
                 }
+                // POV-Ray 3.7 draws no highlights from shadowless lights
+                // (measured: phong and specular both vanish).
+                if light.shadowless {
+                    continue;
+                }
                 if finish.phong != 0.0 {
                     let cos_r = reflect_dir.dot(l_dir);
                     if cos_r > 0.0 {
@@ -787,7 +794,10 @@ impl Tracer {
             }
             (v / dist, dist)
         };
-        let mut k = light.cone_factor(-l_dir, p);
+        // POV-Ray 3.7 applies a spotlight's or cylinder light's cone only
+        // to lights that cast shadows: a shadowless one lights everything
+        // (measured; fading still applies).
+        let mut k = if light.shadowless { 1.0 } else { light.cone_factor(-l_dir, p) };
         if let Some((fd, fp)) = light.fade {
             k *= 2.0 / (1.0 + (dist / fd).powf(fp));
         }
