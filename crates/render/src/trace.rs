@@ -797,7 +797,11 @@ impl Tracer {
         // POV-Ray 3.7 applies a spotlight's or cylinder light's cone only
         // to lights that cast shadows: a shadowless one lights everything
         // (measured; fading still applies).
-        let mut k = if light.shadowless { 1.0 } else { light.cone_factor(-l_dir, p) };
+        let mut k = if light.shadowless {
+            1.0
+        } else {
+            light.cone_factor(-l_dir, p)
+        };
         if let Some((fd, fp)) = light.fade {
             k *= 2.0 / (1.0 + (dist / fd).powf(fp));
         }
