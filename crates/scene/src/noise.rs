@@ -174,6 +174,18 @@ fn corner_sum(r: &[f64], d: DVec3) -> f64 {
     r[0] * 0.5 + r[1] * d.x + r[2] * d.y + r[3] * d.z
 }
 
+/// The hash of an integer lattice cell as crackle and cells use it:
+/// `H[H[H[x & 0xFFF] ^ (y & 0xFFF)] ^ (z & 0xFFF)]`, in 0..4096 (the cell
+/// indices are masked directly, without the noise's +10000 offset;
+/// measured, docs/noise.md).
+#[inline]
+pub fn cell_hash(x: i64, y: i64, z: i64) -> usize {
+    let h = &tables().hash;
+    let a = h[(x & 0xFFF) as usize] as usize;
+    let b = h[a ^ (y & 0xFFF) as usize] as usize;
+    h[b ^ (z & 0xFFF) as usize] as usize
+}
+
 /// POV-Ray's solid noise in [0, 1].
 pub fn noise(p: DVec3, generator: NoiseGenerator) -> f64 {
     if generator == NoiseGenerator::Perlin {

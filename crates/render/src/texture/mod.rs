@@ -10,6 +10,7 @@
 //! pigment { image_map { png "a.png" map_type 1 } }
 //! ```
 
+pub mod crackle;
 pub mod density;
 pub mod image;
 pub mod normal;

@@ -14,6 +14,7 @@
 //! place in the scene) → the pattern → frequency, phase, the fold into
 //! [0, 1] and the wave form (not for block patterns). See `docs/noise.md`.
 
+use super::crackle;
 use super::density::DensityGrid;
 use super::image::{map_point, Image};
 use super::noise::{
@@ -200,7 +201,7 @@ impl PreparedPattern {
             Pattern::Bozo | Pattern::Spotted | Pattern::Bumps => noise(p, g),
             Pattern::Dents => noise(p, g).powi(3),
             Pattern::Brick { size, mortar } => brick(p, *size, *mortar),
-            Pattern::Cells => cell_random(p.floor()),
+            Pattern::Cells => crackle::cells(p),
             Pattern::Checker => {
                 // A tiny nudge keeps faces lying exactly on integer planes
                 // (a checkered plane at y=0) on one consistent side.
@@ -212,7 +213,7 @@ impl PreparedPattern {
                 metric,
                 offset,
                 solid,
-            } => crackle(p, *form, *metric, *offset, *solid),
+            } => crackle::crackle(p, *form, *metric, *offset, *solid, g),
             Pattern::Cylindrical => 1.0 - p.x.hypot(p.z).min(1.0),
             Pattern::Facets { .. } => 0.0,
             Pattern::Gradient(axis) => fold_above_one(p.dot(*axis)),
@@ -510,67 +511,6 @@ pub(crate) fn wave_sources() -> &'static [DVec3; WAVE_SOURCES] {
 /// issue 4): the length of the unnormalised source vector, kept away from 0.
 pub(crate) fn wave_frequency(i: usize) -> f64 {
     dnoise(DVec3::new(i as f64, 0.0, 0.0)).length().max(0.01)
-}
-
-/// A deterministic value in [0, 1) for an integer cell.
-fn cell_random(c: DVec3) -> f64 {
-    let h = hash3(c.x as i64, c.y as i64, c.z as i64);
-    (h >> 11) as f64 / (1u64 << 53) as f64
-}
-
-fn hash3(x: i64, y: i64, z: i64) -> u64 {
-    let mut h = (x as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
-        ^ (y as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F)
-        ^ (z as u64).wrapping_mul(0x1656_67B1_9E37_79F9);
-    h ^= h >> 33;
-    h = h.wrapping_mul(0xFF51_AFD7_ED55_8CCD);
-    h ^= h >> 33;
-    h = h.wrapping_mul(0xC4CE_B9FE_1A85_EC53);
-    h ^ (h >> 33)
-}
-
-/// One feature point per unit cell, placed by the cell's hash.
-fn feature_point(c: DVec3) -> DVec3 {
-    let h = hash3(c.x as i64, c.y as i64, c.z as i64);
-    let f = |k: u32| ((h >> (k * 21)) & 0x1F_FFFF) as f64 / (1u64 << 21) as f64;
-    c + DVec3::new(f(0), f(1), f(2))
-}
-
-/// Voronoi crackle: `form` weighs the distances to the nearest three
-/// feature points, `metric` is the Minkowski exponent. (POV-Ray places its
-/// points with its own generator; the layout here differs, issue 4.)
-fn crackle(p: DVec3, form: DVec3, metric: f64, offset: f64, solid: bool) -> f64 {
-    let base = p.floor();
-    let mut d = [f64::INFINITY; 3];
-    let mut nearest = base;
-    for dz in -1..=1 {
-        for dy in -1..=1 {
-            for dx in -1..=1 {
-                let c = base + DVec3::new(dx as f64, dy as f64, dz as f64);
-                let q = feature_point(c);
-                let v = (q - p).abs();
-                let dist = if metric == 2.0 {
-                    v.length()
-                } else if metric == 1.0 {
-                    v.x + v.y + v.z
-                } else {
-                    (v.x.powf(metric) + v.y.powf(metric) + v.z.powf(metric)).powf(1.0 / metric)
-                };
-                if dist < d[0] {
-                    d = [dist, d[0], d[1]];
-                    nearest = c;
-                } else if dist < d[1] {
-                    d = [d[0], dist, d[1]];
-                } else if dist < d[2] {
-                    d[2] = dist;
-                }
-            }
-        }
-    }
-    if solid {
-        return cell_random(nearest);
-    }
-    form.x * d[0] + form.y * d[1] + form.z * d[2] + offset
 }
 
 /// Bricks in x (length), y (courses) and z; every other course is shifted

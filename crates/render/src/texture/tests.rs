@@ -410,3 +410,54 @@ fn jpeg_decodes_like_libjpeg() {
     }
     assert!(worst <= 1, "differs from libjpeg by up to {worst}");
 }
+
+/// `crackle.txt` and `crackle2.txt` hold `x y z` and six crackle variants
+/// each (see the `.pov` beside them); `cells.txt` the cells value at cell
+/// centres. POV-Ray's function patterns clamp to [0, 1].
+#[test]
+fn crackle_and_cells_match_povray() {
+    use super::crackle::{cells, crackle};
+    let g = NoiseGenerator::RangeCorrected;
+    let v = |x: f64, y: f64, z: f64| DVec3::new(x, y, z);
+    let sets: [(&str, [(DVec3, f64, f64, bool); 6]); 2] = [
+        (
+            include_str!("testdata/crackle.txt"),
+            [
+                (v(-1.0, 1.0, 0.0), 2.0, 0.0, false),
+                (v(0.0, 0.0, 1.0), 2.0, 0.0, false),
+                (v(-1.0, 1.0, 0.0), 1.0, 0.0, false),
+                (v(1.0, 0.5, 0.2), 3.0, 0.5, false),
+                (v(-1.0, 1.0, 0.0), 2.0, 0.0, true),
+                (v(0.0, 1.0, 0.0), 2.0, 0.0, false),
+            ],
+        ),
+        (
+            include_str!("testdata/crackle2.txt"),
+            [
+                (v(1.0, 0.0, 0.0), 3.0, 0.0, false),
+                (v(1.0, 0.0, 0.0), 2.0, 0.5, false),
+                (v(1.0, 0.0, 0.0), 2.5, 0.0, false),
+                (v(0.0, 0.5, 0.0), 3.0, 0.0, false),
+                (v(1.0, 0.0, 0.0), 1.0, 0.3, false),
+                (v(0.0, 0.0, 0.3), 3.0, 0.0, false),
+            ],
+        ),
+    ];
+    for (data, variants) in sets {
+        for r in rows(data) {
+            let p = v(r[0], r[1], r[2]);
+            for (k, (form, metric, offset, solid)) in variants.iter().enumerate() {
+                let got = crackle(p, *form, *metric, *offset, *solid, g).clamp(0.0, 1.0);
+                assert!(
+                    (got - r[3 + k]).abs() < 1e-9,
+                    "crackle variant {k} at {p}: {got} vs POV-Ray {}",
+                    r[3 + k]
+                );
+            }
+        }
+    }
+    for r in rows(include_str!("testdata/cells.txt")) {
+        let p = v(r[0] + 0.5, r[1] + 0.5, r[2] + 0.5);
+        assert!((cells(p) - r[3]).abs() < 1e-12, "cells at {p}");
+    }
+}
