@@ -555,14 +555,17 @@ impl Tracer {
         ctx: &mut TraceContext,
     ) -> (DVec3, DVec3) {
         let rgb = c.rgb_vec();
-        let opacity = (1.0 - c.f - c.t).clamp(0.0, 1.0);
+        // Not clamped: POV-Ray lets filter + transmit exceed 1, and scenes
+        // use that (advanced/bwstripe.pov's `transmit 100` in front of the
+        // camera turns the image into high-contrast stripes).
+        let opacity = 1.0 - c.f - c.t;
         let mut see_through = rgb * c.f + DVec3::splat(c.t);
 
         let mut out = rgb * finish.ambient.rgb_vec() * self.ambient_light * opacity;
         out += rgb * finish.emission.rgb_vec() * opacity;
 
         let reflect_dir = ray.dir - n * (2.0 * ray.dir.dot(n));
-        let wants_diffuse = finish.diffuse != 0.0 && opacity > 0.0;
+        let wants_diffuse = finish.diffuse != 0.0 && opacity != 0.0;
         let material = &self.geometry.materials()[hit.material as usize];
         let double_illuminate = material.flags.double_illuminate;
         let lit_by = &self.lit_by[material.light_group.map_or(0, |g| g as usize + 1)];

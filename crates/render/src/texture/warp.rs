@@ -52,7 +52,7 @@ pub enum PreparedWarp {
         major_radius: f64,
     },
     Planar {
-        frame: DAffine3,
+        normal: DVec3,
         offset: f64,
     },
     Cubic,
@@ -141,7 +141,7 @@ impl PreparedWarp {
                 orientation,
                 offset,
             } => PreparedWarp::Planar {
-                frame: frame_for(*orientation),
+                normal: orientation.normalize_or_zero(),
                 offset: *offset,
             },
             Warp::Cubic => PreparedWarp::Cubic,
@@ -234,9 +234,20 @@ impl PreparedWarp {
                 let v = 0.5 + p.y.atan2(ring) / TAU;
                 frame.transform_point3(DVec3::new(angle_xz(p) * k, v * k, d))
             }
-            PreparedWarp::Planar { frame, offset } => {
-                let q = frame.transform_point3(p);
-                DVec3::new(q.x, q.y, q.z - offset)
+            PreparedWarp::Planar {
+                normal: n,
+                offset: d,
+            } => {
+                // The pattern of one plane extruded along z: the point's z
+                // is dropped and (x, y) are laid into the plane of normal n
+                // at distance d. Measured against POV-Ray 3.7 basis vector
+                // by basis vector: the map is linear but not a rotation
+                // unless n is an axis (for n = z it is (x, y, d)).
+                DVec3::new(
+                    p.x * (n.y + n.z) + d * n.x,
+                    p.y * (n.x + n.z) - d * n.y,
+                    -p.x * n.x + p.y * n.y + d * n.z,
+                )
             }
             PreparedWarp::Cubic => cubic_map(p),
             PreparedWarp::Transform(local_from_outer) => local_from_outer.transform_point3(p),
