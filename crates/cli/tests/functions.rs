@@ -97,7 +97,7 @@ fn an_unsupported_internal_warns_where_the_scene_calls_it() {
     // A stand-in for POV-Ray's functions.inc: declarations alone are quiet.
     std::fs::write(
         dir.join("functions.inc"),
-        "#declare f_blob = function { internal(6) }\n\
+        "#declare f_comma = function { internal(9) }\n\
          #declare f_spiral = function { internal(64) }\n",
     )
     .unwrap();
@@ -105,8 +105,8 @@ fn an_unsupported_internal_warns_where_the_scene_calls_it() {
     std::fs::write(
         &scene,
         "#include \"functions.inc\"\n\
-         #declare F = function { f_blob(x, y, z, 1, 1, 1, 1, 1) }\n\
-         #declare G = function { f_blob(x, y, z, 1, 1, 1, 1, 1) + 1 }\n",
+         #declare F = function { f_comma(x, y, z, 1) }\n\
+         #declare G = function { f_comma(x, y, z, 1) + 1 }\n",
     )
     .unwrap();
     let parsed = sdl::parse_file(&scene, &ParseOptions::default()).expect("parses");

@@ -885,6 +885,89 @@ pub fn internal(id: u16, a: &[f64]) -> f64 {
             g(7),
             generator(g(8)),
         ),
+        // f_blob(x,y,z, separation, strength s1, inverse radius k1,
+        // strength s2, inverse radius k2): components at x = -separation/2
+        // and +separation/2, each -s (1 - k^2 r^2)^2 inside its radius
+        // (measured).
+        6 => {
+            let component = |cx: f64, s: f64, k: f64| {
+                let r2 = ((x - cx).powi(2) + y * y + z * z) * k * k;
+                if r2 < 1.0 {
+                    s * (1.0 - r2).powi(2)
+                } else {
+                    0.0
+                }
+            };
+            -(component(-g(3) / 2.0, g(4), g(5)) + component(g(3) / 2.0, g(6), g(7)))
+        }
+        // f_dupin_cyclid(x,y,z, field strength, major R, minor r, x
+        // displacement dx, y displacement dy, inversion radius k): the torus
+        // about y, displaced, seen through the inversion p -> k^2 p / |p|^2,
+        // multiplied out by |p|^4. POV-Ray's polynomial carries an extra
+        // 8 (R^2 - r^2) dy Y term (measured, residual < 1e-14).
+        16 => {
+            let (major, minor, dx, dy, k2) = (g(4), g(5), g(6), g(7), g(8) * g(8));
+            let s = x * x + y * y + z * z;
+            let a = major * major - minor * minor;
+            let u = k2 * k2 - 2.0 * k2 * (dx * x + dy * y) + (dx * dx + dy * dy + a) * s;
+            let t = u * u - 4.0 * major * major * ((k2 * x - dx * s).powi(2) + k2 * k2 * z * z)
+                + 8.0 * a * dy * k2 * y * s;
+            field(-g(3) * t)
+        }
+        // f_enneper(x,y,z, field strength): (A - 2 z^2 / 9)^3 + 1.5 A^2 with
+        // A = (x^2 - y^2) / (2 z), where 1/z is taken as 5 for |z| < 0.2
+        // (measured: a polynomial in that band, symmetric in z).
+        18 => {
+            let inv_z = if z.abs() >= 0.2 { 1.0 / z } else { 5.0 };
+            let a = (x * x - y * y) * inv_z / 2.0;
+            field(g(3) * ((a - 2.0 / 9.0 * z * z).powi(3) + 1.5 * a * a))
+        }
+        // f_helix2(x,y,z, unused, period, minor r, major R, unused, cross
+        // section type, cross section angle): one strand at angle
+        // period * y; the cross section is measured in the horizontal plane
+        // along the strand's radial and tangential directions. The angle
+        // has no effect in POV-Ray 3.7 (measured).
+        26 => {
+            let (period, r, major) = (g(4), g(5), g(6));
+            let (s, c) = (period * y).sin_cos();
+            let (a, b) = (x - major * c, z - major * s);
+            cross_section(c * a + s * b, c * b - s * a, g(8)) - r
+        }
+        // f_quantum(x,y,z, unused): 1.2 - 1.6 (r^2 - 3 y^2)^2 exp(-c r),
+        // a 3d_z2 orbital density; c is 4/3 to 8 digits (1.33333332,
+        // measured: the exact 4/3 is 1e-8 off).
+        53 => {
+            let r2 = x * x + y * y + z * z;
+            let q = r2 - 3.0 * y * y;
+            1.2 - 1.6 * q * q * (-1.333_333_32 * r2.sqrt()).exp()
+        }
+        // f_spikes(x,y,z, spikiness e, hollowness k, size c, roundness
+        // w, fatness t): c (sum of exp(-k q_i) - t exp(-w r^2)) with
+        // q = x^2 + e (y^2 + z^2) and its two rotations (measured).
+        62 => {
+            let (e, k, c, w, t) = (g(3), g(4), g(5), g(6), g(7));
+            let (x2, y2, z2) = (x * x, y * y, z * z);
+            let sum = [x2 + e * (y2 + z2), y2 + e * (x2 + z2), z2 + e * (x2 + y2)]
+                .iter()
+                .map(|q| (-k * q).exp())
+                .sum::<f64>();
+            c * (sum - t * (-w * (x2 + y2 + z2)).exp())
+        }
+        // f_hetero_mf(x,y,z, H, lacunarity, octaves, offset, T,
+        // generator): Musgrave's hetero terrain (docs/sdl.md).
+        29 => hetero_mf(
+            glam::DVec3::new(x, y, z),
+            [g(3), g(4), g(5), g(6), g(7)],
+            generator(g(8)),
+        ),
+        // f_ridge(x,y,z, lambda, octaves, omega, offset, ridge,
+        // generator): a normalised fractal sum of ridged noise
+        // (docs/sdl.md).
+        58 => ridge(
+            glam::DVec3::new(x, y, z),
+            [g(3), g(4), g(5), g(6), g(7)],
+            generator(g(8)),
+        ),
         // f_noise_generator(x,y,z, generator): f_noise3d with generator
         // 1, 2 or 3.
         78 => crate::noise::noise(
@@ -935,6 +1018,66 @@ fn ridged_mf(
         i += 1.0;
     }
     result
+}
+
+/// Musgrave's hetero terrain over POV-Ray's noise taken to [-1, 1]
+/// (`params`: H, lacunarity, octaves, offset, T). The value starts at
+/// `offset + noise(p)`; each further whole octave i adds
+/// `(noise(p lacunarity^i) + offset) lacunarity^(-i H) value^k`, k the
+/// integer part of T (0 below 1); a fractional rest of the octave count
+/// adds that fraction of the next octave times the value (measured).
+fn hetero_mf(p: glam::DVec3, params: [f64; 5], gen: crate::noise::NoiseGenerator) -> f64 {
+    let [h, lacunarity, octaves, offset, t] = params;
+    let snoise = |q: glam::DVec3| 2.0 * crate::noise::noise(q, gen) - 1.0;
+    let k = if t >= 1.0 { t.min(64.0) as i32 } else { 0 };
+    let mut value = offset + snoise(p);
+    let (mut q, mut freq) = (p, 1.0);
+    let mut i = 1.0;
+    // At most 64 octaves: beyond that the weights vanish.
+    while i < octaves && i < 64.0 {
+        q *= lacunarity;
+        freq *= lacunarity;
+        value += (snoise(q) + offset) * freq.powf(-h) * value.powi(k);
+        i += 1.0;
+    }
+    let rest = octaves - octaves.floor();
+    if rest > 0.0 && octaves < 64.0 {
+        q *= lacunarity;
+        freq *= lacunarity;
+        value += rest * (snoise(q) + offset) * freq.powf(-h) * value;
+    }
+    value
+}
+
+/// f_ridge (`params`: lambda, octaves, omega, offset, ridge): octave i
+/// samples noise n in [0, 1] at `p lambda^i` and takes the ridge
+/// `|n - ridge| / max(ridge, 1 - ridge)`; the octaves are averaged with
+/// weights `omega^i` (at least one whole octave, a fractional rest
+/// weighted by its fraction), and the offset is applied the same way:
+/// `(mean - offset) / max(offset, 1 - offset)` (measured).
+fn ridge(p: glam::DVec3, params: [f64; 5], gen: crate::noise::NoiseGenerator) -> f64 {
+    let [lambda, octaves, omega, offset, ridge] = params;
+    let whole = octaves.floor().clamp(1.0, 64.0) as usize;
+    let rest = if octaves < 64.0 {
+        octaves - octaves.floor()
+    } else {
+        0.0
+    };
+    let ridge_scale = ridge.max(1.0 - ridge);
+    let (mut q, mut weight) = (p, 1.0);
+    let (mut sum, mut weights) = (0.0, 0.0);
+    for i in 0..=whole {
+        let w = if i < whole { weight } else { weight * rest };
+        if w == 0.0 && i == whole {
+            break;
+        }
+        let n = crate::noise::noise(q, gen);
+        sum += w * (n - ridge).abs() / ridge_scale;
+        weights += w;
+        q *= lambda;
+        weight *= omega;
+    }
+    (sum / weights - offset) / offset.max(1.0 - offset)
 }
 
 /// A polynomial given as (coefficient, x, y, z exponents) terms.
@@ -1212,6 +1355,7 @@ pub fn internal_supported(id: u16) -> bool {
             | 3
             | 4
             | 5
+            | 6
             | 7
             | 8
             | 10
@@ -1220,15 +1364,19 @@ pub fn internal_supported(id: u16) -> bool {
             | 13
             | 14
             | 15
+            | 16
             | 17
+            | 18
             | 19
             | 20
             | 21
             | 22
             | 23
             | 25
+            | 26
             | 27
             | 28
+            | 29
             | 30
             | 31
             | 32
@@ -1252,13 +1400,16 @@ pub fn internal_supported(id: u16) -> bool {
             | 50
             | 51
             | 52
+            | 53
             | 54
             | 55
             | 56
             | 57
+            | 58
             | 59
             | 60
             | 61
+            | 62
             | 63
             | 64
             | 65
