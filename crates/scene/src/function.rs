@@ -141,6 +141,52 @@ pub enum Op {
     /// One component of a pigment function's colour at the point popped
     /// from the stack (`F(x, y, z).red`).
     Pigment(Arc<PigmentFunction>, Component),
+    /// Component `n` (0 to 4: x, y, z, filter, transmit) of a vector
+    /// function's value, its arguments popped from the stack
+    /// ([`VectorFunction::arity`] of them): `F(x, y, z).y`.
+    Vector(Arc<VectorFunction>, u8),
+}
+
+/// POV-Ray 3.7's vector functions, the two kinds the manual lists:
+/// `function { spline { ... } }`, of one parameter, whose value has the
+/// spline's vector size (at least 2, measured), and `function { transform
+/// { ... } }`, the transformed point of its three parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub enum VectorFunction {
+    Spline(Spline),
+    /// The transform maps the argument point (as a point: translations
+    /// apply).
+    Transform(glam::DAffine3),
+}
+
+impl VectorFunction {
+    /// How many arguments the function takes.
+    pub fn arity(&self) -> usize {
+        match self {
+            VectorFunction::Spline(_) => 1,
+            VectorFunction::Transform(_) => 3,
+        }
+    }
+
+    /// The number of components of its value.
+    pub fn size(&self) -> u8 {
+        match self {
+            VectorFunction::Spline(s) => s.size().max(2),
+            VectorFunction::Transform(_) => 3,
+        }
+    }
+
+    /// The value at `args` (missing ones are 0), all five components.
+    pub fn eval(&self, args: &[f64]) -> [f64; 5] {
+        let g = |i: usize| args.get(i).copied().unwrap_or(0.0);
+        match self {
+            VectorFunction::Spline(s) => s.eval(g(0)),
+            VectorFunction::Transform(m) => {
+                let p = m.transform_point3(glam::DVec3::new(g(0), g(1), g(2)));
+                [p.x, p.y, p.z, 0.0, 0.0]
+            }
+        }
+    }
 }
 
 /// The member selecting a float from a pigment function's colour.
@@ -318,6 +364,32 @@ impl Function {
         }
     }
 
+    /// A vector function: its arguments pushed in order, then
+    /// [`Op::Vector`]; as a float it is the first component.
+    pub fn vector(params: Vec<String>, f: VectorFunction) -> Function {
+        let n = f.arity();
+        let mut code: Vec<Op> = (0..n as u8).map(Op::Arg).collect();
+        code.push(Op::Vector(Arc::new(f), 0));
+        Function {
+            params,
+            code,
+            max_stack: n,
+        }
+    }
+
+    /// The vector function of one built by [`Function::vector`].
+    pub fn as_vector(&self) -> Option<&Arc<VectorFunction>> {
+        match self.code.last() {
+            Some(Op::Vector(f, 0)) if self.code.len() == f.arity() + 1 => Some(f),
+            _ => None,
+        }
+    }
+
+    /// A vector function's value at `args`: the components and the size.
+    pub fn eval_vector(&self, args: &[f64]) -> Option<([f64; 5], u8)> {
+        self.as_vector().map(|f| (f.eval(args), f.size()))
+    }
+
     /// The pigment of a pigment function (one built by [`Function::pigment`]).
     pub fn as_pigment(&self) -> Option<&Arc<PigmentFunction>> {
         match self.code.as_slice() {
@@ -414,6 +486,11 @@ impl Function {
                     let n = *n as usize;
                     sp -= n;
                     internal(*id, &stack[sp..sp + n])
+                }
+                Op::Vector(f, c) => {
+                    let n = f.arity();
+                    sp -= n;
+                    f.eval(&stack[sp..sp + n])[*c as usize]
                 }
                 _ => {
                     let r = pop!();
@@ -1078,6 +1155,237 @@ fn ridge(p: glam::DVec3, params: [f64; 5], gen: crate::noise::NoiseGenerator) ->
         weight *= omega;
     }
     (sum / weights - offset) / offset.max(1.0 - offset)
+}
+
+/// `spline { }`: control points sorted by `t` (value, vector size) and an
+/// interpolation kind. The natural spline's second derivatives are solved
+/// once, when the points are set ([`Spline::new`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spline {
+    pub kind: SplineKind,
+    points: Vec<SplinePoint>,
+    moments: Vec<[f64; 5]>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SplineKind {
+    Linear,
+    Quadratic,
+    Cubic,
+    Natural,
+}
+
+impl Spline {
+    /// A spline over `points` (t, value, vector size), sorted here by t.
+    pub fn new(kind: SplineKind, mut points: Vec<SplinePoint>) -> Spline {
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut s = Spline {
+            kind,
+            points,
+            moments: Vec::new(),
+        };
+        s.set_kind(kind);
+        s
+    }
+
+    pub fn points(&self) -> &[SplinePoint] {
+        &self.points
+    }
+
+    /// Changes the interpolation (`S(t, cubic_spline)`, `spline { S
+    /// natural_spline }`).
+    pub fn set_kind(&mut self, kind: SplineKind) {
+        self.kind = kind;
+        self.moments = if kind == SplineKind::Natural {
+            natural_moments(&self.points)
+        } else {
+            Vec::new()
+        };
+    }
+
+    /// The largest vector size among the points (3 when there are none).
+    pub fn size(&self) -> u8 {
+        self.points.iter().map(|q| q.2).max().unwrap_or(3)
+    }
+
+    /// The spline at `t` as POV-Ray 3.7 evaluates it (measured, docs/sdl.md
+    /// "Splines"), all five components.
+    pub fn eval(&self, t: f64) -> [f64; 5] {
+        let p = &self.points;
+        if p.is_empty() {
+            return [0.0; 5];
+        }
+        match self.kind {
+            SplineKind::Linear => linear_spline(p, t),
+            SplineKind::Quadratic => quadratic_spline(p, t),
+            SplineKind::Cubic => cubic_spline(p, t),
+            SplineKind::Natural => natural_spline(p, &self.moments, t),
+        }
+    }
+}
+
+/// A control point: t, the value's five components, its vector size.
+pub type SplinePoint = (f64, [f64; 5], u8);
+
+/// The segment `i` with `p[i].0 <= t < p[i+1].0` among `lo..=hi-1`.
+fn segment(p: &[SplinePoint], t: f64, lo: usize, hi: usize) -> usize {
+    let k = p[lo..=hi].partition_point(|q| q.0 <= t);
+    (lo + k.saturating_sub(1)).min(hi - 1)
+}
+
+fn lerp5(a: &[f64; 5], b: &[f64; 5], u: f64) -> [f64; 5] {
+    std::array::from_fn(|k| a[k] + (b[k] - a[k]) * u)
+}
+
+/// Straight segments, clamped to the end points outside their range.
+fn linear_spline(p: &[SplinePoint], t: f64) -> [f64; 5] {
+    let last = p.len() - 1;
+    if last == 0 || t <= p[0].0 {
+        return p[0].1;
+    }
+    if t >= p[last].0 {
+        return p[last].1;
+    }
+    let i = segment(p, t, 0, last);
+    let h = p[i + 1].0 - p[i].0;
+    let u = if h > 0.0 { (t - p[i].0) / h } else { 0.0 };
+    lerp5(&p[i].1, &p[i + 1].1, u)
+}
+
+/// Each segment `i` follows the parabola through points `i-1, i, i+1`
+/// (the first one through points 0, 1, 2); clamped outside.
+fn quadratic_spline(p: &[SplinePoint], t: f64) -> [f64; 5] {
+    let last = p.len() - 1;
+    if last < 2 {
+        return linear_spline(p, t);
+    }
+    if t <= p[0].0 {
+        return p[0].1;
+    }
+    if t >= p[last].0 {
+        return p[last].1;
+    }
+    let i = segment(p, t, 0, last).max(1);
+    let (a, b, c) = (&p[i - 1], &p[i], &p[i + 1]);
+    // Newton form with divided differences.
+    std::array::from_fn(|k| {
+        let d1 = divided(a.1[k], b.1[k], a.0, b.0);
+        let d2 = divided(b.1[k], c.1[k], b.0, c.0);
+        let d12 = divided(d1, d2, a.0, c.0);
+        a.1[k] + (t - a.0) * (d1 + (t - b.0) * d12)
+    })
+}
+
+fn divided(fa: f64, fb: f64, ta: f64, tb: f64) -> f64 {
+    if tb != ta {
+        (fb - fa) / (tb - ta)
+    } else {
+        0.0
+    }
+}
+
+/// Cubic Hermite segments between the second and the next-to-last point
+/// (the end points only shape the slopes); the slope at a point is the
+/// mean of the slopes of its two neighbouring chords. Clamped to the
+/// second and next-to-last point outside; with two points, their mean.
+fn cubic_spline(p: &[SplinePoint], t: f64) -> [f64; 5] {
+    let n = p.len();
+    match n {
+        1 => return p[0].1,
+        2 => return lerp5(&p[0].1, &p[1].1, 0.5),
+        _ => {}
+    }
+    if t <= p[1].0 || n == 3 {
+        return p[1].1;
+    }
+    if t >= p[n - 2].0 {
+        return p[n - 2].1;
+    }
+    let i = segment(p, t, 1, n - 2);
+    let h = p[i + 1].0 - p[i].0;
+    let u = if h > 0.0 { (t - p[i].0) / h } else { 0.0 };
+    let (u2, u3) = (u * u, u * u * u);
+    let (h00, h10, h01, h11) = (
+        2.0 * u3 - 3.0 * u2 + 1.0,
+        u3 - 2.0 * u2 + u,
+        -2.0 * u3 + 3.0 * u2,
+        u3 - u2,
+    );
+    std::array::from_fn(|k| {
+        let chord = |j: usize| divided(p[j].1[k], p[j + 1].1[k], p[j].0, p[j + 1].0);
+        let m0 = 0.5 * (chord(i - 1) + chord(i));
+        let m1 = 0.5 * (chord(i) + chord(i + 1));
+        h00 * p[i].1[k] + h10 * h * m0 + h01 * p[i + 1].1[k] + h11 * h * m1
+    })
+}
+
+/// The second derivatives of the natural cubic spline through all points
+/// (zero at both ends), by the tridiagonal (Thomas) solve; empty below
+/// three points.
+fn natural_moments(p: &[SplinePoint]) -> Vec<[f64; 5]> {
+    let n = p.len();
+    if n < 3 {
+        return Vec::new();
+    }
+    let h = |j: usize| p[j + 1].0 - p[j].0;
+    let mut m = vec![[0.0; 5]; n];
+    let mut diag = vec![0.0; n];
+    let mut rhs = vec![[0.0; 5]; n];
+    for j in 1..n - 1 {
+        let mut d = 2.0 * (h(j - 1) + h(j));
+        let w = if j > 1 { h(j - 1) / diag[j - 1] } else { 0.0 };
+        d -= w * h(j - 1);
+        diag[j] = d;
+        for k in 0..5 {
+            let r = 6.0
+                * (divided(p[j].1[k], p[j + 1].1[k], p[j].0, p[j + 1].0)
+                    - divided(p[j - 1].1[k], p[j].1[k], p[j - 1].0, p[j].0));
+            rhs[j][k] = r - w * rhs[j - 1][k];
+        }
+    }
+    for j in (1..n - 1).rev() {
+        for k in 0..5 {
+            let next = if j + 1 < n - 1 {
+                h(j) * m[j + 1][k]
+            } else {
+                0.0
+            };
+            m[j][k] = if diag[j] != 0.0 {
+                (rhs[j][k] - next) / diag[j]
+            } else {
+                0.0
+            };
+        }
+    }
+    m
+}
+
+/// The natural cubic spline with second derivatives `m`
+/// ([`natural_moments`]); clamped outside.
+fn natural_spline(p: &[SplinePoint], m: &[[f64; 5]], t: f64) -> [f64; 5] {
+    let n = p.len();
+    if n < 3 || m.len() != n {
+        return linear_spline(p, t);
+    }
+    if t <= p[0].0 {
+        return p[0].1;
+    }
+    if t >= p[n - 1].0 {
+        return p[n - 1].1;
+    }
+    let i = segment(p, t, 0, n - 1);
+    let hh = p[i + 1].0 - p[i].0;
+    if hh <= 0.0 {
+        return p[i].1;
+    }
+    let a = p[i + 1].0 - t;
+    let b = t - p[i].0;
+    std::array::from_fn(|k| {
+        m[i][k] * a * a * a / (6.0 * hh)
+            + m[i + 1][k] * b * b * b / (6.0 * hh)
+            + (p[i].1[k] / hh - m[i][k] * hh / 6.0) * a
+            + (p[i + 1].1[k] / hh - m[i + 1][k] * hh / 6.0) * b
+    })
 }
 
 /// A polynomial given as (coefficient, x, y, z exponents) terms.

@@ -17,7 +17,7 @@ use scene::{DAffine3, DMat3, DVec3};
 use crate::lexer::{Interner, Punct, Tok};
 use crate::parse::{PResult, Parser};
 use crate::source::Span;
-use crate::value::{Num, Spline, SplineKind, Value};
+use crate::value::{Num, Spline, Value};
 
 impl<'o> Parser<'o> {
     /// A numeric built-in whose keyword was just consumed; `None` when the
@@ -565,182 +565,22 @@ pub fn axis_rotation(axis: DVec3, deg: f64) -> DAffine3 {
 }
 
 /// Evaluates a spline at `t` as POV-Ray 3.7 does (measured with `povray`,
-/// see docs/sdl.md "Splines"). Points are sorted by `t`; the result has
-/// the largest vector size among the points.
+/// see docs/sdl.md "Splines"); the result has the largest vector size
+/// among the points.
 pub fn eval_spline(s: &Spline, t: f64) -> Num {
-    let p = &s.points;
-    let n = p.iter().map(|q| q.2).max().unwrap_or(3);
-    let out = |c: [f64; 5]| {
-        if n <= 1 {
-            Num::Float(c[0])
-        } else {
-            Num::Vec(n, c)
-        }
-    };
-    if p.is_empty() {
-        return out([0.0; 5]);
-    }
-    let c = match s.kind {
-        SplineKind::Linear => linear_spline(p, t),
-        SplineKind::Quadratic => quadratic_spline(p, t),
-        SplineKind::Cubic => cubic_spline(p, t),
-        SplineKind::Natural => natural_spline(p, t),
-    };
-    out(c)
-}
-
-type SplinePoint = (f64, [f64; 5], u8);
-
-/// The segment `i` with `p[i].0 <= t < p[i+1].0` among `lo..=hi-1`.
-fn segment(p: &[SplinePoint], t: f64, lo: usize, hi: usize) -> usize {
-    let k = p[lo..=hi].partition_point(|q| q.0 <= t);
-    (lo + k.saturating_sub(1)).min(hi - 1)
-}
-
-fn lerp5(a: &[f64; 5], b: &[f64; 5], u: f64) -> [f64; 5] {
-    std::array::from_fn(|k| a[k] + (b[k] - a[k]) * u)
-}
-
-/// Straight segments, clamped to the end points outside their range.
-fn linear_spline(p: &[SplinePoint], t: f64) -> [f64; 5] {
-    let last = p.len() - 1;
-    if last == 0 || t <= p[0].0 {
-        return p[0].1;
-    }
-    if t >= p[last].0 {
-        return p[last].1;
-    }
-    let i = segment(p, t, 0, last);
-    let h = p[i + 1].0 - p[i].0;
-    let u = if h > 0.0 { (t - p[i].0) / h } else { 0.0 };
-    lerp5(&p[i].1, &p[i + 1].1, u)
-}
-
-/// Each segment `i` follows the parabola through points `i-1, i, i+1`
-/// (the first one through points 0, 1, 2); clamped outside.
-fn quadratic_spline(p: &[SplinePoint], t: f64) -> [f64; 5] {
-    let last = p.len() - 1;
-    if last < 2 {
-        return linear_spline(p, t);
-    }
-    if t <= p[0].0 {
-        return p[0].1;
-    }
-    if t >= p[last].0 {
-        return p[last].1;
-    }
-    let i = segment(p, t, 0, last).max(1);
-    let (a, b, c) = (&p[i - 1], &p[i], &p[i + 1]);
-    // Newton form with divided differences.
-    std::array::from_fn(|k| {
-        let d1 = divided(a.1[k], b.1[k], a.0, b.0);
-        let d2 = divided(b.1[k], c.1[k], b.0, c.0);
-        let d12 = divided(d1, d2, a.0, c.0);
-        a.1[k] + (t - a.0) * (d1 + (t - b.0) * d12)
-    })
-}
-
-fn divided(fa: f64, fb: f64, ta: f64, tb: f64) -> f64 {
-    if tb != ta {
-        (fb - fa) / (tb - ta)
+    let n = s.size();
+    let c = s.eval(t);
+    if n <= 1 {
+        Num::Float(c[0])
     } else {
-        0.0
+        Num::Vec(n, c)
     }
-}
-
-/// Cubic Hermite segments between the second and the next-to-last point
-/// (the end points only shape the slopes); the slope at a point is the
-/// mean of the slopes of its two neighbouring chords. Clamped to the
-/// second and next-to-last point outside; with two points, their mean.
-fn cubic_spline(p: &[SplinePoint], t: f64) -> [f64; 5] {
-    let n = p.len();
-    match n {
-        1 => return p[0].1,
-        2 => return lerp5(&p[0].1, &p[1].1, 0.5),
-        _ => {}
-    }
-    if t <= p[1].0 || n == 3 {
-        return p[1].1;
-    }
-    if t >= p[n - 2].0 {
-        return p[n - 2].1;
-    }
-    let i = segment(p, t, 1, n - 2);
-    let h = p[i + 1].0 - p[i].0;
-    let u = if h > 0.0 { (t - p[i].0) / h } else { 0.0 };
-    let (u2, u3) = (u * u, u * u * u);
-    let (h00, h10, h01, h11) = (
-        2.0 * u3 - 3.0 * u2 + 1.0,
-        u3 - 2.0 * u2 + u,
-        -2.0 * u3 + 3.0 * u2,
-        u3 - u2,
-    );
-    std::array::from_fn(|k| {
-        let chord = |j: usize| divided(p[j].1[k], p[j + 1].1[k], p[j].0, p[j + 1].0);
-        let m0 = 0.5 * (chord(i - 1) + chord(i));
-        let m1 = 0.5 * (chord(i) + chord(i + 1));
-        h00 * p[i].1[k] + h10 * h * m0 + h01 * p[i + 1].1[k] + h11 * h * m1
-    })
-}
-
-/// The natural cubic spline through all points (zero second derivative
-/// at both ends); clamped outside.
-fn natural_spline(p: &[SplinePoint], t: f64) -> [f64; 5] {
-    let n = p.len();
-    if n < 3 {
-        return linear_spline(p, t);
-    }
-    if t <= p[0].0 {
-        return p[0].1;
-    }
-    if t >= p[n - 1].0 {
-        return p[n - 1].1;
-    }
-    let i = segment(p, t, 0, n - 1);
-    let h = |j: usize| p[j + 1].0 - p[j].0;
-    std::array::from_fn(|k| {
-        // Second derivatives by the tridiagonal (Thomas) solve.
-        let mut m = vec![0.0; n];
-        let mut diag = vec![0.0; n];
-        let mut rhs = vec![0.0; n];
-        for j in 1..n - 1 {
-            let r = 6.0
-                * (divided(p[j].1[k], p[j + 1].1[k], p[j].0, p[j + 1].0)
-                    - divided(p[j - 1].1[k], p[j].1[k], p[j - 1].0, p[j].0));
-            let mut d = 2.0 * (h(j - 1) + h(j));
-            let mut r = r;
-            if j > 1 {
-                let w = h(j - 1) / diag[j - 1];
-                d -= w * h(j - 1);
-                r -= w * rhs[j - 1];
-            }
-            diag[j] = d;
-            rhs[j] = r;
-        }
-        for j in (1..n - 1).rev() {
-            let next = if j + 1 < n - 1 { h(j) * m[j + 1] } else { 0.0 };
-            m[j] = if diag[j] != 0.0 {
-                (rhs[j] - next) / diag[j]
-            } else {
-                0.0
-            };
-        }
-        let hh = h(i);
-        if hh <= 0.0 {
-            return p[i].1[k];
-        }
-        let a = p[i + 1].0 - t;
-        let b = t - p[i].0;
-        m[i] * a * a * a / (6.0 * hh)
-            + m[i + 1] * b * b * b / (6.0 * hh)
-            + (p[i].1[k] / hh - m[i] * hh / 6.0) * a
-            + (p[i + 1].1[k] / hh - m[i + 1] * hh / 6.0) * b
-    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::value::SplineKind;
 
     #[test]
     fn str_formats_like_printf() {
@@ -756,11 +596,13 @@ mod tests {
     fn splines_match_povray() {
         let ts = [0.0, 1.0, 3.0, 4.0, 7.0, 8.0];
         let vs = [0.0, 1.0, 4.0, 2.0, 5.0, 3.0];
-        let make = |kind, n: usize| Spline {
-            kind,
-            points: (0..n)
-                .map(|i| (ts[i], [vs[i], 0.0, 0.0, 0.0, 0.0], 2))
-                .collect(),
+        let make = |kind, n: usize| {
+            Spline::new(
+                kind,
+                (0..n)
+                    .map(|i| (ts[i], [vs[i], 0.0, 0.0, 0.0, 0.0], 2))
+                    .collect(),
+            )
         };
         let at = [-0.5, 1.25, 3.0, 4.75, 6.5, 8.25];
         let check = |s: &Spline, want: [f64; 6]| {

@@ -14,7 +14,7 @@
 use std::rc::Rc;
 use std::sync::Arc;
 
-use scene::function::{Component, Fn1, Fn2, Function, Op, ARGS_OF_CALLER};
+use scene::function::{Component, Fn1, Fn2, Function, Op, VectorFunction, ARGS_OF_CALLER};
 use scene::{Pattern, PatternSpec, Pigment, PigmentKind};
 
 use crate::lexer::{Interner, Punct, Sym, Tok};
@@ -62,7 +62,7 @@ fn set_pigment_generator(p: &mut Pigment, global: u32) {
 
 impl<'o> Parser<'o> {
     /// After `function`: `[(params)] { body }`.
-    pub fn parse_function_body(&mut self, span: Span) -> PResult<Rc<Function>> {
+    pub fn parse_function_body(&mut self) -> PResult<Rc<Function>> {
         let mut params = Vec::new();
         if self.eat(Punct::LParen)? {
             loop {
@@ -110,16 +110,23 @@ impl<'o> Parser<'o> {
                 self.warn_without_backend(kspan);
                 return Ok(Rc::new(Function::pigment(names, pigment)));
             }
-            Some(k @ ("spline" | "transform")) => {
-                self.unsupported(&format!("function {{ {k} }}"), span);
+            Some("spline") => {
                 self.bump();
-                self.skip_block(span, k)?;
+                let spline = self.parse_spline()?;
                 self.expect(Punct::RBrace)?;
-                return Ok(Rc::new(Function {
-                    params: names,
-                    code: vec![Op::Const(0.0)],
-                    max_stack: 1,
-                }));
+                return Ok(Rc::new(Function::vector(
+                    names,
+                    VectorFunction::Spline(spline),
+                )));
+            }
+            Some("transform") => {
+                self.bump();
+                let m = self.parse_transform_value()?;
+                self.expect(Punct::RBrace)?;
+                return Ok(Rc::new(Function::vector(
+                    names,
+                    VectorFunction::Transform(m),
+                )));
             }
             _ => {}
         }
@@ -346,25 +353,28 @@ impl<'o> Parser<'o> {
                     c.push(Op::Pigment(pigment.clone(), component), 3);
                     return Ok(());
                 }
-                // `function { spline { } }` / `{ transform { } }` are vector
-                // functions strahl does not evaluate yet: they were declared
-                // as the constant 0 with a warning, and their components
-                // (`F(x).y`) read that 0.
-                let placeholder = matches!(f.code.as_slice(), [Op::Const(v)] if *v == 0.0);
+                if let Some(vector) = f.as_vector() {
+                    // A vector function's value needs a member: `F(t).y`
+                    // (POV-Ray: "Expected '.'").
+                    let arity = vector.arity();
+                    if n > arity {
+                        return Err(self.err(
+                            span,
+                            format!("this vector function takes {arity} argument(s)"),
+                        ));
+                    }
+                    let component = self.fn_vector_member(span, vector.size())?;
+                    for _ in n..arity {
+                        c.push(Op::Const(0.0), 0);
+                    }
+                    c.push(Op::Vector(vector.clone(), component), arity);
+                    return Ok(());
+                }
                 let f: Arc<Function> = Arc::new((*f).clone());
                 c.push(Op::Call(f, n as u8), n);
                 if self.at(Punct::Dot)? {
                     let at = self.span()?;
-                    if !placeholder {
-                        return Err(
-                            self.err(at, "a float function has no components ('.' after it)")
-                        );
-                    }
-                    self.bump();
-                    if !matches!(self.peek()?, Tok::Ident(_)) {
-                        return self.unexpected("a component name");
-                    }
-                    self.bump();
+                    return Err(self.err(at, "a float function has no components ('.' after it)"));
                 }
                 Ok(())
             }
@@ -373,6 +383,44 @@ impl<'o> Parser<'o> {
                 format!("a {} cannot be used in a function", other.type_name()),
             )),
         }
+    }
+
+    /// `.x`, `.v`, `.blue`, `.t`, ... after a vector function call in a
+    /// function: the component's index, which must be below `size`.
+    fn fn_vector_member(&mut self, call: Span, size: u8) -> PResult<u8> {
+        if !self.eat(Punct::Dot)? {
+            return Err(self.err(
+                call,
+                "a vector function used in a function needs a component: .x, .y, .z, ...",
+            ));
+        }
+        let t = self.peek_token()?;
+        let name = match t.tok {
+            Tok::Ident(s) => self.interner.str(s).to_string(),
+            _ => String::new(),
+        };
+        // The member names of vectors in expressions (`postfix`).
+        let index = match name.as_str() {
+            "x" | "u" | "red" => 0,
+            "y" | "v" | "green" => 1,
+            "z" | "blue" => 2,
+            "t" | "filter" => 3,
+            "transmit" => 4,
+            _ => {
+                return Err(self.err(
+                    t.span,
+                    format!("'{name}' is not a component of a vector function's value"),
+                ))
+            }
+        };
+        if index >= size {
+            return Err(self.err(
+                t.span,
+                format!("the vector function's value has no component '{name}'"),
+            ));
+        }
+        self.bump();
+        Ok(index)
     }
 
     /// `.red`, `.gray`, ... after a pigment function call in a function.

@@ -115,20 +115,9 @@ pub struct Macro {
     pub span: Span,
 }
 
-/// `spline { }`: sorted control points and an interpolation kind.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Spline {
-    pub kind: SplineKind,
-    pub points: Vec<(f64, [f64; 5], u8)>,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum SplineKind {
-    Linear,
-    Quadratic,
-    Cubic,
-    Natural,
-}
+/// `spline { }` values are the function crate's splines, so a spline
+/// function (`function { spline { } }`) evaluates the same points.
+pub use scene::function::{Spline, SplineKind};
 
 /// An object value as the parser carries it: the scene object (absent for a
 /// bare light) plus any light sources inside it, which move with it.

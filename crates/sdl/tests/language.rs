@@ -279,3 +279,64 @@ fn povray_leniencies() {
     assert_eq!(p.debug_output.concat(), "1");
     assert!(p.warnings.iter().any(|w| w.message == "divide by zero"));
 }
+
+/// Spline and transform functions (`function { spline { } }`,
+/// `function { transform { } }`) and their members inside functions;
+/// the expected strings are POV-Ray 3.7's `#debug` output of the same
+/// scene.
+#[test]
+fn vector_functions_match_povray() {
+    let src = r#"
+#declare T = function { transform { rotate <90, 0, 0> scale 4 translate <1,2,3> } }
+#declare V = T(4, 3, 7);
+#debug concat("T ", vstr(3, V, ",", 0, 6), "\n")
+#declare S = spline { linear_spline 0.0, <0,0,0> 0.5, <1,2,3> 1.0, <0,0,0> }
+#declare F = function { spline { S } }
+#declare W = F(0.7);
+#debug concat("S ", vstr(3, W, ",", 0, 6), "\n")
+#declare G = function { spline { cubic_spline -1,<1,2> 0,<3,1> 1,<0,5> 2,<2,2> } }
+#debug concat("G ", vstr(2, G(0.3), ",", 0, 6), "\n")
+#declare H = function { spline { natural_spline 0,<1,2,3,4,5> 1,<2,2,2,2,2> 2,<5,4,3,2,1> } }
+#debug concat("H ", vstr(5, H(0.4), ",", 0, 6), "\n")
+#debug concat("Hf ", str(H(0.4).filter, 0, 6), " ", str(H(0.4).transmit,0,6), " ", str(H(0.4).t,0,6), "\n")
+#declare U = function { T(x, y, z).y + F(x).z }
+#debug concat("U ", str(U(0.25, 0.5, -1), 0, 6), "\n")
+#declare U2 = function { T(x, y, z).u * 10 + G(y).v }
+#debug concat("U2 ", str(U2(0.25, 0.5, -1), 0, 6), "\n")
+#debug concat("Tx ", str(T(1,2,3).x, 0, 6), "\n")
+#declare S1 = function { spline { linear_spline 0, 1, 1, 3 } }
+#declare K = function { S1(x).x * 2 }
+#declare KK = function { S1(x).y * 2 }
+#debug concat("K ", str(K(0.25,0,0), 0, 6), " ", str(KK(0.25,0,0), 0, 6), " ", str(S1(0.25).y, 0, 6), "\n")
+"#;
+    assert_eq!(
+        debug(src),
+        [
+            "T 17.000000,-26.000000,15.000000\n",
+            "S 0.600000,1.200000,1.800000\n",
+            "G 2.310000,2.053000\n",
+            "H 1.232000,1.832000,2.432000,3.032000,3.632000\n",
+            "Hf 3.032000 3.632000 3.032000\n",
+            "U 7.500000\n",
+            "U2 23.125000\n",
+            "Tx 5.000000\n",
+            "K 3.000000 3.000000 1.500000\n",
+        ]
+    );
+}
+
+#[test]
+fn a_vector_function_in_a_function_needs_a_member() {
+    let src = "#declare T = function { transform { scale 2 } }\n\
+               #declare N = function { T(x, y, z) }\n";
+    let f = parse_str("t.pov", src, &ParseOptions::default()).unwrap_err();
+    assert!(f.error.message.contains("component"), "{}", f.error.message);
+    let src = "#declare S = function { spline { 0, <1,2> 1, <3,4> } }\n\
+               #declare N = function { S(x).z }\n";
+    let f = parse_str("t.pov", src, &ParseOptions::default()).unwrap_err();
+    assert!(
+        f.error.message.contains("no component"),
+        "{}",
+        f.error.message
+    );
+}

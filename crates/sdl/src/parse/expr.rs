@@ -457,9 +457,13 @@ impl<'o> Parser<'o> {
                     Vec::new()
                 };
                 self.warn_unsupported_internal(&f, span);
-                // A pigment function gives its colour (`P(1,2,3).red`).
+                // A pigment function gives its colour (`P(1,2,3).red`), a
+                // spline or transform function its vector.
                 if let Some(c) = f.eval_color(&args) {
                     return Ok(Num::color(c));
+                }
+                if let Some((c, n)) = f.eval_vector(&args) {
+                    return Ok(Num::Vec(n, c));
                 }
                 Ok(Num::Float(f.eval(&args)))
             }
@@ -482,10 +486,8 @@ impl<'o> Parser<'o> {
                 if kind == sp.kind {
                     Ok(crate::builtins::eval_spline(&sp, t))
                 } else {
-                    let other = crate::value::Spline {
-                        kind,
-                        points: sp.points.clone(),
-                    };
+                    let mut other = (*sp).clone();
+                    other.set_kind(kind);
                     Ok(crate::builtins::eval_spline(&other, t))
                 }
             }

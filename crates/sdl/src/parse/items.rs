@@ -203,7 +203,7 @@ impl<'o> Parser<'o> {
             }
             "function" => {
                 self.bump();
-                Value::Function(self.parse_function_body(span)?)
+                Value::Function(self.parse_function_body()?)
             }
             "array" => {
                 self.bump();
@@ -654,38 +654,35 @@ impl<'o> Parser<'o> {
     /// `spline { [type] T, V [,] T, V ... }` after the keyword.
     pub fn parse_spline(&mut self) -> PResult<Spline> {
         self.expect(Punct::LBrace)?;
-        let mut s = Spline {
-            kind: SplineKind::Linear,
-            points: Vec::new(),
-        };
+        let (mut kind, mut points) = (SplineKind::Linear, Vec::new());
         let t = self.peek_token()?;
         if let Tok::Ident(id) = t.tok {
             if let Some(Value::Spline(x)) = self.lookup(id) {
-                s = (**x).clone();
+                kind = x.kind;
+                points = x.points().to_vec();
                 self.bump();
             }
         }
         loop {
             match self.peek_kw()? {
-                Some("linear_spline") => s.kind = SplineKind::Linear,
-                Some("quadratic_spline") => s.kind = SplineKind::Quadratic,
-                Some("cubic_spline" | "bezier_spline") => s.kind = SplineKind::Cubic,
-                Some("natural_spline") => s.kind = SplineKind::Natural,
+                Some("linear_spline") => kind = SplineKind::Linear,
+                Some("quadratic_spline") => kind = SplineKind::Quadratic,
+                Some("cubic_spline" | "bezier_spline") => kind = SplineKind::Cubic,
+                Some("natural_spline") => kind = SplineKind::Natural,
                 _ => break,
             }
             self.bump();
         }
         loop {
             if self.eat(Punct::RBrace)? {
-                s.points.sort_by(|a, b| a.0.total_cmp(&b.0));
-                return Ok(s);
+                return Ok(Spline::new(kind, points));
             }
             let span = self.span()?;
             let t = self.parse_float()?;
             self.comma()?;
             let v = self.parse_num()?;
             let n = v.size() as u8;
-            s.points.push((t, v.components(5), n));
+            points.push((t, v.components(5), n));
             self.eat(Punct::Comma)?;
             self.charge(56, span)?;
         }

@@ -776,7 +776,7 @@ impl<'o> Parser<'o> {
             let w = self.parse_float()?;
             self.comma()?;
             let h = self.parse_float()?;
-            let f = self.parse_function_body(span)?;
+            let f = self.parse_function_body()?;
             HeightFieldSource::Function {
                 width: w.clamp(2.0, 65536.0) as u32,
                 height: h.clamp(2.0, 65536.0) as u32,
@@ -944,7 +944,7 @@ impl<'o> Parser<'o> {
             match self.peek_kw()? {
                 Some("function") => {
                     self.bump();
-                    iso.function = (*self.parse_function_body(kspan)?).clone();
+                    iso.function = (*self.parse_function_body()?).clone();
                 }
                 Some("contained_by") => {
                     self.bump();
@@ -998,11 +998,10 @@ impl<'o> Parser<'o> {
     fn parse_parametric(&mut self, span: Span) -> PResult<Parametric> {
         let mut fs = Vec::new();
         for _ in 0..3 {
-            let kspan = self.span()?;
             if !self.eat_kw("function")? {
                 return self.unexpected("function");
             }
-            fs.push((*self.parse_function_body(kspan)?).clone());
+            fs.push((*self.parse_function_body()?).clone());
         }
         let uv_min = self.parse_vec2()?;
         self.comma()?;

@@ -782,7 +782,7 @@ impl<'o> Parser<'o> {
     fn special_pattern(&mut self, k: &'static str, span: Span) -> PResult<Pattern> {
         Ok(match k {
             "function" => {
-                let f = self.parse_function_body(span)?;
+                let f = self.parse_function_body()?;
                 Pattern::UserFunction(std::sync::Arc::new((*f).clone()))
             }
             "object" => {
