@@ -249,6 +249,10 @@ impl<'o> Parser<'o> {
         // distance to the final look_at point (measured with POV-Ray: the
         // order of angle and look_at does not matter).
         let mut ortho_angle = None;
+        // A perspective camera's angle sets the direction's length at the
+        // end, from the final right vector (measured: `angle 55 right x*2`
+        // and `angle 55 direction z*3` render as with angle last).
+        let mut persp_angle: Option<f64> = None;
         // POV-Ray applies the camera's transforms after everything else,
         // whatever their place in the block (measured: `rotate` before
         // `look_at` still turns the looked-at view).
@@ -257,6 +261,10 @@ impl<'o> Parser<'o> {
             if self.eat(Punct::RBrace)? {
                 if let (CameraKind::Orthographic, Some(a)) = (c.kind, ortho_angle) {
                     orthographic_angle(&mut c, a);
+                }
+                if let (CameraKind::Perspective, Some(a)) = (c.kind, persp_angle) {
+                    let len = 0.5 * c.right.length() / (a.to_radians() / 2.0).tan();
+                    c.direction = c.direction.normalize_or_zero() * len;
                 }
                 transform_camera(&mut c, &transform);
                 return Ok(c);
@@ -324,8 +332,7 @@ impl<'o> Parser<'o> {
                                     "a perspective camera's angle must be between 0 and 180 degrees",
                                 ));
                             }
-                            let len = 0.5 * c.right.length() / (a.to_radians() / 2.0).tan();
-                            c.direction = c.direction.normalize_or_zero() * len;
+                            persp_angle = Some(a);
                         }
                         CameraKind::Orthographic => {
                             let default = 2.0
