@@ -143,19 +143,20 @@ impl<'o> Parser<'o> {
                 Num::vec3(axis_rotation(axis, ang).transform_vector3(a))
             }
             "vturbulence" => {
+                // vturbulence(Lambda, Omega, Octaves, A): the displacement
+                // a turbulence warp of amount 1 gives at A.
                 self.expect(Punct::LParen)?;
-                for _ in 0..3 {
-                    self.parse_full()?;
-                    self.expect(Punct::Comma)?;
-                }
-                self.parse_full()?;
+                let lambda = self.parse_full_float()?;
+                self.expect(Punct::Comma)?;
+                let omega = self.parse_full_float()?;
+                self.expect(Punct::Comma)?;
+                let octaves = self.parse_full_float()?;
+                self.expect(Punct::Comma)?;
+                let a = self.parse_full()?.to_vec3();
                 self.expect(Punct::RParen)?;
-                self.warn_once(
-                    "vturbulence",
-                    span,
-                    "vturbulence is not supported yet; it returns <0,0,0>",
-                );
-                Num::vec3(DVec3::ZERO)
+                let octaves = octaves.clamp(1.0, 10.0) as u32;
+                let t = scene::noise::Turbulence::new(DVec3::ONE, octaves, omega, lambda);
+                Num::vec3(scene::noise::dturbulence(a, &t))
             }
             "strlen" => {
                 self.expect(Punct::LParen)?;

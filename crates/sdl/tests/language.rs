@@ -340,3 +340,20 @@ fn a_vector_function_in_a_function_needs_a_member() {
         f.error.message
     );
 }
+
+#[test]
+fn vturbulence_matches_povray() {
+    // Values printed by POV-Ray 3.7 (#debug vstr(3, ..., ",", 0, 6)); the
+    // octave count is clamped to 1..=10 as there.
+    let cases = [
+        ("2,0.5,6,<0.3,1.7,-2.2>", "0.089618,0.255222,0.123399"),
+        ("2.5,0.7,3,<10.1,-3,0.5>", "-0.065758,0.381010,0.050079"),
+        ("2,0.5,1,<0.1,0.2,0.3>", "-0.200757,-0.100724,-0.461230"),
+        ("2,0.5,0,<0.1,0.2,0.3>", "-0.200757,-0.100724,-0.461230"),
+        ("2,0.5,20,<0.1,0.2,0.3>", "-0.050302,-0.207277,-0.551974"),
+    ];
+    for (args, want) in cases {
+        let src = format!("#debug vstr(3, vturbulence({args}), \",\", 0, 6)");
+        assert_eq!(one(&src), want, "vturbulence({args})");
+    }
+}
