@@ -15,6 +15,7 @@ pub mod density;
 pub mod image;
 pub mod normal;
 pub mod pattern;
+pub mod tiling;
 pub mod warp;
 
 /// POV-Ray's noise lives in `scene` (pure math the scene language's

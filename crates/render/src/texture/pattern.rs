@@ -419,8 +419,8 @@ impl PreparedPattern {
                 },
                 _ => 0.0,
             },
-            Pattern::Tiling(_)
-            | Pattern::Pavement { .. }
+            Pattern::Tiling(n) => super::tiling::tiling(*n, p),
+            Pattern::Pavement { .. }
             | Pattern::Average
             | Pattern::ImagePattern(_)
             | Pattern::PigmentPattern(_)

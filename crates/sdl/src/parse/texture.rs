@@ -677,9 +677,15 @@ impl<'o> Parser<'o> {
             Pattern::Spiral1(_) => Pattern::Spiral1(self.parse_float()?),
             Pattern::Spiral2(_) => Pattern::Spiral2(self.parse_float()?),
             Pattern::Tiling(_) => {
-                // Issue 4: the 27 tilings are not reproduced; the pattern reads 0.
-                self.unsupported("the tiling pattern", span);
-                Pattern::Tiling(self.parse_float()? as u32)
+                let n = self.parse_float()? as u32;
+                // Issue 4: tilings 7 to 27 are not reproduced; they read 0.
+                if !(1..=6).contains(&n) {
+                    let what = format!("tiling {n}");
+                    let msg =
+                        format!("{what} is not supported yet (tilings 1 to 6 are); it reads 0");
+                    self.warn_once(&what, span, msg);
+                }
+                Pattern::Tiling(n)
             }
             Pattern::Pavement { .. } => {
                 // Issue 4: the pavings are not reproduced; the pattern reads 0.
