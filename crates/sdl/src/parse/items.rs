@@ -238,11 +238,13 @@ impl<'o> Parser<'o> {
             span,
             ..Default::default()
         };
+        let mut from_identifier = false;
         let t = self.peek_token()?;
         if let Tok::Ident(s) = t.tok {
             if let Some(Value::Camera(x)) = self.lookup(s) {
                 c = (**x).clone();
                 self.bump();
+                from_identifier = true;
             }
         }
         // An orthographic camera with `angle` is sized at the end, from the
@@ -253,14 +255,29 @@ impl<'o> Parser<'o> {
         // end, from the final right vector (measured: `angle 55 right x*2`
         // and `angle 55 direction z*3` render as with angle last).
         let mut persp_angle: Option<f64> = None;
+        // An orthographic camera with neither right nor up written (nor
+        // angle) keeps the perspective camera's view at the look_at
+        // distance (measured: location <0,0,-6> look_at 0 sees 8 x 6 units;
+        // with `right x*1.33` written, 1.33 x 1). A declared camera was
+        // sized when it was declared.
+        let mut right_or_up_written = from_identifier;
         // POV-Ray applies the camera's transforms after everything else,
         // whatever their place in the block (measured: `rotate` before
         // `look_at` still turns the looked-at view).
         let mut transform = DAffine3::IDENTITY;
         loop {
             if self.eat(Punct::RBrace)? {
-                if let (CameraKind::Orthographic, Some(a)) = (c.kind, ortho_angle) {
-                    orthographic_angle(&mut c, a);
+                if c.kind == CameraKind::Orthographic {
+                    let a = ortho_angle.or_else(|| {
+                        (!right_or_up_written).then(|| {
+                            2.0 * (0.5 * c.right.length())
+                                .atan2(c.direction.length())
+                                .to_degrees()
+                        })
+                    });
+                    if let Some(a) = a {
+                        orthographic_angle(&mut c, a);
+                    }
                 }
                 if let (CameraKind::Perspective, Some(a)) = (c.kind, persp_angle) {
                     let len = 0.5 * c.right.length() / (a.to_radians() / 2.0).tan();
@@ -300,8 +317,14 @@ impl<'o> Parser<'o> {
                 }
                 "location" => c.location = self.parse_vector()?,
                 "direction" => c.direction = self.parse_vector()?,
-                "right" => c.right = self.parse_vector()?,
-                "up" => c.up = self.parse_vector()?,
+                "right" => {
+                    c.right = self.parse_vector()?;
+                    right_or_up_written = true;
+                }
+                "up" => {
+                    c.up = self.parse_vector()?;
+                    right_or_up_written = true;
+                }
                 "sky" => c.sky = self.parse_vector()?,
                 "look_at" => {
                     let at = self.parse_vector()?;
