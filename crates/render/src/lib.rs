@@ -11,6 +11,7 @@ pub mod film;
 pub mod focal_blur;
 pub mod geometry;
 pub mod math;
+pub mod media;
 pub mod output;
 pub mod pattern_fn;
 pub mod shape;

@@ -53,6 +53,8 @@ struct PreparedLight {
     /// `projected_through { }`: only light passing through this object
     /// arrives.
     projected_through: Option<Geometry>,
+    /// `media_interaction`: the light is scattered by media.
+    media_interaction: bool,
 }
 
 /// An area light's array of point lights, used for shadows only: as in
@@ -162,6 +164,7 @@ impl PreparedLight {
                 .projected_through
                 .as_ref()
                 .map(|o| Geometry::build(std::slice::from_ref(&**o))),
+            media_interaction: l.media_interaction,
         }
     }
 
@@ -236,6 +239,8 @@ struct PreparedSky {
 #[derive(Default)]
 pub struct TraceContext {
     scratch: Scratch,
+    /// For media containers' own queries (crate::media).
+    media_scratch: Scratch,
     /// Per light: the top-level object that last blocked a shadow ray
     /// towards it (`u32::MAX`: none), tried first by the next one.
     blockers: Vec<u32>,
@@ -273,6 +278,8 @@ pub struct Tracer {
     /// group (index 0): which lights light its objects.
     lit_by: Vec<Vec<bool>>,
     sky: Option<PreparedSky>,
+    /// Objects with media in their interior (none: no cost per ray).
+    media: Option<crate::media::MediaSet>,
     fogs: Vec<scene::Fog>,
     background: Color,
     alpha: bool,
@@ -302,7 +309,7 @@ impl Tracer {
             Geometry::build(&scene.objects)
         } else {
             let mut objects = scene.objects.clone();
-            objects.extend(looks_like);
+            objects.extend(looks_like.iter().cloned());
             Geometry::build(&objects)
         };
         let texture_opaque = geometry
@@ -317,6 +324,13 @@ impl Tracer {
             .map(|t| PreparedTexture::new(t, &texture_ctx))
             .collect();
         let interiors = geometry.interiors().to_vec();
+        let media = if looks_like.is_empty() {
+            crate::media::MediaSet::new(&scene.objects, &texture_ctx)
+        } else {
+            let mut objects = scene.objects.clone();
+            objects.extend(looks_like.iter().cloned());
+            crate::media::MediaSet::new(&objects, &texture_ctx)
+        };
         let sky = scene.sky_sphere.as_ref().map(|s| PreparedSky {
             pigments: s
                 .pigments
@@ -355,6 +369,7 @@ impl Tracer {
             interiors,
             lights: scene.lights.iter().map(PreparedLight::new).collect(),
             sky,
+            media,
             fogs: scene.fogs.clone(),
             background: scene
                 .background
@@ -411,10 +426,14 @@ impl Tracer {
             let hit = self
                 .geometry
                 .intersect(ray, T_MIN, max_t, RayKind::Camera, &mut ctx.scratch);
-            return match hit {
-                None => self.miss(ray),
-                Some(h) => self.shade(ray, &h, 1, 1.0, ctx),
+            let (mut r, dist) = match hit {
+                None => (self.miss(ray), f64::INFINITY),
+                Some(h) => (self.shade(ray, &h, 1, 1.0, ctx), h.t),
             };
+            if self.media.is_some() {
+                self.apply_media(ray, dist, &mut r, ctx);
+            }
+            return r;
         }
         self.trace(ray, 1, 1.0, RayKind::Camera, ctx).0
     }
@@ -467,10 +486,65 @@ impl Tracer {
             None => (self.miss(ray), f64::INFINITY),
             Some(h) => (self.shade(ray, &h, depth, weight, ctx), h.t),
         };
+        if self.media.is_some() {
+            self.apply_media(ray, dist, &mut r, ctx);
+        }
         for fog in &self.fogs {
             crate::atmosphere::apply_fog(fog, ray, dist, &mut r);
         }
         (r, dist)
+    }
+
+    /// Media along `ray` up to `dist` dim what the ray brought back and
+    /// add their own light (crate::media).
+    fn apply_media(&self, ray: &Ray, dist: f64, r: &mut Radiance, ctx: &mut TraceContext) {
+        let Some(media) = &self.media else {
+            return;
+        };
+        // Containers are queried with their own scratch, lent out while the
+        // shadow rays of scattering use the main one.
+        let mut scratch = std::mem::take(&mut ctx.media_scratch);
+        let effect = media.along(ray, dist, &mut scratch, &mut |p, kind, ecc| {
+            self.media_in_scatter(p, ray.dir, kind, ecc, ctx)
+        });
+        ctx.media_scratch = scratch;
+        r.color = r.color * effect.transmittance + effect.added;
+    }
+
+    /// The light of the light sources arriving at `p` inside a medium,
+    /// weighted by the phase function for the view along `view` (point
+    /// lights: area lights count as their centre).
+    fn media_in_scatter(
+        &self,
+        p: DVec3,
+        view: DVec3,
+        kind: u32,
+        eccentricity: f64,
+        ctx: &mut TraceContext,
+    ) -> DVec3 {
+        let mut sum = DVec3::ZERO;
+        for (li, light) in self.lights.iter().enumerate() {
+            if !light.media_interaction {
+                continue;
+            }
+            let (l_dir, dist, mut intensity) = self.light_towards(light, p);
+            if intensity.max_element() <= 0.0 {
+                continue;
+            }
+            if !light.shadowless || light.projected_through.is_some() {
+                let q = if light.parallel {
+                    p + l_dir * dist
+                } else {
+                    light.location
+                };
+                intensity *= self.visibility_towards(li, light, p, q, ctx);
+                if intensity.max_element() <= 0.0 {
+                    continue;
+                }
+            }
+            sum += intensity * crate::media::phase(kind, eccentricity, l_dir.dot(view));
+        }
+        sum
     }
 
     fn texture_of(&self, index: Option<u32>) -> &PreparedTexture {
@@ -905,7 +979,13 @@ impl Tracer {
                 return DVec3::ONE;
             }
         }
-        self.shadow_filter(li, p, dir, reach, ctx)
+        let f = self.shadow_filter(li, p, dir, reach, ctx);
+        match &self.media {
+            Some(m) if m.casts_shadow && f.max_element() > 0.0 => {
+                f * m.shadow(p, dir, reach, &mut ctx.scratch)
+            }
+            _ => f,
+        }
     }
 
     /// The fraction of light passing from `p` towards a light at `dist`:

@@ -154,6 +154,54 @@ pub struct GlobalSettings {
     pub number_of_waves: u32,
     pub noise_generator: u32,
     pub charset_utf8: bool,
+    /// `radiosity { }`; `None` when the scene has none (docs/radiosity.md).
+    pub radiosity: Option<Radiosity>,
+}
+
+/// `global_settings { radiosity { } }` (docs/radiosity.md).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Radiosity {
+    pub adc_bailout: f64,
+    pub always_sample: bool,
+    pub brightness: f64,
+    pub count: u32,
+    pub error_bound: f64,
+    pub gray_threshold: f64,
+    pub low_error_factor: f64,
+    pub max_sample: f64,
+    pub maximum_reuse: f64,
+    pub minimum_reuse: f64,
+    pub nearest_count: u32,
+    pub pretrace_start: f64,
+    pub pretrace_end: f64,
+    pub recursion_limit: u32,
+    /// `media on`: gather rays see media.
+    pub media: bool,
+    /// `normal on`: gathering uses perturbed normals.
+    pub normal: bool,
+}
+
+impl Default for Radiosity {
+    fn default() -> Self {
+        Radiosity {
+            adc_bailout: 0.01,
+            always_sample: false,
+            brightness: 1.0,
+            count: 35,
+            error_bound: 1.8,
+            gray_threshold: 0.0,
+            low_error_factor: 0.5,
+            max_sample: -1.0,
+            maximum_reuse: 0.2,
+            minimum_reuse: 0.015,
+            nearest_count: 5,
+            pretrace_start: 0.08,
+            pretrace_end: 0.04,
+            recursion_limit: 2,
+            media: false,
+            normal: false,
+        }
+    }
 }
 
 impl Default for GlobalSettings {
@@ -167,6 +215,7 @@ impl Default for GlobalSettings {
             number_of_waves: 10,
             noise_generator: 2,
             charset_utf8: false,
+            radiosity: None,
         }
     }
 }
@@ -732,6 +781,9 @@ impl Object {
         if let Some(t) = &mut self.interior_texture {
             t.transform(m);
         }
+        if let Some(i) = &mut self.interior {
+            i.transform(m);
+        }
         if let Shape::Mesh(mesh) = &mut self.shape {
             for t in &mut mesh.textures {
                 t.transform(m);
@@ -752,6 +804,70 @@ pub struct Interior {
     pub fade_distance: f64,
     pub fade_power: f64,
     pub fade_color: Color,
+    /// `media { }` blocks, each computed on its own and added (docs/media.md).
+    pub media: Vec<Media>,
+}
+
+/// `media { }` in an interior: what the particles do to light passing
+/// through the object (docs/media.md).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Media {
+    pub method: u32,
+    pub intervals: u32,
+    /// `samples min, max`.
+    pub samples: (u32, u32),
+    pub confidence: f64,
+    pub variance: f64,
+    pub ratio: f64,
+    pub jitter: f64,
+    pub aa_level: u32,
+    pub aa_threshold: f64,
+    pub absorption: Color,
+    pub emission: Color,
+    pub scattering: Option<Scattering>,
+    /// `density { }` blocks: their colours multiply. None: density 1.
+    pub density: Vec<Pigment>,
+}
+
+impl Default for Media {
+    fn default() -> Self {
+        Media {
+            method: 3,
+            intervals: 1,
+            samples: (1, 1),
+            confidence: 0.9,
+            variance: 1.0 / 128.0,
+            ratio: 0.9,
+            jitter: 0.0,
+            aa_level: 3,
+            aa_threshold: 0.1,
+            absorption: Color::BLACK,
+            emission: Color::BLACK,
+            scattering: None,
+            density: Vec::new(),
+        }
+    }
+}
+
+/// `scattering { type, color eccentricity E extinction X }`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scattering {
+    /// 1 isotropic, 2 Mie haze, 3 Mie murky, 4 Rayleigh, 5 Henyey-Greenstein.
+    pub kind: u32,
+    pub color: Color,
+    pub eccentricity: f64,
+    pub extinction: f64,
+}
+
+impl Interior {
+    /// Moves the media's density patterns with the object.
+    pub fn transform(&mut self, m: &DAffine3) {
+        for media in &mut self.media {
+            for d in &mut media.density {
+                d.transform(m);
+            }
+        }
+    }
 }
 
 impl Default for Interior {
@@ -764,6 +880,7 @@ impl Default for Interior {
             fade_distance: 0.0,
             fade_power: 0.0,
             fade_color: Color::BLACK,
+            media: Vec::new(),
         }
     }
 }

@@ -221,7 +221,19 @@ impl<'o> Parser<'o> {
                 self.bump();
                 Value::SkySphere(Rc::new(self.parse_sky_sphere()?))
             }
-            "media" | "density" | "photons" | "interior_texture" | "density_map" | "radiosity" => {
+            "media" => {
+                self.bump();
+                Value::Media(Rc::new(self.parse_media_body()?))
+            }
+            "density" => {
+                self.bump();
+                Value::Density(Rc::new(self.parse_density_body()?))
+            }
+            "density_map" => {
+                self.bump();
+                Value::DensityMap(Rc::new(self.density_map_body()?))
+            }
+            "photons" | "interior_texture" | "radiosity" => {
                 self.bump();
                 self.unsupported(k, span);
                 self.skip_block(span, k)?;
@@ -521,11 +533,74 @@ impl<'o> Parser<'o> {
                 "max_intersections" | "mm_per_unit" => {
                     self.parse_float()?;
                 }
-                "radiosity" | "photons" | "subsurface" => {
+                "radiosity" => {
+                    let r = self.parse_radiosity()?;
+                    self.scene.global.radiosity = Some(r);
+                }
+                "photons" | "subsurface" => {
                     self.unsupported(k, span);
                     self.skip_block(span, k)?;
                 }
                 _ => return Err(self.err(span, format!("unexpected '{k}' in global_settings"))),
+            }
+        }
+    }
+
+    /// `radiosity { ITEMS }` of global_settings (docs/radiosity.md).
+    fn parse_radiosity(&mut self) -> PResult<scene::Radiosity> {
+        self.expect(Punct::LBrace)?;
+        let mut r = scene::Radiosity::default();
+        loop {
+            if self.eat(Punct::RBrace)? {
+                return Ok(r);
+            }
+            let span = self.span()?;
+            let Some(k) = self.peek_kw()? else {
+                return self.unexpected("a radiosity item or '}'");
+            };
+            self.bump();
+            match k {
+                "adc_bailout" => r.adc_bailout = self.parse_float()?,
+                "always_sample" => r.always_sample = self.opt_bool()?,
+                "brightness" => r.brightness = self.parse_float()?,
+                "count" => {
+                    r.count = self.parse_float()?.clamp(1.0, 65536.0) as u32;
+                    if self.eat(Punct::Comma)? {
+                        self.parse_float()?;
+                        self.warn_once(
+                            "radiosity count pool",
+                            span,
+                            "radiosity count's second value (the direction pool) is ignored",
+                        );
+                    }
+                }
+                "error_bound" => r.error_bound = self.parse_float()?,
+                "gray_threshold" => r.gray_threshold = self.parse_float()?.clamp(0.0, 1.0),
+                "low_error_factor" => r.low_error_factor = self.parse_float()?,
+                "max_sample" => r.max_sample = self.parse_float()?,
+                "maximum_reuse" => r.maximum_reuse = self.parse_float()?,
+                "minimum_reuse" => r.minimum_reuse = self.parse_float()?,
+                "nearest_count" => {
+                    r.nearest_count = self.parse_float()?.clamp(1.0, 20.0) as u32;
+                    if self.eat(Punct::Comma)? {
+                        self.parse_float()?;
+                    }
+                }
+                "pretrace_start" => r.pretrace_start = self.parse_float()?,
+                "pretrace_end" => r.pretrace_end = self.parse_float()?,
+                "recursion_limit" => {
+                    r.recursion_limit = self.parse_float()?.clamp(1.0, 20.0) as u32
+                }
+                "media" => r.media = self.opt_bool()?,
+                "normal" => r.normal = self.opt_bool()?,
+                "subsurface" => {
+                    self.opt_bool()?;
+                }
+                "save_file" | "load_file" => {
+                    self.unsupported(&format!("radiosity {k}"), span);
+                    self.parse_string()?;
+                }
+                _ => return Err(self.err(span, format!("unexpected '{k}' in radiosity"))),
             }
         }
     }

@@ -7,7 +7,7 @@
 //! pigment { checker color Red color White }   pigment { image_map { png "a.png" } }
 //! normal  { PATTERN [BUMP_SIZE] [slope_map { }] | bump_map { } MODIFIERS }
 //! finish  { [Ident] ambient C diffuse [albedo] F [, F] phong F reflection { MIN, MAX fresnel } ... }
-//! interior { ior F caustics F dispersion F fade_distance F fade_power F fade_color C }
+//! interior { ior F caustics F dispersion F fade_distance F fade_power F fade_color C media { } }
 //!
 //! MODIFIERS: turbulence V octaves N omega F lambda F frequency F phase F
 //!   ramp_wave | triangle_wave | sine_wave | scallop_wave | cubic_wave | poly_wave F
@@ -20,8 +20,9 @@
 use std::rc::Rc;
 
 use scene::{
-    Color, ColorMap, DVec3, Finish, ImageMap, Interior, Normal, NormalKind, Pattern, PatternSpec,
-    PatternedTexture, Pigment, PigmentKind, Reflection, Texture, Transform, Warp, WaveType,
+    Color, ColorMap, DVec3, Finish, ImageMap, Interior, Media, Normal, NormalKind, Pattern,
+    PatternSpec, PatternedTexture, Pigment, PigmentKind, Reflection, Scattering, Texture,
+    Transform, Warp, WaveType,
 };
 
 use super::{PResult, Parser};
@@ -1742,12 +1743,277 @@ impl<'o> Parser<'o> {
                 "fade_power" => i.fade_power = self.parse_float()?,
                 "fade_color" | "fade_colour" => i.fade_color = self.parse_color()?,
                 "media" => {
-                    self.unsupported("media", span);
-                    self.skip_block(span, k)?;
+                    let m = self.parse_media_body()?;
+                    i.media.push(m);
                 }
                 _ => return Err(self.err(span, format!("unexpected '{k}' in an interior"))),
             }
         }
+    }
+
+    // ----- media ---------------------------------------------------------
+
+    /// `{ [Ident] ITEMS }` of a media (the keyword was consumed):
+    ///
+    /// ```pov
+    /// media { method 3 intervals 1 samples 1, 1 confidence 0.9 variance 1/128
+    ///   ratio 0.9 jitter 0 aa_level 3 aa_threshold 0.1
+    ///   absorption C emission C scattering { 1, C eccentricity E extinction X }
+    ///   density { PATTERN color_map { } | density_map { } } TRANSFORMS }
+    /// ```
+    ///
+    /// Transforms move the densities given so far (docs/media.md).
+    pub fn parse_media_body(&mut self) -> PResult<Media> {
+        let open = self.expect(Punct::LBrace)?;
+        self.enter(open)?;
+        let mut m = Media::default();
+        let t = self.peek_token()?;
+        if let Tok::Ident(s) = t.tok {
+            if let Some(Value::Media(x)) = self.lookup(s) {
+                m = (**x).clone();
+                self.bump();
+            }
+        }
+        loop {
+            if self.eat(Punct::RBrace)? {
+                self.leave();
+                return Ok(m);
+            }
+            if let Some(t) = self.parse_transform_item()? {
+                for d in &mut m.density {
+                    d.transform(&t);
+                }
+                continue;
+            }
+            let span = self.span()?;
+            let Some(k) = self.peek_kw()? else {
+                return self.unexpected("a media item or '}'");
+            };
+            self.bump();
+            match k {
+                "method" => m.method = self.parse_float()?.clamp(1.0, 3.0) as u32,
+                "intervals" => m.intervals = self.parse_float()?.max(1.0) as u32,
+                "samples" => {
+                    let lo = self.parse_float()?.max(1.0) as u32;
+                    let hi = if self.eat(Punct::Comma)? {
+                        self.parse_float()?.max(1.0) as u32
+                    } else {
+                        lo
+                    };
+                    m.samples = (lo, hi.max(lo));
+                }
+                "confidence" => m.confidence = self.parse_float()?,
+                "variance" => m.variance = self.parse_float()?,
+                "ratio" => m.ratio = self.parse_float()?,
+                "jitter" => m.jitter = self.parse_float()?,
+                "aa_level" => m.aa_level = self.parse_float()?.clamp(0.0, 16.0) as u32,
+                "aa_threshold" => m.aa_threshold = self.parse_float()?,
+                "absorption" => m.absorption = self.parse_color()?,
+                "emission" => m.emission = self.parse_color()?,
+                "scattering" => m.scattering = Some(self.parse_scattering()?),
+                "density" => {
+                    let d = self.parse_density_body()?;
+                    m.density.push(d);
+                }
+                "light_group" | "collect" => {
+                    self.unsupported(&format!("media {k}"), span);
+                    self.opt_bool()?;
+                }
+                _ => return Err(self.err(span, format!("unexpected '{k}' in a media"))),
+            }
+        }
+    }
+
+    /// `{ type, COLOR [eccentricity E] [extinction X] }` of `scattering`.
+    fn parse_scattering(&mut self) -> PResult<Scattering> {
+        self.expect(Punct::LBrace)?;
+        let span = self.span()?;
+        let kind = self.parse_float()?;
+        if !(1.0..=5.0).contains(&kind.round()) {
+            return Err(self.err(span, "a scattering type is 1 to 5"));
+        }
+        self.eat(Punct::Comma)?;
+        let color = self.parse_color()?;
+        let mut s = Scattering {
+            kind: kind.round() as u32,
+            color,
+            eccentricity: 0.0,
+            extinction: 1.0,
+        };
+        loop {
+            if self.eat(Punct::RBrace)? {
+                return Ok(s);
+            }
+            let span = self.span()?;
+            match self.peek_kw()? {
+                Some("eccentricity") => {
+                    self.bump();
+                    s.eccentricity = self.parse_float()?;
+                }
+                Some("extinction") => {
+                    self.bump();
+                    s.extinction = self.parse_float()?;
+                }
+                _ => {
+                    return Err(self.err(span, "expected eccentricity, extinction or '}'"));
+                }
+            }
+        }
+    }
+
+    /// `{ ... }` of a density (the keyword was consumed). A density is kept
+    /// as a pigment whose grey level is the density; a pattern without a map
+    /// reads as its value (black at 0, white at 1).
+    pub fn parse_density_body(&mut self) -> PResult<Pigment> {
+        let open = self.expect(Punct::LBrace)?;
+        self.enter(open)?;
+        let r = self.density_contents(Punct::RBrace);
+        self.leave();
+        r
+    }
+
+    fn density_contents(&mut self, close: Punct) -> PResult<Pigment> {
+        let span = self.span()?;
+        let mut d = match self.take_ident_value()? {
+            Some(Value::Density(p)) => Some((*p).clone()),
+            Some(Value::Num(n)) => Some(Pigment::solid(self.color_continuing(n)?)),
+            Some(other) => {
+                return Err(self.err(
+                    span,
+                    format!("expected a density but found a {}", other.type_name()),
+                ))
+            }
+            None => None,
+        };
+        if d.is_none() && self.is_color_start()? {
+            d = Some(Pigment::solid(self.parse_color()?));
+        }
+        if d.is_none() {
+            if let Some(k) = self.peek_kw()? {
+                if let Some(spec) = self.parse_pattern(k)? {
+                    let block = matches!(
+                        spec.pattern,
+                        Pattern::Checker
+                            | Pattern::Brick { .. }
+                            | Pattern::Hexagon
+                            | Pattern::Square
+                            | Pattern::Triangular
+                            | Pattern::Object(_)
+                    );
+                    let mut list: Vec<(f64, Pigment)> = Vec::new();
+                    if block {
+                        loop {
+                            self.eat(Punct::Comma)?;
+                            if self.eat_kw("density")? {
+                                let e = self.parse_density_body()?;
+                                list.push((list.len() as f64, e));
+                            } else if self.is_color_start_strict()? {
+                                let c = self.parse_color()?;
+                                list.push((list.len() as f64, Pigment::solid(c)));
+                            } else {
+                                break;
+                            }
+                        }
+                        if matches!(spec.pattern, Pattern::Object(_)) {
+                            self.expect(Punct::RBrace)?;
+                        }
+                    }
+                    let kind = if list.is_empty() {
+                        PigmentKind::ColorMapped {
+                            pattern: spec,
+                            map: Vec::new(),
+                        }
+                    } else {
+                        PigmentKind::PigmentMapped {
+                            pattern: spec,
+                            map: list,
+                        }
+                    };
+                    d = Some(Pigment {
+                        kind,
+                        ..Default::default()
+                    });
+                }
+            }
+        }
+        let mut d = d.unwrap_or_else(|| Pigment::solid(Color::WHITE));
+        loop {
+            if self.eat(close)? {
+                if let PigmentKind::ColorMapped { map, .. } = &mut d.kind {
+                    if map.is_empty() {
+                        *map = vec![(0.0, Color::BLACK), (1.0, Color::WHITE)];
+                    }
+                }
+                return Ok(d);
+            }
+            if let Some(m) = self.parse_transform_item()? {
+                d.transform(&m);
+                continue;
+            }
+            let span = self.span()?;
+            match self.peek_kw()? {
+                Some("color_map" | "colour_map") => {
+                    self.bump();
+                    let map = self.color_map_body()?;
+                    d.kind = match std::mem::replace(&mut d.kind, PigmentKind::Solid(Color::BLACK))
+                    {
+                        PigmentKind::ColorMapped { pattern, .. }
+                        | PigmentKind::PigmentMapped { pattern, .. } => {
+                            PigmentKind::ColorMapped { pattern, map }
+                        }
+                        other => {
+                            self.warn(span, "a color_map needs a pattern; ignored");
+                            other
+                        }
+                    };
+                }
+                Some("density_map") => {
+                    self.bump();
+                    let map = self.density_map_body()?;
+                    d.kind = match std::mem::replace(&mut d.kind, PigmentKind::Solid(Color::BLACK))
+                    {
+                        PigmentKind::ColorMapped { pattern, .. }
+                        | PigmentKind::PigmentMapped { pattern, .. } => {
+                            PigmentKind::PigmentMapped { pattern, map }
+                        }
+                        other => {
+                            self.warn(span, "a density_map needs a pattern; ignored");
+                            other
+                        }
+                    };
+                }
+                _ => {
+                    let applied = match &mut d.kind {
+                        PigmentKind::ColorMapped { pattern, .. }
+                        | PigmentKind::PigmentMapped { pattern, .. } => {
+                            self.pattern_modifier(pattern)?
+                        }
+                        _ => {
+                            let mut dummy = PatternSpec::new(Pattern::Planar);
+                            self.pattern_modifier(&mut dummy)?
+                        }
+                    };
+                    if !applied {
+                        if self.is_color_start()? {
+                            d.kind = PigmentKind::Solid(self.parse_color()?);
+                            continue;
+                        }
+                        return self.unexpected("a density modifier or '}'");
+                    }
+                }
+            }
+        }
+    }
+
+    /// `density_map { [F DENSITY_BODY] ... }` or `{ Ident }`.
+    pub fn density_map_body(&mut self) -> PResult<Vec<(f64, Pigment)>> {
+        self.map_body(
+            |v| match v {
+                Value::DensityMap(m) => Some((**m).clone()),
+                _ => None,
+            },
+            |p| p.density_contents(Punct::RBrack),
+        )
     }
 }
 

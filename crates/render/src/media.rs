@@ -1,0 +1,503 @@
+//! Participating media inside objects (docs/media.md).
+//!
+//! ```pov
+//! sphere { 0, 1 pigment { rgbt 1 } hollow
+//!   interior { media { emission 0.5 absorption 0.2 scattering { 1, 0.3 extinction 1 }
+//!     density { spherical color_map { [0 rgb 0] [1 rgb 1] } } } } }
+//! ```
+//!
+//! Every object whose interior holds media is a *container*, kept in its
+//! own small [`Geometry`]. For each ray segment the tracer follows (from
+//! its origin to the surface it hits), the parts of the segment inside each
+//! container are found by intersecting the segment with the container
+//! alone and counting entries and exits, so the camera or a light may be
+//! inside, and containers need not know the interior stack of the ray.
+//! Along each inside part the media's optical depth and the light it adds
+//! (emission, and light from light sources scattered towards the viewer)
+//! are integrated:
+//!
+//! `L = L_behind·T(a, b) + ∫ T(a, s)·(e(s) + σ_s(s)·Σ_lights L_i·phase) ds`,
+//! `T(a, s) = exp(−∫ σ_t)`, `σ_t = density·(absorption + extinction·scattering)`.
+//!
+//! Constant media without scattering are integrated exactly; otherwise the
+//! part is cut into `intervals·samples` steps whose ends are sampled, each
+//! step split in two (up to `aa_level` times) while its ends differ by
+//! more than `aa_threshold`, and integrated by the trapezoid rule. The
+//! sample points are fixed by the segment, so the result does not depend
+//! on threads.
+
+use crate::geometry::{Geometry, RayKind, Scratch};
+use crate::math::Ray;
+use crate::texture::{PreparedPigment, TextureContext};
+use glam::DVec3;
+
+/// The most surface crossings of one container followed along a segment.
+const MAX_CROSSINGS: usize = 32;
+
+struct PreparedScattering {
+    kind: u32,
+    color: DVec3,
+    eccentricity: f64,
+    extinction: f64,
+}
+
+struct PreparedMedia {
+    absorption: DVec3,
+    emission: DVec3,
+    scattering: Option<PreparedScattering>,
+    density: Vec<PreparedPigment>,
+    steps: u32,
+    aa_level: u32,
+    aa_threshold: f64,
+}
+
+impl PreparedMedia {
+    fn new(m: &scene::Media, ctx: &TextureContext) -> Self {
+        PreparedMedia {
+            absorption: m.absorption.rgb_vec(),
+            emission: m.emission.rgb_vec(),
+            scattering: m.scattering.as_ref().map(|s| PreparedScattering {
+                kind: s.kind,
+                color: s.color.rgb_vec(),
+                eccentricity: s.eccentricity,
+                extinction: s.extinction,
+            }),
+            density: m
+                .density
+                .iter()
+                .map(|d| PreparedPigment::new(d, ctx))
+                .collect(),
+            steps: (m.intervals.max(1) * m.samples.1.max(1)).min(4096),
+            aa_level: m.aa_level,
+            aa_threshold: m.aa_threshold,
+        }
+    }
+
+    fn constant_density(&self) -> Option<DVec3> {
+        let mut d = DVec3::ONE;
+        for p in &self.density {
+            match p {
+                PreparedPigment::Solid(c) => d *= c.rgb_vec(),
+                _ => return None,
+            }
+        }
+        Some(d)
+    }
+
+    fn density_at(&self, p: DVec3) -> DVec3 {
+        let mut d = DVec3::ONE;
+        for pig in &self.density {
+            d *= pig.color_at(p).rgb_vec();
+        }
+        d
+    }
+
+    fn extinction(&self) -> DVec3 {
+        self.absorption
+            + self
+                .scattering
+                .as_ref()
+                .map_or(DVec3::ZERO, |s| s.color * s.extinction)
+    }
+}
+
+/// An object whose interior holds media.
+struct Container {
+    geometry: Geometry,
+    media: Vec<PreparedMedia>,
+    /// Every density constant and nothing scattered: closed-form integrals.
+    constant: Option<(DVec3, DVec3)>,
+    /// Absorbing or extinguishing media dim shadow rays, unless the
+    /// container is `no_shadow`.
+    casts_shadow: bool,
+    scatters: bool,
+}
+
+/// The scene's media containers.
+pub(crate) struct MediaSet {
+    containers: Vec<Container>,
+    /// Whether any container dims shadow rays.
+    pub casts_shadow: bool,
+}
+
+/// One point of a sampled segment: extinction and added light per unit
+/// length.
+#[derive(Clone, Copy)]
+struct Sample {
+    sigma: DVec3,
+    source: DVec3,
+}
+
+/// What a ray picks up along a segment: the transmittance and the light
+/// added in front of whatever lies behind.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct MediaEffect {
+    pub transmittance: DVec3,
+    pub added: DVec3,
+}
+
+impl MediaSet {
+    /// The containers among `objects` (an object with media in its
+    /// interior, whole; media on objects inside it are not looked for).
+    pub fn new(objects: &[scene::Object], ctx: &TextureContext) -> Option<MediaSet> {
+        let mut containers = Vec::new();
+        collect(objects, ctx, &mut containers);
+        if containers.is_empty() {
+            return None;
+        }
+        let casts_shadow = containers.iter().any(|c| c.casts_shadow);
+        Some(MediaSet {
+            containers,
+            casts_shadow,
+        })
+    }
+
+    /// The effect of every container along `ray` from its origin to `t_end`
+    /// (infinite on a miss). `in_scatter(p, kind, eccentricity)` is the
+    /// light from light sources scattered at `p` towards the ray's origin,
+    /// per unit of scattering colour.
+    pub fn along(
+        &self,
+        ray: &Ray,
+        t_end: f64,
+        scratch: &mut Scratch,
+        in_scatter: &mut dyn FnMut(DVec3, u32, f64) -> DVec3,
+    ) -> MediaEffect {
+        let mut effect = MediaEffect {
+            transmittance: DVec3::ONE,
+            added: DVec3::ZERO,
+        };
+        let mut parts = [(0.0, 0.0); MAX_CROSSINGS];
+        for c in &self.containers {
+            let n = inside_parts(&c.geometry, ray, t_end, scratch, &mut parts);
+            // Far to near: each part dims what lies behind it.
+            for &(a, b) in parts[..n].iter().rev() {
+                let (t, add) = c.integrate(ray, a, b, in_scatter);
+                effect.added = effect.added * t + add;
+                effect.transmittance *= t;
+            }
+        }
+        effect
+    }
+
+    /// The transmittance of the shadow-casting containers from `p` along
+    /// `dir` over `dist`.
+    pub fn shadow(&self, p: DVec3, dir: DVec3, dist: f64, scratch: &mut Scratch) -> DVec3 {
+        let ray = Ray::new(p, dir);
+        let mut t = DVec3::ONE;
+        let mut parts = [(0.0, 0.0); MAX_CROSSINGS];
+        for c in self.containers.iter().filter(|c| c.casts_shadow) {
+            let n = inside_parts(&c.geometry, &ray, dist, scratch, &mut parts);
+            for &(a, b) in &parts[..n] {
+                t *= c.transmittance(&ray, a, b);
+            }
+        }
+        t
+    }
+}
+
+fn collect(objects: &[scene::Object], ctx: &TextureContext, out: &mut Vec<Container>) {
+    for o in objects {
+        match &o.interior {
+            Some(i) if !i.media.is_empty() => {
+                let media: Vec<PreparedMedia> =
+                    i.media.iter().map(|m| PreparedMedia::new(m, ctx)).collect();
+                let constant = media
+                    .iter()
+                    .all(|m| m.scattering.is_none())
+                    .then(|| {
+                        let mut sigma = DVec3::ZERO;
+                        let mut emission = DVec3::ZERO;
+                        for m in &media {
+                            let d = m.constant_density()?;
+                            sigma += m.absorption * d;
+                            emission += m.emission * d;
+                        }
+                        Some((sigma, emission))
+                    })
+                    .flatten();
+                let casts_shadow =
+                    !o.flags.no_shadow && media.iter().any(|m| m.extinction().max_element() > 0.0);
+                let mut shape = o.clone();
+                shape.flags.no_image = false;
+                shape.flags.no_reflection = false;
+                shape.flags.no_shadow = false;
+                let scatters = media.iter().any(|m| m.scattering.is_some());
+                out.push(Container {
+                    geometry: Geometry::build(std::slice::from_ref(&shape)),
+                    scatters,
+                    media,
+                    constant,
+                    casts_shadow,
+                });
+            }
+            _ => collect(o.children(), ctx, out),
+        }
+    }
+}
+
+/// The parts of `ray` between its origin and `t_end` that lie inside the
+/// container, near to far; returns how many were written. Entries and
+/// exits are counted, so overlapping pieces of a union work; the depth at
+/// the origin is the least that never goes negative.
+fn inside_parts(
+    g: &Geometry,
+    ray: &Ray,
+    t_end: f64,
+    scratch: &mut Scratch,
+    out: &mut [(f64, f64); MAX_CROSSINGS],
+) -> usize {
+    let mut crossings = [(0.0f64, 0i32); MAX_CROSSINGS];
+    let mut n = 0;
+    let mut t = 0.0;
+    let mut beyond = false;
+    while n < MAX_CROSSINGS {
+        let Some(h) = g.intersect(ray, t + 1e-6, f64::INFINITY, RayKind::Secondary, scratch) else {
+            break;
+        };
+        let step = if h.normal.dot(ray.dir) < 0.0 { 1 } else { -1 };
+        crossings[n] = (h.t, step);
+        n += 1;
+        t = h.t;
+        if h.t >= t_end {
+            // One crossing past the end tells whether the end is inside.
+            beyond = true;
+            break;
+        }
+    }
+    let mut depth = 0;
+    let mut lowest = 0;
+    for &(_, s) in &crossings[..n] {
+        depth += s;
+        lowest = lowest.min(depth);
+    }
+    let mut depth = -lowest;
+    let mut start = 0.0;
+    let mut parts = 0;
+    for &(tc, s) in &crossings[..n] {
+        let was_inside = depth > 0;
+        depth += s;
+        let tc = tc.min(t_end);
+        if was_inside && depth <= 0 && tc > start {
+            out[parts] = (start, tc);
+            parts += 1;
+        } else if !was_inside && depth > 0 {
+            start = tc;
+        }
+        if tc >= t_end {
+            break;
+        }
+    }
+    // Inside at the end of a finite segment that no crossing closed (the
+    // search stopped early).
+    if depth > 0 && !beyond && t_end.is_finite() && parts < MAX_CROSSINGS && t_end > start {
+        out[parts] = (start, t_end);
+        parts += 1;
+    }
+    parts
+}
+
+impl Container {
+    /// Transmittance and added light over `[a, b]` along `ray`.
+    fn integrate(
+        &self,
+        ray: &Ray,
+        a: f64,
+        b: f64,
+        in_scatter: &mut dyn FnMut(DVec3, u32, f64) -> DVec3,
+    ) -> (DVec3, DVec3) {
+        let len = b - a;
+        if let Some((sigma, emission)) = self.constant {
+            let t = (-sigma * len).exp();
+            let added = DVec3::new(
+                emitted(emission.x, sigma.x, len),
+                emitted(emission.y, sigma.y, len),
+                emitted(emission.z, sigma.z, len),
+            );
+            return (t, added);
+        }
+        let mut sample = |s: f64| {
+            let p = ray.at(s);
+            let mut sigma = DVec3::ZERO;
+            let mut source = DVec3::ZERO;
+            for m in &self.media {
+                let d = m.density_at(p);
+                if d == DVec3::ZERO {
+                    continue;
+                }
+                sigma += m.extinction() * d;
+                source += m.emission * d;
+                if let Some(sc) = &m.scattering {
+                    let c = sc.color * d;
+                    if c.max_element() > 0.0 {
+                        source += c * in_scatter(p, sc.kind, sc.eccentricity);
+                    }
+                }
+            }
+            Sample { sigma, source }
+        };
+        let (steps, level, threshold) = self.sampling();
+        let h = len / steps as f64;
+        let mut acc = (DVec3::ONE, DVec3::ZERO);
+        let mut prev = sample(a);
+        for i in 1..=steps {
+            let s1 = a + h * i as f64;
+            let next = sample(s1);
+            step(
+                &mut sample,
+                (s1 - h, prev),
+                (s1, next),
+                level,
+                threshold,
+                &mut acc,
+            );
+            prev = next;
+        }
+        acc
+    }
+
+    /// Transmittance only, for shadow rays.
+    fn transmittance(&self, ray: &Ray, a: f64, b: f64) -> DVec3 {
+        let len = b - a;
+        if let Some((sigma, _)) = self.constant {
+            return (-sigma * len).exp();
+        }
+        let mut sample = |s: f64| {
+            let p = ray.at(s);
+            let mut sigma = DVec3::ZERO;
+            for m in &self.media {
+                let e = m.extinction();
+                if e.max_element() > 0.0 {
+                    sigma += e * m.density_at(p);
+                }
+            }
+            Sample {
+                sigma,
+                source: DVec3::ZERO,
+            }
+        };
+        let (steps, level, threshold) = self.sampling();
+        let h = len / steps as f64;
+        let mut acc = (DVec3::ONE, DVec3::ZERO);
+        let mut prev = sample(a);
+        for i in 1..=steps {
+            let s1 = a + h * i as f64;
+            let next = sample(s1);
+            step(
+                &mut sample,
+                (s1 - h, prev),
+                (s1, next),
+                level,
+                threshold,
+                &mut acc,
+            );
+            prev = next;
+        }
+        acc.0
+    }
+
+    /// The finest sampling any of the container's media asks for.
+    fn sampling(&self) -> (u32, u32, f64) {
+        // Scattered light varies along the ray with the light's shadow;
+        // two steps at least come closest to POV-Ray's integral (measured
+        // on a lit sphere of constant scattering media).
+        let least = if self.scatters { 2 } else { 1 };
+        let steps = self
+            .media
+            .iter()
+            .map(|m| m.steps)
+            .max()
+            .unwrap_or(1)
+            .max(least);
+        let level = self.media.iter().map(|m| m.aa_level).max().unwrap_or(0);
+        let threshold = self
+            .media
+            .iter()
+            .map(|m| m.aa_threshold)
+            .fold(f64::INFINITY, f64::min);
+        (steps, level, threshold)
+    }
+}
+
+/// `∫₀ᴸ e·exp(−σs) ds`.
+fn emitted(e: f64, sigma: f64, len: f64) -> f64 {
+    if e == 0.0 {
+        0.0
+    } else if sigma * len < 1e-9 {
+        e * len
+    } else {
+        e * (1.0 - (-sigma * len).exp()) / sigma
+    }
+}
+
+/// One trapezoid step from `(s0, v0)` to `(s1, v1)`, split at its middle
+/// while its ends differ by more than `threshold` and `level` allows.
+/// `acc` is (transmittance so far, light added so far).
+fn step(
+    sample: &mut impl FnMut(f64) -> Sample,
+    (s0, v0): (f64, Sample),
+    (s1, v1): (f64, Sample),
+    level: u32,
+    threshold: f64,
+    acc: &mut (DVec3, DVec3),
+) {
+    if level > 0 {
+        let differ = (v0.source - v1.source)
+            .abs()
+            .max((v0.sigma - v1.sigma).abs())
+            .max_element();
+        if differ > threshold {
+            let sm = 0.5 * (s0 + s1);
+            let vm = sample(sm);
+            step(sample, (s0, v0), (sm, vm), level - 1, threshold, acc);
+            step(sample, (sm, vm), (s1, v1), level - 1, threshold, acc);
+            return;
+        }
+    }
+    let h = s1 - s0;
+    let t0 = acc.0;
+    let t1 = t0 * (-(v0.sigma + v1.sigma) * (0.5 * h)).exp();
+    acc.1 += (v0.source * t0 + v1.source * t1) * (0.5 * h);
+    acc.0 = t1;
+}
+
+/// The scattering phase functions, each scaled to average 1 over the
+/// sphere (isotropic scattering of light L by colour C adds C·L per unit
+/// length, as measured against POV-Ray). `cos` is the cosine between the
+/// direction the light travels and the direction towards the viewer.
+pub(crate) fn phase(kind: u32, eccentricity: f64, cos: f64) -> f64 {
+    match kind {
+        // Mie haze and murky: forward lobes 9·x^8 and 50·x^32, x = (1+cos)/2.
+        2 => (1.0 + 9.0 * ((1.0 + cos) * 0.5).powi(8)) / 2.0,
+        3 => (1.0 + 50.0 * ((1.0 + cos) * 0.5).powi(32)) / (1.0 + 50.0 / 33.0),
+        4 => 0.75 * (1.0 + cos * cos),
+        5 => {
+            let g = eccentricity.clamp(-0.999, 0.999);
+            (1.0 - g * g) / (1.0 + g * g - 2.0 * g * cos).powf(1.5)
+        }
+        _ => 1.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn phases_average_one() {
+        for (kind, g) in [(1, 0.0), (2, 0.0), (3, 0.0), (4, 0.0), (5, 0.5), (5, -0.3)] {
+            let n = 20000;
+            let mean: f64 = (0..n)
+                .map(|i| phase(kind, g, -1.0 + 2.0 * (i as f64 + 0.5) / n as f64))
+                .sum::<f64>()
+                / n as f64;
+            assert!((mean - 1.0).abs() < 1e-3, "kind {kind}: {mean}");
+        }
+    }
+
+    #[test]
+    fn emission_closed_form() {
+        assert!((emitted(0.5, 0.0, 2.0) - 1.0).abs() < 1e-12);
+        assert!((emitted(0.5, 1.0, 1.0) - 0.5 * (1.0 - (-1.0f64).exp())).abs() < 1e-12);
+    }
+}
