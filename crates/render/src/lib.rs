@@ -14,6 +14,7 @@ pub mod math;
 pub mod media;
 pub mod output;
 pub mod pattern_fn;
+pub mod radiosity;
 pub mod shape;
 pub mod texture;
 pub mod trace;

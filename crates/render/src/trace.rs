@@ -252,7 +252,23 @@ pub struct TraceContext {
     /// On a ray split by a dispersive interior: the exponent `s` of its
     /// wavelength sample (its index of refraction is `ior·dispersion^s`).
     wavelength: Option<f64>,
+    /// Radiosity: how many gathers deep the current ray is (0: not in one).
+    rad_level: u32,
+    /// Radiosity pretrace: the error bound is lowered and the samples
+    /// gathered are reported.
+    rad_pretrace: bool,
+    /// The radiosity samples gathered for the current pixel, reused by its
+    /// other rays (crate::radiosity).
+    rad_pixel: Vec<crate::radiosity::Sample>,
     pub rays: u64,
+}
+
+/// `radiosity { }` ready to render: its settings, gather directions and
+/// the cache the pretrace built.
+struct RadiosityState {
+    settings: scene::Radiosity,
+    directions: Vec<DVec3>,
+    cache: crate::radiosity::Cache,
 }
 
 /// Options for the integrator that come from the command line.
@@ -280,6 +296,7 @@ pub struct Tracer {
     sky: Option<PreparedSky>,
     /// Objects with media in their interior (none: no cost per ray).
     media: Option<crate::media::MediaSet>,
+    radiosity: Option<RadiosityState>,
     fogs: Vec<scene::Fog>,
     background: Color,
     alpha: bool,
@@ -360,7 +377,7 @@ impl Tracer {
                     .collect(),
             );
         }
-        Tracer {
+        let mut tracer = Tracer {
             lit_by,
             geometry,
             textures,
@@ -383,6 +400,136 @@ impl Tracer {
                 .max(1),
             adc_bailout: scene.global.adc_bailout,
             camera: PreparedCamera::new(&scene.camera, width, height, &texture_ctx),
+            radiosity: scene.global.radiosity.as_ref().map(|r| RadiosityState {
+                settings: r.clone(),
+                directions: crate::radiosity::directions(r.count),
+                cache: crate::radiosity::Cache::default(),
+            }),
+        };
+        if tracer.radiosity.is_some() {
+            tracer.pretrace(width, height);
+        }
+        tracer
+    }
+
+    /// The radiosity pretrace (crate::radiosity): passes over pixel grids
+    /// of halving block sizes, each gathering where the cache so far does
+    /// not reach, its samples added in pixel order.
+    fn pretrace(&mut self, width: u32, height: u32) {
+        use rayon::prelude::*;
+        let Some(rad) = &self.radiosity else {
+            return;
+        };
+        let settings = rad.settings.clone();
+        let size = width.max(height) as f64;
+        let end = (settings.pretrace_end * size).max(1.0);
+        let mut block = (settings.pretrace_start * size).max(end);
+        let mut samples = Vec::new();
+        loop {
+            let step = (block.round() as u32).max(1);
+            let mut pixels = Vec::new();
+            for y in (step / 2..height).step_by(step as usize) {
+                for x in (step / 2..width).step_by(step as usize) {
+                    pixels.push((x, y));
+                }
+            }
+            let this = &*self;
+            let found: Vec<Vec<crate::radiosity::Sample>> = pixels
+                .par_iter()
+                .map_init(TraceContext::default, |ctx, &(x, y)| {
+                    ctx.rad_pretrace = true;
+                    this.trace_pixel(x as f64 + 0.5, y as f64 + 0.5, ctx);
+                    std::mem::take(&mut ctx.rad_pixel)
+                })
+                .collect();
+            samples.extend(found.into_iter().flatten());
+            if let Some(rad) = &mut self.radiosity {
+                rad.cache = crate::radiosity::Cache::new(samples.clone(), settings.error_bound);
+            }
+            if block <= end * 1.01 {
+                break;
+            }
+            block = (block / 2.0).max(end);
+        }
+    }
+
+    /// The irradiance arriving at `p` (unit normal `n`, seen from `dist`
+    /// away): from the cache, else gathered on the spot (and, in the
+    /// pretrace, reported as a new sample).
+    fn irradiance(
+        &self,
+        rad: &RadiosityState,
+        p: DVec3,
+        n: DVec3,
+        dist: f64,
+        depth: u32,
+        ctx: &mut TraceContext,
+    ) -> DVec3 {
+        let s = &rad.settings;
+        let bound = if ctx.rad_pretrace {
+            s.error_bound * s.low_error_factor
+        } else {
+            s.error_bound
+        };
+        if let Some(e) = rad.cache.lookup(p, n, bound) {
+            return e;
+        }
+        if let Some(e) = crate::radiosity::lookup_in(&ctx.rad_pixel, p, n, bound) {
+            return e;
+        }
+        let sample = self.gather(rad, p, n, dist, depth, ctx);
+        ctx.rad_pixel.push(sample);
+        sample.irradiance
+    }
+
+    /// Gathers a radiosity sample: the mean radiance over the cosine-
+    /// weighted directions about `n` (fewer at each deeper bounce).
+    fn gather(
+        &self,
+        rad: &RadiosityState,
+        p: DVec3,
+        n: DVec3,
+        dist: f64,
+        depth: u32,
+        ctx: &mut TraceContext,
+    ) -> crate::radiosity::Sample {
+        let s = &rad.settings;
+        let (t1, t2) = n.any_orthonormal_pair();
+        let stride = 1usize << (2 * ctx.rad_level.min(3));
+        ctx.rad_level += 1;
+        let mut sum = DVec3::ZERO;
+        let mut inverse_dist = 0.0;
+        let mut used = 0u32;
+        for d in rad.directions.iter().step_by(stride) {
+            let w = t1 * d.x + t2 * d.y + n * d.z;
+            let (r, t) = self.trace(&Ray::new(p, w), depth + 1, 1.0, RayKind::Secondary, ctx);
+            let mut c = r.color;
+            if s.max_sample > 0.0 {
+                let m = c.max_element();
+                if m > s.max_sample {
+                    c *= s.max_sample / m;
+                }
+            }
+            sum += c;
+            if t.is_finite() {
+                inverse_dist += 1.0 / t.max(1e-9);
+            }
+            used += 1;
+        }
+        ctx.rad_level -= 1;
+        let used = used.max(1) as f64;
+        let harmonic = if inverse_dist > 0.0 {
+            used / inverse_dist
+        } else {
+            f64::INFINITY
+        };
+        let lo = s.minimum_reuse * dist;
+        let hi = (s.maximum_reuse * dist).max(lo);
+        crate::radiosity::Sample {
+            point: p,
+            normal: n,
+            irradiance: crate::radiosity::gray(sum / used, s.gray_threshold),
+            radius: harmonic.clamp(lo, hi).max(1e-9),
         }
     }
 
@@ -390,6 +537,9 @@ impl Tracer {
     /// blur, the mean of rays through the lens; with a mesh camera of
     /// several rays per pixel, the mean of the rays that exist.
     pub fn trace_pixel(&self, x: f64, y: f64, ctx: &mut TraceContext) -> Radiance {
+        // A pixel's radiosity samples serve only itself: its result is a
+        // function of its position alone.
+        ctx.rad_pixel.clear();
         if let Some(blur) = &self.camera.blur {
             return crate::focal_blur::trace(self, blur, x, y, ctx);
         }
@@ -486,7 +636,10 @@ impl Tracer {
             None => (self.miss(ray), f64::INFINITY),
             Some(h) => (self.shade(ray, &h, depth, weight, ctx), h.t),
         };
-        if self.media.is_some() {
+        // Gather rays see media only with radiosity's `media on`.
+        if self.media.is_some()
+            && (ctx.rad_level == 0 || self.radiosity.as_ref().is_some_and(|r| r.settings.media))
+        {
             self.apply_media(ray, dist, &mut r, ctx);
         }
         for fog in &self.fogs {
@@ -573,6 +726,21 @@ impl Tracer {
         let mut layers = SurfaceLayers::at_uv(hit.uv);
         texture.evaluate(hit.point, n, 1.0, &mut layers);
 
+        // Radiosity replaces the ambient term; past recursion_limit it is
+        // zero.
+        let indirect = self.radiosity.as_ref().map(|rad| {
+            let wants = ctx.rad_level < rad.settings.recursion_limit
+                && layers
+                    .layers
+                    .iter()
+                    .any(|l| l.finish.diffuse != 0.0 && l.color.f + l.color.t < 1.0);
+            if wants {
+                self.irradiance(rad, hit.point, n, hit.t, depth, ctx) * rad.settings.brightness
+            } else {
+                DVec3::ZERO
+            }
+        });
+
         let mut color = DVec3::ZERO;
         let mut transparency = 0.0;
         for &(w, start, end) in &layers.stacks {
@@ -586,6 +754,7 @@ impl Tracer {
                     c,
                     layer.finish,
                     interior,
+                    indirect,
                     depth,
                     weight * w,
                     ctx,
@@ -624,6 +793,7 @@ impl Tracer {
         c: Color,
         finish: &Finish,
         interior: Option<&Interior>,
+        indirect: Option<DVec3>,
         depth: u32,
         weight: f64,
         ctx: &mut TraceContext,
@@ -635,7 +805,10 @@ impl Tracer {
         let opacity = 1.0 - c.f - c.t;
         let mut see_through = rgb * c.f + DVec3::splat(c.t);
 
-        let mut out = rgb * finish.ambient.rgb_vec() * self.ambient_light * opacity;
+        let mut out = match indirect {
+            Some(e) => rgb * e * (finish.diffuse * opacity),
+            None => rgb * finish.ambient.rgb_vec() * self.ambient_light * opacity,
+        };
         out += rgb * finish.emission.rgb_vec() * opacity;
 
         let reflect_dir = ray.dir - n * (2.0 * ray.dir.dot(n));
@@ -897,8 +1070,11 @@ impl Tracer {
         dist: f64,
         ctx: &mut TraceContext,
     ) -> DVec3 {
-        let Some(area) = &light.area else {
-            return self.visibility_towards(li, light, p, p + l_dir * dist, ctx);
+        // Gather rays see an area light's shadows as a point light's: the
+        // softness is lost in the mean over the gather.
+        let area = match &light.area {
+            Some(a) if ctx.rad_level == 0 => a,
+            _ => return self.visibility_towards(li, light, p, p + l_dir * dist, ctx),
         };
         let frame = area.frame(-l_dir);
         let seed = point_seed(p);
