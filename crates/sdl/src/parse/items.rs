@@ -273,12 +273,19 @@ impl<'o> Parser<'o> {
         // with `right x*1.33` written, 1.33 x 1). A declared camera was
         // sized when it was declared.
         let mut right_or_up_written = from_identifier;
+        // look_at turns the camera at the end of the block, after every
+        // vector (measured: `look_at 0 right x*4/3` renders as `right
+        // x*4/3 look_at 0`, likewise for up, direction and sky).
+        let mut pending_look_at = None;
         // POV-Ray applies the camera's transforms after everything else,
         // whatever their place in the block (measured: `rotate` before
         // `look_at` still turns the looked-at view).
         let mut transform = DAffine3::IDENTITY;
         loop {
             if self.eat(Punct::RBrace)? {
+                if let Some(at) = pending_look_at {
+                    look_at(&mut c, at);
+                }
                 if c.kind == CameraKind::Orthographic {
                     let a = ortho_angle.or_else(|| {
                         (!right_or_up_written).then(|| {
@@ -341,7 +348,7 @@ impl<'o> Parser<'o> {
                 "look_at" => {
                     let at = self.parse_vector()?;
                     c.look_at = at;
-                    look_at(&mut c, at);
+                    pending_look_at = Some(at);
                 }
                 "angle" => {
                     // `angle` alone is allowed for orthographic cameras: it
