@@ -306,14 +306,13 @@ impl PreparedPattern {
                 r + p.z + arms * spiral_angle(p) + self.own_turbulence(p)
             }
             Pattern::Spiral2(arms) => {
-                // Two spirals of opposite sense, combined (not POV-Ray's exact
-                // formula yet, issue 4).
+                // Measured: the triangle wave of spiral1's value plus the
+                // triangle wave of the distance from the z axis, both
+                // taken modulo 1 (not POV-Ray's 1.00001 fold).
                 let r = p.x.hypot(p.y);
-                let phi = spiral_angle(p);
-                let t = self.own_turbulence(p);
-                let a = apply_wave(WaveType::Triangle, fold(r + p.z + arms * phi + t));
-                let b = apply_wave(WaveType::Triangle, fold(r + p.z - arms * phi + t));
-                0.5 * (a + b)
+                let v = r + p.z + arms * spiral_angle(p) + self.own_turbulence(p);
+                let tri = |v: f64| apply_wave(WaveType::Triangle, v - v.floor());
+                tri(v) + tri(r)
             }
             Pattern::Square => {
                 // Measured: cells with odd x read 3 or 2 (z even, odd),

@@ -66,6 +66,7 @@ fn named(name: &str) -> Option<PatternSpec> {
         "ripples" => spec(Pattern::Ripples),
         "onion" => spec(Pattern::Onion),
         "spiral1 3" => spec(Pattern::Spiral1(3.0)),
+        "spiral2 3" => spec(Pattern::Spiral2(3.0)),
         "radial" => spec(Pattern::Radial),
         "bozo scale 0.5" => {
             let mut s = spec(Pattern::Bozo);
