@@ -40,6 +40,30 @@ pub struct Image {
     pub indices: Option<Vec<u8>>,
 }
 
+/// The space image colours are loaded into (see [`Image::load_into`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum ImageSpace {
+    /// Linear light (assumed_gamma 1).
+    #[default]
+    Linear,
+    /// The working space of `assumed_gamma` g != 1.
+    Gamma(f64),
+    /// A scene declaring `#version` below 3.7: the file's values unchanged
+    /// unless the map gives a `gamma`.
+    Legacy,
+}
+
+impl ImageSpace {
+    pub fn for_scene(assumed_gamma: Option<f64>, declared_version: Option<f64>) -> Self {
+        let legacy = declared_version.is_none_or(|v| v < 3.7 - 1e-9);
+        match assumed_gamma {
+            _ if legacy => ImageSpace::Legacy,
+            Some(g) if (g - 1.0).abs() > 1e-9 && g > 0.0 => ImageSpace::Gamma(g),
+            _ => ImageSpace::Linear,
+        }
+    }
+}
+
 /// The sRGB transfer function, which POV-Ray 3.7 assumes for 8-bit image
 /// files that do not state a gamma.
 fn srgb_to_linear(v: f32) -> f32 {
@@ -54,6 +78,19 @@ impl Image {
     /// Loads an image file; `gamma` overrides the file's own encoding
     /// (POV-Ray's `gamma` keyword in the map).
     pub fn load(path: &str, gamma: Option<f64>) -> Result<Image, ImageError> {
+        Image::load_into(path, gamma, ImageSpace::Linear)
+    }
+
+    /// Loads an image file's colours into the scene's working space:
+    /// POV-Ray 3.7 decodes them to linear light and then to the
+    /// `assumed_gamma` space (so that an image looks the same whatever
+    /// assumed_gamma is), while a scene declaring `#version` below 3.7 takes
+    /// the file's values as they are (both measured).
+    pub fn load_into(
+        path: &str,
+        gamma: Option<f64>,
+        space: ImageSpace,
+    ) -> Result<Image, ImageError> {
         let bytes = std::fs::read(Path::new(path)).map_err(|source| ImageError::Io {
             path: path.into(),
             source,
@@ -82,11 +119,19 @@ impl Image {
                 "unsupported format (strahl reads PNG, JPEG, GIF, PPM/PGM and TGA)".into(),
             ));
         };
-        let decode = |v: f32| -> f32 {
+        let to_linear = |v: f32| -> f32 {
             match gamma.or(file_gamma) {
                 Some(g) if (g - 1.0).abs() < 1e-9 => v,
                 Some(g) => v.powf(g as f32),
                 None => srgb_to_linear(v),
+            }
+        };
+        let decode = |v: f32| -> f32 {
+            match space {
+                ImageSpace::Linear => to_linear(v),
+                ImageSpace::Legacy if gamma.is_none() => v,
+                ImageSpace::Legacy => to_linear(v),
+                ImageSpace::Gamma(g) => to_linear(v).max(0.0).powf((1.0 / g) as f32),
             }
         };
         for p in &mut img.pixels {

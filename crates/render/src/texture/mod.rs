@@ -40,6 +40,7 @@ type ImageKey = (String, Option<u64>);
 #[derive(Debug, Default)]
 pub struct TextureContext {
     pub noise_generator: NoiseGenerator,
+    pub image_space: image::ImageSpace,
     images: RefCell<HashMap<ImageKey, Option<Arc<Image>>>>,
     /// Images that could not be loaded; they render as grey pigments and
     /// flat normals. The caller reports them.
@@ -50,6 +51,10 @@ impl TextureContext {
     pub fn new(scene: &Scene) -> Self {
         TextureContext {
             noise_generator: NoiseGenerator::from_number(scene.global.noise_generator),
+            image_space: image::ImageSpace::for_scene(
+                scene.global.assumed_gamma,
+                scene.declared_version,
+            ),
             ..Default::default()
         }
     }
@@ -60,7 +65,7 @@ impl TextureContext {
         if let Some(hit) = self.images.borrow().get(&key) {
             return hit.clone();
         }
-        let loaded = match Image::load(&map.path, map.gamma) {
+        let loaded = match Image::load_into(&map.path, map.gamma, self.image_space) {
             Ok(img) => Some(Arc::new(img)),
             Err(e) => {
                 self.errors.borrow_mut().push(e);
