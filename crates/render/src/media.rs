@@ -101,9 +101,10 @@ impl PreparedMedia {
     }
 }
 
-/// An object whose interior holds media.
+/// An object whose interior holds media, or the atmosphere (no geometry:
+/// everywhere).
 struct Container {
-    geometry: Geometry,
+    geometry: Option<Geometry>,
     media: Vec<PreparedMedia>,
     /// Every density constant and nothing scattered: closed-form integrals.
     constant: Option<(DVec3, DVec3)>,
@@ -116,6 +117,8 @@ struct Container {
 /// The scene's media containers.
 pub(crate) struct MediaSet {
     containers: Vec<Container>,
+    /// `media { }` outside any object: along every ray that hits something.
+    atmosphere: Option<Container>,
     /// Whether any container dims shadow rays.
     pub casts_shadow: bool,
 }
@@ -139,15 +142,22 @@ pub(crate) struct MediaEffect {
 impl MediaSet {
     /// The containers among `objects` (an object with media in its
     /// interior, whole; media on objects inside it are not looked for).
-    pub fn new(objects: &[scene::Object], ctx: &TextureContext) -> Option<MediaSet> {
+    pub fn new(
+        objects: &[scene::Object],
+        atmosphere: &[scene::Media],
+        ctx: &TextureContext,
+    ) -> Option<MediaSet> {
         let mut containers = Vec::new();
         collect(objects, ctx, &mut containers);
-        if containers.is_empty() {
+        let atmosphere =
+            (!atmosphere.is_empty()).then(|| Container::new(None, atmosphere, false, ctx));
+        if containers.is_empty() && atmosphere.is_none() {
             return None;
         }
-        let casts_shadow = containers.iter().any(|c| c.casts_shadow);
+        let casts_shadow = containers.iter().any(|c| c.casts_shadow) || atmosphere.is_some();
         Some(MediaSet {
             containers,
+            atmosphere,
             casts_shadow,
         })
     }
@@ -155,11 +165,14 @@ impl MediaSet {
     /// The effect of every container along `ray` from its origin to `t_end`
     /// (infinite on a miss). `in_scatter(p, kind, eccentricity)` is the
     /// light from light sources scattered at `p` towards the ray's origin,
-    /// per unit of scattering colour.
+    /// per unit of scattering colour. `splits` (sorted) are distances
+    /// where the light changes abruptly (spotlight cones): sampling starts
+    /// afresh there, as POV-Ray's lit and unlit intervals do.
     pub fn along(
         &self,
         ray: &Ray,
         t_end: f64,
+        splits: &[f64],
         scratch: &mut Scratch,
         in_scatter: &mut dyn FnMut(DVec3, u32, f64) -> DVec3,
     ) -> MediaEffect {
@@ -168,11 +181,19 @@ impl MediaSet {
             added: DVec3::ZERO,
         };
         let mut parts = [(0.0, 0.0); MAX_CROSSINGS];
+        if let Some(a) = &self.atmosphere {
+            if t_end.is_finite() {
+                let (t, add) = a.integrate(ray, 0.0, t_end, splits, in_scatter);
+                effect.added = add;
+                effect.transmittance = t;
+            }
+        }
         for c in &self.containers {
-            let n = inside_parts(&c.geometry, ray, t_end, scratch, &mut parts);
+            let Some(g) = &c.geometry else { continue };
+            let n = inside_parts(g, ray, t_end, scratch, &mut parts);
             // Far to near: each part dims what lies behind it.
             for &(a, b) in parts[..n].iter().rev() {
-                let (t, add) = c.integrate(ray, a, b, in_scatter);
+                let (t, add) = c.integrate(ray, a, b, splits, in_scatter);
                 effect.added = effect.added * t + add;
                 effect.transmittance *= t;
             }
@@ -181,13 +202,27 @@ impl MediaSet {
     }
 
     /// The transmittance of the shadow-casting containers from `p` along
-    /// `dir` over `dist`.
-    pub fn shadow(&self, p: DVec3, dir: DVec3, dist: f64, scratch: &mut Scratch) -> DVec3 {
+    /// `dir` over `dist`, and of the atmosphere when the light has
+    /// `media_attenuation on`.
+    pub fn shadow(
+        &self,
+        p: DVec3,
+        dir: DVec3,
+        dist: f64,
+        atmosphere: bool,
+        scratch: &mut Scratch,
+    ) -> DVec3 {
         let ray = Ray::new(p, dir);
         let mut t = DVec3::ONE;
+        if let (Some(a), true) = (&self.atmosphere, atmosphere) {
+            if dist.is_finite() {
+                t = a.transmittance(&ray, 0.0, dist);
+            }
+        }
         let mut parts = [(0.0, 0.0); MAX_CROSSINGS];
         for c in self.containers.iter().filter(|c| c.casts_shadow) {
-            let n = inside_parts(&c.geometry, &ray, dist, scratch, &mut parts);
+            let Some(g) = &c.geometry else { continue };
+            let n = inside_parts(g, &ray, dist, scratch, &mut parts);
             for &(a, b) in &parts[..n] {
                 t *= c.transmittance(&ray, a, b);
             }
@@ -200,38 +235,53 @@ fn collect(objects: &[scene::Object], ctx: &TextureContext, out: &mut Vec<Contai
     for o in objects {
         match &o.interior {
             Some(i) if !i.media.is_empty() => {
-                let media: Vec<PreparedMedia> =
-                    i.media.iter().map(|m| PreparedMedia::new(m, ctx)).collect();
-                let constant = media
-                    .iter()
-                    .all(|m| m.scattering.is_none())
-                    .then(|| {
-                        let mut sigma = DVec3::ZERO;
-                        let mut emission = DVec3::ZERO;
-                        for m in &media {
-                            let d = m.constant_density()?;
-                            sigma += m.absorption * d;
-                            emission += m.emission * d;
-                        }
-                        Some((sigma, emission))
-                    })
-                    .flatten();
-                let casts_shadow =
-                    !o.flags.no_shadow && media.iter().any(|m| m.extinction().max_element() > 0.0);
                 let mut shape = o.clone();
                 shape.flags.no_image = false;
                 shape.flags.no_reflection = false;
                 shape.flags.no_shadow = false;
-                let scatters = media.iter().any(|m| m.scattering.is_some());
-                out.push(Container {
-                    geometry: Geometry::build(std::slice::from_ref(&shape)),
-                    scatters,
-                    media,
-                    constant,
-                    casts_shadow,
-                });
+                let geometry = Geometry::build(std::slice::from_ref(&shape));
+                out.push(Container::new(
+                    Some(geometry),
+                    &i.media,
+                    !o.flags.no_shadow,
+                    ctx,
+                ));
             }
             _ => collect(o.children(), ctx, out),
+        }
+    }
+}
+
+impl Container {
+    fn new(
+        geometry: Option<Geometry>,
+        media: &[scene::Media],
+        shadows: bool,
+        ctx: &TextureContext,
+    ) -> Container {
+        let media: Vec<PreparedMedia> = media.iter().map(|m| PreparedMedia::new(m, ctx)).collect();
+        let constant = media
+            .iter()
+            .all(|m| m.scattering.is_none())
+            .then(|| {
+                let mut sigma = DVec3::ZERO;
+                let mut emission = DVec3::ZERO;
+                for m in &media {
+                    let d = m.constant_density()?;
+                    sigma += m.absorption * d;
+                    emission += m.emission * d;
+                }
+                Some((sigma, emission))
+            })
+            .flatten();
+        let casts_shadow = shadows && media.iter().any(|m| m.extinction().max_element() > 0.0);
+        let scatters = media.iter().any(|m| m.scattering.is_some());
+        Container {
+            geometry,
+            scatters,
+            media,
+            constant,
+            casts_shadow,
         }
     }
 }
@@ -304,6 +354,7 @@ impl Container {
         ray: &Ray,
         a: f64,
         b: f64,
+        splits: &[f64],
         in_scatter: &mut dyn FnMut(DVec3, u32, f64) -> DVec3,
     ) -> (DVec3, DVec3) {
         let len = b - a;
@@ -337,21 +388,32 @@ impl Container {
             Sample { sigma, source }
         };
         let (steps, level, threshold) = self.sampling();
-        let h = len / steps as f64;
         let mut acc = (DVec3::ONE, DVec3::ZERO);
         let mut prev = sample(a);
-        for i in 1..=steps {
-            let s1 = a + h * i as f64;
-            let next = sample(s1);
-            step(
-                &mut sample,
-                (s1 - h, prev),
-                (s1, next),
-                level,
-                threshold,
-                &mut acc,
-            );
-            prev = next;
+        let mut s0 = a;
+        let ends = splits
+            .iter()
+            .copied()
+            .filter(|&t| t > a && t < b)
+            .chain(std::iter::once(b));
+        for end in ends {
+            let h = (end - s0) / steps as f64;
+            let mut last = s0;
+            for i in 1..=steps {
+                let s1 = if i == steps { end } else { s0 + h * i as f64 };
+                let next = sample(s1);
+                step(
+                    &mut sample,
+                    (last, prev),
+                    (s1, next),
+                    level,
+                    threshold,
+                    &mut acc,
+                );
+                prev = next;
+                last = s1;
+            }
+            s0 = end;
         }
         acc
     }

@@ -55,6 +55,8 @@ struct PreparedLight {
     projected_through: Option<Geometry>,
     /// `media_interaction`: the light is scattered by media.
     media_interaction: bool,
+    /// `media_attenuation`: atmospheric media dims the light.
+    media_attenuation: bool,
 }
 
 /// An area light's array of point lights, used for shadows only: as in
@@ -165,6 +167,7 @@ impl PreparedLight {
                 .as_ref()
                 .map(|o| Geometry::build(std::slice::from_ref(&**o))),
             media_interaction: l.media_interaction,
+            media_attenuation: l.media_attenuation,
         }
     }
 
@@ -342,11 +345,11 @@ impl Tracer {
             .collect();
         let interiors = geometry.interiors().to_vec();
         let media = if looks_like.is_empty() {
-            crate::media::MediaSet::new(&scene.objects, &texture_ctx)
+            crate::media::MediaSet::new(&scene.objects, &scene.media, &texture_ctx)
         } else {
             let mut objects = scene.objects.clone();
             objects.extend(looks_like.iter().cloned());
-            crate::media::MediaSet::new(&objects, &texture_ctx)
+            crate::media::MediaSet::new(&objects, &scene.media, &texture_ctx)
         };
         let sky = scene.sky_sphere.as_ref().map(|s| PreparedSky {
             pigments: s
@@ -656,8 +659,22 @@ impl Tracer {
         };
         // Containers are queried with their own scratch, lent out while the
         // shadow rays of scattering use the main one.
+        let mut splits = [0.0; 16];
+        let mut n = 0;
+        for light in &self.lights {
+            if light.media_interaction && matches!(light.kind, LightKind::Spot) {
+                for t in cone_crossings(ray, light.location, light.spot_dir, light.cos_falloff) {
+                    if n < splits.len() && t > 0.0 && t < dist {
+                        splits[n] = t;
+                        n += 1;
+                    }
+                }
+            }
+        }
+        let splits = &mut splits[..n];
+        splits.sort_by(f64::total_cmp);
         let mut scratch = std::mem::take(&mut ctx.media_scratch);
-        let effect = media.along(ray, dist, &mut scratch, &mut |p, kind, ecc| {
+        let effect = media.along(ray, dist, splits, &mut scratch, &mut |p, kind, ecc| {
             self.media_in_scatter(p, ray.dir, kind, ecc, ctx)
         });
         ctx.media_scratch = scratch;
@@ -1158,7 +1175,7 @@ impl Tracer {
         let f = self.shadow_filter(li, p, dir, reach, ctx);
         match &self.media {
             Some(m) if m.casts_shadow && f.max_element() > 0.0 => {
-                f * m.shadow(p, dir, reach, &mut ctx.scratch)
+                f * m.shadow(p, dir, reach, light.media_attenuation, &mut ctx.scratch)
             }
             _ => f,
         }
@@ -1235,6 +1252,26 @@ impl Tracer {
         }
         factor
     }
+}
+
+/// Where `ray` crosses the double cone with apex `apex`, unit axis `axis`
+/// and half-angle cosine `cos` (NaN where it does not).
+fn cone_crossings(ray: &Ray, apex: DVec3, axis: DVec3, cos: f64) -> [f64; 2] {
+    let w = ray.origin - apex;
+    let c2 = cos * cos;
+    let (vd, wd) = (ray.dir.dot(axis), w.dot(axis));
+    let a = vd * vd - c2;
+    let b = 2.0 * (wd * vd - c2 * w.dot(ray.dir));
+    let c = wd * wd - c2 * w.length_squared();
+    if a.abs() < 1e-12 {
+        return [if b.abs() > 1e-12 { -c / b } else { f64::NAN }, f64::NAN];
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return [f64::NAN; 2];
+    }
+    let r = disc.sqrt();
+    [(-b - r) / (2.0 * a), (-b + r) / (2.0 * a)]
 }
 
 /// Whether any point of a texture may let light through (filter or

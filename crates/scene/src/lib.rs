@@ -929,6 +929,8 @@ pub struct Scene {
     pub background: Option<Color>,
     pub global: GlobalSettings,
     pub fogs: Vec<Fog>,
+    /// Atmospheric `media { }` (outside any object; docs/media.md).
+    pub media: Vec<Media>,
     pub rainbows: Vec<Rainbow>,
     pub sky_sphere: Option<SkySphere>,
     /// The `#version` in force at the end of parsing (3.7 by default), which

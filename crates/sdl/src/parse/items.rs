@@ -120,7 +120,12 @@ impl<'o> Parser<'o> {
                 let s = self.parse_sky_sphere()?;
                 self.scene.sky_sphere = Some(s);
             }
-            "media" | "photons" | "radiosity" => {
+            "media" => {
+                self.bump();
+                let m = self.parse_media_body()?;
+                self.scene.media.push(m);
+            }
+            "photons" | "radiosity" => {
                 self.bump();
                 self.unsupported(k, span);
                 self.skip_block(span, k)?;
