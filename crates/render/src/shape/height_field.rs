@@ -35,8 +35,25 @@ impl HeightField {
     /// the file was missing) or has fewer than 2×2 pixels.
     pub fn new(hf: &scene::HeightField) -> Option<HeightField> {
         let (width, depth, heights) = match &hf.source {
-            scene::HeightFieldSource::Image(path) => {
+            scene::HeightFieldSource::Image(path) => 'image: {
                 let img = Image::load(path, Some(1.0)).ok()?;
+                if path.to_ascii_lowercase().ends_with(".pot") {
+                    // Fractint's continuous potential: a palette GIF twice
+                    // as wide as the field, high bytes on the left half and
+                    // low bytes on the right.
+                    let idx = img.indices.as_ref()?;
+                    let half = img.width / 2;
+                    let rows: Vec<f64> = idx
+                        .chunks_exact(img.width)
+                        .rev()
+                        .flat_map(|row| {
+                            (0..half).map(move |i| {
+                                (f64::from(row[i]) * 256.0 + f64::from(row[i + half])) / 65535.0
+                            })
+                        })
+                        .collect();
+                    break 'image (half, img.height, rows);
+                }
                 let tga_like = {
                     let l = path.to_ascii_lowercase();
                     l.ends_with(".tga") || l.ends_with(".ppm")

@@ -68,7 +68,7 @@ const MAX_POLY_ORDER: u32 = 35;
 
 /// Image types a height_field may name before its file.
 const HEIGHT_FIELD_TYPES: &[&str] = &[
-    "gif", "tga", "iff", "ppm", "pgm", "png", "jpeg", "tiff", "sys", "exr", "hdr",
+    "gif", "tga", "iff", "ppm", "pgm", "png", "jpeg", "tiff", "sys", "exr", "hdr", "pot",
 ];
 
 /// Shapes with a syntax of their own, read by `parse_special_shape`.
