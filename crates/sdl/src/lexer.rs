@@ -35,11 +35,12 @@ pub struct Interner {
 
 impl Default for Interner {
     fn default() -> Self {
+        // Room for the keywords and the names of the standard includes.
         let mut i = Interner {
             map: FxHashMap::default(),
-            strs: Vec::new(),
+            strs: Vec::with_capacity(KEYWORDS.len() + 4096),
         };
-        i.map.reserve(KEYWORDS.len() * 2);
+        i.map.reserve(KEYWORDS.len() + 4096);
         for k in KEYWORDS {
             i.intern(k);
         }
@@ -208,7 +209,7 @@ pub fn next_token(
     text: &str,
     pos: &mut usize,
     interner: &mut Interner,
-) -> Result<Token, Diagnostic> {
+) -> Result<Token, Box<Diagnostic>> {
     scan(file, text, pos, interner)
 }
 
@@ -222,12 +223,16 @@ pub fn skip_token(
     text: &str,
     pos: &mut usize,
     interner: &Interner,
-) -> Result<Token, Diagnostic> {
+) -> Result<Token, Box<Diagnostic>> {
     scan(file, text, pos, &mut LookUp(interner))
 }
 
 /// Lexes a whole text. The result always ends with an `Eof` token.
-pub fn lex(file: FileId, text: &str, interner: &mut Interner) -> Result<Vec<Token>, Diagnostic> {
+pub fn lex(
+    file: FileId,
+    text: &str,
+    interner: &mut Interner,
+) -> Result<Vec<Token>, Box<Diagnostic>> {
     let mut pos = 0;
     let mut out = Vec::new();
     loop {
@@ -261,7 +266,7 @@ fn scan<N: Names>(
     text: &str,
     pos: &mut usize,
     names: &mut N,
-) -> Result<Token, Diagnostic> {
+) -> Result<Token, Box<Diagnostic>> {
     let b = text.as_bytes();
     let span = |s: usize, e: usize| Span::new(file, s as u32, e as u32);
     loop {
@@ -336,10 +341,10 @@ fn scan<N: Names>(
                     _ => {
                         let ch = text[start..].chars().next().unwrap_or('?');
                         let end = start + ch.len_utf8();
-                        return Err(Diagnostic::error(
+                        return Err(Box::new(Diagnostic::error(
                             span(start, end),
                             format!("unexpected character '{}'", ch.escape_debug()),
-                        ));
+                        )));
                     }
                 };
                 if matches!(p, Le | Ge | Ne) {
@@ -358,7 +363,7 @@ fn scan<N: Names>(
 
 /// The offset of the first byte at or after `i` that is not whitespace or
 /// part of a comment.
-fn skip_trivia(b: &[u8], mut i: usize, file: FileId) -> Result<usize, Diagnostic> {
+fn skip_trivia(b: &[u8], mut i: usize, file: FileId) -> Result<usize, Box<Diagnostic>> {
     loop {
         match b.get(i) {
             // A stray end-of-file marker (DOS files end in ^Z) is blank too.
@@ -372,10 +377,10 @@ fn skip_trivia(b: &[u8], mut i: usize, file: FileId) -> Result<usize, Diagnostic
                     while depth > 0 {
                         match (b.get(i), b.get(i + 1)) {
                             (None, _) => {
-                                return Err(Diagnostic::error(
+                                return Err(Box::new(Diagnostic::error(
                                     Span::new(file, start as u32, start as u32 + 2),
                                     "unterminated comment",
-                                ))
+                                )))
                             }
                             (Some(b'*'), Some(b'/')) => {
                                 depth -= 1;
@@ -494,16 +499,16 @@ fn lex_string<N: Names>(
     start: usize,
     file: FileId,
     names: &mut N,
-) -> Result<(Sym, usize), Diagnostic> {
+) -> Result<(Sym, usize), Box<Diagnostic>> {
     let mut i = start + 1;
     let mut s = String::new();
     let mut run = i;
     loop {
         let Some(&c) = b.get(i) else {
-            return Err(Diagnostic::error(
+            return Err(Box::new(Diagnostic::error(
                 Span::new(file, start as u32, start as u32 + 1),
                 "unterminated string",
-            ));
+            )));
         };
         match c {
             b'"' => {

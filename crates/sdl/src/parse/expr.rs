@@ -110,8 +110,40 @@ impl<'o> Parser<'o> {
 
     // ----- grammar -------------------------------------------------------
 
+    /// A number token that is a whole expression: the raw token after it
+    /// cannot continue one (`full`: nor a relational, logical or
+    /// conditional one) and is no directive or identifier that might
+    /// expand. Most expressions in scenes are plain numbers (vector
+    /// components, keyword arguments), so this skips the descent through
+    /// every precedence level.
+    #[inline]
+    fn plain_number(&mut self, full: bool) -> PResult<Option<f64>> {
+        let Tok::Num(v) = self.peek()? else {
+            return Ok(None);
+        };
+        let ends = match self.raw_peek() {
+            Some(Tok::P(p)) => match p {
+                Punct::Plus | Punct::Minus | Punct::Star | Punct::Slash | Punct::Dot => false,
+                Punct::Comma | Punct::RParen | Punct::RBrace | Punct::RBrack | Punct::Semi => true,
+                _ => !full,
+            },
+            Some(Tok::Num(_) | Tok::Str(_) | Tok::Eof) => true,
+            Some(Tok::Ident(s)) => Interner::keyword(s).is_some(),
+            Some(Tok::Directive(_)) | None => false,
+        };
+        if ends {
+            self.bump();
+            Ok(Some(v))
+        } else {
+            Ok(None)
+        }
+    }
+
     /// An arithmetic expression: `+ - * /`, unary operators, primaries.
     pub fn parse_num(&mut self) -> PResult<Num> {
+        if let Some(v) = self.plain_number(false)? {
+            return Ok(Num::Float(v));
+        }
         let span = self.span()?;
         self.enter(span)?;
         let r = self.additive();
@@ -121,6 +153,9 @@ impl<'o> Parser<'o> {
 
     /// A full expression: conditional, logical and relational operators too.
     pub fn parse_full(&mut self) -> PResult<Num> {
+        if let Some(v) = self.plain_number(true)? {
+            return Ok(Num::Float(v));
+        }
         let span = self.span()?;
         self.enter(span)?;
         let r = self.conditional();
@@ -394,6 +429,13 @@ impl<'o> Parser<'o> {
     }
 
     fn ident_primary(&mut self, s: crate::lexer::Sym, span: Span) -> PResult<Num> {
+        // Declared numbers are most identifiers in expressions: copy the
+        // number, not the whole value.
+        if let Some(Value::Num(n)) = self.lookup(s) {
+            let n = *n;
+            self.bump();
+            return Ok(n);
+        }
         let v = match self.lookup(s) {
             Some(v) => v.clone(),
             None => return Err(self.undeclared(span, s)),
@@ -415,15 +457,19 @@ impl<'o> Parser<'o> {
                 break;
             }
             let a = a.clone();
-            let mut idx = Vec::new();
+            // Arrays have at most 5 dimensions (POV-Ray's limit); more
+            // indices than that are read and reported as out of range.
+            let mut idx = [0.0; 8];
+            let dims = a.dims.len().min(idx.len());
             let mut last = span;
-            for _ in 0..a.dims.len() {
+            for slot in idx.iter_mut().take(dims) {
                 self.expect(Punct::LBrack)?;
-                idx.push(self.parse_float()?);
+                *slot = self.parse_float()?;
                 last = self.expect(Punct::RBrack)?;
             }
-            let name = self.interner.str(s).to_string();
-            let Some(i) = super::directives::flat_index(&a, &idx) else {
+            let idx = &idx[..dims];
+            let Some(i) = super::directives::flat_index(&a, idx) else {
+                let name = self.interner.str(s).to_string();
                 return Err(self.err(
                     span.to(last),
                     format!(
@@ -435,10 +481,11 @@ impl<'o> Parser<'o> {
             v = match a.data.get(i) {
                 Some(Some(e)) => e.clone(),
                 _ => {
+                    let name = self.interner.str(s).to_string();
                     return Err(self.err(
                         span.to(last),
                         format!("element {idx:?} of array '{name}' is not initialised"),
-                    ))
+                    ));
                 }
             };
         }

@@ -204,7 +204,13 @@ impl<'o> Parser<'o> {
             file_cache: HashMap::new(),
             frames: Vec::new(),
             conds: Vec::new(),
-            scopes: vec![FxHashMap::default()],
+            // The standard includes declare about 2500 names (textures.inc,
+            // colors.inc, ...): growing the global table step by step was a
+            // visible part of their parse.
+            scopes: vec![FxHashMap::with_capacity_and_hasher(
+                4096,
+                Default::default(),
+            )],
             cur: None,
             pushback: None,
             last_span: Span::default(),
@@ -408,7 +414,7 @@ impl<'o> Parser<'o> {
 
     /// The next raw token without consuming it (looks through frame ends).
     /// `None` when the next token is a lexing error (`raw_next` reports it).
-    fn raw_peek(&self) -> Option<Tok> {
+    pub(crate) fn raw_peek(&self) -> Option<Tok> {
         if let Some(t) = self.pushback {
             return Some(t.tok);
         }
@@ -495,8 +501,19 @@ impl<'o> Parser<'o> {
 
     // ----- expanded token stream ---------------------------------------
 
-    /// Fetches the next token, expanding directives and macro calls.
+    /// Fetches the next token, expanding directives and macro calls. The
+    /// check for a loaded token is inlined into every `peek`; the parser
+    /// peeks several times per token.
+    #[inline]
     fn fill(&mut self) -> PResult<()> {
+        if self.cur.is_some() {
+            return Ok(());
+        }
+        self.fill_expanding()
+    }
+
+    #[inline(never)]
+    fn fill_expanding(&mut self) -> PResult<()> {
         while self.cur.is_none() {
             let t = self.raw_next()?;
             match t.tok {
@@ -554,11 +571,13 @@ impl<'o> Parser<'o> {
         }
     }
 
+    #[inline]
     pub fn peek(&mut self) -> PResult<Tok> {
         self.fill()?;
         Ok(self.cur.map_or(Tok::Eof, |t| t.tok))
     }
 
+    #[inline]
     pub fn peek_token(&mut self) -> PResult<Token> {
         self.fill()?;
         Ok(self.cur.unwrap_or(Token {
@@ -568,11 +587,13 @@ impl<'o> Parser<'o> {
     }
 
     /// Span of the next token.
+    #[inline]
     pub fn span(&mut self) -> PResult<Span> {
         Ok(self.peek_token()?.span)
     }
 
     /// Consumes the current token (which must have been peeked).
+    #[inline]
     pub fn bump(&mut self) -> Token {
         let t = self.cur.take().unwrap_or(Token {
             tok: Tok::Eof,
@@ -605,10 +626,12 @@ impl<'o> Parser<'o> {
         self.last_span
     }
 
+    #[inline]
     pub fn at(&mut self, p: Punct) -> PResult<bool> {
         Ok(self.peek()? == Tok::P(p))
     }
 
+    #[inline]
     pub fn eat(&mut self, p: Punct) -> PResult<bool> {
         if self.at(p)? {
             self.bump();
@@ -623,7 +646,20 @@ impl<'o> Parser<'o> {
         self.eat(Punct::Comma).map(|_| ())
     }
 
+    #[inline]
     pub fn expect(&mut self, p: Punct) -> PResult<Span> {
+        self.fill()?;
+        if let Some(t) = self.cur {
+            if t.tok == Tok::P(p) {
+                self.bump();
+                return Ok(t.span);
+            }
+        }
+        self.expect_slow(p)
+    }
+
+    #[inline(never)]
+    fn expect_slow(&mut self, p: Punct) -> PResult<Span> {
         let t = self.peek_token()?;
         if t.tok == Tok::P(p) {
             self.bump();
@@ -641,6 +677,7 @@ impl<'o> Parser<'o> {
     }
 
     /// The keyword at the cursor, if any.
+    #[inline]
     pub fn peek_kw(&mut self) -> PResult<Option<&'static str>> {
         Ok(match self.peek()? {
             Tok::Ident(s) => Interner::keyword(s),

@@ -54,8 +54,7 @@ impl TextCursor {
     fn lex_next(&mut self, from: usize, interner: &mut Interner) {
         self.next_from = from;
         self.after = from;
-        self.next =
-            Some(next_token(self.file, &self.text, &mut self.after, interner).map_err(Box::new));
+        self.next = Some(next_token(self.file, &self.text, &mut self.after, interner));
     }
 
     /// Byte offset after the last logged token: where lexing resumes when
@@ -176,7 +175,7 @@ impl TextCursor {
         self.log.clear();
         let mut at = pos;
         while at < frontier {
-            let t = next_token(self.file, &self.text, &mut at, interner).map_err(Box::new)?;
+            let t = next_token(self.file, &self.text, &mut at, interner)?;
             if t.tok == Tok::Eof || t.span.start as usize >= frontier {
                 break;
             }
