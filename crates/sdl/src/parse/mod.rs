@@ -204,7 +204,7 @@ impl<'o> Parser<'o> {
             file_cache: HashMap::new(),
             frames: Vec::new(),
             conds: Vec::new(),
-            // The standard includes declare about 2500 names (textures.inc,
+            // The standard includes declare about 1500 names (textures.inc,
             // colors.inc, ...): growing the global table step by step was a
             // visible part of their parse.
             scopes: vec![FxHashMap::with_capacity_and_hasher(
