@@ -9,7 +9,7 @@
 //! x³y, x³z, x³, x²y², ... and ends with the constant). These surfaces are
 //! unbounded: scenes bound them with `bounded_by` or `clipped_by`.
 
-use glam::{DVec2, DVec3};
+use glam::{DMat3, DVec2, DVec3};
 
 use super::roots::{roots_in, MAX_DEGREE};
 use super::LocalHit;
@@ -20,6 +20,28 @@ pub struct Poly {
     order: usize,
     /// The non-zero terms: coefficient and powers of x, y, z.
     terms: Vec<(f64, [u8; 3])>,
+    /// For order 1 and 2 (`quadric`, shapes.inc's cylinders and cones): the
+    /// same polynomial as `p·Ap + b·p + c`, solved in closed form.
+    quadric: Option<Quadric>,
+}
+
+/// A polynomial of degree at most two, `p·(A p) + b·p + c` with symmetric
+/// `A`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Quadric {
+    pub a: DMat3,
+    pub b: DVec3,
+    pub c: f64,
+}
+
+impl Quadric {
+    pub fn eval(&self, p: DVec3) -> f64 {
+        p.dot(self.a * p) + self.b.dot(p) + self.c
+    }
+
+    pub fn gradient(&self, p: DVec3) -> DVec3 {
+        2.0 * (self.a * p) + self.b
+    }
 }
 
 impl Poly {
@@ -42,10 +64,48 @@ impl Poly {
                 }
             }
         }
-        (it.next().is_none() && !terms.is_empty()).then_some(Poly { order, terms })
+        if it.next().is_some() || terms.is_empty() {
+            return None;
+        }
+        let quadric = (order <= 2).then(|| {
+            let mut q = Quadric {
+                a: DMat3::ZERO,
+                b: DVec3::ZERO,
+                c: 0.0,
+            };
+            for &(k, e) in &terms {
+                let axes: Vec<usize> = (0..3)
+                    .flat_map(|a| std::iter::repeat_n(a, e[a] as usize))
+                    .collect();
+                match axes[..] {
+                    [] => q.c += k,
+                    [i] => q.b[i] += k,
+                    [i, j] if i == j => q.a.col_mut(i)[i] += k,
+                    [i, j] => {
+                        q.a.col_mut(i)[j] += 0.5 * k;
+                        q.a.col_mut(j)[i] += 0.5 * k;
+                    }
+                    _ => unreachable!("order 2 has no cubic terms"),
+                }
+            }
+            q
+        });
+        Some(Poly {
+            order,
+            terms,
+            quadric,
+        })
+    }
+
+    /// The polynomial as a quadric, for order 1 and 2.
+    pub fn quadric(&self) -> Option<&Quadric> {
+        self.quadric.as_ref()
     }
 
     pub fn eval(&self, p: DVec3) -> f64 {
+        if let Some(q) = &self.quadric {
+            return q.eval(p);
+        }
         self.terms
             .iter()
             .map(|&(c, [i, j, k])| c * p.x.powi(i as i32) * p.y.powi(j as i32) * p.z.powi(k as i32))
@@ -53,6 +113,9 @@ impl Poly {
     }
 
     pub fn gradient(&self, p: DVec3) -> DVec3 {
+        if let Some(q) = &self.quadric {
+            return q.gradient(p);
+        }
         let pw = |v: f64, e: u8| if e == 0 { 1.0 } else { v.powi(e as i32) };
         let dpw = |v: f64, e: u8| {
             if e == 0 {
@@ -82,6 +145,20 @@ impl Poly {
         let d = ray.dir / len;
         let u0 = -ray.origin.dot(d);
         let p0 = ray.origin + d * u0;
+        if let Some(q) = &self.quadric {
+            // The same polynomial in s, from the matrix form: no tables.
+            let ad = q.a * d;
+            let c = [q.eval(p0), 2.0 * p0.dot(ad) + q.b.dot(d), d.dot(ad)];
+            let mut roots = [0.0; MAX_DEGREE];
+            let count = roots_in(&c, t_min * len - u0, t_max * len - u0, &mut roots);
+            for &s in &roots[..count] {
+                let t = (s + u0) / len;
+                if t > t_min && t < t_max {
+                    out.push(LocalHit::new(t, q.gradient(p0 + d * s), DVec2::ZERO));
+                }
+            }
+            return;
+        }
         let n = self.order;
         // Zeroing tables sized for degree 35 on every ray dominated the time
         // of low-order polynomials (chess2's quartics): size them to fit.
@@ -216,6 +293,49 @@ mod tests {
         }
         assert!(p.inside(DVec3::new(1.0, 0.0, 0.0)));
         assert!(!p.inside(DVec3::ZERO));
+    }
+
+    /// The closed-form quadric finds the hits of the general solver: the
+    /// same polynomial written as a cubic with zero cubic terms.
+    #[test]
+    fn quadric_matches_the_general_solver() {
+        let mut rng = crate::math::Lcg(7);
+        for _ in 0..200 {
+            let q: Vec<f64> = (0..10).map(|_| rng.range(-2.0, 2.0)).collect();
+            // POV-Ray's term order: powers of x, then y, then z, descending.
+            let order = |n: usize| {
+                let mut e = Vec::new();
+                for i in (0..=n).rev() {
+                    for j in (0..=n - i).rev() {
+                        for k in (0..=n - i - j).rev() {
+                            e.push([i, j, k]);
+                        }
+                    }
+                }
+                e
+            };
+            let quad = order(2);
+            let cubic: Vec<f64> = order(3)
+                .iter()
+                .map(|e| quad.iter().position(|f| f == e).map_or(0.0, |i| q[i]))
+                .collect();
+            let (a, b) = (Poly::new(2, &q).unwrap(), Poly::new(3, &cubic).unwrap());
+            assert!(a.quadric().is_some() && b.quadric().is_none());
+            let p = rng.vec(-1.0, 1.0);
+            assert!((a.eval(p) - b.eval(p)).abs() < 1e-12);
+            assert!(a.gradient(p).abs_diff_eq(b.gradient(p), 1e-12));
+            let ray = Ray::new(rng.vec(-5.0, 5.0), rng.vec(-1.0, 1.0));
+            let (mut ha, mut hb) = (Vec::new(), Vec::new());
+            a.intersect(&ray, 0.0, 100.0, &mut ha);
+            b.intersect(&ray, 0.0, 100.0, &mut hb);
+            assert_eq!(ha.len(), hb.len());
+            ha.sort_by(|x, y| x.t.total_cmp(&y.t));
+            hb.sort_by(|x, y| x.t.total_cmp(&y.t));
+            for (x, y) in ha.iter().zip(&hb) {
+                assert!((x.t - y.t).abs() < 1e-9 * x.t.abs().max(1.0));
+                assert!(x.normal.abs_diff_eq(y.normal, 1e-9));
+            }
+        }
     }
 
     #[test]
