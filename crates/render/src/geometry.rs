@@ -22,12 +22,17 @@
 //!
 //! Top-level plain unions (no `inverse`, `clipped_by` or `bounded_by`) are
 //! split into their children, as POV-Ray does, so that each part gets its
-//! own place in the BVH. Objects with unbounded surfaces (planes, and CSG or
-//! clipped objects built from them) are tested on every ray.
+//! own place in the BVH. Every node keeps a box around its surface and one
+//! around its solid, which may be infinite on some sides (`accel::bounds`):
+//! an intersection of infinite shapes, such as shapes.inc's `Cylinder_Y`
+//! between two planes, meets its children's boxes and gets a finite one.
+//! Objects whose surface box is still infinite (planes, and CSG or clipped
+//! objects open to infinity) are tested on every ray.
 
 use glam::{DVec2, DVec3};
 use scene::ObjectFlags;
 
+use crate::accel::bounds::{self, Separable, ALL};
 use crate::accel::Bvh;
 use crate::math::{Aabb, Placement, Ray};
 use crate::shape::{LocalHit, Primitive};
@@ -170,14 +175,27 @@ struct Node {
     inverse: bool,
     clipped_by: Span,
     bounded_by: Span,
-    /// A box holding every surface point the node can report; `None` when
-    /// unbounded.
-    surface: Option<Aabb>,
-    /// A box holding every point inside the node; `None` when unbounded,
-    /// empty when it has no inside.
-    solid: Option<Aabb>,
+    /// A box holding every surface point the node can report; infinite on
+    /// the sides where the surface is.
+    surface: Aabb,
+    /// A box holding every point inside the node; empty when it has no
+    /// inside.
+    solid: Aabb,
+    /// For leaves that are quadrics (`Primitive::quadric`) whose world
+    /// form has no cross terms: the form, zero on the surface; `inside`
+    /// and `outside` are `<= 0` at points inside and outside the node.
+    forms: Option<Forms>,
     /// Per `RayKind`: every visible leaf below is skipped by that kind.
     skipped: [bool; 3],
+}
+
+/// A quadric leaf's world-space forms, which narrow CSG boxes.
+#[derive(Clone, Copy, Debug)]
+struct Forms {
+    surface: Separable,
+    inside: Separable,
+    /// `None` for clipped leaves: outside the clip is outside the node.
+    outside: Option<Separable>,
 }
 
 /// The ray with its reciprocal direction, for box tests along the way.
@@ -228,14 +246,15 @@ impl Geometry {
         let mut boxes = Vec::new();
         let mut ids = Vec::new();
         for &(id, _) in &g.top {
-            let node = &g.nodes[id as usize];
-            match node.surface {
-                None => g.unbounded.push(id),
-                Some(b) if b.is_empty() => {}
-                Some(b) => {
-                    boxes.push(b.padded(1e-9));
-                    ids.push(id);
-                }
+            let b = g.nodes[id as usize].surface;
+            if b.is_empty() {
+                continue;
+            }
+            if bounds::is_finite(&b) {
+                boxes.push(b.padded(1e-9));
+                ids.push(id);
+            } else {
+                g.unbounded.push(id);
             }
         }
         let (bvh, order) = Bvh::build(&boxes);
@@ -498,10 +517,13 @@ impl Geometry {
         scratch: &mut Scratch,
     ) {
         let node = &self.nodes[id as usize];
-        if let Some(b) = node.surface {
-            if b.hit(wray.ray.origin, wray.inv_dir, t_min, t_max).is_none() {
-                return;
-            }
+        if node.surface != ALL
+            && node
+                .surface
+                .hit(wray.ray.origin, wray.inv_dir, t_min, t_max)
+                .is_none()
+        {
+            return;
         }
         if node.bounded_by.len > 0 && !self.passes_bounds(node, wray, t_min, t_max, scratch) {
             return;
@@ -582,21 +604,23 @@ impl Geometry {
 
     fn inside_node(&self, id: u32, p: DVec3) -> bool {
         let node = &self.nodes[id as usize];
-        let shape_inside = match node.solid {
-            Some(b) if !b.contains(p) => false,
-            _ => match &node.kind {
-                NodeKind::Leaf(leaf) => leaf.prim.inside(leaf.placement.point_to_object(p)),
-                NodeKind::Csg { op, children } => {
-                    let mut kids = self.links[children.range()]
-                        .iter()
-                        .map(|&c| self.inside_node(c, p));
-                    match op {
-                        CsgOp::Union | CsgOp::Merge => kids.any(|x| x),
-                        CsgOp::Intersection => kids.all(|x| x),
-                        CsgOp::Difference => kids.next().unwrap_or(false) && !kids.any(|x| x),
-                    }
+        // The solid box holds the node's inside after `inverse` and
+        // clipping.
+        if !node.solid.contains(p) {
+            return false;
+        }
+        let shape_inside = match &node.kind {
+            NodeKind::Leaf(leaf) => leaf.prim.inside(leaf.placement.point_to_object(p)),
+            NodeKind::Csg { op, children } => {
+                let mut kids = self.links[children.range()]
+                    .iter()
+                    .map(|&c| self.inside_node(c, p));
+                match op {
+                    CsgOp::Union | CsgOp::Merge => kids.any(|x| x),
+                    CsgOp::Intersection => kids.all(|x| x),
+                    CsgOp::Difference => kids.next().unwrap_or(false) && !kids.any(|x| x),
                 }
-            },
+            }
         };
         (shape_inside != node.inverse)
             && self.links[node.clipped_by.range()]
@@ -682,8 +706,9 @@ impl Geometry {
     fn build_node(&mut self, o: &scene::Object, inherited: Option<Inherited>) -> u32 {
         let clipped_by = self.add_list(&o.clipped_by);
         let bounded_by = self.add_list(&o.bounded_by);
-        let (kind, surface, solid, skipped) = match Primitive::from_scene(&o.shape) {
-            Some(prim) => self.leaf_node(o, prim, inherited),
+        let inverse = o.flags.inverse;
+        let (kind, surface, solid, forms, skipped) = match Primitive::from_scene(&o.shape) {
+            Some(prim) => self.leaf_node(o, prim, inherited, clipped_by.len > 0),
             None => {
                 let op = match &o.shape {
                     scene::Shape::Union(_) => CsgOp::Union,
@@ -706,6 +731,7 @@ impl Geometry {
                 }
                 let start = self.links.len() as u32;
                 self.links.extend(&ids);
+                let solid = if inverse { ALL } else { solid };
                 (
                     NodeKind::Csg {
                         op,
@@ -716,30 +742,36 @@ impl Geometry {
                     },
                     surface,
                     solid,
+                    None,
                     skipped,
                 )
             }
         };
         let mut surface = surface;
-        let mut solid = if o.flags.inverse { None } else { solid };
+        let mut solid = solid;
+        let mut clip_forms = Vec::new();
         for &c in &self.links[clipped_by.range()] {
-            let clip = self.nodes[c as usize].solid;
-            surface = meet(surface, clip);
-            solid = meet(solid, clip);
+            let clip = &self.nodes[c as usize];
+            surface = meet(surface, clip.solid);
+            solid = meet(solid, clip.solid);
+            clip_forms.extend(clip.forms.map(|f| f.inside));
         }
+        surface = bounds::refine(surface, &clip_forms);
+        solid = bounds::refine(solid, &clip_forms);
         // POV-Ray puts a bounded object into its bounding slabs by the
         // bound's box.
         for &b in &self.links[bounded_by.range()] {
             let n = &self.nodes[b as usize];
-            surface = meet(surface, join(n.surface, n.solid));
+            surface = meet(surface, n.surface.union(n.solid));
         }
         self.nodes.push(Node {
             kind,
-            inverse: o.flags.inverse,
+            inverse,
             clipped_by,
             bounded_by,
             surface,
             solid,
+            forms,
             skipped,
         });
         self.nodes.len() as u32 - 1
@@ -760,19 +792,37 @@ impl Geometry {
         o: &scene::Object,
         prim: Primitive,
         inherited: Option<Inherited>,
-    ) -> (NodeKind, Option<Aabb>, Option<Aabb>, [bool; 3]) {
+        clipped: bool,
+    ) -> (NodeKind, Aabb, Aabb, Option<Forms>, [bool; 3]) {
         let world = &o.transform.world_from_local;
-        let surface = prim.bounds().map(|b| b.transformed(world));
+        let placement = Placement::new(world);
+        let inverse = o.flags.inverse;
+        let form = prim
+            .quadric()
+            .and_then(|(a, b, c)| Separable::from_quadric(&a, b, c, &placement.object_from_world));
+        let forms = form.map(|q| Forms {
+            surface: q,
+            inside: if inverse { q.negated() } else { q },
+            outside: (!clipped).then_some(if inverse { q } else { q.negated() }),
+        });
+        let local = prim.bounds().unwrap_or(ALL);
+        let mut surface = bounds::pad(bounds::transform(&local, world));
         let solid = match &prim {
+            _ if inverse => ALL,
             // A height field is solid below its surface at any depth.
-            Primitive::Plane(_) | Primitive::Disc(_) | Primitive::HeightField(_) => None,
+            Primitive::Plane(_) | Primitive::Disc(_) | Primitive::HeightField(_) => ALL,
             Primitive::Triangle(_)
             | Primitive::SmoothTriangle(_)
             | Primitive::Polygon(_)
-            | Primitive::Empty => Some(Aabb::EMPTY),
-            Primitive::Mesh(m) if !m.has_inside() => Some(Aabb::EMPTY),
+            | Primitive::Empty => Aabb::EMPTY,
+            Primitive::Mesh(m) if !m.has_inside() => Aabb::EMPTY,
             _ => surface,
         };
+        let mut solid = solid;
+        if let Some(f) = forms {
+            surface = bounds::refine(surface, &[f.surface, f.surface.negated()]);
+            solid = bounds::refine(solid, &[f.inside]);
+        }
         let (material, face_materials, flags) = match inherited {
             Some(inh) => {
                 let base = LeafMaterial {
@@ -803,61 +853,93 @@ impl Geometry {
         };
         let leaf = Leaf {
             prim,
-            placement: Placement::new(world),
+            placement,
             material,
             face_materials,
             flags,
         };
-        (NodeKind::Leaf(Box::new(leaf)), surface, solid, skipped)
+        (
+            NodeKind::Leaf(Box::new(leaf)),
+            surface,
+            solid,
+            forms,
+            skipped,
+        )
     }
 }
 
+/// Children beyond this many narrow an intersection's or difference's
+/// boxes by their own boxes only, not by their quadric forms (the rule
+/// costs the square of the count).
+const MAX_FORM_CHILDREN: usize = 16;
+
 /// The surface and solid boxes of a CSG node from its children's.
-fn csg_bounds(op: CsgOp, kids: &[&Node]) -> (Option<Aabb>, Option<Aabb>) {
+fn csg_bounds(op: CsgOp, kids: &[&Node]) -> (Aabb, Aabb) {
     match op {
         CsgOp::Union | CsgOp::Merge => (
-            kids.iter()
-                .map(|k| k.surface)
-                .try_fold(Aabb::EMPTY, |a, b| Some(a.union(b?))),
-            kids.iter()
-                .map(|k| k.solid)
-                .try_fold(Aabb::EMPTY, |a, b| Some(a.union(b?))),
+            kids.iter().fold(Aabb::EMPTY, |a, k| a.union(k.surface)),
+            kids.iter().fold(Aabb::EMPTY, |a, k| a.union(k.solid)),
         ),
         CsgOp::Intersection | CsgOp::Difference => {
             // A difference is the intersection with the later children
-            // complemented, and a complement's inside is unbounded.
+            // complemented; a complement's box is all of space, but a
+            // quadric's complement is a quadric.
+            let complemented = |j: usize| op == CsgOp::Difference && j > 0;
             let solid_of = |j: usize| {
-                if op == CsgOp::Difference && j > 0 {
-                    None
+                if complemented(j) {
+                    ALL
                 } else {
                     kids[j].solid
                 }
             };
+            let form_of = |j: usize| {
+                let f = kids[j].forms?;
+                if complemented(j) {
+                    f.outside
+                } else {
+                    Some(f.inside)
+                }
+            };
+            let use_forms = kids.len() <= MAX_FORM_CHILDREN;
+            let mut forms = Vec::new();
             // Child i's surviving surface lies inside every other child.
             let surface = (0..kids.len())
                 .map(|i| {
-                    (0..kids.len())
+                    let b = (0..kids.len())
                         .filter(|&j| j != i)
-                        .fold(kids[i].surface, |s, j| meet(s, solid_of(j)))
+                        .fold(kids[i].surface, |s, j| meet(s, solid_of(j)));
+                    if !use_forms {
+                        return b;
+                    }
+                    forms.clear();
+                    if let Some(f) = kids[i].forms {
+                        forms.extend([f.surface, f.surface.negated()]);
+                    }
+                    forms.extend((0..kids.len()).filter(|&j| j != i).filter_map(form_of));
+                    bounds::refine(b, &forms)
                 })
-                .try_fold(Aabb::EMPTY, |a, b| Some(a.union(b?)));
-            let solid = (0..kids.len()).fold(None, |s, j| meet(s, solid_of(j)));
+                .fold(Aabb::EMPTY, |a, b| a.union(b));
+            let solid = (0..kids.len()).fold(ALL, |s, j| meet(s, solid_of(j)));
+            let solid = if use_forms {
+                let all: Vec<Separable> = (0..kids.len()).filter_map(form_of).collect();
+                bounds::refine(solid, &all)
+            } else {
+                solid
+            };
             (surface, solid)
         }
     }
 }
 
-/// Intersection of optional boxes, `None` standing for all of space.
-fn meet(a: Option<Aabb>, b: Option<Aabb>) -> Option<Aabb> {
-    match (a, b) {
-        (Some(a), Some(b)) => Some(a.intersection(b)),
-        (x, None) | (None, x) => x,
+/// The common part of two boxes, `Aabb::EMPTY` when they do not overlap
+/// (so that a union of such results stays empty).
+fn meet(a: Aabb, b: Aabb) -> Aabb {
+    let m = a.intersection(b);
+    if m.is_empty() {
+        Aabb::EMPTY
+    } else {
+        m
     }
-}
-
-/// Union of optional boxes, `None` standing for all of space.
-fn join(a: Option<Aabb>, b: Option<Aabb>) -> Option<Aabb> {
-    Some(a?.union(b?))
 }
 
 /// Keeps the elements of `v[from..]` for which `keep` holds, in order.
@@ -1230,6 +1312,142 @@ mod tests {
                 assert!(scratch.hits.is_empty() && scratch.local.is_empty());
             }
             assert!(hits > 200, "too few hits ({hits}) to mean anything");
+        }
+    }
+
+    fn quadric(c: [f64; 10]) -> Object {
+        obj(Shape::Poly(Box::new(scene::Poly {
+            order: 2,
+            coefficients: c.to_vec(),
+        })))
+    }
+
+    fn plane(normal: DVec3, distance: f64) -> Object {
+        obj(Shape::Plane { normal, distance })
+    }
+
+    /// CSG of infinite shapes, as chess2.pov builds its pieces, placed by
+    /// right-angle turns (so that their boxes stay slabs) or at random.
+    fn random_infinite_csg(rng: &mut Lcg) -> Object {
+        // x² + z² - 1, x² - y² + z² - 1, x² - y² + z²: shapes.inc's
+        // Cylinder_Y, Hyperboloid_Y and QCone_Y.
+        let cylinder = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0];
+        let hyperboloid = [1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 1.0, 0.0, -1.0];
+        let cone = [1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 1.0, 0.0, 0.0];
+        let (y0, y1) = (rng.range(-1.5, 0.0), rng.range(0.2, 1.5));
+        let slab = || [plane(DVec3::Y, y1), plane(-DVec3::Y, -y0)];
+        let mut o = match (rng.next_f64() * 5.0) as u32 {
+            0 => {
+                // A tilted top: bounded once the cylinder bounds x and z.
+                let tilt = DVec3::new(rng.range(-0.3, 0.3), 1.0, rng.range(-0.3, 0.3));
+                let k = vec![quadric(cylinder), plane(tilt, y1), plane(-DVec3::Y, -y0)];
+                obj(Shape::Intersection(k))
+            }
+            1 => {
+                let mut k = vec![quadric(hyperboloid)];
+                k.extend(slab());
+                k.push(obj(Shape::Union(vec![
+                    plane(DVec3::X, 0.3),
+                    plane(DVec3::Z, -0.2),
+                ])));
+                obj(Shape::Intersection(k))
+            }
+            2 => {
+                let mut hole = quadric(cylinder);
+                hole.transform(&DAffine3::from_scale(DVec3::splat(0.5)));
+                hole.flags.inverse = true;
+                let mut k = vec![quadric(cone), hole];
+                k.extend(slab());
+                obj(Shape::Intersection(k))
+            }
+            3 => {
+                let mut body = vec![quadric(cylinder)];
+                body.extend(slab());
+                let mut cut = quadric(cylinder);
+                cut.transform(&DAffine3::from_scale(DVec3::new(0.6, 1.0, 0.6)));
+                obj(Shape::Difference(vec![
+                    obj(Shape::Intersection(body)),
+                    cut,
+                    sphere(v3(rng.range(-1.0, 1.0), y1, 0.0), 0.5),
+                ]))
+            }
+            _ => {
+                let mut inv = plane(DVec3::Y, y0);
+                inv.flags.inverse = true;
+                obj(Shape::Intersection(vec![
+                    sphere(DVec3::ZERO, 1.2),
+                    inv,
+                    plane(DVec3::new(1.0, 0.2, 0.0), 0.5),
+                ]))
+            }
+        };
+        let m = if rng.next_f64() < 0.5 {
+            let turn = [DVec3::X, DVec3::Y, DVec3::Z][(rng.next_f64() * 3.0) as usize];
+            DAffine3::from_translation(rng.vec(-8.0, 8.0))
+                * DAffine3::from_axis_angle(
+                    turn,
+                    std::f64::consts::FRAC_PI_2 * (rng.next_f64() * 4.0).floor(),
+                )
+                * DAffine3::from_scale(rng.vec(0.3, 2.0))
+        } else {
+            DAffine3::from_translation(rng.vec(-8.0, 8.0))
+                * DAffine3::from_axis_angle(rng.unit(), rng.range(0.0, 6.0))
+                * DAffine3::from_scale(rng.vec(0.3, 2.0))
+        };
+        o.transform(&m);
+        o
+    }
+
+    fn v3(x: f64, y: f64, z: f64) -> DVec3 {
+        DVec3::new(x, y, z)
+    }
+
+    /// The same geometry with every box made all of space and no BVH: the
+    /// reference for box culling.
+    fn without_boxes(mut g: Geometry) -> Geometry {
+        for n in &mut g.nodes {
+            n.surface = ALL;
+            n.solid = ALL;
+        }
+        g.unbounded = g.top.iter().map(|&(id, _)| id).collect();
+        g.bvh = Bvh::default();
+        g.bvh_nodes.clear();
+        g
+    }
+
+    /// Boxes of CSG built from infinite shapes cull nothing they should
+    /// not: hits and inside tests agree with the geometry without boxes,
+    /// and most such pieces get finite boxes.
+    #[test]
+    fn infinite_csg_bounds_are_safe() {
+        let mut rng = Lcg(5);
+        for _ in 0..6 {
+            let objects: Vec<Object> = (0..60).map(|_| random_infinite_csg(&mut rng)).collect();
+            let g = Geometry::build(&objects);
+            let bounded = g.bvh_nodes.len();
+            assert!(bounded >= 15, "only {bounded} of 60 pieces bounded");
+            let reference = without_boxes(Geometry::build(&objects));
+            let mut scratch = Scratch::default();
+            let mut hits = 0;
+            for _ in 0..3000 {
+                let origin = rng.vec(-12.0, 12.0);
+                let ray = Ray::new(origin, (rng.vec(-8.0, 8.0) - origin).normalize());
+                let fast = g.intersect(&ray, EPSILON, f64::INFINITY, RayKind::Camera, &mut scratch);
+                let slow = reference.intersect(
+                    &ray,
+                    EPSILON,
+                    f64::INFINITY,
+                    RayKind::Camera,
+                    &mut scratch,
+                );
+                assert_eq!(fast.map(|h| h.t), slow.map(|h| h.t));
+                hits += usize::from(fast.is_some());
+                let p = rng.vec(-10.0, 10.0);
+                for i in 0..g.object_count() {
+                    assert_eq!(g.inside_object(i, p), reference.inside_object(i, p));
+                }
+            }
+            assert!(hits > 300, "too few hits ({hits}) to mean anything");
         }
     }
 }

@@ -32,7 +32,7 @@ pub mod text;
 pub mod torus;
 pub mod triangle;
 
-use glam::{DVec2, DVec3};
+use glam::{DMat3, DVec2, DVec3};
 
 use crate::math::{Aabb, Ray};
 pub use blob::Blob;
@@ -273,6 +273,22 @@ impl Primitive {
             | Primitive::SmoothTriangle(_)
             | Primitive::Polygon(_)
             | Primitive::Empty => false,
+        }
+    }
+
+    /// The shape as the quadric `p·(A p) + b·p + c`, negative inside, where
+    /// it is one (planes, spheres, order-2 polynomials): for bounding CSG
+    /// (`accel::bounds`).
+    pub fn quadric(&self) -> Option<(DMat3, DVec3, f64)> {
+        match self {
+            Primitive::Plane(p) => Some((DMat3::ZERO, p.normal, -p.distance)),
+            Primitive::Sphere(s) => Some((
+                DMat3::IDENTITY,
+                -2.0 * s.center,
+                s.center.length_squared() - s.radius * s.radius,
+            )),
+            Primitive::Poly(p) => p.quadric().map(|q| (q.a, q.b, q.c)),
+            _ => None,
         }
     }
 
