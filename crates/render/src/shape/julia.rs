@@ -169,7 +169,18 @@ impl Julia {
             DVec4::new(zz.x, zz.y, -ww.y, ww.x)
         } else {
             match self.function {
-                JuliaFunction::Sqr => qmul(h, h),
+                JuliaFunction::Sqr => {
+                    // qmul(h, h) without the cross product, which is zero.
+                    let v = DVec3::new(h.y, h.z, h.w);
+                    let va = v * h.x;
+                    let v = va + va;
+                    DVec4::new(
+                        h.x * h.x - DVec3::new(h.y, h.z, h.w).length_squared(),
+                        v.x,
+                        v.y,
+                        v.z,
+                    )
+                }
                 JuliaFunction::Cube => qmul(qmul(h, h), h),
                 f => {
                     let v = DVec3::new(h.y, h.z, h.w);
@@ -279,6 +290,25 @@ impl Julia {
     }
 
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
+        self.march(ray, t_min, t_max, |h| {
+            out.push(h);
+            true
+        });
+    }
+
+    /// The nearest crossing: the march stops at the first one.
+    pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<LocalHit> {
+        let mut first = None;
+        self.march(ray, t_min, t_max, |h| {
+            first = Some(h);
+            false
+        });
+        first
+    }
+
+    /// Marches along the ray, passing each crossing in order of distance
+    /// to `found`, which says whether to go on.
+    fn march(&self, ray: &Ray, t_min: f64, t_max: f64, mut found: impl FnMut(LocalHit) -> bool) {
         let len = ray.dir.length();
         if len == 0.0 {
             return;
@@ -310,7 +340,12 @@ impl Julia {
             let now_in = dist == 0.0;
             if now_in != was_in {
                 let (mut a, mut c) = (u, un);
+                // To 1e-10 of the unit set's size (at most 40 halvings):
+                // far below what shading can see.
                 for _ in 0..40 {
+                    if c - a <= 1e-10 {
+                        break;
+                    }
                     let m = 0.5 * (a + c);
                     if self.inside(o + d * m) == was_in {
                         a = m;
@@ -321,7 +356,9 @@ impl Julia {
                 let t = 0.5 * (a + c) / len;
                 if t > t_min && t < t_max {
                     let p = o + d * (t * len);
-                    out.push(LocalHit::new(t, self.normal(p), DVec2::ZERO));
+                    if !found(LocalHit::new(t, self.normal(p), DVec2::ZERO)) {
+                        return;
+                    }
                 }
                 was_in = now_in;
             }

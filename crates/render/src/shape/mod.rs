@@ -232,6 +232,7 @@ impl Primitive {
             Primitive::Sphere(s) => return s.nearest(ray, t_min, t_max),
             Primitive::Plane(s) => return s.nearest(ray, t_min, t_max),
             Primitive::Box(s) => return s.nearest(ray, t_min, t_max),
+            Primitive::Julia(s) => return s.nearest(ray, t_min, t_max),
             _ => {}
         }
         let start = scratch.len();
