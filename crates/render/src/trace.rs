@@ -469,11 +469,14 @@ impl Tracer {
         ctx: &mut TraceContext,
     ) -> DVec3 {
         let s = &rad.settings;
-        let bound = if ctx.rad_pretrace {
+        let mut bound = if ctx.rad_pretrace {
             s.error_bound * s.low_error_factor
         } else {
             s.error_bound
         };
+        // Deeper bounces matter less: their samples are reused twice as
+        // far per level.
+        bound *= (1u32 << ctx.rad_level.min(4)) as f64;
         if let Some(e) = rad.cache.lookup(p, n, bound) {
             return e;
         }
@@ -499,13 +502,16 @@ impl Tracer {
         let s = &rad.settings;
         let (t1, t2) = n.any_orthonormal_pair();
         let stride = 1usize << (2 * ctx.rad_level.min(3));
+        // Each gather ray carries its share of the sample, so that
+        // adc_bailout prunes the reflections its hit would spawn.
+        let share = 1.0 / rad.directions.len().div_ceil(stride).max(1) as f64;
         ctx.rad_level += 1;
         let mut sum = DVec3::ZERO;
         let mut inverse_dist = 0.0;
         let mut used = 0u32;
         for d in rad.directions.iter().step_by(stride) {
             let w = t1 * d.x + t2 * d.y + n * d.z;
-            let (r, t) = self.trace(&Ray::new(p, w), depth + 1, 1.0, RayKind::Secondary, ctx);
+            let (r, t) = self.trace(&Ray::new(p, w), depth + 1, share, RayKind::Secondary, ctx);
             let mut c = r.color;
             if s.max_sample > 0.0 {
                 let m = c.max_element();
