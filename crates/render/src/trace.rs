@@ -300,6 +300,8 @@ pub struct Tracer {
     /// Objects with media in their interior (none: no cost per ray).
     media: Option<crate::media::MediaSet>,
     radiosity: Option<RadiosityState>,
+    /// `#version` below 3.7: finish ambient counts under radiosity too.
+    legacy_ambient: bool,
     fogs: Vec<scene::Fog>,
     background: Color,
     alpha: bool,
@@ -403,6 +405,7 @@ impl Tracer {
                 .max(1),
             adc_bailout: scene.global.adc_bailout,
             camera: PreparedCamera::new(&scene.camera, width, height, &texture_ctx),
+            legacy_ambient: scene.version < 3.7,
             radiosity: scene.global.radiosity.as_ref().map(|r| RadiosityState {
                 settings: r.clone(),
                 directions: crate::radiosity::directions(r.count),
@@ -828,9 +831,12 @@ impl Tracer {
         let opacity = 1.0 - c.f - c.t;
         let mut see_through = rgb * c.f + DVec3::splat(c.t);
 
+        let ambient = rgb * finish.ambient.rgb_vec() * self.ambient_light * opacity;
         let mut out = match indirect {
+            // Before #version 3.7 ambient still glows under radiosity.
+            Some(e) if self.legacy_ambient => ambient + rgb * e * (finish.diffuse * opacity),
             Some(e) => rgb * e * (finish.diffuse * opacity),
-            None => rgb * finish.ambient.rgb_vec() * self.ambient_light * opacity,
+            None => ambient,
         };
         out += rgb * finish.emission.rgb_vec() * opacity;
 
