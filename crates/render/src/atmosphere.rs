@@ -7,13 +7,15 @@
 //!       fog_offset 0.1 fog_alt 1.5 up y }                        // ground fog
 //! ```
 //!
-//! POV-Ray's rules (manual, section "Fog"): a ray of length d keeps
-//! `exp(-d·ρ̄/D)` of what it sees, where D is `distance` and ρ̄ the mean
-//! fog density along it. Constant fog has density 1 everywhere; ground
-//! fog has density 1 at heights (along `up`) up to `fog_offset` and
-//! `1/(1 + (h − fog_offset)/fog_alt)²` above, integrated between the
-//! heights of the ray's ends. The fog colour's transmit is a floor on how
-//! much of the scene shows through. (Fog turbulence is not applied yet,
+//! POV-Ray's rules (manual, section "Fog", and measurement): a ray of
+//! length d keeps `exp(-d·ρ̄/D)` of what it sees, where D is `distance`
+//! and ρ̄ the mean fog density along it. Constant fog has density 1
+//! everywhere; ground fog has density 1 at heights (along `up`) up to
+//! `fog_offset` and, as POV-Ray 3.7 computes it (measured; the manual's
+//! formula reads differently), `1/(1 + ((h − fog_offset)/fog_alt)²)`
+//! above, integrated between the heights of the ray's ends. The fog colour's transmit is a floor on how
+//! much of the scene shows through, its filter tints what shows through,
+//! and several fogs add their colours (see [`apply_fogs`]). (Fog turbulence is not applied yet,
 //! issue 4.)
 
 use crate::math::Ray;
@@ -43,16 +45,32 @@ pub fn fog_transmittance(fog: &Fog, ray: &Ray, dist: f64) -> f64 {
     }
 }
 
-/// Blends `fog`'s colour into what the ray saw.
-pub fn apply_fog(fog: &Fog, ray: &Ray, dist: f64, r: &mut Radiance) {
-    if fog.distance <= 0.0 {
-        return;
+/// Blends every fog's colour into what the ray saw, as POV-Ray 3.7 does
+/// (measured): each fog keeps `k = max(exp(-depth/D), transmit)` of the
+/// light behind it, its filter tints that kept part by its colour, and
+/// the fogs' own colours add up independently of their order:
+/// `obj · Π kᵢ(1 − fᵢ + fᵢ·cᵢ) + Σ (1 − kᵢ)·cᵢ`.
+pub fn apply_fogs(fogs: &[Fog], ray: &Ray, dist: f64, r: &mut Radiance) {
+    let mut keep = DVec3::ONE;
+    let mut alpha_keep = 1.0;
+    let mut add = DVec3::ZERO;
+    let mut any = false;
+    for fog in fogs {
+        if fog.distance <= 0.0 {
+            continue;
+        }
+        any = true;
+        let k = fog_transmittance(fog, ray, dist).max(fog.color.t);
+        let c = fog.color.rgb_vec();
+        let f = fog.color.f;
+        keep *= k * (DVec3::splat(1.0 - f) + c * f);
+        alpha_keep *= k;
+        add += c * (1.0 - k);
     }
-    let k = fog_transmittance(fog, ray, dist);
-    let k = k + (1.0 - k) * fog.color.t.clamp(0.0, 1.0);
-    let fog_rgb = fog.color.rgb_vec();
-    r.color = r.color * k + fog_rgb * (1.0 - k);
-    r.transparency *= k;
+    if any {
+        r.color = r.color * keep + add;
+        r.transparency *= alpha_keep;
+    }
 }
 
 /// ∫ density dt along the unit direction `dir` from `origin` for `length`.
@@ -75,28 +93,30 @@ fn ground_fog_depth(fog: &Fog, origin: DVec3, dir: DVec3, length: f64) -> f64 {
 }
 
 fn density_at(fog: &Fog, h: f64) -> f64 {
-    if h <= fog.fog_offset || fog.fog_alt <= 0.0 {
-        return if h <= fog.fog_offset { 1.0 } else { 0.0 };
+    if h <= fog.fog_offset {
+        return 1.0;
     }
-    let u = 1.0 + (h - fog.fog_offset) / fog.fog_alt;
-    1.0 / (u * u)
+    if fog.fog_alt <= 0.0 {
+        return 0.0;
+    }
+    let u = (h - fog.fog_offset) / fog.fog_alt;
+    1.0 / (1.0 + u * u)
 }
 
-/// An antiderivative of the ground fog density over height.
+/// An antiderivative of the ground fog density over height: linear below
+/// the offset, `alt·atan((h − offset)/alt)` above.
 fn height_integral(fog: &Fog, h: f64) -> f64 {
     let alt = fog.fog_alt;
     if h <= fog.fog_offset {
-        // Linear below the offset; continuous with the part above, which
-        // starts at −alt.
-        return (h - fog.fog_offset) - alt;
+        return h - fog.fog_offset;
     }
     if alt <= 0.0 {
         return 0.0;
     }
     if h.is_infinite() {
-        return 0.0;
+        return alt * std::f64::consts::FRAC_PI_2;
     }
-    -alt / (1.0 + (h - fog.fog_offset) / alt)
+    alt * ((h - fog.fog_offset) / alt).atan()
 }
 
 #[cfg(test)]
@@ -123,19 +143,20 @@ mod tests {
         let f = ground();
         let flat_low = Ray::new(DVec3::ZERO, DVec3::X);
         assert!((fog_transmittance(&f, &flat_low, 10.0) - (-1.0f64).exp()).abs() < 1e-12);
-        // At offset + alt the density is a quarter.
+        // At offset + alt the density is a half.
         let flat_high = Ray::new(DVec3::new(0.0, 3.0, 0.0), DVec3::X);
-        assert!((fog_transmittance(&f, &flat_high, 10.0) - (-0.25f64).exp()).abs() < 1e-12);
+        assert!((fog_transmittance(&f, &flat_high, 10.0) - (-0.5f64).exp()).abs() < 1e-12);
     }
 
     #[test]
     fn rising_ray_integrates_the_density() {
         let f = ground();
-        // From height 1 straight up to 3: ∫ 1/(1 + (h-1)/2)² dh = 1.
+        // From height 1 straight up to 3: ∫ 1/(1 + ((h-1)/2)²) dh = 2·atan 1.
         let up = Ray::new(DVec3::new(0.0, 1.0, 0.0), DVec3::Y);
-        assert!((fog_transmittance(&f, &up, 2.0) - (-0.1f64).exp()).abs() < 1e-12);
-        // Up to infinity: 2.
+        let pi = std::f64::consts::PI;
+        assert!((fog_transmittance(&f, &up, 2.0) - (-pi / 20.0).exp()).abs() < 1e-12);
+        // Up to infinity: π.
         let k = fog_transmittance(&f, &up, f64::INFINITY);
-        assert!((k - (-0.2f64).exp()).abs() < 1e-12);
+        assert!((k - (-pi / 10.0).exp()).abs() < 1e-12);
     }
 }

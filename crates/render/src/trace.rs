@@ -654,9 +654,7 @@ impl Tracer {
         {
             self.apply_media(ray, dist, &mut r, ctx);
         }
-        for fog in &self.fogs {
-            crate::atmosphere::apply_fog(fog, ray, dist, &mut r);
-        }
+        crate::atmosphere::apply_fogs(&self.fogs, ray, dist, &mut r);
         (r, dist)
     }
 
