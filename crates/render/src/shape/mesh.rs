@@ -185,7 +185,8 @@ impl MeshShape {
     fn local_hit(&self, slot: u32, t: f64, b1: f64, b2: f64) -> LocalHit {
         let tri = self.tris[slot as usize];
         let [a, b, c] = tri.map(|k| self.vertices[k as usize]);
-        let flat = (b - a).cross(c - a);
+        // POV-Ray's face orientation (see Triangle::normal).
+        let flat = (c - a).cross(b - a);
         let normal = self
             .normal_tris
             .get(slot, tri)

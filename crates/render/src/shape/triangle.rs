@@ -42,8 +42,10 @@ pub struct Triangle {
 }
 
 impl Triangle {
+    /// The face normal in POV-Ray's orientation, `(p2 - p0) × (p1 - p0)`
+    /// (what `trace()` reports: <0,0,0>, <1,0,0>, <0,0,1> faces +y).
     pub fn normal(&self) -> DVec3 {
-        (self.p[1] - self.p[0]).cross(self.p[2] - self.p[0])
+        (self.p[2] - self.p[0]).cross(self.p[1] - self.p[0])
     }
 
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
@@ -70,7 +72,7 @@ impl SmoothTriangle {
         if let Some((t, b1, b2)) = intersect_triangle(ray, self.p[0], self.p[1], self.p[2]) {
             if t > t_min && t < t_max {
                 let n = interpolate_normal(&self.n, b1, b2)
-                    .unwrap_or_else(|| (self.p[1] - self.p[0]).cross(self.p[2] - self.p[0]));
+                    .unwrap_or_else(|| (self.p[2] - self.p[0]).cross(self.p[1] - self.p[0]));
                 out.push(LocalHit::new(t, n, DVec2::ZERO));
             }
         }
@@ -108,7 +110,8 @@ mod tests {
         );
         assert_eq!(out.len(), 1);
         assert_eq!(out[0].t, 2.0);
-        assert_eq!(out[0].normal.normalize(), DVec3::Z);
+        // POV-Ray's orientation: (p2 - p0) × (p1 - p0) = Y × X = -Z.
+        assert_eq!(out[0].normal.normalize(), -DVec3::Z);
         // On the hypotenuse: included.
         assert!(intersect_triangle(
             &Ray::new(DVec3::new(0.5, 0.5, -1.0), DVec3::Z),
