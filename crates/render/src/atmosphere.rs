@@ -15,13 +15,14 @@
 //! formula reads differently), `1/(1 + ((h − fog_offset)/fog_alt)²)`
 //! above, integrated between the heights of the ray's ends. The fog colour's transmit is a floor on how
 //! much of the scene shows through, its filter tints what shows through,
-//! and several fogs add their colours (see [`apply_fogs`]). (Fog turbulence is not applied yet,
-//! issue 4.)
+//! and several fogs add their colours (see [`apply_fogs`]). Rainbows:
+//! [`apply_rainbows`]; docs/atmosphere.md. (Fog turbulence is parsed but
+//! not applied.)
 
 use crate::math::Ray;
 use crate::trace::Radiance;
 use glam::DVec3;
-use scene::Fog;
+use scene::{Color, Fog, Rainbow};
 
 /// The fraction of the light a ray segment of length `dist` (infinite for
 /// a ray that leaves the scene) keeps through `fog`.
@@ -73,6 +74,95 @@ pub fn apply_fogs(fogs: &[Fog], ray: &Ray, dist: f64, r: &mut Radiance) {
     }
 }
 
+/// Blends every rainbow into what the ray saw (POV-Ray 3.7, manual and
+/// measurement). A ray at angle θ from the rainbow's `direction` inside
+/// `angle ± width/2` takes the colour map at `(θ − angle + width/2)/width`
+/// (plus `jitter` noise); with `k = max(exp(-depth/distance), transmit)`
+/// the result is `obj·k·(1 − f' + f'·c) + (1 − k)·c`, where the effective
+/// filter is `f' = filter·(1 − k)` (measured). An `arc_angle` below 360
+/// keeps the arc within ±arc/2 of `up` (around the direction); between
+/// ±falloff/2 and ±arc/2 its weight falls as 1 − smoothstep (measured).
+pub fn apply_rainbows(rainbows: &[Rainbow], ray: &Ray, dist: f64, r: &mut Radiance) {
+    for rb in rainbows {
+        apply_rainbow(rb, ray, dist, r);
+    }
+}
+
+fn apply_rainbow(rb: &Rainbow, ray: &Ray, dist: f64, r: &mut Radiance) {
+    if rb.width <= 0.0 || rb.color_map.is_empty() {
+        return;
+    }
+    let (Some(d), Some(axis)) = (ray.dir.try_normalize(), rb.direction.try_normalize()) else {
+        return;
+    };
+    let theta = d.dot(axis).clamp(-1.0, 1.0).acos().to_degrees();
+    let mut index = (theta - rb.angle + rb.width / 2.0) / rb.width;
+    if rb.jitter != 0.0 {
+        index += rb.jitter * (direction_hash(d) - 0.5);
+    }
+    if !(0.0..=1.0).contains(&index) {
+        return;
+    }
+    let mut weight = 1.0;
+    if rb.arc_angle < 360.0 {
+        let up = rb.up - axis * rb.up.dot(axis);
+        let side = d - axis * d.dot(axis);
+        let (Some(up), Some(side)) = (up.try_normalize(), side.try_normalize()) else {
+            return;
+        };
+        let phi = side.dot(up).clamp(-1.0, 1.0).acos().to_degrees();
+        let arc = rb.arc_angle / 2.0;
+        let fall = (rb.falloff_angle / 2.0).min(arc);
+        if phi > arc {
+            return;
+        }
+        if phi > fall && arc > fall {
+            let t = (phi - fall) / (arc - fall);
+            weight = 1.0 - t * t * (3.0 - 2.0 * t);
+        }
+    }
+    let c = map_color(&rb.color_map, index);
+    let k_exp = if rb.distance > 0.0 && dist.is_finite() {
+        (-dist * ray.dir.length() / rb.distance).exp()
+    } else {
+        0.0
+    };
+    let k = k_exp.max(c.t);
+    let f = c.f * (1.0 - k);
+    let rgb = c.rgb_vec();
+    let full = r.color * (k * (DVec3::splat(1.0 - f) + rgb * f)) + rgb * (1.0 - k);
+    r.color += (full - r.color) * weight;
+    r.transparency *= 1.0 - weight * (1.0 - k);
+}
+
+/// The colour map at `v`, linearly between its entries.
+fn map_color(map: &[(f64, Color)], v: f64) -> Color {
+    let Some(i) = map.iter().position(|(at, _)| *at > v) else {
+        return map[map.len() - 1].1;
+    };
+    if i == 0 {
+        return map[0].1;
+    }
+    let (a, ca) = map[i - 1];
+    let (b, cb) = map[i];
+    if b > a {
+        ca.lerp(cb, (v - a) / (b - a))
+    } else {
+        cb
+    }
+}
+
+/// A value in [0, 1) fixed by a direction (jitter: deterministic).
+fn direction_hash(d: DVec3) -> f64 {
+    let mut h = d.x.to_bits() ^ d.y.to_bits().rotate_left(21) ^ d.z.to_bits().rotate_left(42);
+    h ^= h >> 33;
+    h = h.wrapping_mul(0xff51_afd7_ed55_8ccd);
+    h ^= h >> 33;
+    h = h.wrapping_mul(0xc4ce_b9fe_1a85_ec53);
+    h ^= h >> 33;
+    (h >> 11) as f64 / (1u64 << 53) as f64
+}
+
 /// ∫ density dt along the unit direction `dir` from `origin` for `length`.
 fn ground_fog_depth(fog: &Fog, origin: DVec3, dir: DVec3, length: f64) -> f64 {
     let up = fog.up.try_normalize().unwrap_or(DVec3::Y);
@@ -122,7 +212,6 @@ fn height_integral(fog: &Fog, h: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use scene::Color;
 
     fn ground() -> Fog {
         Fog {

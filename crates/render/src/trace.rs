@@ -303,6 +303,7 @@ pub struct Tracer {
     /// `#version` below 3.7: finish ambient counts under radiosity too.
     legacy_ambient: bool,
     fogs: Vec<scene::Fog>,
+    rainbows: Vec<scene::Rainbow>,
     background: Color,
     alpha: bool,
     ambient_light: DVec3,
@@ -393,6 +394,7 @@ impl Tracer {
             sky,
             media,
             fogs: scene.fogs.clone(),
+            rainbows: scene.rainbows.clone(),
             background: scene
                 .background
                 .unwrap_or(Color::rgbft(0.0, 0.0, 0.0, 0.0, 1.0)),
@@ -654,6 +656,7 @@ impl Tracer {
         {
             self.apply_media(ray, dist, &mut r, ctx);
         }
+        crate::atmosphere::apply_rainbows(&self.rainbows, ray, dist, &mut r);
         crate::atmosphere::apply_fogs(&self.fogs, ray, dist, &mut r);
         (r, dist)
     }

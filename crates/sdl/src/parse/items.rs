@@ -682,8 +682,10 @@ impl<'o> Parser<'o> {
             distance: 0.0,
             jitter: 0.0,
             up: DVec3::Y,
-            arc_angle: 180.0,
-            falloff_angle: 180.0,
+            // Measured: without `arc_angle` the rainbow is a full circle
+            // (the manual's default of 180 shows only once it is given).
+            arc_angle: 360.0,
+            falloff_angle: 360.0,
             color_map: Vec::new(),
         };
         let t = self.peek_token()?;
