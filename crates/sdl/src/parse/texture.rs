@@ -336,32 +336,16 @@ impl<'o> Parser<'o> {
                 Some("color_map" | "colour_map") => {
                     self.bump();
                     let map = self.color_map_body()?;
-                    pig.kind =
-                        match std::mem::replace(&mut pig.kind, PigmentKind::Solid(Color::BLACK)) {
-                            PigmentKind::ColorMapped { pattern, .. }
-                            | PigmentKind::PigmentMapped { pattern, .. } => {
-                                PigmentKind::ColorMapped { pattern, map }
-                            }
-                            other => {
-                                self.warn(span, "a color_map needs a pattern; ignored");
-                                other
-                            }
-                        };
+                    self.replace_map(&mut pig.kind, span, "color_map", |pattern| {
+                        PigmentKind::ColorMapped { pattern, map }
+                    });
                 }
                 Some("pigment_map") => {
                     self.bump();
                     let map = self.pigment_map_body()?;
-                    pig.kind =
-                        match std::mem::replace(&mut pig.kind, PigmentKind::Solid(Color::BLACK)) {
-                            PigmentKind::ColorMapped { pattern, .. }
-                            | PigmentKind::PigmentMapped { pattern, .. } => {
-                                PigmentKind::PigmentMapped { pattern, map }
-                            }
-                            other => {
-                                self.warn(span, "a pigment_map needs a pattern; ignored");
-                                other
-                            }
-                        };
+                    self.replace_map(&mut pig.kind, span, "pigment_map", |pattern| {
+                        PigmentKind::PigmentMapped { pattern, map }
+                    });
                 }
                 Some("quick_color" | "quick_colour") => {
                     self.bump();
@@ -455,6 +439,26 @@ impl<'o> Parser<'o> {
             }
             _ => self.is_color_start()?,
         })
+    }
+
+    /// A new map for a patterned pigment or density, keeping its pattern
+    /// (`make` builds the new kind); without a pattern the map is ignored
+    /// with a warning naming `what`.
+    fn replace_map(
+        &mut self,
+        kind: &mut PigmentKind,
+        span: Span,
+        what: &str,
+        make: impl FnOnce(PatternSpec) -> PigmentKind,
+    ) {
+        *kind = match std::mem::replace(kind, PigmentKind::Solid(Color::BLACK)) {
+            PigmentKind::ColorMapped { pattern, .. }
+            | PigmentKind::PigmentMapped { pattern, .. } => make(pattern),
+            other => {
+                self.warn(span, format!("a {what} needs a pattern; ignored"));
+                other
+            }
+        };
     }
 
     fn pigment_map_body(&mut self) -> PResult<Vec<(f64, Pigment)>> {
@@ -1955,32 +1959,16 @@ impl<'o> Parser<'o> {
                 Some("color_map" | "colour_map") => {
                     self.bump();
                     let map = self.color_map_body()?;
-                    d.kind = match std::mem::replace(&mut d.kind, PigmentKind::Solid(Color::BLACK))
-                    {
-                        PigmentKind::ColorMapped { pattern, .. }
-                        | PigmentKind::PigmentMapped { pattern, .. } => {
-                            PigmentKind::ColorMapped { pattern, map }
-                        }
-                        other => {
-                            self.warn(span, "a color_map needs a pattern; ignored");
-                            other
-                        }
-                    };
+                    self.replace_map(&mut d.kind, span, "color_map", |pattern| {
+                        PigmentKind::ColorMapped { pattern, map }
+                    });
                 }
                 Some("density_map") => {
                     self.bump();
                     let map = self.density_map_body()?;
-                    d.kind = match std::mem::replace(&mut d.kind, PigmentKind::Solid(Color::BLACK))
-                    {
-                        PigmentKind::ColorMapped { pattern, .. }
-                        | PigmentKind::PigmentMapped { pattern, .. } => {
-                            PigmentKind::PigmentMapped { pattern, map }
-                        }
-                        other => {
-                            self.warn(span, "a density_map needs a pattern; ignored");
-                            other
-                        }
-                    };
+                    self.replace_map(&mut d.kind, span, "density_map", |pattern| {
+                        PigmentKind::PigmentMapped { pattern, map }
+                    });
                 }
                 _ => {
                     let applied = match &mut d.kind {
