@@ -126,6 +126,13 @@ pub fn render_tiles(
     on_tile: &(dyn Fn(Window, &[[f32; 4]]) -> bool + Sync),
 ) -> (Vec<TileResult>, u64) {
     let stop = std::sync::atomic::AtomicBool::new(false);
+    // Method 1 compares pixels with the centre samples just beyond their
+    // tile; those are the neighbouring tiles' own centre samples, so they
+    // are shared instead of traced twice.
+    let shared = match aa {
+        Some(a) if a.method != 2 => CentreSamples::around(tiles),
+        _ => None,
+    };
     let results: Vec<Option<(TileResult, u64)>> = tiles
         .par_iter()
         .map(|tile| {
@@ -133,7 +140,12 @@ pub fn render_tiles(
                 return None;
             }
             let mut ctx = TraceContext::default();
-            let px = render_tile(tracer, *tile, aa, &mut ctx);
+            let px = match aa {
+                Some(a) if a.method != 2 => {
+                    render_tile_adaptive(tracer, *tile, a, shared.as_ref(), &mut ctx)
+                }
+                _ => render_tile(tracer, *tile, aa, &mut ctx),
+            };
             if !on_tile(*tile, &px) {
                 stop.store(true, std::sync::atomic::Ordering::Relaxed);
             }
@@ -195,8 +207,85 @@ pub fn render_tile(
             out
         }
         Some(aa) if aa.method == 2 => render_tile_recursive(tracer, tile, aa, ctx),
-        Some(aa) => render_tile_adaptive(tracer, tile, aa, ctx),
+        Some(aa) => render_tile_adaptive(tracer, tile, aa, None, ctx),
     }
+}
+
+/// The centre samples of method 1 that tiles share: the rows and columns
+/// along tile edges (each tile's outer pixels and the ring just beyond it),
+/// each traced once by whichever tile needs it first. A centre sample is a
+/// pure function of its pixel (per-thread caches change only speed), so
+/// sharing them changes no pixel and no ray count, whatever the thread
+/// count or tile order. Only edge lines are kept, about an eighth of the
+/// image, so the memory stays well below the film's.
+struct CentreSamples {
+    x0: i64,
+    y0: i64,
+    /// Per grid row (column): its index among the edge rows (columns), or
+    /// `u32::MAX`.
+    row_index: Vec<u32>,
+    col_index: Vec<u32>,
+    /// Edge rows, full width; then edge columns, full height, without the
+    /// cells already in an edge row (never looked up there).
+    rows: Vec<std::sync::OnceLock<Radiance>>,
+    cols: Vec<std::sync::OnceLock<Radiance>>,
+}
+
+impl CentreSamples {
+    /// `None` for no tiles.
+    fn around(tiles: &[Window]) -> Option<Self> {
+        let x0 = tiles.iter().map(|t| t.x0).min()? as i64 - 1;
+        let y0 = tiles.iter().map(|t| t.y0).min()? as i64 - 1;
+        let x1 = tiles.iter().map(|t| t.x1).max()? as i64 + 1;
+        let y1 = tiles.iter().map(|t| t.y1).max()? as i64 + 1;
+        let (w, h) = ((x1 - x0) as usize, (y1 - y0) as usize);
+        let mut row_index = vec![u32::MAX; h];
+        let mut col_index = vec![u32::MAX; w];
+        for t in tiles {
+            for y in [t.y0 as i64 - 1, t.y0 as i64, t.y1 as i64 - 1, t.y1 as i64] {
+                row_index[(y - y0) as usize] = 0;
+            }
+            for x in [t.x0 as i64 - 1, t.x0 as i64, t.x1 as i64 - 1, t.x1 as i64] {
+                col_index[(x - x0) as usize] = 0;
+            }
+        }
+        let number = |index: &mut Vec<u32>| {
+            let mut n = 0;
+            for v in index.iter_mut().filter(|v| **v == 0) {
+                *v = n;
+                n += 1;
+            }
+            n as usize
+        };
+        let (n_rows, n_cols) = (number(&mut row_index), number(&mut col_index));
+        let mut rows = Vec::new();
+        rows.resize_with(n_rows * w, std::sync::OnceLock::new);
+        let mut cols = Vec::new();
+        cols.resize_with(n_cols * h, std::sync::OnceLock::new);
+        Some(CentreSamples {
+            x0,
+            y0,
+            row_index,
+            col_index,
+            rows,
+            cols,
+        })
+    }
+
+    fn get(&self, tracer: &Tracer, x: i64, y: i64, ctx: &mut TraceContext) -> Radiance {
+        let (cx, cy) = ((x - self.x0) as usize, (y - self.y0) as usize);
+        let (w, h) = (self.col_index.len(), self.row_index.len());
+        let cell = match (self.row_index.get(cy), self.col_index.get(cx)) {
+            (Some(&r), Some(_)) if r != u32::MAX => &self.rows[r as usize * w + cx],
+            (Some(_), Some(&c)) if c != u32::MAX => &self.cols[c as usize * h + cy],
+            _ => return centre_sample(tracer, x, y, ctx),
+        };
+        *cell.get_or_init(|| centre_sample(tracer, x, y, ctx))
+    }
+}
+
+fn centre_sample(tracer: &Tracer, x: i64, y: i64, ctx: &mut TraceContext) -> Radiance {
+    tracer.trace_pixel(x as f64 + 0.5, y as f64 + 0.5, ctx)
 }
 
 fn to_pixel(r: Radiance, n: f64) -> [f32; 4] {
@@ -250,17 +339,26 @@ fn render_tile_adaptive(
     tracer: &Tracer,
     tile: Window,
     aa: AntiAlias,
+    shared: Option<&CentreSamples>,
     ctx: &mut TraceContext,
 ) -> Vec<[f32; 4]> {
     // Centre samples of the tile plus a one-pixel border on every side,
-    // also beyond the image edges (POV-Ray compares with those too).
+    // also beyond the image edges (POV-Ray compares with those too). The
+    // corners of the border are never compared, so they are not traced.
     let (bx0, by0) = (tile.x0 as i64 - 1, tile.y0 as i64 - 1);
     let (bx1, by1) = (tile.x1 as i64 + 1, tile.y1 as i64 + 1);
     let bw = (bx1 - bx0) as usize;
     let mut centre = Vec::with_capacity(bw * (by1 - by0) as usize);
     for y in by0..by1 {
         for x in bx0..bx1 {
-            centre.push(tracer.trace_pixel(x as f64 + 0.5, y as f64 + 0.5, ctx));
+            let corner = (x == bx0 || x == bx1 - 1) && (y == by0 || y == by1 - 1);
+            centre.push(if corner {
+                Radiance::default()
+            } else if let Some(s) = shared {
+                s.get(tracer, x, y, ctx)
+            } else {
+                centre_sample(tracer, x, y, ctx)
+            });
         }
     }
     // Colours are compared in anti-aliasing space; convert each sample once.
