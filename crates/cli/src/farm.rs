@@ -82,6 +82,8 @@ struct Part {
     window: Window,
     checksum: String,
     info: (png::ColorType, png::BitDepth),
+    /// The transfer the shard's values are encoded with (its gAMA/sRGB chunks).
+    tag: render::output::FileGamma,
     data: Vec<u8>,
 }
 
@@ -124,6 +126,12 @@ fn read_part(path: &Path) -> Result<Part> {
         x1: v[2],
         y1: v[3],
     };
+    let tag = match (reader.info().srgb, reader.info().source_gamma) {
+        (None, Some(g)) if g.into_value() > 0.0 => {
+            render::output::FileGamma::Power(1.0 / g.into_value() as f64)
+        }
+        _ => render::output::FileGamma::Srgb,
+    };
     let mut data = vec![0; reader.output_buffer_size()];
     let info = reader
         .next_frame(&mut data)
@@ -138,6 +146,7 @@ fn read_part(path: &Path) -> Result<Part> {
     Ok(Part {
         path: path.to_path_buf(),
         size,
+        tag,
         window,
         checksum,
         info: (info.color_type, info.bit_depth),
@@ -225,6 +234,7 @@ pub fn merge(out: &Path, parts: &[PathBuf]) -> Result<()> {
         channels,
         bits16: bytes_per_sample == 2,
         data,
+        tag: parts[0].tag,
     };
     render::output::write(
         out,

@@ -493,7 +493,7 @@ fn render_frames(s: &Settings, policy: &Policy, out_path: &std::path::Path) -> R
 /// The options that decide pixel values, for checksums.
 fn pixel_options(s: &Settings, window: Option<render::Window>) -> String {
     format!(
-        "{}x{} aa={}:{}:{}:{} jitter={}:{} alpha={} bits16={} type={:?} window={:?}",
+        "{}x{} aa={}:{}:{}:{} jitter={}:{} alpha={} bits16={} type={:?} file_gamma={:?} window={:?}",
         s.width,
         s.height,
         s.antialias,
@@ -505,6 +505,7 @@ fn pixel_options(s: &Settings, window: Option<render::Window>) -> String {
         s.alpha,
         s.bits16,
         s.file_type,
+        s.file_gamma,
         window
     )
 }
@@ -653,9 +654,10 @@ fn render_frame(
     let film = render::film::assemble(s.width, s.height, win, &finished, rays);
 
     if s.output_to_file {
-        let gamma = render::output::Gamma::for_scene(
+        let gamma = render::output::Gamma::for_scene_and_file(
             parsed.scene.global.assumed_gamma,
             parsed.scene.declared_version,
+            s.file_gamma,
         );
         let encoded = render::output::encode(&film, gamma, s.alpha, s.bits16);
         let format = match s.file_type {

@@ -29,6 +29,8 @@ pub struct Settings {
     pub quality: u32,
     pub file_type: FileType,
     pub bits16: bool,
+    /// `File_Gamma`: the output file's transfer function.
+    pub file_gamma: render::output::FileGamma,
     pub alpha: bool,
     pub declares: Vec<(String, f64)>,
     pub clock: f64,
@@ -145,6 +147,7 @@ impl Default for Settings {
             quality: 9,
             file_type: FileType::Png,
             bits16: false,
+            file_gamma: render::output::FileGamma::Srgb,
             alpha: false,
             declares: Vec::new(),
             clock: 0.0,
@@ -399,8 +402,22 @@ impl Settings {
                 self.declares
                     .push((name.trim().to_string(), num(key, value)?));
             }
+            "file_gamma" => {
+                self.file_gamma = if v.trim().eq_ignore_ascii_case("srgb") {
+                    render::output::FileGamma::Srgb
+                } else {
+                    match num::<f64>(key, v)? {
+                        g if g > 0.0 && g.is_finite() => render::output::FileGamma::Power(g),
+                        _ => {
+                            return Err(SettingsError(format!(
+                                "File_Gamma must be sRGB or a positive number, got '{v}'"
+                            )))
+                        }
+                    }
+                };
+            }
             "display" | "pause_when_done" | "test_abort" | "test_abort_count" | "display_gamma"
-            | "file_gamma" | "create_ini" | "all_console" | "debug_console" | "fatal_console"
+            | "create_ini" | "all_console" | "debug_console" | "fatal_console"
             | "render_console" | "statistic_console" | "warning_console" | "preview_start_size"
             | "preview_end_size" => {}
             k if k.ends_with("_command") || k.ends_with("_return") => {
@@ -500,6 +517,18 @@ mod tests {
         assert_eq!(s.threads, Some(2));
         assert!(s.bits16 && s.alpha && !s.verbose);
         assert_eq!(s.library_paths, vec![PathBuf::from("/inc")]);
+    }
+
+    #[test]
+    fn file_gamma_takes_srgb_or_a_power() {
+        use render::output::FileGamma;
+        assert_eq!(parse(&[]).unwrap().file_gamma, FileGamma::Srgb);
+        let s = parse(&["File_Gamma=1.8"]).unwrap();
+        assert_eq!(s.file_gamma, FileGamma::Power(1.8));
+        let s = parse(&["File_Gamma=2.2", "File_Gamma=srgb"]).unwrap();
+        assert_eq!(s.file_gamma, FileGamma::Srgb);
+        assert!(parse(&["File_Gamma=0"]).is_err());
+        assert!(parse(&["File_Gamma=bright"]).is_err());
     }
 
     #[test]

@@ -9,6 +9,11 @@
 //! `#version` is below 3.7, or that have no `#version` at all, are treated
 //! as pre-3.7 scenes, as POV-Ray 3.7 does: no gamma handling, values are
 //! written as computed.
+//!
+//! `File_Gamma` picks the encoding: `sRGB` (the default) or a power law
+//! `lin^(1/g)`, for every format (PNG 8/16 bit and PPM alike, measured
+//! against POV-Ray 3.7). PNG files record it: a gAMA chunk of `1/g` (0.45455
+//! for sRGB) and, for sRGB, an sRGB chunk. Pre-3.7 scenes ignore it.
 
 use crate::film::Film;
 use std::io::Write;
@@ -20,21 +25,56 @@ pub enum Format {
     Ppm,
 }
 
+/// The output file's transfer function (`File_Gamma`).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum FileGamma {
+    /// The sRGB curve (POV-Ray's default).
+    #[default]
+    Srgb,
+    /// A power law: linear `l` is written as `l^(1/g)`.
+    Power(f64),
+}
+
+impl FileGamma {
+    /// The decoding gamma a PNG gAMA chunk records the inverse of.
+    fn decoding_gamma(self) -> f64 {
+        match self {
+            FileGamma::Srgb => 2.2,
+            FileGamma::Power(g) => g,
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Gamma {
-    /// Decode with `assumed_gamma`, encode as sRGB.
-    Srgb { assumed_gamma: f64 },
+    /// Decode with `assumed_gamma`, encode with the file's transfer.
+    Encode { assumed_gamma: f64, file: FileGamma },
     /// No conversion.
     Off,
 }
 
 impl Gamma {
     /// POV-Ray 3.7's rule from the scene's `assumed_gamma` and the
-    /// `#version` it declared, if any.
+    /// `#version` it declared, if any, with the sRGB file gamma.
     pub fn for_scene(assumed_gamma: Option<f64>, declared_version: Option<f64>) -> Gamma {
+        Gamma::for_scene_and_file(assumed_gamma, declared_version, FileGamma::Srgb)
+    }
+
+    /// As [`Gamma::for_scene`], with the `File_Gamma` setting.
+    pub fn for_scene_and_file(
+        assumed_gamma: Option<f64>,
+        declared_version: Option<f64>,
+        file: FileGamma,
+    ) -> Gamma {
         match (assumed_gamma, declared_version) {
-            (Some(g), _) => Gamma::Srgb { assumed_gamma: g },
-            (None, Some(v)) if v >= 3.7 - 1e-9 => Gamma::Srgb { assumed_gamma: 1.0 },
+            (Some(g), _) => Gamma::Encode {
+                assumed_gamma: g,
+                file,
+            },
+            (None, Some(v)) if v >= 3.7 - 1e-9 => Gamma::Encode {
+                assumed_gamma: 1.0,
+                file,
+            },
             _ => Gamma::Off,
         }
     }
@@ -44,18 +84,31 @@ impl Gamma {
         let c = c.clamp(0.0, 1.0);
         match self {
             Gamma::Off => c,
-            Gamma::Srgb { assumed_gamma } => {
+            Gamma::Encode {
+                assumed_gamma,
+                file,
+            } => {
                 let lin = if assumed_gamma == 1.0 {
                     c
                 } else {
                     c.powf(assumed_gamma as f32)
                 };
-                if lin <= 0.003_130_8 {
-                    lin * 12.92
-                } else {
-                    1.055 * lin.powf(1.0 / 2.4) - 0.055
+                match file {
+                    FileGamma::Srgb if lin <= 0.003_130_8 => lin * 12.92,
+                    FileGamma::Srgb => 1.055 * lin.powf(1.0 / 2.4) - 0.055,
+                    FileGamma::Power(g) if g == 1.0 => lin,
+                    FileGamma::Power(g) => lin.powf(1.0 / g as f32),
                 }
             }
+        }
+    }
+
+    /// The transfer a PNG file is tagged with (pre-3.7 output is tagged
+    /// sRGB, as POV-Ray 3.7 does).
+    fn file_tag(self) -> FileGamma {
+        match self {
+            Gamma::Off => FileGamma::Srgb,
+            Gamma::Encode { file, .. } => file,
         }
     }
 }
@@ -78,6 +131,8 @@ pub struct Encoded {
     pub channels: usize,
     pub bits16: bool,
     pub data: Vec<u16>,
+    /// The transfer the values are encoded with (PNG metadata).
+    pub tag: FileGamma,
 }
 
 /// Converts a film to file values.
@@ -100,6 +155,7 @@ pub fn encode(film: &Film, gamma: Gamma, alpha: bool, bits16: bool) -> Encoded {
         channels,
         bits16,
         data,
+        tag: gamma.file_tag(),
     }
 }
 
@@ -156,7 +212,14 @@ fn write_png<W: Write>(
     } else {
         png::BitDepth::Eight
     });
-    enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+    // gAMA stores 100000 / gamma (45455 beside the sRGB chunk, as the PNG
+    // specification recommends and POV-Ray writes).
+    enc.set_source_gamma(png::ScaledFloat::from_scaled(
+        (100_000.0 / img.tag.decoding_gamma()).round() as u32,
+    ));
+    if img.tag == FileGamma::Srgb {
+        enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+    }
     for (k, v) in extra_text {
         enc.add_text_chunk(k.to_string(), v.clone())?;
     }
@@ -200,6 +263,19 @@ mod tests {
         assert_eq!((g.encode(0.5) * 255.0 + 0.5).floor() as u32, 128);
         // Legacy scenes, and scenes without #version: no gamma handling.
         assert_eq!(Gamma::for_scene(None, Some(3.6)), Gamma::Off);
+        // File_Gamma (POV-Ray 3.7, rgb <0.5, 0.2, 0.05>, assumed_gamma 1):
+        // 1.0 gives 128 51 13, 2.2 gives 186 123 65.
+        let q = |g: Gamma, c: f32| (g.encode(c) * 255.0 + 0.5).floor() as u32;
+        let lin = Gamma::for_scene_and_file(Some(1.0), Some(3.7), FileGamma::Power(1.0));
+        assert_eq!([q(lin, 0.5), q(lin, 0.2), q(lin, 0.05)], [128, 51, 13]);
+        let g22 = Gamma::for_scene_and_file(Some(1.0), Some(3.7), FileGamma::Power(2.2));
+        assert_eq!([q(g22, 0.5), q(g22, 0.2), q(g22, 0.05)], [186, 123, 65]);
+        // assumed_gamma 2.2 with File_Gamma 1.8 gives 109 36 7.
+        let g = Gamma::for_scene_and_file(Some(2.2), Some(3.7), FileGamma::Power(1.8));
+        assert_eq!([q(g, 0.5), q(g, 0.2), q(g, 0.05)], [109, 36, 7]);
+        // Pre-3.7 scenes ignore it.
+        let off = Gamma::for_scene_and_file(None, Some(3.6), FileGamma::Power(1.0));
+        assert_eq!(off, Gamma::Off);
         assert_eq!(Gamma::for_scene(None, None), Gamma::Off);
     }
 }
