@@ -53,6 +53,8 @@ impl Node {
 #[derive(Clone, Debug, Default)]
 pub struct Bvh {
     nodes: Vec<Node>,
+    /// The deepest node level: traversal needs a stack of `depth + 2`.
+    depth: usize,
 }
 
 /// An item's box in f32, rounded outwards (SIMD lanes: the builder is
@@ -142,7 +144,8 @@ impl Bvh {
             );
         }
         nodes.shrink_to_fit();
-        (Bvh { nodes }, ids)
+        let depth = tree_depth(&nodes);
+        (Bvh { nodes, depth }, ids)
     }
 
     pub fn is_empty(&self) -> bool {
@@ -167,6 +170,27 @@ impl Bvh {
         origin: DVec3,
         inv_dir: DVec3,
         t_min: f64,
+        t_max: f64,
+        visit: impl FnMut(u32, u32, f64) -> f64,
+    ) -> f64 {
+        // The stack is filled before use; a small tree gets a small one, as
+        // clearing the full one took a sixth of a shadow query's time
+        // (lights/shadows.pov).
+        if self.depth + 2 <= 8 {
+            self.traverse_with::<8>(origin, inv_dir, t_min, t_max, visit)
+        } else if self.depth + 2 <= 24 {
+            self.traverse_with::<24>(origin, inv_dir, t_min, t_max, visit)
+        } else {
+            self.traverse_with::<STACK>(origin, inv_dir, t_min, t_max, visit)
+        }
+    }
+
+    #[inline]
+    fn traverse_with<const N: usize>(
+        &self,
+        origin: DVec3,
+        inv_dir: DVec3,
+        t_min: f64,
         mut t_max: f64,
         mut visit: impl FnMut(u32, u32, f64) -> f64,
     ) -> f64 {
@@ -176,7 +200,7 @@ impl Bvh {
         let Some(near) = root.hit(origin, inv_dir, t_min, t_max) else {
             return t_max;
         };
-        let mut stack = [(0u32, 0.0f64); STACK];
+        let mut stack = [(0u32, 0.0f64); N];
         stack[0] = (0, near);
         let mut sp = 1;
         while sp > 0 {
@@ -217,6 +241,24 @@ impl Bvh {
         }
         t_max
     }
+}
+
+/// The deepest level of a built tree (the root is level 0).
+fn tree_depth(nodes: &[Node]) -> usize {
+    let mut deepest = 0;
+    let mut todo = Vec::new();
+    if !nodes.is_empty() {
+        todo.push((0usize, 0usize));
+    }
+    while let Some((i, d)) = todo.pop() {
+        deepest = deepest.max(d);
+        let n = &nodes[i];
+        if n.count == 0 {
+            todo.push((i + 1, d + 1));
+            todo.push((n.index as usize, d + 1));
+        }
+    }
+    deepest
 }
 
 /// The box of a set of items and the box of their (doubled) centroids.
