@@ -74,6 +74,19 @@ pub fn apply_fogs(fogs: &[Fog], ray: &Ray, dist: f64, r: &mut Radiance) {
     }
 }
 
+/// What the fogs let through over the first `dist` of `ray`: each fog's
+/// `k·(1 − f + f·c)` as in [`apply_fogs`], without the fog's own colour
+/// (light reaching a surface through fog, `media_attenuation on`).
+pub fn fog_keep(fogs: &[Fog], ray: &Ray, dist: f64) -> DVec3 {
+    let mut keep = DVec3::ONE;
+    for fog in fogs.iter().filter(|f| f.distance > 0.0) {
+        let k = fog_transmittance(fog, ray, dist).max(fog.color.t);
+        let f = fog.color.f;
+        keep *= k * (DVec3::splat(1.0 - f) + fog.color.rgb_vec() * f);
+    }
+    keep
+}
+
 /// Blends every rainbow into what the ray saw (POV-Ray 3.7, manual and
 /// measurement). A ray at angle θ from the rainbow's `direction` inside
 /// `angle ± width/2` takes the colour map at `(θ − angle + width/2)/width`

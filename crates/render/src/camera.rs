@@ -298,6 +298,11 @@ impl PreparedCamera {
         Some(Ray::new(self.location, d.normalize()))
     }
 
+    /// Where the camera stands (a mesh camera's rays start elsewhere).
+    pub fn location(&self) -> DVec3 {
+        self.location
+    }
+
     /// How far camera rays reach: a mesh camera's `max distance`, if set.
     pub fn max_distance(&self) -> f64 {
         match &self.mesh {

@@ -433,6 +433,18 @@ impl Geometry {
         self.inside_node(self.top[i].0, p)
     }
 
+    /// The material of the first visible leaf of top-level object `i`
+    /// (CSG flags such as `hollow` reach every leaf alike).
+    pub fn object_material(&self, i: usize) -> Option<u32> {
+        let mut id = self.top[i].0;
+        loop {
+            match &self.nodes[id as usize].kind {
+                NodeKind::Leaf(l) => return (l.material != u32::MAX).then_some(l.material),
+                NodeKind::Csg { children, .. } => id = *self.links[children.range()].first()?,
+            }
+        }
+    }
+
     /// The interior top-level object `i` was given (or inherited from a
     /// split union), as an index into `interiors()`.
     pub fn object_interior(&self, i: usize) -> Option<u32> {

@@ -263,6 +263,10 @@ pub struct TraceContext {
     /// The radiosity samples gathered for the current pixel, reused by its
     /// other rays (crate::radiosity).
     rad_pixel: Vec<crate::radiosity::Sample>,
+    /// How many solid objects (not `hollow`, without media) the current
+    /// ray is inside: fog and media are not computed there (POV-Ray 3.7,
+    /// measured: a glass sphere that is not hollow holds no fog).
+    solid: u32,
     pub rays: u64,
 }
 
@@ -303,6 +307,8 @@ pub struct Tracer {
     /// `#version` below 3.7: finish ambient counts under radiosity too.
     legacy_ambient: bool,
     fogs: Vec<scene::Fog>,
+    /// How many solid objects hold the camera (see `TraceContext::solid`).
+    camera_solid: u32,
     rainbows: Vec<scene::Rainbow>,
     background: Color,
     alpha: bool,
@@ -394,6 +400,7 @@ impl Tracer {
             sky,
             media,
             fogs: scene.fogs.clone(),
+            camera_solid: 0,
             rainbows: scene.rainbows.clone(),
             background: scene
                 .background
@@ -414,6 +421,9 @@ impl Tracer {
                 cache: crate::radiosity::Cache::default(),
             }),
         };
+        if !tracer.fogs.is_empty() || tracer.media.is_some() {
+            tracer.camera_solid = tracer.solids_holding(tracer.camera.location());
+        }
         if tracer.radiosity.is_some() {
             tracer.pretrace(width, height);
         }
@@ -584,6 +594,7 @@ impl Tracer {
 
     /// Traces one primary ray (limited to a mesh camera's max distance).
     pub(crate) fn trace_camera_ray(&self, ray: &Ray, ctx: &mut TraceContext) -> Radiance {
+        ctx.solid = self.camera_solid;
         let max_t = self.camera.max_distance();
         if max_t.is_finite() {
             ctx.rays += 1;
@@ -594,7 +605,7 @@ impl Tracer {
                 None => (self.miss(ray), f64::INFINITY),
                 Some(h) => (self.shade(ray, &h, 1, 1.0, ctx), h.t),
             };
-            if self.media.is_some() {
+            if self.media.is_some() && ctx.solid == 0 {
                 self.apply_media(ray, dist, &mut r, ctx);
             }
             return r;
@@ -650,6 +661,10 @@ impl Tracer {
             None => (self.miss(ray), f64::INFINITY),
             Some(h) => (self.shade(ray, &h, depth, weight, ctx), h.t),
         };
+        if ctx.solid > 0 {
+            // Inside a solid object: no fog, no media.
+            return (r, dist);
+        }
         // Gather rays see media only with radiosity's `media on`.
         if self.media.is_some()
             && (ctx.rad_level == 0 || self.radiosity.as_ref().is_some_and(|r| r.settings.media))
@@ -1021,9 +1036,18 @@ impl Tracer {
             ray.dir
         };
         let tray = Ray::new(hit.point, dir);
-        let (mut r, dist) = self.trace(&tray, depth + 1, weight, RayKind::Secondary, ctx);
-        // Light travelling inside an interior with fade_distance is absorbed.
         let inside_after = dir.dot(hit.normal) < 0.0;
+        let solid_before = ctx.solid;
+        if self.is_solid(hit.material) {
+            ctx.solid = if inside_after {
+                ctx.solid + 1
+            } else {
+                ctx.solid.saturating_sub(1)
+            };
+        }
+        let (mut r, dist) = self.trace(&tray, depth + 1, weight, RayKind::Secondary, ctx);
+        ctx.solid = solid_before;
+        // Light travelling inside an interior with fade_distance is absorbed.
         if let Some(i) = interior {
             if inside_after && dist.is_finite() {
                 r.color *= fade(i, dist);
@@ -1212,6 +1236,18 @@ impl Tracer {
         let mut origin = p;
         let mut remaining = dist;
         let materials = self.geometry.materials();
+        // `media_attenuation`: fog dims the light over the stretches of the
+        // shadow ray outside solid objects (POV-Ray 3.7, measured).
+        let fog_dims = self.lights[li].media_attenuation && !self.fogs.is_empty();
+        let mut solid_len = 0.0;
+        let fogged = |factor: DVec3, solid_len: f64| {
+            if fog_dims && dist.is_finite() {
+                let ray = Ray::new(p, dir);
+                factor * crate::atmosphere::fog_keep(&self.fogs, &ray, (dist - solid_len).max(0.0))
+            } else {
+                factor
+            }
+        };
         // The default texture is opaque black.
         let opaque = |m: u32| {
             materials[m as usize]
@@ -1230,7 +1266,7 @@ impl Tracer {
                 opaque,
                 &mut ctx.blockers[li],
             ) {
-                Occlusion::Clear => return factor,
+                Occlusion::Clear => return fogged(factor, solid_len),
                 Occlusion::Opaque => return DVec3::ZERO,
                 Occlusion::Transparent(h) => h,
             };
@@ -1256,6 +1292,9 @@ impl Tracer {
                         factor *= fade(i, h.t);
                     }
                 }
+                if fog_dims && self.is_solid(h.material) {
+                    solid_len += h.t;
+                }
             }
             if factor.max_element() < 1e-4 {
                 return DVec3::ZERO;
@@ -1263,7 +1302,28 @@ impl Tracer {
             origin = h.point;
             remaining -= h.t;
         }
-        factor
+        fogged(factor, solid_len)
+    }
+
+    /// Whether the object of material `m` is solid for fog and media: not
+    /// `hollow` and without media of its own.
+    fn is_solid(&self, m: u32) -> bool {
+        let mat = &self.geometry.materials()[m as usize];
+        mat.flags.hollow != Some(true)
+            && mat
+                .interior
+                .and_then(|i| self.geometry.interiors().get(i as usize))
+                .is_none_or(|i| i.media.is_empty())
+    }
+
+    /// How many solid top-level objects hold point `p`.
+    fn solids_holding(&self, p: DVec3) -> u32 {
+        let g = &self.geometry;
+        (0..g.object_count())
+            .filter(|&i| {
+                g.object_material(i).is_some_and(|m| self.is_solid(m)) && g.inside_object(i, p)
+            })
+            .count() as u32
     }
 }
 
