@@ -84,6 +84,11 @@ pub struct FocalBlur {
     pub max_samples: u32,
     pub confidence: f64,
     pub variance: f64,
+    /// The lens point of each sample number, `0..max_samples`, in the
+    /// unit disc (`focal_blur::lens_points`).
+    pub lens: Vec<DVec2>,
+    /// The normal quantile of `confidence` (`focal_blur::confidence_z`).
+    pub z: f64,
 }
 
 impl PreparedCamera {
@@ -121,6 +126,8 @@ impl PreparedCamera {
             max_samples: c.blur_samples.1,
             confidence: c.confidence,
             variance: c.variance,
+            lens: crate::focal_blur::lens_points(c.blur_samples.1),
+            z: crate::focal_blur::confidence_z(c.confidence),
         });
         PreparedCamera {
             kind: c.kind,

@@ -31,14 +31,18 @@ pub fn trace(
     ctx: &mut TraceContext,
 ) -> Radiance {
     let n_max = blur.max_samples.max(1);
-    let z = confidence_z(blur.confidence);
+    let z = blur.z;
     let (px, py) = (x.floor() as i64 as u64, y.floor() as i64 as u64);
     let mut sum = DVec3::ZERO;
     let mut sum_sq = DVec3::ZERO;
     let mut transparency = 0.0;
     let mut n = 0u32;
     while n < n_max {
-        let lens = lens_point(n, n_max);
+        let lens = blur
+            .lens
+            .get(n as usize)
+            .copied()
+            .unwrap_or_else(|| lens_point(n, n_max));
         let (jx, jy) = hash2(px, py, n as u64);
         // The first ray goes through the pixel position itself.
         let (sx, sy) = if n == 0 {
@@ -72,8 +76,16 @@ pub fn trace(
     }
 }
 
+/// The lens points of the first sample numbers (at most 4096) for `total`
+/// samples, computed once per camera (they took a fifth of a blurred
+/// pixel's time when computed per ray).
+pub(crate) fn lens_points(total: u32) -> Vec<DVec2> {
+    let total = total.max(1);
+    (0..total.min(4096)).map(|i| lens_point(i, total)).collect()
+}
+
 /// The two-sided normal quantile for a confidence in [0, 1).
-fn confidence_z(confidence: f64) -> f64 {
+pub(crate) fn confidence_z(confidence: f64) -> f64 {
     let p = confidence.clamp(0.0, 0.999_999);
     // Inverse error function by Newton's method on erf(z/√2) = p.
     let mut z: f64 = 1.0;
