@@ -572,7 +572,10 @@ pub fn eval_spline(s: &Spline, t: f64) -> Num {
     let n = s.size();
     let c = s.eval(t);
     if n <= 1 {
-        Num::Float(c[0])
+        // POV-Ray keeps a float spline's values as 2-vectors <v, v>: `S(t)`
+        // is a vector (`S(t).y` is v, `S(t) + <0,0,0>` is <v, v, 0>, and a
+        // float context rejects it; measured).
+        Num::Vec(2, [c[0], c[0], 0.0, 0.0, 0.0])
     } else {
         Num::Vec(n, c)
     }

@@ -325,6 +325,72 @@ fn vector_functions_match_povray() {
     );
 }
 
+/// A macro parameter given a bare identifier is that identifier: `#local`
+/// and `#declare` of the parameter assign the caller's variable, through
+/// nested calls too; a parenthesised argument is a copy. The strings are
+/// POV-Ray 3.7's `#debug` output of the same scene (tracevines.pov relies
+/// on it: its branches hand their end point back through `Start`).
+#[test]
+fn identifier_arguments_are_passed_by_reference() {
+    let src = r#"
+#macro M(A) #local A = 5; #end
+#macro D(A) #declare A = 7; #end
+#macro Inc(A) #local A = A + 1; #end
+#macro Nest(A) Inc(A) #end
+#macro Outer() #local L = 1; Inc(L) #debug concat("local ", str(L, 0, 0), "\n") #end
+#declare B = 1; M(B) #debug concat("M ", str(B, 0, 0), "\n")
+#declare B = 1; D(B) #debug concat("D ", str(B, 0, 0), "\n")
+#declare B = 1; Inc(B) Inc(B) #debug concat("Inc ", str(B, 0, 0), "\n")
+Outer()
+#declare B = 1; Inc((B)) #debug concat("paren ", str(B, 0, 0), "\n")
+#declare B = 1; Nest(B) #debug concat("nest ", str(B, 0, 0), "\n")
+"#;
+    assert_eq!(
+        debug(src),
+        [
+            "M 5\n",
+            "D 7\n",
+            "Inc 3\n",
+            "local 2\n",
+            "paren 1\n",
+            "nest 2\n"
+        ]
+    );
+}
+
+/// A float spline gives POV-Ray's 2-vector <v, v>: padded with zeros
+/// where a larger vector is needed, rejected where a float is expected.
+/// The strings are POV-Ray 3.7's `#debug` output of the same lines.
+#[test]
+fn a_float_spline_gives_a_two_vector() {
+    let src = r#"
+#declare S = spline { linear_spline 0, 1, 1, 3, 2, 4 }
+#debug concat(vstr(3, S(0.5), ",", 0, 3), "\n")
+#debug concat(vstr(3, S(0.5) + 1, ",", 0, 3), "\n")
+#debug concat(vstr(3, S(0.5) * <1,2,3>, ",", 0, 3), "\n")
+#debug concat(vstr(5, <1,2,3,4,5> + S(0.5), ",", 0, 3), "\n")
+#debug concat(str(S(1.5).y, 0, 3), " ", str(vlength(S(0.5)), 0, 3), "\n")
+"#;
+    assert_eq!(
+        debug(src),
+        [
+            "2.000,2.000,0.000\n",
+            "3.000,3.000,0.000\n",
+            "2.000,4.000,0.000\n",
+            "3.000,4.000,3.000,4.000,5.000\n",
+            "3.500 2.828\n",
+        ]
+    );
+    let f = parse_str(
+        "t.pov",
+        "#declare S = spline { 0, 1, 1, 3 }\nsphere { 0, S(0.5) }",
+        &ParseOptions::default(),
+    )
+    .err()
+    .expect("a float spline is not a float");
+    assert!(f.error.message.contains("float"), "{}", f.error.message);
+}
+
 #[test]
 fn a_vector_function_in_a_function_needs_a_member() {
     let src = "#declare T = function { transform { scale 2 } }\n\

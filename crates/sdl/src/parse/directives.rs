@@ -501,7 +501,7 @@ impl<'o> Parser<'o> {
         // The target table is fixed before the value is read: reading it may
         // run a macro whose frame is still open when the value ends.
         let target = if local {
-            (self.scopes.len() - 1, name)
+            self.local_target(name)
         } else {
             self.declare_target(name)
         };

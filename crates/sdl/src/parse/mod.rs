@@ -762,9 +762,21 @@ impl<'o> Parser<'o> {
         (0, sym)
     }
 
+    /// Where `#local` of `s` writes: the innermost table, except that a
+    /// parameter passed by reference writes through to the caller's
+    /// variable (POV-Ray 3.7: `#macro Inc(A) #local A = A + 1; #end`
+    /// increments the identifier given to `Inc`; measured).
+    pub(super) fn local_target(&self, s: Sym) -> (usize, Sym) {
+        let top = self.scopes.len() - 1;
+        match self.scopes[top].get(&s) {
+            Some(Value::Alias(..)) => self.declare_target(s),
+            _ => (top, s),
+        }
+    }
+
     pub fn set_var(&mut self, local: bool, s: Sym, v: Value) {
         let (d, sym) = if local {
-            (self.scopes.len() - 1, s)
+            self.local_target(s)
         } else {
             self.declare_target(s)
         };
