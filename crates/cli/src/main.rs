@@ -201,7 +201,28 @@ fn parse_bytes(s: &str) -> Result<u64> {
         .ok_or_else(|| anyhow!("byte count '{s}' is too large"))
 }
 
+/// Lets glibc grow a thread's heap 8 MiB at a time. The parser runs on its
+/// own thread (for its stack), and glibc grows a non-main thread's heap by
+/// the bytes asked for: a scene with the standard includes made about 260
+/// `mprotect` calls, 8% of `strahl check`'s CPU time (measured with strace
+/// and perf). The pages are still only touched as used.
+fn grow_heaps_in_large_steps() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        extern "C" {
+            fn mallopt(param: i32, value: i32) -> i32;
+        }
+        const M_TOP_PAD: i32 = -2;
+        // SAFETY: mallopt only changes an allocator tuning value; it is
+        // called before any other thread exists.
+        unsafe {
+            mallopt(M_TOP_PAD, 8 << 20);
+        }
+    }
+}
+
 fn main() -> ExitCode {
+    grow_heaps_in_large_steps();
     render::pattern_fn::install();
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
