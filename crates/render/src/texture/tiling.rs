@@ -6,19 +6,26 @@
 //! ```
 //!
 //! A tiling of `N` tile types reads `(t + b) / N` in a tile of type `t`,
-//! where the bevel `b = 1 − d / r` grows linearly from 0 where the tile is
-//! farthest from its edges to 1 on its edges (`d` the distance to the
-//! nearest edge, `r` the largest such distance in the tile). Each tiling
-//! is a lattice (two period vectors) and the convex tiles of one period.
+//! where the bevel `b = 1 − min(d_k / w_k)` over the tile's edges `k`
+//! grows linearly from the tile's inside to 1 on its edges (`d_k` the
+//! distance to edge `k`, `w_k` that edge's bevel width: usually one width
+//! for the whole tiling, so tiles wider than twice that width keep a flat
+//! centre) and is clamped at 0. Tilings 1 to 24 are periodic: a lattice
+//! (two period vectors) and the convex tiles of one period, in
+//! `tiling/tables.rs`. Tilings 25 to 27 (Penrose) are not reproduced.
+
+mod tables;
 
 use glam::{DMat2, DVec2, DVec3};
 use std::sync::OnceLock;
 
-/// One convex tile: its vertices (counter-clockwise in x-z) and type.
+/// One convex tile, ready to evaluate.
 struct Tile {
-    /// Edge origins and inward unit normals.
-    edges: Vec<(DVec2, DVec2)>,
-    inradius: f64,
+    /// Edge origins, inward unit normals and 1 / bevel width.
+    edges: Vec<(DVec2, DVec2, f64)>,
+    /// A disc around the tile: points outside it are outside the tile.
+    centre: DVec2,
+    radius2: f64,
     kind: f64,
 }
 
@@ -30,40 +37,57 @@ struct Tiling {
 }
 
 impl Tile {
-    fn new(vertices: &[DVec2], inradius: f64, kind: u32) -> Self {
+    fn new(def: &tables::TileDef) -> Self {
+        let vertices: Vec<DVec2> = def
+            .vertices
+            .iter()
+            .map(|v| DVec2::new(v[0], v[1]))
+            .collect();
         let n = vertices.len();
         let edges = (0..n)
             .map(|i| {
                 let (a, b) = (vertices[i], vertices[(i + 1) % n]);
                 let e = (b - a).normalize();
-                (a, DVec2::new(-e.y, e.x))
+                (a, DVec2::new(-e.y, e.x), 1.0 / def.vertices[i][2])
             })
             .collect();
+        let centre = vertices.iter().copied().sum::<DVec2>() / n as f64;
+        let radius2 = vertices
+            .iter()
+            .map(|v| v.distance_squared(centre))
+            .fold(0.0, f64::max)
+            * (1.0 + 1e-9);
         Tile {
             edges,
-            inradius,
-            kind: kind as f64,
+            centre,
+            radius2,
+            kind: def.kind as f64,
         }
     }
 
-    /// The signed distance to the nearest edge (positive inside).
+    /// The signed distance to the nearest edge (positive inside) and the
+    /// smallest distance relative to its edge's bevel width.
     #[inline]
-    fn depth(&self, q: DVec2) -> f64 {
-        self.edges
-            .iter()
-            .map(|(a, n)| (q - *a).dot(*n))
-            .fold(f64::INFINITY, f64::min)
+    fn depth(&self, q: DVec2) -> (f64, f64) {
+        let mut d = f64::INFINITY;
+        let mut relative = f64::INFINITY;
+        for (a, n, inv_width) in &self.edges {
+            let dk = (q - *a).dot(*n);
+            d = d.min(dk);
+            relative = relative.min(dk * inv_width);
+        }
+        (d, relative)
     }
 }
 
 impl Tiling {
-    fn new(a: DVec2, b: DVec2, types: u32, tiles: Vec<Tile>) -> Self {
-        let lattice = DMat2::from_cols(a, b);
+    fn new(def: &tables::TilingDef) -> Self {
+        let lattice = DMat2::from_cols(DVec2::from(def.a), DVec2::from(def.b));
         Tiling {
             lattice,
             from_world: lattice.inverse(),
-            tiles,
-            types: types as f64,
+            tiles: def.tiles.iter().map(Tile::new).collect(),
+            types: def.types as f64,
         }
     }
 
@@ -71,15 +95,24 @@ impl Tiling {
         let uv = (self.from_world * p).floor();
         let q = p - self.lattice * uv;
         let (mut best, mut value) = (f64::NEG_INFINITY, 0.0);
-        // The tiles of a period lie within two periods of its cell.
+        // The tiles of a period lie within two periods of its cell. The
+        // tiles do not overlap, so the first one that holds the point
+        // strictly inside is the one; a point on an edge goes to the first
+        // tile of greatest depth.
         for i in -2..=2 {
             for j in -2..=2 {
                 let shifted = q - self.lattice * DVec2::new(i as f64, j as f64);
                 for t in &self.tiles {
-                    let d = t.depth(shifted);
+                    if shifted.distance_squared(t.centre) > t.radius2 {
+                        continue;
+                    }
+                    let (d, relative) = t.depth(shifted);
                     if d > best {
                         best = d;
-                        value = (t.kind + 1.0 - d / t.inradius) / self.types;
+                        value = (t.kind + (1.0 - relative).max(0.0)) / self.types;
+                        if d > 0.0 {
+                            return value.clamp(0.0, 1.0);
+                        }
                     }
                 }
             }
@@ -88,109 +121,55 @@ impl Tiling {
     }
 }
 
-const SQRT3: f64 = 1.732_050_807_568_877_2;
+/// The number of the last tiling reproduced (25 to 27 read 0; the parser
+/// warns).
+pub const LAST_SUPPORTED: u32 = 24;
 
-fn v(x: f64, z: f64) -> DVec2 {
-    DVec2::new(x, z)
-}
-
-fn build(n: u32) -> Option<Tiling> {
-    let h = SQRT3 / 2.0;
-    let hexagon = |c: DVec2| -> Vec<DVec2> {
-        (0..6)
-            .map(|k| {
-                let a = k as f64 * std::f64::consts::FRAC_PI_3;
-                c + v(a.cos(), a.sin())
-            })
-            .collect()
-    };
-    Some(match n {
-        // Unit squares on the integer lattice.
-        1 => Tiling::new(
-            v(1.0, 0.0),
-            v(0.0, 1.0),
-            1,
-            vec![Tile::new(
-                &[v(0.0, 0.0), v(1.0, 0.0), v(1.0, 1.0), v(0.0, 1.0)],
-                0.5,
-                0,
-            )],
-        ),
-        // Hexagons of circumradius 1, corners on the x axis, one centred
-        // at (−1, 0).
-        2 => Tiling::new(
-            v(1.5, h),
-            v(0.0, 2.0 * h),
-            1,
-            vec![Tile::new(&hexagon(v(-1.0, 0.0)), h, 0)],
-        ),
-        // Triangles of side 1: up-pointing on [k, k+1] (type 0), the
-        // down-pointing between them type 1.
-        3 => Tiling::new(
-            v(1.0, 0.0),
-            v(0.5, h),
-            2,
-            vec![
-                Tile::new(&[v(0.0, 0.0), v(1.0, 0.0), v(0.5, h)], h / 3.0, 0),
-                Tile::new(&[v(1.0, 0.0), v(1.5, h), v(0.5, h)], h / 3.0, 1),
-            ],
-        ),
-        // 60° rhombi of side 1, all alike.
-        4 => Tiling::new(
-            v(1.0, 0.0),
-            v(0.5, h),
-            1,
-            vec![Tile::new(
-                &[v(0.0, 0.0), v(1.0, 0.0), v(1.5, h), v(0.5, h)],
-                h / 2.0,
-                0,
-            )],
-        ),
-        // Each hexagon of tiling 2 (centred at (0.5, h)) cut into three
-        // rhombi from its centre.
-        5 => {
-            let c = v(0.5, h);
-            let hx = hexagon(c);
-            Tiling::new(
-                v(1.5, h),
-                v(0.0, 2.0 * h),
-                3,
-                vec![
-                    Tile::new(&[c, hx[0], hx[1], hx[2]], h / 2.0, 2),
-                    Tile::new(&[c, hx[2], hx[3], hx[4]], h / 2.0, 1),
-                    Tile::new(&[c, hx[4], hx[5], hx[0]], h / 2.0, 0),
-                ],
-            )
-        }
-        // Herringbone of 2×1 bricks: lying ones type 0, standing ones 1.
-        6 => Tiling::new(
-            v(1.0, 1.0),
-            v(2.0, -2.0),
-            2,
-            vec![
-                Tile::new(
-                    &[v(-1.0, 2.0), v(1.0, 2.0), v(1.0, 3.0), v(-1.0, 3.0)],
-                    0.5,
-                    0,
-                ),
-                Tile::new(
-                    &[v(1.0, 1.0), v(2.0, 1.0), v(2.0, 3.0), v(1.0, 3.0)],
-                    0.5,
-                    1,
-                ),
-            ],
-        ),
-        _ => return None,
-    })
-}
-
-/// The tiling pattern's value at a pattern-space point (0 for the tilings
-/// not reproduced yet, 7 to 27; the parser warns).
+/// The tiling pattern's value at a pattern-space point.
 pub fn tiling(n: u32, p: DVec3) -> f64 {
-    static TILINGS: OnceLock<Vec<Option<Tiling>>> = OnceLock::new();
-    let all = TILINGS.get_or_init(|| (0..=27).map(build).collect());
-    match all.get(n as usize) {
-        Some(Some(t)) => t.value(v(p.x, p.z)),
-        _ => 0.0,
+    static TILINGS: OnceLock<Vec<Tiling>> = OnceLock::new();
+    let all = TILINGS.get_or_init(|| tables::TILINGS.iter().map(Tiling::new).collect());
+    match n.checked_sub(1).and_then(|i| all.get(i as usize)) {
+        Some(t) => t.value(DVec2::new(p.x, p.z)),
+        None => 0.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `testdata/tilings.txt`: POV-Ray 3.7's tilings 1 to 24 at random
+    /// points (rendered from `testdata/tilings.pov`; colours are single
+    /// precision there).
+    #[test]
+    fn tilings_match_povray() {
+        let data = include_str!("testdata/tilings.txt");
+        for line in data.lines() {
+            let r: Vec<f64> = line
+                .split_whitespace()
+                .map(|t| t.parse().unwrap())
+                .collect();
+            let p = DVec3::new(r[0], r[1], r[2]);
+            for n in 1..=LAST_SUPPORTED {
+                let (got, want) = (tiling(n, p), r[2 + n as usize]);
+                assert!(
+                    (got - want).abs() < 1e-6,
+                    "tiling {n} at {p}: {got} vs {want}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn bevel_is_flat_inside_wide_tiles_and_one_on_edges() {
+        // Tiling 7: octagon (type 1 of 2) centred at the origin, bevel 1/2.
+        assert_eq!(tiling(7, DVec3::ZERO), 0.5);
+        assert_eq!(tiling(7, DVec3::new(0.3, 0.0, -0.4)), 0.5);
+        let near_edge = tiling(7, DVec3::new((1.0 + 2f64.sqrt()) / 2.0 - 0.1, 0.0, 0.0));
+        assert!((near_edge - (1.0 + 0.8) / 2.0).abs() < 1e-12);
+        // Out of range numbers read 0 (the parser rejects them).
+        assert_eq!(tiling(0, DVec3::ZERO), 0.0);
+        assert_eq!(tiling(27, DVec3::ZERO), 0.0);
     }
 }

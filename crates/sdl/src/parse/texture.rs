@@ -682,12 +682,16 @@ impl<'o> Parser<'o> {
             Pattern::Spiral1(_) => Pattern::Spiral1(self.parse_float()?),
             Pattern::Spiral2(_) => Pattern::Spiral2(self.parse_float()?),
             Pattern::Tiling(_) => {
-                let n = self.parse_float()? as u32;
-                // Issue 4: tilings 7 to 27 are not reproduced; they read 0.
-                if !(1..=6).contains(&n) {
+                let at = self.span()?;
+                let n = self.parse_float()?;
+                if !(1.0..28.0).contains(&n) {
+                    return Err(self.err(at, "tiling number must be between 1 and 27"));
+                }
+                let n = n as u32;
+                // Issue 4: the Penrose tilings 25 to 27 are not reproduced.
+                if n > 24 {
                     let what = format!("tiling {n}");
-                    let msg =
-                        format!("{what} is not supported yet (tilings 1 to 6 are); it reads 0");
+                    let msg = format!("{what} (Penrose) is not supported yet; it reads 0");
                     self.warn_once(&what, span, msg);
                 }
                 Pattern::Tiling(n)
