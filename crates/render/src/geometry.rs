@@ -53,6 +53,9 @@ pub enum RayKind {
     Secondary,
     /// Skips `no_shadow` objects.
     Shadow,
+    /// Radiosity's gathering rays; skip `no_radiosity` objects (and see
+    /// `no_image` and `no_reflection` ones, measured).
+    Radiosity,
 }
 
 impl RayKind {
@@ -61,6 +64,7 @@ impl RayKind {
             RayKind::Camera => flags.no_image,
             RayKind::Secondary => flags.no_reflection,
             RayKind::Shadow => flags.no_shadow,
+            RayKind::Radiosity => flags.no_radiosity,
         }
     }
 }
@@ -186,7 +190,7 @@ struct Node {
     /// and `outside` are `<= 0` at points inside and outside the node.
     forms: Option<Forms>,
     /// Per `RayKind`: every visible leaf below is skipped by that kind.
-    skipped: [bool; 3],
+    skipped: [bool; 4],
 }
 
 /// A quadric leaf's world-space forms, which narrow CSG boxes.
@@ -696,6 +700,7 @@ impl Geometry {
                 no_shadow: f.no_shadow || inh.flags.no_shadow,
                 no_image: f.no_image || inh.flags.no_image,
                 no_reflection: f.no_reflection || inh.flags.no_reflection,
+                no_radiosity: f.no_radiosity || inh.flags.no_radiosity,
                 double_illuminate: f.double_illuminate || inh.flags.double_illuminate,
                 // A CSG's `hollow` is set on each of its children.
                 hollow: inh.flags.hollow.or(f.hollow),
@@ -735,7 +740,7 @@ impl Geometry {
                     .collect();
                 let kids: Vec<&Node> = ids.iter().map(|&c| &self.nodes[c as usize]).collect();
                 let (surface, solid) = csg_bounds(op, &kids);
-                let mut skipped = [true; 3];
+                let mut skipped = [true; 4];
                 for k in &kids {
                     for (s, ks) in skipped.iter_mut().zip(k.skipped) {
                         *s &= ks;
@@ -805,7 +810,7 @@ impl Geometry {
         prim: Primitive,
         inherited: Option<Inherited>,
         clipped: bool,
-    ) -> (NodeKind, Aabb, Aabb, Option<Forms>, [bool; 3]) {
+    ) -> (NodeKind, Aabb, Aabb, Option<Forms>, [bool; 4]) {
         let world = &o.transform.world_from_local;
         let placement = Placement::new(world);
         let inverse = o.flags.inverse;
@@ -858,10 +863,14 @@ impl Geometry {
             None => (u32::MAX, u32::MAX, o.flags),
         };
         let skipped = match inherited {
-            Some(_) => {
-                [RayKind::Camera, RayKind::Secondary, RayKind::Shadow].map(|k| k.skips(&flags))
-            }
-            None => [true; 3],
+            Some(_) => [
+                RayKind::Camera,
+                RayKind::Secondary,
+                RayKind::Shadow,
+                RayKind::Radiosity,
+            ]
+            .map(|k| k.skips(&flags)),
+            None => [true; 4],
         };
         let leaf = Leaf {
             prim,

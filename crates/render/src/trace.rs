@@ -526,7 +526,7 @@ impl Tracer {
         let mut used = 0u32;
         for d in rad.directions.iter().step_by(stride) {
             let w = t1 * d.x + t2 * d.y + n * d.z;
-            let (r, t) = self.trace(&Ray::new(p, w), depth + 1, share, RayKind::Secondary, ctx);
+            let (r, t) = self.trace(&Ray::new(p, w), depth + 1, share, RayKind::Radiosity, ctx);
             let mut c = r.color;
             if s.max_sample > 0.0 {
                 let m = c.max_element();

@@ -394,6 +394,8 @@ pub struct ObjectFlags {
     pub no_shadow: bool,
     pub no_image: bool,
     pub no_reflection: bool,
+    /// `no_radiosity`: invisible to radiosity's gathering rays.
+    pub no_radiosity: bool,
     pub hollow: Option<bool>,
     pub double_illuminate: bool,
     /// `inverse`: inside and outside swap.

@@ -1312,6 +1312,7 @@ impl<'o> Parser<'o> {
             }
             "no_radiosity" => {
                 self.bump();
+                o.flags.no_radiosity = self.opt_bool()?;
             }
             "hollow" => {
                 self.bump();
