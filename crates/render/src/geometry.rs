@@ -411,6 +411,97 @@ impl Geometry {
         }
     }
 
+    /// Whether no shadow ray from `p` to any point of the convex
+    /// quadrilateral `quad` (corners in order around it) can meet a surface:
+    /// a conservative test (false when unsure) that lets an area light skip
+    /// its shadow rays where the whole light is in view. Every unbounded
+    /// object must be a plain plane with the whole quadrilateral on one
+    /// side and `p` on it or on the same side; every bounded object's box
+    /// must lie outside the pyramid from `p` to `quad`. `t_min` is the
+    /// shadow rays' distance below which hits do not count.
+    pub fn fan_clear(&self, p: DVec3, quad: [DVec3; 4], t_min: f64) -> bool {
+        let kind = RayKind::Shadow;
+        let reach = quad.iter().map(|c| (*c - p).length()).fold(0.0, f64::max);
+        for &id in &self.unbounded {
+            let node = &self.nodes[id as usize];
+            if node.skipped[kind as usize] {
+                continue;
+            }
+            let NodeKind::Leaf(leaf) = &node.kind else {
+                return false;
+            };
+            let Primitive::Plane(plane) = &leaf.prim else {
+                return false;
+            };
+            if node.clipped_by.len > 0 || node.bounded_by.len > 0 {
+                return false;
+            }
+            let f = |x: DVec3| plane.normal.dot(leaf.placement.point_to_object(x)) - plane.distance;
+            let fq = quad.map(f);
+            let sign = if fq[0] > 0.0 { 1.0 } else { -1.0 };
+            let scale = 1.0 + p.abs().max_element() + reach;
+            let eta = 1e-9 * scale;
+            let near = fq.iter().map(|v| v * sign).fold(f64::INFINITY, f64::min);
+            if near <= eta {
+                return false;
+            }
+            let fp = f(p) * sign;
+            // p may sit on the plane (it is often its surface): a crossing
+            // there lies within t_min of p.
+            if fp < -eta || (fp < eta && 2.0 * eta * reach / near >= 0.5 * t_min) {
+                return false;
+            }
+        }
+        // The pyramid's faces, as outward planes (n, n·x on the face).
+        let centroid = (p + quad[0] + quad[1] + quad[2] + quad[3]) / 5.0;
+        let mut faces = [(DVec3::ZERO, 0.0); 5];
+        let mut n_faces = 0;
+        let tris = [
+            (p, quad[0], quad[1]),
+            (p, quad[1], quad[2]),
+            (p, quad[2], quad[3]),
+            (p, quad[3], quad[0]),
+            (quad[0], quad[1], quad[2]),
+        ];
+        for (a, b, c) in tris {
+            let n = (b - a).cross(c - a);
+            let len = n.length();
+            if !(len > 1e-12 * (1.0 + reach * reach)) {
+                continue;
+            }
+            let n = n / len;
+            let n = if n.dot(centroid - a) > 0.0 { -n } else { n };
+            faces[n_faces] = (n, n.dot(a));
+            n_faces += 1;
+        }
+        let mut lo = p;
+        let mut hi = p;
+        for c in quad {
+            lo = lo.min(c);
+            hi = hi.max(c);
+        }
+        let margin = 1e-9 * (1.0 + lo.abs().max(hi.abs()).max_element());
+        let faces = &faces[..n_faces];
+        let overlaps = |b: &Aabb| {
+            if b.min.cmpgt(hi + margin).any() || b.max.cmplt(lo - margin).any() {
+                return false;
+            }
+            // Outside a face: the box's corner least far along its normal
+            // is beyond it.
+            !faces.iter().any(|&(n, d)| {
+                let x = DVec3::select(n.cmpge(DVec3::ZERO), b.min, b.max);
+                n.dot(x) > d + margin
+            })
+        };
+        !self.bvh.any_leaf(overlaps, |first, count| {
+            (first..first + count).any(|slot| {
+                let id = self.bvh_nodes[slot as usize];
+                let node = &self.nodes[id as usize];
+                !node.skipped[kind as usize] && overlaps(&node.surface)
+            })
+        })
+    }
+
     /// The material index of a recorded hit (per-face for meshes).
     fn hit_material(&self, h: &CsgHit) -> u32 {
         let leaf = self.leaf(h.leaf);
@@ -1214,6 +1305,30 @@ mod tests {
         // The normal is normalised first: the plane is y = 1.
         assert!((h.t - 4.0).abs() < 1e-12 && close(h.normal, DVec3::Y));
         assert!(g.inside(DVec3::ZERO) && !g.inside(DVec3::new(0.0, 2.0, 0.0)));
+    }
+
+    #[test]
+    fn fan_clear_sees_blockers_between_point_and_light() {
+        let ground = obj(Shape::Plane {
+            normal: DVec3::Y,
+            distance: 0.0,
+        });
+        let quad = [
+            DVec3::new(-1.0, 10.0, -1.0),
+            DVec3::new(1.0, 10.0, -1.0),
+            DVec3::new(1.0, 10.0, 1.0),
+            DVec3::new(-1.0, 10.0, 1.0),
+        ];
+        let p = DVec3::ZERO;
+        let g = Geometry::build(&[ground.clone(), sphere(DVec3::new(0.0, 5.0, 0.0), 1.0)]);
+        assert!(!g.fan_clear(p, quad, 1e-6));
+        let g = Geometry::build(&[ground.clone(), sphere(DVec3::new(4.0, 5.0, 0.0), 1.0)]);
+        assert!(g.fan_clear(p, quad, 1e-6));
+        // A point below the plane would see it.
+        assert!(!g.fan_clear(DVec3::new(0.0, -1.0, 0.0), quad, 1e-6));
+        // A light straddling the plane.
+        let low = quad.map(|c| c - DVec3::new(0.0, 10.5, 0.0));
+        assert!(!g.fan_clear(DVec3::new(0.0, 1.0, 0.0), low, 1e-6));
     }
 
     #[test]

@@ -110,6 +110,28 @@ impl AreaGrid {
         frame.0 * a + frame.1 * b
     }
 
+    /// Corners, in order around it, of a parallelogram holding every
+    /// point of the array (jittered or not) around `centre`.
+    fn hull(&self, centre: DVec3, frame: (DVec3, DVec3)) -> [DVec3; 4] {
+        // Grid points lie within ±1/2 of an axis, jitter adds half a step;
+        // the tiny excess covers rounding.
+        let reach = |n: u32| {
+            let jitter = if self.jitter && n > 1 {
+                0.5 / (n - 1) as f64
+            } else {
+                0.0
+            };
+            (if n > 1 { 0.5 } else { 0.0 } + jitter) * (1.0 + 1e-9) + 1e-12
+        };
+        let (a, b) = (frame.0 * reach(self.size1), frame.1 * reach(self.size2));
+        [
+            centre - a - b,
+            centre + a - b,
+            centre + a + b,
+            centre - a + b,
+        ]
+    }
+
     /// The array's axes, turned to face `dir` (unit, from the light to the
     /// lit point) with `orient`.
     fn frame(&self, dir: DVec3) -> (DVec3, DVec3) {
@@ -1140,6 +1162,14 @@ impl Tracer {
             light.location
         };
         let (n1, n2) = (area.size1, area.size2);
+        // Where the whole light is in view, every shadow ray would come back
+        // clear and the mean would be exactly one: skip them.
+        if light.projected_through.is_none()
+            && self.media.as_ref().is_none_or(|m| !m.casts_shadow)
+            && self.geometry.fan_clear(p, area.hull(centre, frame), T_MIN)
+        {
+            return DVec3::ONE;
+        }
         let cells = (n1 * n2) as usize;
         if ctx.area_samples.len() < cells {
             ctx.area_samples.resize(cells, (0, DVec3::ZERO));

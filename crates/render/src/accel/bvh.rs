@@ -241,6 +241,43 @@ impl Bvh {
         }
         t_max
     }
+
+    /// Visits every leaf whose box `overlaps` accepts (and whose ancestors'
+    /// boxes it accepts), as `visit(first_slot, count)`; stops and returns
+    /// true as soon as `visit` does.
+    pub fn any_leaf(
+        &self,
+        overlaps: impl Fn(&Aabb) -> bool,
+        mut visit: impl FnMut(u32, u32) -> bool,
+    ) -> bool {
+        let node_box = |n: &Node| Aabb {
+            min: DVec3::new(n.min[0] as f64, n.min[1] as f64, n.min[2] as f64),
+            max: DVec3::new(n.max[0] as f64, n.max[1] as f64, n.max[2] as f64),
+        };
+        if self.nodes.is_empty() {
+            return false;
+        }
+        let mut stack = [0u32; STACK];
+        let mut sp = 1;
+        while sp > 0 {
+            sp -= 1;
+            let index = stack[sp];
+            let node = &self.nodes[index as usize];
+            if !overlaps(&node_box(node)) {
+                continue;
+            }
+            if node.count > 0 {
+                if visit(node.index, node.count) {
+                    return true;
+                }
+                continue;
+            }
+            stack[sp] = node.index;
+            stack[sp + 1] = index + 1;
+            sp += 2;
+        }
+        false
+    }
 }
 
 /// The deepest level of a built tree (the root is level 0).
