@@ -582,7 +582,25 @@ impl<'o> Parser<'o> {
     fn include(&mut self, span: Span) -> PResult<()> {
         let name = self.parse_string()?;
         let path = self.find_readable(&name, span, &[".inc", ".pov"])?;
+        let seen = self.file_cache.contains_key(&path);
         let (file, text) = self.load_file(&path, &name, span)?;
+        // A file read before that is wrapped whole in `#ifndef (X) ... #end`
+        // (every standard include is) does nothing once X is defined: it is
+        // not read again. math.inc is included by transforms.inc, shapes.inc
+        // and many scenes; each repeat used to lex its 16 KB to skip it.
+        if seen {
+            let guard = match self.include_guards.get(&file) {
+                Some(g) => *g,
+                None => {
+                    let g = include_guard(file, &text, &mut self.interner);
+                    self.include_guards.insert(file, g);
+                    g
+                }
+            };
+            if guard.is_some_and(|g| self.is_defined(g)) {
+                return Ok(());
+            }
+        }
         let cursor = super::stream::TextCursor::new(file, text, &mut self.interner);
         self.push_frame(
             super::stream::Source::Text(cursor),
@@ -1027,5 +1045,66 @@ fn read_item(s: &str) -> (Option<Value>, usize) {
             Some(v) => (Some(Value::Num(Num::Float(v))), i),
             None => (None, b.len()),
         },
+    }
+}
+
+/// The identifier X of a file whose tokens are exactly `#ifndef (X) ...
+/// #end`, the `#end` closing the `#ifndef`; `None` for any other file (or
+/// one that does not lex).
+fn include_guard(file: crate::source::FileId, text: &str, interner: &mut Interner) -> Option<Sym> {
+    use crate::lexer::{next_token, skip_token};
+    let mut pos = 0;
+    let mut next = |interner: &mut Interner| next_token(file, text, &mut pos, interner).ok();
+    let is_directive = |t: Tok, interner: &Interner, name: &str| matches!(t, Tok::Directive(d) if interner.str(d) == name);
+    if !is_directive(next(interner)?.tok, interner, "ifndef") {
+        return None;
+    }
+    if next(interner)?.tok != Tok::P(Punct::LParen) {
+        return None;
+    }
+    let Tok::Ident(guard) = next(interner)?.tok else {
+        return None;
+    };
+    if Interner::keyword(guard).is_some() || next(interner)?.tok != Tok::P(Punct::RParen) {
+        return None;
+    }
+    let mut depth = 1usize;
+    loop {
+        let t = skip_token(file, text, &mut pos, interner).ok()?;
+        match t.tok {
+            Tok::Eof => return None,
+            Tok::Directive(d) => match interner.str(d) {
+                "if" | "ifdef" | "ifndef" | "while" | "for" | "switch" | "macro" => depth += 1,
+                "end" => {
+                    depth -= 1;
+                    if depth == 0 {
+                        let after = skip_token(file, text, &mut pos, interner).ok()?;
+                        return (after.tok == Tok::Eof).then_some(guard);
+                    }
+                }
+                _ => {}
+            },
+            _ => {}
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn include_guards_cover_the_whole_file() {
+        let guard = |text: &str| {
+            let mut i = Interner::default();
+            include_guard(0, text, &mut i).map(|g| i.str(g).to_string())
+        };
+        let whole = "// c\n#ifndef (G_Inc)\n#declare G_Inc = 1;\n#if (1) #end\n#macro M() #end\n#end\n// tail\n";
+        assert_eq!(guard(whole).as_deref(), Some("G_Inc"));
+        assert_eq!(guard("#ifndef(G) #end #declare X = 1;"), None);
+        assert_eq!(guard("#declare X = 1; #ifndef(G) #end"), None);
+        assert_eq!(guard("#ifdef(G) #end"), None);
+        assert_eq!(guard("#ifndef(G) #while (0) #end"), None);
+        assert_eq!(guard("#ifndef(G) \"#end\" #end"), Some("G".to_string()));
     }
 }

@@ -110,6 +110,8 @@ pub struct Parser<'o> {
     pub sources: SourceMap,
     pub interner: Interner,
     file_cache: HashMap<PathBuf, (FileId, Arc<str>)>,
+    /// Include files wrapped whole in `#ifndef (X) ... #end`, by file: X.
+    include_guards: HashMap<FileId, Option<Sym>>,
     frames: Vec<Frame>,
     conds: Vec<Cond>,
     scopes: Vec<FxHashMap<Sym, Value>>,
@@ -202,6 +204,7 @@ impl<'o> Parser<'o> {
             sources: SourceMap::new(),
             interner: Interner::default(),
             file_cache: HashMap::new(),
+            include_guards: HashMap::new(),
             frames: Vec::new(),
             conds: Vec::new(),
             // The standard includes declare about 1500 names (textures.inc,
