@@ -189,7 +189,7 @@ impl Lathe {
             return false;
         }
         let q = DVec2::new(DVec2::new(p.x, p.z).length(), p.y);
-        let mut roots = [0.0; MAX_DEGREE];
+        let mut roots = [0.0; 3];
         let mut crossings = 0;
         for (seg, e) in self.segments.iter().zip(&self.extents) {
             if q.y < e.0 || q.y > e.1 {

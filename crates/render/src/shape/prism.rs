@@ -15,21 +15,64 @@
 
 use glam::{DVec2, DVec3};
 
-use super::roots::{roots_in, MAX_DEGREE};
-use super::spline::{inside_region, prism_segments, Segment};
+use super::spline::{prism_segments, roots01, Region, Segment};
 use super::LocalHit;
 use crate::math::{Aabb, Ray};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Prism {
-    segments: Vec<Segment>,
-    /// Per segment, its box in the curve plane.
-    boxes: Vec<(DVec2, DVec2)>,
+    region: Region,
+    /// Per segment, which side of it is inside, found once when built:
+    /// 1 along (t_z, -t_x) of its tangent t, -1 the other way, 0 where it
+    /// cannot be known once for the whole segment (another segment comes
+    /// near it, or it turns back) and the hit point is tested instead.
+    inner_side: Vec<i8>,
     y0: f64,
     y1: f64,
     conic: bool,
     open: bool,
     bounds: Aabb,
+}
+
+/// The side of each segment that is inside the region (see
+/// `Prism::inner_side`). A segment that no other segment comes near, but
+/// the ones it joins, is crossed by no other, so by the even-odd rule one
+/// side of it is inside all along; it is found by probing a few points.
+fn inner_sides(region: &Region) -> Vec<i8> {
+    let segs = &region.segments;
+    let joined = |i: usize, j: usize| {
+        let (a, b) = (&segs[i], &segs[j]);
+        let eps = 1e-9 * (1.0 + a.at(0.0).abs().max(a.at(1.0).abs()).max_element());
+        a.at(1.0).distance(b.at(0.0)) <= eps || b.at(1.0).distance(a.at(0.0)) <= eps
+    };
+    (0..segs.len())
+        .map(|i| {
+            let (lo, hi) = region.boxes[i];
+            let mut alone = true;
+            region.for_each_near(lo, hi, |j| alone &= j == i || joined(i, j));
+            if !alone {
+                return 0;
+            }
+            let size = (hi - lo).length();
+            let mut side = 0;
+            for s in [0.25, 0.5, 0.75] {
+                let (q, t) = (segs[i].at(s), segs[i].tangent(s));
+                let n = DVec2::new(t.y, -t.x).normalize_or_zero();
+                let e = (1e-6 * (1.0 + q.length())).min(0.01 * size);
+                let (plus, minus) = (region.inside(q + n * e), region.inside(q - n * e));
+                let this = match (plus, minus) {
+                    (true, false) => 1,
+                    (false, true) => -1,
+                    _ => return 0,
+                };
+                if side != 0 && this != side {
+                    return 0;
+                }
+                side = this;
+            }
+            side
+        })
+        .collect()
 }
 
 impl Prism {
@@ -55,9 +98,8 @@ impl Prism {
             return None;
         }
         let (y0, y1) = (h1.min(h2), h1.max(h2));
-        let boxes: Vec<_> = segments.iter().map(Segment::bounds).collect();
-        let lo = boxes.iter().fold(DVec2::INFINITY, |m, b| m.min(b.0));
-        let hi = boxes.iter().fold(DVec2::NEG_INFINITY, |m, b| m.max(b.1));
+        let region = Region::new(segments);
+        let (lo, hi) = (region.lo, region.hi);
         let bounds = if conic {
             // The section at height y is the curve scaled by y.
             let s = y0.abs().max(y1.abs());
@@ -67,8 +109,8 @@ impl Prism {
             Aabb::new(DVec3::new(lo.x, y0, lo.y), DVec3::new(hi.x, y1, hi.y))
         };
         Some(Prism {
-            segments,
-            boxes,
+            inner_side: inner_sides(&region),
+            region,
             y0,
             y1,
             conic,
@@ -83,7 +125,7 @@ impl Prism {
 
     /// Whether the point of the curve plane is inside the curves.
     fn inside_section(&self, q: DVec2) -> bool {
-        inside_region(&self.segments, q)
+        self.region.inside(q)
     }
 
     /// The section point of a 3-D point (undoing the conic scale).
@@ -96,6 +138,23 @@ impl Prism {
     }
 
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
+        self.hits(ray, t_min, t_max, &mut |h| out.push(h));
+    }
+
+    /// The nearest crossing in `(t_min, t_max)`.
+    pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<LocalHit> {
+        let mut best: Option<LocalHit> = None;
+        self.hits(ray, t_min, t_max, &mut |h| {
+            if best.is_none_or(|b| h.t < b.t) {
+                best = Some(h);
+            }
+        });
+        best
+    }
+
+    /// Calls `emit` with every crossing in `(t_min, t_max)`, in no
+    /// particular order.
+    pub fn hits(&self, ray: &Ray, t_min: f64, t_max: f64, emit: &mut impl FnMut(LocalHit)) {
         let Some((u0, u1)) =
             self.bounds
                 .padded(1e-9)
@@ -110,33 +169,24 @@ impl Prism {
         let d = ray.dir / len;
         let o = ray.at(u0);
         let s_max = (u1 - u0) * len;
-        let mut roots = [0.0; MAX_DEGREE];
-        // The ray's footprint in the curve plane, to skip far segments.
-        let (q0, q1) = (
-            DVec2::new(o.x, o.z),
-            DVec2::new(o.x + d.x * s_max, o.z + d.z * s_max),
-        );
-        let (flo, fhi) = (q0.min(q1), q0.max(q1));
-        for (seg, b) in self.segments.iter().zip(&self.boxes) {
-            if !self.conic && (fhi.x < b.0.x || flo.x > b.1.x || fhi.y < b.0.y || flo.y > b.1.y) {
-                continue;
-            }
-            let k = seg.degree();
+        let (cx, cz, c0) = if self.conic {
+            (
+                o.y * d.z - o.z * d.y,
+                o.x * d.y - o.y * d.x,
+                o.z * d.x - o.x * d.z,
+            )
+        } else {
+            (d.z, -d.x, d.x * o.z - d.z * o.x)
+        };
+        let side = |i: usize| {
+            let seg = &self.region.segments[i];
             let mut c = [0.0; 4];
-            let (cx, cz, c0) = if self.conic {
-                (
-                    o.y * d.z - o.z * d.y,
-                    o.x * d.y - o.y * d.x,
-                    o.z * d.x - o.x * d.z,
-                )
-            } else {
-                (d.z, -d.x, d.x * o.z - d.z * o.x)
-            };
-            for (ci, (x, z)) in c.iter_mut().zip(seg.x.iter().zip(&seg.y)).take(k + 1) {
+            for (ci, (x, z)) in c.iter_mut().zip(seg.x.iter().zip(&seg.y)) {
                 *ci = cx * x + cz * z;
             }
             c[0] += c0;
-            let n = roots_in(&c[..=k], 0.0, 1.0, &mut roots);
+            let mut roots = [0.0; 3];
+            let n = roots01(&c, &mut roots);
             for &s in &roots[..n] {
                 let q = seg.at(s);
                 let dist = if self.conic {
@@ -174,14 +224,41 @@ impl Prism {
                     DVec3::new(tan.y, 0.0, -tan.x)
                 };
                 // Orient outwards: the side a little along n is outside.
-                let e = 1e-7 * (1.0 + q.length());
-                let probe = DVec2::new(n.x, n.z).normalize_or_zero() * e;
-                let qs = if self.conic { q } else { DVec2::new(p.x, p.z) };
-                if self.inside_section(qs + probe) {
+                let n2 = DVec2::new(n.x, n.z);
+                let along = n2.dot(DVec2::new(tan.y, -tan.x));
+                let inner = self.inner_side[i];
+                let flip = if inner != 0 && along != 0.0 {
+                    (along > 0.0) == (inner > 0)
+                } else {
+                    let e = 1e-7 * (1.0 + q.length());
+                    let probe = n2.normalize_or_zero() * e;
+                    let qs = if self.conic { q } else { DVec2::new(p.x, p.z) };
+                    self.inside_section(qs + probe)
+                };
+                if flip {
                     n = -n;
                 }
-                out.push(LocalHit::new(t, n, DVec2::new(q.x, q.y)));
+                emit(LocalHit::new(t, n, DVec2::new(q.x, q.y)));
             }
+        };
+        // The ray's footprint in the curve plane, to skip far segments. A
+        // conic prism's section of a point is the central projection
+        // (x/y, z/y), which maps the ray's piece on one side of y = 0 to a
+        // straight piece too.
+        let p1 = o + d * s_max;
+        if !self.conic {
+            let (q0, q1) = (DVec2::new(o.x, o.z), DVec2::new(p1.x, p1.z));
+            self.region.for_each_near(q0.min(q1), q0.max(q1), side);
+        } else if (o.y > 0.0 && p1.y > 0.0) || (o.y < 0.0 && p1.y < 0.0) {
+            let (q0, q1) = (
+                DVec2::new(o.x / o.y, o.z / o.y),
+                DVec2::new(p1.x / p1.y, p1.z / p1.y),
+            );
+            let pad = 1e-9 * (1.0 + q0.abs().max(q1.abs()).max_element());
+            self.region
+                .for_each_near(q0.min(q1) - pad, q0.max(q1) + pad, side);
+        } else {
+            (0..self.region.segments.len()).for_each(side);
         }
         if self.open || d.y == 0.0 {
             return;
@@ -194,7 +271,7 @@ impl Prism {
             let p = ray.at(t);
             if let Some(q) = self.section(DVec3::new(p.x, y, p.z)) {
                 if self.inside_section(q) {
-                    out.push(LocalHit::new(t, DVec3::new(0.0, ny, 0.0), q));
+                    emit(LocalHit::new(t, DVec3::new(0.0, ny, 0.0), q));
                 }
             }
         }

@@ -1,5 +1,6 @@
 //! The 2-D curves of `lathe` and `prism` as polynomial segments, and the
-//! even-odd point-in-region test the prism (and `text`) use.
+//! even-odd point-in-region test the prism (and `text`) use, banded in y
+//! so it looks only at the segments near the point.
 //!
 //! Each segment is a polynomial of degree 1 to 3 in s ∈ [0, 1]. How the
 //! point list becomes segments (POV-Ray's rules):
@@ -14,8 +15,6 @@
 
 use glam::DVec2;
 use scene::SplineKind;
-
-use super::roots::{roots_in, MAX_DEGREE};
 
 /// One curve segment: `x(s) = x[0] + x[1] s + x[2] s² + x[3] s³`, same for y.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -71,6 +70,17 @@ impl Segment {
         }
     }
 
+    /// The quadratic Bézier curve from p0 to p2 with control point p1, kept
+    /// of degree 2 so its roots come in closed form.
+    pub fn quadratic_bezier(p0: DVec2, p1: DVec2, p2: DVec2) -> Segment {
+        let c1 = (p1 - p0) * 2.0;
+        let c2 = p0 - p1 * 2.0 + p2;
+        Segment {
+            x: [p0.x, c1.x, c2.x, 0.0],
+            y: [p0.y, c1.y, c2.y, 0.0],
+        }
+    }
+
     pub fn at(&self, s: f64) -> DVec2 {
         DVec2::new(poly4(&self.x, s), poly4(&self.y, s))
     }
@@ -97,9 +107,9 @@ impl Segment {
         let mut hi = self.at(0.0).max(self.at(1.0));
         // Extremes of each coordinate lie where its derivative vanishes.
         for c in [&self.x, &self.y] {
-            let d = [c[1], 2.0 * c[2], 3.0 * c[3]];
-            let mut r = [0.0; MAX_DEGREE];
-            let n = roots_in(&d, 0.0, 1.0, &mut r);
+            let d = [c[1], 2.0 * c[2], 3.0 * c[3], 0.0];
+            let mut r = [0.0; 3];
+            let n = roots01(&d, &mut r);
             for &s in &r[..n] {
                 let p = self.at(s);
                 lo = lo.min(p);
@@ -110,9 +120,9 @@ impl Segment {
     }
 
     /// The parameters in [0, 1) where y(s) = y0.
-    pub fn solve_y(&self, y0: f64, out: &mut [f64; MAX_DEGREE]) -> usize {
+    pub fn solve_y(&self, y0: f64, out: &mut [f64; 3]) -> usize {
         let c = [self.y[0] - y0, self.y[1], self.y[2], self.y[3]];
-        let n = roots_in(&c[..=self.degree()], 0.0, 1.0, out);
+        let n = roots01(&c, out);
         // Half-open, so a shared end point counts for one segment only.
         let mut k = 0;
         for i in 0..n {
@@ -199,23 +209,245 @@ pub fn prism_segments(kind: SplineKind, p: &[DVec2]) -> Vec<Segment> {
     out
 }
 
-/// Whether a point is inside the region bounded by the closed segments,
-/// by the even-odd rule: the crossings of a ray from it towards +x.
-pub fn inside_region(segments: &[Segment], q: DVec2) -> bool {
-    let mut roots = [0.0; MAX_DEGREE];
-    let mut crossings = 0;
-    for seg in segments {
-        let (lo, hi) = (
-            seg.y[0].min(seg.y[0] + seg.y[1] + seg.y[2] + seg.y[3]),
-            seg.y[0].max(seg.y[0] + seg.y[1] + seg.y[2] + seg.y[3]),
-        );
-        if seg.degree() == 1 && (q.y < lo || q.y > hi) {
-            continue;
-        }
-        let n = seg.solve_y(q.y, &mut roots);
-        crossings += roots[..n].iter().filter(|&&s| seg.at(s).x > q.x).count();
+/// The real roots in [0, 1] of `c[0] + c[1] s + c[2] s² + c[3] s³`, in
+/// ascending order: the same roots as `roots::roots_in(c, 0, 1)` (critical
+/// points bracket the cubic's monotone pieces, bracketed Newton in each),
+/// without its general-degree scratch arrays. Trailing zero coefficients
+/// lower the degree.
+pub fn roots01(c: &[f64; 4], out: &mut [f64; 3]) -> usize {
+    let mut n = 4;
+    while n > 0 && c[n - 1] == 0.0 {
+        n -= 1;
     }
-    crossings % 2 == 1
+    match n {
+        0 | 1 => 0,
+        2 => {
+            let x = -c[0] / c[1];
+            out[0] = x;
+            usize::from((0.0..=1.0).contains(&x))
+        }
+        3 => quadratic01(c[2], c[1], c[0], out),
+        _ => {
+            let d = [c[1], 2.0 * c[2], 3.0 * c[3]];
+            let mut crit = [0.0; 3];
+            let m = quadratic01(d[2], d[1], d[0], &mut crit);
+            let mut count = 0;
+            let mut a = 0.0;
+            let mut fa = c[0];
+            for &b in crit[..m].iter().chain(std::iter::once(&1.0)) {
+                let fb = poly4(c, b);
+                if fa == 0.0 {
+                    if count == 0 || out[count - 1] != a {
+                        out[count] = a;
+                        count += 1;
+                    }
+                } else if fb != 0.0 && (fa < 0.0) != (fb < 0.0) {
+                    out[count] = cubic_newton(c, &d, a, b, fa);
+                    count += 1;
+                }
+                a = b;
+                fa = fb;
+            }
+            if fa == 0.0 && (count == 0 || out[count - 1] != a) && count < 3 {
+                out[count] = a;
+                count += 1;
+            }
+            count
+        }
+    }
+}
+
+/// The roots in [0, 1] of `a s² + b s + c` (a ≠ 0), cancellation-free.
+fn quadratic01(a: f64, b: f64, c: f64, out: &mut [f64; 3]) -> usize {
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return 0;
+    }
+    let q = -0.5 * (b + disc.sqrt().copysign(b));
+    let (mut x0, mut x1) = (q / a, if q != 0.0 { c / q } else { q / a });
+    if x0 > x1 {
+        std::mem::swap(&mut x0, &mut x1);
+    }
+    let mut n = 0;
+    if (0.0..=1.0).contains(&x0) {
+        out[0] = x0;
+        n = 1;
+    }
+    if x1 != x0 && (0.0..=1.0).contains(&x1) {
+        out[n] = x1;
+        n += 1;
+    }
+    n
+}
+
+/// The root of the cubic `c`, monotone on `[a, b]` and changing sign there
+/// (`d` its derivative): Newton steps kept inside the shrinking bracket.
+fn cubic_newton(c: &[f64; 4], d: &[f64; 3], mut a: f64, mut b: f64, fa: f64) -> f64 {
+    let a_negative = fa < 0.0;
+    let mut x = 0.5 * (a + b);
+    for _ in 0..100 {
+        let f = poly4(c, x);
+        if f == 0.0 {
+            return x;
+        }
+        if (f < 0.0) == a_negative {
+            a = x;
+        } else {
+            b = x;
+        }
+        let df = (d[2] * x + d[1]) * x + d[0];
+        let newton = x - f / df;
+        let next = if newton > a && newton < b {
+            newton
+        } else {
+            0.5 * (a + b)
+        };
+        if (next - x).abs() <= 1e-15 * x.abs().max(1e-300) || next == a || next == b {
+            return next;
+        }
+        x = next;
+    }
+    x
+}
+
+/// Closed curves made of segments, with horizontal bands over them so a
+/// point-in-region test (and a query for the segments near a box) only
+/// looks at the segments whose y-range meets the band it falls in.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Region {
+    pub segments: Vec<Segment>,
+    /// Per segment, its box (padded a little for rounding).
+    pub boxes: Vec<(DVec2, DVec2)>,
+    /// Box around all segments.
+    pub lo: DVec2,
+    pub hi: DVec2,
+    /// Band of y: `((y - lo.y) * band_scale)` rounded down.
+    band_scale: f64,
+    bands: usize,
+    /// `members[band_start[b]..band_start[b + 1]]`: the segments of band b.
+    band_start: Vec<u32>,
+    members: Vec<u32>,
+    /// Per segment, the first band it is in.
+    first_band: Vec<u32>,
+}
+
+impl Region {
+    pub fn new(segments: Vec<Segment>) -> Region {
+        let boxes: Vec<_> = segments
+            .iter()
+            .map(|s| {
+                let (lo, hi) = s.bounds();
+                let pad = 1e-9 * (1.0 + lo.abs().max(hi.abs()).max_element());
+                (lo - pad, hi + pad)
+            })
+            .collect();
+        let lo = boxes.iter().fold(DVec2::INFINITY, |m, b| m.min(b.0));
+        let hi = boxes.iter().fold(DVec2::NEG_INFINITY, |m, b| m.max(b.1));
+        let bands = (segments.len() / 2).clamp(1, 512);
+        let height = hi.y - lo.y;
+        let band_scale = if height > 0.0 && height.is_finite() {
+            bands as f64 / height
+        } else {
+            0.0
+        };
+        let mut region = Region {
+            segments,
+            boxes,
+            lo,
+            hi,
+            band_scale,
+            bands,
+            band_start: Vec::new(),
+            members: Vec::new(),
+            first_band: Vec::new(),
+        };
+        let ranges: Vec<_> = region
+            .boxes
+            .iter()
+            .map(|b| (region.band(b.0.y), region.band(b.1.y)))
+            .collect();
+        let mut count = vec![0u32; bands + 1];
+        for &(b0, b1) in &ranges {
+            for c in &mut count[b0..=b1] {
+                *c += 1;
+            }
+        }
+        let mut start = 0;
+        region.band_start = std::iter::once(0)
+            .chain(count[..bands].iter().map(|&c| {
+                start += c;
+                start
+            }))
+            .collect();
+        let mut fill = region.band_start.clone();
+        region.members = vec![0; start as usize];
+        for (i, &(b0, b1)) in ranges.iter().enumerate() {
+            for f in &mut fill[b0..=b1] {
+                region.members[*f as usize] = i as u32;
+                *f += 1;
+            }
+        }
+        region.first_band = ranges.iter().map(|r| r.0 as u32).collect();
+        region
+    }
+
+    fn band(&self, y: f64) -> usize {
+        let b = ((y - self.lo.y) * self.band_scale).floor();
+        if b > 0.0 {
+            (b as usize).min(self.bands - 1)
+        } else {
+            0
+        }
+    }
+
+    fn band_members(&self, b: usize) -> &[u32] {
+        &self.members[self.band_start[b] as usize..self.band_start[b + 1] as usize]
+    }
+
+    /// Whether a point is inside the region by the even-odd rule: the
+    /// crossings of a ray from it towards +x.
+    pub fn inside(&self, q: DVec2) -> bool {
+        if !(q.y >= self.lo.y && q.y <= self.hi.y && q.x <= self.hi.x) {
+            return false;
+        }
+        let mut roots = [0.0; 3];
+        let mut crossings = 0;
+        for &i in self.band_members(self.band(q.y)) {
+            let (lo, hi) = self.boxes[i as usize];
+            // A crossing lies within the box, so right of q only if the box
+            // reaches right of q.
+            if q.y < lo.y || q.y > hi.y || q.x > hi.x {
+                continue;
+            }
+            let seg = &self.segments[i as usize];
+            let n = seg.solve_y(q.y, &mut roots);
+            crossings += roots[..n].iter().filter(|&&s| seg.at(s).x > q.x).count();
+        }
+        crossings % 2 == 1
+    }
+
+    /// Calls `f` once for each segment whose box meets the box `[lo, hi]`.
+    #[inline]
+    pub fn for_each_near(&self, lo: DVec2, hi: DVec2, mut f: impl FnMut(usize)) {
+        if hi.x < self.lo.x || lo.x > self.hi.x || hi.y < self.lo.y || lo.y > self.hi.y {
+            return;
+        }
+        let (b0, b1) = (self.band(lo.y), self.band(hi.y));
+        for b in b0..=b1 {
+            for &i in self.band_members(b) {
+                let i = i as usize;
+                // A segment in several of the bands is visited in the first.
+                if (self.first_band[i] as usize).max(b0) != b {
+                    continue;
+                }
+                let (blo, bhi) = self.boxes[i];
+                if hi.x < blo.x || lo.x > bhi.x || hi.y < blo.y || lo.y > bhi.y {
+                    continue;
+                }
+                f(i);
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -257,9 +489,9 @@ mod tests {
         ];
         let segs = prism_segments(SplineKind::Linear, &pts);
         assert_eq!(segs.len(), 8);
-        assert!(inside_region(&segs, v(0.5, 4.0)));
-        assert!(!inside_region(&segs, v(3.0, 4.0)));
-        assert!(!inside_region(&segs, v(7.0, 4.0)));
+        assert!(Region::new(segs.clone()).inside(v(0.5, 4.0)));
+        assert!(!Region::new(segs.clone()).inside(v(3.0, 4.0)));
+        assert!(!Region::new(segs.clone()).inside(v(7.0, 4.0)));
     }
 
     #[test]
@@ -297,7 +529,7 @@ mod tests {
         ];
         let segs = prism_segments(SplineKind::Cubic, &c);
         assert_eq!(segs.len(), 8);
-        assert!(inside_region(&segs, v(0.5, 4.0)));
-        assert!(!inside_region(&segs, v(3.0, 4.0)));
+        assert!(Region::new(segs.clone()).inside(v(0.5, 4.0)));
+        assert!(!Region::new(segs.clone()).inside(v(3.0, 4.0)));
     }
 }

@@ -22,7 +22,7 @@ use crate::math::{Aabb, Ray};
 #[derive(Clone, Debug, PartialEq)]
 pub struct Text {
     /// One prism per glyph, in prism space: (x, z, y) of text space.
-    glyphs: Vec<(Prism, Aabb)>,
+    glyphs: Vec<Prism>,
     bounds: Aabb,
 }
 
@@ -59,10 +59,8 @@ impl ttf_parser::OutlineBuilder for Outline {
     }
     fn quad_to(&mut self, x1: f32, y1: f32, x: f32, y: f32) {
         let (c, p) = (self.p(x1, y1), self.p(x, y));
-        // The quadratic as a cubic: control points 1/3 and 2/3 on.
-        let c1 = self.last + (c - self.last) * (2.0 / 3.0);
-        let c2 = p + (c - p) * (2.0 / 3.0);
-        self.segments.push(Segment::bezier(self.last, c1, c2, p));
+        self.segments
+            .push(Segment::quadratic_bezier(self.last, c, p));
         self.last = p;
     }
     fn curve_to(&mut self, x1: f32, y1: f32, x2: f32, y2: f32, x: f32, y: f32) {
@@ -130,15 +128,16 @@ impl Text {
             face.outline_glyph(id, &mut outline);
             let (z0, z1) = (pen.z, pen.z + t.thickness);
             if let Some(p) = Prism::from_segments(outline.segments, z0, z1, false, false) {
-                let b = p.bounds().padded(1e-9);
-                glyphs.push((p, b));
+                glyphs.push(p);
             }
             let advance = face
                 .glyph_hor_advance(id)
                 .map_or(0.5, |a| f64::from(a) * scale);
             pen += DVec3::new(advance, 0.0, 0.0) + t.offset;
         }
-        let bounds = glyphs.iter().fold(Aabb::EMPTY, |a, g| a.union(g.1));
+        let bounds = glyphs
+            .iter()
+            .fold(Aabb::EMPTY, |a, g| a.union(g.bounds().padded(1e-9)));
         (!glyphs.is_empty()).then(|| Text {
             bounds: Aabb::new(swap(bounds.min), swap(bounds.max)),
             glyphs,
@@ -151,24 +150,34 @@ impl Text {
 
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
         let r = Ray::new(swap(ray.origin), swap(ray.dir));
-        let inv = r.dir.recip();
-        for (g, b) in &self.glyphs {
-            if b.hit(r.origin, inv, t_min, t_max).is_none() {
-                continue;
-            }
-            let from = out.len();
-            g.intersect(&r, t_min, t_max, out);
-            for h in &mut out[from..] {
+        for g in &self.glyphs {
+            g.hits(&r, t_min, t_max, &mut |mut h| {
                 h.normal = swap(h.normal);
+                out.push(h);
+            });
+        }
+    }
+
+    /// The nearest crossing in `(t_min, t_max)`: each glyph is searched
+    /// only up to the nearest crossing found so far.
+    pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<LocalHit> {
+        let r = Ray::new(swap(ray.origin), swap(ray.dir));
+        let mut best: Option<LocalHit> = None;
+        for g in &self.glyphs {
+            let limit = best.map_or(t_max, |b| b.t);
+            if let Some(h) = g.nearest(&r, t_min, limit) {
+                best = Some(h);
             }
         }
+        best.map(|mut h| {
+            h.normal = swap(h.normal);
+            h
+        })
     }
 
     pub fn inside(&self, p: DVec3) -> bool {
         let q = swap(p);
-        self.glyphs
-            .iter()
-            .any(|(g, b)| b.contains(q) && g.inside(q))
+        self.glyphs.iter().any(|g| g.inside(q))
     }
 }
 
