@@ -14,20 +14,107 @@
 //! the triangles normals interpolated from the grid's slopes;
 //! `water_level` drops the triangles below it. Inside is under the surface,
 //! at any depth (measured with inside() in `povray`).
+//!
+//! Rays walk the grid instead of a triangle hierarchy: a 2-D DDA over
+//! blocks of 8×8 squares, then over the squares of each block whose height
+//! range the ray's height range meets there, testing each square's two
+//! triangles, nearest first, so the walk stops at the first square past the
+//! nearest hit.
 
 use glam::{DVec2, DVec3};
 
-use super::mesh::MeshShape;
+use super::triangle::{interpolate_normal, intersect_triangle};
 use super::LocalHit;
 use crate::math::{Aabb, Ray};
 use crate::texture::image::Image;
 
+/// Squares per side of a block of the coarse walk.
+const BLOCK: usize = 8;
+
 #[derive(Clone, Debug)]
 pub struct HeightField {
-    mesh: MeshShape,
     width: usize,
     depth: usize,
     heights: Vec<f64>,
+    /// Per grid point, the smooth normal (empty without `smooth`).
+    normals: Vec<DVec3>,
+    water_level: f64,
+    /// Per square (row-major, (width-1)·(depth-1)), the heights it spans;
+    /// empty (lo > hi) when water_level drops both its triangles.
+    square_range: Vec<(f64, f64)>,
+    /// The same per block of BLOCK×BLOCK squares.
+    block_range: Vec<(f64, f64)>,
+    blocks: (usize, usize),
+    bounds: Aabb,
+}
+
+/// The ray's parameter interval in each cell of a grid over the x-z plane
+/// (cells `size` wide from 0, columns `is`, rows `js`), visited in order
+/// along the ray from t0 to t1 until `visit` returns false. At a corner
+/// both side cells are visited (one with an empty interval), so no cell the
+/// ray touches is skipped.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn walk(
+    o: DVec3,
+    d: DVec3,
+    size: DVec2,
+    is: (usize, usize),
+    js: (usize, usize),
+    t0: f64,
+    t1: f64,
+    mut visit: impl FnMut(usize, usize, f64, f64) -> bool,
+) {
+    if is.0 >= is.1 || js.0 >= js.1 {
+        return;
+    }
+    let p = o + d * t0;
+    let cell = |x: f64, s: f64, r: (usize, usize)| {
+        let k = (x / s).floor();
+        if k > r.0 as f64 {
+            (k as usize).min(r.1 - 1)
+        } else {
+            r.0
+        }
+    };
+    let (mut i, mut j) = (cell(p.x, size.x, is), cell(p.z, size.y, js));
+    let mut ta = t0;
+    loop {
+        let tx = if d.x > 0.0 {
+            ((i + 1) as f64 * size.x - o.x) / d.x
+        } else if d.x < 0.0 {
+            (i as f64 * size.x - o.x) / d.x
+        } else {
+            f64::INFINITY
+        };
+        let tz = if d.z > 0.0 {
+            ((j + 1) as f64 * size.y - o.z) / d.z
+        } else if d.z < 0.0 {
+            (j as f64 * size.y - o.z) / d.z
+        } else {
+            f64::INFINITY
+        };
+        let tb = tx.min(tz).min(t1).max(ta);
+        if !visit(i, j, ta, tb) || tb >= t1 {
+            return;
+        }
+        if tx <= tz {
+            if d.x > 0.0 && i + 1 < is.1 {
+                i += 1;
+            } else if d.x < 0.0 && i > is.0 {
+                i -= 1;
+            } else {
+                return;
+            }
+        } else if d.z > 0.0 && j + 1 < js.1 {
+            j += 1;
+        } else if d.z < 0.0 && j > js.0 {
+            j -= 1;
+        } else {
+            return;
+        }
+        ta = tb;
+    }
 }
 
 impl HeightField {
@@ -112,75 +199,206 @@ impl HeightField {
                 j as f64 / (depth - 1) as f64,
             )
         };
-        let mut mesh = scene::Mesh::default();
-        mesh.vertices.reserve(width * depth);
-        for j in 0..depth {
-            for i in 0..width {
-                mesh.vertices.push(point(i, j));
-            }
-        }
+        let (sx, sz) = ((width - 1) as f64, (depth - 1) as f64);
+        let mut normals = Vec::new();
         if hf.smooth {
-            let (sx, sz) = ((width - 1) as f64, (depth - 1) as f64);
+            normals.reserve(width * depth);
             for j in 0..depth {
                 for i in 0..width {
                     let (i0, i1) = (i.saturating_sub(1), (i + 1).min(width - 1));
                     let (j0, j1) = (j.saturating_sub(1), (j + 1).min(depth - 1));
                     let dx = (at(i1, j) - at(i0, j)) * sx / (i1 - i0) as f64;
                     let dz = (at(i, j1) - at(i, j0)) * sz / (j1 - j0) as f64;
-                    mesh.normals.push(DVec3::new(-dx, 1.0, -dz));
+                    normals.push(DVec3::new(-dx, 1.0, -dz));
                 }
             }
         }
-        let idx = |i: usize, j: usize| (j * width + i) as u32;
-        for j in 0..depth - 1 {
-            for i in 0..width - 1 {
-                let (a, b, c, d) = (idx(i, j), idx(i + 1, j), idx(i, j + 1), idx(i + 1, j + 1));
-                for tri in [[a, b, d], [a, d, c]] {
-                    let low = tri.iter().all(|&k| heights[k as usize] <= hf.water_level);
-                    if hf.water_level > 0.0 && low {
-                        continue;
-                    }
-                    mesh.faces.push(scene::MeshFace {
-                        v: tri,
-                        n: hf.smooth.then_some(tri),
-                        uv: None,
-                        tex: None,
-                    });
-                }
-            }
-        }
-        Some(HeightField {
-            mesh: MeshShape::new(&mesh),
+        let mut field = HeightField {
             width,
             depth,
-            heights,
+            normals,
+            water_level: hf.water_level,
+            square_range: Vec::with_capacity((width - 1) * (depth - 1)),
+            block_range: Vec::new(),
+            blocks: ((width - 1).div_ceil(BLOCK), (depth - 1).div_ceil(BLOCK)),
+            bounds: Aabb::EMPTY,
+            heights: Vec::new(),
+        };
+        let empty = (f64::INFINITY, f64::NEG_INFINITY);
+        field.block_range = vec![empty; field.blocks.0 * field.blocks.1];
+        for j in 0..depth - 1 {
+            for i in 0..width - 1 {
+                let corners = [at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1)];
+                let kept = field.triangles(i, j, &heights).iter().any(|t| t.is_some());
+                let range = if kept {
+                    let lo = corners.iter().fold(f64::INFINITY, |m, &h| m.min(h));
+                    let hi = corners.iter().fold(f64::NEG_INFINITY, |m, &h| m.max(h));
+                    field.bounds = field.bounds.union(Aabb::new(
+                        point(i, j).with_y(lo),
+                        point(i + 1, j + 1).with_y(hi),
+                    ));
+                    (lo, hi)
+                } else {
+                    empty
+                };
+                field.square_range.push(range);
+                let b = &mut field.block_range[(j / BLOCK) * field.blocks.0 + i / BLOCK];
+                *b = (b.0.min(range.0), b.1.max(range.1));
+            }
+        }
+        field.heights = heights;
+        (field.bounds != Aabb::EMPTY).then_some(field)
+    }
+
+    /// The grid points of the square's two triangles (a, b, d) and
+    /// (a, d, c), a at (i, j), b at (i+1, j), c at (i, j+1), d at
+    /// (i+1, j+1); `None` for one that water_level drops.
+    #[inline]
+    fn triangles(&self, i: usize, j: usize, heights: &[f64]) -> [Option<[(usize, usize); 3]>; 2] {
+        let (a, b, c, d) = ((i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1));
+        [[a, b, d], [a, d, c]].map(|tri| {
+            let low = tri
+                .iter()
+                .all(|&(i, j)| heights[j * self.width + i] <= self.water_level);
+            (!(self.water_level > 0.0 && low)).then_some(tri)
         })
     }
 
+    #[inline]
+    fn point(&self, (i, j): (usize, usize)) -> DVec3 {
+        DVec3::new(
+            i as f64 / (self.width - 1) as f64,
+            self.heights[j * self.width + i],
+            j as f64 / (self.depth - 1) as f64,
+        )
+    }
+
     pub fn bounds(&self) -> Aabb {
-        self.mesh.bounds()
+        self.bounds
+    }
+
+    /// Calls `hit` with every crossing of a triangle in `(t_min, t_max)`, in
+    /// order of the squares along the ray, until it returns false. It gets
+    /// the t at which the ray enters the next square as its bound.
+    fn walk_hits(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        mut hit: impl FnMut(f64, [(usize, usize); 3], f64, f64) -> bool,
+        mut past: impl FnMut(f64) -> bool,
+    ) {
+        let Some((t0, t1)) =
+            self.bounds
+                .padded(1e-9)
+                .hit(ray.origin, ray.dir.recip(), t_min, t_max)
+        else {
+            return;
+        };
+        let (o, d) = (ray.origin, ray.dir);
+        let squares = (self.width - 1, self.depth - 1);
+        let cell = DVec2::new(1.0 / squares.0 as f64, 1.0 / squares.1 as f64);
+        let block = cell * BLOCK as f64;
+        let overlaps = |(lo, hi): (f64, f64), ta: f64, tb: f64| {
+            let (ya, yb) = (o.y + d.y * ta, o.y + d.y * tb);
+            let pad = 1e-9 * (1.0 + ya.abs().max(yb.abs()));
+            ya.min(yb) <= hi + pad && ya.max(yb) >= lo - pad
+        };
+        let mut go_on = true;
+        walk(
+            o,
+            d,
+            block,
+            (0, self.blocks.0),
+            (0, self.blocks.1),
+            t0,
+            t1,
+            |bi, bj, ta, tb| {
+                if past(ta) {
+                    return false;
+                }
+                if !overlaps(self.block_range[bj * self.blocks.0 + bi], ta, tb) {
+                    return true;
+                }
+                let is = (bi * BLOCK, ((bi + 1) * BLOCK).min(squares.0));
+                let js = (bj * BLOCK, ((bj + 1) * BLOCK).min(squares.1));
+                walk(o, d, cell, is, js, ta, tb, |i, j, sa, sb| {
+                    if past(sa) {
+                        go_on = false;
+                        return false;
+                    }
+                    if !overlaps(self.square_range[j * squares.0 + i], sa, sb) {
+                        return true;
+                    }
+                    let (a, b, c, dd) = ((i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1));
+                    let (pa, pb, pc, pd) =
+                        (self.point(a), self.point(b), self.point(c), self.point(dd));
+                    let water = self.water_level > 0.0;
+                    for (tri, [p0, p1, p2]) in
+                        [([a, b, dd], [pa, pb, pd]), ([a, dd, c], [pa, pd, pc])]
+                    {
+                        if water && p0.y.max(p1.y).max(p2.y) <= self.water_level {
+                            continue;
+                        }
+                        if let Some((t, b1, b2)) = intersect_triangle(ray, p0, p1, p2) {
+                            if t > t_min && t < t_max && !hit(t, tri, b1, b2) {
+                                go_on = false;
+                                return false;
+                            }
+                        }
+                    }
+                    true
+                });
+                go_on
+            },
+        );
+    }
+
+    fn local_hit(&self, ray: &Ray, t: f64, tri: [(usize, usize); 3], b1: f64, b2: f64) -> LocalHit {
+        let [a, b, c] = tri.map(|k| self.point(k));
+        let flat = (c - a).cross(b - a);
+        let normal = if self.normals.is_empty() {
+            flat
+        } else {
+            let n = tri.map(|(i, j)| self.normals[j * self.width + i]);
+            interpolate_normal(&n, b1, b2).unwrap_or(flat)
+        };
+        // uv is the point's x and z (POV-Ray's uv mapping of height fields).
+        let p = ray.at(t);
+        LocalHit::new(t, normal, DVec2::new(p.x, p.z))
     }
 
     pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<LocalHit> {
-        self.mesh
-            .nearest(ray, t_min, t_max)
-            .map(|h| self.with_uv(ray, h))
+        let mut best: Option<(f64, [(usize, usize); 3], f64, f64)> = None;
+        let best_t = std::cell::Cell::new(f64::INFINITY);
+        self.walk_hits(
+            ray,
+            t_min,
+            t_max,
+            |t, tri, b1, b2| {
+                if t < best_t.get() {
+                    best_t.set(t);
+                    best = Some((t, tri, b1, b2));
+                }
+                true
+            },
+            // A square entered after the nearest hit holds no nearer one.
+            |ta| ta > best_t.get() + 1e-12 * (1.0 + best_t.get().abs()),
+        );
+        best.map(|(t, tri, b1, b2)| self.local_hit(ray, t, tri, b1, b2))
     }
 
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
-        let from = out.len();
-        self.mesh.intersect(ray, t_min, t_max, out);
-        for h in &mut out[from..] {
-            *h = self.with_uv(ray, *h);
-        }
-    }
-
-    /// uv is the point's x and z (POV-Ray's uv mapping of height fields).
-    fn with_uv(&self, ray: &Ray, mut h: LocalHit) -> LocalHit {
-        let p = ray.at(h.t);
-        h.uv = DVec2::new(p.x, p.z);
-        h.face = 0;
-        h
+        self.walk_hits(
+            ray,
+            t_min,
+            t_max,
+            |t, tri, b1, b2| {
+                out.push(self.local_hit(ray, t, tri, b1, b2));
+                true
+            },
+            |_| false,
+        );
     }
 
     /// Below the surface (on the same two triangles per square the surface
