@@ -210,11 +210,11 @@ pub fn map_point(p: DVec3, map: &ImageMap) -> Option<(f64, f64)> {
         5 => {
             let u = p.z.atan2(p.x) / TAU;
             let ring = p.x.hypot(p.z) - 1.0;
-            let v = p.y.atan2(ring) / TAU;
-            (
-                if u < 0.0 { u + 1.0 } else { u },
-                if v < 0.0 { v + 1.0 } else { v },
-            )
+            // The image's top and bottom edges meet on the inner rim (the
+            // manual; measured with test.png): v is ½ on the outer rim,
+            // ¾ on top.
+            let v = 0.5 + p.y.atan2(ring) / TAU;
+            (if u < 0.0 { u + 1.0 } else { u }, v)
         }
         _ => (p.x, p.y),
     };
