@@ -40,6 +40,9 @@ type ImageKey = (String, Option<u64>);
 #[derive(Debug, Default)]
 pub struct TextureContext {
     pub noise_generator: NoiseGenerator,
+    /// `global_settings { number_of_waves }` (ripples and waves); 0 means
+    /// POV-Ray's default, 10.
+    pub number_of_waves: u32,
     pub image_space: image::ImageSpace,
     images: RefCell<HashMap<ImageKey, Option<Arc<Image>>>>,
     /// Images that could not be loaded; they render as grey pigments and
@@ -51,6 +54,7 @@ impl TextureContext {
     pub fn new(scene: &Scene) -> Self {
         TextureContext {
             noise_generator: NoiseGenerator::from_number(scene.global.noise_generator),
+            number_of_waves: scene.global.number_of_waves,
             image_space: image::ImageSpace::for_scene(
                 scene.global.assumed_gamma,
                 scene.declared_version,
@@ -160,7 +164,7 @@ impl PreparedPigment {
                     modifiers: im
                         .modifiers
                         .as_ref()
-                        .map(|s| Box::new(PreparedPattern::new(s, ctx.noise_generator))),
+                        .map(|s| Box::new(PreparedPattern::with_context(s, ctx))),
                 },
                 None => PreparedPigment::Missing,
             },

@@ -210,7 +210,8 @@ fn pattern_offset(
             let (freq, phase) = pattern.frequency_phase();
             let waves = matches!(pattern.pattern, Pattern::Waves);
             let mut v = DVec3::ZERO;
-            for (i, s) in super::pattern::wave_sources().iter().enumerate() {
+            let sources = pattern.wave_sources();
+            for (i, s) in sources.iter().enumerate() {
                 let d = q - *s;
                 let len = d.length();
                 if len == 0.0 {
@@ -224,7 +225,7 @@ fn pattern_offset(
                 let k = (TAU * (len * freq * f + phase)).sin() / len;
                 v += d * (if waves { k / f } else { k });
             }
-            v / super::pattern::WAVE_SOURCES as f64
+            v / sources.len() as f64
         }
         _ => {
             let height = |x: DVec3| slope_height(slope_map, pattern.value_at_local(x, n));

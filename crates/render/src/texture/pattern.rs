@@ -66,6 +66,9 @@ pub struct PreparedPattern {
     warps: Vec<PreparedWarp>,
     turbulence: Option<Turbulence>,
     generator: NoiseGenerator,
+    /// How many of the wave sources ripples and waves sum
+    /// (`global_settings { number_of_waves }`, 1 to [`WAVE_SOURCES`]).
+    waves: usize,
     frequency: f64,
     phase: f64,
     wave: WaveType,
@@ -102,6 +105,7 @@ impl PreparedPattern {
             generator: spec
                 .noise_generator
                 .map_or(global_generator, NoiseGenerator::from_number),
+            waves: WAVE_SOURCES,
             // Stored in single precision by POV-Ray.
             frequency: spec.frequency as f32 as f64,
             phase: spec.phase as f32 as f64,
@@ -122,6 +126,7 @@ impl PreparedPattern {
     /// reads 0).
     pub fn with_context(spec: &PatternSpec, ctx: &TextureContext) -> Self {
         let mut prepared = PreparedPattern::new(spec, ctx.noise_generator);
+        prepared.set_number_of_waves(ctx.number_of_waves);
         match &spec.pattern {
             Pattern::PigmentPattern(pg) => {
                 prepared.pigment = Some(Arc::new(PreparedPigment::new(pg, ctx)));
@@ -247,22 +252,24 @@ impl PreparedPattern {
             }
             Pattern::Ripples => {
                 let mut sum = 0.0;
-                for s in wave_sources() {
+                let sources = self.wave_sources();
+                for s in sources {
                     let len = (p - *s).length();
                     let len = if len == 0.0 { 1.0 } else { len };
                     sum += (TAU * (len * self.frequency + self.phase)).sin();
                 }
-                0.5 * (1.0 + sum / WAVE_SOURCES as f64)
+                0.5 * (1.0 + sum / sources.len() as f64)
             }
             Pattern::Waves => {
                 let mut sum = 0.0;
-                for (i, s) in wave_sources().iter().enumerate() {
+                let sources = self.wave_sources();
+                for (i, s) in sources.iter().enumerate() {
                     let f = wave_frequency(i);
                     let len = (p - *s).length();
                     let len = if len == 0.0 { 1.0 } else { len };
                     sum += (TAU * (len * self.frequency * f + self.phase)).sin() / f;
                 }
-                0.2 * (2.5 + sum / WAVE_SOURCES as f64)
+                0.2 * (2.5 + sum / sources.len() as f64)
             }
             Pattern::Slope {
                 direction,
@@ -385,8 +392,8 @@ impl PreparedPattern {
                     exterior: *exterior,
                 };
                 match julia {
-                    Some(c) => f.magnet(*kind, p.x, p.y, c.0, c.1),
-                    None => f.magnet(*kind, 0.0, 0.0, p.x, p.y),
+                    Some(c) => f.magnet(*kind, p.x, p.y, c.0, c.1, false),
+                    None => f.magnet(*kind, 0.0, 0.0, p.x, p.y, true),
                 }
             }
             // Measured: values above 1 wrap as gradient's do.
@@ -442,6 +449,23 @@ impl PreparedPattern {
     /// Frequency and phase as POV-Ray stores them.
     pub fn frequency_phase(&self) -> (f64, f64) {
         (self.frequency, self.phase)
+    }
+
+    /// Measured: with `number_of_waves N` POV-Ray's renders take the mean
+    /// over the first N sources (and their frequencies) for ripples and
+    /// waves. Only ten frequencies are known, so N is taken into 1..=10;
+    /// 0 (a default [`super::TextureContext`], as pattern functions use:
+    /// POV-Ray's functions ignore the setting, measured) keeps 10.
+    pub fn set_number_of_waves(&mut self, n: u32) {
+        self.waves = match n {
+            0 => WAVE_SOURCES,
+            n => (n as usize).min(WAVE_SOURCES),
+        };
+    }
+
+    /// The ripple and wave sources this pattern sums, with their indices.
+    pub(crate) fn wave_sources(&self) -> &'static [DVec3] {
+        &wave_sources()[..self.waves]
     }
 }
 
@@ -506,10 +530,25 @@ pub(crate) fn wave_sources() -> &'static [DVec3; WAVE_SOURCES] {
     })
 }
 
-/// Per-source frequencies of `waves` (POV-Ray's are not identified yet,
-/// issue 4): the length of the unnormalised source vector, kept away from 0.
+/// Per-source frequencies of `waves`, measured: POV-Ray's waves are
+/// `0.5 + 0.2 · mean sin(2π·fᵢ·|p − sᵢ|)/fᵢ` over the ripple sources `sᵢ`,
+/// and fitting that to 4000 values gave these `fᵢ` (residual below 10⁻¹⁰;
+/// no rule that generates them was found, docs/noise.md).
+const WAVE_FREQUENCIES: [f64; WAVE_SOURCES] = [
+    0.919115878781,
+    0.960041199987,
+    0.433169652394,
+    0.709301126133,
+    0.689189428388,
+    0.991444746239,
+    0.782972808008,
+    0.400667439802,
+    0.229672231208,
+    0.168513138218,
+];
+
 pub(crate) fn wave_frequency(i: usize) -> f64 {
-    dnoise(DVec3::new(i as f64, 0.0, 0.0)).length().max(0.01)
+    WAVE_FREQUENCIES[i]
 }
 
 /// Bricks in x (length), y (courses) and z; every other course is shifted
@@ -627,8 +666,10 @@ impl Fractal {
     /// Magnet type 1: `z → ((z² + c − 1) / (2z + c − 2))²`; type 2:
     /// `z → ((z³ + 3(c−1)z + (c−1)(c−2)) / (3z² + 3(c−2)z + (c−1)(c−2) + 1))²`.
     /// A point is outside once `|z|² > 10⁴` or `|z − 1|² < 10⁻⁴` (the
-    /// attracting fixed point 1), as measured.
-    fn magnet(&self, kind: u32, zx: f64, zy: f64, cx: f64, cy: f64) -> f64 {
+    /// attracting fixed point 1), as measured. The mandel form (`z0 = 0`)
+    /// leaves its start out of interior 1's smallest |z| (measured: its
+    /// interior does not read 0); the julia form counts `z0`.
+    fn magnet(&self, kind: u32, zx: f64, zy: f64, cx: f64, cy: f64, mandel_form: bool) -> f64 {
         let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
         let div = |a: (f64, f64), b: (f64, f64)| {
             let d = b.0 * b.0 + b.1 * b.1;
@@ -638,7 +679,11 @@ impl Fractal {
         let c1 = (cx - 1.0, cy);
         let c2 = (cx - 2.0, cy);
         let mut z = (zx, zy);
-        let mut min_r2 = z.0 * z.0 + z.1 * z.1;
+        let mut min_r2 = if mandel_form {
+            f64::INFINITY
+        } else {
+            z.0 * z.0 + z.1 * z.1
+        };
         for i in 0..self.iterations {
             let q = if kind == 2 {
                 let z2 = mul(z, z);

@@ -11,6 +11,7 @@ use super::noise::NoiseGenerator;
 use super::pattern::PreparedPattern;
 use glam::DVec3;
 use scene::{Pattern, PatternSpec, WaveType};
+use std::f64::consts::TAU;
 
 fn rows(text: &str) -> Vec<Vec<f64>> {
     text.lines()
@@ -461,4 +462,64 @@ fn crackle_and_cells_match_povray() {
         let p = v(r[0] + 0.5, r[1] + 0.5, r[2] + 0.5);
         assert!((cells(p) - r[3]).abs() < 1e-12, "cells at {p}");
     }
+}
+
+/// `testdata/waves.txt`: point and POV-Ray's `waves` value there (written
+/// by `testdata/waves.pov`).
+#[test]
+fn waves_match_povray() {
+    let w = PreparedPattern::new(&spec(Pattern::Waves), NoiseGenerator::RangeCorrected);
+    let data = rows(include_str!("testdata/waves.txt"));
+    assert_eq!(data.len(), 20);
+    for r in data {
+        let p = DVec3::new(r[0], r[1], r[2]);
+        assert!((w.value(p, DVec3::Y) - r[3]).abs() < 1e-9, "waves at {p}");
+    }
+}
+
+/// POV-Ray's `magnet 1 mandel 50 interior 1,1` and `magnet 2 mandel 50
+/// interior 1,1` at points that never escape: the smallest |z| of the
+/// orbit leaves out the start z₀ = 0 (measured with `#write`).
+#[test]
+fn magnet_mandel_interior_1_leaves_out_the_start() {
+    let magnet = |kind| {
+        PreparedPattern::new(
+            &spec(Pattern::Magnet {
+                kind,
+                iterations: 50,
+                julia: None,
+                interior: (1, 1.0),
+                exterior: (1, 1.0),
+            }),
+            NoiseGenerator::RangeCorrected,
+        )
+    };
+    let (m1, m2) = (magnet(1), magnet(2));
+    for (x, y, v1, v2) in [
+        (0.9, 0.25, 0.05431853319254, 0.07173191268918),
+        (0.96, 0.274, 0.05849469453126, 0.07805781996613),
+        (1.04, 0.306, 0.07373146491357, 0.10390426596922),
+    ] {
+        let p = DVec3::new(x, y, 0.0);
+        assert!((m1.value(p, DVec3::Y) - v1).abs() < 1e-9, "magnet 1 at {p}");
+        assert!((m2.value(p, DVec3::Y) - v2).abs() < 1e-9, "magnet 2 at {p}");
+    }
+}
+
+/// With `number_of_waves 1` POV-Ray's ripples and waves follow the first
+/// source alone (measured on renders, within 2/255).
+#[test]
+fn number_of_waves_takes_the_first_sources() {
+    let s0 = super::pattern::wave_sources()[0];
+    let f0 = super::pattern::wave_frequency(0);
+    let mut waves = PreparedPattern::new(&spec(Pattern::Waves), NoiseGenerator::RangeCorrected);
+    let mut ripples = PreparedPattern::new(&spec(Pattern::Ripples), NoiseGenerator::RangeCorrected);
+    waves.set_number_of_waves(1);
+    ripples.set_number_of_waves(1);
+    let p = DVec3::new(1.3, -0.4, 0.0);
+    let d = (p - s0).length();
+    let w = 0.5 + 0.2 * (TAU * f0 * d).sin() / f0;
+    let r = 0.5 * (1.0 + (TAU * d).sin());
+    assert!((waves.value(p, DVec3::Y) - w).abs() < 1e-12);
+    assert!((ripples.value(p, DVec3::Y) - r).abs() < 1e-12);
 }
