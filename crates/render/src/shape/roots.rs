@@ -34,10 +34,27 @@ pub fn roots_in(c: &[f64], lo: f64, hi: f64, out: &mut [f64; MAX_DEGREE]) -> usi
     // Cauchy's bound: no root has a magnitude above it, so an unbounded
     // interval can be made finite for bisection.
     let lead = c[n - 1];
-    let bound = 1.0
+    let mut bound = 1.0
         + c[..n - 1]
             .iter()
             .fold(0.0_f64, |m, &k| m.max((k / lead).abs()));
+    if n > 3 && (lo < -bound || hi > bound) {
+        // Fujiwara's bound, 2 max |c_k / c_n|^(1/(n-k)), is far tighter
+        // when the coefficients are large; a tight interval saves the
+        // Newton steps that crawl in from a far end.
+        // The largest root is taken in the log domain: one log2 per
+        // coefficient and one exp2 instead of a powf each.
+        let deg = n - 1;
+        let l = c[..deg]
+            .iter()
+            .enumerate()
+            .fold(f64::NEG_INFINITY, |m, (k, &ck)| {
+                let r = (ck / lead).abs() * if k == 0 { 0.5 } else { 1.0 };
+                m.max(r.log2() / (deg - k) as f64)
+            });
+        let f = l.exp2();
+        bound = bound.min(2.0 * f);
+    }
     let (lo, hi) = (lo.max(-bound), hi.min(bound));
     if lo > hi {
         return 0;
@@ -107,10 +124,19 @@ fn quadratic(a: f64, b: f64, c: f64, lo: f64, hi: f64, out: &mut [f64; MAX_DEGRE
     n
 }
 
-/// The root of a polynomial monotone on `[a, b]` with a sign change there.
+/// The root of a polynomial monotone on `[a, b]` with a sign change there:
+/// Newton steps, replaced by bisection where they would leave the bracket or
+/// do not at least halve the previous step (as Numerical Recipes' `rtsafe`
+/// does), so a far start costs a few bisections instead of many short Newton
+/// steps.
 fn bracketed_newton(c: &[f64], d: &[f64], mut a: f64, mut b: f64, fa: f64) -> f64 {
     let a_negative = fa < 0.0;
+    // Steps below this are rounding noise: a root near zero would otherwise
+    // be polished to a relative precision the coefficients do not have.
+    let tol = 1e-15 * a.abs().max(b.abs()).max(1e-300);
     let mut x = 0.5 * (a + b);
+    let mut step_before = b - a;
+    let mut step = step_before;
     for _ in 0..100 {
         let f = eval(c, x);
         if f == 0.0 {
@@ -123,12 +149,20 @@ fn bracketed_newton(c: &[f64], d: &[f64], mut a: f64, mut b: f64, fa: f64) -> f6
         }
         let df = eval(d, x);
         let newton = x - f / df;
-        let next = if newton > a && newton < b {
+        // A Newton step below the tolerance means x is the root; it must
+        // be taken before the bracket test, since at the root `x` is one
+        // end of the bracket and the step rounds onto it.
+        if (newton - x).abs() <= tol || b - a <= tol {
+            return newton.clamp(a, b);
+        }
+        let next = if newton > a && newton < b && (2.0 * f).abs() <= (step_before * df).abs() {
             newton
         } else {
             0.5 * (a + b)
         };
-        if (next - x).abs() <= 1e-15 * x.abs().max(1e-300) || next == a || next == b {
+        step_before = step;
+        step = (next - x).abs();
+        if next == a || next == b {
             return next;
         }
         x = next;
