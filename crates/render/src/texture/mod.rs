@@ -15,6 +15,7 @@ pub mod density;
 pub mod image;
 pub mod normal;
 pub mod pattern;
+pub mod pavement;
 pub mod tiling;
 pub mod warp;
 

@@ -426,8 +426,14 @@ impl PreparedPattern {
                 _ => 0.0,
             },
             Pattern::Tiling(n) => super::tiling::tiling(*n, p),
-            Pattern::Pavement { .. }
-            | Pattern::Average
+            Pattern::Pavement {
+                sides,
+                tiles,
+                exterior,
+                form,
+                ..
+            } => super::pavement::pavement(*sides, *tiles, *exterior, *form, p),
+            Pattern::Average
             | Pattern::ImagePattern(_)
             | Pattern::PigmentPattern(_)
             | Pattern::Unsupported(_) => 0.0,

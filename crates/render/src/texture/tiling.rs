@@ -91,10 +91,11 @@ impl Tiling {
         }
     }
 
-    fn value(&self, p: DVec2) -> f64 {
+    /// The type and the bevel (0 inside, 1 on the edges) at a point.
+    fn type_and_bevel(&self, p: DVec2) -> (f64, f64) {
         let uv = (self.from_world * p).floor();
         let q = p - self.lattice * uv;
-        let (mut best, mut value) = (f64::NEG_INFINITY, 0.0);
+        let (mut best, mut found) = (f64::NEG_INFINITY, (0.0, 0.0));
         // The tiles of a period lie within two periods of its cell. The
         // tiles do not overlap, so the first one that holds the point
         // strictly inside is the one; a point on an edge goes to the first
@@ -109,15 +110,20 @@ impl Tiling {
                     let (d, relative) = t.depth(shifted);
                     if d > best {
                         best = d;
-                        value = (t.kind + (1.0 - relative).max(0.0)) / self.types;
+                        found = (t.kind, (1.0 - relative).max(0.0));
                         if d > 0.0 {
-                            return value.clamp(0.0, 1.0);
+                            return found;
                         }
                     }
                 }
             }
         }
-        value.clamp(0.0, 1.0)
+        found
+    }
+
+    fn value(&self, p: DVec2) -> f64 {
+        let (kind, bevel) = self.type_and_bevel(p);
+        ((kind + bevel) / self.types).clamp(0.0, 1.0)
     }
 }
 
@@ -125,14 +131,21 @@ impl Tiling {
 /// warns).
 pub const LAST_SUPPORTED: u32 = 24;
 
-/// The tiling pattern's value at a pattern-space point.
-pub fn tiling(n: u32, p: DVec3) -> f64 {
+fn table(n: u32) -> Option<&'static Tiling> {
     static TILINGS: OnceLock<Vec<Tiling>> = OnceLock::new();
     let all = TILINGS.get_or_init(|| tables::TILINGS.iter().map(Tiling::new).collect());
-    match n.checked_sub(1).and_then(|i| all.get(i as usize)) {
-        Some(t) => t.value(DVec2::new(p.x, p.z)),
-        None => 0.0,
-    }
+    n.checked_sub(1).and_then(|i| all.get(i as usize))
+}
+
+/// The tiling pattern's value at a pattern-space point.
+pub fn tiling(n: u32, p: DVec3) -> f64 {
+    table(n).map_or(0.0, |t| t.value(DVec2::new(p.x, p.z)))
+}
+
+/// The bevel of tiling `n` (1 to 24) at an x-z point: 0 inside a tile, 1
+/// on its edges (the pavement pattern reuses some tilings' tiles).
+pub(super) fn bevel(n: u32, p: DVec2) -> f64 {
+    table(n).map_or(0.0, |t| t.type_and_bevel(p).1)
 }
 
 #[cfg(test)]

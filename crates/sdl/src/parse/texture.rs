@@ -696,11 +696,6 @@ impl<'o> Parser<'o> {
                 }
                 Pattern::Tiling(n)
             }
-            Pattern::Pavement { .. } => {
-                // Issue 4: the pavings are not reproduced; the pattern reads 0.
-                self.unsupported("the pavement pattern", span);
-                pattern
-            }
             Pattern::Slope { .. } => self.slope_params()?,
             Pattern::Julia {
                 exponent,
@@ -926,13 +921,16 @@ impl<'o> Parser<'o> {
                 }
             }
             "form" | "metric" | "offset" | "solid" => {
-                self.bump();
+                let at = self.bump().span;
                 match (&mut p.pattern, k) {
                     (Pattern::Crackle { form, .. }, "form") => *form = self.parse_vector()?,
                     (Pattern::Crackle { metric, .. }, "metric") => *metric = self.parse_float()?,
                     (Pattern::Crackle { offset, .. }, "offset") => *offset = self.parse_float()?,
                     (Pattern::Crackle { solid, .. }, "solid") => *solid = true,
-                    (Pattern::Pavement { form, .. }, "form") => *form = self.parse_float()? as u32,
+                    (Pattern::Pavement { form, .. }, "form") => {
+                        *form = self.parse_float()? as u32;
+                        self.pavement_warning(k, *form, at);
+                    }
                     (_, "solid") => {}
                     _ => {
                         self.parse_num()?;
@@ -962,7 +960,7 @@ impl<'o> Parser<'o> {
                 }
             }
             "number_of_sides" | "number_of_tiles" | "pattern" | "exterior" | "interior" => {
-                self.bump();
+                let at = self.bump().span;
                 let v = self.parse_float()? as u32;
                 let second = if matches!(k, "exterior" | "interior") && self.eat(Punct::Comma)? {
                     Some(self.parse_float()?)
@@ -977,13 +975,16 @@ impl<'o> Parser<'o> {
                         exterior,
                         interior,
                         ..
-                    } => match k {
-                        "number_of_sides" => *sides = v,
-                        "number_of_tiles" => *tiles = v,
-                        "pattern" => *number = v,
-                        "exterior" => *exterior = v,
-                        _ => *interior = v,
-                    },
+                    } => {
+                        match k {
+                            "number_of_sides" => *sides = v,
+                            "number_of_tiles" => *tiles = v,
+                            "pattern" => *number = v,
+                            "exterior" => *exterior = v,
+                            _ => *interior = v,
+                        }
+                        self.pavement_warning(k, v, at);
+                    }
                     Pattern::Julia {
                         interior, exterior, ..
                     }
@@ -2056,5 +2057,31 @@ fn empty_image(path: &str) -> ImageMap {
         transmit: Vec::new(),
         gamma: None,
         use_alpha: false,
+    }
+}
+
+impl Parser<'_> {
+    /// Issue 4: strahl paves with single triangles, squares and hexagons
+    /// in their default corner shapes only (docs/noise.md "Pavement");
+    /// other pavings read 0.
+    fn pavement_warning(&mut self, modifier: &str, v: u32, at: Span) {
+        let what = format!("pavement {modifier} {v}");
+        let msg = match (modifier, v) {
+            ("number_of_sides", 3 | 4 | 6) | ("number_of_tiles", 1) => return,
+            ("exterior" | "form", 0) | ("pattern" | "interior", _) => return,
+            ("number_of_sides", _) => format!("{what}: the sides are 3, 4 or 6; it reads 0"),
+            ("number_of_tiles", _) => {
+                format!("{what} is not supported yet (only 1 is); it reads 0")
+            }
+            ("exterior", _) => format!(
+                "{what} is not supported yet (only 0 is; hexagons ignore it): \
+                 triangles and squares read 0"
+            ),
+            _ => format!(
+                "{what} is not supported yet (only 0 is; triangles and squares \
+                 ignore it): hexagons read 0"
+            ),
+        };
+        self.warn_once(&what, at, msg);
     }
 }
