@@ -91,6 +91,9 @@ pub struct LeafMaterial {
     /// Index into `Geometry::light_groups()`: the innermost light_group
     /// the leaf is in; `None` for objects outside every group.
     pub light_group: Option<u32>,
+    /// Index into `Geometry::blob_texturings()`: a blob whose components
+    /// carry their own textures.
+    pub blob: Option<u32>,
     /// Effective flags: the `no_shadow`, `no_image`, `no_reflection`,
     /// `double_illuminate` and `hollow` of enclosing CSG objects apply to
     /// their children.
@@ -228,6 +231,7 @@ pub struct Geometry {
     interiors: Vec<scene::Interior>,
     light_groups: Vec<scene::LightGroup>,
     materials: Vec<LeafMaterial>,
+    blob_texturings: Vec<crate::blob_texture::BlobTexturing>,
     /// Top-level objects (after splitting unions) with their interiors.
     top: Vec<(u32, Option<u32>)>,
     bvh: Bvh,
@@ -270,6 +274,11 @@ impl Geometry {
 
     pub fn textures(&self) -> &[scene::Texture] {
         &self.textures
+    }
+
+    /// Blobs with component textures (`LeafMaterial::blob`).
+    pub fn blob_texturings(&self) -> &[crate::blob_texture::BlobTexturing] {
+        &self.blob_texturings
     }
 
     pub fn interiors(&self) -> &[scene::Interior] {
@@ -933,11 +942,21 @@ impl Geometry {
         }
         let (material, face_materials, flags) = match inherited {
             Some(inh) => {
+                let blob = match &o.shape {
+                    scene::Shape::Blob(b) if b.textures.iter().any(Option::is_some) => {
+                        let t =
+                            crate::blob_texture::BlobTexturing::new(b, |t| self.push_texture(t));
+                        self.blob_texturings.push(t);
+                        Some(self.blob_texturings.len() as u32 - 1)
+                    }
+                    _ => None,
+                };
                 let base = LeafMaterial {
                     texture: inh.texture,
                     interior_texture: inh.interior_texture,
                     interior: inh.interior,
                     light_group: inh.light_group,
+                    blob,
                     flags: inh.flags,
                 };
                 self.materials.push(base);

@@ -6,6 +6,7 @@
 
 pub mod accel;
 pub mod atmosphere;
+pub mod blob_texture;
 pub mod camera;
 pub mod film;
 pub mod focal_blur;

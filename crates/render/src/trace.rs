@@ -788,7 +788,23 @@ impl Tracer {
             _ => self.texture_of(mat.texture),
         };
         let mut layers = SurfaceLayers::at_uv(hit.uv);
-        texture.evaluate(hit.point, n, 1.0, &mut layers);
+        match mat
+            .blob
+            .filter(|_| entering || mat.interior_texture.is_none())
+        {
+            // A blob whose components carry textures: each shaded, weighted
+            // by its share of the field (crate::blob_texture).
+            Some(b) => {
+                self.geometry.blob_texturings()[b as usize].for_each(hit.object_point, |t, w| {
+                    self.texture_of(t.or(mat.texture))
+                        .evaluate(hit.point, n, w, &mut layers)
+                });
+                if layers.stacks.is_empty() {
+                    texture.evaluate(hit.point, n, 1.0, &mut layers);
+                }
+            }
+            None => texture.evaluate(hit.point, n, 1.0, &mut layers),
+        }
 
         // Radiosity replaces the ambient term; past recursion_limit it is
         // zero.

@@ -549,6 +549,11 @@ pub struct Sor {
 pub struct Blob {
     pub threshold: f64,
     pub components: Vec<BlobComponent>,
+    /// Component textures, by component index (empty when no component
+    /// has one; `None`: the blob's texture). Where the surface is, each
+    /// texture is shaded and weighted by its component's share of the
+    /// field there (docs/shapes.md, measured).
+    pub textures: Vec<Option<Texture>>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -776,6 +781,11 @@ impl Object {
                 }
             }
             _ => self.transform = self.transform.then(m),
+        }
+        if let Shape::Blob(b) = &mut self.shape {
+            for t in b.textures.iter_mut().flatten() {
+                t.transform(m);
+            }
         }
         if let Some(t) = &mut self.texture {
             t.transform(m);

@@ -301,6 +301,7 @@ mod tests {
                 DVec3::new(0.5, -0.8, 0.4),
                 0.5,
             )],
+            textures: Vec::new(),
         })
         .unwrap();
         let mut rng = crate::math::Lcg(5);

@@ -678,6 +678,7 @@ impl<'o> Parser<'o> {
         let mut blob = Blob {
             threshold: 1.0,
             components: Vec::new(),
+            textures: Vec::new(),
         };
         loop {
             match self.peek_kw()? {
@@ -721,39 +722,75 @@ impl<'o> Parser<'o> {
                     self.eat_kw("strength")?;
                     let strength = self.parse_float()?;
                     let mut m = DAffine3::IDENTITY;
+                    let mut tex: Option<Texture> = None;
                     loop {
                         if self.eat(Punct::RBrace)? {
                             break;
                         }
                         if let Some(t) = self.parse_transform_item()? {
                             m = t * m;
+                            if let Some(tex) = &mut tex {
+                                tex.transform(&t);
+                            }
                             continue;
                         }
+                        let plain = |tex: &mut Option<Texture>, d: &scene::PlainTexture| {
+                            tex.get_or_insert_with(|| Texture::Plain(Box::new(d.clone())))
+                                .clone()
+                        };
                         match self.peek_kw()? {
                             Some("texture") => {
                                 self.bump();
-                                self.parse_texture_body()?;
+                                let t = self.parse_texture_body()?;
+                                tex = Some(match tex.take() {
+                                    None => t,
+                                    Some(old) => layer(old, t),
+                                });
                             }
                             Some("pigment") => {
                                 self.bump();
-                                self.parse_pigment_body_from(None)?;
+                                let cur = plain(&mut tex, &self.default_texture);
+                                let mut top = top_layer(&cur);
+                                let p = self.parse_pigment_body_from(
+                                    top.as_ref().map(|t| t.pigment.clone()),
+                                )?;
+                                if let Some(t) = top.as_mut() {
+                                    t.pigment = p;
+                                }
+                                set_top_layer(tex.as_mut().expect("texture"), top);
                             }
                             Some("normal") => {
                                 self.bump();
-                                self.parse_normal_body_from(None)?;
+                                let cur = plain(&mut tex, &self.default_texture);
+                                let mut top = top_layer(&cur);
+                                let n = self.parse_normal_body_from(
+                                    top.as_ref().and_then(|t| t.normal.clone()),
+                                )?;
+                                if let Some(t) = top.as_mut() {
+                                    t.normal = Some(n);
+                                }
+                                set_top_layer(tex.as_mut().expect("texture"), top);
                             }
                             Some("finish") => {
                                 self.bump();
-                                self.parse_finish_body(None)?;
+                                let cur = plain(&mut tex, &self.default_texture);
+                                let mut top = top_layer(&cur);
+                                let f =
+                                    self.parse_finish_body(top.as_ref().map(|t| t.finish.clone()))?;
+                                if let Some(t) = top.as_mut() {
+                                    t.finish = f;
+                                }
+                                set_top_layer(tex.as_mut().expect("texture"), top);
                             }
                             _ => return self.unexpected("a blob component modifier or '}'"),
                         }
-                        self.warn_once(
-                            "blob component textures",
-                            cspan,
-                            "textures of single blob components are not supported yet; \
-                             the blob's texture is used",
-                        );
+                    }
+                    let _ = cspan;
+                    if tex.is_some() {
+                        blob.textures.resize(blob.components.len(), None);
+                        blob.textures.push(tex);
+                    } else if !blob.textures.is_empty() {
+                        blob.textures.push(None);
                     }
                     blob.components.push(BlobComponent {
                         a,
