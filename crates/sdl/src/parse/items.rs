@@ -526,11 +526,24 @@ impl<'o> Parser<'o> {
                     self.scene.global.irid_wavelength = c;
                 }
                 "number_of_waves" => {
+                    let span = self.span()?;
                     let v = self.parse_float()?;
+                    if v > 10.0 {
+                        self.warn_once(
+                            "number_of_waves",
+                            span,
+                            "number_of_waves above 10: strahl knows the frequencies of POV-Ray's \
+                             first 10 wave sources only, and uses those 10",
+                        );
+                    }
                     self.scene.global.number_of_waves = v.max(1.0) as u32;
                 }
                 "noise_generator" => {
+                    let span = self.span()?;
                     let v = self.parse_float()?;
+                    if v as u32 == 3 {
+                        self.warn_noise_generator_3(span);
+                    }
                     self.scene.global.noise_generator = v.clamp(1.0, 3.0) as u32;
                 }
                 "charset" => {

@@ -896,8 +896,12 @@ impl<'o> Parser<'o> {
                 p.transform = Transform::IDENTITY;
             }
             "noise_generator" => {
-                self.bump();
-                p.noise_generator = Some(self.parse_float()? as u32);
+                let span = self.bump().span;
+                let g = self.parse_float()? as u32;
+                if g == 3 {
+                    self.warn_noise_generator_3(span);
+                }
+                p.noise_generator = Some(g);
             }
             "agate_turb" => {
                 self.bump();
