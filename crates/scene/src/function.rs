@@ -618,6 +618,22 @@ pub fn internal(id: u16, a: &[f64]) -> f64 {
             let qz = (z.abs() - g(6) + r).max(0.0);
             (qx * qx + qy * qy + qz * qz).sqrt() - r - 1e-6
         }
+        // f_comma(x,y,z, scale s), measured in POV-Ray 3.7 (exact at 30000
+        // random points for s = 1, 2, 0.5, 0, -1, -0.3): a ball of radius
+        // s/2 centred at (s/2, 0, 0) joined to a tail, a tube about the
+        // circle of radius 3s/4 around (-s/4, 0, 0) in the xz plane whose
+        // radius is (s/2) cos(θ/2), θ = |atan2(z, x)| the angle about the
+        // origin (so it tapers to nothing at (-s, 0, 0)); the tail is cut
+        // off at z = 0. On the y axis x reads 1e-4.
+        9 => {
+            let s = g(3);
+            let x = if x == 0.0 && z == 0.0 { 1e-4 } else { x };
+            let ball = ((x - 0.5 * s).powi(2) + y * y + z * z).sqrt() - 0.5 * s;
+            let d = 0.75 * s - (x + 0.25 * s).hypot(z);
+            let theta = z.atan2(x).abs();
+            let tail = y.hypot(d) - 0.5 * s * (0.5 * theta).cos();
+            ball.min(tail.max(-z))
+        }
         // f_sphere(x,y,z, radius)
         61 => (x * x + y * y + z * z).sqrt() - g(3),
         // f_th(x,y,z): the longitude angle about +y
@@ -1666,6 +1682,7 @@ pub fn internal_supported(id: u16) -> bool {
             | 6
             | 7
             | 8
+            | 9
             | 10
             | 11
             | 12
