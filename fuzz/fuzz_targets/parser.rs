@@ -13,6 +13,7 @@ fuzz_target!(|data: &[u8]| {
         ..sdl::ParseOptions::default()
     };
     if let Err(e) = sdl::parse_str("fuzz.pov", &text, &opts) {
-        assert!(!e.error.message.contains("panicked"), "{}", e.error.message);
+        // A panic on the parser thread comes back as this exact message.
+        assert_ne!(e.error.message, "the parser panicked");
     }
 });

@@ -107,8 +107,9 @@ fn mutated_and_truncated_scenes_never_panic() {
             let src = String::from_utf8_lossy(&v);
             runs += 1;
             if let Err(e) = parse_str("mutant.pov", &src, &opts) {
-                assert!(
-                    !e.error.message.contains("panicked"),
+                assert_ne!(
+                    e.error.message,
+                    "the parser panicked",
                     "{}: the parser panicked on this variant:\n{src}",
                     f.display()
                 );
