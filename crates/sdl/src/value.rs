@@ -187,8 +187,9 @@ pub enum Value {
     Macro(Rc<Macro>),
     File(Rc<RefCell<FileHandle>>),
     /// A by-reference macro parameter: the caller's identifier in the
-    /// symbol table at that depth.
-    Alias(usize, Sym),
+    /// symbol table at that depth, or with an element index (row-major)
+    /// one element of the caller's array (`M(A[1])`).
+    Alias(usize, Sym, Option<usize>),
     /// A value of a feature strahl parses but does not model (media,
     /// density, photons blocks, ...); using it is allowed and does nothing.
     Unsupported(&'static str),

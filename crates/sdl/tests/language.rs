@@ -364,6 +364,52 @@ Outer()
     );
 }
 
+/// An array element given as a macro argument is that element: the macro
+/// assigns it with `#declare` or `#local`, the index is taken at the call,
+/// nested calls pass it on, and an element that is the start of a longer
+/// expression is a value. The strings are POV-Ray 3.7's `#debug` output
+/// of the same scene.
+#[test]
+fn array_element_arguments_are_passed_by_reference() {
+    let src = r#"
+#declare A = array[3] {1,2,3};
+#declare C = A;
+#macro M(X) #declare X = 5; #end
+#macro L(X) #local X = 7; #end
+#macro Inc(X) #declare X = X + 1; #end
+#macro N(Y) M(Y) #end
+#macro P(X) #debug concat("p ", str(X,0,0), "\n") #end
+#macro Show() #debug concat(str(A[0],0,0),str(A[1],0,0),str(A[2],0,0),"\n") #end
+M(A[1]) Show()
+L(A[2]) Show()
+Inc(A[0]) Inc(A[0]) Show()
+#declare B = array[2][2] {{1,2},{3,4}};
+#declare I = 1;
+M(B[I][0])
+#macro Q(X) #declare I = 0; #declare X = 9; #end
+Q(B[I][1])
+#debug concat(str(B[0][0],0,0),str(B[0][1],0,0),str(B[1][0],0,0),str(B[1][1],0,0),"\n")
+N(A[0]) Show()
+M((A[2])) Show()
+#macro W(X) #declare A[0] = 8; P(X) #end
+W(A[0])
+#debug concat("copy ", str(C[0],0,0), "\n")
+P(A[1]+10) P(A[2]*2)
+#declare V = array[2] {<1,2,3>, <4,5,6>};
+P(V[1].y)
+#macro Sw(X, Y) #local T = X; #declare X = Y; #declare Y = T; #end
+Sw(A[0], A[2]) Show()
+#declare S = array[2] {"a","b"};
+#macro T(X) #declare X = concat(X,"z"); #end
+T(S[1])
+#debug concat(S[1], "\n")
+"#;
+    assert_eq!(
+        debug(src).concat(),
+        "153\n157\n357\n1259\n557\n557\np 8\ncopy 1\np 15\np 14\np 5\n758\nbz\n"
+    );
+}
+
 /// A float spline gives POV-Ray's 2-vector <v, v>: padded with zeros
 /// where a larger vector is needed, rejected where a float is expected.
 /// The strings are POV-Ray 3.7's `#debug` output of the same lines.

@@ -525,9 +525,7 @@ impl<'o> Parser<'o> {
         let numeric = matches!(value, Value::Num(_));
         if index.is_empty() {
             self.charge(value.approx_size(), span)?;
-            if let Some(table) = self.scopes.get_mut(target.0) {
-                table.insert(target.1, value);
-            }
+            self.write_target(target, value);
         } else {
             self.assign_element(target, name, &index, value, t.span)?;
         }
@@ -545,17 +543,23 @@ impl<'o> Parser<'o> {
 
     fn assign_element(
         &mut self,
-        target: (usize, Sym),
+        target: super::Target,
         name: Sym,
         index: &[(f64, Span)],
         value: Value,
         span: Span,
     ) -> PResult<()> {
         let nm = self.interner.str(name).to_string();
+        if target.element.is_some() {
+            return Err(self.err(
+                span,
+                format!("'{nm}' stands for an array element and cannot be indexed"),
+            ));
+        }
         let Some(Value::Array(arr)) = self
             .scopes
-            .get_mut(target.0)
-            .and_then(|t| t.get_mut(&target.1))
+            .get_mut(target.depth)
+            .and_then(|t| t.get_mut(&target.sym))
         else {
             return Err(self.err(span, format!("'{nm}' is not an array")));
         };
@@ -767,17 +771,38 @@ impl<'o> Parser<'o> {
         Ok(())
     }
 
-    /// A macro argument: a bare identifier followed by `,` or `)` is passed
-    /// by reference (the macro may `#declare` it); anything else by value.
+    /// A macro argument: a bare identifier or array element followed by
+    /// `,` or `)` is passed by reference (the macro may `#declare` it;
+    /// measured: `#macro M(X) #declare X = 5; #end M(A[1])` sets A[1],
+    /// with the index taken at the call); anything else by value.
     fn macro_arg(&mut self) -> PResult<Value> {
-        if let Tok::Ident(s) = self.peek()? {
-            if Interner::keyword(s).is_none()
-                && matches!(self.raw_peek(), Some(Tok::P(Punct::Comma | Punct::RParen)))
-                && !matches!(self.lookup(s), Some(Value::Macro(_)))
-            {
-                self.bump();
-                let (depth, sym) = self.declare_target(s);
-                return Ok(Value::Alias(depth, sym));
+        let t = self.peek_token()?;
+        if let Tok::Ident(s) = t.tok {
+            if Interner::keyword(s).is_none() {
+                match self.raw_peek() {
+                    Some(Tok::P(Punct::Comma | Punct::RParen))
+                        if !matches!(self.lookup(s), Some(Value::Macro(_))) =>
+                    {
+                        self.bump();
+                        let target = self.declare_target(s);
+                        return Ok(Value::Alias(target.depth, target.sym, target.element));
+                    }
+                    Some(Tok::P(Punct::LBrack)) => {
+                        if let Some(Value::Array(a)) = self.lookup(s) {
+                            let a = Value::Array(a.clone());
+                            self.bump();
+                            let (e, flat) = self.index_element(a, s, t.span)?;
+                            let target = self.declare_target(s);
+                            if let (Some(i), None, Some(Tok::P(Punct::Comma | Punct::RParen))) =
+                                (flat, target.element, self.raw_peek())
+                            {
+                                return Ok(Value::Alias(target.depth, target.sym, Some(i)));
+                            }
+                            return self.continue_value(e, t.span);
+                        }
+                    }
+                    _ => {}
+                }
             }
         }
         self.parse_rvalue()

@@ -446,12 +446,20 @@ impl<'o> Parser<'o> {
     }
 
     /// Applies `[i][j]` indices to an array value.
-    pub fn index_value(
+    pub fn index_value(&mut self, v: Value, s: crate::lexer::Sym, span: Span) -> PResult<Value> {
+        Ok(self.index_element(v, s, span)?.0)
+    }
+
+    /// `index_value`, also giving the row-major index of the element when
+    /// exactly one array was indexed (not an array inside an array).
+    pub fn index_element(
         &mut self,
         mut v: Value,
         s: crate::lexer::Sym,
         span: Span,
-    ) -> PResult<Value> {
+    ) -> PResult<(Value, Option<usize>)> {
+        let mut levels = 0;
+        let mut flat = None;
         while let Value::Array(a) = &v {
             if !self.at(Punct::LBrack)? {
                 break;
@@ -478,6 +486,8 @@ impl<'o> Parser<'o> {
                     ),
                 ));
             };
+            levels += 1;
+            flat = Some(i);
             v = match a.data.get(i) {
                 Some(Some(e)) => e.clone(),
                 _ => {
@@ -489,7 +499,7 @@ impl<'o> Parser<'o> {
                 }
             };
         }
-        Ok(v)
+        Ok((v, if levels == 1 { flat } else { None }))
     }
 
     /// A value used in a numeric expression: functions and splines are
@@ -747,24 +757,31 @@ impl<'o> Parser<'o> {
                         } else {
                             v
                         };
-                        return match e {
-                            Value::Num(n) => {
-                                let n = self.postfix(n)?;
-                                Ok(Value::Num(self.continue_additive(n)?))
-                            }
-                            Value::Function(_) | Value::Spline(_) => {
-                                let n = self.value_as_num(e, t.span)?;
-                                let n = self.postfix(n)?;
-                                Ok(Value::Num(self.continue_additive(n)?))
-                            }
-                            other => Ok(other),
-                        };
+                        return self.continue_value(e, t.span);
                     }
                 }
             }
             _ => {}
         }
         Ok(Value::Num(self.parse_num()?))
+    }
+
+    /// The rest of an rvalue whose first operand `e` (an identifier's
+    /// value or array element) was read: numbers, functions and splines
+    /// continue into an expression, other values stand alone.
+    pub(crate) fn continue_value(&mut self, e: Value, span: Span) -> PResult<Value> {
+        match e {
+            Value::Num(n) => {
+                let n = self.postfix(n)?;
+                Ok(Value::Num(self.continue_additive(n)?))
+            }
+            Value::Function(_) | Value::Spline(_) => {
+                let n = self.value_as_num(e, span)?;
+                let n = self.postfix(n)?;
+                Ok(Value::Num(self.continue_additive(n)?))
+            }
+            other => Ok(other),
+        }
     }
 
     /// If a declared identifier comes next whose value is not a number (or

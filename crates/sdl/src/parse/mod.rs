@@ -43,6 +43,25 @@ pub const MAX_CALL_DEPTH: usize = 200;
 /// Deepest nesting of parentheses, blocks and expressions.
 pub const MAX_NESTING: u32 = 500;
 
+/// Where an assignment writes: the identifier `sym` in symbol table
+/// `depth`, or one element of the array there.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Target {
+    pub depth: usize,
+    pub sym: Sym,
+    pub element: Option<usize>,
+}
+
+impl Target {
+    fn plain(depth: usize, sym: Sym) -> Target {
+        Target {
+            depth,
+            sym,
+            element: None,
+        }
+    }
+}
+
 #[derive(Clone, Debug)]
 enum FrameKind {
     File,
@@ -732,30 +751,36 @@ impl<'o> Parser<'o> {
 
     // ----- symbol tables -----------------------------------------------
 
-    /// The most local definition of `s`, following by-reference aliases.
+    /// The most local definition of `s`, following by-reference aliases
+    /// (an element alias reads the array element).
     pub fn lookup(&self, s: Sym) -> Option<&Value> {
         let mut depth = self.scopes.len();
         let mut sym = s;
+        let mut element = None;
         for _ in 0..(MAX_CALL_DEPTH + 2) {
             let (d, v) = self.scopes[..depth]
                 .iter()
                 .enumerate()
                 .rev()
                 .find_map(|(i, t)| t.get(&sym).map(|v| (i, v)))?;
-            match v {
-                Value::Alias(at, target) => {
+            match (v, element) {
+                (Value::Alias(at, target, e), None) => {
                     depth = (*at + 1).min(d);
                     sym = *target;
+                    element = *e;
                 }
-                _ => return Some(v),
+                (Value::Array(a), Some(i)) => return a.data.get(i)?.as_ref(),
+                (_, Some(_)) => return None,
+                (_, None) => return Some(v),
             }
         }
         None
     }
 
     /// Where `#declare` of `s` writes: the most local existing definition
-    /// (through aliases), else the global table.
-    fn declare_target(&self, s: Sym) -> (usize, Sym) {
+    /// (through aliases), else the global table; with an element index
+    /// when `s` stands for an array element.
+    fn declare_target(&self, s: Sym) -> Target {
         let mut depth = self.scopes.len();
         let mut sym = s;
         for _ in 0..(MAX_CALL_DEPTH + 2) {
@@ -765,36 +790,66 @@ impl<'o> Parser<'o> {
                 .rev()
                 .find_map(|(i, t)| t.get(&sym).map(|v| (i, v)));
             match found {
-                Some((i, Value::Alias(at, target))) => {
+                Some((i, Value::Alias(at, target, Some(e)))) => {
+                    // The alias was made to the array's own table.
+                    return Target {
+                        depth: (*at).min(i),
+                        sym: *target,
+                        element: Some(*e),
+                    };
+                }
+                Some((i, Value::Alias(at, target, None))) => {
                     depth = (*at + 1).min(i);
                     sym = *target;
                 }
-                Some((i, _)) => return (i, sym),
-                None => return (0, sym),
+                Some((i, _)) => return Target::plain(i, sym),
+                None => return Target::plain(0, sym),
             }
         }
-        (0, sym)
+        Target::plain(0, sym)
     }
 
     /// Where `#local` of `s` writes: the innermost table, except that a
     /// parameter passed by reference writes through to the caller's
     /// variable (POV-Ray 3.7: `#macro Inc(A) #local A = A + 1; #end`
     /// increments the identifier given to `Inc`; measured).
-    pub(super) fn local_target(&self, s: Sym) -> (usize, Sym) {
+    pub(super) fn local_target(&self, s: Sym) -> Target {
         let top = self.scopes.len() - 1;
         match self.scopes[top].get(&s) {
             Some(Value::Alias(..)) => self.declare_target(s),
-            _ => (top, s),
+            _ => Target::plain(top, s),
         }
     }
 
     pub fn set_var(&mut self, local: bool, s: Sym, v: Value) {
-        let (d, sym) = if local {
+        let target = if local {
             self.local_target(s)
         } else {
             self.declare_target(s)
         };
-        self.scopes[d].insert(sym, v);
+        self.write_target(target, v);
+    }
+
+    /// Stores `v` where `target` says: an identifier, or the array element
+    /// a by-reference parameter stands for (copy on write if the array is
+    /// shared; an element outside the array, which a redeclared array can
+    /// leave, is not written).
+    pub(super) fn write_target(&mut self, target: Target, v: Value) {
+        let Some(table) = self.scopes.get_mut(target.depth) else {
+            return;
+        };
+        match target.element {
+            None => {
+                table.insert(target.sym, v);
+            }
+            Some(i) => {
+                if let Some(Value::Array(a)) = table.get_mut(&target.sym) {
+                    if let Some(slot) = Rc::make_mut(a).data.get_mut(i) {
+                        *slot = Some(v);
+                    }
+                }
+            }
+        }
     }
 
     fn undef(&mut self, s: Sym) {
