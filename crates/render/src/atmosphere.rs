@@ -4,7 +4,8 @@
 //! ```pov
 //! fog { distance 150 color rgb <0.3, 0.5, 0.2> }                 // fog_type 1
 //! fog { fog_type 2 distance 300 color rgbt <1, 1, 1, 0.2>
-//!       fog_offset 0.1 fog_alt 1.5 up y }                        // ground fog
+//!       fog_offset 0.1 fog_alt 1.5 up y
+//!       turbulence 0.5 octaves 6 omega 0.5 lambda 2 turb_depth 0.5 }
 //! ```
 //!
 //! POV-Ray's rules (manual, section "Fog", and measurement): a ray of
@@ -13,37 +14,105 @@
 //! everywhere; ground fog has density 1 at heights (along `up`) up to
 //! `fog_offset` and, as POV-Ray 3.7 computes it (measured; the manual's
 //! formula reads differently), `1/(1 + ((h − fog_offset)/fog_alt)²)`
-//! above, integrated between the heights of the ray's ends. The fog colour's transmit is a floor on how
-//! much of the scene shows through, its filter tints what shows through,
-//! and several fogs add their colours (see [`apply_fogs`]). Rainbows:
-//! [`apply_rainbows`]; docs/atmosphere.md. (Fog turbulence is parsed but
-//! not applied.)
+//! above, integrated between the heights of the ray's ends. Turbulence
+//! thins that optical depth by a factor read at the ray's midpoint (see
+//! [`PreparedFog::transmittance`]). The fog colour's transmit is a floor
+//! on how much of the scene shows through, its filter tints what shows
+//! through, and several fogs add their colours (see [`apply_fogs`]).
+//! Rainbows: [`apply_rainbows`]; docs/atmosphere.md.
 
 use crate::math::Ray;
 use crate::trace::Radiance;
 use glam::DVec3;
-use scene::{Color, Fog, Rainbow};
+use scene::noise::{turbulence, NoiseGenerator, Turbulence};
+use scene::{Color, Fog, Rainbow, Scene};
 
-/// The fraction of the light a ray segment of length `dist` (infinite for
-/// a ray that leaves the scene) keeps through `fog`.
-pub fn fog_transmittance(fog: &Fog, ray: &Ray, dist: f64) -> f64 {
-    if fog.distance <= 0.0 {
-        return 1.0;
+/// A fog ready to trace: the scene's fog, its turbulence parameters in
+/// POV-Ray's precision and the scene's noise generator (which the fog's
+/// turbulence follows, measured).
+#[derive(Clone, Debug)]
+pub struct PreparedFog {
+    fog: Fog,
+    turbulence: Option<Turbulence>,
+    generator: NoiseGenerator,
+}
+
+/// The scene's fogs, prepared; fogs with no `distance` are off (POV-Ray
+/// treats a distance of 0 so) and left out.
+pub fn prepare_fogs(scene: &Scene) -> Vec<PreparedFog> {
+    let generator = NoiseGenerator::from_number(scene.global.noise_generator);
+    scene
+        .fogs
+        .iter()
+        .filter(|f| f.distance > 0.0)
+        .map(|f| PreparedFog::new(f, generator))
+        .collect()
+}
+
+impl PreparedFog {
+    pub fn new(fog: &Fog, generator: NoiseGenerator) -> Self {
+        PreparedFog {
+            turbulence: fog
+                .turbulence
+                .map(|amount| Turbulence::new(amount, fog.octaves, fog.omega, fog.lambda)),
+            fog: fog.clone(),
+            generator,
+        }
     }
-    let len = ray.dir.length();
-    if len == 0.0 {
-        return 1.0;
+
+    /// The fraction of the light a ray segment of length `dist` (in units
+    /// of the ray's direction; infinite for a ray that leaves the scene)
+    /// keeps through the fog, before the colour's transmit floor.
+    ///
+    /// Turbulence (POV-Ray 3.7, measured to 10⁻⁵ on 1×1 renders): with
+    /// `d` the segment's length, `T` the scalar turbulence (the fog's
+    /// octaves, omega, lambda and the scene's noise generator) at the
+    /// segment's midpoint multiplied component-wise by the turbulence
+    /// amount, and `s = min(1, turb_depth·T)`, the optical depth τ becomes
+    /// `τ·(1 − s·exp(−d/D))`, for ground fog as for constant fog. The
+    /// fog's transformations do not move the point (measured).
+    pub fn transmittance(&self, ray: &Ray, dist: f64) -> f64 {
+        let fog = &self.fog;
+        let len = ray.dir.length();
+        if len == 0.0 || fog.distance <= 0.0 {
+            return 1.0;
+        }
+        let length = dist * len;
+        let mut optical = if fog.fog_type == 2 {
+            ground_fog_depth(fog, ray.origin, ray.dir / len, length)
+        } else {
+            length
+        };
+        if let (Some(t), true) = (&self.turbulence, length.is_finite()) {
+            let mid = ray.origin + ray.dir * (dist * 0.5);
+            let s = (fog.turb_depth * turbulence(mid * t.amount, t, self.generator)).min(1.0);
+            optical *= 1.0 - s * (-length / fog.distance).exp();
+        }
+        if optical.is_finite() {
+            (-optical / fog.distance).exp()
+        } else {
+            0.0
+        }
     }
-    let optical = if fog.fog_type == 2 {
-        ground_fog_depth(fog, ray.origin, ray.dir / len, dist * len)
-    } else {
-        dist * len
-    };
-    if optical.is_finite() {
-        (-optical / fog.distance).exp()
-    } else {
-        0.0
+}
+
+/// What the fogs do over the first `dist` of `ray`: the factor on the
+/// light behind them (each fog's `k·(1 − f + f·c)`), on its alpha (each
+/// `k`), and the light they add (`Σ (1 − kᵢ)·cᵢ`), where
+/// `k = max(transmittance, transmit)`.
+fn fog_effect(fogs: &[PreparedFog], ray: &Ray, dist: f64) -> (DVec3, f64, DVec3) {
+    let mut keep = DVec3::ONE;
+    let mut alpha_keep = 1.0;
+    let mut add = DVec3::ZERO;
+    for fog in fogs {
+        let color = fog.fog.color;
+        let k = fog.transmittance(ray, dist).max(color.t);
+        let c = color.rgb_vec();
+        keep *= k * (DVec3::splat(1.0 - color.f) + c * color.f);
+        alpha_keep *= k;
+        add += c * (1.0 - k);
     }
+    (keep, alpha_keep, add)
 }
 
 /// Blends every fog's colour into what the ray saw, as POV-Ray 3.7 does
@@ -51,40 +120,20 @@ pub fn fog_transmittance(fog: &Fog, ray: &Ray, dist: f64) -> f64 {
 /// light behind it, its filter tints that kept part by its colour, and
 /// the fogs' own colours add up independently of their order:
 /// `obj · Π kᵢ(1 − fᵢ + fᵢ·cᵢ) + Σ (1 − kᵢ)·cᵢ`.
-pub fn apply_fogs(fogs: &[Fog], ray: &Ray, dist: f64, r: &mut Radiance) {
-    let mut keep = DVec3::ONE;
-    let mut alpha_keep = 1.0;
-    let mut add = DVec3::ZERO;
-    let mut any = false;
-    for fog in fogs {
-        if fog.distance <= 0.0 {
-            continue;
-        }
-        any = true;
-        let k = fog_transmittance(fog, ray, dist).max(fog.color.t);
-        let c = fog.color.rgb_vec();
-        let f = fog.color.f;
-        keep *= k * (DVec3::splat(1.0 - f) + c * f);
-        alpha_keep *= k;
-        add += c * (1.0 - k);
+pub fn apply_fogs(fogs: &[PreparedFog], ray: &Ray, dist: f64, r: &mut Radiance) {
+    if fogs.is_empty() {
+        return;
     }
-    if any {
-        r.color = r.color * keep + add;
-        r.transparency *= alpha_keep;
-    }
+    let (keep, alpha_keep, add) = fog_effect(fogs, ray, dist);
+    r.color = r.color * keep + add;
+    r.transparency *= alpha_keep;
 }
 
 /// What the fogs let through over the first `dist` of `ray`: each fog's
 /// `k·(1 − f + f·c)` as in [`apply_fogs`], without the fog's own colour
 /// (light reaching a surface through fog, `media_attenuation on`).
-pub fn fog_keep(fogs: &[Fog], ray: &Ray, dist: f64) -> DVec3 {
-    let mut keep = DVec3::ONE;
-    for fog in fogs.iter().filter(|f| f.distance > 0.0) {
-        let k = fog_transmittance(fog, ray, dist).max(fog.color.t);
-        let f = fog.color.f;
-        keep *= k * (DVec3::splat(1.0 - f) + fog.color.rgb_vec() * f);
-    }
-    keep
+pub fn fog_keep(fogs: &[PreparedFog], ray: &Ray, dist: f64) -> DVec3 {
+    fog_effect(fogs, ray, dist).0
 }
 
 /// Blends every rainbow into what the ray saw (POV-Ray 3.7, manual and
@@ -226,39 +275,83 @@ fn height_integral(fog: &Fog, h: f64) -> f64 {
 mod tests {
     use super::*;
 
-    fn ground() -> Fog {
+    fn fog(fog_type: u32, turbulence: Option<DVec3>, turb_depth: f64) -> Fog {
         Fog {
-            fog_type: 2,
+            fog_type,
             distance: 10.0,
             color: Color::BLACK,
             fog_offset: 1.0,
             fog_alt: 2.0,
             up: DVec3::Y,
-            turbulence: None,
-            turb_depth: 0.5,
+            turbulence,
+            octaves: 6,
+            omega: 0.5,
+            lambda: 2.0,
+            turb_depth,
             warp: Vec::new(),
         }
     }
 
+    fn transmittance(f: &Fog, ray: &Ray, dist: f64) -> f64 {
+        PreparedFog::new(f, NoiseGenerator::RangeCorrected).transmittance(ray, dist)
+    }
+
     #[test]
     fn ground_fog_is_dense_below_its_offset_and_thin_above() {
-        let f = ground();
+        let f = fog(2, None, 0.5);
         let flat_low = Ray::new(DVec3::ZERO, DVec3::X);
-        assert!((fog_transmittance(&f, &flat_low, 10.0) - (-1.0f64).exp()).abs() < 1e-12);
+        assert!((transmittance(&f, &flat_low, 10.0) - (-1.0f64).exp()).abs() < 1e-12);
         // At offset + alt the density is a half.
         let flat_high = Ray::new(DVec3::new(0.0, 3.0, 0.0), DVec3::X);
-        assert!((fog_transmittance(&f, &flat_high, 10.0) - (-0.5f64).exp()).abs() < 1e-12);
+        assert!((transmittance(&f, &flat_high, 10.0) - (-0.5f64).exp()).abs() < 1e-12);
     }
 
     #[test]
     fn rising_ray_integrates_the_density() {
-        let f = ground();
+        let f = fog(2, None, 0.5);
         // From height 1 straight up to 3: ∫ 1/(1 + ((h-1)/2)²) dh = 2·atan 1.
         let up = Ray::new(DVec3::new(0.0, 1.0, 0.0), DVec3::Y);
         let pi = std::f64::consts::PI;
-        assert!((fog_transmittance(&f, &up, 2.0) - (-pi / 20.0).exp()).abs() < 1e-12);
+        assert!((transmittance(&f, &up, 2.0) - (-pi / 20.0).exp()).abs() < 1e-12);
         // Up to infinity: π.
-        let k = fog_transmittance(&f, &up, f64::INFINITY);
+        let k = transmittance(&f, &up, f64::INFINITY);
         assert!((k - (-pi / 10.0).exp()).abs() < 1e-12);
+    }
+
+    /// POV-Ray 3.7 renders (1×1, 16-bit PPM, linear): a white fog over a
+    /// black hollow sphere or plane at distance `dist`; the value is
+    /// 1 − pixel, good to 10⁻⁵.
+    #[test]
+    fn turbulence_thins_the_fog_as_pov_ray_does() {
+        let ray = Ray::new(DVec3::new(0.37, 0.0, 0.0), DVec3::Z);
+        let cases = [
+            // amount 1, turb_depth 0.5
+            (fog(1, Some(DVec3::ONE), 0.5), 0.488365),
+            // turb_depth·T above 1 is taken as 1
+            (fog(1, Some(DVec3::ONE), 1.0), 0.531456),
+            // amount 0: the turbulence at the origin still counts
+            (fog(1, Some(DVec3::ZERO), 1.0), 1.0 - 0.605447),
+        ];
+        for (f, want) in cases {
+            let got = transmittance(&f, &ray, 10.0);
+            assert!((got - want).abs() < 2e-5, "{got} vs {want}");
+        }
+        let f = fog(1, Some(DVec3::ONE), 0.5);
+        let got = PreparedFog::new(&f, NoiseGenerator::Original).transmittance(&ray, 10.0);
+        assert!((got - (1.0 - 0.515511)).abs() < 2e-5, "{got}");
+        // Ground fog, a slanted ray, an uneven amount: the same factor on
+        // the ground fog's optical depth.
+        let ray = Ray::new(
+            DVec3::new(0.37, 0.5, 0.0),
+            DVec3::new(0.3, 0.2, 1.0).normalize(),
+        );
+        let plain = transmittance(&fog(2, None, 0.5), &ray, 8.0);
+        assert!((plain - (1.0 - 0.532708)).abs() < 2e-5, "{plain}");
+        let f = fog(2, Some(DVec3::new(0.5, 1.0, 1.5)), 0.5);
+        let got = transmittance(&f, &ray, 8.0);
+        assert!((got - (1.0 - 0.467842)).abs() < 2e-5, "{got}");
+        // The background: no change.
+        let far = transmittance(&f, &ray, f64::INFINITY);
+        assert_eq!(far, transmittance(&fog(2, None, 0.5), &ray, f64::INFINITY));
     }
 }

@@ -328,7 +328,7 @@ pub struct Tracer {
     radiosity: Option<RadiosityState>,
     /// `#version` below 3.7: finish ambient counts under radiosity too.
     legacy_ambient: bool,
-    fogs: Vec<scene::Fog>,
+    fogs: Vec<crate::atmosphere::PreparedFog>,
     /// How many solid objects hold the camera (see `TraceContext::solid`).
     camera_solid: u32,
     rainbows: Vec<scene::Rainbow>,
@@ -421,7 +421,7 @@ impl Tracer {
             lights: scene.lights.iter().map(PreparedLight::new).collect(),
             sky,
             media,
-            fogs: scene.fogs.clone(),
+            fogs: crate::atmosphere::prepare_fogs(scene),
             camera_solid: 0,
             rainbows: scene.rainbows.clone(),
             background: scene

@@ -905,7 +905,12 @@ pub struct Fog {
     pub fog_offset: f64,
     pub fog_alt: f64,
     pub up: DVec3,
+    /// `turbulence <v>`: the amount; with `octaves`, `omega`, `lambda`
+    /// (defaults 6, 0.5, 2) it thins the fog along each ray (docs/atmosphere.md).
     pub turbulence: Option<DVec3>,
+    pub octaves: u32,
+    pub omega: f64,
+    pub lambda: f64,
     pub turb_depth: f64,
     pub warp: Warps,
 }

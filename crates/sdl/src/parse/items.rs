@@ -640,6 +640,9 @@ impl<'o> Parser<'o> {
             fog_alt: 0.0,
             up: DVec3::Y,
             turbulence: None,
+            octaves: 6,
+            omega: 0.5,
+            lambda: 2.0,
             turb_depth: 0.5,
             warp: Vec::new(),
         };
@@ -675,9 +678,9 @@ impl<'o> Parser<'o> {
                         "up" => f.up = self.parse_vector()?,
                         "turbulence" => f.turbulence = Some(self.parse_vector()?),
                         "turb_depth" => f.turb_depth = self.parse_float()?,
-                        "octaves" | "omega" | "lambda" => {
-                            self.parse_float()?;
-                        }
+                        "octaves" => f.octaves = self.parse_float()?.clamp(1.0, 10.0) as u32,
+                        "omega" => f.omega = self.parse_float()?,
+                        "lambda" => f.lambda = self.parse_float()?,
                         _ => return Err(self.err(span, format!("unexpected '{k}' in fog"))),
                     }
                 }
