@@ -1318,13 +1318,32 @@ impl Tracer {
             };
             let mat = &materials[h.material as usize];
             let mut layers = SurfaceLayers::at_uv(h.uv);
+            // As for camera rays, the texture sees the normal facing the
+            // ray's origin (normal patterns perturb it on that side).
+            let facing = if dir.dot(h.normal) > 0.0 {
+                -h.normal
+            } else {
+                h.normal
+            };
             self.texture_of(mat.texture)
-                .evaluate(h.point, h.normal, 1.0, &mut layers);
+                .evaluate(h.point, facing, 1.0, &mut layers);
+            let interior = mat.interior.and_then(|i| self.interiors.get(i as usize));
+            // Simulated caustics (`interior { caustics P }`): each surface
+            // the shadow ray crosses brightens the light it lets through by
+            // 1 + |cos θ|^(45·P), θ between the ray and the (perturbed)
+            // normal. Measured in POV-Ray 3.7: the exponent is 45·P to
+            // 0.01% over θ 5°–60° and P 0.1–3, for both faces of a slab.
+            let caustics = interior.map_or(0.0, |i| i.caustics);
             let mut through = DVec3::ZERO;
             for &(w, start, end) in &layers.stacks {
                 let mut f = DVec3::ONE;
                 for l in &layers.layers[start..end] {
                     f *= l.color.rgb_vec() * l.color.f + DVec3::splat(l.color.t);
+                }
+                if caustics > 0.0 {
+                    let n = layers.layers.get(start).map_or(facing, |l| l.normal);
+                    let cos = (dir.dot(n) / (dir.length() * n.length())).abs();
+                    f *= 1.0 + cos.powf(45.0 * caustics);
                 }
                 through += f * w;
             }
@@ -1333,7 +1352,7 @@ impl Tracer {
             // the previous surface (or the lit point) was inside it. POV-Ray
             // leaves shadows alone when fade_power is 0 (measured).
             if dir.dot(h.normal) > 0.0 {
-                if let Some(i) = mat.interior.and_then(|i| self.interiors.get(i as usize)) {
+                if let Some(i) = interior {
                     if i.fade_power > 0.0 {
                         factor *= fade(i, h.t);
                     }

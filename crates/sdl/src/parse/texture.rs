@@ -1654,7 +1654,7 @@ impl<'o> Parser<'o> {
                         "finish-interior",
                         span,
                         format!(
-                            "'{k}' in finish is obsolete (POV-Ray 3.0); put it in interior {{ }}"
+                            "'{k}' in finish is obsolete (POV-Ray 3.0) and ignored; put it in interior {{ }}"
                         ),
                     );
                     self.parse_float()?;
@@ -1740,16 +1740,7 @@ impl<'o> Parser<'o> {
             self.bump();
             match k {
                 "ior" => i.ior = self.parse_float()?,
-                "caustics" => {
-                    i.caustics = self.parse_float()?;
-                    if i.caustics != 0.0 {
-                        self.warn_once(
-                            "caustics",
-                            span,
-                            "simulated caustics are not supported yet; ignored",
-                        );
-                    }
-                }
+                "caustics" => i.caustics = self.parse_float()?,
                 "dispersion" => i.dispersion = self.parse_float()?,
                 "dispersion_samples" => i.dispersion_samples = self.parse_float()?.max(2.0) as u32,
                 "fade_distance" => i.fade_distance = self.parse_float()?,
