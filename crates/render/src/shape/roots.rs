@@ -128,8 +128,9 @@ fn quadratic(a: f64, b: f64, c: f64, lo: f64, hi: f64, out: &mut [f64; MAX_DEGRE
 /// Newton steps, replaced by bisection where they would leave the bracket or
 /// do not at least halve the previous step (as Numerical Recipes' `rtsafe`
 /// does), so a far start costs a few bisections instead of many short Newton
-/// steps.
-fn bracketed_newton(c: &[f64], d: &[f64], mut a: f64, mut b: f64, fa: f64) -> f64 {
+/// steps. `d` is the derivative of `c`; prism and text (`spline::roots01`)
+/// use it for their cubics.
+pub fn bracketed_newton(c: &[f64], d: &[f64], mut a: f64, mut b: f64, fa: f64) -> f64 {
     let a_negative = fa < 0.0;
     // Steps below this are rounding noise: a root near zero would otherwise
     // be polished to a relative precision the coefficients do not have.

@@ -16,6 +16,8 @@
 use glam::DVec2;
 use scene::SplineKind;
 
+use super::roots::bracketed_newton;
+
 /// One curve segment: `x(s) = x[0] + x[1] s + x[2] s² + x[3] s³`, same for y.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Segment {
@@ -242,7 +244,7 @@ pub fn roots01(c: &[f64; 4], out: &mut [f64; 3]) -> usize {
                         count += 1;
                     }
                 } else if fb != 0.0 && (fa < 0.0) != (fb < 0.0) {
-                    out[count] = cubic_newton(c, &d, a, b, fa);
+                    out[count] = bracketed_newton(c, &d, a, b, fa);
                     count += 1;
                 }
                 a = b;
@@ -278,36 +280,6 @@ fn quadratic01(a: f64, b: f64, c: f64, out: &mut [f64; 3]) -> usize {
         n += 1;
     }
     n
-}
-
-/// The root of the cubic `c`, monotone on `[a, b]` and changing sign there
-/// (`d` its derivative): Newton steps kept inside the shrinking bracket.
-fn cubic_newton(c: &[f64; 4], d: &[f64; 3], mut a: f64, mut b: f64, fa: f64) -> f64 {
-    let a_negative = fa < 0.0;
-    let mut x = 0.5 * (a + b);
-    for _ in 0..100 {
-        let f = poly4(c, x);
-        if f == 0.0 {
-            return x;
-        }
-        if (f < 0.0) == a_negative {
-            a = x;
-        } else {
-            b = x;
-        }
-        let df = (d[2] * x + d[1]) * x + d[0];
-        let newton = x - f / df;
-        let next = if newton > a && newton < b {
-            newton
-        } else {
-            0.5 * (a + b)
-        };
-        if (next - x).abs() <= 1e-15 * x.abs().max(1e-300) || next == a || next == b {
-            return next;
-        }
-        x = next;
-    }
-    x
 }
 
 /// Closed curves made of segments, with horizontal bands over them so a
