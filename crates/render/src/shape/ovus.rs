@@ -37,13 +37,16 @@ pub struct Arc {
 }
 
 impl Arc {
-    /// Every crossing of the whole revolved circle branch, with `keep`
-    /// deciding by the meridian point (r, y) which belong to the shape.
+    /// The crossings of the revolved circle branch between heights `y0` and
+    /// `y1`, with `keep` deciding by the meridian point (r, y) which belong
+    /// to the shape (it must reject points outside `[y0, y1]`).
+    #[allow(clippy::too_many_arguments)]
     fn intersect(
         &self,
         ray: &Ray,
         t_min: f64,
         t_max: f64,
+        (y0, y1): (f64, f64),
         keep: impl Fn(DVec2) -> bool,
         out: &mut Vec<LocalHit>,
     ) {
@@ -64,9 +67,14 @@ impl Arc {
         }
         let u0 = (-b - disc.sqrt()).max(t_min * len);
         let u1 = (-b + disc.sqrt()).min(t_max * len);
-        if u0 > u1 {
+        // Only the part of the branch between y0 and y1 is ever kept: the
+        // ray's span in that slab and in the cylinder around it is all the
+        // quartic needs to be solved over. Most of the spindle torus (the
+        // other branch, the rest of the circle) lies outside, so fewer
+        // roots are polished, over a shorter interval.
+        let Some((u0, u1)) = self.span(o, d, y0, y1, bound, u0, u1) else {
             return;
-        }
+        };
         let p0 = o + d * u0;
         let mut roots = [0.0; MAX_DEGREE];
         let n = if big <= 1e-12 * small {
@@ -105,6 +113,50 @@ impl Arc {
             }
             out.push(LocalHit::new(t, self.normal(p, r), DVec2::ZERO));
         }
+    }
+
+    /// `[u0, u1]` narrowed to where the unit-speed ray `o + d·u` (in the
+    /// frame centred at (0, h, 0)) is within heights `y0..y1` and within the
+    /// arc's largest radius there, padded for rounding; `None` where it
+    /// misses that cylinder piece.
+    #[allow(clippy::too_many_arguments)]
+    fn span(
+        &self,
+        o: DVec3,
+        d: DVec3,
+        y0: f64,
+        y1: f64,
+        scale: f64,
+        mut u0: f64,
+        mut u1: f64,
+    ) -> Option<(f64, f64)> {
+        let pad = 1e-9 * scale;
+        let (y0, y1) = (y0 - self.h - pad, y1 - self.h + pad);
+        if d.y != 0.0 {
+            let (a, b) = ((y0 - o.y) / d.y, (y1 - o.y) / d.y);
+            u0 = u0.max(a.min(b));
+            u1 = u1.min(a.max(b));
+        } else if o.y < y0 || o.y > y1 {
+            return None;
+        }
+        let r = self.max_radius(y0 + self.h, y1 + self.h).max(0.0) + pad;
+        let a = d.x * d.x + d.z * d.z;
+        let b = o.x * d.x + o.z * d.z;
+        let c = o.x * o.x + o.z * o.z - r * r;
+        if a == 0.0 {
+            if c > 0.0 {
+                return None;
+            }
+        } else {
+            let disc = b * b - a * c;
+            if disc < 0.0 {
+                return None;
+            }
+            let q = disc.sqrt();
+            u0 = u0.max((-b - q) / a - pad);
+            u1 = u1.min((-b + q) / a + pad);
+        }
+        (u0 <= u1).then_some((u0, u1))
     }
 
     fn normal(&self, p: DVec3, r: f64) -> DVec3 {
@@ -209,7 +261,14 @@ impl Ovus {
                     .intersect(ray, t_min, t_max, out);
                     retain_from(out, start, |h| ray.at(h.t).y >= y_top);
                 }
-                arc.intersect(ray, t_min, t_max, |q| q.y > y_bottom && q.y < y_top, out);
+                arc.intersect(
+                    ray,
+                    t_min,
+                    t_max,
+                    (y_bottom, y_top),
+                    |q| q.y > y_bottom && q.y < y_top,
+                    out,
+                );
                 for h in &mut out[first..] {
                     h.uv = ovus_uv(ray.at(h.t), top);
                 }
@@ -357,8 +416,14 @@ impl Lemon {
         );
         let start = out.len();
         let length = self.length;
-        self.arc
-            .intersect(&local, t_min, t_max, |q| q.y >= 0.0 && q.y <= length, out);
+        self.arc.intersect(
+            &local,
+            t_min,
+            t_max,
+            (0.0, length),
+            |q| q.y >= 0.0 && q.y <= length,
+            out,
+        );
         if !self.open && local.dir.y != 0.0 {
             for (y, r, n) in [
                 (0.0, self.base_radius, -1.0),
