@@ -633,13 +633,15 @@ impl Geometry {
         scratch: &mut Scratch,
     ) {
         let node = &self.nodes[id as usize];
-        if node.surface != ALL
-            && node
+        let mut span = (t_min, t_max);
+        if node.surface != ALL {
+            match node
                 .surface
                 .hit(wray.ray.origin, wray.inv_dir, t_min, t_max)
-                .is_none()
-        {
-            return;
+            {
+                Some(s) => span = s,
+                None => return,
+            }
         }
         if node.bounded_by.len > 0 && !self.passes_bounds(node, wray, t_min, t_max, scratch) {
             return;
@@ -650,7 +652,24 @@ impl Geometry {
             NodeKind::Leaf(leaf) => {
                 let oray = leaf.placement.ray_to_object(wray.ray);
                 let from = scratch.local.len();
-                leaf.prim.intersect(&oray, t_min, t_max, &mut scratch.local);
+                // A clipped polynomial reports only points inside its clips,
+                // so its roots are needed only over the ray's span in their
+                // box (padded for rounding): the solver isolates fewer roots
+                // in a shorter interval. Not with bounded_by, whose box need
+                // not hold the surface (shapes.inc's Pyramid2).
+                let (lo, hi) = if node.clipped_by.len > 0
+                    && node.bounded_by.len == 0
+                    && matches!(leaf.prim, Primitive::Poly(_))
+                {
+                    let pad = |t: f64| 1e-9 * (1.0 + t.abs());
+                    (
+                        (span.0 - pad(span.0)).max(t_min),
+                        (span.1 + pad(span.1)).min(t_max),
+                    )
+                } else {
+                    (t_min, t_max)
+                };
+                leaf.prim.intersect(&oray, lo, hi, &mut scratch.local);
                 scratch
                     .hits
                     .extend(scratch.local.drain(from..).map(|local| CsgHit {

@@ -23,6 +23,59 @@ pub struct Poly {
     /// For order 1 and 2 (`quadric`, shapes.inc's cylinders and cones): the
     /// same polynomial as `p·Ap + b·p + c`, solved in closed form.
     quadric: Option<Quadric>,
+    /// The polynomial along a ray `p0 + d·s`, expanded once: every term
+    /// x^i y^j z^k turned by the binomial theorem into monomials in the six
+    /// numbers p0ₓ, dₓ, p0ᵧ, dᵧ, p0_z, d_z, equal ones merged, sorted by the
+    /// power of s they belong to. A ray then costs a table of powers and
+    /// one product per monomial, with no per-term convolutions.
+    ray_terms: Vec<RayMonomial>,
+    /// `ray_terms[ray_start[m]..ray_start[m + 1]]` make the coefficient of
+    /// s^m.
+    ray_start: Vec<u32>,
+}
+
+/// `k · p0ₓ^e₀ dₓ^e₁ p0ᵧ^e₂ dᵧ^e₃ p0_z^e₄ d_z^e₅`, one monomial of the
+/// coefficient of s^(e₁ + e₃ + e₅).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct RayMonomial {
+    k: f64,
+    e: [u8; 6],
+}
+
+/// The binomial coefficient, exact in f64 for n <= 35.
+fn binomial(n: usize, k: usize) -> f64 {
+    (0..k)
+        .fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64)
+        .round()
+}
+
+/// The monomial table of `Poly::ray_terms` and its starts per power of s.
+fn ray_table(order: usize, terms: &[(f64, [u8; 3])]) -> (Vec<RayMonomial>, Vec<u32>) {
+    let mut merged: std::collections::BTreeMap<(usize, [u8; 6]), f64> = Default::default();
+    for &(c, [i, j, l]) in terms {
+        let (i, j, l) = (i as usize, j as usize, l as usize);
+        for a in 0..=i {
+            for b in 0..=j {
+                for m in 0..=l {
+                    let k = c * binomial(i, a) * binomial(j, b) * binomial(l, m);
+                    let e = [i - a, a, j - b, b, l - m, m].map(|x| x as u8);
+                    *merged.entry((a + b + m, e)).or_insert(0.0) += k;
+                }
+            }
+        }
+    }
+    let mut table = Vec::with_capacity(merged.len());
+    let mut start = vec![0u32; order + 2];
+    for ((power, e), k) in merged {
+        if k != 0.0 {
+            table.push(RayMonomial { k, e });
+            start[power + 1] += 1;
+        }
+    }
+    for m in 1..start.len() {
+        start[m] += start[m - 1];
+    }
+    (table, start)
 }
 
 /// A polynomial of degree at most two, `p·(A p) + b·p + c` with symmetric
@@ -90,10 +143,13 @@ impl Poly {
             }
             q
         });
+        let (ray_terms, ray_start) = ray_table(order, &terms);
         Some(Poly {
             order,
             terms,
             quadric,
+            ray_terms,
+            ray_start,
         })
     }
 
@@ -160,15 +216,18 @@ impl Poly {
             return;
         }
         let n = self.order;
-        // Zeroing tables sized for degree 35 on every ray dominated the time
-        // of low-order polynomials (chess2's quartics): size them to fit.
-        let c = match n {
-            0..=4 => self.coefficients::<5>(p0, d),
-            5..=8 => self.coefficients::<9>(p0, d),
-            _ => self.coefficients::<{ MAX_DEGREE + 1 }>(p0, d),
-        };
+        let (lo, hi) = (t_min * len - u0, t_max * len - u0);
         let mut roots = [0.0; MAX_DEGREE];
-        let count = roots_in(&c[..=n], t_min * len - u0, t_max * len - u0, &mut roots);
+        let count = match n {
+            0..=4 => roots_in(&self.coefficients::<5>(p0, d)[..=n], lo, hi, &mut roots),
+            5..=8 => roots_in(&self.coefficients::<9>(p0, d)[..=n], lo, hi, &mut roots),
+            _ => roots_in(
+                &self.coefficients::<{ MAX_DEGREE + 1 }>(p0, d)[..=n],
+                lo,
+                hi,
+                &mut roots,
+            ),
+        };
         for &s in &roots[..count] {
             let t = (s + u0) / len;
             if t > t_min && t < t_max {
@@ -179,38 +238,28 @@ impl Poly {
     }
 
     /// The coefficients in `s` of the polynomial along `p0 + d·s`, for an
-    /// order below `N`.
-    fn coefficients<const N: usize>(&self, p0: DVec3, d: DVec3) -> [f64; MAX_DEGREE + 1] {
+    /// order below `N` (the tables are sized to fit: zeroing tables sized
+    /// for degree 35 on every ray would dominate low orders).
+    fn coefficients<const N: usize>(&self, p0: DVec3, d: DVec3) -> [f64; N] {
         let n = self.order;
-        // powers[a][e]: the polynomial (p0[a] + d[a]·s)^e in s.
-        let mut powers = [[[0.0f64; N]; N]; 3];
-        for a in 0..3 {
-            powers[a][0][0] = 1.0;
+        let mut pw = [[1.0f64; N]; 6];
+        for (row, x) in pw.iter_mut().zip([p0.x, d.x, p0.y, d.y, p0.z, d.z]) {
             for e in 1..=n {
-                let (prev, cur) = powers[a].split_at_mut(e);
-                let prev = &prev[e - 1];
-                let cur = &mut cur[0];
-                for m in 0..e {
-                    cur[m] += prev[m] * p0[a];
-                    cur[m + 1] += prev[m] * d[a];
-                }
+                row[e] = row[e - 1] * x;
             }
         }
-        let mut c = [0.0f64; MAX_DEGREE + 1];
-        let mut xy = [0.0f64; N];
-        for &(k, [i, j, l]) in &self.terms {
-            let (i, j, l) = (i as usize, j as usize, l as usize);
-            xy[..=i + j].fill(0.0);
-            for a in 0..=i {
-                for b in 0..=j {
-                    xy[a + b] += powers[0][i][a] * powers[1][j][b];
-                }
-            }
-            for a in 0..=i + j {
-                for b in 0..=l {
-                    c[a + b] += k * xy[a] * powers[2][l][b];
-                }
-            }
+        let mut c = [0.0f64; N];
+        for (m, cm) in c[..=n].iter_mut().enumerate() {
+            let terms = &self.ray_terms[self.ray_start[m] as usize..self.ray_start[m + 1] as usize];
+            *cm = terms
+                .iter()
+                .map(|t| {
+                    let e = t.e.map(usize::from);
+                    t.k * (pw[0][e[0]] * pw[1][e[1]])
+                        * (pw[2][e[2]] * pw[3][e[3]])
+                        * (pw[4][e[4]] * pw[5][e[5]])
+                })
+                .sum();
         }
         c
     }
@@ -246,8 +295,28 @@ mod tests {
 
     #[test]
     fn quartic_torus_matches_the_torus_equation() {
-        // (x² + y² + z² + R² - r²)² - 4R²(x² + z²), R = 1, r = 0.25, as in
-        // shapesq.inc's torus-like quartics, written out term by term.
+        let p = Poly::new(4, &torus_coefficients()).unwrap();
+        let mut out = Vec::new();
+        p.intersect(
+            &Ray::new(DVec3::new(-5.0, 0.0, 0.0), DVec3::X),
+            0.0,
+            f64::INFINITY,
+            &mut out,
+        );
+        out.sort_by(|a, b| a.t.total_cmp(&b.t));
+        let ts: Vec<f64> = out.iter().map(|h| h.t).collect();
+        let want = [3.75, 4.25, 5.75, 6.25];
+        assert_eq!(ts.len(), 4, "{ts:?}");
+        for (a, b) in ts.iter().zip(want) {
+            assert!((a - b).abs() < 1e-9, "{ts:?}");
+        }
+        assert!(p.inside(DVec3::new(1.0, 0.0, 0.0)));
+        assert!(!p.inside(DVec3::ZERO));
+    }
+
+    /// (x² + y² + z² + R² - r²)² - 4R²(x² + z²), R = 1, r = 0.25, as in
+    /// shapesq.inc's torus-like quartics, written out term by term.
+    fn torus_coefficients() -> Vec<f64> {
         let (r2, s2) = (1.0f64, 0.0625f64);
         let k = r2 - s2;
         let mut c = vec![0.0; 35];
@@ -276,23 +345,7 @@ mod tests {
         c[idx(0, 2, 0)] = 2.0 * k;
         c[idx(0, 0, 2)] = 2.0 * k - 4.0 * r2;
         c[idx(0, 0, 0)] = k * k;
-        let p = Poly::new(4, &c).unwrap();
-        let mut out = Vec::new();
-        p.intersect(
-            &Ray::new(DVec3::new(-5.0, 0.0, 0.0), DVec3::X),
-            0.0,
-            f64::INFINITY,
-            &mut out,
-        );
-        out.sort_by(|a, b| a.t.total_cmp(&b.t));
-        let ts: Vec<f64> = out.iter().map(|h| h.t).collect();
-        let want = [3.75, 4.25, 5.75, 6.25];
-        assert_eq!(ts.len(), 4, "{ts:?}");
-        for (a, b) in ts.iter().zip(want) {
-            assert!((a - b).abs() < 1e-9, "{ts:?}");
-        }
-        assert!(p.inside(DVec3::new(1.0, 0.0, 0.0)));
-        assert!(!p.inside(DVec3::ZERO));
+        c
     }
 
     /// The closed-form quadric finds the hits of the general solver: the
@@ -343,5 +396,58 @@ mod tests {
         assert!(Poly::new(3, &[1.0; 19]).is_none());
         assert!(Poly::new(3, &[1.0; 20]).is_some());
         assert!(Poly::new(2, &[0.0; 10]).is_none());
+    }
+
+    /// The expanded ray polynomial agrees with the surface's polynomial
+    /// evaluated along the ray, for dense polynomials of several orders.
+    #[test]
+    fn ray_coefficients_match_direct_evaluation() {
+        let mut rng = crate::math::Lcg(11);
+        for order in [3usize, 4, 5, 7, 9] {
+            let count = (order + 1) * (order + 2) * (order + 3) / 6;
+            let coeffs: Vec<f64> = (0..count).map(|_| rng.range(-1.0, 1.0)).collect();
+            let p = Poly::new(order as u32, &coeffs).unwrap();
+            let (p0, d) = (rng.vec(-1.0, 1.0), rng.vec(-1.0, 1.0));
+            let c = p.coefficients::<{ MAX_DEGREE + 1 }>(p0, d);
+            for s in [-1.3, -0.2, 0.0, 0.7, 1.1] {
+                let want = p.eval(p0 + d * s);
+                let got = super::super::roots::eval(&c[..=order], s);
+                assert!(
+                    (got - want).abs() < 1e-10 * (1.0 + want.abs()),
+                    "order {order}: {got} vs {want}"
+                );
+            }
+        }
+    }
+
+    /// A ray tangent to a quartic torus (grazing the top of its tube) gives
+    /// no hit or hits at the tangent point only; a ray just below it gives
+    /// the four crossings.
+    #[test]
+    fn tangent_rays_graze() {
+        // (x² + y² + z² + 1 - 0.0625)² - 4(x² + z²): R = 1, r = 0.25.
+        let c = torus_coefficients();
+        let p = Poly::new(4, &c).unwrap();
+        let mut out = Vec::new();
+        p.intersect(
+            &Ray::new(DVec3::new(-5.0, 0.25, 0.0), DVec3::X),
+            0.0,
+            f64::INFINITY,
+            &mut out,
+        );
+        for h in &out {
+            assert!(
+                (h.t - 4.0).abs() < 1e-3 || (h.t - 6.0).abs() < 1e-3,
+                "{out:?}"
+            );
+        }
+        out.clear();
+        p.intersect(
+            &Ray::new(DVec3::new(-5.0, 0.2499, 0.0), DVec3::X),
+            0.0,
+            f64::INFINITY,
+            &mut out,
+        );
+        assert_eq!(out.len(), 4, "{out:?}");
     }
 }
