@@ -23,6 +23,13 @@ pub fn eval(c: &[f64], x: f64) -> f64 {
 /// Roots of even multiplicity (tangencies) may be missed: a ray grazing a
 /// surface does not hit it. `c.len()` must not exceed `MAX_DEGREE + 1`.
 pub fn roots_in(c: &[f64], lo: f64, hi: f64, out: &mut [f64; MAX_DEGREE]) -> usize {
+    solve(c, lo, hi, out, true)
+}
+
+/// [`roots_in`]; `narrow` first drops the parts of the interval where the
+/// polynomial keeps one sign (the roots of the derivatives, found by the
+/// recursion, need no such pass: the monotone pieces are found either way).
+fn solve(c: &[f64], lo: f64, hi: f64, out: &mut [f64; MAX_DEGREE], narrow: bool) -> usize {
     let mut n = c.len();
     while n > 0 && c[n - 1] == 0.0 {
         n -= 1;
@@ -55,9 +62,22 @@ pub fn roots_in(c: &[f64], lo: f64, hi: f64, out: &mut [f64; MAX_DEGREE]) -> usi
         let f = l.exp2();
         bound = bound.min(2.0 * f);
     }
-    let (lo, hi) = (lo.max(-bound), hi.min(bound));
+    let (mut lo, mut hi) = (lo.max(-bound), hi.min(bound));
     if lo > hi {
         return 0;
+    }
+    if narrow && n > 3 {
+        // Scratch sized to fit: zeroing degree-35 tables would cost the
+        // quartics more than the test saves.
+        let span = if n <= 9 {
+            sign_changing_span::<9>(c, lo, hi)
+        } else {
+            sign_changing_span::<{ MAX_DEGREE + 1 }>(c, lo, hi)
+        };
+        match span {
+            Some((a, b)) => (lo, hi) = (a, b),
+            None => return 0,
+        }
     }
     match n {
         2 => {
@@ -71,7 +91,7 @@ pub fn roots_in(c: &[f64], lo: f64, hi: f64, out: &mut [f64; MAX_DEGREE]) -> usi
                 d[i - 1] = c[i] * i as f64;
             }
             let mut crit = [0.0; MAX_DEGREE];
-            let m = roots_in(&d[..n - 1], lo, hi, &mut crit);
+            let m = solve(&d[..n - 1], lo, hi, &mut crit, false);
             let mut count = 0;
             let mut a = lo;
             let mut fa = eval(c, a);
@@ -83,7 +103,7 @@ pub fn roots_in(c: &[f64], lo: f64, hi: f64, out: &mut [f64; MAX_DEGREE]) -> usi
                         count += 1;
                     }
                 } else if fb != 0.0 && (fa < 0.0) != (fb < 0.0) {
-                    out[count] = bracketed_newton(c, &d[..n - 1], a, b, fa);
+                    out[count] = bracketed_newton(c, &d[..n - 1], a, b, fa, fb);
                     count += 1;
                 }
                 a = b;
@@ -96,6 +116,106 @@ pub fn roots_in(c: &[f64], lo: f64, hi: f64, out: &mut [f64; MAX_DEGREE]) -> usi
             count
         }
     }
+}
+
+/// How many times [`sign_changing_span`] halves the interval.
+const SPAN_DEPTH: u32 = 4;
+
+/// The part of `[lo, hi]` where `c` (degree 3 or more) may have roots, or
+/// `None` where it has none there. Over an interval a polynomial is a
+/// weighted mean of its Bernstein coefficients, so where they all have one
+/// sign it has that sign throughout; the interval is halved (de Casteljau)
+/// down to `SPAN_DEPTH` levels, and the pieces that keep a sign are dropped.
+/// Coefficients within a rounding margin of zero count as either sign, so
+/// a piece is only dropped where that is certain: a ray that misses a
+/// surface is told so here, cheaply, instead of by polishing every
+/// critical point of every derivative.
+fn sign_changing_span<const N: usize>(c: &[f64], lo: f64, hi: f64) -> Option<(f64, f64)> {
+    let n = c.len() - 1;
+    let w = hi - lo;
+    if !w.is_finite() || w <= 0.0 {
+        return Some((lo, hi));
+    }
+    // q(u) = c(lo + w u) on [0, 1]: a Taylor shift to lo, then a scale.
+    let mut q = [0.0f64; N];
+    q[..=n].copy_from_slice(c);
+    for k in 0..n {
+        for j in (k..n).rev() {
+            q[j] += lo * q[j + 1];
+        }
+    }
+    let mut wk = 1.0;
+    for qk in &mut q[1..=n] {
+        wk *= w;
+        *qk *= wk;
+    }
+    // Every intermediate sum above and below is bounded by this.
+    let scale = c
+        .iter()
+        .rev()
+        .fold(0.0, |acc, &k| acc * (lo.abs() + w) + k.abs());
+    let margin = 1e-10 * scale;
+    if !margin.is_finite() {
+        return Some((lo, hi));
+    }
+    // Bernstein coefficients: b_k = sum over i <= k of C(k, i) / C(n, i) q_i.
+    let mut binom = 1.0;
+    for (i, qi) in q[..=n].iter_mut().enumerate().skip(1) {
+        binom = binom * (n + 1 - i) as f64 / i as f64;
+        *qi /= binom;
+    }
+    for j in 1..=n {
+        for i in (j..=n).rev() {
+            q[i] += q[i - 1];
+        }
+    }
+    let mut span = (f64::INFINITY, f64::NEG_INFINITY);
+    keep_pieces::<N>(&q[..=n], 0.0, 1.0, margin, SPAN_DEPTH, &mut span);
+    (span.0 <= span.1).then(|| {
+        (
+            lo + w * span.0,
+            if span.1 >= 1.0 { hi } else { lo + w * span.1 },
+        )
+    })
+}
+
+/// Widens `span` by the pieces of `[u0, u1]` (Bernstein coefficients `b`)
+/// where the polynomial may vanish.
+fn keep_pieces<const N: usize>(
+    b: &[f64],
+    u0: f64,
+    u1: f64,
+    margin: f64,
+    depth: u32,
+    span: &mut (f64, f64),
+) {
+    if b.iter().all(|&x| x > margin) || b.iter().all(|&x| x < -margin) {
+        return;
+    }
+    if depth == 0 {
+        span.0 = span.0.min(u0);
+        span.1 = span.1.max(u1);
+        return;
+    }
+    let n = b.len() - 1;
+    // de Casteljau at the midpoint: the left half's coefficients are the
+    // first entries of each averaging row, the right half's the last.
+    let mut row = [0.0f64; N];
+    row[..=n].copy_from_slice(b);
+    let mut left = [0.0f64; N];
+    let mut right = [0.0f64; N];
+    left[0] = row[0];
+    right[n] = row[n];
+    for r in 1..=n {
+        for i in 0..=n - r {
+            row[i] = 0.5 * (row[i] + row[i + 1]);
+        }
+        left[r] = row[0];
+        right[n - r] = row[n - r];
+    }
+    let mid = 0.5 * (u0 + u1);
+    keep_pieces::<N>(&left[..=n], u0, mid, margin, depth - 1, span);
+    keep_pieces::<N>(&right[..=n], mid, u1, margin, depth - 1, span);
 }
 
 fn push_if_in(out: &mut [f64; MAX_DEGREE], i: usize, x: f64, lo: f64, hi: f64) -> bool {
@@ -128,14 +248,23 @@ fn quadratic(a: f64, b: f64, c: f64, lo: f64, hi: f64, out: &mut [f64; MAX_DEGRE
 /// Newton steps, replaced by bisection where they would leave the bracket or
 /// do not at least halve the previous step (as Numerical Recipes' `rtsafe`
 /// does), so a far start costs a few bisections instead of many short Newton
-/// steps. `d` is the derivative of `c`; prism and text (`spline::roots01`)
-/// use it for their cubics.
-pub fn bracketed_newton(c: &[f64], d: &[f64], mut a: f64, mut b: f64, fa: f64) -> f64 {
+/// steps. `d` is the derivative of `c`, `fa` and `fb` the values at the
+/// ends (of opposite signs); prism and text use this directly for their
+/// cubics.
+pub fn bracketed_newton(c: &[f64], d: &[f64], mut a: f64, mut b: f64, fa: f64, fb: f64) -> f64 {
     let a_negative = fa < 0.0;
     // Steps below this are rounding noise: a root near zero would otherwise
     // be polished to a relative precision the coefficients do not have.
     let tol = 1e-15 * a.abs().max(b.abs()).max(1e-300);
-    let mut x = 0.5 * (a + b);
+    // The secant through the ends starts closer than the midpoint (the
+    // function is monotone here); near a flat end, where it may start far
+    // off, the rtsafe test below turns the slow steps into bisections.
+    let w = fa / (fa - fb);
+    let mut x = if w > 0.0 && w < 1.0 {
+        a + (b - a) * w
+    } else {
+        0.5 * (a + b)
+    };
     let mut step_before = b - a;
     let mut step = step_before;
     for _ in 0..100 {
@@ -231,6 +360,91 @@ mod tests {
         assert_eq!(got.len(), want.len());
         for (g, w) in got.iter().zip(want) {
             assert!((g - w).abs() < 1e-9);
+        }
+    }
+
+    /// A double root is a tangency: it may be reported (once, at the
+    /// root) or missed, but the simple roots beside it are always found
+    /// and nothing spurious appears.
+    #[test]
+    fn double_roots_are_tangencies() {
+        for (double, simple) in [(1.0, [-2.0, 3.0]), (0.0, [-0.5, 0.25]), (2.5, [2.4, 2.6])] {
+            let c = from_roots(&[double, double, simple[0], simple[1]]);
+            let got = roots(&c, -10.0, 10.0);
+            for w in simple {
+                assert!(got.iter().any(|g| (g - w).abs() < 1e-9), "{w} in {got:?}");
+            }
+            assert!(got.len() <= 3, "{got:?}");
+            for g in &got {
+                assert!(
+                    simple.iter().any(|w| (g - w).abs() < 1e-9) || (g - double).abs() < 1e-6,
+                    "spurious {g} in {got:?}"
+                );
+            }
+            assert!(got.windows(2).all(|w| w[0] < w[1]), "{got:?}");
+        }
+    }
+
+    /// Roots exactly at the ends of the interval are reported, once.
+    #[test]
+    fn roots_at_the_interval_ends() {
+        let c = from_roots(&[1.0, 2.0, 3.0, 4.0]);
+        let got = roots(&c, 1.0, 4.0);
+        assert_eq!(got.len(), 4, "{got:?}");
+        assert_eq!((got[0], got[3]), (1.0, 4.0));
+        for (g, w) in got.iter().zip([1.0, 2.0, 3.0, 4.0]) {
+            assert!((g - w).abs() < 1e-12, "{got:?}");
+        }
+        assert_eq!(roots(&c, 2.0, 3.0), vec![2.0, 3.0]);
+        // A cubic and a quadratic take other paths.
+        assert_eq!(roots(&from_roots(&[-1.0, 0.5, 2.0]), -1.0, 2.0).len(), 3);
+        assert_eq!(roots(&from_roots(&[-1.0, 2.0]), -1.0, 2.0), vec![-1.0, 2.0]);
+    }
+
+    /// A quartic whose roots crowd one end: the secant start lies far from
+    /// the root, and bisection must still take over.
+    #[test]
+    fn roots_near_a_flat_end() {
+        let want = [1e-7, 2e-7, 5.0, 9.0];
+        let got = roots(&from_roots(&want), -1.0, 10.0);
+        assert_eq!(got.len(), 4, "{got:?}");
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() < 1e-12 * w.max(1.0) + 1e-15, "{g} vs {w}");
+        }
+    }
+
+    /// Dropping the pieces where the polynomial keeps its sign loses no
+    /// root: random polynomials of degree 3 to 9, with and without.
+    #[test]
+    fn narrowing_keeps_every_root() {
+        let mut rng = crate::math::Lcg(5);
+        for i in 0..3000 {
+            let deg = 3 + i % 7;
+            let c: Vec<f64> = if i % 2 == 0 {
+                (0..=deg).map(|_| rng.range(-3.0, 3.0)).collect()
+            } else {
+                let rs: Vec<f64> = (0..deg).map(|_| rng.range(-4.0, 4.0)).collect();
+                from_roots(&rs)
+            };
+            let (lo, hi) = if i % 3 == 0 {
+                (f64::NEG_INFINITY, f64::INFINITY)
+            } else {
+                let a = rng.range(-5.0, 5.0);
+                (a, a + rng.range(0.0, 6.0))
+            };
+            let (mut with, mut without) = ([0.0; MAX_DEGREE], [0.0; MAX_DEGREE]);
+            let n = solve(&c, lo, hi, &mut with, true);
+            let m = solve(&c, lo, hi, &mut without, false);
+            assert_eq!(
+                n,
+                m,
+                "{c:?} in [{lo}, {hi}]: {:?} vs {:?}",
+                &with[..n],
+                &without[..m]
+            );
+            for (a, b) in with[..n].iter().zip(&without[..m]) {
+                assert!((a - b).abs() < 1e-9 * a.abs().max(1.0), "{a} vs {b}");
+            }
         }
     }
 }

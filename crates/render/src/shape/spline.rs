@@ -13,10 +13,9 @@
 //!   giving the tangents (the first and last points only steer);
 //! - `bezier_spline`: every four points are one cubic Bézier segment.
 
+use super::roots::bracketed_newton;
 use glam::DVec2;
 use scene::SplineKind;
-
-use super::roots::bracketed_newton;
 
 /// One curve segment: `x(s) = x[0] + x[1] s + x[2] s² + x[3] s³`, same for y.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -244,7 +243,7 @@ pub fn roots01(c: &[f64; 4], out: &mut [f64; 3]) -> usize {
                         count += 1;
                     }
                 } else if fb != 0.0 && (fa < 0.0) != (fb < 0.0) {
-                    out[count] = bracketed_newton(c, &d, a, b, fa);
+                    out[count] = bracketed_newton(c, &d, a, b, fa, fb);
                     count += 1;
                 }
                 a = b;
