@@ -322,7 +322,7 @@ impl Primitive {
             Primitive::Text(s) => s.bounds(),
             Primitive::Ovus(s) => s.bounds(),
             Primitive::Lemon(s) => s.bounds(),
-            Primitive::Poly(_) => return None,
+            Primitive::Poly(s) => return s.bounds(),
             Primitive::Empty => Aabb::EMPTY,
         })
     }

@@ -13,7 +13,7 @@ use glam::{DMat3, DVec2, DVec3};
 
 use super::roots::{roots_in, MAX_DEGREE};
 use super::LocalHit;
-use crate::math::Ray;
+use crate::math::{Aabb, Ray};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Poly {
@@ -32,6 +32,82 @@ pub struct Poly {
     /// `ray_terms[ray_start[m]..ray_start[m + 1]]` make the coefficient of
     /// s^m.
     ray_start: Vec<u32>,
+    /// The radius of a ball around the origin outside which f > 0, where
+    /// one can be proved (`bounding_radius`): the surface and the inside
+    /// lie within it, so the shape gets a finite box and a ray's roots are
+    /// sought only over its chord of the ball.
+    radius: Option<f64>,
+}
+
+/// A radius outside which f > 0, when the terms of highest degree n
+/// dominate everywhere. For |p| = ρ the top terms with even powers and
+/// positive coefficients are at least L ρ^n, with L the larger of two
+/// bounds: the pure powers a x^n + b y^n + c z^n alone are at least
+/// min(a, b, c) 3^(1 - n/2) ρ^n (power mean); and in X = x², Y = y², Z = z²
+/// those terms are a form of degree n/2 on the simplex X + Y + Z = ρ²,
+/// which is a weighted mean of its Bernstein coefficients (coefficient over
+/// multinomial, zero where a term is missing), so at least their minimum
+/// (exact for (x² + y² + z²)²). Every other term is at most |coefficient|
+/// ρ^degree in size. The radius is where that lower bound, a polynomial in
+/// ρ with one sign change, turns positive. `None` where it never does (open
+/// surfaces such as paraboloids, saddles, cylinders).
+fn bounding_radius(terms: &[(f64, [u8; 3])]) -> Option<f64> {
+    let degree = |e: [u8; 3]| e.iter().map(|&k| k as usize).sum::<usize>();
+    let n = terms.iter().map(|&(_, e)| degree(e)).max()?;
+    if n == 0 || n % 2 == 1 {
+        return None;
+    }
+    let half = n / 2;
+    let fact = |k: usize| (1..=k).fold(1.0f64, |a, i| a * i as f64);
+    let mut pure = [0.0f64; 3];
+    // Bernstein coefficients of the even top terms, indexed by (a, b).
+    let mut simplex = vec![0.0f64; (half + 1) * (half + 1)];
+    let mut lower = vec![0.0f64; n + 1];
+    for &(c, e) in terms {
+        let d = degree(e);
+        if d == n && c > 0.0 && e.iter().all(|&k| k % 2 == 0) {
+            if let Some(axis) = (0..3).find(|&a| e[a] as usize == n) {
+                pure[axis] = c;
+            }
+            let (a, b, k) = (e[0] as usize / 2, e[1] as usize / 2, e[2] as usize / 2);
+            simplex[a * (half + 1) + b] = c / (fact(half) / (fact(a) * fact(b) * fact(k)));
+        } else {
+            lower[d] += c.abs();
+        }
+    }
+    let power_mean =
+        pure.iter().fold(f64::INFINITY, |m, &c| m.min(c)) * 3f64.powf(1.0 - n as f64 / 2.0);
+    let mut bernstein = f64::INFINITY;
+    for a in 0..=half {
+        for b in 0..=half - a {
+            bernstein = bernstein.min(simplex[a * (half + 1) + b]);
+        }
+    }
+    let lead = power_mean.max(bernstein) - lower[n];
+    if !(lead > 0.0) {
+        return None;
+    }
+    // g(ρ) = lead ρ^n - Σ lower[k] ρ^k: negative below its one positive
+    // root, positive above.
+    let g =
+        |r: f64| lead * r.powi(n as i32) - (0..n).map(|k| lower[k] * r.powi(k as i32)).sum::<f64>();
+    let mut hi = 1.0;
+    while g(hi) <= 0.0 {
+        hi *= 2.0;
+        if hi > 1e150 {
+            return None;
+        }
+    }
+    let mut lo = 0.0;
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if g(mid) > 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Some(hi * (1.0 + 1e-6) + 1e-12)
 }
 
 /// `k · p0ₓ^e₀ dₓ^e₁ p0ᵧ^e₂ dᵧ^e₃ p0_z^e₄ d_z^e₅`, one monomial of the
@@ -144,12 +220,14 @@ impl Poly {
             q
         });
         let (ray_terms, ray_start) = ray_table(order, &terms);
+        let radius = bounding_radius(&terms);
         Some(Poly {
             order,
             terms,
             quadric,
             ray_terms,
             ray_start,
+            radius,
         })
     }
 
@@ -201,12 +279,26 @@ impl Poly {
         let d = ray.dir / len;
         let u0 = -ray.origin.dot(d);
         let p0 = ray.origin + d * u0;
+        let (mut lo, mut hi) = (t_min * len - u0, t_max * len - u0);
+        if let Some(r) = self.radius {
+            // The chord of the bounding ball: p0 is the ray's point nearest
+            // its centre.
+            let h2 = p0.length_squared();
+            if h2 >= r * r {
+                return;
+            }
+            let half = (r * r - h2).sqrt();
+            (lo, hi) = (lo.max(-half), hi.min(half));
+            if lo > hi {
+                return;
+            }
+        }
         if let Some(q) = &self.quadric {
             // The same polynomial in s, from the matrix form: no tables.
             let ad = q.a * d;
             let c = [q.eval(p0), 2.0 * p0.dot(ad) + q.b.dot(d), d.dot(ad)];
             let mut roots = [0.0; MAX_DEGREE];
-            let count = roots_in(&c, t_min * len - u0, t_max * len - u0, &mut roots);
+            let count = roots_in(&c, lo, hi, &mut roots);
             for &s in &roots[..count] {
                 let t = (s + u0) / len;
                 if t > t_min && t < t_max {
@@ -216,7 +308,6 @@ impl Poly {
             return;
         }
         let n = self.order;
-        let (lo, hi) = (t_min * len - u0, t_max * len - u0);
         let mut roots = [0.0; MAX_DEGREE];
         let count = match n {
             0..=4 => roots_in(&self.coefficients::<5>(p0, d)[..=n], lo, hi, &mut roots),
@@ -266,6 +357,14 @@ impl Poly {
 
     pub fn inside(&self, p: DVec3) -> bool {
         self.eval(p) < 0.0
+    }
+
+    /// A box around the ball outside which f > 0, where one is known; the
+    /// others are unbounded (scenes bound them with `clipped_by` or
+    /// `bounded_by`).
+    pub fn bounds(&self) -> Option<Aabb> {
+        self.radius
+            .map(|r| Aabb::new(DVec3::splat(-r), DVec3::splat(r)))
     }
 }
 
@@ -449,5 +548,70 @@ mod tests {
             &mut out,
         );
         assert_eq!(out.len(), 4, "{out:?}");
+    }
+
+    /// The radius bound holds the surface: f > 0 on and beyond it, and the
+    /// open surfaces get none.
+    #[test]
+    fn bounding_radius_encloses_the_surface() {
+        let torus = Poly::new(4, &torus_coefficients()).unwrap();
+        let eighth = {
+            // x⁸ + y⁸ + z⁸ - 0.5, plus a mixed term of odd powers.
+            let mut c = vec![0.0; 165];
+            let order = |n: usize| {
+                let mut e = Vec::new();
+                for i in (0..=n).rev() {
+                    for j in (0..=n - i).rev() {
+                        for k in (0..=n - i - j).rev() {
+                            e.push([i, j, k]);
+                        }
+                    }
+                }
+                e
+            };
+            let idx = order(8);
+            let at = |e: [usize; 3]| idx.iter().position(|&f| f == e).unwrap();
+            c[at([8, 0, 0])] = 1.0;
+            c[at([0, 8, 0])] = 1.0;
+            c[at([0, 0, 8])] = 1.0;
+            c[at([1, 1, 1])] = 0.3;
+            c[at([0, 0, 0])] = -0.5;
+            Poly::new(8, &c).unwrap()
+        };
+        let mut rng = crate::math::Lcg(3);
+        for p in [&torus, &eighth, &sphere()] {
+            let r = p.radius.expect("bounded");
+            for _ in 0..2000 {
+                let v = rng.vec(-1.0, 1.0);
+                if v.length_squared() < 1e-6 {
+                    continue;
+                }
+                let q = v.normalize() * r * rng.range(1.0, 3.0);
+                assert!(p.eval(q) > 0.0, "f({q}) = {}", p.eval(q));
+            }
+            assert!(p.bounds().is_some());
+        }
+        assert!(r_is_loose_but_finite(&torus));
+        // A paraboloid and a saddle are open: no radius.
+        assert!(
+            Poly::new(2, &[1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, -1.0, 0.0])
+                .unwrap()
+                .bounds()
+                .is_none()
+        );
+        assert!(Poly::new(
+            3,
+            &[
+                1.0, 0.0, 0.0, 0.0, 0.0, 0.0, -3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+                0.0, -1.0, 0.0, 0.0
+            ]
+        )
+        .unwrap()
+        .bounds()
+        .is_none());
+    }
+
+    fn r_is_loose_but_finite(p: &Poly) -> bool {
+        p.radius.is_some_and(|r| r >= 1.25 && r < 3.0)
     }
 }
