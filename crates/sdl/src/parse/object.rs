@@ -734,55 +734,9 @@ impl<'o> Parser<'o> {
                             }
                             continue;
                         }
-                        let plain = |tex: &mut Option<Texture>, d: &scene::PlainTexture| {
-                            tex.get_or_insert_with(|| Texture::Plain(Box::new(d.clone())))
-                                .clone()
-                        };
-                        match self.peek_kw()? {
-                            Some("texture") => {
-                                self.bump();
-                                let t = self.parse_texture_body()?;
-                                tex = Some(match tex.take() {
-                                    None => t,
-                                    Some(old) => layer(old, t),
-                                });
-                            }
-                            Some("pigment") => {
-                                self.bump();
-                                let cur = plain(&mut tex, &self.default_texture);
-                                let mut top = top_layer(&cur);
-                                let p = self.parse_pigment_body_from(
-                                    top.as_ref().map(|t| t.pigment.clone()),
-                                )?;
-                                if let Some(t) = top.as_mut() {
-                                    t.pigment = p;
-                                }
-                                set_top_layer(tex.as_mut().expect("texture"), top);
-                            }
-                            Some("normal") => {
-                                self.bump();
-                                let cur = plain(&mut tex, &self.default_texture);
-                                let mut top = top_layer(&cur);
-                                let n = self.parse_normal_body_from(
-                                    top.as_ref().and_then(|t| t.normal.clone()),
-                                )?;
-                                if let Some(t) = top.as_mut() {
-                                    t.normal = Some(n);
-                                }
-                                set_top_layer(tex.as_mut().expect("texture"), top);
-                            }
-                            Some("finish") => {
-                                self.bump();
-                                let cur = plain(&mut tex, &self.default_texture);
-                                let mut top = top_layer(&cur);
-                                let f =
-                                    self.parse_finish_body(top.as_ref().map(|t| t.finish.clone()))?;
-                                if let Some(t) = top.as_mut() {
-                                    t.finish = f;
-                                }
-                                set_top_layer(tex.as_mut().expect("texture"), top);
-                            }
-                            _ => return self.unexpected("a blob component modifier or '}'"),
+                        let kw = self.peek_kw()?.unwrap_or("");
+                        if !self.modify_top_layer(&mut tex, kw)? {
+                            return self.unexpected("a blob component modifier or '}'");
                         }
                     }
                     let _ = cspan;
@@ -1228,6 +1182,54 @@ impl<'o> Parser<'o> {
         }
     }
 
+    /// `texture`, `pigment`, `normal` or `finish` (keyword `kw`, next) on an
+    /// object's or blob component's texture `tex`: a texture is layered over
+    /// it; a pigment, normal or finish replaces that part of its top layer,
+    /// starting from the default texture. `false` for any other keyword.
+    fn modify_top_layer(&mut self, tex: &mut Option<Texture>, kw: &str) -> PResult<bool> {
+        match kw {
+            "texture" => {
+                self.bump();
+                let t = self.parse_texture_body()?;
+                *tex = Some(match tex.take() {
+                    None => t,
+                    Some(old) => layer(old, t),
+                });
+            }
+            "pigment" | "normal" | "finish" => {
+                self.bump();
+                let cur = tex
+                    .get_or_insert_with(|| Texture::Plain(Box::new(self.default_texture.clone())));
+                let mut top = top_layer(cur);
+                match kw {
+                    "pigment" => {
+                        let p =
+                            self.parse_pigment_body_from(top.as_ref().map(|t| t.pigment.clone()))?;
+                        if let Some(t) = top.as_mut() {
+                            t.pigment = p;
+                        }
+                    }
+                    "normal" => {
+                        let n = self
+                            .parse_normal_body_from(top.as_ref().and_then(|t| t.normal.clone()))?;
+                        if let Some(t) = top.as_mut() {
+                            t.normal = Some(n);
+                        }
+                    }
+                    _ => {
+                        let f = self.parse_finish_body(top.as_ref().map(|t| t.finish.clone()))?;
+                        if let Some(t) = top.as_mut() {
+                            t.finish = f;
+                        }
+                    }
+                }
+                set_top_layer(tex.as_mut().expect("texture"), top);
+            }
+            _ => return Ok(false),
+        }
+        Ok(true)
+    }
+
     /// One object modifier; `false` if the next token is not one.
     fn object_modifier(&mut self, obj: &mut Obj, k: &str) -> PResult<bool> {
         if let Some(m) = self.parse_transform_item()? {
@@ -1242,51 +1244,10 @@ impl<'o> Parser<'o> {
             // A light: only transforms apply.
             return Ok(false);
         };
+        if self.modify_top_layer(&mut o.texture, kw)? {
+            return Ok(true);
+        }
         match kw {
-            "texture" => {
-                self.bump();
-                let t = self.parse_texture_body()?;
-                o.texture = Some(match o.texture.take() {
-                    None => t,
-                    Some(old) => layer(old, t),
-                });
-            }
-            "pigment" => {
-                self.bump();
-                let tex = o
-                    .texture
-                    .get_or_insert_with(|| Texture::Plain(Box::new(self.default_texture.clone())));
-                let mut top = top_layer(tex);
-                let p = self.parse_pigment_body_from(top.as_ref().map(|t| t.pigment.clone()))?;
-                if let Some(t) = top.as_mut() {
-                    t.pigment = p;
-                }
-                set_top_layer(o.texture.as_mut().expect("texture"), top);
-            }
-            "finish" => {
-                self.bump();
-                let tex = o
-                    .texture
-                    .get_or_insert_with(|| Texture::Plain(Box::new(self.default_texture.clone())));
-                let mut top = top_layer(tex);
-                let f = self.parse_finish_body(top.as_ref().map(|t| t.finish.clone()))?;
-                if let Some(t) = top.as_mut() {
-                    t.finish = f;
-                }
-                set_top_layer(o.texture.as_mut().expect("texture"), top);
-            }
-            "normal" => {
-                self.bump();
-                let tex = o
-                    .texture
-                    .get_or_insert_with(|| Texture::Plain(Box::new(self.default_texture.clone())));
-                let mut top = top_layer(tex);
-                let n = self.parse_normal_body_from(top.as_ref().and_then(|t| t.normal.clone()))?;
-                if let Some(t) = top.as_mut() {
-                    t.normal = Some(n);
-                }
-                set_top_layer(o.texture.as_mut().expect("texture"), top);
-            }
             "interior_texture" => {
                 self.bump();
                 o.interior_texture = Some(self.parse_texture_body()?);
