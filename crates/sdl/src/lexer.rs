@@ -36,11 +36,14 @@ pub struct Interner {
 impl Default for Interner {
     fn default() -> Self {
         // Room for the keywords and the names of the standard includes.
+        // The map starts at a quarter of that: its entries land in random
+        // slots, so a large table costs a fresh memory page per name or
+        // two; it grows (rehashing once or twice) for include-heavy scenes.
         let mut i = Interner {
             map: FxHashMap::default(),
             strs: Vec::with_capacity(KEYWORDS.len() + 4096),
         };
-        i.map.reserve(KEYWORDS.len() + 4096);
+        i.map.reserve(KEYWORDS.len() + 1024);
         for k in KEYWORDS {
             i.intern(k);
         }

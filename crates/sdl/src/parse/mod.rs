@@ -19,11 +19,11 @@ mod expr;
 mod items;
 mod object;
 mod stream;
+mod symbols;
 mod texture;
 
 use std::collections::HashMap;
 
-use crate::fxhash::FxHashMap;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
 use std::sync::Arc;
@@ -133,7 +133,7 @@ pub struct Parser<'o> {
     include_guards: HashMap<FileId, Option<Sym>>,
     frames: Vec<Frame>,
     conds: Vec<Cond>,
-    scopes: Vec<FxHashMap<Sym, Value>>,
+    scopes: Vec<symbols::SymbolTable>,
     cur: Option<Token>,
     /// A token handed back to the stream (a directive that ended a value).
     pushback: Option<Token>,
@@ -229,10 +229,7 @@ impl<'o> Parser<'o> {
             // The standard includes declare about 1500 names (textures.inc,
             // colors.inc, ...): growing the global table step by step was a
             // visible part of their parse.
-            scopes: vec![FxHashMap::with_capacity_and_hasher(
-                4096,
-                Default::default(),
-            )],
+            scopes: vec![symbols::SymbolTable::with_capacity(4096)],
             cur: None,
             pushback: None,
             last_span: Span::default(),
@@ -528,7 +525,7 @@ impl<'o> Parser<'o> {
             cond_base: self.conds.len(),
             scoped: true,
         });
-        self.scopes.push(FxHashMap::default());
+        self.scopes.push(symbols::SymbolTable::default());
         Ok(())
     }
 
