@@ -96,6 +96,19 @@ impl PatternSpec {
 
 /// POV-Ray draws marble, wood, spiral1 and spiral2 with a triangle wave
 /// unless the scene names another.
+/// How many `pattern`s POV-Ray 3.7 has for a pavement by `tiles` basic
+/// polygons of `sides` sides (its manual's table); `None` where it rejects
+/// the combination.
+pub fn pavement_patterns(sides: u32, tiles: u32) -> Option<u32> {
+    let counts: &[u32] = match sides {
+        3 => &[1, 1, 1, 3, 4, 12],
+        4 => &[1, 1, 2, 5, 12, 35],
+        6 => &[1, 1, 3, 7, 22],
+        _ => return None,
+    };
+    counts.get((tiles as usize).checked_sub(1)?).copied()
+}
+
 pub fn default_wave(p: &Pattern) -> WaveType {
     match p {
         Pattern::Marble | Pattern::Wood | Pattern::Spiral1(_) | Pattern::Spiral2(_) => {
@@ -205,6 +218,8 @@ pub enum Pattern {
     Leopard,
     Marble,
     Onion,
+    /// `pavement`: `number_of_sides`, `number_of_tiles`, `pattern` (its
+    /// `number`), `exterior`, `interior`, `form`.
     Pavement {
         sides: u32,
         tiles: u32,

@@ -426,13 +426,7 @@ impl PreparedPattern {
                 _ => 0.0,
             },
             Pattern::Tiling(n) => super::tiling::tiling(*n, p),
-            Pattern::Pavement {
-                sides,
-                tiles,
-                exterior,
-                form,
-                ..
-            } => super::pavement::pavement(*sides, *tiles, *exterior, *form, p),
+            Pattern::Pavement { .. } => super::pavement::pavement(&self.pattern, p),
             Pattern::Average
             | Pattern::ImagePattern(_)
             | Pattern::PigmentPattern(_)

@@ -111,6 +111,9 @@ impl<'o> Parser<'o> {
         let mut uv_mapping: Option<Span> = None;
         loop {
             if self.eat(close)? {
+                if let Texture::Patterned(pt) = &tex {
+                    self.pavement_check(&pt.pattern.pattern)?;
+                }
                 if let Some(span) = uv_mapping {
                     match &mut tex {
                         Texture::Plain(p) => p.pigment.uv_mapping = true,
@@ -324,6 +327,11 @@ impl<'o> Parser<'o> {
         uv_mapping |= std::mem::take(&mut pig.uv_mapping);
         loop {
             if self.eat(close)? {
+                if let PigmentKind::ColorMapped { pattern, .. }
+                | PigmentKind::PigmentMapped { pattern, .. } = &pig.kind
+                {
+                    self.pavement_check(&pattern.pattern)?;
+                }
                 pig.uv_mapping = uv_mapping;
                 return Ok(pig);
             }
@@ -925,16 +933,13 @@ impl<'o> Parser<'o> {
                 }
             }
             "form" | "metric" | "offset" | "solid" => {
-                let at = self.bump().span;
+                self.bump();
                 match (&mut p.pattern, k) {
                     (Pattern::Crackle { form, .. }, "form") => *form = self.parse_vector()?,
                     (Pattern::Crackle { metric, .. }, "metric") => *metric = self.parse_float()?,
                     (Pattern::Crackle { offset, .. }, "offset") => *offset = self.parse_float()?,
                     (Pattern::Crackle { solid, .. }, "solid") => *solid = true,
-                    (Pattern::Pavement { form, .. }, "form") => {
-                        *form = self.parse_float()? as u32;
-                        self.pavement_warning(k, *form, at);
-                    }
+                    (Pattern::Pavement { form, .. }, "form") => *form = self.parse_float()? as u32,
                     (_, "solid") => {}
                     _ => {
                         self.parse_num()?;
@@ -964,7 +969,7 @@ impl<'o> Parser<'o> {
                 }
             }
             "number_of_sides" | "number_of_tiles" | "pattern" | "exterior" | "interior" => {
-                let at = self.bump().span;
+                self.bump();
                 let v = self.parse_float()? as u32;
                 let second = if matches!(k, "exterior" | "interior") && self.eat(Punct::Comma)? {
                     Some(self.parse_float()?)
@@ -979,16 +984,13 @@ impl<'o> Parser<'o> {
                         exterior,
                         interior,
                         ..
-                    } => {
-                        match k {
-                            "number_of_sides" => *sides = v,
-                            "number_of_tiles" => *tiles = v,
-                            "pattern" => *number = v,
-                            "exterior" => *exterior = v,
-                            _ => *interior = v,
-                        }
-                        self.pavement_warning(k, v, at);
-                    }
+                    } => match k {
+                        "number_of_sides" => *sides = v,
+                        "number_of_tiles" => *tiles = v,
+                        "pattern" => *number = v,
+                        "exterior" => *exterior = v,
+                        _ => *interior = v,
+                    },
                     Pattern::Julia {
                         interior, exterior, ..
                     }
@@ -1496,6 +1498,11 @@ impl<'o> Parser<'o> {
         });
         loop {
             if self.eat(close)? {
+                if let NormalKind::Pattern { pattern, .. }
+                | NormalKind::NormalMapped { pattern, .. } = &n.kind
+                {
+                    self.pavement_check(&pattern.pattern)?;
+                }
                 return Ok(n);
             }
             if let Some(m) = self.parse_transform_item()? {
@@ -2056,27 +2063,65 @@ fn empty_image(path: &str) -> ImageMap {
 }
 
 impl Parser<'_> {
-    /// Issue 4: strahl paves with single triangles, squares and hexagons
-    /// in their default corner shapes only (docs/noise.md "Pavement");
-    /// other pavings read 0.
-    fn pavement_warning(&mut self, modifier: &str, v: u32, at: Span) {
-        let what = format!("pavement {modifier} {v}");
-        let msg = match (modifier, v) {
-            ("number_of_sides", 3 | 4 | 6) | ("number_of_tiles", 1) => return,
-            ("exterior" | "form", 0) | ("pattern" | "interior", _) => return,
-            ("number_of_sides", _) => format!("{what}: the sides are 3, 4 or 6; it reads 0"),
-            ("number_of_tiles", _) => {
-                format!("{what} is not supported yet (only 1 is); it reads 0")
-            }
-            ("exterior", _) => format!(
-                "{what} is not supported yet (only 0 is; hexagons ignore it): \
-                 triangles and squares read 0"
-            ),
-            _ => format!(
-                "{what} is not supported yet (only 0 is; triangles and squares \
-                 ignore it): hexagons read 0"
-            ),
+    /// A finished pavement (its modifiers come in any order), at the brace
+    /// that closes it: an error where POV-Ray 3.7 rejects the combination,
+    /// a warning where strahl does not reproduce it yet (issue 4).
+    fn pavement_check(&mut self, pattern: &Pattern) -> PResult<()> {
+        let Pattern::Pavement {
+            sides,
+            tiles,
+            number,
+            exterior,
+            interior,
+            form,
+        } = *pattern
+        else {
+            return Ok(());
         };
-        self.warn_once(&what, at, msg);
+        let at = self.last_span();
+        if !matches!(sides, 3 | 4 | 6) {
+            let msg = format!("pavement number_of_sides must be 3, 4 or 6, not {sides}");
+            return Err(self.err(at, msg));
+        }
+        let Some(count) = scene::texture::pavement_patterns(sides, tiles) else {
+            let most = if sides == 6 { 5 } else { 6 };
+            let msg = format!(
+                "pavement number_of_tiles must be between 1 and {most} for \
+                 number_of_sides {sides}, not {tiles}"
+            );
+            return Err(self.err(at, msg));
+        };
+        if !(1..=count).contains(&number) {
+            let msg = format!(
+                "pavement pattern must be between 1 and {count} for number_of_sides \
+                 {sides} and number_of_tiles {tiles}, not {number}"
+            );
+            return Err(self.err(at, msg));
+        }
+        let what = format!("pavement number_of_sides {sides} number_of_tiles {tiles}");
+        if sides != 4 && tiles > 1 {
+            let msg = format!("{what} is not supported yet; it reads 0");
+            self.warn_once(&what, at, msg);
+            return Ok(());
+        }
+        // Measured: one triangle or square has only exterior corners, one
+        // hexagon only form corners; form 3 copies interior's look.
+        let look = if form == 3 && sides == 4 {
+            interior
+        } else {
+            form
+        };
+        let shaped = match (sides, tiles) {
+            (3 | 4, 1) => exterior != 0,
+            (6, _) => look != 0,
+            _ => exterior != 0 || interior != 0 || look != 0,
+        };
+        if shaped {
+            let what = format!("{what} exterior {exterior} interior {interior} form {form}");
+            let msg =
+                format!("{what}: only the default corners (0) are supported yet; they are drawn");
+            self.warn_once(&what, at, msg);
+        }
+        Ok(())
     }
 }
