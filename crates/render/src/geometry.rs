@@ -194,6 +194,11 @@ struct Node {
     forms: Option<Forms>,
     /// Per `RayKind`: every visible leaf below is skipped by that kind.
     skipped: [bool; 4],
+    /// A clipped polynomial leaf whose `surface` box holds every point it
+    /// can report: no `bounded_by`, or the same objects as its clips
+    /// (`bounded_by { clipped_by }`). Its roots are sought only over the
+    /// ray's span in that box.
+    span_solve: bool,
 }
 
 /// A quadric leaf's world-space forms, which narrow CSG boxes.
@@ -655,12 +660,10 @@ impl Geometry {
                 // A clipped polynomial reports only points inside its clips,
                 // so its roots are needed only over the ray's span in their
                 // box (padded for rounding): the solver isolates fewer roots
-                // in a shorter interval. Not with bounded_by, whose box need
-                // not hold the surface (shapes.inc's Pyramid2).
-                let (lo, hi) = if node.clipped_by.len > 0
-                    && node.bounded_by.len == 0
-                    && matches!(leaf.prim, Primitive::Poly(_))
-                {
+                // in a shorter interval. Not with other bounded_by objects,
+                // whose box need not hold the surface (shapes.inc's
+                // Pyramid2).
+                let (lo, hi) = if node.span_solve {
                     let pad = |t: f64| 1e-9 * (1.0 + t.abs());
                     (
                         (span.0 - pad(span.0)).max(t_min),
@@ -900,6 +903,9 @@ impl Geometry {
             let n = &self.nodes[b as usize];
             surface = meet(surface, n.surface.union(n.solid));
         }
+        let span_solve = matches!(&kind, NodeKind::Leaf(l) if matches!(l.prim, Primitive::Poly(_)))
+            && !o.clipped_by.is_empty()
+            && (o.bounded_by.is_empty() || o.bounded_by == o.clipped_by);
         self.nodes.push(Node {
             kind,
             inverse,
@@ -909,6 +915,7 @@ impl Geometry {
             solid,
             forms,
             skipped,
+            span_solve,
         });
         self.nodes.len() as u32 - 1
     }

@@ -110,12 +110,18 @@ fn bounding_radius(terms: &[(f64, [u8; 3])]) -> Option<f64> {
     Some(hi * (1.0 + 1e-6) + 1e-12)
 }
 
-/// `k · p0ₓ^e₀ dₓ^e₁ p0ᵧ^e₂ dᵧ^e₃ p0_z^e₄ d_z^e₅`, one monomial of the
-/// coefficient of s^(e₁ + e₃ + e₅).
+/// `k · p0ₓ^(i-a) dₓ^a · p0ᵧ^(j-b) dᵧ^b · p0_z^(l-m) d_z^m`, one monomial of
+/// the coefficient of s^(a + b + m); `e` holds the pairs as indices into
+/// the per-axis triangle of products `p0^(i-a) d^a` ([`tri`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct RayMonomial {
     k: f64,
-    e: [u8; 6],
+    e: [u16; 3],
+}
+
+/// The index of `p0^(i-a) d^a` in a triangle stored row by row.
+fn tri(i: usize, a: usize) -> usize {
+    i * (i + 1) / 2 + a
 }
 
 /// The binomial coefficient, exact in f64 for n <= 35.
@@ -127,14 +133,14 @@ fn binomial(n: usize, k: usize) -> f64 {
 
 /// The monomial table of `Poly::ray_terms` and its starts per power of s.
 fn ray_table(order: usize, terms: &[(f64, [u8; 3])]) -> (Vec<RayMonomial>, Vec<u32>) {
-    let mut merged: std::collections::BTreeMap<(usize, [u8; 6]), f64> = Default::default();
+    let mut merged: std::collections::BTreeMap<(usize, [u16; 3]), f64> = Default::default();
     for &(c, [i, j, l]) in terms {
         let (i, j, l) = (i as usize, j as usize, l as usize);
         for a in 0..=i {
             for b in 0..=j {
                 for m in 0..=l {
                     let k = c * binomial(i, a) * binomial(j, b) * binomial(l, m);
-                    let e = [i - a, a, j - b, b, l - m, m].map(|x| x as u8);
+                    let e = [tri(i, a), tri(j, b), tri(l, m)].map(|x| x as u16);
                     *merged.entry((a + b + m, e)).or_insert(0.0) += k;
                 }
             }
@@ -310,10 +316,16 @@ impl Poly {
         let n = self.order;
         let mut roots = [0.0; MAX_DEGREE];
         let count = match n {
-            0..=4 => roots_in(&self.coefficients::<5>(p0, d)[..=n], lo, hi, &mut roots),
-            5..=8 => roots_in(&self.coefficients::<9>(p0, d)[..=n], lo, hi, &mut roots),
+            0..=4 => roots_in(&self.coefficients::<5, 15>(p0, d)[..=n], lo, hi, &mut roots),
+            5..=8 => roots_in(&self.coefficients::<9, 45>(p0, d)[..=n], lo, hi, &mut roots),
+            9..=16 => roots_in(
+                &self.coefficients::<17, 153>(p0, d)[..=n],
+                lo,
+                hi,
+                &mut roots,
+            ),
             _ => roots_in(
-                &self.coefficients::<{ MAX_DEGREE + 1 }>(p0, d)[..=n],
+                &self.coefficients::<{ MAX_DEGREE + 1 }, 666>(p0, d)[..=n],
                 lo,
                 hi,
                 &mut roots,
@@ -331,12 +343,23 @@ impl Poly {
     /// The coefficients in `s` of the polynomial along `p0 + d·s`, for an
     /// order below `N` (the tables are sized to fit: zeroing tables sized
     /// for degree 35 on every ray would dominate low orders).
-    fn coefficients<const N: usize>(&self, p0: DVec3, d: DVec3) -> [f64; N] {
+    /// `T` is `N (N + 1) / 2`, the size of the triangles of products.
+    fn coefficients<const N: usize, const T: usize>(&self, p0: DVec3, d: DVec3) -> [f64; N] {
         let n = self.order;
         let mut pw = [[1.0f64; N]; 6];
         for (row, x) in pw.iter_mut().zip([p0.x, d.x, p0.y, d.y, p0.z, d.z]) {
             for e in 1..=n {
                 row[e] = row[e - 1] * x;
+            }
+        }
+        // Per axis, every p0^(i-a) d^a, so a monomial costs three products.
+        let mut products = [[0.0f64; T]; 3];
+        for (axis, table) in products.iter_mut().enumerate() {
+            let (p, q) = (&pw[2 * axis], &pw[2 * axis + 1]);
+            for i in 0..=n {
+                for a in 0..=i {
+                    table[tri(i, a)] = p[i - a] * q[a];
+                }
             }
         }
         let mut c = [0.0f64; N];
@@ -346,9 +369,7 @@ impl Poly {
                 .iter()
                 .map(|t| {
                     let e = t.e.map(usize::from);
-                    t.k * (pw[0][e[0]] * pw[1][e[1]])
-                        * (pw[2][e[2]] * pw[3][e[3]])
-                        * (pw[4][e[4]] * pw[5][e[5]])
+                    t.k * products[0][e[0]] * products[1][e[1]] * products[2][e[2]]
                 })
                 .sum();
         }
@@ -507,7 +528,7 @@ mod tests {
             let coeffs: Vec<f64> = (0..count).map(|_| rng.range(-1.0, 1.0)).collect();
             let p = Poly::new(order as u32, &coeffs).unwrap();
             let (p0, d) = (rng.vec(-1.0, 1.0), rng.vec(-1.0, 1.0));
-            let c = p.coefficients::<{ MAX_DEGREE + 1 }>(p0, d);
+            let c = p.coefficients::<{ MAX_DEGREE + 1 }, 666>(p0, d);
             for s in [-1.3, -0.2, 0.0, 0.7, 1.1] {
                 let want = p.eval(p0 + d * s);
                 let got = super::super::roots::eval(&c[..=order], s);
