@@ -289,6 +289,9 @@ pub struct TraceContext {
     /// ray is inside: fog and media are not computed there (POV-Ray 3.7,
     /// measured: a glass sphere that is not hollow holds no fog).
     solid: u32,
+    /// The interior (index) whose object the hit of the last traced ray
+    /// leaves, if it is such an exit: `fade_distance` applies only then.
+    exited: Option<u32>,
     pub rays: u64,
 }
 
@@ -679,10 +682,19 @@ impl Tracer {
         let hit = self
             .geometry
             .intersect(ray, T_MIN, f64::INFINITY, kind, &mut ctx.scratch);
-        let (mut r, dist) = match hit {
-            None => (self.miss(ray), f64::INFINITY),
-            Some(h) => (self.shade(ray, &h, depth, weight, ctx), h.t),
+        let (mut r, dist, exited) = match hit {
+            None => (self.miss(ray), f64::INFINITY, None),
+            Some(h) => {
+                let r = self.shade(ray, &h, depth, weight, ctx);
+                let exited = if ray.dir.dot(h.normal) > 0.0 {
+                    self.geometry.materials()[h.material as usize].interior
+                } else {
+                    None
+                };
+                (r, h.t, exited)
+            }
         };
+        ctx.exited = exited;
         if ctx.solid > 0 {
             // Inside a solid object: no fog, no media.
             return (r, dist);
@@ -1085,9 +1097,13 @@ impl Tracer {
         }
         let (mut r, dist) = self.trace(&tray, depth + 1, weight, RayKind::Secondary, ctx);
         ctx.solid = solid_before;
-        // Light travelling inside an interior with fade_distance is absorbed.
+        // Light travelling inside an interior with fade_distance is absorbed
+        // where the ray leaves that object again. POV-Ray 3.7 (measured)
+        // does not fade a ray that meets another object inside, nor one
+        // that leaves through a part clipped away.
         if let Some(i) = interior {
-            if inside_after && dist.is_finite() {
+            let own = self.geometry.materials()[hit.material as usize].interior;
+            if inside_after && dist.is_finite() && own.is_some() && ctx.exited == own {
                 r.color *= fade(i, dist);
             }
         }
