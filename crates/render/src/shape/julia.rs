@@ -12,11 +12,15 @@
 //! usual extension. Hypercomplex numbers (ij = k, k² = 1, commutative) split
 //! into two complex numbers, z ± w with h = z + k·w, on which f acts alone.
 //!
-//! Search: outside the set a ray marches by the distance bound G / 2|∇G| of
-//! the escape potential G = ln|h_n| (the classic |h| ln|h| / 2|h'| for
-//! `sqr`), from a tenth of 1/precision to four times it; inside, by
-//! 1/precision. A change of inside is narrowed by bisection. Normals are the
-//! potential's gradient.
+//! Search: rays meet a ball that holds the whole set (`escape_radius`).
+//! Outside the set a ray marches by 1.5 times the distance bound G / 2|∇G|
+//! of the escape potential G = ln|h_n| (the classic |h| ln|h| / 2|h'| for
+//! `sqr`, a lower bound about half the true distance; hypercomplex `sqr` and
+//! `cube` split into two complex orbits, each with its own bound), from a
+//! tenth of 1/precision to four times it; inside, by 1/precision. A change
+//! of inside is narrowed by the Illinois method on a level function that is
+//! positive exactly outside and continuous across the surface, with
+//! bisection where it is slow. Normals are the potential's gradient.
 
 use glam::{DVec2, DVec3, DVec4};
 use scene::JuliaFunction;
@@ -32,6 +36,15 @@ const RADIUS: f64 = 2.0;
 /// this to 1% of its pixels, against 73% with |h| > 2.
 const WIDE_BAILOUT2: f64 = 16.0;
 const WIDE_RADIUS: f64 = 4.0;
+/// Outside, a ray advances by this multiple of the distance bound, which is
+/// a lower bound about half the true distance (exactly so for complex `sqr`
+/// Julia sets): measured on the golden scenes, 1.5 changes about 0.3% of the
+/// quaternion hits (thin features within a step) and saves a third of the
+/// steps.
+const RELAX: f64 = 1.5;
+/// Crossings are narrowed to this (object units): far below what shading
+/// can see.
+const CROSSING_TOLERANCE: f64 = 1e-10;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Julia {
@@ -116,6 +129,42 @@ fn cfun(f: JuliaFunction, z: C) -> C {
     }
 }
 
+/// The radius of a ball that holds the whole set of f(h) = h^k: every
+/// orbit from |h0| at or past it escapes within `max_iteration` steps.
+/// |h^k + c| ≥ |h|^k - |c| (quaternion norms multiply; for hypercomplex
+/// numbers, whose two complex parts u, v give |h|² = (|u|² + |v|²)/2, the
+/// power mean gives |h^k| ≥ |h|^k), so |h_n| is at least r_n with
+/// r_0 = |h0|, r_(n+1) = max(r_n^k - |c|, 0), which grows with r_0: the
+/// radius is the least r_0 whose bound passes the bailout 2 in time (the
+/// 3-D point is no longer than the 4-D point it lifts to). It is 2 when
+/// that takes more steps than there are, and about 1.54 for |c| = 0.83 and
+/// 8 steps: rays that miss the set march a shorter way, or not at all.
+fn escape_radius(k: i32, c: f64, max_iteration: u32) -> f64 {
+    let escapes = |r0: f64| {
+        let mut r = r0;
+        for _ in 0..max_iteration {
+            if r * r > BAILOUT2 {
+                return true;
+            }
+            r = (r.powi(k) - c).max(0.0);
+        }
+        false
+    };
+    if !escapes(RADIUS) {
+        return RADIUS;
+    }
+    let (mut lo, mut hi) = (0.0, RADIUS);
+    for _ in 0..64 {
+        let m = 0.5 * (lo + hi);
+        if escapes(m) {
+            hi = m;
+        } else {
+            lo = m;
+        }
+    }
+    hi
+}
+
 /// Quaternion product, stored as (x, y, z, w) = (real, i, j, k).
 fn qmul(a: DVec4, b: DVec4) -> DVec4 {
     let (ar, br) = (a.x, b.x);
@@ -133,16 +182,24 @@ impl Julia {
         }
         let wide =
             j.hypercomplex && !matches!(j.function, JuliaFunction::Sqr | JuliaFunction::Cube);
+        let max_iteration = j.max_iteration.max(1);
+        let c = DVec4::from_array(j.c);
+        let radius = match j.function {
+            JuliaFunction::Sqr => escape_radius(2, c.length(), max_iteration),
+            JuliaFunction::Cube => escape_radius(3, c.length(), max_iteration),
+            _ if wide => WIDE_RADIUS,
+            _ => RADIUS,
+        };
         Some(Julia {
-            c: DVec4::from_array(j.c),
+            c,
             hypercomplex: j.hypercomplex,
             function: j.function,
-            max_iteration: j.max_iteration.max(1),
+            max_iteration,
             step: 1.0 / j.precision.max(1.0),
             slice: n,
             slice_distance: j.slice_distance,
             bailout2: if wide { WIDE_BAILOUT2 } else { BAILOUT2 },
-            radius: if wide { WIDE_RADIUS } else { RADIUS },
+            radius,
         })
     }
 
@@ -156,7 +213,10 @@ impl Julia {
         p.extend(w)
     }
 
-    /// One step of f: quaternion or hypercomplex.
+    /// One step of f: quaternion or hypercomplex. Inlined into the orbit
+    /// loops, where the branches on the algebra and function are the same
+    /// every step.
+    #[inline(always)]
     fn f(&self, h: DVec4) -> DVec4 {
         if self.hypercomplex {
             // h = z + k·w with z = a + bi, w = d - ci.
@@ -222,17 +282,23 @@ impl Julia {
     /// A lower bound of the distance to the set from an outside point, from
     /// the escape potential G: G / (2|∇G|), exact for conformal maps
     /// (quaternion `sqr` gives the classic |h| ln|h| / 2|h'|); 0 inside.
-    /// `sqr` and `cube` track |h'| along the orbit (|h'| grows by 2|h| or
-    /// 3|h|² a step); other functions difference the potential.
+    /// Quaternion `sqr` and `cube` track |h'| along the orbit (|h'| grows
+    /// by 2|h| or 3|h|² a step), hypercomplex ones split (`split_distance`);
+    /// other functions difference the potential.
     fn distance(&self, p: DVec3) -> f64 {
         let power = match self.function {
             JuliaFunction::Sqr => Some(2),
             JuliaFunction::Cube => Some(3),
             _ => None,
         };
+        if let (Some(k), true) = (power, self.hypercomplex) {
+            return self.split_distance(p, k);
+        }
         if let Some(k) = power {
             let mut h = self.lift(p);
-            let mut dh = 1.0f64;
+            // |h'|², which grows by 4|h|² (sqr) or 9|h|⁴ (cube) a step: no
+            // square root in the loop, whose latency bounded its speed.
+            let mut dh2 = 1.0f64;
             let mut escaped = false;
             for n in 0..self.max_iteration + 8 {
                 let r2 = h.length_squared();
@@ -242,19 +308,20 @@ impl Julia {
                 if r2 > 1e8 || !r2.is_finite() || (n >= self.max_iteration && !escaped) {
                     break;
                 }
-                let r = r2.sqrt();
-                dh *= if k == 2 { 2.0 * r } else { 3.0 * r2 };
+                dh2 *= if k == 2 { 4.0 * r2 } else { 9.0 * r2 * r2 };
                 h = self.f(h) + self.c;
             }
             if !escaped {
                 return 0.0;
             }
-            let r = h.length();
-            return if r > 1.0 {
-                0.5 * r * r.ln() / dh.max(1e-300)
+            // An escaped point is outside: never 0, the inside's mark.
+            let r2 = h.length_squared();
+            let bound = if r2 > 1.0 {
+                0.25 * r2.sqrt() * r2.ln() / dh2.sqrt().max(1e-300)
             } else {
                 0.0
             };
+            return bound.max(f64::MIN_POSITIVE);
         }
         let (n, _) = self.orbit(p, self.max_iteration);
         if n == self.max_iteration {
@@ -282,6 +349,64 @@ impl Julia {
             return self.step;
         }
         0.5 * g / len
+    }
+
+    /// The distance bound of hypercomplex `sqr` and `cube`: h = z + k·w
+    /// splits into the complex numbers u = z - w and v = z + w, which iterate
+    /// alone (u → u^k + c_u) with |h|² = (|u|² + |v|²)/2. Each escaping part
+    /// has the complex bound d = |u| ln|u| / 2|u'| in its own plane; a step
+    /// of the 4-D point moves u and v by √2 times as much together, and a
+    /// 3-D step moves the lifted point at most |n|/|n.w| times as far.
+    fn split_distance(&self, p: DVec3, k: i32) -> f64 {
+        let split = |h: DVec4| (C::new(h.x - h.w, h.y + h.z), C::new(h.x + h.w, h.y - h.z));
+        let (mut u, mut v) = split(self.lift(p));
+        let (cu, cv) = split(self.c);
+        let power = |a: C| {
+            if k == 2 {
+                cmul(a, a)
+            } else {
+                cmul(cmul(a, a), a)
+            }
+        };
+        // |u'|², |v'|²: they grow by k²|u|^(2k-2) a step.
+        let (mut du2, mut dv2) = (1.0f64, 1.0f64);
+        let mut escaped = false;
+        for n in 0..self.max_iteration + 8 {
+            let (ru2, rv2) = (u.length_squared(), v.length_squared());
+            if n < self.max_iteration && (ru2 + rv2) * 0.5 > BAILOUT2 {
+                escaped = true;
+            }
+            if ru2.max(rv2) > 1e8
+                || !(ru2 + rv2).is_finite()
+                || (n >= self.max_iteration && !escaped)
+            {
+                break;
+            }
+            let kk = (k * k) as f64;
+            if k == 2 {
+                du2 *= kk * ru2;
+                dv2 *= kk * rv2;
+            } else {
+                du2 *= kk * ru2 * ru2;
+                dv2 *= kk * rv2 * rv2;
+            }
+            u = power(u) + cu;
+            v = power(v) + cv;
+        }
+        if !escaped {
+            return 0.0;
+        }
+        let part = |r2: f64, d2: f64| {
+            if r2 > BAILOUT2 && r2.is_finite() {
+                0.25 * r2.sqrt() * r2.ln() / d2.sqrt().max(1e-300)
+            } else {
+                0.0
+            }
+        };
+        let (du, dv) = (part(u.length_squared(), du2), part(v.length_squared(), dv2));
+        let n = self.slice;
+        let bound = ((du * du + dv * dv) * 0.5).sqrt() * n.w.abs() / n.length();
+        bound.max(f64::MIN_POSITIVE)
     }
 
     pub fn inside(&self, p: DVec3) -> bool {
@@ -333,26 +458,13 @@ impl Julia {
             let step = if was_in {
                 self.step
             } else {
-                dist.clamp(floor, 4.0 * self.step)
+                (RELAX * dist).clamp(floor, 4.0 * self.step)
             };
             let un = (u + step).min(u1);
             dist = self.distance(o + d * un);
             let now_in = dist == 0.0;
             if now_in != was_in {
-                let (mut a, mut c) = (u, un);
-                // To 1e-10 of the unit set's size (at most 40 halvings):
-                // far below what shading can see.
-                for _ in 0..40 {
-                    if c - a <= 1e-10 {
-                        break;
-                    }
-                    let m = 0.5 * (a + c);
-                    if self.inside(o + d * m) == was_in {
-                        a = m;
-                    } else {
-                        c = m;
-                    }
-                }
+                let (a, c) = self.refine(o, d, u, un, was_in);
                 let t = 0.5 * (a + c) / len;
                 if t > t_min && t < t_max {
                     let p = o + d * (t * len);
@@ -364,6 +476,77 @@ impl Julia {
             }
             u = un;
         }
+    }
+
+    /// ln(|h_j|² / bailout²) at the first orbit point past the bailout, or
+    /// the largest over the orbit when none is: positive exactly where
+    /// `inside` is false (within the bounding sphere), and continuous across
+    /// the surface, so that a secant converges on it.
+    fn level(&self, p: DVec3) -> f64 {
+        let mut h = self.lift(p);
+        let mut m = 1e-300f64;
+        for _ in 0..self.max_iteration {
+            let r2 = h.length_squared();
+            if !r2.is_finite() {
+                return f64::MAX;
+            }
+            if r2 > self.bailout2 {
+                m = r2;
+                break;
+            }
+            m = m.max(r2);
+            h = self.f(h) + self.c;
+        }
+        (m / self.bailout2).ln()
+    }
+
+    /// Narrows the crossing between `a` (inside when `a_in`) and `c` (the
+    /// other side) to `CROSSING_TOLERANCE`: the Illinois method on `level`,
+    /// a bisection instead wherever the bracket did not halve in two steps.
+    /// Half the orbits that bisection alone takes, to the same tolerance.
+    fn refine(&self, o: DVec3, d: DVec3, mut a: f64, mut c: f64, a_in: bool) -> (f64, f64) {
+        let mut ga = self.level(o + d * a);
+        let mut gc = self.level(o + d * c);
+        if (ga <= 0.0) != a_in || (gc <= 0.0) == a_in {
+            // The ends disagree with the march (an orbit that overflowed):
+            // bisect by side alone.
+            ga = if a_in { -1.0 } else { 1.0 };
+            gc = -ga;
+        }
+        // Which end the last step replaced (-1 a, 1 c), and the bracket's
+        // widths two steps and one step ago.
+        let mut side = 0i8;
+        let mut widths = [f64::INFINITY; 2];
+        for _ in 0..100 {
+            let w = c - a;
+            if w <= CROSSING_TOLERANCE {
+                break;
+            }
+            let secant = a + w * (ga / (ga - gc));
+            let m = if w > 0.5 * widths[0] || !(secant > a && secant < c) {
+                0.5 * (a + c)
+            } else {
+                secant
+            };
+            widths = [widths[1], w];
+            let gm = self.level(o + d * m);
+            if (gm <= 0.0) == a_in {
+                a = m;
+                ga = gm;
+                if side == -1 {
+                    gc *= 0.5;
+                }
+                side = -1;
+            } else {
+                c = m;
+                gc = gm;
+                if side == 1 {
+                    ga *= 0.5;
+                }
+                side = 1;
+            }
+        }
+        (a, c)
     }
 
     fn normal(&self, p: DVec3) -> DVec3 {
@@ -413,6 +596,53 @@ mod tests {
         ] {
             assert!(!sin.inside(p), "{p}");
             assert!(sin.distance(p) > 0.0, "{p}");
+        }
+    }
+
+    /// The escape radius bounds every inside point: sampled densely in the
+    /// radius-2 ball (with the fixed radius) for both algebras, sqr and cube.
+    #[test]
+    fn escape_radius_holds_the_set() {
+        let mut seed = 12345u64;
+        let mut rand = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+        };
+        for (hypercomplex, function, c) in [
+            (false, JuliaFunction::Sqr, [-0.083, 0.0, -0.83, -0.025]),
+            (false, JuliaFunction::Cube, [0.33, 0.54, 0.52, 0.32]),
+            (true, JuliaFunction::Sqr, [-0.4, 0.1, 0.1, 0.0]),
+            (true, JuliaFunction::Cube, [-0.2, 0.4, 0.0, 0.1]),
+        ] {
+            for max_iteration in [2, 4, 8] {
+                let spec = scene::JuliaFractal {
+                    c,
+                    hypercomplex,
+                    function,
+                    max_iteration,
+                    precision: 20.0,
+                    slice: [0.0, 0.0, 0.0, 1.0],
+                    slice_distance: 0.0,
+                };
+                let j = Julia::new(&spec).unwrap();
+                let wide = Julia {
+                    radius: RADIUS,
+                    ..j.clone()
+                };
+                assert!(j.radius < RADIUS || max_iteration <= 2, "{}", j.radius);
+                for _ in 0..20000 {
+                    let p = DVec3::new(rand(), rand(), rand());
+                    if wide.inside(p) {
+                        assert!(p.length() < j.radius, "{p} {}", j.radius);
+                    }
+                }
+                // Just outside the radius along the real axis: escapes.
+                assert!(
+                    !wide.inside(DVec3::new(j.radius * 1.0001, 0.0, 0.0)) || j.radius == RADIUS
+                );
+            }
         }
     }
 
