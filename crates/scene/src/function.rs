@@ -24,6 +24,10 @@ pub const ARGS_OF_CALLER: u8 = 255;
 /// Stack slots evaluated without allocation.
 pub const INLINE_STACK: usize = 64;
 
+/// The stack of functions that need few slots (`max_stack`), cheaper to
+/// clear.
+const SMALL_STACK: usize = 12;
+
 /// A float function of up to 255 parameters (`x, y, z` by default).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Function {
@@ -145,6 +149,17 @@ pub enum Op {
     /// function's value, its arguments popped from the stack
     /// ([`VectorFunction::arity`] of them): `F(x, y, z).y`.
     Vector(Arc<VectorFunction>, u8),
+    /// Fused forms that [`Function::optimized`] makes: the top of the stack
+    /// combined with parameter `n` or a constant as the right operand, in
+    /// place (`x*x` is `Arg(0), MulArg(0)`).
+    AddArg(u8),
+    SubArg(u8),
+    MulArg(u8),
+    DivArg(u8),
+    AddConst(f64),
+    SubConst(f64),
+    MulConst(f64),
+    DivConst(f64),
 }
 
 /// POV-Ray 3.7's vector functions, the two kinds the manual lists:
@@ -415,9 +430,85 @@ impl Function {
         })
     }
 
+    /// The same function in fewer ops, for callers that evaluate it many
+    /// times (isosurfaces): the arithmetic of constants is done here, a
+    /// parameter or constant right operand is fused into its operator, and
+    /// a call of a function whose whole body is an internal function
+    /// (functions.inc's `f_sphere` and the like) becomes that internal
+    /// function on the same arguments; called functions are optimized too.
+    /// Every value is computed by the same operations in the same order, so
+    /// results are bit-identical. `max_stack` still bounds the stack, which
+    /// only gets shallower.
+    pub fn optimized(&self) -> Function {
+        let mut code: Vec<Op> = Vec::with_capacity(self.code.len());
+        for op in &self.code {
+            let op = match op {
+                Op::Call(f, n) => match f.code.as_slice() {
+                    [Op::Internal(id, ARGS_OF_CALLER)] => Op::Internal(*id, *n),
+                    _ => Op::Call(Arc::new(f.optimized()), *n),
+                },
+                op => op.clone(),
+            };
+            let fused = match (&op, code.as_slice()) {
+                (Op::Add | Op::Sub | Op::Mul | Op::Div, [.., Op::Const(a), Op::Const(b)]) => {
+                    let (a, b) = (*a, *b);
+                    code.truncate(code.len() - 2);
+                    Some(Op::Const(match op {
+                        Op::Add => a + b,
+                        Op::Sub => a - b,
+                        Op::Mul => a * b,
+                        _ => a / b,
+                    }))
+                }
+                (Op::Add | Op::Sub | Op::Mul | Op::Div, [.., Op::Arg(i)]) => {
+                    let i = *i;
+                    code.pop();
+                    Some(match op {
+                        Op::Add => Op::AddArg(i),
+                        Op::Sub => Op::SubArg(i),
+                        Op::Mul => Op::MulArg(i),
+                        _ => Op::DivArg(i),
+                    })
+                }
+                (Op::Add | Op::Sub | Op::Mul | Op::Div, [.., Op::Const(c)]) => {
+                    let c = *c;
+                    code.pop();
+                    Some(match op {
+                        Op::Add => Op::AddConst(c),
+                        Op::Sub => Op::SubConst(c),
+                        Op::Mul => Op::MulConst(c),
+                        _ => Op::DivConst(c),
+                    })
+                }
+                (Op::Neg, [.., Op::Const(a)]) => {
+                    let a = *a;
+                    code.pop();
+                    Some(Op::Const(-a))
+                }
+                (Op::Call1(f), [.., Op::Const(a)]) => {
+                    let a = *a;
+                    code.pop();
+                    Some(Op::Const(call1(*f, a)))
+                }
+                _ => None,
+            };
+            code.push(fused.unwrap_or(op));
+        }
+        Function {
+            params: self.params.clone(),
+            code,
+            max_stack: self.max_stack,
+        }
+    }
+
     /// Evaluates with `args` bound to the parameters (missing ones are 0).
     pub fn eval(&self, args: &[f64]) -> f64 {
-        if self.max_stack <= INLINE_STACK {
+        // Zeroing all 64 inline slots for every call was 5% of an
+        // isosurface render: most functions need a handful.
+        if self.max_stack <= SMALL_STACK {
+            let mut stack = [0.0f64; SMALL_STACK];
+            self.run(args, &mut stack)
+        } else if self.max_stack <= INLINE_STACK {
             let mut stack = [0.0f64; INLINE_STACK];
             self.run(args, &mut stack)
         } else {
@@ -492,6 +583,14 @@ impl Function {
                     sp -= n;
                     f.eval(&stack[sp..sp + n])[*c as usize]
                 }
+                Op::AddArg(i) => pop!() + args.get(*i as usize).copied().unwrap_or(0.0),
+                Op::SubArg(i) => pop!() - args.get(*i as usize).copied().unwrap_or(0.0),
+                Op::MulArg(i) => pop!() * args.get(*i as usize).copied().unwrap_or(0.0),
+                Op::DivArg(i) => pop!() / args.get(*i as usize).copied().unwrap_or(0.0),
+                Op::AddConst(c) => pop!() + c,
+                Op::SubConst(c) => pop!() - c,
+                Op::MulConst(c) => pop!() * c,
+                Op::DivConst(c) => pop!() / c,
                 _ => {
                     let r = pop!();
                     let l = pop!();
@@ -1788,5 +1887,61 @@ mod tests {
             max_stack: 3,
         };
         assert_eq!(f.eval(&[2.0, 1.0, 0.0]), 4.0);
+    }
+
+    /// `optimized` fuses and folds without changing a bit of the value.
+    #[test]
+    fn optimized_functions_give_the_same_bits() {
+        let xyz = || vec!["x".into(), "y".into(), "z".into()];
+        // f_sphere(x, y, z, r) as functions.inc declares it.
+        let sphere = Arc::new(Function {
+            params: vec!["x".into(), "y".into(), "z".into(), "r".into()],
+            code: vec![Op::Internal(57, ARGS_OF_CALLER)],
+            max_stack: 1,
+        });
+        // 0.2*sin(6*x) - (1/3) + x/y - -(2) + f_r(x, y*1.5, z) * z
+        let f = Function {
+            params: xyz(),
+            code: vec![
+                Op::Const(0.2),
+                Op::Const(6.0),
+                Op::Arg(0),
+                Op::Mul,
+                Op::Call1(Fn1::Sin),
+                Op::Mul,
+                Op::Const(1.0),
+                Op::Const(3.0),
+                Op::Div,
+                Op::Sub,
+                Op::Arg(0),
+                Op::Arg(1),
+                Op::Div,
+                Op::Add,
+                Op::Const(2.0),
+                Op::Neg,
+                Op::Sub,
+                Op::Arg(0),
+                Op::Arg(1),
+                Op::Const(1.5),
+                Op::Mul,
+                Op::Arg(2),
+                Op::Call(sphere, 3),
+                Op::Arg(2),
+                Op::Mul,
+                Op::Add,
+            ],
+            max_stack: 5,
+        };
+        let g = f.optimized();
+        assert!(g.code.len() < 20, "{:?}", g.code);
+        assert!(g.code.iter().all(|op| !matches!(op, Op::Call(..))));
+        for p in [
+            [0.3, 0.7, 1.1],
+            [-2.1, 5.3, 0.2],
+            [10.5, -3.3, 7.7],
+            [0.0, 0.0, 0.0],
+        ] {
+            assert_eq!(f.eval(&p).to_bits(), g.eval(&p).to_bits(), "{p:?}");
+        }
     }
 }

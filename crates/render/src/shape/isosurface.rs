@@ -43,7 +43,8 @@ impl Isosurface {
             _ => iso.max_gradient,
         };
         Isosurface {
-            function: iso.function.clone(),
+            // Evaluated many times a ray: fused and folded, same values.
+            function: iso.function.optimized(),
             container: iso.contained_by,
             threshold: iso.threshold,
             accuracy: iso.accuracy.max(1e-7),
@@ -149,13 +150,15 @@ impl Isosurface {
             found += 1;
         }
         // Distances below are in object units along the unit direction.
+        // Reciprocals keep two divisions out of the step's dependency chain.
         let step_min = self.accuracy;
+        let (inv_gradient, inv_len) = (1.0 / self.max_gradient, 1.0 / len);
         let mut t = lo;
         let mut ft = self.f(ray.at(t));
         let mut steps = 0;
         while t < hi && found < self.max_hits && steps < MAX_STEPS {
             steps += 1;
-            let step = (ft.abs() / self.max_gradient).max(step_min) / len;
+            let step = (ft.abs() * inv_gradient).max(step_min) * inv_len;
             let tn = (t + step).min(hi);
             let fn_ = self.f(ray.at(tn));
             if (ft < 0.0) != (fn_ < 0.0) {
