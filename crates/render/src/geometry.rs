@@ -80,6 +80,13 @@ pub enum Occlusion {
     Transparent(SurfaceHit),
 }
 
+/// What a shadow ray meets on one top-level object.
+enum ShadowHit {
+    None,
+    Opaque,
+    Transparent(CsgHit),
+}
+
 /// What a visible leaf is made of, with inheritance already resolved.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LeafMaterial {
@@ -372,28 +379,29 @@ impl Geometry {
         let mut blocked = false;
         let tried = *hint;
         if tried != u32::MAX {
-            if let Some(h) = self.nearest_in(tried, &wray, t_min, t_max, kind, scratch) {
-                if opaque(self.hit_material(&h)) {
-                    return Occlusion::Opaque;
-                }
-                best = Some(h);
+            match self.shadow_hit_in(tried, &wray, t_min, t_max, kind, scratch, &opaque) {
+                ShadowHit::Opaque => return Occlusion::Opaque,
+                ShadowHit::Transparent(h) => best = Some(h),
+                ShadowHit::None => {}
             }
         }
         let mut test = |id: u32, best: &mut Option<CsgHit>, scratch: &mut Scratch| -> bool {
             if id == tried {
                 return false;
             }
-            let Some(h) = self.nearest_in(id, &wray, t_min, t_max, kind, scratch) else {
-                return false;
-            };
-            if opaque(self.hit_material(&h)) {
-                *hint = id;
-                return true;
+            match self.shadow_hit_in(id, &wray, t_min, t_max, kind, scratch, &opaque) {
+                ShadowHit::Opaque => {
+                    *hint = id;
+                    true
+                }
+                ShadowHit::Transparent(h) => {
+                    if best.is_none_or(|b| h.local.t < b.local.t) {
+                        *best = Some(h);
+                    }
+                    false
+                }
+                ShadowHit::None => false,
             }
-            if best.is_none_or(|b| h.local.t < b.local.t) {
-                *best = Some(h);
-            }
-            false
         };
         for &id in &self.unbounded {
             if test(id, &mut best, scratch) {
@@ -425,6 +433,190 @@ impl Geometry {
         }
     }
 
+    /// [`Geometry::occlusion`] for a segment known to meet no top-level
+    /// object outside `objects` (as [`Geometry::fan_objects`] finds them):
+    /// the same answer, without the BVH and the unbounded objects.
+    #[allow(clippy::too_many_arguments)]
+    pub fn occlusion_among(
+        &self,
+        objects: &[u32],
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        kind: RayKind,
+        scratch: &mut Scratch,
+        opaque: impl Fn(u32) -> bool,
+        hint: &mut u32,
+    ) -> Occlusion {
+        let wray = WorldRay {
+            ray,
+            inv_dir: ray.dir.recip(),
+        };
+        let mut best: Option<CsgHit> = None;
+        let tried = *hint;
+        if tried != u32::MAX && objects.contains(&tried) {
+            match self.shadow_hit_in(tried, &wray, t_min, t_max, kind, scratch, &opaque) {
+                ShadowHit::Opaque => return Occlusion::Opaque,
+                ShadowHit::Transparent(h) => best = Some(h),
+                ShadowHit::None => {}
+            }
+        }
+        for &id in objects {
+            if id == tried {
+                continue;
+            }
+            match self.shadow_hit_in(id, &wray, t_min, t_max, kind, scratch, &opaque) {
+                ShadowHit::Opaque => {
+                    *hint = id;
+                    return Occlusion::Opaque;
+                }
+                ShadowHit::Transparent(h) => {
+                    if best.is_none_or(|b| h.local.t < b.local.t) {
+                        best = Some(h);
+                    }
+                }
+                ShadowHit::None => {}
+            }
+        }
+        match best {
+            Some(h) => Occlusion::Transparent(self.surface_hit(ray, &h)),
+            None => Occlusion::Clear,
+        }
+    }
+
+    /// What a shadow ray meets on top-level node `id` in `(t_min, t_max)`:
+    /// an opaque visible surface, else the nearest transparent one. A CSG
+    /// node's children are collected one at a time and the search ends at
+    /// the first opaque crossing that survives the CSG rules: a ray through
+    /// the solid part of a `difference` never needs the subtracted shapes'
+    /// crossings.
+    #[allow(clippy::too_many_arguments)]
+    fn shadow_hit_in(
+        &self,
+        id: u32,
+        wray: &WorldRay,
+        t_min: f64,
+        t_max: f64,
+        kind: RayKind,
+        scratch: &mut Scratch,
+        opaque: &impl Fn(u32) -> bool,
+    ) -> ShadowHit {
+        let node = &self.nodes[id as usize];
+        let NodeKind::Csg { op, children } = &node.kind else {
+            return match self.nearest_in(id, wray, t_min, t_max, kind, scratch) {
+                Some(h) if opaque(self.hit_material(&h)) => ShadowHit::Opaque,
+                Some(h) => ShadowHit::Transparent(h),
+                None => ShadowHit::None,
+            };
+        };
+        if node.skipped[kind as usize] {
+            return ShadowHit::None;
+        }
+        if node.surface != ALL
+            && node
+                .surface
+                .hit(wray.ray.origin, wray.inv_dir, t_min, t_max)
+                .is_none()
+        {
+            return ShadowHit::None;
+        }
+        if node.bounded_by.len > 0 && !self.passes_bounds(node, wray, t_min, t_max, scratch) {
+            return ShadowHit::None;
+        }
+        // As `collect` does for this node, child by child.
+        let start = scratch.hits.len();
+        let kids = &self.links[children.range()];
+        let clips = &self.links[node.clipped_by.range()];
+        let kept = |i: usize, h: &CsgHit| {
+            let p = wray.ray.at(h.local.t);
+            let by_op = *op == CsgOp::Union
+                || kids
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != i)
+                    .all(|(j, &other)| {
+                        let inside = self.inside_node(other, p);
+                        match op {
+                            CsgOp::Merge => !inside,
+                            CsgOp::Intersection => inside,
+                            _ => inside == (j == 0),
+                        }
+                    });
+            by_op && clips.iter().all(|&c| self.inside_node(c, p))
+        };
+        let mut best: Option<CsgHit> = None;
+        // Whether a kept crossing blocks the ray; else the nearest so far.
+        let mut blocks = |h: &CsgHit| {
+            if kind.skips(&self.leaf(h.leaf).flags) {
+                return false;
+            }
+            if opaque(self.hit_material(h)) {
+                return true;
+            }
+            if best.is_none_or(|b| h.local.t < b.local.t) {
+                best = Some(*h);
+            }
+            false
+        };
+        let mut blocked = false;
+        for (i, &child) in kids.iter().enumerate() {
+            let subtracted = *op == CsgOp::Difference && i > 0;
+            let flip = node.inverse ^ subtracted;
+            let cnode = &self.nodes[child as usize];
+            match &cnode.kind {
+                // A plain leaf's crossings are judged as they come, without
+                // the hit list.
+                NodeKind::Leaf(leaf) if cnode.clipped_by.len == 0 && cnode.bounded_by.len == 0 => {
+                    // (A box equal to this node's was passed above.)
+                    if cnode.surface != ALL
+                        && cnode.surface != node.surface
+                        && cnode
+                            .surface
+                            .hit(wray.ray.origin, wray.inv_dir, t_min, t_max)
+                            .is_none()
+                    {
+                        continue;
+                    }
+                    let oray = leaf.placement.ray_to_object(wray.ray);
+                    let from = scratch.local.len();
+                    leaf.prim.intersect(&oray, t_min, t_max, &mut scratch.local);
+                    for &local in &scratch.local[from..] {
+                        let h = CsgHit {
+                            leaf: child,
+                            flip: flip ^ cnode.inverse,
+                            local,
+                        };
+                        if kept(i, &h) && blocks(&h) {
+                            blocked = true;
+                            break;
+                        }
+                    }
+                    scratch.local.truncate(from);
+                }
+                _ => {
+                    let from = scratch.hits.len();
+                    self.collect(child, wray, t_min, t_max, flip, scratch);
+                    for h in &scratch.hits[from..] {
+                        if kept(i, h) && blocks(h) {
+                            blocked = true;
+                            break;
+                        }
+                    }
+                    scratch.hits.truncate(from);
+                }
+            }
+            if blocked {
+                break;
+            }
+        }
+        scratch.hits.truncate(start);
+        match best {
+            _ if blocked => ShadowHit::Opaque,
+            Some(h) => ShadowHit::Transparent(h),
+            None => ShadowHit::None,
+        }
+    }
+
     /// Whether no shadow ray from `p` to any point of the convex
     /// quadrilateral `quad` (corners in order around it) can meet a surface:
     /// a conservative test (false when unsure) that lets an area light skip
@@ -434,6 +626,27 @@ impl Geometry {
     /// must lie outside the pyramid from `p` to `quad`. `t_min` is the
     /// shadow rays' distance below which hits do not count.
     pub fn fan_clear(&self, p: DVec3, quad: [DVec3; 4], t_min: f64) -> bool {
+        let mut objects = Vec::new();
+        self.fan_objects(p, quad, t_min, 0, &mut objects)
+    }
+
+    /// The top-level objects that a shadow ray from `p` to a point of the
+    /// convex quadrilateral `quad` (corners in order around it) may meet,
+    /// written to `objects` (cleared first): unbounded objects other than
+    /// planes that the whole pyramid from `p` to `quad` lies on one side
+    /// of (as [`Geometry::fan_clear`] tells them), and bounded objects whose
+    /// box meets that pyramid. False, with `objects` in no useful state,
+    /// when there are more than `limit` of them. `t_min` is the shadow
+    /// rays' distance below which hits do not count.
+    pub fn fan_objects(
+        &self,
+        p: DVec3,
+        quad: [DVec3; 4],
+        t_min: f64,
+        limit: usize,
+        objects: &mut Vec<u32>,
+    ) -> bool {
+        objects.clear();
         let kind = RayKind::Shadow;
         let reach = quad.iter().map(|c| (*c - p).length()).fold(0.0, f64::max);
         for &id in &self.unbounded {
@@ -441,29 +654,11 @@ impl Geometry {
             if node.skipped[kind as usize] {
                 continue;
             }
-            let NodeKind::Leaf(leaf) = &node.kind else {
-                return false;
-            };
-            let Primitive::Plane(plane) = &leaf.prim else {
-                return false;
-            };
-            if node.clipped_by.len > 0 || node.bounded_by.len > 0 {
-                return false;
-            }
-            let f = |x: DVec3| plane.normal.dot(leaf.placement.point_to_object(x)) - plane.distance;
-            let fq = quad.map(f);
-            let sign = if fq[0] > 0.0 { 1.0 } else { -1.0 };
-            let scale = 1.0 + p.abs().max_element() + reach;
-            let eta = 1e-9 * scale;
-            let near = fq.iter().map(|v| v * sign).fold(f64::INFINITY, f64::min);
-            if near <= eta {
-                return false;
-            }
-            let fp = f(p) * sign;
-            // p may sit on the plane (it is often its surface): a crossing
-            // there lies within t_min of p.
-            if fp < -eta || (fp < eta && 2.0 * eta * reach / near >= 0.5 * t_min) {
-                return false;
+            if !self.plane_clear_of_fan(node, p, quad, reach, t_min) {
+                if objects.len() >= limit {
+                    return false;
+                }
+                objects.push(id);
             }
         }
         // The pyramid's faces, as outward planes (n, n·x on the face).
@@ -488,11 +683,23 @@ impl Geometry {
             faces[n_faces] = (n, n.dot(a));
             n_faces += 1;
         }
-        let mut lo = p;
-        let mut hi = p;
+        // Crossings within t_min of p do not count: the part of the
+        // pyramid that matters lies in the hull of `quad` and the points
+        // t_min from p along its edges (every ray of the pyramid crosses
+        // the hull of those points within t_min of p). Its box clears a
+        // surface that p lies on and the light is in front of.
+        let mut lo = quad[0];
+        let mut hi = quad[0];
         for c in quad {
-            lo = lo.min(c);
-            hi = hi.max(c);
+            let edge = c - p;
+            let len = edge.length();
+            let tip = if len > t_min {
+                p + edge * (t_min / len)
+            } else {
+                p
+            };
+            lo = lo.min(c).min(tip);
+            hi = hi.max(c).max(tip);
         }
         let margin = 1e-9 * (1.0 + lo.abs().max(hi.abs()).max_element());
         let faces = &faces[..n_faces];
@@ -511,9 +718,51 @@ impl Geometry {
             (first..first + count).any(|slot| {
                 let id = self.bvh_nodes[slot as usize];
                 let node = &self.nodes[id as usize];
-                !node.skipped[kind as usize] && overlaps(&node.surface)
+                if node.skipped[kind as usize] || !overlaps(&node.surface) {
+                    return false;
+                }
+                if objects.len() >= limit {
+                    return true;
+                }
+                objects.push(id);
+                false
             })
         })
+    }
+
+    /// Whether unbounded node `node` is a plain plane that no segment from
+    /// `p` to a point of `quad` (at most `reach` long) crosses beyond
+    /// `t_min`.
+    fn plane_clear_of_fan(
+        &self,
+        node: &Node,
+        p: DVec3,
+        quad: [DVec3; 4],
+        reach: f64,
+        t_min: f64,
+    ) -> bool {
+        let NodeKind::Leaf(leaf) = &node.kind else {
+            return false;
+        };
+        let Primitive::Plane(plane) = &leaf.prim else {
+            return false;
+        };
+        if node.clipped_by.len > 0 || node.bounded_by.len > 0 {
+            return false;
+        }
+        let f = |x: DVec3| plane.normal.dot(leaf.placement.point_to_object(x)) - plane.distance;
+        let fq = quad.map(f);
+        let sign = if fq[0] > 0.0 { 1.0 } else { -1.0 };
+        let scale = 1.0 + p.abs().max_element() + reach;
+        let eta = 1e-9 * scale;
+        let near = fq.iter().map(|v| v * sign).fold(f64::INFINITY, f64::min);
+        if near <= eta {
+            return false;
+        }
+        let fp = f(p) * sign;
+        // p may sit on the plane (it is often its surface): a crossing
+        // there lies within t_min of p.
+        !(fp < -eta || (fp < eta && 2.0 * eta * reach / near >= 0.5 * t_min))
     }
 
     /// The material index of a recorded hit (per-face for meshes).

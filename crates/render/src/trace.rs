@@ -19,6 +19,13 @@ use scene::{Color, Finish, Interior, LightKind, LightSource, Scene};
 /// Offset along a ray below which a hit counts as the surface the ray left.
 const T_MIN: f64 = 1e-6;
 
+/// At most this many objects in reach of an area light's shadow rays are
+/// tested one by one; with more, the rays go through the BVH.
+const FAN_OBJECTS: usize = 8;
+
+/// At most this many area-light samples are prepared together.
+const SAMPLE_BATCH: usize = 8;
+
 /// The colour a ray brings back and how much of the background shows
 /// through along it (for the alpha channel).
 #[derive(Clone, Copy, Debug, Default)]
@@ -73,6 +80,9 @@ struct AreaGrid {
     jitter: bool,
     circular: bool,
     orient: bool,
+    /// `1/(size - 1)`: the step between grid points (0 for a single one).
+    step1: f64,
+    step2: f64,
 }
 
 impl AreaGrid {
@@ -80,22 +90,20 @@ impl AreaGrid {
     /// centre, for a point lit at `towards` (for `orient`) and a jitter
     /// seed.
     fn offset(&self, i: u32, j: u32, frame: (DVec3, DVec3), seed: u64) -> DVec3 {
-        let cell = |n: u32, k: u32| {
-            if n > 1 {
-                k as f64 / (n - 1) as f64 - 0.5
-            } else {
-                0.0
-            }
-        };
-        let (mut a, mut b) = (cell(self.size1, i), cell(self.size2, j));
+        // Grid point k of n lies at k/(n-1) - 1/2 along its axis; jitter
+        // moves it by up to half a step either way.
+        let (mut a, mut b) = (i as f64, j as f64);
         if self.jitter {
             let (ja, jb) = hash2(seed ^ ((i as u64) << 32 | j as u64));
-            if self.size1 > 1 {
-                a += (ja - 0.5) / (self.size1 - 1) as f64;
-            }
-            if self.size2 > 1 {
-                b += (jb - 0.5) / (self.size2 - 1) as f64;
-            }
+            a += ja - 0.5;
+            b += jb - 0.5;
+        }
+        let (mut a, mut b) = (a * self.step1 - 0.5, b * self.step2 - 0.5);
+        if self.size1 <= 1 {
+            a = 0.0;
+        }
+        if self.size2 <= 1 {
+            b = 0.0;
         }
         if self.circular {
             // Squash the square onto the disc it encloses, along rays from
@@ -162,6 +170,16 @@ impl PreparedLight {
                 jitter: a.jitter,
                 circular: a.circular,
                 orient: a.orient,
+                step1: if a.size1 > 1 {
+                    1.0 / (a.size1 - 1) as f64
+                } else {
+                    0.0
+                },
+                step2: if a.size2 > 1 {
+                    1.0 / (a.size2 - 1) as f64
+                } else {
+                    0.0
+                },
             })
         });
         let fade = match (l.fade_distance, l.fade_power) {
@@ -274,6 +292,10 @@ pub struct TraceContext {
     /// samples, which are computed once.
     area_samples: Vec<(u64, DVec3)>,
     area_stamp: u64,
+    /// While an area light's array is sampled: the objects its shadow rays
+    /// can meet (`Geometry::fan_objects`), valid when `fan_known`.
+    fan: Vec<u32>,
+    fan_known: bool,
     /// On a ray split by a dispersive interior: the exponent `s` of its
     /// wavelength sample (its index of refraction is `ior·dispersion^s`).
     wavelength: Option<f64>,
@@ -1194,51 +1216,103 @@ impl Tracer {
             light.location
         };
         let (n1, n2) = (area.size1, area.size2);
-        // Where the whole light is in view, every shadow ray would come back
-        // clear and the mean would be exactly one: skip them.
-        if light.projected_through.is_none()
+        // The few objects that the shadow rays to the array can meet: its
+        // rays test only those. Where there are none, the whole light is in
+        // view, every shadow ray would come back clear and the mean would
+        // be exactly one: skip them.
+        let known = self.geometry.fan_objects(
+            p,
+            area.hull(centre, frame),
+            T_MIN,
+            FAN_OBJECTS,
+            &mut ctx.fan,
+        );
+        if known
+            && ctx.fan.is_empty()
+            && light.projected_through.is_none()
             && self.media.as_ref().is_none_or(|m| !m.casts_shadow)
-            && self.geometry.fan_clear(p, area.hull(centre, frame), T_MIN)
         {
             return DVec3::ONE;
         }
+        ctx.fan_known = known;
         let cells = (n1 * n2) as usize;
         if ctx.area_samples.len() < cells {
             ctx.area_samples.resize(cells, (0, DVec3::ZERO));
         }
         ctx.area_stamp += 1;
         let stamp = ctx.area_stamp;
-        let mut sample = |i: u32, j: u32, ctx: &mut TraceContext| {
-            let k = (j * n1 + i) as usize;
-            let (s, v) = ctx.area_samples[k];
-            if s == stamp {
-                return v;
+        // Samples come in small batches: the directions of those not yet
+        // known are found first, so that their square roots and divisions
+        // overlap, then their shadow rays are traced.
+        let mut sample = |cells: &[(u32, u32)], out: &mut [DVec3], ctx: &mut TraceContext| {
+            let mut todo = [(0usize, DVec3::ZERO, 0.0); SAMPLE_BATCH];
+            let mut n = 0;
+            // Which outputs wait for a ray of `todo` (a cell may be asked
+            // for twice).
+            let mut pending = [false; SAMPLE_BATCH];
+            for (o, &(i, j)) in cells.iter().enumerate() {
+                let k = (j * n1 + i) as usize;
+                let (s, v) = ctx.area_samples[k];
+                if s == stamp {
+                    out[o] = v;
+                    continue;
+                }
+                pending[o] = true;
+                if todo[..n].iter().any(|t| t.0 == k) {
+                    continue;
+                }
+                let v = centre + area.offset(i, j, frame, seed) - p;
+                let dist = v.length();
+                if dist <= 0.0 {
+                    ctx.area_samples[k] = (stamp, DVec3::ONE);
+                    out[o] = DVec3::ONE;
+                    pending[o] = false;
+                } else {
+                    todo[n] = (k, v / dist, dist);
+                    n += 1;
+                }
             }
-            let q = centre + area.offset(i, j, frame, seed);
-            let v = self.visibility_towards(li, light, p, q, ctx);
-            ctx.area_samples[k] = (stamp, v);
-            v
+            for &(k, dir, dist) in &todo[..n] {
+                let v = self.visibility_along(li, light, p, dir, dist, ctx);
+                ctx.area_samples[k] = (stamp, v);
+            }
+            for (o, &(i, j)) in cells.iter().enumerate() {
+                if pending[o] {
+                    out[o] = ctx.area_samples[(j * n1 + i) as usize].1;
+                }
+            }
         };
-        match area.adaptive {
+        let seen = match area.adaptive {
             None => {
                 let mut sum = DVec3::ZERO;
+                let mut row = [(0, 0); SAMPLE_BATCH];
+                let mut got = [DVec3::ZERO; SAMPLE_BATCH];
                 for j in 0..n2 {
-                    for i in 0..n1 {
-                        sum += sample(i, j, ctx);
+                    for i0 in (0..n1).step_by(SAMPLE_BATCH) {
+                        let m = (n1 - i0).min(SAMPLE_BATCH as u32) as usize;
+                        for (d, cell) in row[..m].iter_mut().enumerate() {
+                            *cell = (i0 + d as u32, j);
+                        }
+                        sample(&row[..m], &mut got[..m], ctx);
+                        for v in &got[..m] {
+                            sum += *v;
+                        }
                     }
                 }
                 sum / (n1 * n2) as f64
             }
             Some(level) => {
-                let corners = [
-                    sample(0, 0, ctx),
-                    sample(n1 - 1, 0, ctx),
-                    sample(0, n2 - 1, ctx),
-                    sample(n1 - 1, n2 - 1, ctx),
-                ];
-                adaptive_cell(&mut sample, (0, 0, n1 - 1, n2 - 1), corners, level, ctx)
+                let mut corners = [DVec3::ZERO; 4];
+                sample(
+                    &[(0, 0), (n1 - 1, 0), (0, n2 - 1), (n1 - 1, n2 - 1)],
+                    &mut corners,
+                    ctx,
+                );
+                adaptive_cell(&mut sample, (0, 0, n1 - 1, n2 - 1), &corners, level, ctx)
             }
-        }
+        };
+        ctx.fan_known = false;
+        seen
     }
 
     /// The shadow test from `p` to the light point `q`, through a
@@ -1256,7 +1330,20 @@ impl Tracer {
         if dist <= 0.0 {
             return DVec3::ONE;
         }
-        let dir = v / dist;
+        self.visibility_along(li, light, p, v / dist, dist, ctx)
+    }
+
+    /// The shadow test from `p` along unit `dir` to a light point `dist`
+    /// away (see [`Tracer::visibility_towards`]).
+    fn visibility_along(
+        &self,
+        li: usize,
+        light: &PreparedLight,
+        p: DVec3,
+        dir: DVec3,
+        dist: f64,
+        ctx: &mut TraceContext,
+    ) -> DVec3 {
         let mut reach = dist;
         if let Some(through) = &light.projected_through {
             // Only light that passed through the object arrives, and
@@ -1319,15 +1406,29 @@ impl Tracer {
         for _ in 0..64 {
             ctx.rays += 1;
             let ray = Ray::new(origin, dir);
-            let h = match self.geometry.occlusion(
-                &ray,
-                T_MIN,
-                remaining - T_MIN,
-                RayKind::Shadow,
-                &mut ctx.scratch,
-                opaque,
-                &mut ctx.blockers[li],
-            ) {
+            let seen = if ctx.fan_known {
+                self.geometry.occlusion_among(
+                    &ctx.fan,
+                    &ray,
+                    T_MIN,
+                    remaining - T_MIN,
+                    RayKind::Shadow,
+                    &mut ctx.scratch,
+                    opaque,
+                    &mut ctx.blockers[li],
+                )
+            } else {
+                self.geometry.occlusion(
+                    &ray,
+                    T_MIN,
+                    remaining - T_MIN,
+                    RayKind::Shadow,
+                    &mut ctx.scratch,
+                    opaque,
+                    &mut ctx.blockers[li],
+                )
+            };
+            let h = match seen {
                 Occlusion::Clear => return fogged(factor, solid_len),
                 Occlusion::Opaque => return DVec3::ZERO,
                 Occlusion::Transparent(h) => h,
@@ -1454,38 +1555,38 @@ fn texture_may_transmit(t: &scene::Texture) -> bool {
 /// corners disagree, the cell is split in four at its middle points, until
 /// cells are one grid step wide.
 fn adaptive_cell(
-    sample: &mut impl FnMut(u32, u32, &mut TraceContext) -> DVec3,
+    sample: &mut impl FnMut(&[(u32, u32)], &mut [DVec3], &mut TraceContext),
     (i0, j0, i1, j1): (u32, u32, u32, u32),
-    c: [DVec3; 4],
+    c: &[DVec3; 4],
     force: u32,
     ctx: &mut TraceContext,
 ) -> DVec3 {
-    let mean = (c[0] + c[1] + c[2] + c[3]) * 0.25;
     let splittable = i1 - i0 > 1 || j1 - j0 > 1;
-    let agree = c
-        .iter()
-        .all(|x| (*x - c[0]).abs().max_element() < 1.0 / 128.0);
-    if !splittable || (force == 0 && agree) {
-        return mean;
+    // Shadow samples are mostly exactly 0 or 1: equal corners agree at once.
+    let agree = |x: &DVec3| *x == c[0] || (*x - c[0]).abs().max_element() < 1.0 / 128.0;
+    if !splittable || (force == 0 && agree(&c[1]) && agree(&c[2]) && agree(&c[3])) {
+        return (c[0] + c[1] + c[2] + c[3]) * 0.25;
     }
     let im = (i0 + i1) / 2;
     let jm = (j0 + j1) / 2;
-    let top = sample(im, j0, ctx);
-    let left = sample(i0, jm, ctx);
-    let mid = sample(im, jm, ctx);
-    let right = sample(i1, jm, ctx);
-    let bottom = sample(im, j1, ctx);
+    let mut m = [DVec3::ZERO; 5];
+    sample(
+        &[(im, j0), (i0, jm), (im, jm), (i1, jm), (im, j1)],
+        &mut m,
+        ctx,
+    );
+    let [top, left, mid, right, bottom] = m;
     let f = force.saturating_sub(1);
-    let cells = [
-        ((i0, j0, im, jm), [c[0], top, left, mid]),
-        ((im, j0, i1, jm), [top, c[1], mid, right]),
-        ((i0, jm, im, j1), [left, mid, c[2], bottom]),
-        ((im, jm, i1, j1), [mid, right, bottom, c[3]]),
-    ];
-    let mut sum = DVec3::ZERO;
-    for (cell, corners) in cells {
-        sum += adaptive_cell(sample, cell, corners, f, ctx);
-    }
+    let sum = adaptive_cell(sample, (i0, j0, im, jm), &[c[0], top, left, mid], f, ctx)
+        + adaptive_cell(sample, (im, j0, i1, jm), &[top, c[1], mid, right], f, ctx)
+        + adaptive_cell(sample, (i0, jm, im, j1), &[left, mid, c[2], bottom], f, ctx)
+        + adaptive_cell(
+            sample,
+            (im, jm, i1, j1),
+            &[mid, right, bottom, c[3]],
+            f,
+            ctx,
+        );
     sum * 0.25
 }
 
