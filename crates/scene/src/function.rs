@@ -733,6 +733,40 @@ pub fn internal(id: u16, a: &[f64]) -> f64 {
             let tail = y.hypot(d) - 0.5 * s * (0.5 * theta).cos();
             ball.min(tail.max(-z))
         }
+        // f_helical_torus(x,y,z, P0..P9), measured in POV-Ray 3.7 (issue #3;
+        // docs/sdl.md). With ρ = |(x, z)|, the tube distance
+        // T = |(ρ - P0, y)|, θ = atan2(-x, z) about the major circle and
+        // ψ = atan2(P0 - ρ, y) about the tube (θ = -π/2 on the y axis): a = P1 θ + P2 ψ, and d is
+        // a - π wrapped into [-π, π] (the strands sit at a ≡ π).
+        // h = min(T + P5, √((T - P5)² + P6 d²)), where a negative square
+        // (P6 < 0) wins that min and loses the next one, as POV-Ray's NaN
+        // does; the grooves scale the fatness P3 by
+        // cos(P7 atan2(P8 d, T - P5) + P9 θ); f = min(h - P3 groove,
+        // P0 + ρ - P5) - P4.
+        24 => {
+            use std::f64::consts::{PI, TAU};
+            let (major, loops, twist, fat) = (g(3), g(4), g(5), g(6));
+            let (threshold, minor, strand) = (g(7), g(8), g(9));
+            let (period, amplitude, phase) = (g(10), g(11), g(12));
+            let rho = x.hypot(z);
+            let t = (rho - major).hypot(y);
+            // On the y axis POV-Ray reads θ = -π/2.
+            let theta = if x == 0.0 && z == 0.0 {
+                -0.5 * PI
+            } else {
+                (-x).atan2(z)
+            };
+            let a = loops * theta + twist * (major - rho).atan2(y);
+            let d = (a - PI).rem_euclid(TAU);
+            let d = if d > PI { d - TAU } else { d };
+            let h = ((t - minor).powi(2) + strand * d * d).sqrt();
+            let outer = t + minor;
+            let h = if outer < h { outer } else { h };
+            let groove = (period * (amplitude * d).atan2(t - minor) + phase * theta).cos();
+            let v = h - fat * groove;
+            let core = major + rho - minor;
+            (if v < core { v } else { core }) - threshold
+        }
         // f_sphere(x,y,z, radius)
         61 => (x * x + y * y + z * z).sqrt() - g(3),
         // f_th(x,y,z): the longitude angle about +y
@@ -1796,6 +1830,7 @@ pub fn internal_supported(id: u16) -> bool {
             | 21
             | 22
             | 23
+            | 24
             | 25
             | 26
             | 27
