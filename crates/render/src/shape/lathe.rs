@@ -29,6 +29,12 @@ pub struct Lathe {
     /// Per segment: the y range and the largest radius, to skip segments a
     /// ray cannot meet.
     extents: Vec<(f64, f64, f64)>,
+    /// Segments by height: the y range of the bounds cut into equal bands,
+    /// band `b` listing the segments whose y range meets it
+    /// (`band_segs[band_start[b]..band_start[b + 1]]`), so that a ray and
+    /// the inside test only visit the segments at the heights they reach.
+    band_start: Vec<u32>,
+    band_segs: Vec<u32>,
     bounds: Aabb,
 }
 
@@ -59,11 +65,54 @@ impl Lathe {
         let r = extents.iter().fold(0.0f64, |m, e| m.max(e.2));
         let y0 = extents.iter().fold(f64::INFINITY, |m, e| m.min(e.0));
         let y1 = extents.iter().fold(f64::NEG_INFINITY, |m, e| m.max(e.1));
-        Some(Lathe {
+        let bounds = Aabb::new(DVec3::new(-r, y0, -r), DVec3::new(r, y1, r));
+        let bands = segments.len().clamp(1, 1024);
+        let mut lathe = Lathe {
             segments,
             extents,
-            bounds: Aabb::new(DVec3::new(-r, y0, -r), DVec3::new(r, y1, r)),
-        })
+            band_start: Vec::new(),
+            band_segs: Vec::new(),
+            bounds,
+        };
+        let mut start = vec![0u32; bands + 1];
+        let mut segs = Vec::new();
+        for (b, st) in start.iter_mut().enumerate().take(bands) {
+            *st = segs.len() as u32;
+            let (lo, hi) = lathe.band_range(b, bands);
+            for (i, e) in lathe.extents.iter().enumerate() {
+                if e.0 <= hi && e.1 >= lo {
+                    segs.push(i as u32);
+                }
+            }
+        }
+        start[bands] = segs.len() as u32;
+        lathe.band_start = start;
+        lathe.band_segs = segs;
+        Some(lathe)
+    }
+
+    /// The y range of band `b` of `bands`, padded a little so that a
+    /// segment ending on a band edge is listed on both sides.
+    fn band_range(&self, b: usize, bands: usize) -> (f64, f64) {
+        let (y0, y1) = (self.bounds.min.y, self.bounds.max.y);
+        let h = (y1 - y0) / bands as f64;
+        let pad = 1e-9 * (1.0 + y0.abs().max(y1.abs()));
+        (y0 + h * b as f64 - pad, y0 + h * (b + 1) as f64 + pad)
+    }
+
+    /// The band holding height `y` (clamped to the bounds).
+    fn band_of(&self, y: f64) -> usize {
+        let bands = self.band_start.len() - 1;
+        let (y0, y1) = (self.bounds.min.y, self.bounds.max.y);
+        if y1 <= y0 {
+            return 0;
+        }
+        let f = ((y - y0) / (y1 - y0) * bands as f64).floor();
+        if f.is_nan() {
+            0
+        } else {
+            (f.max(0.0) as usize).min(bands - 1)
+        }
     }
 
     pub fn bounds(&self) -> Aabb {
@@ -124,7 +173,25 @@ impl Lathe {
             out.push(LocalHit::new(t, n, DVec2::new(u, v)));
         };
         let horizontal = d.y.abs() < 1e-9;
-        for (i, seg) in self.segments.iter().enumerate() {
+        // The bands the ray's stretch inside the bounds passes; a segment
+        // listed in several of them is tested in the first of those only.
+        let (ya, yb) = {
+            let y_end = o.y + d.y * ((u1 - u0) * len);
+            (o.y.min(y_end), o.y.max(y_end))
+        };
+        let (b0, b1) = (self.band_of(ya), self.band_of(yb));
+        let band_segs =
+            &self.band_segs[self.band_start[b0] as usize..self.band_start[b1 + 1] as usize];
+        for (k_in, &si) in band_segs.iter().enumerate() {
+            let i = si as usize;
+            // Position k_in lies in some band b >= b0; skip the segment if
+            // an earlier band of the ray's range listed it already.
+            let first = self.band_of(self.extents[i].0).max(b0);
+            let pos = self.band_start[b0] as usize + k_in;
+            if pos < self.band_start[first] as usize || pos >= self.band_start[first + 1] as usize {
+                continue;
+            }
+            let seg = &self.segments[i];
             let (ylo, yhi, rmax) = self.extents[i];
             // Skip segments whose slab the ray misses.
             if horizontal {
@@ -191,7 +258,10 @@ impl Lathe {
         let q = DVec2::new(DVec2::new(p.x, p.z).length(), p.y);
         let mut roots = [0.0; 3];
         let mut crossings = 0;
-        for (seg, e) in self.segments.iter().zip(&self.extents) {
+        let b = self.band_of(q.y);
+        let band = &self.band_segs[self.band_start[b] as usize..self.band_start[b + 1] as usize];
+        for &i in band {
+            let (seg, e) = (&self.segments[i as usize], &self.extents[i as usize]);
             if q.y < e.0 || q.y > e.1 {
                 continue;
             }
