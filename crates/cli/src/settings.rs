@@ -61,6 +61,9 @@ pub struct Animation {
     pub cyclic: bool,
     pub subset_start: Option<i64>,
     pub subset_end: Option<i64>,
+    /// An initial or final frame was given: POV-Ray then renders frames
+    /// (numbered output, `frame_number` set) even when there is one.
+    pub frames_given: bool,
 }
 
 impl Default for Animation {
@@ -73,6 +76,7 @@ impl Default for Animation {
             cyclic: false,
             subset_start: None,
             subset_end: None,
+            frames_given: false,
         }
     }
 }
@@ -86,9 +90,11 @@ pub struct Frame {
 }
 
 impl Animation {
-    /// Whether these options describe an animation (more than one frame).
+    /// Whether these options describe an animation: more than one frame,
+    /// or an initial or final frame given (POV-Ray 3.7 renders `+KFI25
+    /// +KFF25` as frame 25, output `name25.png`; measured).
     pub fn is_on(&self) -> bool {
-        self.final_frame.is_some_and(|f| f > self.initial_frame)
+        self.frames_given || self.final_frame.is_some_and(|f| f > self.initial_frame)
     }
 
     /// The frames to render, with POV-Ray's clock: `initial_clock` at the
@@ -259,8 +265,10 @@ impl Settings {
             self.cols.1 = Some(num("+EC", tail(2))?);
         } else if upper.starts_with("KFI") {
             self.animation.initial_frame = num("+KFI", tail(3))?;
+            self.animation.frames_given = true;
         } else if upper.starts_with("KFF") {
             self.animation.final_frame = Some(num("+KFF", tail(3))?);
+            self.animation.frames_given = true;
         } else if upper.starts_with("KI") {
             self.animation.initial_clock = num("+KI", tail(2))?;
         } else if upper.starts_with("KF") {
@@ -380,8 +388,14 @@ impl Settings {
             "verbose" => self.verbose = boolean(key, v)?,
             "work_threads" => self.threads = Some(num(key, v)?),
             "clock" => self.clock = num(key, v)?,
-            "initial_frame" => self.animation.initial_frame = num(key, v)?,
-            "final_frame" => self.animation.final_frame = Some(num(key, v)?),
+            "initial_frame" => {
+                self.animation.initial_frame = num(key, v)?;
+                self.animation.frames_given = true;
+            }
+            "final_frame" => {
+                self.animation.final_frame = Some(num(key, v)?);
+                self.animation.frames_given = true;
+            }
             "initial_clock" => self.animation.initial_clock = num(key, v)?,
             "final_clock" => self.animation.final_clock = num(key, v)?,
             "cyclic_animation" => self.animation.cyclic = boolean(key, v)?,
@@ -572,6 +586,21 @@ mod tests {
         let mut s = Settings::default();
         s.apply_ini_key("Final_Frame", "5", Path::new(".")).unwrap();
         assert_eq!(s.animation.final_frame, Some(5));
+        // One frame given is still an animation, as in POV-Ray: frame 25
+        // only, clock at its start, output numbered.
+        let s = parse(&["+KFI25", "+KFF25"]).unwrap();
+        assert!(s.animation.is_on());
+        let f = s.animation.frames();
+        assert_eq!(f.iter().map(|f| f.number).collect::<Vec<_>>(), vec![25]);
+        assert_eq!(f[0].clock, 0.0);
+        assert_eq!(
+            s.animation.numbered(Path::new("a.png"), 25),
+            PathBuf::from("a25.png")
+        );
+        let s = parse(&["+KFI3"]).unwrap();
+        assert_eq!(s.animation.frames().len(), 1);
+        assert!(s.animation.is_on());
+        assert!(!parse(&["+W8"]).unwrap().animation.is_on());
     }
 
     #[test]
