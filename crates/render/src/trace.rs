@@ -1645,20 +1645,44 @@ mod tests {
         assert_eq!(smoothstep(0.0, 1.0, 2.0), 1.0);
         assert!((smoothstep(0.0, 1.0, 0.5) - 0.5).abs() < 1e-12);
     }
+
+    /// POV-Ray 3.7, a white plane lit and seen straight through a clear
+    /// slab 1 thick (fade_distance 1, fade_color <0.35, 0.42, 0.85>): the
+    /// light crosses it twice, so the pixel is the fade over 2 units
+    /// (16-bit linear output).
+    #[test]
+    fn interior_fade_as_measured() {
+        let mut i = Interior {
+            fade_distance: 1.0,
+            fade_power: 1001.0,
+            fade_color: Color::rgb(0.35, 0.42, 0.85),
+            ..Interior::default()
+        };
+        let close = |a: DVec3, b: [f64; 3]| (a - DVec3::from(b)).abs().max_element() < 2e-5;
+        assert!(close(fade(&i, 2.0), [0.27253, 0.31348, 0.74083]));
+        i.fade_power = 2.0;
+        let f = fade(&i, 1.0);
+        assert!(close(f * f, [0.45562, 0.5041, 0.85562]));
+    }
 }
 
 /// The part of light left after `dist` inside `interior` (`fade_distance`,
 /// `fade_power`, `fade_color`); 1 when the interior does not fade.
+/// POV-Ray 3.7 (measured, 16-bit renders through glass slabs): a
+/// fade_power of 1000 or more fades each channel exponentially at the rate
+/// `1 − fade_color`, `exp(−(1 − c)·d/D)`; a lower power blends towards the
+/// fade colour, `a + c·(1 − a)` with `a = 1/(1 + (d/D)^power)`.
 fn fade(interior: &Interior, dist: f64) -> DVec3 {
     if interior.fade_distance <= 0.0 {
         return DVec3::ONE;
     }
-    let att = if interior.fade_power >= 1000.0 {
-        (-dist / interior.fade_distance).exp()
-    } else {
-        1.0 / (1.0 + (dist / interior.fade_distance).powf(interior.fade_power.max(0.0)))
-    };
-    DVec3::splat(att) + interior.fade_color.rgb_vec() * (1.0 - att)
+    let c = interior.fade_color.rgb_vec();
+    let d = dist / interior.fade_distance;
+    if interior.fade_power >= 1000.0 {
+        return (-(DVec3::ONE - c) * d).exp();
+    }
+    let att = 1.0 / (1.0 + d.powf(interior.fade_power.max(0.0)));
+    DVec3::splat(att) + c * (1.0 - att)
 }
 
 /// The share of each of r, g, b that falls into sample `k` of `n` equal
