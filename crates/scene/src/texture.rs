@@ -27,11 +27,38 @@ impl Texture {
             Texture::Plain(p) => p.transform(m),
             Texture::Layered(l) => l.iter_mut().for_each(|p| p.transform(m)),
             Texture::Patterned(p) => {
-                p.pattern.transform = p.pattern.transform.then(m);
+                if !p.uv_mapping {
+                    p.pattern.transform = p.pattern.transform.then(m);
+                }
                 for (_, t) in &mut p.map {
                     t.transform(m);
                 }
             }
+        }
+    }
+
+    /// `uv_mapping` on the whole texture: its patterns, pigments and the
+    /// textures of its maps are read at the surface's (u, v, 0), and later
+    /// transformations (the object's) no longer move them.
+    pub fn set_uv_mapping(&mut self) {
+        match self {
+            Texture::Plain(p) => p.pigment.uv_mapping = true,
+            Texture::Layered(l) => l.iter_mut().for_each(|p| p.pigment.uv_mapping = true),
+            Texture::Patterned(p) => {
+                p.uv_mapping = true;
+                for (_, t) in &mut p.map {
+                    t.set_uv_mapping();
+                }
+            }
+        }
+    }
+
+    /// Whether any layer of the texture has a `normal`.
+    pub fn has_normal(&self) -> bool {
+        match self {
+            Texture::Plain(p) => p.normal.is_some(),
+            Texture::Layered(l) => l.iter().any(|p| p.normal.is_some()),
+            Texture::Patterned(p) => p.map.iter().any(|(_, t)| t.has_normal()),
         }
     }
 }
@@ -40,6 +67,8 @@ impl Texture {
 pub struct PatternedTexture {
     pub pattern: PatternSpec,
     pub map: Vec<(f64, Texture)>,
+    /// `uv_mapping`: the pattern is read at the surface's (u, v, 0).
+    pub uv_mapping: bool,
 }
 
 #[derive(Clone, Debug, PartialEq, Default)]

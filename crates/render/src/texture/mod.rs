@@ -329,6 +329,8 @@ pub enum PreparedTexture {
     Patterned {
         pattern: Box<PreparedPattern>,
         map: Vec<(f64, PreparedTexture)>,
+        /// `uv_mapping`: the pattern reads the surface's (u, v, 0).
+        uv_mapping: bool,
     },
 }
 
@@ -389,6 +391,7 @@ impl PreparedTexture {
                     .iter()
                     .map(|(v, t)| (*v, PreparedTexture::new(t, ctx)))
                     .collect(),
+                uv_mapping: p.uv_mapping,
             },
         }
     }
@@ -410,7 +413,11 @@ impl PreparedTexture {
                 }));
                 out.stacks.push((weight, start, out.layers.len()));
             }
-            PreparedTexture::Patterned { pattern, map } => {
+            PreparedTexture::Patterned {
+                pattern,
+                map,
+                uv_mapping,
+            } => {
                 if matches!(pattern.pattern, Pattern::Average) {
                     // `average`: every entry shaded, weighted by its value.
                     let total: f64 = map.iter().map(|(w, _)| *w).sum();
@@ -421,7 +428,11 @@ impl PreparedTexture {
                     }
                     return;
                 }
-                let v = pattern.value(p, n);
+                let v = if *uv_mapping {
+                    pattern.value(DVec3::new(out.uv.x, out.uv.y, 0.0), n)
+                } else {
+                    pattern.value(p, n)
+                };
                 if pattern.block {
                     if let Some((_, t)) = block_entry(map, v) {
                         t.evaluate(p, n, weight, out);

@@ -58,6 +58,12 @@ impl<'o> Parser<'o> {
     /// Texture items up to and including `close`.
     fn texture_contents(&mut self, close: Punct) -> PResult<Texture> {
         let mut tex: Option<Texture> = None;
+        // `uv_mapping` may come first, before the texture's pattern.
+        let mut uv_mapping: Option<Span> = None;
+        let span = self.span()?;
+        if self.eat_kw("uv_mapping")? {
+            uv_mapping = Some(span);
+        }
         let span = self.span()?;
         match self.take_ident_value()? {
             Some(Value::Texture(x)) => tex = Some((*x).clone()),
@@ -90,6 +96,7 @@ impl<'o> Parser<'o> {
                     tex = Some(Texture::Patterned(Box::new(PatternedTexture {
                         pattern: PatternSpec::new(Pattern::Checker),
                         map,
+                        uv_mapping: false,
                     })));
                 } else if k == "material_map" {
                     let span = self.bump().span;
@@ -103,28 +110,26 @@ impl<'o> Parser<'o> {
                     tex = Some(Texture::Patterned(Box::new(PatternedTexture {
                         pattern: spec,
                         map,
+                        uv_mapping: false,
                     })));
                 }
             }
         }
         let mut tex = tex.unwrap_or_else(|| Texture::Plain(Box::new(self.default_texture.clone())));
-        let mut uv_mapping: Option<Span> = None;
         loop {
             if self.eat(close)? {
                 if let Texture::Patterned(pt) = &tex {
                     self.pavement_check(&pt.pattern.pattern)?;
                 }
                 if let Some(span) = uv_mapping {
-                    match &mut tex {
-                        Texture::Plain(p) => p.pigment.uv_mapping = true,
-                        Texture::Layered(l) => {
-                            l.iter_mut().for_each(|p| p.pigment.uv_mapping = true)
-                        }
-                        Texture::Patterned(_) => self.warn_once(
-                            "uv_mapping texture_map",
+                    tex.set_uv_mapping();
+                    if tex.has_normal() {
+                        self.warn_once(
+                            "uv_mapping normal",
                             span,
-                            "uv_mapping on a patterned texture is not supported yet; ignored",
-                        ),
+                            "uv_mapping does not apply to normals yet; \
+                             they are evaluated at the surface point",
+                        );
                     }
                 }
                 return Ok(tex);
@@ -1324,6 +1329,7 @@ impl<'o> Parser<'o> {
         let mut tex = Texture::Patterned(Box::new(PatternedTexture {
             pattern: PatternSpec::new(Pattern::Checker),
             map,
+            uv_mapping: false,
         }));
         // The transforms inside the map move the image and its textures.
         tex.transform(&transform.world_from_local);
