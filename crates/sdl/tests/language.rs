@@ -118,6 +118,21 @@ fn objects_transforms_and_default_texture() {
 }
 
 #[test]
+fn declared_finish_starts_from_the_default_finish() {
+    let src = "#default { finish { ambient 0 } }
+               #declare F = finish { diffuse 0.7 }
+               sphere { 0, 1 finish { F } }";
+    let p = parse_str("t.pov", src, &ParseOptions::default()).unwrap();
+    match p.scene.objects[0].texture.as_ref().unwrap() {
+        scene::Texture::Plain(t) => {
+            assert_eq!(t.finish.ambient.r, 0.0);
+            assert_eq!(t.finish.diffuse, 0.7);
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
 fn camera_look_at_keeps_lengths() {
     let src = "camera { location <0, 0, -10> right x*4/3 up y angle 90 look_at <10, 0, -10> }";
     let p = parse_str("t.pov", src, &ParseOptions::default()).unwrap();

@@ -182,7 +182,11 @@ impl<'o> Parser<'o> {
             }
             "finish" => {
                 self.bump();
-                Value::Finish(Rc::new(self.parse_finish_body(None)?))
+                // A declared finish starts from the #default finish, as in
+                // POV-Ray 3.7 (measured: `#default { finish { ambient 0 } }`
+                // then `#declare F = finish { diffuse 0.7 }` has ambient 0).
+                let base = self.default_texture.finish.clone();
+                Value::Finish(Rc::new(self.parse_finish_body(Some(base))?))
             }
             "interior" => {
                 self.bump();
