@@ -142,12 +142,6 @@ pub fn tiling(n: u32, p: DVec3) -> f64 {
     table(n).map_or(0.0, |t| t.value(DVec2::new(p.x, p.z)))
 }
 
-/// The bevel of tiling `n` (1 to 24) at an x-z point: 0 inside a tile, 1
-/// on its edges (the pavement pattern reuses some tilings' tiles).
-pub(super) fn bevel(n: u32, p: DVec2) -> f64 {
-    table(n).map_or(0.0, |t| t.type_and_bevel(p).1)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -2071,7 +2071,7 @@ fn empty_image(path: &str) -> ImageMap {
 impl Parser<'_> {
     /// A finished pavement (its modifiers come in any order), at the brace
     /// that closes it: an error where POV-Ray 3.7 rejects the combination,
-    /// a warning where strahl does not reproduce it yet (issue 4).
+    /// a warning where strahl does not reproduce its corners yet (issue 4).
     fn pavement_check(&mut self, pattern: &Pattern) -> PResult<()> {
         let Pattern::Pavement {
             sides,
@@ -2105,13 +2105,9 @@ impl Parser<'_> {
             return Err(self.err(at, msg));
         }
         let what = format!("pavement number_of_sides {sides} number_of_tiles {tiles}");
-        if sides != 4 && tiles > 1 {
-            let msg = format!("{what} is not supported yet; it reads 0");
-            self.warn_once(&what, at, msg);
-            return Ok(());
-        }
         // Measured: one triangle or square has only exterior corners, one
-        // hexagon only form corners; form 3 copies interior's look.
+        // hexagon only form corners; form 3 copies interior's look. The
+        // manual: hexagons do not use exterior.
         let look = if form == 3 && sides == 4 {
             interior
         } else {
@@ -2119,7 +2115,8 @@ impl Parser<'_> {
         };
         let shaped = match (sides, tiles) {
             (3 | 4, 1) => exterior != 0,
-            (6, _) => look != 0,
+            (6, 1) => look != 0,
+            (6, _) => interior != 0 || look != 0,
             _ => exterior != 0 || interior != 0 || look != 0,
         };
         if shaped {
