@@ -95,9 +95,11 @@ fn an_unsupported_internal_warns_where_the_scene_calls_it() {
     let dir = std::env::temp_dir().join(format!("strahl-fn-warn-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     // A stand-in for POV-Ray's functions.inc: declarations alone are quiet.
+    // Every number of 3.7's functions.inc is modelled now, so the warning
+    // is shown with a number strahl does not know.
     std::fs::write(
         dir.join("functions.inc"),
-        "#declare f_comma = function { internal(9) }\n\
+        "#declare f_future = function { internal(200) }\n\
          #declare f_spiral = function { internal(64) }\n",
     )
     .unwrap();
@@ -105,8 +107,8 @@ fn an_unsupported_internal_warns_where_the_scene_calls_it() {
     std::fs::write(
         &scene,
         "#include \"functions.inc\"\n\
-         #declare F = function { f_comma(x, y, z, 1) }\n\
-         #declare G = function { f_comma(x, y, z, 1) + 1 }\n",
+         #declare F = function { f_future(x, y, z, 1) }\n\
+         #declare G = function { f_future(x, y, z, 1) + 1 }\n",
     )
     .unwrap();
     let parsed = sdl::parse_file(&scene, &ParseOptions::default()).expect("parses");
