@@ -218,7 +218,7 @@ fn keep_pieces<const N: usize>(
     keep_pieces::<N>(&right[..=n], mid, u1, margin, depth - 1, span);
 }
 
-fn push_if_in(out: &mut [f64; MAX_DEGREE], i: usize, x: f64, lo: f64, hi: f64) -> bool {
+fn push_if_in(out: &mut [f64], i: usize, x: f64, lo: f64, hi: f64) -> bool {
     let ok = x >= lo && x <= hi;
     if ok {
         out[i] = x;
@@ -226,8 +226,9 @@ fn push_if_in(out: &mut [f64; MAX_DEGREE], i: usize, x: f64, lo: f64, hi: f64) -
     ok
 }
 
-/// `a x² + b x + c` with the cancellation-free form of the formula.
-fn quadratic(a: f64, b: f64, c: f64, lo: f64, hi: f64, out: &mut [f64; MAX_DEGREE]) -> usize {
+/// The roots in `[lo, hi]` of `a x² + b x + c` (a ≠ 0), ascending, with
+/// the cancellation-free form of the formula; `out` holds at least two.
+pub fn quadratic(a: f64, b: f64, c: f64, lo: f64, hi: f64, out: &mut [f64]) -> usize {
     let disc = b * b - 4.0 * a * c;
     if disc < 0.0 {
         return 0;

@@ -13,7 +13,7 @@
 //!   giving the tangents (the first and last points only steer);
 //! - `bezier_spline`: every four points are one cubic Bézier segment.
 
-use super::roots::bracketed_newton;
+use super::roots::{self, bracketed_newton};
 use glam::DVec2;
 use scene::SplineKind;
 
@@ -227,11 +227,11 @@ pub fn roots01(c: &[f64; 4], out: &mut [f64; 3]) -> usize {
             out[0] = x;
             usize::from((0.0..=1.0).contains(&x))
         }
-        3 => quadratic01(c[2], c[1], c[0], out),
+        3 => roots::quadratic(c[2], c[1], c[0], 0.0, 1.0, out),
         _ => {
             let d = [c[1], 2.0 * c[2], 3.0 * c[3]];
             let mut crit = [0.0; 3];
-            let m = quadratic01(d[2], d[1], d[0], &mut crit);
+            let m = roots::quadratic(d[2], d[1], d[0], 0.0, 1.0, &mut crit);
             let mut count = 0;
             let mut a = 0.0;
             let mut fa = c[0];
@@ -256,29 +256,6 @@ pub fn roots01(c: &[f64; 4], out: &mut [f64; 3]) -> usize {
             count
         }
     }
-}
-
-/// The roots in [0, 1] of `a s² + b s + c` (a ≠ 0), cancellation-free.
-fn quadratic01(a: f64, b: f64, c: f64, out: &mut [f64; 3]) -> usize {
-    let disc = b * b - 4.0 * a * c;
-    if disc < 0.0 {
-        return 0;
-    }
-    let q = -0.5 * (b + disc.sqrt().copysign(b));
-    let (mut x0, mut x1) = (q / a, if q != 0.0 { c / q } else { q / a });
-    if x0 > x1 {
-        std::mem::swap(&mut x0, &mut x1);
-    }
-    let mut n = 0;
-    if (0.0..=1.0).contains(&x0) {
-        out[0] = x0;
-        n = 1;
-    }
-    if x1 != x0 && (0.0..=1.0).contains(&x1) {
-        out[n] = x1;
-        n += 1;
-    }
-    n
 }
 
 /// Closed curves made of segments, with horizontal bands over them so a
