@@ -393,6 +393,20 @@ impl Poly {
 mod tests {
     use super::*;
 
+    /// The exponents of POV-Ray's coefficient order for degree `n`: powers
+    /// of x, then y, then z, descending.
+    fn term_order(n: usize) -> Vec<[usize; 3]> {
+        let mut e = Vec::new();
+        for i in (0..=n).rev() {
+            for j in (0..=n - i).rev() {
+                for k in (0..=n - i - j).rev() {
+                    e.push([i, j, k]);
+                }
+            }
+        }
+        e
+    }
+
     /// The unit sphere as a quadric: x² + y² + z² - 1.
     fn sphere() -> Poly {
         Poly::new(2, &[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, -1.0]).unwrap()
@@ -475,20 +489,8 @@ mod tests {
         let mut rng = crate::math::Lcg(7);
         for _ in 0..200 {
             let q: Vec<f64> = (0..10).map(|_| rng.range(-2.0, 2.0)).collect();
-            // POV-Ray's term order: powers of x, then y, then z, descending.
-            let order = |n: usize| {
-                let mut e = Vec::new();
-                for i in (0..=n).rev() {
-                    for j in (0..=n - i).rev() {
-                        for k in (0..=n - i - j).rev() {
-                            e.push([i, j, k]);
-                        }
-                    }
-                }
-                e
-            };
-            let quad = order(2);
-            let cubic: Vec<f64> = order(3)
+            let quad = term_order(2);
+            let cubic: Vec<f64> = term_order(3)
                 .iter()
                 .map(|e| quad.iter().position(|f| f == e).map_or(0.0, |i| q[i]))
                 .collect();
@@ -579,18 +581,7 @@ mod tests {
         let eighth = {
             // x⁸ + y⁸ + z⁸ - 0.5, plus a mixed term of odd powers.
             let mut c = vec![0.0; 165];
-            let order = |n: usize| {
-                let mut e = Vec::new();
-                for i in (0..=n).rev() {
-                    for j in (0..=n - i).rev() {
-                        for k in (0..=n - i - j).rev() {
-                            e.push([i, j, k]);
-                        }
-                    }
-                }
-                e
-            };
-            let idx = order(8);
+            let idx = term_order(8);
             let at = |e: [usize; 3]| idx.iter().position(|&f| f == e).unwrap();
             c[at([8, 0, 0])] = 1.0;
             c[at([0, 8, 0])] = 1.0;
