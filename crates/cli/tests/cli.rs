@@ -451,6 +451,12 @@ fn memory_budget_gives_located_errors() {
     );
     assert!(stderr(&o).contains("memory budget"), "{}", stderr(&o));
     assert!(!d.join("mid.png").exists());
+    // A huge str() width is charged before it is formatted (found by the
+    // parser fuzz target: an allocation too big to attempt).
+    std::fs::write(d.join("wide.pov"), "#declare S = str(1, 1e18, 0);\n").unwrap();
+    let o = strahl(&d, &["+Iwide.pov", "+W8", "+H8", "-V"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("wide.pov:1:14"), "{}", stderr(&o));
 }
 
 #[test]

@@ -370,6 +370,7 @@ impl<'o> Parser<'o> {
                 self.expect(Punct::Comma)?;
                 let p = self.parse_full_float()?;
                 self.expect_close()?;
+                self.charge(formatted_len(w, p), span)?;
                 format_float(v, w as i64, p as i64)
             }
             "vstr" => {
@@ -386,6 +387,7 @@ impl<'o> Parser<'o> {
                 self.expect_close()?;
                 let c = v.components(5);
                 let n = n.clamp(1, 5);
+                self.charge(formatted_len(w, p).saturating_mul(n as u64), span)?;
                 let parts: Vec<String> = c[..n]
                     .iter()
                     .map(|x| format_float(*x, w as i64, p as i64))
@@ -456,6 +458,16 @@ impl<'o> Parser<'o> {
         }
         self.raw_token()
     }
+}
+
+/// A bound on the bytes `format_float` writes for width `w` and precision
+/// `p` (as parsed), charged to the memory budget before formatting, so that
+/// `str(x, 1e18, 0)` is a located error rather than a failed allocation.
+fn formatted_len(w: f64, p: f64) -> u64 {
+    let digits = if p < 0.0 { 6.0 } else { p };
+    (w.abs() as u64)
+        .saturating_add(digits as u64)
+        .saturating_add(340)
 }
 
 /// POV-Ray's `str(F, W, P)`: width `W` (negative pads with zeros), `P`
