@@ -917,7 +917,7 @@ impl Tracer {
         // use that (advanced/bwstripe.pov's `transmit 100` in front of the
         // camera turns the image into high-contrast stripes).
         let opacity = 1.0 - c.f - c.t;
-        let mut see_through = rgb * c.f + DVec3::splat(c.t);
+        let mut see_through = (rgb * c.f + DVec3::splat(c.t)) * finish.refraction;
 
         let ambient = rgb * finish.ambient.rgb_vec() * self.ambient_light * opacity;
         let mut out = match indirect {

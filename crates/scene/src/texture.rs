@@ -510,6 +510,14 @@ pub struct Finish {
     pub crand: f64,
     pub irid: Option<(f64, f64, f64)>,
     pub subsurface: bool,
+    /// POV-Ray 3.0's `refraction` in a finish: scales the light seen
+    /// through the surface (its filter and transmit), 1 by default; 0 makes
+    /// a transparent surface opaque black. Shadows are not changed.
+    pub refraction: f64,
+    /// POV-Ray 3.0's `ior` and `caustics` in a finish: they set the object's
+    /// interior, whatever order the interior and the finish come in.
+    pub ior: Option<f64>,
+    pub caustics: Option<f64>,
 }
 
 impl Default for Finish {
@@ -531,6 +539,9 @@ impl Default for Finish {
             crand: 0.0,
             irid: None,
             subsurface: false,
+            refraction: 1.0,
+            ior: None,
+            caustics: None,
         }
     }
 }

@@ -1171,6 +1171,9 @@ impl<'o> Parser<'o> {
     pub fn object_modifiers(&mut self, obj: &mut Obj, k: &str) -> PResult<()> {
         loop {
             if self.eat(Punct::RBrace)? {
+                if let Some(o) = obj.object.as_mut() {
+                    legacy_finish_interior(o);
+                }
                 return Ok(());
             }
             if self.eat(Punct::Comma)? {
@@ -2035,6 +2038,35 @@ pub fn layer(old: Texture, t: Texture) -> Texture {
 fn other_layered(_old: Texture, t: Texture) -> Texture {
     // POV-Ray cannot layer over a patterned texture; the new one wins.
     t
+}
+
+/// POV-Ray 3.0's `ior` and `caustics` in an object's finish set its
+/// interior, overriding `interior { }` in either order; the first layer
+/// that has one counts. Measured in POV-Ray 3.7: finish `caustics c` draws
+/// the highlight of interior `caustics c/45` (docs/architecture.md, Rules).
+fn legacy_finish_interior(o: &mut scene::Object) {
+    fn finishes(t: &Texture, out: &mut Vec<(Option<f64>, Option<f64>)>) {
+        match t {
+            Texture::Plain(p) => out.push((p.finish.ior, p.finish.caustics)),
+            Texture::Layered(l) => out.extend(l.iter().map(|p| (p.finish.ior, p.finish.caustics))),
+            Texture::Patterned(p) => p.map.iter().for_each(|(_, t)| finishes(t, out)),
+        }
+    }
+    let Some(t) = &o.texture else { return };
+    let mut found = Vec::new();
+    finishes(t, &mut found);
+    let ior = found.iter().find_map(|f| f.0);
+    let caustics = found.iter().find_map(|f| f.1);
+    if ior.is_none() && caustics.is_none() {
+        return;
+    }
+    let i = o.interior.get_or_insert_with(scene::Interior::default);
+    if let Some(v) = ior {
+        i.ior = v;
+    }
+    if let Some(v) = caustics {
+        i.caustics = v / 45.0;
+    }
 }
 
 fn top_layer(t: &Texture) -> Option<scene::PlainTexture> {

@@ -1662,15 +1662,20 @@ impl<'o> Parser<'o> {
                 "fresnel" => {
                     f.reflection.fresnel = self.opt_bool()?;
                 }
-                "refraction" | "ior" | "caustics" | "fade_distance" | "fade_power" => {
+                "refraction" | "ior" | "caustics" => {
                     self.warn_once(
                         "finish-interior",
                         span,
                         format!(
-                            "'{k}' in finish is obsolete (POV-Ray 3.0) and ignored; put it in interior {{ }}"
+                            "'{k}' in finish is obsolete (POV-Ray 3.0); applied as before, but it belongs in interior {{ }}"
                         ),
                     );
-                    self.parse_float()?;
+                    let v = self.parse_float()?;
+                    match k {
+                        "refraction" => f.refraction = v,
+                        "ior" => f.ior = Some(v),
+                        _ => f.caustics = Some(v),
+                    }
                 }
                 _ => return Err(self.err(span, format!("unexpected '{k}' in a finish"))),
             }
