@@ -57,6 +57,19 @@ fn colour_rules_match_povray() {
         one("#declare C = rgbt <1,2,3,4>; #debug str(C.transmit, 0, 0)"),
         "4"
     );
+    // sRGB colours land in assumed_gamma's space; the first assumed_gamma
+    // counts (POV-Ray 3.7: 0.214041 and 0.496227 for srgb 0.5 at 1 and 2.2).
+    let srgb = "#declare C = srgb <0.5,0.2,0.9>; #debug vstr(3, C, \",\", 0, 6)";
+    assert_eq!(
+        one(&format!("global_settings {{ assumed_gamma 1 }} {srgb}")),
+        "0.214041,0.033105,0.787412"
+    );
+    assert_eq!(
+        one(&format!(
+            "global_settings {{ assumed_gamma 2.2 }} global_settings {{ assumed_gamma 1 }} {srgb}"
+        )),
+        "0.496227,0.212433,0.897055"
+    );
 }
 
 #[test]

@@ -625,8 +625,19 @@ impl<'o> Parser<'o> {
                     c[3] = 0.0;
                 }
                 if srgb {
+                    // sRGB colours are converted into the working space of
+                    // assumed_gamma, so it must be known (as in POV-Ray 3.7).
+                    let Some(g) = self.scene.global.assumed_gamma else {
+                        return Err(self.err(
+                            span,
+                            format!("'{k}' colours need assumed_gamma set first (in global_settings before them)"),
+                        ));
+                    };
                     for x in c.iter_mut().take(3) {
                         *x = srgb_to_linear(*x);
+                        if g != 1.0 && g > 0.0 && *x > 0.0 {
+                            *x = x.powf(1.0 / g);
+                        }
                     }
                 }
                 Ok(Num::Vec(5, self.color_modifiers(Num::Vec(5, c))?))

@@ -511,7 +511,13 @@ impl<'o> Parser<'o> {
             match k {
                 "assumed_gamma" => {
                     let v = self.parse_float()?;
-                    self.scene.global.assumed_gamma = Some(v);
+                    // As in POV-Ray 3.7, the first one counts: sRGB colours
+                    // already converted with it stay right.
+                    if self.scene.global.assumed_gamma.is_some() {
+                        self.warn(span, "a second assumed_gamma is ignored (the first counts)");
+                    } else {
+                        self.scene.global.assumed_gamma = Some(v);
+                    }
                 }
                 "max_trace_level" => {
                     let v = self.parse_float()?;
