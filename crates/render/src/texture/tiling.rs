@@ -12,8 +12,10 @@
 //! for the whole tiling, so tiles wider than twice that width keep a flat
 //! centre) and is clamped at 0. Tilings 1 to 24 are periodic: a lattice
 //! (two period vectors) and the convex tiles of one period, in
-//! `tiling/tables.rs`. Tilings 25 to 27 (Penrose) are not reproduced.
+//! `tiling/tables.rs`. Tilings 26 and 27 (Penrose) are built by
+//! deflation in `tiling/penrose.rs`; 25 is not reproduced yet.
 
+mod penrose;
 mod tables;
 
 use glam::{DMat2, DVec2, DVec3};
@@ -127,8 +129,7 @@ impl Tiling {
     }
 }
 
-/// The number of the last tiling reproduced (25 to 27 read 0; the parser
-/// warns).
+/// The number of the last periodic tiling (25 reads 0; the parser warns).
 pub const LAST_SUPPORTED: u32 = 24;
 
 fn table(n: u32) -> Option<&'static Tiling> {
@@ -139,7 +140,12 @@ fn table(n: u32) -> Option<&'static Tiling> {
 
 /// The tiling pattern's value at a pattern-space point.
 pub fn tiling(n: u32, p: DVec3) -> f64 {
-    table(n).map_or(0.0, |t| t.value(DVec2::new(p.x, p.z)))
+    let q = DVec2::new(p.x, p.z);
+    match n {
+        26 => penrose::kites_and_darts(q),
+        27 => penrose::rhombs(q),
+        _ => table(n).map_or(0.0, |t| t.value(q)),
+    }
 }
 
 #[cfg(test)]
@@ -177,6 +183,6 @@ mod tests {
         assert!((near_edge - (1.0 + 0.8) / 2.0).abs() < 1e-12);
         // Out of range numbers read 0 (the parser rejects them).
         assert_eq!(tiling(0, DVec3::ZERO), 0.0);
-        assert_eq!(tiling(27, DVec3::ZERO), 0.0);
+        assert_eq!(tiling(25, DVec3::ZERO), 0.0);
     }
 }

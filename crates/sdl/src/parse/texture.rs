@@ -701,8 +701,8 @@ impl<'o> Parser<'o> {
                     return Err(self.err(at, "tiling number must be between 1 and 27"));
                 }
                 let n = n as u32;
-                // Issue 4: the Penrose tilings 25 to 27 are not reproduced.
-                if n > 24 {
+                // Issue 4: the Penrose tiling 25 is not reproduced.
+                if n == 25 {
                     let what = format!("tiling {n}");
                     let msg = format!("{what} (Penrose) is not supported yet; it reads 0");
                     self.warn_once(&what, span, msg);

@@ -1,0 +1,296 @@
+//! The Penrose tilings of the `tiling` pattern: 26 (kites and darts) and
+//! 27 (thick and thin rhombs), as POV-Ray 3.7 lays them out (measured,
+//! docs/noise.md "Penrose tilings").
+//!
+//! Both are the tilings with five-fold symmetry about the origin, built by
+//! deflating Robinson triangles (half tiles, golden triangles of apex 36°
+//! or 108°) from a ring of ten triangles around the origin. A point is
+//! located by walking down that hierarchy: start from a ring big enough to
+//! hold it, and at each level keep the one child triangle that holds it.
+//! That is O(log |p|) levels of two or three triangle tests, in f64, with
+//! no allocation. The ring is deflated a number of times fixed modulo 4
+//! (the central patch repeats with period 4 in the level count), so every
+//! ring size gives the same tiling.
+//!
+//! The value is `(t + b) / 2` with `t` 0 for kites and thick rhombs and 1
+//! for darts and thin rhombs, and the bevel `b = max(0, 1 − d/w)`, `d` the
+//! distance to the nearest of the half tile's two outer edges (its third
+//! edge is the tile's mirror axis, which does not bevel).
+
+use glam::DVec2;
+
+const PHI: f64 = 1.618_033_988_749_895;
+const INV_PHI: f64 = PHI - 1.0;
+
+/// A Robinson triangle, acute (apex 36°, legs φ times its base) or obtuse
+/// (apex 108°, base φ times its legs). The roles of its corners depend on
+/// the tiling: see `Kind`.
+#[derive(Clone, Copy)]
+struct Half {
+    obtuse: bool,
+    a: DVec2,
+    b: DVec2,
+    c: DVec2,
+}
+
+impl Half {
+    fn new(obtuse: bool, a: DVec2, b: DVec2, c: DVec2) -> Self {
+        Half { obtuse, a, b, c }
+    }
+
+    /// The smallest signed distance from `p` to the triangle's edges,
+    /// positive inside (either winding).
+    #[inline]
+    fn depth(&self, p: DVec2) -> f64 {
+        let turn = if (self.b - self.a).perp_dot(self.c - self.a) >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        };
+        let side = |u: DVec2, v: DVec2| {
+            let e = v - u;
+            turn * e.perp_dot(p - u) / e.length()
+        };
+        side(self.a, self.b)
+            .min(side(self.b, self.c))
+            .min(side(self.c, self.a))
+    }
+}
+
+#[inline]
+fn towards(from: DVec2, to: DVec2, t: f64) -> DVec2 {
+    from + (to - from) * t
+}
+
+#[inline]
+fn line_distance(p: DVec2, u: DVec2, v: DVec2) -> f64 {
+    let e = v - u;
+    (e.perp_dot(p - u) / e.length()).abs()
+}
+
+/// Which of the two Penrose tilings is built.
+#[derive(Clone, Copy, PartialEq)]
+enum Kind {
+    /// Tiling 26: kite halves (acute: `a` apex, `b` side corner, `c` tip;
+    /// the axis is `ac`) and dart halves (obtuse: `a` tip, `b` side
+    /// corner, `c` the reflex corner; the axis is `ac`). Long edge 1.
+    KitesDarts,
+    /// Tiling 27: thin rhomb halves (acute) and thick rhomb halves
+    /// (obtuse), `a` the apex; the halves of a rhomb share `bc`. Side 1.
+    Rhombs,
+}
+
+impl Kind {
+    /// The deflation level's residue modulo 4 that reproduces POV-Ray.
+    fn residue(self) -> u32 {
+        match self {
+            Kind::KitesDarts => 0,
+            Kind::Rhombs => 3,
+        }
+    }
+
+    /// The ten triangles around the origin, legs `r`. Tiling 26: a sun of
+    /// five kites, apexes at the origin, axes at 0°, 72°, ...; tiling 27:
+    /// ten thin rhomb halves, apexes at the origin, legs at multiples of
+    /// 36° (they deflate into a star of thick rhombs).
+    fn seed(self, r: f64, i: usize) -> Half {
+        let at = |deg: f64| {
+            let (s, c) = deg.to_radians().sin_cos();
+            DVec2::new(r * c, r * s)
+        };
+        match self {
+            Kind::KitesDarts => {
+                let axis = 72.0 * (i / 2) as f64;
+                let side = if i % 2 == 0 { axis - 36.0 } else { axis + 36.0 };
+                Half::new(false, DVec2::ZERO, at(side), at(axis))
+            }
+            Kind::Rhombs => {
+                let (lo, hi) = (36.0 * i as f64, 36.0 * (i + 1) as f64);
+                let (b, c) = if i % 2 == 0 { (hi, lo) } else { (lo, hi) };
+                Half::new(false, DVec2::ZERO, at(b), at(c))
+            }
+        }
+    }
+
+    /// The children of one deflation step (scale 1/φ), into `out`;
+    /// returns how many.
+    fn deflate(self, t: &Half, out: &mut [Half; 3]) -> usize {
+        let (a, b, c) = (t.a, t.b, t.c);
+        match (self, t.obtuse) {
+            (Kind::KitesDarts, false) => {
+                // A dart half at the apex, two kite halves at the side
+                // corner.
+                let s = towards(a, c, INV_PHI);
+                let r = towards(a, b, INV_PHI * INV_PHI);
+                out[0] = Half::new(true, a, s, r);
+                out[1] = Half::new(false, b, r, s);
+                out[2] = Half::new(false, b, c, s);
+                3
+            }
+            (Kind::KitesDarts, true) => {
+                // A kite half at the tip, a dart half at the side corner.
+                let p = towards(a, b, INV_PHI);
+                out[0] = Half::new(false, a, p, c);
+                out[1] = Half::new(true, b, c, p);
+                2
+            }
+            (Kind::Rhombs, false) => {
+                let p = towards(a, b, INV_PHI);
+                out[0] = Half::new(false, c, p, b);
+                out[1] = Half::new(true, p, c, a);
+                2
+            }
+            (Kind::Rhombs, true) => {
+                let q = towards(b, a, INV_PHI);
+                let r = towards(b, c, INV_PHI);
+                out[0] = Half::new(true, r, c, a);
+                out[1] = Half::new(true, q, r, b);
+                out[2] = Half::new(false, r, q, a);
+                3
+            }
+        }
+    }
+
+    /// The distance from `p` to the edges of `t` that are edges of its
+    /// tile.
+    fn edge_distance(self, t: &Half, p: DVec2) -> f64 {
+        let ab = line_distance(p, t.a, t.b);
+        match self {
+            Kind::KitesDarts => ab.min(line_distance(p, t.b, t.c)),
+            Kind::Rhombs => ab.min(line_distance(p, t.a, t.c)),
+        }
+    }
+
+    /// 1 / the bevel width (measured: 4.46 for 26, 3.430089 for 27).
+    fn inv_bevel(self) -> f64 {
+        match self {
+            Kind::KitesDarts => 4.46,
+            Kind::Rhombs => 3.430_089,
+        }
+    }
+}
+
+/// Deepest level used: rings beyond φ^MAX_LEVEL (about 10¹⁸) are not
+/// built; points beyond them read the outermost triangle's value.
+const MAX_LEVEL: u32 = 88;
+
+/// The half tile that holds `p` (the deepest one where it lies on edges).
+fn locate(kind: Kind, p: DVec2) -> Half {
+    // The ring's inner radius is cos 18° ≈ 0.951 of its legs.
+    let reach = p.length() / 0.9;
+    let mut level = kind.residue();
+    let mut r = PHI.powi(level as i32);
+    while r < reach && level + 4 <= MAX_LEVEL {
+        level += 4;
+        r *= PHI * PHI * PHI * PHI;
+    }
+    let mut best = kind.seed(r, 0);
+    let mut best_depth = best.depth(p);
+    for i in 1..10 {
+        let t = kind.seed(r, i);
+        let d = t.depth(p);
+        if d > best_depth {
+            (best, best_depth) = (t, d);
+        }
+    }
+    let mut children = [best; 3];
+    for _ in 0..level {
+        let n = kind.deflate(&best, &mut children);
+        let mut deepest = f64::NEG_INFINITY;
+        for child in &children[..n] {
+            let d = child.depth(p);
+            if d > deepest {
+                (best, deepest) = (*child, d);
+            }
+        }
+    }
+    best
+}
+
+fn value(kind: Kind, p: DVec2) -> f64 {
+    if !p.is_finite() {
+        return 0.0;
+    }
+    let t = locate(kind, p);
+    let bevel = (1.0 - kind.edge_distance(&t, p) * kind.inv_bevel()).max(0.0);
+    let kind_index = if t.obtuse == (kind == Kind::KitesDarts) {
+        1.0
+    } else {
+        0.0
+    };
+    ((kind_index + bevel) / 2.0).clamp(0.0, 1.0)
+}
+
+/// Tiling 26 (kites 0, darts 1) at a point of the x-z plane.
+pub fn kites_and_darts(p: DVec2) -> f64 {
+    value(Kind::KitesDarts, p)
+}
+
+/// Tiling 27 (thick rhombs 0, thin rhombs 1) at a point of the x-z plane.
+pub fn rhombs(p: DVec2) -> f64 {
+    value(Kind::Rhombs, p)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `testdata/penrose.txt`: POV-Ray 3.7's tilings 25 to 27 at random
+    /// points out to 10⁵ (rendered from `testdata/penrose.pov`; single
+    /// precision there).
+    fn povray_samples() -> Vec<(DVec2, [f64; 3])> {
+        include_str!("../testdata/penrose.txt")
+            .lines()
+            .map(|line| {
+                let r: Vec<f64> = line
+                    .split_whitespace()
+                    .map(|t| t.parse().unwrap())
+                    .collect();
+                (DVec2::new(r[0], r[2]), [r[3], r[4], r[5]])
+            })
+            .collect()
+    }
+
+    #[test]
+    fn kites_and_darts_match_povray() {
+        for (p, want) in povray_samples() {
+            let got = kites_and_darts(p);
+            assert!(
+                (got - want[1]).abs() < 1e-6,
+                "tiling 26 at {p}: {got} vs {}",
+                want[1]
+            );
+        }
+    }
+
+    #[test]
+    fn rhombs_match_povray() {
+        for (p, want) in povray_samples() {
+            let got = rhombs(p);
+            assert!(
+                (got - want[2]).abs() < 1e-6,
+                "tiling 27 at {p}: {got} vs {}",
+                want[2]
+            );
+        }
+    }
+
+    #[test]
+    fn layouts_are_five_fold_symmetric_about_the_origin() {
+        let rotate = DVec2::from_angle(72f64.to_radians());
+        for p in [
+            DVec2::new(3.3, 1.7),
+            DVec2::new(-41.2, 17.9),
+            DVec2::new(610.3, -95.1),
+        ] {
+            let q = rotate.rotate(p);
+            assert!((kites_and_darts(p) - kites_and_darts(q)).abs() < 1e-9);
+            assert!((rhombs(p) - rhombs(q)).abs() < 1e-9);
+        }
+        // The sun of kites: the kite along +x has its tip at (1, 0).
+        assert!((kites_and_darts(DVec2::new(1.0, 0.0)) - 0.5).abs() < 1e-12);
+        assert!(kites_and_darts(DVec2::new(0.5, 0.0)) == 0.0);
+        // Points that are not finite read 0.
+        assert_eq!(rhombs(DVec2::new(f64::NAN, 0.0)), 0.0);
+    }
+}
