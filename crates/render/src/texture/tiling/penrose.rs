@@ -22,6 +22,26 @@ use glam::DVec2;
 const PHI: f64 = 1.618_033_988_749_895;
 const INV_PHI: f64 = PHI - 1.0;
 
+/// Unit vectors at 0°, 36°, ..., 324°.
+const UNIT_36: [[f64; 2]; 10] = {
+    const C36: f64 = 0.809_016_994_374_947_5;
+    const S36: f64 = 0.587_785_252_292_473_1;
+    const C72: f64 = 0.309_016_994_374_947_45;
+    const S72: f64 = 0.951_056_516_295_153_5;
+    [
+        [1.0, 0.0],
+        [C36, S36],
+        [C72, S72],
+        [-C72, S72],
+        [-C36, S36],
+        [-1.0, 0.0],
+        [-C36, -S36],
+        [-C72, -S72],
+        [C72, -S72],
+        [C36, -S36],
+    ]
+};
+
 /// A Robinson triangle, acute (apex 36°, legs φ times its base) or obtuse
 /// (apex 108°, base φ times its legs). The roles of its corners depend on
 /// the tiling: see `Kind`.
@@ -40,13 +60,8 @@ impl Half {
 
     /// The smallest signed distance from `p` to the triangle's edges,
     /// positive inside (either winding).
-    #[inline]
     fn depth(&self, p: DVec2) -> f64 {
-        let turn = if (self.b - self.a).perp_dot(self.c - self.a) >= 0.0 {
-            1.0
-        } else {
-            -1.0
-        };
+        let turn = self.turn();
         let side = |u: DVec2, v: DVec2| {
             let e = v - u;
             turn * e.perp_dot(p - u) / e.length()
@@ -55,6 +70,42 @@ impl Half {
             .min(side(self.b, self.c))
             .min(side(self.c, self.a))
     }
+
+    fn turn(&self) -> f64 {
+        if (self.b - self.a).perp_dot(self.c - self.a) >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        }
+    }
+
+    /// Whether `p` is inside or on the triangle (exact sign tests, no
+    /// square roots: the fast path of the point location).
+    #[inline]
+    fn holds(&self, p: DVec2) -> bool {
+        let turn = self.turn();
+        turn * (self.b - self.a).perp_dot(p - self.a) >= 0.0
+            && turn * (self.c - self.b).perp_dot(p - self.b) >= 0.0
+            && turn * (self.a - self.c).perp_dot(p - self.c) >= 0.0
+    }
+}
+
+/// The triangle of `candidates` that holds `p`: the first one that holds
+/// it, or where rounding leaves it in none, the one it is deepest in.
+#[inline]
+fn pick(candidates: &[Half], p: DVec2) -> Half {
+    if let Some(t) = candidates.iter().find(|t| t.holds(p)) {
+        return *t;
+    }
+    let mut best = candidates[0];
+    let mut deepest = best.depth(p);
+    for t in &candidates[1..] {
+        let d = t.depth(p);
+        if d > deepest {
+            (best, deepest) = (*t, d);
+        }
+    }
+    best
 }
 
 #[inline]
@@ -94,19 +145,15 @@ impl Kind {
     /// ten thin rhomb halves, apexes at the origin, legs at multiples of
     /// 36° (they deflate into a star of thick rhombs).
     fn seed(self, r: f64, i: usize) -> Half {
-        let at = |deg: f64| {
-            let (s, c) = deg.to_radians().sin_cos();
-            DVec2::new(r * c, r * s)
-        };
+        let at = |k: usize| DVec2::from(UNIT_36[k % 10]) * r;
         match self {
             Kind::KitesDarts => {
-                let axis = 72.0 * (i / 2) as f64;
-                let side = if i % 2 == 0 { axis - 36.0 } else { axis + 36.0 };
+                let axis = 2 * (i / 2);
+                let side = if i % 2 == 0 { axis + 9 } else { axis + 1 };
                 Half::new(false, DVec2::ZERO, at(side), at(axis))
             }
             Kind::Rhombs => {
-                let (lo, hi) = (36.0 * i as f64, 36.0 * (i + 1) as f64);
-                let (b, c) = if i % 2 == 0 { (hi, lo) } else { (lo, hi) };
+                let (b, c) = if i % 2 == 0 { (i + 1, i) } else { (i, i + 1) };
                 Half::new(false, DVec2::ZERO, at(b), at(c))
             }
         }
@@ -184,25 +231,15 @@ fn locate(kind: Kind, p: DVec2) -> Half {
         level += 4;
         r *= PHI * PHI * PHI * PHI;
     }
-    let mut best = kind.seed(r, 0);
-    let mut best_depth = best.depth(p);
-    for i in 1..10 {
-        let t = kind.seed(r, i);
-        let d = t.depth(p);
-        if d > best_depth {
-            (best, best_depth) = (t, d);
-        }
+    let mut ring = [Half::new(false, DVec2::ZERO, DVec2::ZERO, DVec2::ZERO); 10];
+    for (i, t) in ring.iter_mut().enumerate() {
+        *t = kind.seed(r, i);
     }
+    let mut best = pick(&ring, p);
     let mut children = [best; 3];
     for _ in 0..level {
         let n = kind.deflate(&best, &mut children);
-        let mut deepest = f64::NEG_INFINITY;
-        for child in &children[..n] {
-            let d = child.depth(p);
-            if d > deepest {
-                (best, deepest) = (*child, d);
-            }
-        }
+        best = pick(&children[..n], p);
     }
     best
 }
