@@ -42,6 +42,31 @@ impl Radiance {
     };
 }
 
+/// A layer's mirror reflection: the ray to trace and what becomes of the
+/// light it brings back.
+#[derive(Clone, Copy, Debug)]
+struct Mirror {
+    /// Unit direction from the hit point.
+    dir: DVec3,
+    /// The ray's weight (for `adc_bailout`).
+    weight: f64,
+    /// `reflection` at this angle, per channel.
+    amount: DVec3,
+    /// `reflection { exponent }`.
+    exponent: f64,
+}
+
+impl Mirror {
+    /// The reflected light, from the colour the mirror ray saw.
+    fn light(&self, seen: DVec3) -> DVec3 {
+        let mut c = seen;
+        if self.exponent != 1.0 && self.exponent > 0.0 {
+            c = c.max(DVec3::ZERO).powf(self.exponent);
+        }
+        c * self.amount
+    }
+}
+
 struct PreparedLight {
     location: DVec3,
     color: DVec3,
@@ -855,11 +880,24 @@ impl Tracer {
             }
         });
 
+        // Where the refracted ray would be reflected totally, POV-Ray 3.7
+        // traces one mirror ray whose light arrives whole, untinted, in
+        // place of the transmitted light and of the top layer's reflection
+        // (measured: a filtering, reflecting ceiling seen from inside shows
+        // exactly the floor's colour plus its own ambient, whatever its
+        // filter and reflection). So the top layer's mirror ray waits until
+        // the transmitted ray is known. Not where the ray splits into
+        // wavelengths, which are summed over the spectrum.
+        let may_reflect_totally = interior.is_some_and(|i| {
+            (i.ior - 1.0).abs() > 1e-9
+                && ((i.dispersion - 1.0).abs() <= 1e-9 || ctx.wavelength.is_some())
+        });
         let mut color = DVec3::ZERO;
         let mut transparency = 0.0;
         for &(w, start, end) in &layers.stacks {
             let mut remaining = DVec3::ONE;
-            for layer in &layers.layers[start..end] {
+            let mut mirror = None;
+            for (k, layer) in layers.layers[start..end].iter().enumerate() {
                 let c = layer.color;
                 let lit = self.shade_layer(
                     ray,
@@ -871,23 +909,36 @@ impl Tracer {
                     indirect,
                     depth,
                     weight * w,
+                    k == 0 && may_reflect_totally,
                     ctx,
                 );
                 color += lit.0 * remaining * w;
                 remaining *= lit.1;
+                mirror = mirror.or(lit.2);
             }
             if remaining.max_element() > 1e-6 {
-                let t = self.transmit(
+                let (t, total) = self.transmit(
                     ray,
                     hit,
                     entering,
                     interior,
                     depth,
                     weight * w * remaining.max_element(),
+                    weight * w,
                     ctx,
                 );
+                if total {
+                    color += t.color * w;
+                    transparency += t.transparency * w;
+                    continue;
+                }
                 color += t.color * remaining * w;
                 transparency += t.transparency * remaining.max_element().min(1.0) * w;
+            }
+            if let Some(m) = &mirror {
+                let rray = Ray::new(hit.point, m.dir);
+                let (r, _) = self.trace(&rray, depth + 1, m.weight, RayKind::Secondary, ctx);
+                color += m.light(r.color) * w;
             }
         }
         Radiance {
@@ -910,8 +961,9 @@ impl Tracer {
         indirect: Option<DVec3>,
         depth: u32,
         weight: f64,
+        defer_mirror: bool,
         ctx: &mut TraceContext,
-    ) -> (DVec3, DVec3) {
+    ) -> (DVec3, DVec3, Option<Mirror>) {
         let rgb = c.rgb_vec();
         // Not clamped: POV-Ray lets filter + transmit exceed 1, and scenes
         // use that (advanced/bwstripe.pov's `transmit 100` in front of the
@@ -998,6 +1050,7 @@ impl Tracer {
             }
         }
 
+        let mut mirror = None;
         let refl = &finish.reflection;
         let max_refl = refl.max.rgb_vec().max(refl.min.rgb_vec());
         if max_refl.max_element() > 0.0 && depth < self.max_trace_level {
@@ -1017,19 +1070,25 @@ impl Tracer {
             }
             let w = weight * amount.max_element();
             if w >= self.adc_bailout {
-                let rray = Ray::new(hit.point, reflect_dir.normalize());
-                let (r, _) = self.trace(&rray, depth + 1, w, RayKind::Secondary, ctx);
-                let mut rc = r.color;
-                if refl.exponent != 1.0 && refl.exponent > 0.0 {
-                    rc = rc.max(DVec3::ZERO).powf(refl.exponent);
+                let m = Mirror {
+                    dir: reflect_dir.normalize(),
+                    weight: w,
+                    amount,
+                    exponent: refl.exponent,
+                };
+                if defer_mirror {
+                    mirror = Some(m);
+                } else {
+                    let rray = Ray::new(hit.point, m.dir);
+                    let (r, _) = self.trace(&rray, depth + 1, w, RayKind::Secondary, ctx);
+                    out += m.light(r.color);
                 }
-                out += rc * amount;
             }
             if finish.conserve_energy {
                 see_through *= DVec3::ONE - amount.clamp(DVec3::ZERO, DVec3::ONE);
             }
         }
-        (out, see_through)
+        (out, see_through, mirror)
     }
 
     /// Thin-film interference (`irid { amount thickness T turbulence U }`)
@@ -1067,6 +1126,8 @@ impl Tracer {
 
     /// The light arriving through the surface: refracted when the interior
     /// has an index of refraction other than 1, straight on otherwise.
+    /// Also returns whether the ray was reflected totally; that ray is
+    /// traced with `total_weight` (see [`Tracer::shade`]).
     #[allow(clippy::too_many_arguments)]
     fn transmit(
         &self,
@@ -1076,10 +1137,11 @@ impl Tracer {
         interior: Option<&Interior>,
         depth: u32,
         weight: f64,
+        total_weight: f64,
         ctx: &mut TraceContext,
-    ) -> Radiance {
+    ) -> (Radiance, bool) {
         if depth >= self.max_trace_level || weight < self.adc_bailout {
-            return Radiance::default();
+            return (Radiance::default(), false);
         }
         let mut ior = interior.map_or(1.0, |i| i.ior);
         let dispersion = interior.map_or(1.0, |i| i.dispersion);
@@ -1089,18 +1151,20 @@ impl Tracer {
                 Some(s) => ior *= dispersion.powf(s),
                 None => {
                     let n = interior.map_or(7, |i| i.dispersion_samples.max(2));
-                    return self.disperse(ray, hit, entering, interior, n, depth, weight, ctx);
+                    let r = self.disperse(ray, hit, entering, interior, n, depth, weight, ctx);
+                    return (r, false);
                 }
             }
         }
+        let mut total = false;
         let dir = if (ior - 1.0).abs() > 1e-9 {
             let n = if entering { hit.normal } else { -hit.normal };
             let eta = if entering { 1.0 / ior } else { ior };
             let cos_i = -ray.dir.dot(n);
             let k = 1.0 - eta * eta * (1.0 - cos_i * cos_i);
             if k < 0.0 {
-                // Total internal reflection.
-                ray.dir + n * (2.0 * cos_i)
+                total = true;
+                (ray.dir + n * (2.0 * cos_i)).normalize()
             } else {
                 (ray.dir * eta + n * (eta * cos_i - k.sqrt())).normalize()
             }
@@ -1110,14 +1174,16 @@ impl Tracer {
         let tray = Ray::new(hit.point, dir);
         let inside_after = dir.dot(hit.normal) < 0.0;
         let solid_before = ctx.solid;
-        if self.is_solid(hit.material) {
+        // A totally reflected ray stays on its side of the surface.
+        if self.is_solid(hit.material) && !total {
             ctx.solid = if inside_after {
                 ctx.solid + 1
             } else {
                 ctx.solid.saturating_sub(1)
             };
         }
-        let (mut r, dist) = self.trace(&tray, depth + 1, weight, RayKind::Secondary, ctx);
+        let w = if total { total_weight } else { weight };
+        let (mut r, dist) = self.trace(&tray, depth + 1, w, RayKind::Secondary, ctx);
         ctx.solid = solid_before;
         // Light travelling inside an interior with fade_distance is absorbed
         // where the ray leaves that object again. POV-Ray 3.7 (measured)
@@ -1129,7 +1195,7 @@ impl Tracer {
                 r.color *= fade(i, dist);
             }
         }
-        r
+        (r, total)
     }
 
     /// Dispersion: the transmitted ray split into `n` wavelength samples,
@@ -1151,7 +1217,7 @@ impl Tracer {
         let mut sum = Radiance::default();
         for k in 0..n {
             ctx.wavelength = Some(0.5 - (k as f64 + 0.5) / n as f64);
-            let r = self.transmit(ray, hit, entering, interior, depth, weight, ctx);
+            let (r, _) = self.transmit(ray, hit, entering, interior, depth, weight, weight, ctx);
             sum.color += r.color * spectrum_weight(k, n);
             sum.transparency += r.transparency / n as f64;
         }
