@@ -358,11 +358,16 @@ impl Geometry {
     /// segment, and otherwise the nearest (transparent) hit, from which the
     /// caller continues. Unlike [`Geometry::intersect`] it stops at the
     /// first opaque surface found, in any order: light crossing the segment
-    /// is zero wherever that surface is. `hint` is a top-level object to try
-    /// first (the last blocker; `u32::MAX` for none); it is updated to the
-    /// object that blocked.
+    /// is zero wherever that surface is. `objects`, when given, are the only
+    /// top-level objects the segment can meet (as [`Geometry::fan_objects`]
+    /// finds them): only they are tested, without the BVH and the unbounded
+    /// objects. `hint` is a top-level object to try first (the last
+    /// blocker; `u32::MAX` for none); it is updated to the object that
+    /// blocked.
+    #[allow(clippy::too_many_arguments)]
     pub fn occlusion(
         &self,
+        objects: Option<&[u32]>,
         ray: &Ray,
         t_min: f64,
         t_max: f64,
@@ -376,24 +381,11 @@ impl Geometry {
             inv_dir: ray.dir.recip(),
         };
         let mut best: Option<CsgHit> = None;
-        let mut blocked = false;
-        let tried = *hint;
-        if tried != u32::MAX {
-            match self.shadow_hit_in(tried, &wray, t_min, t_max, kind, scratch, &opaque) {
-                ShadowHit::Opaque => return Occlusion::Opaque,
-                ShadowHit::Transparent(h) => best = Some(h),
-                ShadowHit::None => {}
-            }
-        }
-        let mut test = |id: u32, best: &mut Option<CsgHit>, scratch: &mut Scratch| -> bool {
-            if id == tried {
-                return false;
-            }
+        // Whether object `id` blocks the segment; else its transparent hit
+        // is kept if it is the nearest so far.
+        let test = |id: u32, best: &mut Option<CsgHit>, scratch: &mut Scratch| -> bool {
             match self.shadow_hit_in(id, &wray, t_min, t_max, kind, scratch, &opaque) {
-                ShadowHit::Opaque => {
-                    *hint = id;
-                    true
-                }
+                ShadowHit::Opaque => true,
                 ShadowHit::Transparent(h) => {
                     if best.is_none_or(|b| h.local.t < b.local.t) {
                         *best = Some(h);
@@ -403,80 +395,50 @@ impl Geometry {
                 ShadowHit::None => false,
             }
         };
-        for &id in &self.unbounded {
-            if test(id, &mut best, scratch) {
-                return Occlusion::Opaque;
-            }
-        }
-        self.bvh.traverse(
-            ray.origin,
-            wray.inv_dir,
-            t_min,
-            t_max,
-            |first, count, t_end| {
-                for slot in first..first + count {
-                    if test(self.bvh_nodes[slot as usize], &mut best, scratch) {
-                        blocked = true;
-                        // Ends the traversal: no box is nearer than -inf.
-                        return f64::NEG_INFINITY;
-                    }
-                }
-                t_end
-            },
-        );
-        if blocked {
+        let tried = *hint;
+        if tried != u32::MAX
+            && objects.is_none_or(|o| o.contains(&tried))
+            && test(tried, &mut best, scratch)
+        {
             return Occlusion::Opaque;
         }
-        match best {
-            Some(h) => Occlusion::Transparent(self.surface_hit(ray, &h)),
-            None => Occlusion::Clear,
-        }
-    }
-
-    /// [`Geometry::occlusion`] for a segment known to meet no top-level
-    /// object outside `objects` (as [`Geometry::fan_objects`] finds them):
-    /// the same answer, without the BVH and the unbounded objects.
-    #[allow(clippy::too_many_arguments)]
-    pub fn occlusion_among(
-        &self,
-        objects: &[u32],
-        ray: &Ray,
-        t_min: f64,
-        t_max: f64,
-        kind: RayKind,
-        scratch: &mut Scratch,
-        opaque: impl Fn(u32) -> bool,
-        hint: &mut u32,
-    ) -> Occlusion {
-        let wray = WorldRay {
-            ray,
-            inv_dir: ray.dir.recip(),
+        let blocker = match objects {
+            Some(objects) => objects
+                .iter()
+                .copied()
+                .find(|&id| id != tried && test(id, &mut best, scratch)),
+            None => {
+                let mut blocker = self
+                    .unbounded
+                    .iter()
+                    .copied()
+                    .find(|&id| id != tried && test(id, &mut best, scratch));
+                if blocker.is_none() {
+                    self.bvh.traverse(
+                        ray.origin,
+                        wray.inv_dir,
+                        t_min,
+                        t_max,
+                        |first, count, t_end| {
+                            for slot in first..first + count {
+                                let id = self.bvh_nodes[slot as usize];
+                                if id != tried && test(id, &mut best, scratch) {
+                                    blocker = Some(id);
+                                    // Ends the traversal: no box is nearer
+                                    // than -inf.
+                                    return f64::NEG_INFINITY;
+                                }
+                            }
+                            t_end
+                        },
+                    );
+                }
+                blocker
+            }
         };
-        let mut best: Option<CsgHit> = None;
-        let tried = *hint;
-        if tried != u32::MAX && objects.contains(&tried) {
-            match self.shadow_hit_in(tried, &wray, t_min, t_max, kind, scratch, &opaque) {
-                ShadowHit::Opaque => return Occlusion::Opaque,
-                ShadowHit::Transparent(h) => best = Some(h),
-                ShadowHit::None => {}
-            }
-        }
-        for &id in objects {
-            if id == tried {
-                continue;
-            }
-            match self.shadow_hit_in(id, &wray, t_min, t_max, kind, scratch, &opaque) {
-                ShadowHit::Opaque => {
-                    *hint = id;
-                    return Occlusion::Opaque;
-                }
-                ShadowHit::Transparent(h) => {
-                    if best.is_none_or(|b| h.local.t < b.local.t) {
-                        best = Some(h);
-                    }
-                }
-                ShadowHit::None => {}
-            }
+        if let Some(id) = blocker {
+            *hint = id;
+            return Occlusion::Opaque;
         }
         match best {
             Some(h) => Occlusion::Transparent(self.surface_hit(ray, &h)),
@@ -828,12 +790,20 @@ impl Geometry {
             normal = -normal;
         }
         let material = self.hit_material(h);
+        let uv = match &leaf.prim {
+            // Boxes leave uv to the hit that is kept.
+            Primitive::Box(b) => {
+                let local = leaf.placement.ray_to_object(ray).at(h.local.t);
+                b.uv(local, h.local.normal)
+            }
+            _ => h.local.uv,
+        };
         SurfaceHit {
             t: h.local.t,
             point,
             normal,
             object_point: leaf.placement.point_to_object(point),
-            uv: h.local.uv,
+            uv,
             material,
         }
     }

@@ -1472,28 +1472,18 @@ impl Tracer {
         for _ in 0..64 {
             ctx.rays += 1;
             let ray = Ray::new(origin, dir);
-            let seen = if ctx.fan_known {
-                self.geometry.occlusion_among(
-                    &ctx.fan,
-                    &ray,
-                    T_MIN,
-                    remaining - T_MIN,
-                    RayKind::Shadow,
-                    &mut ctx.scratch,
-                    opaque,
-                    &mut ctx.blockers[li],
-                )
-            } else {
-                self.geometry.occlusion(
-                    &ray,
-                    T_MIN,
-                    remaining - T_MIN,
-                    RayKind::Shadow,
-                    &mut ctx.scratch,
-                    opaque,
-                    &mut ctx.blockers[li],
-                )
-            };
+            // Area lights' shadow rays test only the objects in reach.
+            let fan = ctx.fan_known.then_some(&ctx.fan[..]);
+            let seen = self.geometry.occlusion(
+                fan,
+                &ray,
+                T_MIN,
+                remaining - T_MIN,
+                RayKind::Shadow,
+                &mut ctx.scratch,
+                opaque,
+                &mut ctx.blockers[li],
+            );
             let h = match seen {
                 Occlusion::Clear => return fogged(factor, solid_len),
                 Occlusion::Opaque => return DVec3::ZERO,

@@ -248,6 +248,23 @@ impl Bvh {
     pub fn any_leaf(
         &self,
         overlaps: impl Fn(&Aabb) -> bool,
+        visit: impl FnMut(u32, u32) -> bool,
+    ) -> bool {
+        // As in `traverse`: a small tree gets a small stack, since the
+        // stack is cleared on every call.
+        if self.depth + 2 <= 8 {
+            self.any_leaf_with::<8>(overlaps, visit)
+        } else if self.depth + 2 <= 24 {
+            self.any_leaf_with::<24>(overlaps, visit)
+        } else {
+            self.any_leaf_with::<STACK>(overlaps, visit)
+        }
+    }
+
+    #[inline]
+    fn any_leaf_with<const N: usize>(
+        &self,
+        overlaps: impl Fn(&Aabb) -> bool,
         mut visit: impl FnMut(u32, u32) -> bool,
     ) -> bool {
         let node_box = |n: &Node| Aabb {
@@ -257,7 +274,7 @@ impl Bvh {
         if self.nodes.is_empty() {
             return false;
         }
-        let mut stack = [0u32; STACK];
+        let mut stack = [0u32; N];
         let mut sp = 1;
         while sp > 0 {
             sp -= 1;

@@ -40,12 +40,14 @@ impl BoxShape {
         Some(self.hit(ray, t, axis, sign))
     }
 
+    /// A crossing; its uv is left zero, for [`BoxShape::uv`] to fill in
+    /// for the one hit that is shaded (most crossings are shadow rays' or
+    /// CSG's, which never need it).
     fn hit(&self, ray: &Ray, t: f64, axis: usize, sign: f64) -> LocalHit {
         let mut n = DVec3::ZERO;
         // Entering through a face means moving against its normal.
         n[axis] = sign * ray.dir[axis].signum();
-        let p = ray.at(t);
-        LocalHit::new(t, n, self.uv(p, n))
+        LocalHit::new(t, n, DVec2::ZERO)
     }
 
     /// The entry and exit (ray parameter, face axis, sign) of the slabs
@@ -87,7 +89,8 @@ impl BoxShape {
     /// into the unit square. The middle third of `v` holds, left to right,
     /// the -x, +z, +x and -z faces (a quarter of `u` each, going around);
     /// +y sits above and -y below the +z face.
-    fn uv(&self, p: DVec3, n: DVec3) -> DVec2 {
+    /// `p` is the hit point and `n` its normal, in the box's space.
+    pub fn uv(&self, p: DVec3, n: DVec3) -> DVec2 {
         let e = self.max - self.min;
         let q = (p - self.min) / e.max(DVec3::splat(f64::MIN_POSITIVE));
         let (u, v) = if n.x < 0.0 {
