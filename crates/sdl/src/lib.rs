@@ -60,6 +60,11 @@ pub struct ParseOptions {
     pub allow_read: Vec<PathBuf>,
     /// Extra folders the scene may write (besides its own).
     pub allow_write: Vec<PathBuf>,
+    /// Whether the scene's own folder is writable (the default). Tools that
+    /// parse untrusted text from their working folder (the fuzz targets,
+    /// the corpus test) turn it off so that `#fopen ... write` can create
+    /// nothing but in `allow_write`.
+    pub scene_dir_writable: bool,
     /// Byte budget for arrays, strings and meshes.
     pub max_memory: u64,
     /// The renderer's geometry for `trace`, `inside` and `min_extent`
@@ -89,6 +94,7 @@ impl Default for ParseOptions {
             declares: Vec::new(),
             allow_read: Vec::new(),
             allow_write: Vec::new(),
+            scene_dir_writable: true,
             max_memory: 4 << 30,
             geometry: None,
             max_tokens: u64::MAX,

@@ -83,10 +83,13 @@ fn mutated_and_truncated_scenes_never_panic() {
     let opts = ParseOptions {
         max_tokens: 2_000_000,
         max_memory: 256 << 20,
+        // A variant may `#fopen` a file for writing: refused, so nothing is
+        // created, not even in the scratch folder.
+        scene_dir_writable: false,
         ..ParseOptions::default()
     };
     let files = corpus();
-    // A variant may write files (`#fopen`); keep them out of the source tree.
+    // Includes and reads resolve in an empty folder, not the source tree.
     let scratch = std::env::temp_dir().join(format!("strahl-corpus-{}", std::process::id()));
     std::fs::create_dir_all(&scratch).expect("scratch folder");
     std::env::set_current_dir(&scratch).expect("enter scratch folder");
@@ -119,6 +122,13 @@ fn mutated_and_truncated_scenes_never_panic() {
             }
         }
     }
+    let created: Vec<_> = std::fs::read_dir(&scratch)
+        .map(|rd| rd.flatten().map(|e| e.file_name()).collect())
+        .unwrap_or_default();
     let _ = std::fs::remove_dir_all(&scratch);
+    assert!(
+        created.is_empty(),
+        "the variants created files: {created:?}"
+    );
     assert!(runs > 500, "only {runs} variants");
 }

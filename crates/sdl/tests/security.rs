@@ -145,6 +145,44 @@ fn writes_outside_are_refused_and_nothing_is_written() {
     assert!(outside.join("ok.txt").exists());
 }
 
+/// With `scene_dir_writable` off (the fuzz targets and the corpus test)
+/// a scene can write nowhere but in `allow_write`, and a refused `#fopen`
+/// creates nothing.
+#[test]
+fn scene_folder_can_be_made_read_only() {
+    let (scene, outside) = sandbox("readonly");
+    let read_only = ParseOptions {
+        scene_dir_writable: false,
+        ..ParseOptions::default()
+    };
+    let e = error_of(
+        &scene,
+        "#version 3.7;\n#fopen F \"out.txt\" write\n#write(F, \"x\")\n",
+        &read_only,
+    );
+    assert_located(&e, "2:1", "writing");
+    assert!(!scene.join("out.txt").exists());
+    let e = error_of(
+        &scene,
+        "#version 3.7;\n#fopen F \"out.txt\" append\n",
+        &read_only,
+    );
+    assert_located(&e, "2:1", "writing");
+    assert!(!scene.join("out.txt").exists());
+    // Reading the folder still works, and allow_write still widens.
+    std::fs::write(scene.join("in.inc"), "#declare A = 1;\n").unwrap();
+    let opts = ParseOptions {
+        allow_write: vec![outside.clone()],
+        ..read_only
+    };
+    parses(
+        &scene,
+        "#version 3.7;\n#include \"in.inc\"\n#fopen F \"../../outside/w.txt\" write\n#fclose F\n",
+        &opts,
+    );
+    assert!(outside.join("w.txt").exists());
+}
+
 #[test]
 fn image_files_outside_are_refused() {
     let (scene, outside) = sandbox("image");

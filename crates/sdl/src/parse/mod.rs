@@ -183,7 +183,9 @@ impl AccessRoots {
             .chain(&opts.allow_read)
             .map(|p| canonical(p))
             .collect();
-        let write = std::iter::once(&scene_dir.to_path_buf())
+        let scene_dir = scene_dir.to_path_buf();
+        let write = std::iter::once(&scene_dir)
+            .filter(|_| opts.scene_dir_writable)
             .chain(&opts.allow_write)
             .map(|p| canonical(p))
             .collect();
