@@ -103,16 +103,38 @@ pub struct Array {
     pub data: Vec<Option<Value>>,
 }
 
-/// A `#macro` definition: its body is replayed from the file's tokens.
+/// A `#macro` definition: its body is replayed from tokens.
 #[derive(Debug)]
 pub struct Macro {
     pub name: Sym,
     /// Parameter names; `true` when declared `optional`.
     pub params: Vec<(Sym, bool)>,
-    pub file_tokens: Rc<[crate::lexer::Token]>,
-    pub body_start: usize,
-    pub body_end: usize,
+    /// Lexed on the first call: most macros of the standard includes are
+    /// never called, and lexing without interning is what the `#macro`
+    /// directive pays to find the `#end`.
+    pub body: std::cell::RefCell<MacroBody>,
     pub span: Span,
+}
+
+/// Where a macro's tokens come from.
+#[derive(Debug)]
+pub enum MacroBody {
+    /// Not called yet: the body is `text[start..end]` of file `file`, in
+    /// bytes (from its first token to the `#end`), already scanned without
+    /// error when the macro was defined.
+    Text {
+        text: std::sync::Arc<str>,
+        file: crate::source::FileId,
+        start: usize,
+        end: usize,
+    },
+    /// `toks[start..end]`: the body's own tokens, or for a macro defined
+    /// inside another macro's body, a slice of that body.
+    Tokens {
+        toks: Rc<[crate::lexer::Token]>,
+        start: usize,
+        end: usize,
+    },
 }
 
 /// `spline { }` values are the function crate's splines, so a spline

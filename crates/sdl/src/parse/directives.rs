@@ -23,7 +23,7 @@ use std::rc::Rc;
 use super::{Cond, DeclGuard, FrameKind, PResult, Parser};
 use crate::lexer::{Interner, Punct, Sym, Tok};
 use crate::source::Span;
-use crate::value::{Array, FileHandle, Macro, Num, Value};
+use crate::value::{Array, FileHandle, Macro, MacroBody, Num, Value};
 
 /// What a skip stops at (always also at the block's `#end`).
 #[derive(Clone, Copy, PartialEq)]
@@ -417,23 +417,12 @@ impl<'o> Parser<'o> {
     /// counting nested blocks; returns the directive that stopped it and its
     /// span, with the frame positioned after it.
     fn skip(&mut self, mode: Skip, from: Span) -> PResult<(&'static str, Span)> {
-        self.skip_collecting(mode, from, None)
-    }
-
-    /// `skip`, pushing the tokens passed (not the stop) to `body`.
-    fn skip_collecting(
-        &mut self,
-        mode: Skip,
-        from: Span,
-        mut body: Option<&mut Vec<crate::lexer::Token>>,
-    ) -> PResult<(&'static str, Span)> {
         let Some(f) = self.frames.last_mut() else {
             return Ok(("end", from));
         };
-        let intern = body.is_some();
         let mut depth = 0u32;
         let result = loop {
-            let t = match f.src.fetch_skipping(&mut self.interner, intern) {
+            let t = match f.src.fetch_skipping(&mut self.interner) {
                 Ok(t) => t,
                 Err(e) => break Err(e),
             };
@@ -462,13 +451,8 @@ impl<'o> Parser<'o> {
                 },
                 _ => None,
             };
-            match stop {
-                Some(k) => break Ok((k, t.span)),
-                None => {
-                    if let Some(b) = body.as_deref_mut() {
-                        b.push(t);
-                    }
-                }
+            if let Some(k) = stop {
+                break Ok((k, t.span));
             }
         };
         f.src.end_skip(&mut self.interner);
@@ -655,30 +639,31 @@ impl<'o> Parser<'o> {
             return Ok(());
         };
         // A macro defined in a macro body is a slice of that body; one in a
-        // file gets its tokens collected.
-        let (file_tokens, body_start, body_end) = match f.src.tokens() {
-            Some(toks) => {
-                let start = f.src.next_pos();
-                let (_, end_span) = self.skip(Skip::ToEnd, span)?;
+        // file keeps the byte range of its body, lexed on the first call.
+        let start = f.src.next_pos();
+        let text = f.src.text();
+        let tokens = f.src.tokens();
+        let (_, end_span) = self.skip(Skip::ToEnd, span)?;
+        let body = match (tokens, text) {
+            (Some(toks), _) => {
                 let end = self
                     .frames
                     .last()
                     .map_or(start, |f| f.src.last_pos(end_span));
-                (toks, start, end)
+                MacroBody::Tokens { toks, start, end }
             }
-            None => {
-                let mut body = Vec::new();
-                self.skip_collecting(Skip::ToEnd, span, Some(&mut body))?;
-                let n = body.len();
-                (Rc::from(body), 0, n)
-            }
+            (None, Some(text)) => MacroBody::Text {
+                text,
+                file: end_span.file,
+                start,
+                end: end_span.start as usize,
+            },
+            (None, None) => unreachable!("a frame is a file or a macro body"),
         };
         let m = Macro {
             name,
             params,
-            file_tokens,
-            body_start,
-            body_end,
+            body: std::cell::RefCell::new(body),
             span: t.span,
         };
         self.scopes[0].insert(name, Value::Macro(Rc::new(m)));
@@ -752,12 +737,9 @@ impl<'o> Parser<'o> {
                 ));
             }
         }
+        let (toks, pos, end) = self.macro_tokens(&m)?;
         self.push_frame(
-            super::stream::Source::Tokens {
-                toks: m.file_tokens.clone(),
-                pos: m.body_start,
-                end: m.body_end,
-            },
+            super::stream::Source::Tokens { toks, pos, end },
             m.span.file,
             FrameKind::Macro { name: m.name, at },
             at,
@@ -769,6 +751,42 @@ impl<'o> Parser<'o> {
             }
         }
         Ok(())
+    }
+
+    /// The tokens of a macro's body, lexed (and interned) on its first call.
+    fn macro_tokens(&mut self, m: &Macro) -> PResult<(Rc<[crate::lexer::Token]>, usize, usize)> {
+        let mut body = m.body.borrow_mut();
+        if let MacroBody::Text {
+            text,
+            file,
+            start,
+            end,
+        } = &*body
+        {
+            let mut toks = Vec::new();
+            let mut pos = *start;
+            loop {
+                let t = crate::lexer::next_token(*file, text, &mut pos, &mut self.interner)
+                    .map_err(|mut d| {
+                        self.add_backtrace(&mut d);
+                        d
+                    })?;
+                if t.tok == Tok::Eof || t.span.start as usize >= *end {
+                    break;
+                }
+                toks.push(t);
+            }
+            let n = toks.len();
+            *body = MacroBody::Tokens {
+                toks: Rc::from(toks),
+                start: 0,
+                end: n,
+            };
+        }
+        match &*body {
+            MacroBody::Tokens { toks, start, end } => Ok((toks.clone(), *start, *end)),
+            MacroBody::Text { .. } => unreachable!("lexed above"),
+        }
     }
 
     /// A macro argument: a bare identifier or array element followed by

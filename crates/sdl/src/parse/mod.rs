@@ -3,7 +3,7 @@
 //! Tokens come from a stack of frames (the scene file, include files, macro
 //! bodies). A file frame is a lexer cursor over the file's text, so memory
 //! grows with the text and the live values, not with the number of tokens;
-//! a macro body is a slice of tokens collected when the macro was defined,
+//! a macro body is a slice of tokens lexed on the macro's first call,
 //! and loop bodies are replayed from a log (see `stream`). Directives (`#declare`,
 //! `#if`, `#while`, `#macro`, `#include`, ...) are expanded while the next
 //! token is fetched, so they may appear anywhere, even in the middle of an

@@ -9,8 +9,9 @@
 //! log instead of lexing again; the log holds one loop body at a time (the
 //! outermost one jumped to) and is dropped when no loop of the frame runs.
 //!
-//! A macro body is a token slice: its tokens were collected when the
-//! `#macro` was read. Positions in it are indices.
+//! A macro body is a token slice, lexed from the file's text on the
+//! macro's first call (`#macro` only scans to its `#end`, interning
+//! nothing). Positions in it are indices.
 
 use std::rc::Rc;
 use std::sync::Arc;
@@ -99,12 +100,8 @@ impl TextCursor {
     }
 
     /// The next token of a skip: logged and looked-ahead tokens as they
-    /// are, then lexed without interning unless `intern` (a macro body).
-    fn fetch_skipping(
-        &mut self,
-        interner: &mut Interner,
-        intern: bool,
-    ) -> Result<Token, Box<Diagnostic>> {
+    /// are, then lexed without interning.
+    fn fetch_skipping(&mut self, interner: &Interner) -> Result<Token, Box<Diagnostic>> {
         if let Some(i) = self.replay {
             let t = self.log[i];
             if i + 1 < self.log.len() {
@@ -123,11 +120,7 @@ impl TextCursor {
             }
             return Ok(t);
         }
-        let t = if intern {
-            next_token(self.file, &self.text, &mut self.after, interner)?
-        } else {
-            skip_token(self.file, &self.text, &mut self.after, interner)?
-        };
+        let t = skip_token(self.file, &self.text, &mut self.after, interner)?;
         if t.tok == Tok::Eof {
             self.next = Some(Ok(t));
         }
@@ -254,15 +247,14 @@ impl Source {
         }
     }
 
-    /// Like `fetch`, for scanning over a skipped block; `intern` when the
-    /// tokens are kept (a macro body).
+    /// Like `fetch`, for scanning over a skipped block (a false branch, a
+    /// macro definition): names are not interned.
     pub(super) fn fetch_skipping(
         &mut self,
         interner: &mut Interner,
-        intern: bool,
     ) -> Result<Token, Box<Diagnostic>> {
         match self {
-            Source::Text(c) => c.fetch_skipping(interner, intern),
+            Source::Text(c) => c.fetch_skipping(interner),
             Source::Tokens { .. } => self.fetch(interner),
         }
     }
@@ -316,6 +308,14 @@ impl Source {
         match self {
             Source::Text(c) => c.peek() == Some(Tok::Eof),
             Source::Tokens { pos, end, .. } => pos >= end,
+        }
+    }
+
+    /// The text a file frame is read from, if this is one.
+    pub(super) fn text(&self) -> Option<Arc<str>> {
+        match self {
+            Source::Text(c) => Some(c.text.clone()),
+            Source::Tokens { .. } => None,
         }
     }
 
@@ -398,11 +398,11 @@ mod tests {
         let mut s = text_source("a b \"s\" #end c", &mut i);
         s.fetch(&mut i).unwrap();
         // The lookahead `b` is already interned; the rest is not.
-        let b = s.fetch_skipping(&mut i, false).unwrap();
+        let b = s.fetch_skipping(&mut i).unwrap();
         assert_eq!(b.tok, Tok::Ident(i.get("b").unwrap()));
-        let st = s.fetch_skipping(&mut i, false).unwrap();
+        let st = s.fetch_skipping(&mut i).unwrap();
         assert_eq!(st.tok, Tok::Str(crate::lexer::NOT_INTERNED));
-        let end = s.fetch_skipping(&mut i, false).unwrap();
+        let end = s.fetch_skipping(&mut i).unwrap();
         assert_eq!(end.tok, Tok::Directive(i.get("end").unwrap()));
         s.end_skip(&mut i);
         let c = s.fetch(&mut i).unwrap();
