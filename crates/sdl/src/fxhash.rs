@@ -68,3 +68,9 @@ pub type FxHashMap<K, V> = HashMap<K, V, BuildHasherDefault<FxHasher>>;
 
 /// A `HashSet` with [`FxHasher`].
 pub type FxHashSet<K> = std::collections::HashSet<K, BuildHasherDefault<FxHasher>>;
+
+/// A `HashMap` with SipHash under fixed keys: well mixed for keys whose low
+/// bits say little (aligned pointers, the bits of round floats), where
+/// [`FxHasher`] would crowd a few buckets, and, unlike std's `RandomState`,
+/// the same probing in every run, so a fuzzing run of a commit repeats.
+pub type StableHashMap<K, V> = HashMap<K, V, BuildHasherDefault<std::hash::DefaultHasher>>;

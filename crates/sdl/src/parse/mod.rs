@@ -22,8 +22,6 @@ mod stream;
 mod symbols;
 mod texture;
 
-use std::collections::HashMap;
-
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
 use std::sync::Arc;
@@ -31,6 +29,7 @@ use std::sync::Arc;
 use scene::{PlainTexture, Scene};
 
 use crate::diag::Diagnostic;
+use crate::fxhash::StableHashMap;
 use crate::lexer::{Interner, Punct, Sym, Tok, Token};
 use crate::source::{FileId, SourceMap, Span};
 use crate::value::{Num, Value};
@@ -128,9 +127,9 @@ pub struct Parser<'o> {
     pub opts: &'o ParseOptions,
     pub sources: SourceMap,
     pub interner: Interner,
-    file_cache: HashMap<PathBuf, (FileId, Arc<str>)>,
+    file_cache: StableHashMap<PathBuf, (FileId, Arc<str>)>,
     /// Include files wrapped whole in `#ifndef (X) ... #end`, by file: X.
-    include_guards: HashMap<FileId, Option<Sym>>,
+    include_guards: StableHashMap<FileId, Option<Sym>>,
     frames: Vec<Frame>,
     conds: Vec<Cond>,
     scopes: Vec<symbols::SymbolTable>,
@@ -155,7 +154,7 @@ pub struct Parser<'o> {
     tokens_read: u64,
     /// Objects prepared by `ParseOptions::geometry`, by value identity (the
     /// `Rc` is kept so that the address stays unique).
-    pub(crate) prepared: HashMap<*const crate::value::Obj, PreparedEntry>,
+    pub(crate) prepared: StableHashMap<*const crate::value::Obj, PreparedEntry>,
     pub functions_warned: bool,
     /// The folders and roots of the file policy, resolved once per parse
     /// (resolving paths was most of the parse time of scenes with many
@@ -171,7 +170,7 @@ struct AccessRoots {
     write: Vec<PathBuf>,
     standard: Vec<PathBuf>,
     /// Canonical forms of the paths checked so far.
-    canonical: std::cell::RefCell<HashMap<PathBuf, PathBuf>>,
+    canonical: std::cell::RefCell<StableHashMap<PathBuf, PathBuf>>,
 }
 
 impl AccessRoots {
@@ -224,8 +223,8 @@ impl<'o> Parser<'o> {
             opts,
             sources: SourceMap::new(),
             interner: Interner::default(),
-            file_cache: HashMap::new(),
-            include_guards: HashMap::new(),
+            file_cache: StableHashMap::default(),
+            include_guards: StableHashMap::default(),
             frames: Vec::new(),
             conds: Vec::new(),
             // The standard includes declare about 1500 names (textures.inc,
@@ -250,7 +249,7 @@ impl<'o> Parser<'o> {
             scene_dir,
             rand_streams: Vec::new(),
             tokens_read: 0,
-            prepared: HashMap::new(),
+            prepared: StableHashMap::default(),
             functions_warned: false,
         }
     }

@@ -1570,7 +1570,7 @@ impl<'o> Parser<'o> {
             }
         }
         let mut mesh = Mesh::default();
-        let mut index = std::collections::HashMap::<[u64; 3], u32>::new();
+        let mut index = crate::fxhash::StableHashMap::<[u64; 3], u32>::default();
         let mut vid = |mesh: &mut Mesh, p: DVec3| -> u32 {
             let key = [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()];
             *index.entry(key).or_insert_with(|| {
