@@ -29,11 +29,27 @@ impl Hasher for FxHasher {
         for c in &mut chunks {
             self.add(u64::from_le_bytes(c.try_into().expect("8 bytes")));
         }
-        let rest = chunks.remainder();
+        // The last 1-7 bytes as a little-endian word padded with zeros,
+        // read in fixed-size pieces: a copy into a buffer was a call to
+        // memmove for every identifier the interner hashed.
+        let mut rest = chunks.remainder();
         if !rest.is_empty() {
-            let mut buf = [0u8; 8];
-            buf[..rest.len()].copy_from_slice(rest);
-            self.add(u64::from_le_bytes(buf));
+            let mut word = 0u64;
+            let mut shift = 0;
+            if let Some((four, tail)) = rest.split_first_chunk::<4>() {
+                word = u64::from(u32::from_le_bytes(*four));
+                shift = 32;
+                rest = tail;
+            }
+            if let Some((two, tail)) = rest.split_first_chunk::<2>() {
+                word |= u64::from(u16::from_le_bytes(*two)) << shift;
+                shift += 16;
+                rest = tail;
+            }
+            if let Some(&one) = rest.first() {
+                word |= u64::from(one) << shift;
+            }
+            self.add(word);
         }
     }
 
@@ -74,3 +90,27 @@ pub type FxHashSet<K> = std::collections::HashSet<K, BuildHasherDefault<FxHasher
 /// [`FxHasher`] would crowd a few buckets, and, unlike std's `RandomState`,
 /// the same probing in every run, so a fuzzing run of a commit repeats.
 pub type StableHashMap<K, V> = HashMap<K, V, BuildHasherDefault<std::hash::DefaultHasher>>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The tail of a byte string hashes as one zero-padded little-endian
+    /// word, whatever its length.
+    #[test]
+    fn tail_bytes_are_one_padded_word() {
+        let bytes: Vec<u8> = (1..=23).collect();
+        for len in 0..=bytes.len() {
+            let s = &bytes[..len];
+            let mut h = FxHasher::default();
+            h.write(s);
+            let mut want = FxHasher::default();
+            for c in s.chunks(8) {
+                let mut buf = [0u8; 8];
+                buf[..c.len()].copy_from_slice(c);
+                want.add(u64::from_le_bytes(buf));
+            }
+            assert_eq!(h.finish(), want.finish(), "length {len}");
+        }
+    }
+}

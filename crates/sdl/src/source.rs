@@ -144,10 +144,17 @@ pub fn resolve(
     if p.is_absolute() {
         return try_one(Path::new(""));
     }
-    first
+    // The including file's folder is often the scene folder, which also
+    // heads `dirs`; each folder is probed once (a failed probe is a stat).
+    let order: Vec<&Path> = first
         .into_iter()
         .chain(dirs.iter().map(|d| d.as_path()))
-        .find_map(try_one)
+        .collect();
+    order
+        .iter()
+        .enumerate()
+        .filter(|&(i, d)| !order[..i].contains(d))
+        .find_map(|(_, d)| try_one(d))
 }
 
 /// File bytes as text: valid UTF-8 as is (validated quickly), anything
