@@ -233,6 +233,7 @@ impl Primitive {
             Primitive::Plane(s) => return s.nearest(ray, t_min, t_max),
             Primitive::Box(s) => return s.nearest(ray, t_min, t_max),
             Primitive::Julia(s) => return s.nearest(ray, t_min, t_max),
+            Primitive::Lathe(s) => return s.nearest(ray, t_min, t_max),
             Primitive::Prism(s) => return s.nearest(ray, t_min, t_max),
             Primitive::Text(s) => return s.nearest(ray, t_min, t_max),
             _ => {}
