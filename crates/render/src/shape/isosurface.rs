@@ -6,9 +6,11 @@
 //! closes the solid where it cuts through the inside.
 //!
 //! Search: with the gradient bounded by `max_gradient` G, f cannot reach
-//! the threshold within |f - threshold| / G of a point, so the ray advances
-//! by that much (at least `accuracy`); a sign change found that way is
-//! narrowed by bisection down to `accuracy`. Normals are central
+//! the threshold within |f - threshold| / G of a point, so the ray may
+//! advance by that much (at least `accuracy`). It tries 1.6 times as far,
+//! kept when the free distances of both ends cover the step, else it takes
+//! the plain step and keeps to plain steps from there; a sign change found
+//! that way is narrowed by bisection down to `accuracy`. Normals are central
 //! differences of f. `max_trace` limits how many surface crossings a ray
 //! reports (all with `all_intersections`).
 
@@ -22,6 +24,12 @@ use crate::math::{Aabb, Ray};
 /// Steps a ray may take before it is given up (a function far steeper than
 /// its max_gradient would otherwise stall the search).
 const MAX_STEPS: usize = 20_000;
+
+/// Steps are stretched to this multiple of the distance the gradient bound
+/// guarantees free of the surface, as long as the free balls around the
+/// two ends of a step still meet (over-relaxed sphere tracing, Keinert et
+/// al. 2014): no crossing the bound rules out is skipped.
+const OVER_RELAXATION: f64 = 1.6;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Isosurface {
@@ -156,11 +164,27 @@ impl Isosurface {
         let mut t = lo;
         let mut ft = self.f(ray.at(t));
         let mut steps = 0;
+        let mut relax = OVER_RELAXATION;
         while t < hi && found < self.max_hits && steps < MAX_STEPS {
             steps += 1;
-            let step = (ft.abs() * inv_gradient).max(step_min) * inv_len;
-            let tn = (t + step).min(hi);
-            let fn_ = self.f(ray.at(tn));
+            let free = ft.abs() * inv_gradient;
+            let safe = free.max(step_min);
+            // Below `accuracy` the step is not bounded by the gradient.
+            let stretch = if free > step_min { relax } else { 1.0 };
+            let mut tn = (t + stretch * safe * inv_len).min(hi);
+            let mut fn_ = self.f(ray.at(tn));
+            if stretch > 1.0
+                && (ft < 0.0) == (fn_ < 0.0)
+                && (tn - t) * len > safe + fn_.abs() * inv_gradient
+            {
+                // The two balls free of the surface leave a gap between
+                // them that may hide a pair of crossings: take the safe
+                // step, and no longer stretch steps on this ray.
+                relax = 1.0;
+                steps += 1;
+                tn = (t + safe * inv_len).min(hi);
+                fn_ = self.f(ray.at(tn));
+            }
             if (ft < 0.0) != (fn_ < 0.0) {
                 let (mut x, mut y, neg_x) = (t, tn, ft < 0.0);
                 while (y - x) * len > self.accuracy * 0.5 {
