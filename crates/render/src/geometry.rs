@@ -1065,7 +1065,10 @@ impl Geometry {
         let clipped_by = self.add_list(&o.clipped_by);
         let bounded_by = self.add_list(&o.bounded_by);
         let inverse = o.flags.inverse;
-        let (kind, surface, solid, forms, skipped) = match Primitive::from_scene(&o.shape) {
+        let prim = Primitive::from_scene(&o.shape).or_else(|| {
+            crate::shape::Polyhedron::of_intersection(o).map(|p| Primitive::Polyhedron(Box::new(p)))
+        });
+        let (kind, surface, solid, forms, skipped) = match prim {
             Some(prim) => self.leaf_node(o, prim, inherited, clipped_by.len > 0),
             None => {
                 let op = match &o.shape {

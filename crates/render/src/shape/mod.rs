@@ -20,6 +20,7 @@ pub mod ovus;
 pub mod plane;
 pub mod poly;
 pub mod polygon;
+pub mod polyhedron;
 pub mod prism;
 pub mod roots;
 pub mod sor;
@@ -49,6 +50,7 @@ pub use ovus::{Lemon, Ovus};
 pub use plane::Plane;
 pub use poly::Poly;
 pub use polygon::Polygon;
+pub use polyhedron::Polyhedron;
 pub use prism::Prism;
 pub use sor::Sor;
 pub use sphere::Sphere;
@@ -106,6 +108,9 @@ pub enum Primitive {
     Text(Box<Text>),
     Ovus(Box<Ovus>),
     Lemon(Box<Lemon>),
+    /// An intersection of bare planes (built by the geometry, not by
+    /// `from_scene`).
+    Polyhedron(Box<Polyhedron>),
     /// Degenerate or unsupported shapes: never hit, never inside.
     Empty,
 }
@@ -213,6 +218,7 @@ impl Primitive {
             Primitive::Text(s) => s.intersect(ray, t_min, t_max, out),
             Primitive::Ovus(s) => s.intersect(ray, t_min, t_max, out),
             Primitive::Lemon(s) => s.intersect(ray, t_min, t_max, out),
+            Primitive::Polyhedron(s) => s.intersect(ray, t_min, t_max, out),
             Primitive::Empty => {}
         }
     }
@@ -234,6 +240,7 @@ impl Primitive {
             Primitive::Box(s) => return s.nearest(ray, t_min, t_max),
             Primitive::Julia(s) => return s.nearest(ray, t_min, t_max),
             Primitive::Lathe(s) => return s.nearest(ray, t_min, t_max),
+            Primitive::Polyhedron(s) => return s.nearest(ray, t_min, t_max),
             Primitive::Prism(s) => return s.nearest(ray, t_min, t_max),
             Primitive::Text(s) => return s.nearest(ray, t_min, t_max),
             _ => {}
@@ -273,6 +280,7 @@ impl Primitive {
             Primitive::Text(s) => s.inside(p),
             Primitive::Ovus(s) => s.inside(p),
             Primitive::Lemon(s) => s.inside(p),
+            Primitive::Polyhedron(s) => s.inside(p),
             Primitive::Triangle(_)
             | Primitive::SmoothTriangle(_)
             | Primitive::Polygon(_)
@@ -323,6 +331,7 @@ impl Primitive {
             Primitive::Text(s) => s.bounds(),
             Primitive::Ovus(s) => s.bounds(),
             Primitive::Lemon(s) => s.bounds(),
+            Primitive::Polyhedron(s) => s.bounds(),
             Primitive::Poly(s) => return s.bounds(),
             Primitive::Empty => Aabb::EMPTY,
         })
