@@ -123,8 +123,6 @@ impl PatternSpec {
     }
 }
 
-/// POV-Ray draws marble, wood, spiral1 and spiral2 with a triangle wave
-/// unless the scene names another.
 /// How many `pattern`s POV-Ray 3.7 has for a pavement by `tiles` basic
 /// polygons of `sides` sides (its manual's table); `None` where it rejects
 /// the combination.
@@ -138,6 +136,22 @@ pub fn pavement_patterns(sides: u32, tiles: u32) -> Option<u32> {
     counts.get((tiles as usize).checked_sub(1)?).copied()
 }
 
+/// A pavement `exterior`, `interior` or `form` value as POV-Ray reads it
+/// (measured): truncated to an integer of which only the low byte counts
+/// (numbers outside the 32-bit range read 0), then taken modulo `kinds`,
+/// 3 for `exterior` and `interior`, 4 for `form`. So `exterior -1` is 0,
+/// `exterior -2` and `exterior 5` are 2, `form 7` is 3.
+pub fn pavement_corner(value: f64, kinds: u32) -> u32 {
+    let byte = if (-2_147_483_648.0..2_147_483_648.0).contains(&value) {
+        value as i32 as u8
+    } else {
+        0
+    };
+    u32::from(byte) % kinds
+}
+
+/// POV-Ray draws marble, wood, spiral1 and spiral2 with a triangle wave
+/// unless the scene names another.
 pub fn default_wave(p: &Pattern) -> WaveType {
     match p {
         Pattern::Marble | Pattern::Wood | Pattern::Spiral1(_) | Pattern::Spiral2(_) => {
@@ -248,7 +262,8 @@ pub enum Pattern {
     Marble,
     Onion,
     /// `pavement`: `number_of_sides`, `number_of_tiles`, `pattern` (its
-    /// `number`), `exterior`, `interior`, `form`.
+    /// `number`), `exterior`, `interior` (0 to 2) and `form` (0 to 3), as
+    /// `pavement_corner` reduces them.
     Pavement {
         sides: u32,
         tiles: u32,
@@ -612,5 +627,34 @@ pub fn default_color_map(p: &Pattern) -> ColorMap {
             (5.0, c(1.0, 0.0, 1.0)),
         ],
         _ => vec![(0.0, Color::BLACK), (1.0, c(1.0, 1.0, 1.0))],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::pavement_corner;
+
+    #[test]
+    fn pavement_corners_read_as_povray_reads_them() {
+        // Measured with POV-Ray 3.7 on the L-tromino.
+        for (value, exterior) in [
+            (0.0, 0),
+            (1.99, 1),
+            (-0.5, 0),
+            (-1.5, 0),
+            (-1.0, 0),
+            (-2.0, 2),
+            (-5.0, 2),
+            (4.0, 1),
+            (257.0, 1),
+            (300.0, 2),
+            (4_294_967_297.0, 0),
+            (f64::NAN, 0),
+        ] {
+            assert_eq!(pavement_corner(value, 3), exterior, "exterior {value}");
+        }
+        for (value, form) in [(3.5, 3), (7.0, 3), (-1.0, 3), (-3.0, 1), (259.0, 3)] {
+            assert_eq!(pavement_corner(value, 4), form, "form {value}");
+        }
     }
 }

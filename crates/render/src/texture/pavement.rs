@@ -6,12 +6,14 @@
 //!           exterior 0 interior 0 form 0 color_map { ... } }
 //! ```
 //!
-//! The value is a bevel `1 − d/w`, clamped at 0: 0 inside a tile, 1 on its
-//! edges. Every layout of triangles, squares and hexagons is reproduced
-//! (`pavement/tables.rs`), all with the default corners (`exterior`,
-//! `interior`, `form` 0): `d` is the distance to the nearest tile edge,
-//! mitred at concave corners. The parser warns where other corners are
-//! asked for.
+//! The value is a bevel `1 − d/w`, clamped to 0..1: 0 inside a tile, 1 on
+//! its edges. Every layout of triangles, squares and hexagons is
+//! reproduced (`pavement/tables.rs`). With the default corners
+//! (`exterior`, `interior`, `form` 0) `d` is the distance to the nearest
+//! tile edge, mitred at concave corners; 1 cuts a corner straight across,
+//! 2 rounds it: `exterior` a tile's tips, `form` the corners where it
+//! turns, `interior` its concave corners (`form 3` on squares: the turning
+//! corners take the exterior and interior shapes).
 
 mod tables;
 
@@ -30,7 +32,9 @@ pub fn pavement(pattern: &Pattern, p: DVec3) -> f64 {
         sides,
         tiles,
         number,
-        ..
+        exterior,
+        interior,
+        form,
     } = *pattern
     else {
         return 0.0;
@@ -49,10 +53,15 @@ pub fn pavement(pattern: &Pattern, p: DVec3) -> f64 {
     else {
         return 0.0;
     };
+    let corners = Corners {
+        exterior,
+        interior,
+        form,
+    };
     match sides {
-        3 => triangles(layout, q),
-        4 => squares(layout, q),
-        _ => hexagons(layout, q),
+        3 => triangles(layout, q, corners),
+        4 => squares(layout, q, corners),
+        _ => hexagons(layout, q, corners),
     }
 }
 
@@ -64,44 +73,83 @@ fn flags(layout: &Layout, i: i64, j: i64) -> u8 {
     layout.edges[(b * w + a) as usize] - b'0'
 }
 
+/// The corner shapes a pavement asks for: `exterior`, `interior` (0 to
+/// 2) and `form` (0 to 3).
+#[derive(Clone, Copy)]
+struct Corners {
+    exterior: u32,
+    interior: u32,
+    form: u32,
+}
+
+/// The distance norm a corner value picks on a square cell: 0 the
+/// largest coordinate (square corners), 1 their sum (cut straight across
+/// the diagonal), 2 Euclidean (round).
+#[inline]
+fn square_norm(kind: u32, du: f64, dv: f64) -> f64 {
+    let (du, dv) = (du.abs(), dv.abs());
+    match kind {
+        0 => du.max(dv),
+        1 => du + dv,
+        _ => du.hypot(dv),
+    }
+}
+
 /// Polyominoes: unit cells on the integer grid, bevelled over ½. Within a
 /// cell only its own edges and corners are nearer than ½, so the cell's
-/// four edge flags and whether each corner lies on a tile edge decide.
-fn squares(layout: &Layout, q: DVec2) -> f64 {
+/// four edge flags and whether each corner lies on a tile edge decide
+/// (measured, docs/noise.md "Pavement"):
+///
+/// * a cell with two adjacent tile edges whose far corner is a concave
+///   corner of the tile turns the tile's side: with `form` 0 to 2 the
+///   whole cell bevels around that corner, `d = min(r, 1 − r)` with `r`
+///   the form's norm from the corner;
+/// * otherwise, in a quarter of the cell whose corner is a convex corner
+///   of the tile, `d = ½ − r` with `r` the exterior's norm from the cell's
+///   centre;
+/// * elsewhere `d` is the distance to the nearest of the cell's tile
+///   edges or, by the interior's norm, to a concave corner.
+fn squares(layout: &Layout, q: DVec2, corners: Corners) -> f64 {
     let (i, j) = (q.x.floor(), q.y.floor());
     let (u, v) = (q.x - i, q.y - j);
     let (i, j) = (i as i64, j as i64);
     // Bit 1: the cell's low-x edge is a tile edge; bit 2: its low-z edge.
     let f = |di: i64, dj: i64| flags(layout, i + di, j + dj);
     let here = f(0, 0);
-    let (right, top) = (f(1, 0), f(0, 1));
+    let (left, low) = (here & 1 != 0, here & 2 != 0);
+    let (right, high) = (f(1, 0) & 1 != 0, f(0, 1) & 2 != 0);
+    let on_edge =
+        |ci: i64, cj: i64| f(ci, cj) != 0 || f(ci, cj - 1) & 1 != 0 || f(ci - 1, cj) & 2 != 0;
+    let bevel = |d: f64| (1.0 - 2.0 * d).clamp(0.0, 1.0);
+    if left != right && low != high && corners.form != 3 {
+        // The far corner's two edges are not tile edges: on a tile edge it
+        // is concave.
+        let (ci, cj) = (i64::from(left), i64::from(low));
+        if on_edge(ci, cj) {
+            let r = square_norm(corners.form, u - ci as f64, v - cj as f64);
+            return bevel(r.min(1.0 - r));
+        }
+    }
+    let convex = if u < 0.5 { left } else { right } && if v < 0.5 { low } else { high };
+    if convex {
+        return bevel(0.5 - square_norm(corners.exterior, u - 0.5, v - 0.5));
+    }
     let mut d = f64::INFINITY;
-    for (edge, dist) in [
-        (here & 1, u),
-        (here & 2, v),
-        (right & 1, 1.0 - u),
-        (top & 2, 1.0 - v),
-    ] {
-        if edge != 0 {
+    for (edge, dist) in [(left, u), (low, v), (right, 1.0 - u), (high, 1.0 - v)] {
+        if edge {
             d = d.min(dist);
         }
     }
     // A corner on a tile edge that is not one of this cell's own edges is
-    // a concave corner of the tile: its bevel is square (mitred), the
-    // larger of the distances to the corner's two lines.
-    let on_edge =
-        |ci: i64, cj: i64| f(ci, cj) != 0 || f(ci, cj - 1) & 1 != 0 || f(ci - 1, cj) & 2 != 0;
-    for (ci, cj, du, dv) in [
-        (0, 0, u, v),
-        (1, 0, 1.0 - u, v),
-        (0, 1, u, 1.0 - v),
-        (1, 1, 1.0 - u, 1.0 - v),
-    ] {
-        if du.max(dv) < d && on_edge(ci, cj) {
-            d = du.max(dv);
+    // a concave corner of the tile; at the others the norm is never
+    // nearer than the cell's own edge.
+    for (ci, cj) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+        let r = square_norm(corners.interior, u - ci as f64, v - cj as f64);
+        if r < d && on_edge(ci, cj) {
+            d = r;
         }
     }
-    (1.0 - 2.0 * d).max(0.0)
+    bevel(d)
 }
 
 /// Unit directions at multiples of 30°.
@@ -120,14 +168,23 @@ const DIRS30: [DVec2; 12] = [
     DVec2::new(H, -0.5),
 ];
 
-/// Polyiamonds: unit triangles, bevelled over their inradius √3/6. The
-/// distance is taken at the triangle's three corners: around a corner
-/// the tile's edges are some of the six grid rays from it; the nearest
-/// tile edge on either side of this triangle bounds the tile's angle
-/// there, whose bevel is mitred (the larger distance to the two edges'
-/// lines), and cut square across its bisector where the angle is 300°
-/// (measured).
-fn triangles(layout: &Layout, q: DVec2) -> f64 {
+/// The bevel width of triangles and hexagons, √3/6.
+const W: f64 = SQRT3 / 6.0;
+
+/// Polyiamonds: unit triangles, bevelled over their inradius √3/6
+/// (measured, docs/noise.md "Pavement"). The distance is taken at the
+/// triangle's three corners: around a corner the tile's edges are some of
+/// the six grid rays from it, and the nearest tile edge on either side of
+/// this triangle bounds the tile's angle there. By default that angle's
+/// bevel is mitred (the larger distance to the two edges' lines), and cut
+/// square across its bisector where the angle is 300°; where neither of
+/// the triangle's own edges at the corner is a tile edge, `interior` 1
+/// and 2 bevel it instead by √3/2 times the larger projection on those
+/// own edges or the distance to the corner. In the part of the triangle
+/// nearest a 60° corner `exterior` 1 cuts the bevel across the bisector
+/// and 2 rounds it around the incentre; nearest a 120° corner `form` 1
+/// and 2 do the same for the hexagon the corner belongs to.
+fn triangles(layout: &Layout, q: DVec2, corners: Corners) -> f64 {
     let b = q.y / H;
     let a = q.x - 0.5 * b;
     let (i, j) = (a.floor(), b.floor());
@@ -137,13 +194,16 @@ fn triangles(layout: &Layout, q: DVec2) -> f64 {
     let f = |di: i64, dj: i64| flags(layout, i + di, j + dj);
     // Corners as (skew offset, index of this triangle among the six
     // around the corner, counter-clockwise from +x).
-    let corners = if fa + fb < 1.0 {
+    let tips = if fa + fb < 1.0 {
         [(0, 0, 0), (1, 0, 2), (0, 1, 4)]
     } else {
         [(1, 0, 1), (1, 1, 3), (0, 1, 5)]
     };
     let mut d = f64::INFINITY;
-    for (ci, cj, k) in corners {
+    // The nearest corner: its distance, the tile's angle there in 60°
+    // steps (0: inside the tile), the point from it and its bisector.
+    let mut nearest = (f64::INFINITY, 0, DVec2::ZERO, DVec2::ZERO);
+    for (ci, cj, k) in tips {
         // Grid ray r leaves the corner at r·60°; bit r: it is a tile edge.
         let (here, left, below) = (f(ci, cj), f(ci - 1, cj), f(ci, cj - 1));
         let rays = (here & 2) >> 1
@@ -152,11 +212,15 @@ fn triangles(layout: &Layout, q: DVec2) -> f64 {
             | (left & 2) << 2
             | (below & 1) << 4
             | (below & 4) << 3;
-        if rays == 0 {
-            continue;
-        }
         let c = DVec2::new(ci as f64 + 0.5 * cj as f64, cj as f64 * H);
         let v = local - c;
+        let dist = v.length_squared();
+        if rays == 0 {
+            if dist < nearest.0 {
+                nearest = (dist, 0, v, DVec2::ZERO);
+            }
+            continue;
+        }
         let line = |r: usize| {
             let e = DIRS30[2 * (r % 6)];
             (e.x * v.y - e.y * v.x).abs()
@@ -165,10 +229,22 @@ fn triangles(layout: &Layout, q: DVec2) -> f64 {
         // Triangle k lies between rays k and k + 1.
         let ccw = (1..=6).find(|&m| set(k + m)).unwrap_or(6);
         let cw = (0..6).find(|&m| set(k + 6 - m)).unwrap_or(0);
-        let mut corner = line(k + ccw).max(line(k + 6 - cw));
-        if ccw + cw == 5 {
-            corner = corner.max(v.dot(DIRS30[(2 * k + 12 + ccw - cw) % 12]));
+        let bisector = DIRS30[(2 * k + 12 + ccw - cw) % 12];
+        if dist < nearest.0 {
+            nearest = (dist, ccw + cw, v, bisector);
         }
+        let corner = if !set(k) && !set(k + 1) && corners.interior != 0 {
+            let (e1, e2) = (DIRS30[2 * (k % 6)], DIRS30[2 * ((k + 1) % 6)]);
+            if corners.interior == 1 {
+                H * v.dot(e1).max(v.dot(e2))
+            } else {
+                H * v.length()
+            }
+        } else if ccw + cw == 5 {
+            line(k + ccw).max(line(k + 6 - cw)).max(v.dot(bisector))
+        } else {
+            line(k + ccw).max(line(k + 6 - cw))
+        };
         d = d.min(corner);
         if set(k) {
             d = d.min(line(k));
@@ -177,14 +253,29 @@ fn triangles(layout: &Layout, q: DVec2) -> f64 {
             d = d.min(line(k + 1));
         }
     }
-    (1.0 - d / (SQRT3 / 6.0)).max(0.0)
+    let (_, angle, v, bisector) = nearest;
+    match (angle, corners.exterior, corners.form) {
+        (1, 1, _) => d = d.min(v.dot(bisector) - W),
+        (1, 2, _) => d = W - (v - 2.0 * W * bisector).length(),
+        (2, _, 1) => d = v.dot(bisector) * (2.0 / SQRT3) - W,
+        (2, _, 2) => d = H - (v - bisector).length(),
+        _ => {}
+    }
+    (1.0 - d / W).clamp(0.0, 1.0)
 }
 
 /// Polyhexes: hexagons of circumradius 1 bevelled over √3/6, a third of
-/// their inradius. A hexagon's corners join three hexagons, so a concave
-/// corner's mitre never reaches past the nearer of its two edges: the
-/// distance to the nearest of the hexagon's own tile edges decides.
-fn hexagons(layout: &Layout, q: DVec2) -> f64 {
+/// their inradius (measured, docs/noise.md "Pavement"). Three hexagons
+/// meet at a corner, so by default a concave corner's mitre never
+/// reaches past the nearer edge and the distance to the nearest of the
+/// hexagon's own tile edges decides. Nearest a corner where both of its
+/// edges are tile edges (120°), `form` 1 cuts the bevel across the
+/// corner's bisector and 2 rounds it to the inscribed circle; at a
+/// corner with one tile edge (a 240° corner of the tile) `interior` 1 and
+/// 2 bevel the side of the other edge by √3/2 times the larger
+/// projection on that edge or on the way to the centre, or the distance
+/// to the corner.
+fn hexagons(layout: &Layout, q: DVec2, corners: Corners) -> f64 {
     const A: DVec2 = DVec2::new(1.5, H);
     const B: DVec2 = DVec2::new(0.0, SQRT3);
     let p = q - DVec2::X;
@@ -211,21 +302,52 @@ fn hexagons(layout: &Layout, q: DVec2) -> f64 {
         flags(layout, i, j - 1),
         flags(layout, i - 1, j + 1),
     );
-    // Edge normals at 90°, 30°, −30°, −90°, 210°, 150°.
+    // Edge m joins corners m and m + 1 (corner m at m·60°); its normal is
+    // at m·60° + 30°.
+    let edge = [
+        here & 2 != 0,
+        here & 1 != 0,
+        upper_left & 4 != 0,
+        left & 2 != 0,
+        below & 1 != 0,
+        here & 4 != 0,
+    ];
+    let corner = |m: usize| DIRS30[2 * (m % 6)];
+    let near = (0..6)
+        .max_by(|&a, &b| r.dot(corner(a)).total_cmp(&r.dot(corner(b))))
+        .unwrap_or(0);
+    if edge[(near + 5) % 6] && edge[near] && matches!(corners.form, 1 | 2) {
+        let d = if corners.form == 1 {
+            (1.0 - r.dot(corner(near))) * (2.0 / SQRT3) - W
+        } else {
+            H - r.length()
+        };
+        return (1.0 - d / W).clamp(0.0, 1.0);
+    }
     let mut d = f64::INFINITY;
-    for (edge, n) in [
-        (here & 1, 3),
-        (here & 2, 1),
-        (here & 4, 11),
-        (below & 1, 9),
-        (left & 2, 7),
-        (upper_left & 4, 5),
-    ] {
-        if edge != 0 {
-            d = d.min(H - r.dot(DIRS30[n]));
+    for (m, &tile_edge) in edge.iter().enumerate() {
+        if tile_edge {
+            d = d.min(H - r.dot(DIRS30[2 * m + 1]));
         }
     }
-    (1.0 - d / (SQRT3 / 6.0)).max(0.0)
+    if corners.interior != 0 {
+        for m in 0..6 {
+            let (before, after) = (edge[(m + 5) % 6], edge[m]);
+            if before == after {
+                continue;
+            }
+            let v = r - corner(m);
+            let bevel = if corners.interior == 1 {
+                // Along the corner's edge that is not a tile edge.
+                let other = if before { corner(m + 1) } else { corner(m + 5) };
+                H * v.dot(other - corner(m)).max(-v.dot(corner(m)))
+            } else {
+                H * v.length()
+            };
+            d = d.min(bevel);
+        }
+    }
+    (1.0 - d / W).clamp(0.0, 1.0)
 }
 
 #[cfg(test)]
@@ -349,5 +471,52 @@ mod tests {
             }
             assert!(want.next().is_none());
         }
+    }
+
+    /// `testdata/pavement_corners.txt`: POV-Ray 3.7's corner shapes, eight
+    /// `exterior`, `interior`, `form` triples for every layout at 16
+    /// random points each (rendered from `testdata/pavement_corners.pov`).
+    #[test]
+    fn corner_shapes_match_povray() {
+        const SHAPES: [(u32, u32, u32); 8] = [
+            (1, 1, 1),
+            (2, 2, 2),
+            (1, 2, 3),
+            (2, 1, 3),
+            (1, 0, 2),
+            (2, 1, 0),
+            (0, 2, 1),
+            (1, 2, 2),
+        ];
+        let data = include_str!("testdata/pavement_corners.txt");
+        let mut lines = 0;
+        for line in data.lines() {
+            let r: Vec<f64> = line
+                .split_whitespace()
+                .map(|t| t.parse().unwrap())
+                .collect();
+            assert_eq!(r.len(), 5 + SHAPES.len());
+            let (sides, tiles, number) = (r[0] as u32, r[1] as u32, r[2] as u32);
+            let p = DVec3::new(r[3], 0.0, r[4]);
+            for (&(exterior, interior, form), want) in SHAPES.iter().zip(&r[5..]) {
+                let pattern = Pattern::Pavement {
+                    sides,
+                    tiles,
+                    number,
+                    exterior,
+                    interior,
+                    form,
+                };
+                let got = pavement(&pattern, p);
+                assert!(
+                    (got - want).abs() < 1e-6,
+                    "{sides} sides, {tiles} tiles, pattern {number}, exterior {exterior} \
+                     interior {interior} form {form} at {p}: {got} vs {want}"
+                );
+            }
+            lines += 1;
+        }
+        // 112 layouts, 16 points each.
+        assert_eq!(lines, 112 * 16);
     }
 }

@@ -944,7 +944,9 @@ impl<'o> Parser<'o> {
                     (Pattern::Crackle { metric, .. }, "metric") => *metric = self.parse_float()?,
                     (Pattern::Crackle { offset, .. }, "offset") => *offset = self.parse_float()?,
                     (Pattern::Crackle { solid, .. }, "solid") => *solid = true,
-                    (Pattern::Pavement { form, .. }, "form") => *form = self.parse_float()? as u32,
+                    (Pattern::Pavement { form, .. }, "form") => {
+                        *form = scene::texture::pavement_corner(self.parse_float()?, 4)
+                    }
                     (_, "solid") => {}
                     _ => {
                         self.parse_num()?;
@@ -975,7 +977,8 @@ impl<'o> Parser<'o> {
             }
             "number_of_sides" | "number_of_tiles" | "pattern" | "exterior" | "interior" => {
                 self.bump();
-                let v = self.parse_float()? as u32;
+                let x = self.parse_float()?;
+                let v = x as u32;
                 let second = if matches!(k, "exterior" | "interior") && self.eat(Punct::Comma)? {
                     Some(self.parse_float()?)
                 } else {
@@ -993,8 +996,8 @@ impl<'o> Parser<'o> {
                         "number_of_sides" => *sides = v,
                         "number_of_tiles" => *tiles = v,
                         "pattern" => *number = v,
-                        "exterior" => *exterior = v,
-                        _ => *interior = v,
+                        "exterior" => *exterior = scene::texture::pavement_corner(x, 3),
+                        _ => *interior = scene::texture::pavement_corner(x, 3),
                     },
                     Pattern::Julia {
                         interior, exterior, ..
@@ -2082,9 +2085,7 @@ impl Parser<'_> {
             sides,
             tiles,
             number,
-            exterior,
-            interior,
-            form,
+            ..
         } = *pattern
         else {
             return Ok(());
@@ -2108,27 +2109,6 @@ impl Parser<'_> {
                  {sides} and number_of_tiles {tiles}, not {number}"
             );
             return Err(self.err(at, msg));
-        }
-        let what = format!("pavement number_of_sides {sides} number_of_tiles {tiles}");
-        // Measured: one triangle or square has only exterior corners, one
-        // hexagon only form corners; form 3 copies interior's look. The
-        // manual: hexagons do not use exterior.
-        let look = if form == 3 && sides == 4 {
-            interior
-        } else {
-            form
-        };
-        let shaped = match (sides, tiles) {
-            (3 | 4, 1) => exterior != 0,
-            (6, 1) => look != 0,
-            (6, _) => interior != 0 || look != 0,
-            _ => exterior != 0 || interior != 0 || look != 0,
-        };
-        if shaped {
-            let what = format!("{what} exterior {exterior} interior {interior} form {form}");
-            let msg =
-                format!("{what}: only the default corners (0) are supported yet; they are drawn");
-            self.warn_once(&what, at, msg);
         }
         Ok(())
     }
