@@ -243,6 +243,134 @@ fn noise_sum(p: DVec3) -> f64 {
     sum
 }
 
+/// `noise_sum` at `N` points at once, each lane computed with exactly the
+/// same operations in the same order as `noise_sum` (so the values are
+/// bit-identical), laid out lane by lane so that the arithmetic runs in
+/// SIMD registers.
+#[inline(always)]
+fn noise_sum_lanes<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
+    let t = tables();
+    let h = |k: usize| t.hash[k & 0x1FFF] as usize;
+    // Per axis and lane: the offsets from the two lattice planes and the
+    // weight of the upper one.
+    let mut d0 = [[0.0; N]; 3];
+    let mut d1 = [[0.0; N]; 3];
+    let mut w0 = [[0.0; N]; 3];
+    let mut w1 = [[0.0; N]; 3];
+    let mut cell = [[0usize; N]; 3];
+    for a in 0..3 {
+        for l in 0..N {
+            let x = p[l][a];
+            let c = if x >= 0.0 {
+                x as i32
+            } else {
+                (x - (1.0 - 1e-5)) as i32
+            };
+            cell[a][l] = (c.wrapping_add(10000) & 0xFFF) as usize;
+            let d = x - c as f64;
+            let s = d * d * (3.0 - 2.0 * d);
+            d0[a][l] = d;
+            d1[a][l] = d - 1.0;
+            w0[a][l] = 1.0 - s;
+            w1[a][l] = s;
+        }
+    }
+    // The records of the eight corners, component by component. Points
+    // close together (a normal's samples) often share their cell, and then
+    // its records.
+    let mut rec = [[[0.0; N]; 4]; 8];
+    for l in 0..N {
+        let (xi, yi, zi) = (cell[0][l], cell[1][l], cell[2][l]);
+        if l > 0 && (xi, yi, zi) == (cell[0][l - 1], cell[1][l - 1], cell[2][l - 1]) {
+            for r in rec.iter_mut() {
+                for c in r.iter_mut() {
+                    c[l] = c[l - 1];
+                }
+            }
+            continue;
+        }
+        let (xj, yj, zj) = ((xi + 1) & 0xFFF, (yi + 1) & 0xFFF, (zi + 1) & 0xFFF);
+        let (hx0, hx1) = (h(xi), h(xj));
+        let hxy = [h(hx0 ^ yi), h(hx0 ^ yj), h(hx1 ^ yi), h(hx1 ^ yj)];
+        for (k, r) in rec.iter_mut().enumerate() {
+            let z = if k & 1 == 0 { zi } else { zj };
+            let v = t.scalar[h(hxy[k >> 1] ^ z) & 0xFF];
+            for c in 0..4 {
+                r[c][l] = v[c];
+            }
+        }
+    }
+    let mut sum = [0.0; N];
+    for (k, r) in rec.iter().enumerate() {
+        let (a, b, c) = (k >> 2, (k >> 1) & 1, k & 1);
+        let (wx, dx) = if a == 0 {
+            (&w0[0], &d0[0])
+        } else {
+            (&w1[0], &d1[0])
+        };
+        let (wy, dy) = if b == 0 {
+            (&w0[1], &d0[1])
+        } else {
+            (&w1[1], &d1[1])
+        };
+        let (wz, dz) = if c == 0 {
+            (&w0[2], &d0[2])
+        } else {
+            (&w1[2], &d1[2])
+        };
+        for l in 0..N {
+            sum[l] += wx[l]
+                * wy[l]
+                * wz[l]
+                * (r[0][l] + r[1][l] * dx[l] + r[2][l] * dy[l] + r[3][l] * dz[l]);
+        }
+    }
+    sum
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn noise_sum_avx2<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
+    noise_sum_lanes(p)
+}
+
+/// `noise_sum` at `N` points.
+#[inline]
+fn noise_sum_many<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above). AVX2 does not
+        // include FMA, so no multiply-add is fused and the results are
+        // bit-identical to the portable path.
+        return unsafe { noise_sum_avx2(p) };
+    }
+    noise_sum_lanes(p)
+}
+
+/// POV-Ray's solid noise at `N` points: `noise` of each, bit-identical,
+/// about twice as fast per point as `noise` where the CPU has AVX2.
+pub fn noise_many<const N: usize>(p: &[DVec3; N], generator: NoiseGenerator) -> [f64; N] {
+    if generator == NoiseGenerator::Perlin {
+        return p.map(|q| noise(q, generator));
+    }
+    noise_sum_many(p).map(|sum| {
+        let v = match generator {
+            NoiseGenerator::Original => sum + 0.5,
+            _ => (sum + 1.05242) * 0.48985582,
+        };
+        v.clamp(0.0, 1.0)
+    })
+}
+
+/// `stretched_noise` at `N` points, bit-identical.
+pub fn stretched_noise_many<const N: usize>(p: &[DVec3; N], generator: NoiseGenerator) -> [f64; N] {
+    let n = noise_many(p, generator);
+    match generator {
+        NoiseGenerator::Original => n,
+        _ => n.map(|v| (2.0 * v - 0.5).clamp(0.0, 1.0)),
+    }
+}
+
 /// The noise as granite, wrinkles and scalar turbulence use it: generators
 /// 2 and 3 stretch it to `2·noise − 0.5` (clamped to [0, 1]).
 pub fn stretched_noise(p: DVec3, generator: NoiseGenerator) -> f64 {
@@ -393,6 +521,41 @@ mod tests {
         assert_eq!(t.rtable[1], 0.604974);
         assert_eq!(t.rtable[2], -0.937102);
         assert_eq!(t.rtable[5], -0.0161593);
+    }
+
+    /// The batched noise gives each point's `noise` bit for bit, for
+    /// points in cells of their own and for points sharing a cell.
+    #[test]
+    fn batched_noise_is_bit_identical() {
+        let mut s: u64 = 7;
+        let mut r = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64 * 40.0 - 20.0
+        };
+        for g in [
+            NoiseGenerator::Original,
+            NoiseGenerator::RangeCorrected,
+            NoiseGenerator::Perlin,
+        ] {
+            for _ in 0..500 {
+                let c = DVec3::new(r(), r(), r());
+                let p: [DVec3; 6] = std::array::from_fn(|i| {
+                    if i < 3 {
+                        c + DVec3::splat(0.01 * i as f64)
+                    } else {
+                        DVec3::new(r(), r(), r())
+                    }
+                });
+                let many = noise_many(&p, g);
+                let stretched = stretched_noise_many(&p, g);
+                for i in 0..6 {
+                    assert_eq!(many[i].to_bits(), noise(p[i], g).to_bits());
+                    assert_eq!(stretched[i].to_bits(), stretched_noise(p[i], g).to_bits());
+                }
+            }
+        }
     }
 
     /// Values of `function { pattern { bozo } }` printed by POV-Ray 3.7 at

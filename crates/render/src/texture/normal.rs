@@ -228,10 +228,11 @@ fn pattern_offset(
             v / sources.len() as f64
         }
         _ => {
-            let height = |x: DVec3| slope_height(slope_map, pattern.value_at_local(x, n));
             // Σ height(q + accuracy·d̂ᵢ)·d̂ᵢ / accuracy over the four unit
             // corner directions d̂ᵢ is 4/3 of the gradient.
-            -0.1 * (4.0 / 3.0) * gradient(height, q, accuracy / 3f64.sqrt())
+            let h = accuracy / 3f64.sqrt();
+            let values = pattern.values_at_local4(TETRAHEDRON.map(|d| q + d * h), n);
+            -0.1 * (4.0 / 3.0) * gradient_of(values.map(|v| slope_height(slope_map, v)), h)
         }
     }
 }
@@ -239,15 +240,22 @@ fn pattern_offset(
 /// The gradient of `f` at `p` from four samples at the corners of a
 /// tetrahedron of size `h` (what POV-Ray's `accuracy` sets).
 fn gradient(f: impl Fn(DVec3) -> f64, p: DVec3, h: f64) -> DVec3 {
-    const D: [DVec3; 4] = [
-        DVec3::new(1.0, 1.0, 1.0),
-        DVec3::new(1.0, -1.0, -1.0),
-        DVec3::new(-1.0, 1.0, -1.0),
-        DVec3::new(-1.0, -1.0, 1.0),
-    ];
+    gradient_of(TETRAHEDRON.map(|d| f(p + d * h)), h)
+}
+
+/// The corner directions of the sampling tetrahedron.
+const TETRAHEDRON: [DVec3; 4] = [
+    DVec3::new(1.0, 1.0, 1.0),
+    DVec3::new(1.0, -1.0, -1.0),
+    DVec3::new(-1.0, 1.0, -1.0),
+    DVec3::new(-1.0, -1.0, 1.0),
+];
+
+/// The gradient from the values at the tetrahedron's corners `h` away.
+fn gradient_of(values: [f64; 4], h: f64) -> DVec3 {
     let mut g = DVec3::ZERO;
-    for d in D {
-        g += d * f(p + d * h);
+    for (d, v) in TETRAHEDRON.into_iter().zip(values) {
+        g += d * v;
     }
     // Σ dᵢdᵢᵀ = 4·I for these corners, and each is h away per axis.
     g / (4.0 * h)

@@ -18,7 +18,8 @@ use super::crackle;
 use super::density::DensityGrid;
 use super::image::{map_point, Image};
 use super::noise::{
-    dnoise, dturbulence, noise, stretched_noise, turbulence, NoiseGenerator, Turbulence,
+    dnoise, dturbulence, noise, noise_many, stretched_noise, stretched_noise_many, turbulence,
+    NoiseGenerator, Turbulence,
 };
 use super::warp::PreparedWarp;
 use super::{PreparedPigment, TextureContext};
@@ -167,6 +168,29 @@ impl PreparedPattern {
         self.shape(raw)
     }
 
+    /// `value_at_local` at four pattern-space points (a normal's
+    /// tetrahedron samples), bit-identical; the noise patterns evaluate
+    /// their noise for the four at once.
+    pub fn values_at_local4(&self, p: [DVec3; 4], n_world: DVec3) -> [f64; 4] {
+        let p = match &self.turbulence {
+            Some(t) if !has_own_turbulence(&self.pattern) => {
+                p.map(|q| q + t.amount * dturbulence(q, t))
+            }
+            _ => p,
+        };
+        let g = self.generator;
+        let raw = match &self.pattern {
+            Pattern::Granite => granite4(&p, g),
+            Pattern::Bozo | Pattern::Spotted | Pattern::Bumps => noise_many(&p, g),
+            Pattern::Dents => noise_many(&p, g).map(|v| v.powi(3)),
+            _ => p.map(|q| self.raw(q, n_world)),
+        };
+        if self.block {
+            return raw;
+        }
+        raw.map(|v| self.shape(v))
+    }
+
     /// A pattern-space point moved by the classic `turbulence` (image
     /// maps use it to place the image).
     pub fn displaced(&self, p: DVec3) -> DVec3 {
@@ -222,15 +246,7 @@ impl PreparedPattern {
             Pattern::Cylindrical => 1.0 - p.x.hypot(p.z).min(1.0),
             Pattern::Facets { .. } => 0.0,
             Pattern::Gradient(axis) => fold_above_one(p.dot(*axis)),
-            Pattern::Granite => {
-                let mut sum = 0.0;
-                let mut freq = 1.0;
-                for _ in 0..6 {
-                    sum += (0.5 - stretched_noise(p * (4.0 * freq), g)).abs() / freq;
-                    freq *= 2.0;
-                }
-                sum
-            }
+            Pattern::Granite => granite(p, g),
             Pattern::Hexagon => hexagon(p),
             Pattern::Leopard => {
                 let v = (p.x.sin() + p.y.sin() + p.z.sin()) / 3.0;
@@ -553,6 +569,37 @@ pub(crate) fn wave_frequency(i: usize) -> f64 {
 
 /// Bricks in x (length), y (courses) and z; every other course is shifted
 /// by half a brick in x and z. Mortar is 0, brick 1.
+/// Granite: `Σ_{i=0..5} |0.5 − G(4·2ⁱ·p)| / 2ⁱ` with `G` the stretched
+/// noise (docs/noise.md); the six octaves are one batch of noise.
+fn granite(p: DVec3, g: NoiseGenerator) -> f64 {
+    let n = stretched_noise_many(
+        &std::array::from_fn::<_, 6, _>(|i| p * (4.0 * OCTAVE[i])),
+        g,
+    );
+    let mut sum = 0.0;
+    for (v, freq) in n.into_iter().zip(OCTAVE) {
+        sum += (0.5 - v).abs() / freq;
+    }
+    sum
+}
+
+/// Granite at four points (a normal's samples), the 24 noise values in
+/// one batch; each value bit-identical to `granite`'s.
+fn granite4(p: &[DVec3; 4], g: NoiseGenerator) -> [f64; 4] {
+    let n = stretched_noise_many(
+        &std::array::from_fn::<_, 24, _>(|k| p[k % 4] * (4.0 * OCTAVE[k / 4])),
+        g,
+    );
+    let mut sum = [0.0; 4];
+    for (k, v) in n.into_iter().enumerate() {
+        sum[k % 4] += (0.5 - v).abs() / OCTAVE[k / 4];
+    }
+    sum
+}
+
+/// Granite's octave frequencies.
+const OCTAVE: [f64; 6] = [1.0, 2.0, 4.0, 8.0, 16.0, 32.0];
+
 fn brick(p: DVec3, size: DVec3, mortar: f64) -> f64 {
     // Measured layout: courses of height size.y; even courses are shifted
     // half a brick along z, odd ones half a brick along x; the mortar is

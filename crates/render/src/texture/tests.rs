@@ -523,3 +523,33 @@ fn number_of_waves_takes_the_first_sources() {
     assert!((waves.value(p, DVec3::Y) - w).abs() < 1e-12);
     assert!((ripples.value(p, DVec3::Y) - r).abs() < 1e-12);
 }
+
+/// A normal's four samples, evaluated together, read exactly what each
+/// sample reads alone (the noise patterns batch their noise).
+#[test]
+fn four_samples_at_once_are_bit_identical() {
+    for s in [
+        spec(Pattern::Granite),
+        turb(spec(Pattern::Granite), 0.4),
+        spec(Pattern::Bozo),
+        spec(Pattern::Dents),
+        spec(Pattern::Marble),
+    ] {
+        let p = PreparedPattern::new(&s, NoiseGenerator::RangeCorrected);
+        for i in 0..200 {
+            let c = DVec3::new(
+                i as f64 * 0.731 - 70.0,
+                i as f64 * -0.377 + 3.0,
+                i as f64 * 0.119,
+            );
+            let q = [0.0, 0.01, 0.02, 0.5].map(|d| c + DVec3::new(d, -d, d));
+            let four = p.values_at_local4(q, DVec3::Y);
+            for k in 0..4 {
+                assert_eq!(
+                    four[k].to_bits(),
+                    p.value_at_local(q[k], DVec3::Y).to_bits()
+                );
+            }
+        }
+    }
+}
