@@ -228,11 +228,16 @@ fn pattern_offset(
             v / sources.len() as f64
         }
         _ => {
-            // Σ height(q + accuracy·d̂ᵢ)·d̂ᵢ / accuracy over the four unit
-            // corner directions d̂ᵢ is 4/3 of the gradient.
-            let h = accuracy / 3f64.sqrt();
-            let values = pattern.values_at_local4(TETRAHEDRON.map(|d| q + d * h), n);
-            -0.1 * (4.0 / 3.0) * gradient_of(values.map(|v| slope_height(slope_map, v)), h)
+            // POV-Ray samples the height at the corners of a regular
+            // tetrahedron of circumradius `accuracy` and adds
+            // `−0.1 · Σ height(q + accuracy·d̂ᵢ)·d̂ᵢ / accuracy` (for a smooth
+            // height 4/3 of its gradient).
+            let values = pattern.values_at_local4(SAMPLES.map(|d| q + d * accuracy), n);
+            let mut sum = DVec3::ZERO;
+            for (d, v) in SAMPLES.into_iter().zip(values) {
+                sum += d * slope_height(slope_map, v);
+            }
+            sum * (-0.1 / accuracy)
         }
     }
 }
@@ -240,26 +245,31 @@ fn pattern_offset(
 /// The gradient of `f` at `p` from four samples at the corners of a
 /// tetrahedron of size `h` (what POV-Ray's `accuracy` sets).
 fn gradient(f: impl Fn(DVec3) -> f64, p: DVec3, h: f64) -> DVec3 {
-    gradient_of(TETRAHEDRON.map(|d| f(p + d * h)), h)
-}
-
-/// The corner directions of the sampling tetrahedron.
-const TETRAHEDRON: [DVec3; 4] = [
-    DVec3::new(1.0, 1.0, 1.0),
-    DVec3::new(1.0, -1.0, -1.0),
-    DVec3::new(-1.0, 1.0, -1.0),
-    DVec3::new(-1.0, -1.0, 1.0),
-];
-
-/// The gradient from the values at the tetrahedron's corners `h` away.
-fn gradient_of(values: [f64; 4], h: f64) -> DVec3 {
+    const D: [DVec3; 4] = [
+        DVec3::new(1.0, 1.0, 1.0),
+        DVec3::new(1.0, -1.0, -1.0),
+        DVec3::new(-1.0, 1.0, -1.0),
+        DVec3::new(-1.0, -1.0, 1.0),
+    ];
     let mut g = DVec3::ZERO;
-    for (d, v) in TETRAHEDRON.into_iter().zip(values) {
-        g += d * v;
+    for d in D {
+        g += d * f(p + d * h);
     }
     // Σ dᵢdᵢᵀ = 4·I for these corners, and each is h away per axis.
     g / (4.0 * h)
 }
+
+/// The unit directions in which POV-Ray samples a pattern around the
+/// point for its normal: a regular tetrahedron with a corner on +y and one
+/// in the x-y plane towards +x (measured: a `gradient` step in x, y or z
+/// perturbs the normal over exactly the ranges these offsets reach, and
+/// the perturbation in each range is the one this sum gives, to 10⁻³).
+const SAMPLES: [DVec3; 4] = [
+    DVec3::new(0.0, 1.0, 0.0),
+    DVec3::new(0.942_809_041_582_063_4, -1.0 / 3.0, 0.0),
+    DVec3::new(-0.471_404_520_791_031_7, -1.0 / 3.0, 0.816_496_580_927_726),
+    DVec3::new(-0.471_404_520_791_031_7, -1.0 / 3.0, -0.816_496_580_927_726),
+];
 
 /// The height a `slope_map` gives a pattern value: cubic Hermite pieces
 /// through the entries' (height, slope); without a map, the value itself.
