@@ -37,28 +37,20 @@ impl Texture {
         }
     }
 
-    /// `uv_mapping` on the whole texture: its patterns, pigments and the
-    /// textures of its maps are read at the surface's (u, v, 0), and later
+    /// `uv_mapping` on the whole texture: its patterns, pigments (not its
+    /// normals) and the textures of its maps are read at the surface's
+    /// (u, v, 0), and later
     /// transformations (the object's) no longer move them.
     pub fn set_uv_mapping(&mut self) {
         match self {
-            Texture::Plain(p) => p.pigment.uv_mapping = true,
-            Texture::Layered(l) => l.iter_mut().for_each(|p| p.pigment.uv_mapping = true),
+            Texture::Plain(p) => p.set_uv_mapping(),
+            Texture::Layered(l) => l.iter_mut().for_each(|p| p.set_uv_mapping()),
             Texture::Patterned(p) => {
                 p.uv_mapping = true;
                 for (_, t) in &mut p.map {
                     t.set_uv_mapping();
                 }
             }
-        }
-    }
-
-    /// Whether any layer of the texture has a `normal`.
-    pub fn has_normal(&self) -> bool {
-        match self {
-            Texture::Plain(p) => p.normal.is_some(),
-            Texture::Layered(l) => l.iter().any(|p| p.normal.is_some()),
-            Texture::Patterned(p) => p.map.iter().any(|(_, t)| t.has_normal()),
         }
     }
 }
@@ -79,6 +71,15 @@ pub struct PlainTexture {
 }
 
 impl PlainTexture {
+    /// `uv_mapping` on the texture: its pigment. Its normal stays a
+    /// solid one, read at the surface point and moved by the object
+    /// (measured: `texture { uv_mapping normal { gradient y } }` on a
+    /// turned box renders as without `uv_mapping`, not as
+    /// `normal { uv_mapping gradient y }`).
+    pub fn set_uv_mapping(&mut self) {
+        self.pigment.uv_mapping = true;
+    }
+
     pub fn transform(&mut self, m: &DAffine3) {
         self.pigment.transform(m);
         if let Some(n) = &mut self.normal {
@@ -463,10 +464,27 @@ pub struct Normal {
     pub accuracy: f64,
     /// `world_from_pattern`.
     pub transform: Transform,
+    /// `uv_mapping`: the normal's pattern is read at the surface's
+    /// (u, v, 0) and the object's transforms no longer move it.
+    pub uv_mapping: bool,
 }
 
 impl Normal {
+    /// `uv_mapping` on the normal and on the normals of its map.
+    pub fn set_uv_mapping(&mut self) {
+        self.uv_mapping = true;
+        if let NormalKind::NormalMapped { map, .. } = &mut self.kind {
+            for (_, n) in map {
+                n.set_uv_mapping();
+            }
+        }
+    }
+
     pub fn transform(&mut self, m: &DAffine3) {
+        if self.uv_mapping {
+            // Lives in the surface's uv space.
+            return;
+        }
         self.transform = self.transform.then(m);
         match &mut self.kind {
             NormalKind::Pattern { pattern, .. } => pattern.transform = pattern.transform.then(m),

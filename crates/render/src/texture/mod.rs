@@ -319,6 +319,12 @@ pub struct PreparedPlain {
     /// The pigment has `uv_mapping`: it reads the surface's (u, v, 0).
     pub uv_mapping: bool,
     pub normal: Option<PreparedNormal>,
+    /// The normal has `uv_mapping`: its pattern reads the surface's
+    /// (u, v, 0), and the vector it adds in its pattern space is added to
+    /// the world normal as if that space were world space (measured:
+    /// `uv_mapping gradient x` tilts every face of a turned box towards
+    /// world −x).
+    pub normal_uv_mapping: bool,
     pub finish: Finish,
 }
 
@@ -404,7 +410,9 @@ impl PreparedTexture {
                 let start = out.layers.len();
                 let uv = DVec3::new(out.uv.x, out.uv.y, 0.0);
                 out.layers.extend(layers.iter().map(|l| {
-                    let normal = l.normal.as_ref().map_or(n, |pn| pn.perturb(p, n));
+                    let normal = l.normal.as_ref().map_or(n, |pn| {
+                        pn.perturb(if l.normal_uv_mapping { uv } else { p }, n)
+                    });
                     Layer {
                         color: l.color_at(if l.uv_mapping { uv } else { p }, normal),
                         finish: &l.finish,
@@ -458,6 +466,7 @@ impl PreparedPlain {
             pigment: PreparedPigment::new(&p.pigment, ctx),
             uv_mapping: p.pigment.uv_mapping,
             normal: p.normal.as_ref().map(|n| PreparedNormal::new(n, ctx)),
+            normal_uv_mapping: p.normal.as_ref().is_some_and(|n| n.uv_mapping),
             finish: p.finish.clone(),
         }
     }

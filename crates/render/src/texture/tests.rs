@@ -300,6 +300,7 @@ fn quilted_normal_matches_povray() {
         bump_size: 0.4,
         accuracy: 0.02,
         transform: scene::Transform::IDENTITY,
+        uv_mapping: false,
     };
     let prepared = super::normal::PreparedNormal::new(&normal, &super::TextureContext::default());
     for r in rows(include_str!("testdata/quilted_normal.txt")) {

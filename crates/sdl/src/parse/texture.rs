@@ -121,16 +121,8 @@ impl<'o> Parser<'o> {
                 if let Texture::Patterned(pt) = &tex {
                     self.pavement_check(&pt.pattern.pattern)?;
                 }
-                if let Some(span) = uv_mapping {
+                if uv_mapping.is_some() {
                     tex.set_uv_mapping();
-                    if tex.has_normal() {
-                        self.warn_once(
-                            "uv_mapping normal",
-                            span,
-                            "uv_mapping does not apply to normals yet; \
-                             they are evaluated at the surface point",
-                        );
-                    }
                 }
                 return Ok(tex);
             }
@@ -1445,6 +1437,8 @@ impl<'o> Parser<'o> {
 
     fn normal_contents(&mut self, base: Option<Normal>, close: Punct) -> PResult<Normal> {
         let mut n: Option<Normal> = None;
+        // `uv_mapping` may come first, or anywhere among the modifiers.
+        let mut uv_mapping = self.eat_kw("uv_mapping")?;
         let span = self.span()?;
         match self.take_ident_value()? {
             Some(Value::Normal(x)) => n = Some((*x).clone()),
@@ -1470,6 +1464,7 @@ impl<'o> Parser<'o> {
                         bump_size: 1.0,
                         accuracy: 0.02,
                         transform: Transform::IDENTITY,
+                        uv_mapping: false,
                     });
                 } else if let Some(spec) = self.parse_pattern(k)? {
                     let block = self.block_items(&spec.pattern, BlockKind::Normal)?;
@@ -1492,6 +1487,7 @@ impl<'o> Parser<'o> {
                         bump_size,
                         accuracy: 0.02,
                         transform: Transform::IDENTITY,
+                        uv_mapping: false,
                     });
                 }
             }
@@ -1504,9 +1500,13 @@ impl<'o> Parser<'o> {
             bump_size: 0.0,
             accuracy: 0.02,
             transform: Transform::IDENTITY,
+            uv_mapping: false,
         });
         loop {
             if self.eat(close)? {
+                if uv_mapping {
+                    n.set_uv_mapping();
+                }
                 if let NormalKind::Pattern { pattern, .. }
                 | NormalKind::NormalMapped { pattern, .. } = &n.kind
                 {
@@ -1529,6 +1529,10 @@ impl<'o> Parser<'o> {
                 }
                 Some("no_bump_scale") => {
                     self.bump();
+                }
+                Some("uv_mapping") => {
+                    self.bump();
+                    uv_mapping = true;
                 }
                 Some("slope_map") => {
                     self.bump();
