@@ -491,19 +491,7 @@ impl Geometry {
         let clips = &self.links[node.clipped_by.range()];
         let kept = |i: usize, h: &CsgHit| {
             let p = wray.ray.at(h.local.t);
-            let by_op = *op == CsgOp::Union
-                || kids
-                    .iter()
-                    .enumerate()
-                    .filter(|&(j, _)| j != i)
-                    .all(|(j, &other)| {
-                        let inside = self.inside_node(other, p);
-                        match op {
-                            CsgOp::Merge => !inside,
-                            CsgOp::Intersection => inside,
-                            _ => inside == (j == 0),
-                        }
-                    });
+            let by_op = *op == CsgOp::Union || self.csg_keeps(*op, kids, i, p);
             by_op && clips.iter().all(|&c| self.inside_node(c, p))
         };
         let mut best: Option<CsgHit> = None;
@@ -909,20 +897,7 @@ impl Geometry {
                     if *op == CsgOp::Union {
                         continue;
                     }
-                    let keep = |h: &CsgHit| {
-                        let p = wray.ray.at(h.local.t);
-                        kids.iter()
-                            .enumerate()
-                            .filter(|&(j, _)| j != i)
-                            .all(|(j, &other)| {
-                                let inside = self.inside_node(other, p);
-                                match op {
-                                    CsgOp::Merge => !inside,
-                                    CsgOp::Intersection => inside,
-                                    _ => inside == (j == 0),
-                                }
-                            })
-                    };
+                    let keep = |h: &CsgHit| self.csg_keeps(*op, kids, i, wray.ray.at(h.local.t));
                     retain_from(&mut scratch.hits, from, keep);
                 }
             }
@@ -957,6 +932,24 @@ impl Geometry {
             scratch.hits.truncate(from);
             hit
         })
+    }
+
+    /// Whether a crossing of child `i` at `p` is a surface of a merge,
+    /// intersection or difference over `kids`: outside every other child
+    /// (merge), inside all of them (intersection), or inside the first and
+    /// outside the subtracted ones (difference).
+    fn csg_keeps(&self, op: CsgOp, kids: &[u32], i: usize, p: DVec3) -> bool {
+        kids.iter()
+            .enumerate()
+            .filter(|&(j, _)| j != i)
+            .all(|(j, &other)| {
+                let inside = self.inside_node(other, p);
+                match op {
+                    CsgOp::Merge => !inside,
+                    CsgOp::Intersection => inside,
+                    _ => inside == (j == 0),
+                }
+            })
     }
 
     fn inside_node(&self, id: u32, p: DVec3) -> bool {
