@@ -989,7 +989,7 @@ impl Geometry {
             }
         }
         let inherited = self.inherit(o, inh);
-        let id = self.build_node(o, Some(inherited));
+        let id = self.build_node(o, Some(inherited), false);
         self.top.push((id, inherited.interior));
     }
 
@@ -1047,14 +1047,28 @@ impl Geometry {
     /// Adds `o` and everything below it; `visible` carries what a visible
     /// object inherits from its parent, `None` for clipping and bounding
     /// shapes.
-    fn add_node(&mut self, o: &scene::Object, visible: Option<Inherited>) -> u32 {
+    fn add_node(&mut self, o: &scene::Object, visible: Option<Inherited>, inverted: bool) -> u32 {
         let inherited = visible.map(|inh| self.inherit(o, inh));
-        self.build_node(o, inherited)
+        self.build_node(o, inherited, inverted)
     }
 
     /// Adds `o`, whose own texture, interior and flags are already folded
-    /// into `inherited`.
-    fn build_node(&mut self, o: &scene::Object, inherited: Option<Inherited>) -> u32 {
+    /// into `inherited`. `inverted`: an ancestor is `inverse` or `o` lies in
+    /// a subtracted part of a `difference`.
+    ///
+    /// Once inverted, a union is the intersection of its inverted children
+    /// (De Morgan), so it loses the surfaces that lie inside its other
+    /// children, as a merge does; inverting it again does not bring them
+    /// back. Measured with POV-Ray 3.7: `difference { box, union { two
+    /// overlapping spheres } }` shows no wall between the spheres' holes, nor
+    /// does `union { ... } inverse` clipped by a box, nor the inverse of a
+    /// `difference` that subtracts such a union.
+    fn build_node(
+        &mut self,
+        o: &scene::Object,
+        inherited: Option<Inherited>,
+        inverted: bool,
+    ) -> u32 {
         let clipped_by = self.add_list(&o.clipped_by);
         let bounded_by = self.add_list(&o.bounded_by);
         let inverse = o.flags.inverse;
@@ -1064,7 +1078,9 @@ impl Geometry {
         let (kind, surface, solid, forms, skipped) = match prim {
             Some(prim) => self.leaf_node(o, prim, inherited, clipped_by.len > 0),
             None => {
+                let inverted = inverted || inverse;
                 let op = match &o.shape {
+                    scene::Shape::Union(_) if inverted => CsgOp::Merge,
                     scene::Shape::Union(_) => CsgOp::Union,
                     scene::Shape::Merge(_) => CsgOp::Merge,
                     scene::Shape::Intersection(_) => CsgOp::Intersection,
@@ -1073,7 +1089,11 @@ impl Geometry {
                 let ids: Vec<u32> = o
                     .children()
                     .iter()
-                    .map(|c| self.add_node(c, inherited))
+                    .enumerate()
+                    .map(|(i, c)| {
+                        let subtracted = op == CsgOp::Difference && i > 0;
+                        self.add_node(c, inherited, inverted || subtracted)
+                    })
                     .collect();
                 let kids: Vec<&Node> = ids.iter().map(|&c| &self.nodes[c as usize]).collect();
                 let (surface, solid) = csg_bounds(op, &kids);
@@ -1136,7 +1156,10 @@ impl Geometry {
     }
 
     fn add_list(&mut self, objects: &[scene::Object]) -> Span {
-        let ids: Vec<u32> = objects.iter().map(|c| self.add_node(c, None)).collect();
+        let ids: Vec<u32> = objects
+            .iter()
+            .map(|c| self.add_node(c, None, false))
+            .collect();
         let start = self.links.len() as u32;
         self.links.extend(ids);
         Span {
