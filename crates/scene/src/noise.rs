@@ -417,10 +417,134 @@ macro_rules! avx2_dispatch {
     };
 }
 
-avx2_dispatch!(
-    /// `noise_sum` at `N` points.
-    noise_sum_many, noise_sum_avx2, noise_sum_lanes
-);
+/// `noise_sum` at `N` points: `noise_sum_avx2` where the CPU has AVX2,
+/// `noise_sum_lanes` otherwise (the same bits either way).
+#[inline]
+fn noise_sum_many<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        return unsafe { noise_sum_avx2(p) };
+    }
+    noise_sum_lanes(p)
+}
+
+/// `noise_sum_lanes` with AVX2 written out, four lanes at a time: each
+/// lane's value comes from exactly the same operations in the same order
+/// (so the bits are the same), but the corners' records are not copied
+/// into lane-major arrays. Each lane keeps only its eight record numbers
+/// (one byte each; a lane in the same cell as the one before it copies
+/// them in one move), and the sum loads the four lanes' records of a
+/// corner as rows and transposes them in registers. Writing the records
+/// component by component took about half the noise's instructions.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn noise_sum_avx2<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
+    use std::arch::x86_64::*;
+    let t = tables();
+    let h = |k: usize| t.hash[k & 0x1FFF] as usize;
+    let (zero, one) = (_mm256_set1_pd(0.0), _mm256_set1_pd(1.0));
+    let (two, three) = (_mm256_set1_pd(2.0), _mm256_set1_pd(3.0));
+    let below = _mm256_set1_pd(1.0 - 1e-5);
+    let mut sum = [0.0; N];
+    // The cell and records of the lane before, for lanes sharing a cell.
+    let mut prev_cell = [usize::MAX; 3];
+    let mut prev_rec = [0u8; 8];
+    for l in (0..N).step_by(4) {
+        // Past the last lane, the last lane again (its results are dropped).
+        let lanes = (N - l).min(4);
+        let lane = |j: usize| (l + j).min(N - 1);
+        let mut cell = [[0i32; 4]; 3];
+        let mut d0 = [zero; 3];
+        let mut w1 = [zero; 3];
+        for a in 0..3 {
+            let x = _mm256_set_pd(p[lane(3)][a], p[lane(2)][a], p[lane(1)][a], p[lane(0)][a]);
+            // Negative coordinates within 1e-5 below an integer stay in
+            // the upper cell (as in `noise_sum`); NaN takes the lower
+            // branch there too.
+            let lower = _mm256_cmp_pd::<_CMP_NGE_UQ>(x, zero);
+            let shifted = _mm256_blendv_pd(x, _mm256_sub_pd(x, below), lower);
+            let mut c = _mm256_cvttpd_epi32(shifted);
+            // Out of i32's range (or NaN) the instruction gives i32::MIN
+            // where `as i32` saturates: take those lanes the Rust way.
+            if _mm_movemask_epi8(_mm_cmpeq_epi32(c, _mm_set1_epi32(i32::MIN))) != 0 {
+                let mut s = [0.0; 4];
+                // SAFETY: `s` holds four f64.
+                unsafe { _mm256_storeu_pd(s.as_mut_ptr(), shifted) };
+                c = _mm_set_epi32(s[3] as i32, s[2] as i32, s[1] as i32, s[0] as i32);
+            }
+            let d = _mm256_sub_pd(x, _mm256_cvtepi32_pd(c));
+            d0[a] = d;
+            w1[a] = _mm256_mul_pd(_mm256_mul_pd(d, d), _mm256_sub_pd(three, _mm256_mul_pd(two, d)));
+            let masked = _mm_and_si128(_mm_add_epi32(c, _mm_set1_epi32(10000)), _mm_set1_epi32(0xFFF));
+            // SAFETY: `cell[a]` holds four i32.
+            unsafe { _mm_storeu_si128(cell[a].as_mut_ptr().cast(), masked) };
+        }
+        let d1 = d0.map(|d| _mm256_sub_pd(d, one));
+        let w0 = w1.map(|s| _mm256_sub_pd(one, s));
+        // Corner k's record number for each lane (k as in `corner_lanes`).
+        let mut rec = [[0u8; 8]; 4];
+        for (j, r) in rec.iter_mut().enumerate().take(lanes) {
+            let here = [0, 1, 2].map(|a| cell[a][j] as usize);
+            if here != prev_cell {
+                let [xi, yi, zi] = here;
+                let (xj, yj, zj) = ((xi + 1) & 0xFFF, (yi + 1) & 0xFFF, (zi + 1) & 0xFFF);
+                let (hx0, hx1) = (h(xi), h(xj));
+                let hxy = [h(hx0 ^ yi), h(hx0 ^ yj), h(hx1 ^ yi), h(hx1 ^ yj)];
+                for (k, m) in prev_rec.iter_mut().enumerate() {
+                    let z = if k & 1 == 0 { zi } else { zj };
+                    *m = h(hxy[k >> 1] ^ z) as u8;
+                }
+                prev_cell = here;
+            }
+            *r = prev_rec;
+        }
+        for j in lanes..4 {
+            rec[j] = rec[lanes - 1];
+        }
+        let mut acc = zero;
+        for k in 0..8 {
+            let (a, b, c) = (k >> 2, (k >> 1) & 1, k & 1);
+            let pick = |upper: usize, ax: usize| {
+                if upper == 0 {
+                    (w0[ax], d0[ax])
+                } else {
+                    (w1[ax], d1[ax])
+                }
+            };
+            let ((wx, dx), (wy, dy), (wz, dz)) = (pick(a, 0), pick(b, 1), pick(c, 2));
+            // SAFETY: a record is four f64 (32 bytes), inside the table.
+            let row = |j: usize| unsafe { _mm256_loadu_pd(t.scalar[rec[j][k] as usize].as_ptr()) };
+            let (ra, rb, rc, rd) = (row(0), row(1), row(2), row(3));
+            let (lo_ab, hi_ab) = (_mm256_unpacklo_pd(ra, rb), _mm256_unpackhi_pd(ra, rb));
+            let (lo_cd, hi_cd) = (_mm256_unpacklo_pd(rc, rd), _mm256_unpackhi_pd(rc, rd));
+            let r0 = _mm256_permute2f128_pd::<0x20>(lo_ab, lo_cd);
+            let r1 = _mm256_permute2f128_pd::<0x20>(hi_ab, hi_cd);
+            let r2 = _mm256_permute2f128_pd::<0x31>(lo_ab, lo_cd);
+            let r3 = _mm256_permute2f128_pd::<0x31>(hi_ab, hi_cd);
+            let weight = _mm256_mul_pd(_mm256_mul_pd(wx, wy), wz);
+            let mut v = _mm256_add_pd(r0, _mm256_mul_pd(r1, dx));
+            v = _mm256_add_pd(v, _mm256_mul_pd(r2, dy));
+            v = _mm256_add_pd(v, _mm256_mul_pd(r3, dz));
+            acc = _mm256_add_pd(acc, _mm256_mul_pd(weight, v));
+        }
+        if lanes == 4 {
+            // SAFETY: lanes l..l + 4 are inside `sum`.
+            unsafe { _mm256_storeu_pd(sum.as_mut_ptr().add(l), acc) };
+        } else {
+            let mut out = [0.0; 4];
+            // SAFETY: `out` holds four f64.
+            unsafe { _mm256_storeu_pd(out.as_mut_ptr(), acc) };
+            // Lane by lane (a slice copy of a variable length calls memcpy).
+            for (j, v) in out.into_iter().enumerate() {
+                if j < lanes {
+                    sum[l + j] = v;
+                }
+            }
+        }
+    }
+    sum
+}
 
 /// `noise_generator 3`'s output: its gradient sum `n` (within about
 /// ±0.7) as `0.4925 + 0.795·n`, clamped to [0, 1] (measured).
@@ -617,6 +741,27 @@ mod tests {
                     assert_eq!(many[i].to_bits(), noise(p[i], g).to_bits());
                     assert_eq!(stretched[i].to_bits(), stretched_noise(p[i], g).to_bits());
                 }
+                // Granite's batch: four close points at six octaves.
+                let q: [DVec3; 24] = std::array::from_fn(|k| {
+                    (c + 0.02 * DVec3::new(k as f64 % 4.0, 0.5, -1.0)) * (4 << (k / 4)) as f64
+                });
+                let many = noise_many(&q, g);
+                for k in 0..24 {
+                    assert_eq!(many[k].to_bits(), noise(q[k], g).to_bits());
+                }
+            }
+            // Coordinates beyond i32's range, NaN, just below zero and an
+            // integer, and an odd lane count.
+            let odd = [
+                DVec3::new(3e9, -1.0, 0.5),
+                DVec3::new(-5e12, 2.0, -7.25),
+                DVec3::new(f64::NAN, 0.0, 1.0),
+                DVec3::new(-1e-6, -3.000001, -4.0000001),
+                DVec3::new(1e300, -1e300, f64::INFINITY),
+            ];
+            let many = noise_many(&odd, g);
+            for i in 0..odd.len() {
+                assert_eq!(many[i].to_bits(), noise(odd[i], g).to_bits());
             }
         }
     }
