@@ -13,6 +13,8 @@
 //!
 //! `text` uses this shape too, for each glyph (see `shape::text`).
 
+use std::sync::OnceLock;
+
 use glam::{DVec2, DVec3};
 
 use super::spline::{prism_segments, roots01, Region, Segment};
@@ -22,11 +24,16 @@ use crate::math::{Aabb, Ray};
 #[derive(Clone, Debug, PartialEq)]
 pub struct Prism {
     region: Region,
-    /// Per segment, which side of it is inside, found once when built:
-    /// 1 along (t_z, -t_x) of its tangent t, -1 the other way, 0 where it
-    /// cannot be known once for the whole segment (another segment comes
-    /// near it, or it turns back) and the hit point is tested instead.
-    inner_side: Vec<i8>,
+    /// Per segment, which side of it is inside, found once on the first
+    /// ray that reaches the prism's box: 1 along (t_z, -t_x) of its
+    /// tangent t, -1 the other way, 0 where it cannot be known once for
+    /// the whole segment (another segment comes near it, or it turns back)
+    /// and the hit point is tested instead. Found lazily because the
+    /// probes cost more than the rest of the build, and the scene
+    /// language's `min_extent`/`max_extent` of `text` (shapes.inc's
+    /// `Text_Width`, called per letter by `Circle_Text`) builds glyphs
+    /// only for their bounds.
+    inner_side: OnceLock<Vec<i8>>,
     y0: f64,
     y1: f64,
     conic: bool,
@@ -109,7 +116,7 @@ impl Prism {
             Aabb::new(DVec3::new(lo.x, y0, lo.y), DVec3::new(hi.x, y1, hi.y))
         };
         Some(Prism {
-            inner_side: inner_sides(&region),
+            inner_side: OnceLock::new(),
             region,
             y0,
             y1,
@@ -169,6 +176,7 @@ impl Prism {
         let d = ray.dir / len;
         let o = ray.at(u0);
         let s_max = (u1 - u0) * len;
+        let inner_side = self.inner_side.get_or_init(|| inner_sides(&self.region));
         let (cx, cz, c0) = if self.conic {
             (
                 o.y * d.z - o.z * d.y,
@@ -226,7 +234,7 @@ impl Prism {
                 // Orient outwards: the side a little along n is outside.
                 let n2 = DVec2::new(n.x, n.z);
                 let along = n2.dot(DVec2::new(tan.y, -tan.x));
-                let inner = self.inner_side[i];
+                let inner = inner_side[i];
                 let flip = if inner != 0 && along != 0.0 {
                     (along > 0.0) == (inner > 0)
                 } else {
