@@ -23,6 +23,7 @@
 //! nearest hit.
 
 use glam::{DVec2, DVec3};
+use rayon::prelude::*;
 
 use super::triangle::{interpolate_normal, intersect_triangle};
 use super::LocalHit;
@@ -188,14 +189,21 @@ impl HeightField {
                 function,
             } => {
                 let (w, h) = (*width as usize, *height as usize);
-                let mut v = Vec::with_capacity(w * h);
-                for j in 0..h {
-                    for i in 0..w {
-                        let x = i as f64 / (w - 1) as f64;
+                // Each height is a pure function of its grid point, so the
+                // rows are evaluated in parallel (the same values on any
+                // thread count). A 500x500 pigment function is most of the
+                // parse time of scenes that `trace()` such a field
+                // (advanced/landscape.pov).
+                let v: Vec<f64> = (0..h)
+                    .into_par_iter()
+                    .flat_map_iter(|j| {
                         let z = j as f64 / (h - 1) as f64;
-                        v.push(function_height(function.eval(&[x, 1.0 - z, 0.0])));
-                    }
-                }
+                        (0..w).map(move |i| {
+                            let x = i as f64 / (w - 1) as f64;
+                            function_height(function.eval(&[x, 1.0 - z, 0.0]))
+                        })
+                    })
+                    .collect();
                 (w, h, v)
             }
         };
