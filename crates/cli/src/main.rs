@@ -415,7 +415,12 @@ fn parse(s: &Settings, policy: &Policy, frame: Option<Frame>) -> Result<Option<s
 
 fn check(s: &Settings, policy: &Policy) -> Result<ExitCode> {
     Ok(match parse(s, policy, None)? {
-        Some(_) => ExitCode::SUCCESS,
+        Some(parsed) => {
+            // The process ends now: freeing the scene object by object
+            // would only cost time (4 to 12 % of `check` on big scenes).
+            std::mem::forget(parsed);
+            ExitCode::SUCCESS
+        }
         None => ExitCode::from(1),
     })
 }

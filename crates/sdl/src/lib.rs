@@ -195,14 +195,28 @@ fn run(
 ) -> Result<Parsed, Failure> {
     let name = name.to_string();
     let opts = opts.clone();
+    // The result comes back as soon as it is complete; the parser thread
+    // then frees its own state (symbol tables, macros, prepared `trace`
+    // geometry: 2 to 5 % of the parse of a scene with the standard
+    // includes) while the caller goes on, and a process that exits first
+    // never pays for it.
+    let (tx, rx) = std::sync::mpsc::sync_channel(1);
     // The parser recurses; give it a stack large enough for the nesting limits.
     let worker = std::thread::Builder::new()
         .stack_size(PARSER_STACK)
-        .spawn(move || parse_on_this_thread(&name, path, dir, text, &opts));
+        .spawn(move || {
+            parse_on_this_thread(&name, path, dir, text, &opts, |r| {
+                let _ = tx.send(r);
+            })
+        });
     match worker {
-        Ok(h) => match h.join() {
+        Ok(h) => match rx.recv() {
             Ok(r) => r.map_err(|f| *f),
-            Err(_) => Err(internal_failure("the parser panicked")),
+            // The thread ended without a result: it panicked.
+            Err(_) => {
+                let _ = h.join();
+                Err(internal_failure("the parser panicked"))
+            }
         },
         Err(e) => Err(internal_failure(&format!(
             "cannot start the parser thread: {e}"
@@ -221,30 +235,36 @@ fn internal_failure(msg: &str) -> Failure {
     }
 }
 
+/// Parses on the calling thread and hands the result to `done` before the
+/// parser's own state is dropped.
 fn parse_on_this_thread(
     name: &str,
     path: PathBuf,
     dir: PathBuf,
     text: String,
     opts: &ParseOptions,
-) -> Result<Parsed, Box<Failure>> {
+    done: impl FnOnce(Result<Parsed, Box<Failure>>),
+) {
     let dir = parse::canonical(&dir);
     let mut p = parse::Parser::new(opts, dir);
     let result = p
         .start(name, path, text.into())
         .and_then(|_| p.parse_scene());
-    match result {
+    let warnings = std::mem::take(&mut p.warnings);
+    let sources = std::mem::take(&mut p.sources);
+    let debug_output = std::mem::take(&mut p.debug_output);
+    done(match result {
         Ok(()) => Ok(Parsed {
-            scene: p.scene,
-            warnings: p.warnings,
-            sources: p.sources,
-            debug_output: p.debug_output,
+            scene: std::mem::take(&mut p.scene),
+            warnings,
+            sources,
+            debug_output,
         }),
         Err(e) => Err(Box::new(Failure {
             error: *e,
-            warnings: p.warnings,
-            sources: p.sources,
-            debug_output: p.debug_output,
+            warnings,
+            sources,
+            debug_output,
         })),
-    }
+    });
 }
