@@ -160,6 +160,11 @@ pub fn max_axis(v: DVec3) -> usize {
 pub struct Placement {
     pub object_from_world: DAffine3,
     pub world_normal_from_object: DMat3,
+    /// `object_from_world` only translates (its matrix is the identity, as
+    /// for most objects): rays, points and normals skip the matrix
+    /// products, whose terms `1·x + 0·y + 0·z` are `x` (only the sign of a
+    /// zero may differ).
+    translates_only: bool,
 }
 
 impl Placement {
@@ -168,19 +173,35 @@ impl Placement {
         Placement {
             object_from_world,
             world_normal_from_object: object_from_world.matrix3.transpose(),
+            translates_only: object_from_world.matrix3 == DMat3::IDENTITY,
         }
     }
 
+    #[inline]
     pub fn point_to_object(&self, p: DVec3) -> DVec3 {
+        if self.translates_only {
+            return p + self.object_from_world.translation;
+        }
         self.object_from_world.transform_point3(p)
     }
 
+    #[inline]
     pub fn ray_to_object(&self, ray: &Ray) -> Ray {
+        if self.translates_only {
+            return Ray {
+                origin: ray.origin + self.object_from_world.translation,
+                dir: ray.dir,
+            };
+        }
         ray.transformed(&self.object_from_world)
     }
 
     /// The unit world-space normal for an object-space normal of any length.
+    #[inline]
     pub fn normal_to_world(&self, n: DVec3) -> DVec3 {
+        if self.translates_only {
+            return n.normalize_or_zero();
+        }
         (self.world_normal_from_object * n).normalize_or_zero()
     }
 }
@@ -261,5 +282,31 @@ mod tests {
         let tangent = m.transform_vector3(DVec3::new(1.0, -1.0, 0.0));
         assert!(n.dot(tangent).abs() < 1e-12);
         assert!((n.length() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn translated_placement_matches_the_full_products() {
+        let mut rng = Lcg(7);
+        for _ in 0..200 {
+            let m = DAffine3::from_translation(rng.vec(-50.0, 50.0));
+            let p = Placement::new(&m);
+            assert!(p.translates_only);
+            let ray = Ray::new(rng.vec(-100.0, 100.0), rng.vec(-1.0, 1.0));
+            let full = ray.transformed(&p.object_from_world);
+            let fast = p.ray_to_object(&ray);
+            assert_eq!((fast.origin, fast.dir), (full.origin, full.dir));
+            let q = rng.vec(-100.0, 100.0);
+            assert_eq!(
+                p.point_to_object(q),
+                p.object_from_world.transform_point3(q)
+            );
+            let n = rng.vec(-1.0, 1.0);
+            assert_eq!(
+                p.normal_to_world(n),
+                (p.world_normal_from_object * n).normalize_or_zero()
+            );
+        }
+        let scaled = Placement::new(&DAffine3::from_scale(DVec3::new(1.0, 2.0, 1.0)));
+        assert!(!scaled.translates_only);
     }
 }
