@@ -277,7 +277,7 @@ impl Geometry {
                 g.unbounded.push(id);
             }
         }
-        let (bvh, order) = Bvh::build(&boxes);
+        let (bvh, order) = Bvh::build_objects(&boxes);
         g.bounds = boxes.iter().fold(Aabb::EMPTY, |a, b| a.union(*b));
         g.bvh_nodes = order.iter().map(|&k| ids[k as usize]).collect();
         g.bvh = bvh;

@@ -16,9 +16,9 @@ use crate::math::Aabb;
 /// traversal stack, which holds at most one entry per level plus one.
 const MAX_DEPTH: usize = 62;
 const STACK: usize = MAX_DEPTH + 2;
-/// Leaves this small are never split: testing two items costs about what
-/// the extra node would, and halving the node count halves build time and
-/// memory.
+/// Leaves this small are never split: testing two items (mesh faces)
+/// costs about what the extra node would, and halving the node count halves
+/// build time and memory. [`Bvh::build_objects`] splits down to one item.
 const MIN_LEAF: usize = 2;
 /// Leaves never hold more unless their items cannot be separated.
 const MAX_LEAF: usize = 8;
@@ -164,6 +164,23 @@ impl Bvh {
     /// Builds over `n` items whose boxes `bounds_of` gives, so that callers
     /// with many items (a mesh's faces) need not keep a box per item.
     pub fn build_with(n: usize, bounds_of: impl Fn(usize) -> Aabb) -> (Bvh, Vec<u32>) {
+        Bvh::build_leaves(n, bounds_of, MIN_LEAF)
+    }
+
+    /// Builds over the boxes of whole objects, whose tests cost several
+    /// node tests each (a cylinder about six): pairs are split too where
+    /// the surface area heuristic prefers it, so that a ray near one object
+    /// does not test its neighbour (camera_blur tested its cylinder on most
+    /// rays past the sphere).
+    pub fn build_objects(bounds: &[Aabb]) -> (Bvh, Vec<u32>) {
+        Bvh::build_leaves(bounds.len(), |i| bounds[i], 1)
+    }
+
+    fn build_leaves(
+        n: usize,
+        bounds_of: impl Fn(usize) -> Aabb,
+        min_leaf: usize,
+    ) -> (Bvh, Vec<u32>) {
         let down = |v: DVec3| Vec3A::new(round_down(v.x), round_down(v.y), round_down(v.z));
         let up = |v: DVec3| Vec3A::new(round_up(v.x), round_up(v.y), round_up(v.z));
         let mut refs: Vec<PrimRef> = (0..n)
@@ -189,6 +206,7 @@ impl Bvh {
                 0,
                 0,
                 0,
+                min_leaf,
                 &mut nodes,
             );
         }
@@ -442,6 +460,7 @@ fn build_node(
     offset: u32,
     depth: usize,
     base: u32,
+    min_leaf: usize,
     nodes: &mut Vec<Node>,
 ) {
     let index = nodes.len();
@@ -452,7 +471,7 @@ fn build_node(
         max: ext.max.to_array(),
         count: n as u32,
     });
-    if n <= MIN_LEAF || depth >= MAX_DEPTH {
+    if n <= min_leaf || depth >= MAX_DEPTH {
         return;
     }
     let extent = ext.cmax - ext.cmin;
@@ -481,8 +500,8 @@ fn build_node(
         // interior links moved to their final place.
         let mut right_nodes = Vec::new();
         rayon::join(
-            || build_node(litems, left, offset, depth + 1, base, nodes),
-            || build_node(ritems, right, roffset, depth + 1, 0, &mut right_nodes),
+            || build_node(litems, left, offset, depth + 1, base, min_leaf, nodes),
+            || build_node(ritems, right, roffset, depth + 1, 0, min_leaf, &mut right_nodes),
         );
         let shift = base + nodes.len() as u32;
         nodes.extend(right_nodes.into_iter().map(|mut node| {
@@ -493,9 +512,9 @@ fn build_node(
         }));
         shift
     } else {
-        build_node(litems, left, offset, depth + 1, base, nodes);
+        build_node(litems, left, offset, depth + 1, base, min_leaf, nodes);
         let r = base + nodes.len() as u32;
-        build_node(ritems, right, roffset, depth + 1, base, nodes);
+        build_node(ritems, right, roffset, depth + 1, base, min_leaf, nodes);
         r
     };
     let node = &mut nodes[index];
@@ -617,6 +636,20 @@ mod tests {
             bvh.nodes.iter().map(|n| n.count as usize).sum::<usize>(),
             1000
         );
+    }
+
+    #[test]
+    fn separated_objects_get_leaves_of_one() {
+        // camera_blur's sphere, box and cylinder.
+        let boxes = [
+            Aabb::new(DVec3::new(-1.0, 0.0, -1.0), DVec3::new(1.0, 2.0, 1.0)),
+            Aabb::new(DVec3::new(2.0, 0.0, 3.0), DVec3::new(3.0, 3.0, 4.0)),
+            Aabb::new(DVec3::new(-2.4, 0.0, -3.4), DVec3::new(-1.6, 2.0, -2.6)),
+        ];
+        let (objects, _) = Bvh::build_objects(&boxes);
+        assert!(objects.nodes.iter().all(|n| n.count <= 1));
+        let (faces, _) = Bvh::build(&boxes);
+        assert!(faces.nodes.iter().any(|n| n.count >= 2));
     }
 
     #[test]
