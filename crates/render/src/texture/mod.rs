@@ -409,16 +409,18 @@ impl PreparedTexture {
             PreparedTexture::Layers(layers) => {
                 let start = out.layers.len();
                 let uv = DVec3::new(out.uv.x, out.uv.y, 0.0);
-                out.layers.extend(layers.iter().map(|l| {
+                // Pushed one by one: `extend` spent about 70 instructions
+                // per call sizing the vector for the usual single layer.
+                for l in layers.iter() {
                     let normal = l.normal.as_ref().map_or(n, |pn| {
                         pn.perturb(if l.normal_uv_mapping { uv } else { p }, n)
                     });
-                    Layer {
+                    out.layers.push(Layer {
                         color: l.color_at(if l.uv_mapping { uv } else { p }, normal),
                         finish: &l.finish,
                         normal,
-                    }
-                }));
+                    });
+                }
                 out.stacks.push((weight, start, out.layers.len()));
             }
             PreparedTexture::Patterned {
