@@ -398,6 +398,7 @@ impl Geometry {
         let tried = *hint;
         if tried != u32::MAX
             && objects.is_none_or(|o| o.contains(&tried))
+            && self.may_cross(tried, &wray, t_min, t_max)
             && test(tried, &mut best, scratch)
         {
             return Occlusion::Opaque;
@@ -408,11 +409,11 @@ impl Geometry {
                 .copied()
                 .find(|&id| id != tried && test(id, &mut best, scratch)),
             None => {
-                let mut blocker = self
-                    .unbounded
-                    .iter()
-                    .copied()
-                    .find(|&id| id != tried && test(id, &mut best, scratch));
+                let mut blocker = self.unbounded.iter().copied().find(|&id| {
+                    id != tried
+                        && self.may_cross(id, &wray, t_min, t_max)
+                        && test(id, &mut best, scratch)
+                });
                 if blocker.is_none() {
                     self.bvh.traverse(
                         ray.origin,
@@ -444,6 +445,33 @@ impl Geometry {
             Some(h) => Occlusion::Transparent(self.surface_hit(ray, &h)),
             None => Occlusion::Clear,
         }
+    }
+
+    /// False where top-level node `id` surely has no crossing in `(t_min,
+    /// t_max)`: a plain plane that the ray does not cross there (the plane's
+    /// own test, without the hit), or a bounded object whose box (as the BVH
+    /// holds it) the ray misses. The shadow query's last blocker is tried
+    /// outside the BVH, and the unbounded objects (mostly floors, which
+    /// the shadow rays leaving them never cross) on every ray: in
+    /// camera_blur these tests took 13% of the instructions.
+    #[inline]
+    fn may_cross(&self, id: u32, wray: &WorldRay, t_min: f64, t_max: f64) -> bool {
+        let node = &self.nodes[id as usize];
+        if let NodeKind::Leaf(leaf) = &node.kind {
+            if let Primitive::Plane(plane) = &leaf.prim {
+                if node.clipped_by.len == 0 && node.bounded_by.len == 0 {
+                    let oray = leaf.placement.ray_to_object(wray.ray);
+                    return plane.crossing(&oray, t_min, t_max).is_some();
+                }
+            }
+        }
+        !bounds::is_finite(&node.surface)
+            || node.surface.is_empty()
+            || node
+                .surface
+                .padded(1e-9)
+                .hit(wray.ray.origin, wray.inv_dir, t_min, t_max)
+                .is_some()
     }
 
     /// What a shadow ray meets on top-level node `id` in `(t_min, t_max)`:

@@ -24,24 +24,26 @@ impl Plane {
     }
 
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
-        let denom = self.normal.dot(ray.dir);
-        if denom == 0.0 {
-            return;
-        }
-        let t = (self.distance - self.normal.dot(ray.origin)) / denom;
-        if t > t_min && t < t_max {
-            out.push(LocalHit::new(t, self.normal, Self::uv(ray.at(t))));
-        }
+        out.extend(self.nearest(ray, t_min, t_max));
     }
 
     /// The crossing in `(t_min, t_max)`, if any.
     pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<LocalHit> {
+        let t = self.crossing(ray, t_min, t_max)?;
+        Some(LocalHit::new(t, self.normal, Self::uv(ray.at(t))))
+    }
+
+    /// The parameter of the crossing in `(t_min, t_max)`, if any: the test
+    /// that [`Plane::nearest`] makes, for callers that need only whether
+    /// there is one.
+    #[inline]
+    pub fn crossing(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
         let denom = self.normal.dot(ray.dir);
         if denom == 0.0 {
             return None;
         }
         let t = (self.distance - self.normal.dot(ray.origin)) / denom;
-        (t > t_min && t < t_max).then(|| LocalHit::new(t, self.normal, Self::uv(ray.at(t))))
+        (t > t_min && t < t_max).then_some(t)
     }
 
     /// POV-Ray's plane uv: the object-space x and y of the point (measured
