@@ -242,8 +242,10 @@ impl Bvh {
     ) -> f64 {
         // The stack is filled before use; a small tree gets a small one, as
         // clearing the full one took a sixth of a shadow query's time
-        // (lights/shadows.pov).
-        if self.depth + 2 <= 8 {
+        // (lights/shadows.pov). Scenes of a few objects get 4 entries.
+        if self.depth + 2 <= 4 {
+            self.traverse_with::<4>(origin, inv_dir, t_min, t_max, visit)
+        } else if self.depth + 2 <= 8 {
             self.traverse_with::<8>(origin, inv_dir, t_min, t_max, visit)
         } else if self.depth + 2 <= 24 {
             self.traverse_with::<24>(origin, inv_dir, t_min, t_max, visit)
