@@ -10,13 +10,14 @@
 //! at a byte offset and moves the offset past it. The parser keeps the text
 //! and an offset per open file, never a token vector for a whole file (the
 //! tokens of a 47 MB mesh file would take about 900 MB). [`skip_token`]
-//! reads the same token without interning anything, for skipped `#if`
-//! branches; [`lex`] collects a whole text (tests and fuzzing).
+//! reads the same token without interning anything, and
+//! [`skip_to_directive`] passes over text to its next directive without
+//! making tokens (false branches, macro bodies at their definition);
+//! [`lex`] collects a whole text (tests and fuzzing).
 
 use std::rc::Rc;
 
 use crate::diag::Diagnostic;
-use crate::fxhash::FxHashMap;
 use crate::keywords::KEYWORDS;
 use crate::source::{FileId, Span};
 
@@ -27,25 +28,66 @@ pub type Sym = u32;
 pub const NOT_INTERNED: Sym = Sym::MAX;
 
 /// Interns identifiers and string literals. Keywords come first.
+///
+/// The table is open addressing over `(hash, symbol)` slots: the lexer
+/// hashes a name's bytes once (word by word) and compares bytes only on a
+/// matching hash, with no `String` made for a name already known.
 #[derive(Debug)]
 pub struct Interner {
-    map: FxHashMap<Rc<str>, Sym>,
-    strs: Vec<Rc<str>>,
+    /// Slots, a power of two of them, at most half full.
+    slots: Vec<Slot>,
+    strs: Vec<Name>,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Slot {
+    /// The low half of the name's hash (the high bits pick the slot).
+    tag: u32,
+    /// `EMPTY` for a free slot.
+    sym: Sym,
+}
+
+const EMPTY: Sym = Sym::MAX;
+
+/// An interned name: the keywords are the static table's, the rest owned.
+#[derive(Debug)]
+enum Name {
+    Keyword(&'static str),
+    Owned(Rc<str>),
+}
+
+impl Name {
+    #[inline]
+    fn as_str(&self) -> &str {
+        match self {
+            Name::Keyword(s) => s,
+            Name::Owned(s) => s,
+        }
+    }
+}
+
+fn hash_name(s: &[u8]) -> u64 {
+    use std::hash::Hasher;
+    let mut h = crate::fxhash::FxHasher::default();
+    h.write(s);
+    // Fx hashing ends in a multiplication, whose high bits are the best
+    // mixed: they pick the slot, and are folded into the low half, the
+    // slot's tag (on its own the low half ignores the high bytes of the
+    // last word: `T_Stone1` and `T_Stone2` would share it).
+    let h = h.finish();
+    h ^ (h >> 32)
 }
 
 impl Default for Interner {
     fn default() -> Self {
-        // Room for the keywords and the names of the standard includes.
-        // The map starts at a quarter of that: its entries land in random
-        // slots, so a large table costs a fresh memory page per name or
-        // two; it grows (rehashing once or twice) for include-heavy scenes.
+        // Room for the keywords and the names of the standard includes, in
+        // 16 KB of slots; include-heavy scenes grow it once or twice.
         let mut i = Interner {
-            map: FxHashMap::default(),
-            strs: Vec::with_capacity(KEYWORDS.len() + 4096),
+            slots: vec![Slot { tag: 0, sym: EMPTY }; 2048],
+            strs: Vec::with_capacity(KEYWORDS.len() + 2048),
         };
-        i.map.reserve(KEYWORDS.len() + 1024);
         for k in KEYWORDS {
-            i.intern(k);
+            i.insert_new(k.as_bytes(), hash_name(k.as_bytes()), Name::Keyword(k));
         }
         i
     }
@@ -53,29 +95,86 @@ impl Default for Interner {
 
 impl Interner {
     pub fn intern(&mut self, s: &str) -> Sym {
-        if let Some(&id) = self.map.get(s) {
-            return id;
+        self.intern_bytes(s.as_bytes())
+    }
+
+    /// Interns a name given as bytes of the scene's text (valid UTF-8).
+    #[inline]
+    fn intern_bytes(&mut self, s: &[u8]) -> Sym {
+        let h = hash_name(s);
+        match self.find(s, h) {
+            Ok(sym) => sym,
+            Err(_) => {
+                let name = Name::Owned(String::from_utf8_lossy(s).into());
+                self.insert_new(s, h, name)
+            }
         }
-        let rc: Rc<str> = s.into();
-        let id = self.strs.len() as Sym;
-        self.strs.push(rc.clone());
-        self.map.insert(rc, id);
-        id
+    }
+
+    /// The symbol of `s`, or the free slot where it would go.
+    #[inline]
+    fn find(&self, s: &[u8], h: u64) -> Result<Sym, usize> {
+        let mask = self.slots.len() - 1;
+        let mut i = (h >> 32) as usize & mask;
+        let tag = h as u32;
+        loop {
+            let slot = self.slots[i];
+            if slot.sym == EMPTY {
+                return Err(i);
+            }
+            if slot.tag == tag && self.strs[slot.sym as usize].as_str().as_bytes() == s {
+                return Ok(slot.sym);
+            }
+            i = (i + 1) & mask;
+        }
+    }
+
+    fn insert_new(&mut self, s: &[u8], h: u64, name: Name) -> Sym {
+        if (self.strs.len() + 1) * 2 > self.slots.len() {
+            self.grow();
+        }
+        let sym = self.strs.len() as Sym;
+        let Err(at) = self.find(s, h) else {
+            unreachable!("insert_new is given new names only")
+        };
+        self.slots[at] = Slot { tag: h as u32, sym };
+        self.strs.push(name);
+        sym
+    }
+
+    fn grow(&mut self) {
+        let old = std::mem::take(&mut self.slots);
+        let n = old.len() * 2;
+        self.slots = vec![Slot { tag: 0, sym: EMPTY }; n];
+        for slot in old.into_iter().filter(|s| s.sym != EMPTY) {
+            let h = hash_name(self.strs[slot.sym as usize].as_str().as_bytes());
+            let mut i = (h >> 32) as usize & (n - 1);
+            while self.slots[i].sym != EMPTY {
+                i = (i + 1) & (n - 1);
+            }
+            self.slots[i] = slot;
+        }
     }
 
     pub fn get(&self, s: &str) -> Option<Sym> {
-        self.map.get(s).copied()
+        self.get_bytes(s.as_bytes())
+    }
+
+    #[inline]
+    fn get_bytes(&self, s: &[u8]) -> Option<Sym> {
+        self.find(s, hash_name(s)).ok()
     }
 
     pub fn str(&self, id: Sym) -> &str {
-        self.strs.get(id as usize).map_or("", |s| s)
+        self.strs.get(id as usize).map_or("", Name::as_str)
     }
 
     pub fn rc(&self, id: Sym) -> Rc<str> {
-        self.strs
-            .get(id as usize)
-            .cloned()
-            .unwrap_or_else(|| "".into())
+        match self.strs.get(id as usize) {
+            Some(Name::Owned(s)) => s.clone(),
+            Some(Name::Keyword(k)) => (*k).into(),
+            None => "".into(),
+        }
     }
 
     /// The keyword spelled by `id`, if it is one.
@@ -168,21 +267,21 @@ pub struct Token {
 trait Names {
     /// Whether string literals are built (their escapes processed).
     const STRINGS: bool;
-    /// A directive's name.
-    fn name(&mut self, s: &str) -> Sym;
+    /// A directive's name or a string literal's contents.
+    fn name(&mut self, s: &[u8]) -> Sym;
     /// An identifier or keyword.
-    fn ident(&mut self, s: &str) -> Sym;
+    fn ident(&mut self, s: &[u8]) -> Sym;
 }
 
 impl Names for Interner {
     const STRINGS: bool = true;
     #[inline]
-    fn name(&mut self, s: &str) -> Sym {
-        self.intern(s)
+    fn name(&mut self, s: &[u8]) -> Sym {
+        self.intern_bytes(s)
     }
     #[inline]
-    fn ident(&mut self, s: &str) -> Sym {
-        self.intern(s)
+    fn ident(&mut self, s: &[u8]) -> Sym {
+        self.intern_bytes(s)
     }
 }
 
@@ -193,12 +292,12 @@ struct LookUp<'a>(&'a Interner);
 impl Names for LookUp<'_> {
     const STRINGS: bool = false;
     #[inline]
-    fn name(&mut self, s: &str) -> Sym {
-        self.0.get(s).unwrap_or(NOT_INTERNED)
+    fn name(&mut self, s: &[u8]) -> Sym {
+        self.0.get_bytes(s).unwrap_or(NOT_INTERNED)
     }
     /// A skipped branch only looks at directives.
     #[inline]
-    fn ident(&mut self, _: &str) -> Sym {
+    fn ident(&mut self, _: &[u8]) -> Sym {
         NOT_INTERNED
     }
 }
@@ -230,6 +329,37 @@ pub fn skip_token(
     scan(file, text, pos, &mut LookUp(interner))
 }
 
+/// The next directive token at or after byte `*pos`, or `Eof`, for text
+/// that is passed over (a false branch, a macro's body at its definition):
+/// what lies between is read with the lexer's rules (comments, strings,
+/// characters that are no token are errors, as with [`skip_token`]) but
+/// byte by byte, with no tokens made. Only a `#`, a `"`, a `/` or a byte
+/// that begins no token can change what the lexer does there; every other
+/// byte is passed.
+pub fn skip_to_directive(
+    file: FileId,
+    text: &str,
+    pos: &mut usize,
+    interner: &Interner,
+) -> Result<Token, Box<Diagnostic>> {
+    let b = text.as_bytes();
+    let mut i = *pos;
+    loop {
+        while let Some(&c) = b.get(i) {
+            if class(c) & PASS == 0 {
+                break;
+            }
+            i += 1;
+        }
+        *pos = i;
+        let t = skip_token(file, text, pos, interner)?;
+        if matches!(t.tok, Tok::Directive(_) | Tok::Eof) {
+            return Ok(t);
+        }
+        i = *pos;
+    }
+}
+
 /// Lexes a whole text. The result always ends with an `Eof` token.
 pub fn lex(
     file: FileId,
@@ -247,12 +377,48 @@ pub fn lex(
     }
 }
 
-fn is_ident_start(c: u8) -> bool {
-    c.is_ascii_alphabetic() || c == b'_'
-}
+/// Byte classes, one table look-up per byte.
+const BLANK: u8 = 1;
+const IDENT: u8 = 2;
+const IDENT_START: u8 = 4;
+const DIGIT: u8 = 8;
+/// Bytes that [`skip_to_directive`] passes: all that begin or continue a
+/// token other than a directive or a string, or a comment, and blanks.
+const PASS: u8 = 16;
 
-fn is_ident_char(c: u8) -> bool {
-    c.is_ascii_alphanumeric() || c == b'_'
+static CLASS: [u8; 256] = {
+    let mut t = [0u8; 256];
+    let mut c = 0;
+    while c < 256 {
+        let b = c as u8;
+        // A stray end-of-file marker (DOS files end in ^Z) is blank too.
+        if matches!(b, b' ' | b'\t' | b'\n' | b'\r' | 0x0c | 0x0b | 0x1a) {
+            t[c] = BLANK;
+        }
+        if b.is_ascii_alphabetic() || b == b'_' {
+            t[c] = IDENT | IDENT_START;
+        }
+        if b.is_ascii_digit() {
+            t[c] = IDENT | DIGIT;
+        }
+        if t[c] != 0 {
+            t[c] |= PASS;
+        }
+        c += 1;
+    }
+    // Punctuation, less '/' (which may open a comment).
+    let punct = b"{}()[]<>=!,;+-*.?:&|";
+    let mut k = 0;
+    while k < punct.len() {
+        t[punct[k] as usize] |= PASS;
+        k += 1;
+    }
+    t
+};
+
+#[inline]
+fn class(c: u8) -> u8 {
+    CLASS[c as usize]
 }
 
 /// Index of the first byte at or after `i` for which `f` is false.
@@ -262,6 +428,44 @@ fn eat_while(b: &[u8], mut i: usize, f: impl Fn(u8) -> bool) -> usize {
         i += 1;
     }
     i
+}
+
+/// Index of the first identifier byte at or after `i` that is not one.
+#[inline]
+fn eat_ident(b: &[u8], mut i: usize) -> usize {
+    while let Some(&c) = b.get(i) {
+        if class(c) & IDENT == 0 {
+            break;
+        }
+        i += 1;
+    }
+    i
+}
+
+const ONES: u64 = 0x0101_0101_0101_0101;
+const HIGHS: u64 = 0x8080_8080_8080_8080;
+
+/// A word with the high bit set in the lowest byte of `w` that is zero
+/// (and maybe in bytes above it); zero when no byte is.
+#[inline]
+fn zero_byte(w: u64) -> u64 {
+    w.wrapping_sub(ONES) & !w & HIGHS
+}
+
+/// Index of the first byte at or after `i` that is `x` or `y`, else the
+/// length; eight bytes at a time (comments are most of some files).
+#[inline]
+fn find_either(b: &[u8], mut i: usize, x: u8, y: u8) -> usize {
+    let (px, py) = (ONES * u64::from(x), ONES * u64::from(y));
+    while let Some(chunk) = b.get(i..i + 8) {
+        let w = u64::from_le_bytes(chunk.try_into().expect("8 bytes"));
+        let hit = zero_byte(w ^ px) | zero_byte(w ^ py);
+        if hit != 0 {
+            return i + (hit.trailing_zeros() / 8) as usize;
+        }
+        i += 8;
+    }
+    eat_while(b, i, |c| c != x && c != y)
 }
 
 fn scan<N: Names>(
@@ -282,79 +486,78 @@ fn scan<N: Names>(
             });
         };
         let mut i = start + 1;
-        let tok = match ch {
-            b'0'..=b'9' => {
-                let (v, e) = lex_number(b, start);
-                i = e;
-                Tok::Num(v)
-            }
-            b'.' if b.get(i).is_some_and(u8::is_ascii_digit) => {
-                let (v, e) = lex_number(b, start);
-                i = e;
-                Tok::Num(v)
-            }
-            b'"' => {
-                let (s, e) = lex_string(b, text, start, file, names)?;
-                i = e;
-                Tok::Str(s)
-            }
-            b'#' => {
-                let ws = eat_while(b, i, |c| c.is_ascii_whitespace());
-                i = eat_while(b, ws, is_ident_char);
-                if ws == i {
-                    // POV-Ray drops a '#' that no name follows
-                    // (`look_at <0,2,0>#` in image_size.pov).
-                    *pos = i;
-                    continue;
+        let cl = class(ch);
+        let tok = if cl & IDENT_START != 0 {
+            i = eat_ident(b, i);
+            Tok::Ident(names.ident(&b[start..i]))
+        } else if cl & DIGIT != 0 || (ch == b'.' && b.get(i).is_some_and(u8::is_ascii_digit)) {
+            let (v, e) = lex_number(b, start);
+            i = e;
+            Tok::Num(v)
+        } else {
+            use Punct::*;
+            let next_is_eq = b.get(i) == Some(&b'=');
+            let p = match ch {
+                b'{' => LBrace,
+                b'}' => RBrace,
+                b'(' => LParen,
+                b')' => RParen,
+                b'[' => LBrack,
+                b']' => RBrack,
+                b'<' if next_is_eq => Le,
+                b'>' if next_is_eq => Ge,
+                b'!' if next_is_eq => Ne,
+                b'<' => Lt,
+                b'>' => Gt,
+                b'=' => Eq,
+                b',' => Comma,
+                b';' => Semi,
+                b'+' => Plus,
+                b'-' => Minus,
+                b'*' => Star,
+                b'/' => Slash,
+                b'.' => Dot,
+                b'?' => Question,
+                b':' => Colon,
+                b'!' => Not,
+                b'&' => And,
+                b'|' => Or,
+                b'"' => {
+                    let (s, e) = lex_string(b, start, file, names)?;
+                    *pos = e;
+                    return Ok(Token {
+                        tok: Tok::Str(s),
+                        span: span(start, e),
+                    });
                 }
-                Tok::Directive(names.name(&text[ws..i]))
-            }
-            _ if is_ident_start(ch) => {
-                i = eat_while(b, i, is_ident_char);
-                Tok::Ident(names.ident(&text[start..i]))
-            }
-            _ => {
-                use Punct::*;
-                let next_is_eq = b.get(i) == Some(&b'=');
-                let p = match ch {
-                    b'{' => LBrace,
-                    b'}' => RBrace,
-                    b'(' => LParen,
-                    b')' => RParen,
-                    b'[' => LBrack,
-                    b']' => RBrack,
-                    b'<' if next_is_eq => Le,
-                    b'>' if next_is_eq => Ge,
-                    b'!' if next_is_eq => Ne,
-                    b'<' => Lt,
-                    b'>' => Gt,
-                    b'=' => Eq,
-                    b',' => Comma,
-                    b';' => Semi,
-                    b'+' => Plus,
-                    b'-' => Minus,
-                    b'*' => Star,
-                    b'/' => Slash,
-                    b'.' => Dot,
-                    b'?' => Question,
-                    b':' => Colon,
-                    b'!' => Not,
-                    b'&' => And,
-                    b'|' => Or,
-                    _ => {
-                        let ch = text[start..].chars().next().unwrap_or('?');
-                        let end = start + ch.len_utf8();
-                        return Err(Box::new(Diagnostic::error(
-                            span(start, end),
-                            format!("unexpected character '{}'", ch.escape_debug()),
-                        )));
+                b'#' => {
+                    let ws = eat_while(b, i, |c| c.is_ascii_whitespace());
+                    i = eat_ident(b, ws);
+                    if ws == i {
+                        // POV-Ray drops a '#' that no name follows
+                        // (`look_at <0,2,0>#` in image_size.pov).
+                        *pos = i;
+                        continue;
                     }
-                };
-                if matches!(p, Le | Ge | Ne) {
-                    i += 1;
+                    *pos = i;
+                    return Ok(Token {
+                        tok: Tok::Directive(names.name(&b[ws..i])),
+                        span: span(start, i),
+                    });
                 }
-                Tok::P(p)
+                _ => {
+                    let ch = text[start..].chars().next().unwrap_or('?');
+                    let end = start + ch.len_utf8();
+                    return Err(Box::new(Diagnostic::error(
+                        span(start, end),
+                        format!("unexpected character '{}'", ch.escape_debug()),
+                    )));
+                }
+            };
+            if matches!(p, Le | Ge | Ne) {
+                i += 1;
             }
+            Tok::P(p)
         };
         *pos = i;
         return Ok(Token {
@@ -366,42 +569,54 @@ fn scan<N: Names>(
 
 /// The offset of the first byte at or after `i` that is not whitespace or
 /// part of a comment.
+#[inline]
 fn skip_trivia(b: &[u8], mut i: usize, file: FileId) -> Result<usize, Box<Diagnostic>> {
     loop {
-        match b.get(i) {
-            // A stray end-of-file marker (DOS files end in ^Z) is blank too.
-            Some(b' ' | b'\t' | b'\n' | b'\r' | 0x0c | 0x0b | 0x1a) => i += 1,
-            Some(b'/') => match b.get(i + 1) {
-                Some(b'/') => i = eat_while(b, i, |c| c != b'\n'),
-                Some(b'*') => {
-                    let start = i;
-                    i += 2;
-                    let mut depth = 1u32;
-                    while depth > 0 {
-                        match (b.get(i), b.get(i + 1)) {
-                            (None, _) => {
-                                return Err(Box::new(Diagnostic::error(
-                                    Span::new(file, start as u32, start as u32 + 2),
-                                    "unterminated comment",
-                                )))
-                            }
-                            (Some(b'*'), Some(b'/')) => {
-                                depth -= 1;
-                                i += 2;
-                            }
-                            (Some(b'/'), Some(b'*')) => {
-                                depth += 1;
-                                i += 2;
-                            }
-                            _ => i += 1,
-                        }
-                    }
-                }
-                _ => return Ok(i),
-            },
+        let Some(&c) = b.get(i) else {
+            return Ok(i);
+        };
+        if class(c) & BLANK != 0 {
+            i += 1;
+            continue;
+        }
+        if c != b'/' {
+            return Ok(i);
+        }
+        match b.get(i + 1) {
+            Some(b'/') => i = find_either(b, i + 2, b'\n', b'\n'),
+            Some(b'*') => i = skip_block_comment(b, i, file)?,
             _ => return Ok(i),
         }
     }
+}
+
+/// The offset after the `/* */` comment (nested ones included) that starts
+/// at `start`.
+fn skip_block_comment(b: &[u8], start: usize, file: FileId) -> Result<usize, Box<Diagnostic>> {
+    let mut i = start + 2;
+    let mut depth = 1u32;
+    while depth > 0 {
+        // Only a '*' or a '/' can begin the pair that ends or opens one.
+        i = find_either(b, i, b'*', b'/');
+        match (b.get(i), b.get(i + 1)) {
+            (None, _) => {
+                return Err(Box::new(Diagnostic::error(
+                    Span::new(file, start as u32, start as u32 + 2),
+                    "unterminated comment",
+                )))
+            }
+            (Some(b'*'), Some(b'/')) => {
+                depth -= 1;
+                i += 2;
+            }
+            (Some(b'/'), Some(b'*')) => {
+                depth += 1;
+                i += 2;
+            }
+            _ => i += 1,
+        }
+    }
+    Ok(i)
 }
 
 /// Exact powers of ten as doubles (10^22 is the largest).
@@ -498,59 +713,54 @@ fn lex_number(b: &[u8], start: usize) -> (f64, usize) {
 /// the offset after the closing quote.
 fn lex_string<N: Names>(
     b: &[u8],
-    text: &str,
     start: usize,
     file: FileId,
     names: &mut N,
 ) -> Result<(Sym, usize), Box<Diagnostic>> {
     let mut i = start + 1;
-    let mut s = String::new();
+    let mut s: Vec<u8> = Vec::new();
     let mut run = i;
     loop {
+        i = find_either(b, i, b'"', b'\\');
         let Some(&c) = b.get(i) else {
             return Err(Box::new(Diagnostic::error(
                 Span::new(file, start as u32, start as u32 + 1),
                 "unterminated string",
             )));
         };
-        match c {
-            b'"' => {
-                if !N::STRINGS {
-                    return Ok((NOT_INTERNED, i + 1));
-                }
-                let sym = if s.is_empty() {
-                    names.name(&text[run..i])
-                } else {
-                    s.push_str(&text[run..i]);
-                    names.name(&s)
-                };
-                return Ok((sym, i + 1));
+        if c == b'"' {
+            if !N::STRINGS {
+                return Ok((NOT_INTERNED, i + 1));
             }
-            b'\\' => {
-                let rep = match b.get(i + 1) {
-                    Some(b'\\') => Some('\\'),
-                    Some(b'"') => Some('"'),
-                    Some(b'\'') => Some('\''),
-                    Some(b'n') => Some('\n'),
-                    Some(b't') => Some('\t'),
-                    Some(b'r') => Some('\r'),
-                    Some(b'a') => Some('\u{7}'),
-                    Some(b'b') => Some('\u{8}'),
-                    Some(b'f') => Some('\u{c}'),
-                    Some(b'v') => Some('\u{b}'),
-                    Some(b'0') => Some('\0'),
-                    _ => None,
-                };
-                if N::STRINGS {
-                    s.push_str(&text[run..i]);
-                    // Unknown escapes keep the backslash (Windows paths).
-                    s.push(rep.unwrap_or('\\'));
-                }
-                i += if rep.is_some() { 2 } else { 1 };
-                run = i;
-            }
-            _ => i += 1,
+            let sym = if s.is_empty() {
+                names.name(&b[run..i])
+            } else {
+                s.extend_from_slice(&b[run..i]);
+                names.name(&s)
+            };
+            return Ok((sym, i + 1));
         }
+        let rep = match b.get(i + 1) {
+            Some(b'\\') => Some(b'\\'),
+            Some(b'"') => Some(b'"'),
+            Some(b'\'') => Some(b'\''),
+            Some(b'n') => Some(b'\n'),
+            Some(b't') => Some(b'\t'),
+            Some(b'r') => Some(b'\r'),
+            Some(b'a') => Some(0x07),
+            Some(b'b') => Some(0x08),
+            Some(b'f') => Some(0x0c),
+            Some(b'v') => Some(0x0b),
+            Some(b'0') => Some(0),
+            _ => None,
+        };
+        if N::STRINGS {
+            s.extend_from_slice(&b[run..i]);
+            // Unknown escapes keep the backslash (Windows paths).
+            s.push(rep.unwrap_or(b'\\'));
+        }
+        i += if rep.is_some() { 2 } else { 1 };
+        run = i;
     }
 }
 
@@ -565,6 +775,26 @@ mod tests {
             .into_iter()
             .map(|t| t.tok)
             .collect()
+    }
+
+    #[test]
+    fn interner_finds_every_name_after_growing() {
+        let mut i = Interner::default();
+        let slots = i.slots.len();
+        let names: Vec<String> = (0..10_000).map(|k| format!("T_Stone{k}")).collect();
+        let syms: Vec<Sym> = names.iter().map(|n| i.intern(n)).collect();
+        assert!(i.slots.len() > slots);
+        for (n, &s) in names.iter().zip(&syms) {
+            assert_eq!(i.get(n), Some(s));
+            assert_eq!(i.intern(n), s);
+            assert_eq!(i.str(s), n);
+            assert!(Interner::keyword(s).is_none());
+        }
+        for (k, kw) in KEYWORDS.iter().enumerate() {
+            assert_eq!(i.get(kw), Some(k as Sym));
+            assert_eq!(&*i.rc(k as Sym), *kw);
+        }
+        assert_eq!(i.get("T_Stone10000"), None);
     }
 
     #[test]
@@ -677,6 +907,56 @@ mod tests {
         let all = lex(0, text, &mut i).unwrap();
         let spans: Vec<Span> = all[..4].iter().map(|t| t.span).collect();
         assert_eq!(spans, seen.iter().map(|t| t.span).collect::<Vec<_>>());
+    }
+
+    /// The directive scanner finds the directives, the end and the errors
+    /// that lexing token by token finds.
+    #[test]
+    fn scanning_for_directives_agrees_with_the_lexer() {
+        let texts = [
+            "a 1.5e3 <1,2> #if (x) \"s#end\\\" #x\" // #no\n #end",
+            "/* #a /* #b */ #c */ # declare X=1; #",
+            "x \"\\\\\" #end \"\\q\" #else",
+            "x @ #end",
+            "\"unterminated #end",
+            "/* open #end",
+            "é #end",
+            "\"é\" é",
+            "a/b/*c*/#d//e\n#f",
+            "# \t\n #g #12 #_h",
+            "1.#e .5#f x#g \u{1a}#h",
+        ];
+        let i = Interner::default();
+        type Outcome = Result<Vec<(Tok, Span)>, (Span, String)>;
+        for text in texts {
+            let by_token: Outcome = (|| {
+                let mut out = Vec::new();
+                let mut pos = 0;
+                loop {
+                    let t = skip_token(0, text, &mut pos, &i)
+                        .map_err(|e| (e.span, e.message.clone()))?;
+                    if matches!(t.tok, Tok::Directive(_) | Tok::Eof) {
+                        out.push((t.tok, t.span));
+                    }
+                    if t.tok == Tok::Eof {
+                        return Ok(out);
+                    }
+                }
+            })();
+            let scanned: Outcome = (|| {
+                let mut out = Vec::new();
+                let mut pos = 0;
+                loop {
+                    let t = skip_to_directive(0, text, &mut pos, &i)
+                        .map_err(|e| (e.span, e.message.clone()))?;
+                    out.push((t.tok, t.span));
+                    if t.tok == Tok::Eof {
+                        return Ok(out);
+                    }
+                }
+            })();
+            assert_eq!(scanned, by_token, "{text:?}");
+        }
     }
 
     #[test]

@@ -422,7 +422,7 @@ impl<'o> Parser<'o> {
         };
         let mut depth = 0u32;
         let result = loop {
-            let t = match f.src.fetch_skipping(&mut self.interner) {
+            let t = match f.src.directive_skipping(&mut self.interner) {
                 Ok(t) => t,
                 Err(e) => break Err(e),
             };
@@ -1096,7 +1096,7 @@ fn read_item(s: &str) -> (Option<Value>, usize) {
 /// #end`, the `#end` closing the `#ifndef`; `None` for any other file (or
 /// one that does not lex).
 fn include_guard(file: crate::source::FileId, text: &str, interner: &mut Interner) -> Option<Sym> {
-    use crate::lexer::{next_token, skip_token};
+    use crate::lexer::{next_token, skip_to_directive};
     let mut pos = 0;
     let mut next = |interner: &mut Interner| next_token(file, text, &mut pos, interner).ok();
     let is_directive = |t: Tok, interner: &Interner, name: &str| matches!(t, Tok::Directive(d) if interner.str(d) == name);
@@ -1114,7 +1114,7 @@ fn include_guard(file: crate::source::FileId, text: &str, interner: &mut Interne
     }
     let mut depth = 1usize;
     loop {
-        let t = skip_token(file, text, &mut pos, interner).ok()?;
+        let t = skip_to_directive(file, text, &mut pos, interner).ok()?;
         match t.tok {
             Tok::Eof => return None,
             Tok::Directive(d) => match interner.str(d) {
@@ -1122,7 +1122,8 @@ fn include_guard(file: crate::source::FileId, text: &str, interner: &mut Interne
                 "end" => {
                     depth -= 1;
                     if depth == 0 {
-                        let after = skip_token(file, text, &mut pos, interner).ok()?;
+                        let after =
+                            crate::lexer::skip_token(file, text, &mut pos, interner).ok()?;
                         return (after.tok == Tok::Eof).then_some(guard);
                     }
                 }

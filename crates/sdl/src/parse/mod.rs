@@ -404,6 +404,30 @@ impl<'o> Parser<'o> {
 
     /// The next token without directive expansion; pops finished frames.
     fn raw_next(&mut self) -> PResult<Token> {
+        match self.raw_next_ready() {
+            Some(t) => Ok(t),
+            None => self.raw_next_slow(),
+        }
+    }
+
+    /// The next raw token when the current frame has it at hand (no
+    /// pushback, no frame end, no error, below the token limit).
+    #[inline(always)]
+    fn raw_next_ready(&mut self) -> Option<Token> {
+        if self.pushback.is_some() || self.tokens_read >= self.opts.max_tokens {
+            return None;
+        }
+        let t = self
+            .frames
+            .last_mut()?
+            .src
+            .fetch_ready(&mut self.interner)?;
+        self.tokens_read += 1;
+        Some(t)
+    }
+
+    #[inline(never)]
+    fn raw_next_slow(&mut self) -> PResult<Token> {
         if let Some(t) = self.pushback.take() {
             return Ok(t);
         }
@@ -540,48 +564,60 @@ impl<'o> Parser<'o> {
     #[inline(never)]
     fn fill_expanding(&mut self) -> PResult<()> {
         while self.cur.is_none() {
-            let t = self.raw_next()?;
+            let t = match self.raw_next_ready() {
+                Some(t) => t,
+                None => self.raw_next_slow()?,
+            };
             match t.tok {
-                Tok::Directive(d) => {
-                    if let Some(g) = self.decl_guard {
-                        if self.directive_ends_value(d, g) {
-                            self.pushback = Some(t);
-                            self.cur = Some(Token {
-                                tok: Tok::P(Punct::Semi),
-                                span: Span {
-                                    end: t.span.start,
-                                    ..t.span
-                                },
-                            });
-                            self.decl_guard = None;
-                            let name = self.interner.str(d).to_string();
-                            if self.version >= 3.5 {
-                                self.warn(
-                                    Span {
-                                        end: t.span.start,
-                                        start: t.span.start,
-                                        ..t.span
-                                    },
-                                    format!("missing ';' before #{name}"),
-                                );
-                            }
-                            return Ok(());
-                        }
-                    }
-                    self.directive(d, t.span)?;
-                }
-                Tok::Ident(s) if self.may_be_macro(s) => {
-                    if let Some(Value::Macro(m)) = self.lookup(s) {
-                        let m = m.clone();
-                        self.invoke_macro(m, t.span)?;
-                    } else {
-                        self.cur = Some(t);
-                    }
-                }
+                Tok::Directive(d) => self.expand_directive(d, t)?,
+                Tok::Ident(s) if self.may_be_macro(s) => self.expand_identifier(s, t)?,
                 _ => self.cur = Some(t),
             }
         }
         Ok(())
+    }
+
+    /// A directive met while filling: run it, or end the value it follows.
+    #[inline(never)]
+    fn expand_directive(&mut self, d: Sym, t: Token) -> PResult<()> {
+        if let Some(g) = self.decl_guard {
+            if self.directive_ends_value(d, g) {
+                self.pushback = Some(t);
+                self.cur = Some(Token {
+                    tok: Tok::P(Punct::Semi),
+                    span: Span {
+                        end: t.span.start,
+                        ..t.span
+                    },
+                });
+                self.decl_guard = None;
+                let name = self.interner.str(d).to_string();
+                if self.version >= 3.5 {
+                    self.warn(
+                        Span {
+                            end: t.span.start,
+                            start: t.span.start,
+                            ..t.span
+                        },
+                        format!("missing ';' before #{name}"),
+                    );
+                }
+                return Ok(());
+            }
+        }
+        self.directive(d, t.span)
+    }
+
+    /// An identifier that may name a macro: call it, or load the token.
+    #[inline(never)]
+    fn expand_identifier(&mut self, s: Sym, t: Token) -> PResult<()> {
+        if let Some(Value::Macro(m)) = self.lookup(s) {
+            let m = m.clone();
+            self.invoke_macro(m, t.span)
+        } else {
+            self.cur = Some(t);
+            Ok(())
+        }
     }
 
     /// Whether `s` may be a macro here (see `macro_like`); keywords never are.

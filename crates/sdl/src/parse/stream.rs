@@ -17,7 +17,7 @@ use std::rc::Rc;
 use std::sync::Arc;
 
 use crate::diag::Diagnostic;
-use crate::lexer::{next_token, skip_token, Interner, Tok, Token};
+use crate::lexer::{next_token, skip_to_directive, Interner, Tok, Token};
 use crate::source::{FileId, Span};
 
 /// A file being read token by token.
@@ -74,6 +74,23 @@ impl TextCursor {
         }
     }
 
+    /// The next token when it is at hand: the lookahead, not the end and
+    /// not an error (those go through `fetch`).
+    #[inline(always)]
+    fn fetch_ready(&mut self, interner: &mut Interner) -> Option<Token> {
+        if self.replay.is_some() {
+            return None;
+        }
+        match self.next {
+            Some(Ok(t)) if t.tok != Tok::Eof => {
+                self.next_from = self.after;
+                self.next = Some(next_token(self.file, &self.text, &mut self.after, interner));
+                Some(t)
+            }
+            _ => None,
+        }
+    }
+
     /// The next token; at the end of the file `Eof`, again and again.
     fn fetch(&mut self, interner: &mut Interner) -> Result<Token, Box<Diagnostic>> {
         if let Some(i) = self.replay {
@@ -99,10 +116,10 @@ impl TextCursor {
         Ok(t)
     }
 
-    /// The next token of a skip: logged and looked-ahead tokens as they
-    /// are, then lexed without interning.
-    fn fetch_skipping(&mut self, interner: &Interner) -> Result<Token, Box<Diagnostic>> {
-        if let Some(i) = self.replay {
+    /// The next directive of a skip, or `Eof`: logged and looked-ahead
+    /// tokens first, then text scanned without making tokens.
+    fn directive_skipping(&mut self, interner: &Interner) -> Result<Token, Box<Diagnostic>> {
+        while let Some(i) = self.replay {
             let t = self.log[i];
             if i + 1 < self.log.len() {
                 self.replay = Some(i + 1);
@@ -111,16 +128,22 @@ impl TextCursor {
                 self.after = self.log_end();
                 self.next = None;
             }
-            return Ok(t);
+            if matches!(t.tok, Tok::Directive(_)) {
+                return Ok(t);
+            }
         }
         if let Some(r) = self.next.take() {
             let t = r?;
-            if t.tok == Tok::Eof {
-                self.next = Some(Ok(t));
+            match t.tok {
+                Tok::Eof => {
+                    self.next = Some(Ok(t));
+                    return Ok(t);
+                }
+                Tok::Directive(_) => return Ok(t),
+                _ => {}
             }
-            return Ok(t);
         }
-        let t = skip_token(self.file, &self.text, &mut self.after, interner)?;
+        let t = skip_to_directive(self.file, &self.text, &mut self.after, interner)?;
         if t.tok == Tok::Eof {
             self.next = Some(Ok(t));
         }
@@ -235,6 +258,23 @@ impl Source {
         }
     }
 
+    /// What `fetch` gives when that is a token of the frame, neither its
+    /// end nor an error: the parser's fast path, inlined where it reads.
+    #[inline(always)]
+    pub(super) fn fetch_ready(&mut self, interner: &mut Interner) -> Option<Token> {
+        match self {
+            Source::Text(c) => c.fetch_ready(interner),
+            Source::Tokens { toks, pos, end } => {
+                if *pos < *end {
+                    *pos += 1;
+                    Some(toks[*pos - 1])
+                } else {
+                    None
+                }
+            }
+        }
+    }
+
     /// The next token without consuming it: `Eof` at the end, `None` when
     /// lexing it failed (the error comes with `fetch`).
     #[inline]
@@ -247,15 +287,21 @@ impl Source {
         }
     }
 
-    /// Like `fetch`, for scanning over a skipped block (a false branch, a
-    /// macro definition): names are not interned.
-    pub(super) fn fetch_skipping(
+    /// For scanning over a skipped block (a false branch, a macro
+    /// definition): the next directive or the end of the frame (`Eof`),
+    /// the tokens between left out; names are not interned.
+    pub(super) fn directive_skipping(
         &mut self,
         interner: &mut Interner,
     ) -> Result<Token, Box<Diagnostic>> {
         match self {
-            Source::Text(c) => c.fetch_skipping(interner),
-            Source::Tokens { .. } => self.fetch(interner),
+            Source::Text(c) => c.directive_skipping(interner),
+            Source::Tokens { .. } => loop {
+                let t = self.fetch(interner)?;
+                if matches!(t.tok, Tok::Directive(_) | Tok::Eof) {
+                    return Ok(t);
+                }
+            },
         }
     }
 
@@ -395,18 +441,37 @@ mod tests {
     #[test]
     fn skipping_then_reading_again() {
         let mut i = Interner::default();
-        let mut s = text_source("a b \"s\" #end c", &mut i);
+        let mut s = text_source("a b \"s\" qq #end c", &mut i);
         s.fetch(&mut i).unwrap();
-        // The lookahead `b` is already interned; the rest is not.
-        let b = s.fetch_skipping(&mut i).unwrap();
-        assert_eq!(b.tok, Tok::Ident(i.get("b").unwrap()));
-        let st = s.fetch_skipping(&mut i).unwrap();
-        assert_eq!(st.tok, Tok::Str(crate::lexer::NOT_INTERNED));
-        let end = s.fetch_skipping(&mut i).unwrap();
+        // The lookahead `b` is passed over, the rest is scanned unlexed.
+        let end = s.directive_skipping(&mut i).unwrap();
         assert_eq!(end.tok, Tok::Directive(i.get("end").unwrap()));
+        assert_eq!(i.get("qq"), None);
         s.end_skip(&mut i);
         let c = s.fetch(&mut i).unwrap();
         assert_eq!(c.tok, Tok::Ident(i.get("c").unwrap()));
+    }
+
+    #[test]
+    fn skipping_through_a_replayed_loop_body() {
+        let mut i = Interner::default();
+        let mut s = text_source("a #x b #end c #y", &mut i);
+        s.fetch(&mut i).unwrap();
+        let body = s.next_pos();
+        for _ in 0..3 {
+            s.fetch(&mut i).unwrap();
+        }
+        s.jump(body, &mut i).unwrap();
+        let x = s.directive_skipping(&mut i).unwrap();
+        assert_eq!((x.span.start, x.span.end), (2, 4));
+        let end = s.directive_skipping(&mut i).unwrap();
+        assert_eq!(end.tok, Tok::Directive(i.get("end").unwrap()));
+        // Past the log, scanning goes on in the text.
+        let y = s.directive_skipping(&mut i).unwrap();
+        assert_eq!((y.span.start, y.span.end), (14, 16));
+        assert_eq!(s.directive_skipping(&mut i).unwrap().tok, Tok::Eof);
+        s.end_skip(&mut i);
+        assert_eq!(s.fetch(&mut i).unwrap().tok, Tok::Eof);
     }
 
     #[test]
