@@ -620,8 +620,8 @@ fn granite(p: DVec3, g: NoiseGenerator) -> f64 {
         g,
     );
     let mut sum = 0.0;
-    for (v, freq) in n.into_iter().zip(OCTAVE) {
-        sum += (0.5 - v).abs() / freq;
+    for (v, scale) in n.into_iter().zip(OCTAVE_WEIGHT) {
+        sum += (0.5 - v).abs() * scale;
     }
     sum
 }
@@ -629,19 +629,33 @@ fn granite(p: DVec3, g: NoiseGenerator) -> f64 {
 /// Granite at four points (a normal's samples), the 24 noise values in
 /// one batch; each value bit-identical to `granite`'s.
 fn granite4(p: &[DVec3; 4], g: NoiseGenerator) -> [f64; 4] {
-    let n = stretched_noise_many(
-        &std::array::from_fn::<_, 24, _>(|k| p[k % 4] * (4.0 * OCTAVE[k / 4])),
-        g,
-    );
+    // Filled octave by octave in place (an array built by `from_fn` was
+    // copied once more before the call).
+    let mut q = [DVec3::ZERO; 24];
+    for (o, freq) in OCTAVE.into_iter().enumerate() {
+        for j in 0..4 {
+            q[4 * o + j] = p[j] * (4.0 * freq);
+        }
+    }
+    let n = stretched_noise_many(&q, g);
+    // Octave by octave, so that each point's sum is taken in `granite`'s
+    // order and the four points' terms sit side by side.
     let mut sum = [0.0; 4];
-    for (k, v) in n.into_iter().enumerate() {
-        sum[k % 4] += (0.5 - v).abs() / OCTAVE[k / 4];
+    for (o, scale) in OCTAVE_WEIGHT.into_iter().enumerate() {
+        for (j, s) in sum.iter_mut().enumerate() {
+            *s += (0.5 - n[4 * o + j]).abs() * scale;
+        }
     }
     sum
 }
 
 /// Granite's octave frequencies.
 const OCTAVE: [f64; 6] = [1.0, 2.0, 4.0, 8.0, 16.0, 32.0];
+
+/// Their reciprocals, each term's weight: powers of two, so multiplying by
+/// one gives the same bits as dividing by its frequency (both are the
+/// exact quotient, rounded once), without six or 24 divisions per call.
+const OCTAVE_WEIGHT: [f64; 6] = [1.0, 0.5, 0.25, 0.125, 0.0625, 0.03125];
 
 fn brick(p: DVec3, size: DVec3, mortar: f64) -> f64 {
     // Measured layout: courses of height size.y; even courses are shifted
