@@ -206,6 +206,10 @@ struct Node {
     /// (`bounded_by { clipped_by }`). Its roots are sought only over the
     /// ray's span in that box.
     span_solve: bool,
+    /// The surface box padded as the BVH holds it, where it is finite and
+    /// not empty: the box test of the shadow query for the objects it tries
+    /// outside the BVH (`Geometry::may_cross`).
+    cull: Option<Aabb>,
 }
 
 /// A quadric leaf's world-space forms, which narrow CSG boxes.
@@ -454,7 +458,7 @@ impl Geometry {
     /// outside the BVH, and the unbounded objects (mostly floors, which
     /// the shadow rays leaving them never cross) on every ray: in
     /// camera_blur these tests took 13% of the instructions.
-    #[inline]
+    #[inline(always)]
     fn may_cross(&self, id: u32, wray: &WorldRay, t_min: f64, t_max: f64) -> bool {
         let node = &self.nodes[id as usize];
         if let NodeKind::Leaf(leaf) = &node.kind {
@@ -465,13 +469,10 @@ impl Geometry {
                 }
             }
         }
-        !bounds::is_finite(&node.surface)
-            || node.surface.is_empty()
-            || node
-                .surface
-                .padded(1e-9)
-                .hit(wray.ray.origin, wray.inv_dir, t_min, t_max)
+        node.cull.is_none_or(|b| {
+            b.hit(wray.ray.origin, wray.inv_dir, t_min, t_max)
                 .is_some()
+        })
     }
 
     /// What a shadow ray meets on top-level node `id` in `(t_min, t_max)`:
@@ -1179,6 +1180,7 @@ impl Geometry {
             forms,
             skipped,
             span_solve,
+            cull: (bounds::is_finite(&surface) && !surface.is_empty()).then(|| surface.padded(1e-9)),
         });
         self.nodes.len() as u32 - 1
     }
