@@ -32,7 +32,8 @@ pub fn trace(
 ) -> Radiance {
     let n_max = blur.max_samples.max(1);
     let z = blur.z;
-    let (px, py) = (x.floor() as i64 as u64, y.floor() as i64 as u64);
+    let (fx, fy) = (x.floor(), y.floor());
+    let (px, py) = (fx as i64 as u64, fy as i64 as u64);
     let mut sum = DVec3::ZERO;
     let mut sum_sq = DVec3::ZERO;
     let mut transparency = 0.0;
@@ -48,7 +49,7 @@ pub fn trace(
         let (sx, sy) = if n == 0 {
             (x, y)
         } else {
-            (x.floor() + jx, y.floor() + jy)
+            (fx + jx, fy + jy)
         };
         let r = match tracer.camera.ray_through_lens(sx, sy, lens) {
             Some(ray) => tracer.trace_camera_ray(&ray, ctx),

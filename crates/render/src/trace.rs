@@ -770,7 +770,10 @@ impl Tracer {
         {
             self.apply_media(ray, dist, &mut r, ctx);
         }
-        crate::atmosphere::apply_rainbows(&self.rainbows, ray, dist, &mut r);
+        // (A call per ray otherwise: 16M instructions in camera_blur.)
+        if !self.rainbows.is_empty() {
+            crate::atmosphere::apply_rainbows(&self.rainbows, ray, dist, &mut r);
+        }
         crate::atmosphere::apply_fogs(&self.fogs, ray, dist, &mut r);
         (r, dist)
     }
