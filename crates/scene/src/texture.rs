@@ -450,9 +450,9 @@ pub enum NormalKind {
         pattern: PatternSpec,
         map: Vec<(f64, Normal)>,
     },
+    /// `bump_map { }`; its `bump_size` is the normal's.
     BumpMap {
         image: Box<ImageMap>,
-        bump_size: f64,
         use_index: bool,
     },
 }

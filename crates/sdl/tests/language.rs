@@ -527,3 +527,29 @@ fn vturbulence_matches_povray() {
         assert_eq!(one(&src), want, "vturbulence({args})");
     }
 }
+
+#[test]
+fn bump_map_keeps_its_bump_size_and_use_index() {
+    // POV-Ray: bump_size 0.5 unless the map or the normal after it gives
+    // one (the later wins); use_index until a use_color.
+    let src = r#"sphere { 0, 1 normal { bump_map { png "b.png" } } }
+               sphere { 0, 1 normal { bump_map { png "b.png" bump_size 3 use_index } } }
+               sphere { 0, 1 normal { bump_map { png "b.png" bump_size 3 use_index use_color } bump_size -2 } }"#;
+    let p = parse_str("t.pov", src, &ParseOptions::default()).unwrap();
+    let got: Vec<(f64, bool)> = p
+        .scene
+        .objects
+        .iter()
+        .map(|o| match o.texture.as_ref().unwrap() {
+            scene::Texture::Plain(t) => {
+                let n = t.normal.as_ref().unwrap();
+                match &n.kind {
+                    scene::NormalKind::BumpMap { use_index, .. } => (n.bump_size, *use_index),
+                    other => panic!("{other:?}"),
+                }
+            }
+            other => panic!("{other:?}"),
+        })
+        .collect();
+    assert_eq!(got, [(0.5, false), (3.0, true), (-2.0, false)]);
+}

@@ -38,6 +38,9 @@ pub struct Image {
     pub height: usize,
     pub pixels: Vec<[f32; 4]>,
     pub indices: Option<Vec<u8>>,
+    /// An 8-bit (or lower) greyscale PNG without alpha, whose bump-map
+    /// heights POV-Ray rounds to whole grey levels (crate::texture::bump_map).
+    pub grey8_png: bool,
 }
 
 /// The space image colours are loaded into (see [`Image::load_into`]).
@@ -260,6 +263,7 @@ fn decode_png(bytes: &[u8]) -> Result<(Image, Option<f64>), String> {
     };
     let palette = info.palette.as_ref().map(|p| p.to_vec());
     let trns = info.trns.as_ref().map(|t| t.to_vec());
+    let source_depth = info.bit_depth;
     let mut buf = vec![0u8; reader.output_buffer_size()];
     let frame = reader.next_frame(&mut buf).map_err(|e| e.to_string())?;
     let (w, h) = (frame.width as usize, frame.height as usize);
@@ -314,6 +318,8 @@ fn decode_png(bytes: &[u8]) -> Result<(Image, Option<f64>), String> {
             height: h,
             pixels,
             indices,
+            grey8_png: frame.color_type == png::ColorType::Grayscale
+                && source_depth != png::BitDepth::Sixteen,
         },
         file_gamma,
     ))
@@ -394,6 +400,7 @@ fn decode_pnm(bytes: &[u8]) -> Result<Image, String> {
         height: h,
         pixels,
         indices: None,
+        grey8_png: false,
     })
 }
 
@@ -450,6 +457,7 @@ fn decode_tga(bytes: &[u8]) -> Result<Image, String> {
         height: h,
         pixels,
         indices: None,
+        grey8_png: false,
     })
 }
 
@@ -519,6 +527,7 @@ pub(super) fn decode_jpeg(bytes: &[u8]) -> Result<Image, String> {
         height,
         pixels,
         indices: None,
+        grey8_png: false,
     })
 }
 
@@ -554,5 +563,6 @@ fn decode_gif(bytes: &[u8]) -> Result<Image, String> {
         height,
         pixels,
         indices: Some(indices),
+        grey8_png: false,
     })
 }

@@ -10,6 +10,7 @@
 //! pigment { image_map { png "a.png" map_type 1 } }
 //! ```
 
+pub mod bump_map;
 pub mod crackle;
 pub mod density;
 pub mod image;
@@ -24,7 +25,7 @@ pub mod warp;
 pub use scene::noise;
 
 use glam::{DAffine3, DVec2, DVec3};
-use image::{map_point, Image};
+use image::{map_point, Image, ImageSpace};
 use noise::NoiseGenerator;
 use normal::PreparedNormal;
 pub use pattern::PreparedPattern;
@@ -34,7 +35,8 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 /// An image file with the gamma the scene decodes it with.
-type ImageKey = (String, Option<u64>);
+/// File, `gamma` override, and whether it is loaded raw (bump maps).
+type ImageKey = (String, Option<u64>, bool);
 
 /// What preparing textures needs from the scene, and the image cache
 /// (each file is read once, however many textures name it).
@@ -66,11 +68,26 @@ impl TextureContext {
 
     /// The decoded image a map names, loaded on first use.
     pub fn image(&self, map: &ImageMap) -> Option<Arc<Image>> {
-        let key = (map.path.clone(), map.gamma.map(f64::to_bits));
+        self.image_in(map, self.image_space)
+    }
+
+    /// The image of a `bump_map`: its file values as they are, unless the
+    /// map gives a `gamma` (POV-Ray reads a greyscale ramp as an even
+    /// slope whatever assumed_gamma is; measured).
+    pub fn bump_image(&self, map: &ImageMap) -> Option<Arc<Image>> {
+        self.image_in(map, ImageSpace::Legacy)
+    }
+
+    fn image_in(&self, map: &ImageMap, space: ImageSpace) -> Option<Arc<Image>> {
+        let key = (
+            map.path.clone(),
+            map.gamma.map(f64::to_bits),
+            space == ImageSpace::Legacy,
+        );
         if let Some(hit) = self.images.borrow().get(&key) {
             return hit.clone();
         }
-        let loaded = match Image::load_into(&map.path, map.gamma, self.image_space) {
+        let loaded = match Image::load_into(&map.path, map.gamma, space) {
             Ok(img) => Some(Arc::new(img)),
             Err(e) => {
                 self.errors.borrow_mut().push(e);

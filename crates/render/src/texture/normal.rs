@@ -9,14 +9,13 @@
 //! normal { bump_map { png "b.png" bump_size 2 } }
 //! ```
 
-use super::image::{map_point, Image};
+use super::bump_map::PreparedBumpMap;
 use super::noise::{dnoise, noise};
 use super::pattern::PreparedPattern;
 use super::TextureContext;
-use glam::{DAffine3, DMat3, DVec3};
-use scene::{ImageMap, Normal, NormalKind, Pattern};
+use glam::DVec3;
+use scene::{Normal, NormalKind, Pattern};
 use std::f64::consts::TAU;
-use std::sync::Arc;
 
 #[derive(Clone, Debug)]
 pub enum PreparedNormal {
@@ -30,14 +29,7 @@ pub enum PreparedNormal {
         pattern: PreparedPattern,
         map: Vec<(f64, PreparedNormal)>,
     },
-    BumpMap {
-        image: Arc<Image>,
-        map: Box<ImageMap>,
-        bump_size: f64,
-        use_index: bool,
-        pattern_from_world: DAffine3,
-        world_gradient_from_pattern: DMat3,
-    },
+    BumpMap(Box<PreparedBumpMap>),
     /// A bump map whose image could not be loaded: no perturbation.
     Unperturbed,
 }
@@ -58,22 +50,14 @@ impl PreparedNormal {
                     .map(|(v, m)| (*v, PreparedNormal::new(m, ctx)))
                     .collect(),
             },
-            NormalKind::BumpMap {
-                image,
-                bump_size,
-                use_index,
-            } => match ctx.image(image) {
-                Some(img) => {
-                    let pattern_from_world = n.transform.world_from_local.inverse();
-                    PreparedNormal::BumpMap {
-                        image: img,
-                        map: image.clone(),
-                        bump_size: *bump_size,
-                        use_index: *use_index,
-                        pattern_from_world,
-                        world_gradient_from_pattern: pattern_from_world.matrix3.transpose(),
-                    }
-                }
+            NormalKind::BumpMap { image, use_index } => match ctx.bump_image(image) {
+                Some(img) => PreparedNormal::BumpMap(Box::new(PreparedBumpMap::new(
+                    &img,
+                    image,
+                    n.bump_size,
+                    *use_index,
+                    n.transform.world_from_local,
+                ))),
                 None => PreparedNormal::Unperturbed,
             },
         }
@@ -101,9 +85,8 @@ impl PreparedNormal {
                     .try_normalize()
                     .unwrap_or(n)
             }
-            PreparedNormal::Mapped { .. } | PreparedNormal::BumpMap { .. } => {
-                (n + self.offset(p, n)).try_normalize().unwrap_or(n)
-            }
+            PreparedNormal::BumpMap(b) => b.perturb(p, n),
+            PreparedNormal::Mapped { .. } => (n + self.offset(p, n)).try_normalize().unwrap_or(n),
             PreparedNormal::Unperturbed => n,
         }
     }
@@ -111,7 +94,7 @@ impl PreparedNormal {
     /// The vector added to the world normal (before renormalising).
     fn offset(&self, p: DVec3, n: DVec3) -> DVec3 {
         match self {
-            PreparedNormal::Pattern { .. } => self.perturb(p, n) - n,
+            PreparedNormal::Pattern { .. } | PreparedNormal::BumpMap(_) => self.perturb(p, n) - n,
             PreparedNormal::Mapped { pattern, map } => {
                 if matches!(pattern.pattern, Pattern::Average) {
                     // `average`: the entries' normals weighted by their map
@@ -136,31 +119,6 @@ impl PreparedNormal {
                     (Some(a), None, _) => map[a].1.offset(p, n),
                     _ => DVec3::ZERO,
                 }
-            }
-            PreparedNormal::BumpMap {
-                image,
-                map,
-                bump_size,
-                use_index,
-                pattern_from_world,
-                world_gradient_from_pattern,
-            } => {
-                let local = pattern_from_world.transform_point3(p);
-                let height = |q: DVec3| match map_point(q, map) {
-                    Some((u, v)) => {
-                        if *use_index {
-                            if let Some(i) = image.index_at(u, v) {
-                                return i as f64 / 255.0;
-                            }
-                        }
-                        let c = image.sample(u, v, map.interpolate);
-                        (0.229 * c[0] + 0.587 * c[1] + 0.114 * c[2]) as f64
-                    }
-                    None => 0.0,
-                };
-                let step = 1.0 / image.width.max(image.height) as f64;
-                let g = gradient(height, local, step);
-                -(*world_gradient_from_pattern * g) * *bump_size
             }
             PreparedNormal::Unperturbed => DVec3::ZERO,
         }
@@ -255,23 +213,6 @@ fn pattern_offset(
     }
 }
 
-/// The gradient of `f` at `p` from four samples at the corners of a
-/// tetrahedron of size `h` (what POV-Ray's `accuracy` sets).
-fn gradient(f: impl Fn(DVec3) -> f64, p: DVec3, h: f64) -> DVec3 {
-    const D: [DVec3; 4] = [
-        DVec3::new(1.0, 1.0, 1.0),
-        DVec3::new(1.0, -1.0, -1.0),
-        DVec3::new(-1.0, 1.0, -1.0),
-        DVec3::new(-1.0, -1.0, 1.0),
-    ];
-    let mut g = DVec3::ZERO;
-    for d in D {
-        g += d * f(p + d * h);
-    }
-    // Σ dᵢdᵢᵀ = 4·I for these corners, and each is h away per axis.
-    g / (4.0 * h)
-}
-
 /// The unit directions in which POV-Ray samples a pattern around the
 /// point for its normal: a regular tetrahedron with a corner on +y and one
 /// in the x-y plane towards +x (measured: a `gradient` step in x, y or z
@@ -310,12 +251,6 @@ fn slope_height(map: &[(f64, (f64, f64))], v: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn gradient_of_a_linear_function_is_exact() {
-        let g = gradient(|q| 2.0 * q.x - q.z, DVec3::new(0.3, 0.1, 0.2), 0.01);
-        assert!((g - DVec3::new(2.0, 0.0, -1.0)).length() < 1e-9);
-    }
 
     #[test]
     fn slope_map_interpolates_heights() {

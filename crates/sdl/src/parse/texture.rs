@@ -1363,6 +1363,12 @@ impl<'o> Parser<'o> {
     }
 
     pub fn parse_image_map(&mut self, span: Span) -> PResult<ImageMap> {
+        self.parse_image_map_into(span, &mut BumpModifiers::default())
+    }
+
+    /// An image map's block, with the modifiers only a `bump_map` reads
+    /// (`bump_size`, `use_index`, `use_color`) stored in `bump`.
+    fn parse_image_map_into(&mut self, span: Span, bump: &mut BumpModifiers) -> PResult<ImageMap> {
         self.expect(Punct::LBrace)?;
         if let Some(k) = self.peek_kw()? {
             if IMAGE_TYPES.contains(&k) {
@@ -1393,7 +1399,9 @@ impl<'o> Parser<'o> {
                 "interpolate" => im.interpolate = self.parse_float()? as u32,
                 "once" => im.once = true,
                 "use_alpha" => im.use_alpha = true,
-                "use_color" | "use_colour" | "use_index" | "premultiplied" => {}
+                "use_index" => bump.use_index = true,
+                "use_color" | "use_colour" => bump.use_index = false,
+                "premultiplied" => {}
                 "gamma" => {
                     im.gamma = Some(if self.eat_kw("srgb")? {
                         -1.0
@@ -1421,9 +1429,7 @@ impl<'o> Parser<'o> {
                         }
                     }
                 }
-                "bump_size" => {
-                    self.parse_float()?;
-                }
+                "bump_size" => bump.bump_size = Some(self.parse_float()?),
                 _ => {
                     return Err(self.err(
                         self.last_span(),
@@ -1467,14 +1473,16 @@ impl<'o> Parser<'o> {
             if let Some(k) = self.peek_kw()? {
                 if k == "bump_map" {
                     let span = self.bump().span;
-                    let im = self.parse_image_map(span)?;
+                    let mut mods = BumpModifiers::default();
+                    let im = self.parse_image_map_into(span, &mut mods)?;
                     n = Some(Normal {
                         kind: NormalKind::BumpMap {
                             image: Box::new(im),
-                            bump_size: 1.0,
-                            use_index: false,
+                            use_index: mods.use_index,
                         },
-                        bump_size: 1.0,
+                        // POV-Ray's default is 0.5 (measured); a bump_size
+                        // after the map overrides the one inside it.
+                        bump_size: mods.bump_size.unwrap_or(0.5),
                         accuracy: 0.02,
                         transform: Transform::IDENTITY,
                         uv_mapping: false,
@@ -2075,6 +2083,13 @@ fn dummy_normal_kind() -> NormalKind {
         pattern: PatternSpec::new(Pattern::Planar),
         slope_map: Vec::new(),
     }
+}
+
+/// What a `bump_map` block says beyond its image.
+#[derive(Default)]
+struct BumpModifiers {
+    bump_size: Option<f64>,
+    use_index: bool,
 }
 
 fn empty_image(path: &str) -> ImageMap {
