@@ -46,11 +46,7 @@ pub fn trace(
             .unwrap_or_else(|| lens_point(n, n_max));
         let (jx, jy) = hash2(px, py, n as u64);
         // The first ray goes through the pixel position itself.
-        let (sx, sy) = if n == 0 {
-            (x, y)
-        } else {
-            (fx + jx, fy + jy)
-        };
+        let (sx, sy) = if n == 0 { (x, y) } else { (fx + jx, fy + jy) };
         let r = match tracer.camera.ray_through_lens(sx, sy, lens) {
             Some(ray) => tracer.trace_camera_ray(&ray, ctx),
             None => Radiance::NO_RAY,

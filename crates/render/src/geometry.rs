@@ -469,10 +469,8 @@ impl Geometry {
                 }
             }
         }
-        node.cull.is_none_or(|b| {
-            b.hit(wray.ray.origin, wray.inv_dir, t_min, t_max)
-                .is_some()
-        })
+        node.cull
+            .is_none_or(|b| b.hit(wray.ray.origin, wray.inv_dir, t_min, t_max).is_some())
     }
 
     /// What a shadow ray meets on top-level node `id` in `(t_min, t_max)`:
@@ -1180,7 +1178,8 @@ impl Geometry {
             forms,
             skipped,
             span_solve,
-            cull: (bounds::is_finite(&surface) && !surface.is_empty()).then(|| surface.padded(1e-9)),
+            cull: (bounds::is_finite(&surface) && !surface.is_empty())
+                .then(|| surface.padded(1e-9)),
         });
         self.nodes.len() as u32 - 1
     }

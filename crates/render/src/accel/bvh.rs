@@ -503,7 +503,17 @@ fn build_node(
         let mut right_nodes = Vec::new();
         rayon::join(
             || build_node(litems, left, offset, depth + 1, base, min_leaf, nodes),
-            || build_node(ritems, right, roffset, depth + 1, 0, min_leaf, &mut right_nodes),
+            || {
+                build_node(
+                    ritems,
+                    right,
+                    roffset,
+                    depth + 1,
+                    0,
+                    min_leaf,
+                    &mut right_nodes,
+                )
+            },
         );
         let shift = base + nodes.len() as u32;
         nodes.extend(right_nodes.into_iter().map(|mut node| {

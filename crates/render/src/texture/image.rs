@@ -252,8 +252,8 @@ fn unpack_bits(buf: &[u8], frame: &png::OutputInfo) -> Vec<u8> {
 }
 
 fn decode_png(bytes: &[u8]) -> Result<(Image, Option<f64>), String> {
-    let mut decoder = png::Decoder::new(bytes);
-    decoder.set_transformations(png::Transformations::STRIP_16);
+    // 16-bit samples are kept: POV-Ray reads all 16 bits of a PNG.
+    let decoder = png::Decoder::new(bytes);
     let mut reader = decoder.read_info().map_err(|e| e.to_string())?;
     let info = reader.info();
     let file_gamma = if info.srgb.is_some() {
@@ -278,20 +278,27 @@ fn decode_png(bytes: &[u8]) -> Result<(Image, Option<f64>), String> {
     let mut pixels = Vec::with_capacity(w * h);
     let mut indices = None;
     let n = |v: u8| v as f32 / 255.0;
+    // Samples as 0..=1, 8 or 16 bits (big-endian) each.
+    let samples: Vec<f32> = if frame.bit_depth == png::BitDepth::Sixteen {
+        data.chunks_exact(2)
+            .map(|b| u16::from_be_bytes([b[0], b[1]]) as f32 / 65535.0)
+            .collect()
+    } else if frame.color_type == png::ColorType::Indexed {
+        Vec::new()
+    } else {
+        data.iter().map(|&v| n(v)).collect()
+    };
     match frame.color_type {
-        png::ColorType::Grayscale => pixels.extend(data.iter().map(|&g| [n(g), n(g), n(g), 1.0])),
-        png::ColorType::GrayscaleAlpha => pixels.extend(
-            data.chunks_exact(2)
-                .map(|c| [n(c[0]), n(c[0]), n(c[0]), n(c[1])]),
-        ),
-        png::ColorType::Rgb => pixels.extend(
-            data.chunks_exact(3)
-                .map(|c| [n(c[0]), n(c[1]), n(c[2]), 1.0]),
-        ),
-        png::ColorType::Rgba => pixels.extend(
-            data.chunks_exact(4)
-                .map(|c| [n(c[0]), n(c[1]), n(c[2]), n(c[3])]),
-        ),
+        png::ColorType::Grayscale => pixels.extend(samples.iter().map(|&g| [g, g, g, 1.0])),
+        png::ColorType::GrayscaleAlpha => {
+            pixels.extend(samples.chunks_exact(2).map(|c| [c[0], c[0], c[0], c[1]]))
+        }
+        png::ColorType::Rgb => {
+            pixels.extend(samples.chunks_exact(3).map(|c| [c[0], c[1], c[2], 1.0]))
+        }
+        png::ColorType::Rgba => {
+            pixels.extend(samples.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]))
+        }
         png::ColorType::Indexed => {
             let pal = palette.ok_or("indexed PNG without palette")?;
             for &i in data {
@@ -470,6 +477,28 @@ mod tests {
         let img = decode_pnm(b"P5\n2 1\n255\n\x00\xff").unwrap();
         assert_eq!(img.sample(0.25, 0.5, 0), [0.0, 0.0, 0.0, 1.0]);
         assert_eq!(img.sample(0.75, 0.5, 0), [1.0, 1.0, 1.0, 1.0]);
+    }
+
+    /// A 16-bit PNG keeps all 16 bits of each sample, as in POV-Ray
+    /// (measured: an image map of a 16-bit ramp in steps of 37/65535
+    /// renders each step).
+    #[test]
+    fn keeps_sixteen_bit_png_samples() {
+        let mut bytes = Vec::new();
+        {
+            let mut enc = png::Encoder::new(&mut bytes, 2, 1);
+            enc.set_color(png::ColorType::Rgb);
+            enc.set_depth(png::BitDepth::Sixteen);
+            let mut w = enc.write_header().unwrap();
+            let samples: [u16; 6] = [20000, 45535, 30123, 20037, 45498, 1];
+            let data: Vec<u8> = samples.iter().flat_map(|v| v.to_be_bytes()).collect();
+            w.write_image_data(&data).unwrap();
+        }
+        let (img, _) = decode_png(&bytes).unwrap();
+        let v = |x: u16| x as f32 / 65535.0;
+        assert_eq!(img.pixels[0], [v(20000), v(45535), v(30123), 1.0]);
+        assert_eq!(img.pixels[1], [v(20037), v(45498), v(1), 1.0]);
+        assert!(!img.grey8_png);
     }
 
     #[test]
