@@ -202,23 +202,31 @@ impl MediaSet {
     }
 
     /// The transmittance of the shadow-casting containers from `p` along
-    /// `dir` over `dist`, and of the atmosphere when the light has
-    /// `media_attenuation on`.
+    /// `dir` over `crossed`, the distance to the last surface the shadow
+    /// ray passed through (POV-Ray 3.7, measured: media dims the light only
+    /// up to there, so a light inside a container shines undimmed on what
+    /// shares the container with it), and of the atmosphere over
+    /// `atmosphere` (the distance to the light, when it has
+    /// `media_attenuation on`).
     pub fn shadow(
         &self,
         p: DVec3,
         dir: DVec3,
-        dist: f64,
-        atmosphere: bool,
+        crossed: f64,
+        atmosphere: Option<f64>,
         scratch: &mut Scratch,
     ) -> DVec3 {
         let ray = Ray::new(p, dir);
         let mut t = DVec3::ONE;
-        if let (Some(a), true) = (&self.atmosphere, atmosphere) {
+        if let (Some(a), Some(dist)) = (&self.atmosphere, atmosphere) {
             if dist.is_finite() {
                 t = a.transmittance(&ray, 0.0, dist);
             }
         }
+        if crossed <= 0.0 {
+            return t;
+        }
+        let dist = crossed;
         let mut parts = [(0.0, 0.0); MAX_CROSSINGS];
         for c in self.containers.iter().filter(|c| c.casts_shadow) {
             let Some(g) = &c.geometry else { continue };

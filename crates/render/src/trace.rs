@@ -1444,10 +1444,11 @@ impl Tracer {
                 return DVec3::ONE;
             }
         }
-        let f = self.shadow_filter(li, p, dir, reach, ctx);
+        let (f, crossed) = self.shadow_filter(li, p, dir, reach, ctx);
         match &self.media {
             Some(m) if m.casts_shadow && f.max_element() > 0.0 => {
-                f * m.shadow(p, dir, reach, light.media_attenuation, &mut ctx.scratch)
+                let atmosphere = light.media_attenuation.then_some(reach);
+                f * m.shadow(p, dir, crossed, atmosphere, &mut ctx.scratch)
             }
             _ => f,
         }
@@ -1455,7 +1456,9 @@ impl Tracer {
 
     /// The fraction of light passing from `p` towards a light at `dist`:
     /// zero behind an opaque object, tinted by `filter·C + transmit` through
-    /// each transparent surface.
+    /// each transparent surface; and the distance from `p` to the last
+    /// transparent surface the shadow ray crossed (0 when none), the part
+    /// of the path where POV-Ray lets media dim the light.
     fn shadow_filter(
         &self,
         li: usize,
@@ -1463,7 +1466,7 @@ impl Tracer {
         dir: DVec3,
         dist: f64,
         ctx: &mut TraceContext,
-    ) -> DVec3 {
+    ) -> (DVec3, f64) {
         if ctx.blockers.len() < self.lights.len() {
             ctx.blockers.resize(self.lights.len(), u32::MAX);
         }
@@ -1505,8 +1508,8 @@ impl Tracer {
                 &mut ctx.blockers[li],
             );
             let h = match seen {
-                Occlusion::Clear => return fogged(factor, solid_len),
-                Occlusion::Opaque => return DVec3::ZERO,
+                Occlusion::Clear => return (fogged(factor, solid_len), dist - remaining),
+                Occlusion::Opaque => return (DVec3::ZERO, 0.0),
                 Occlusion::Transparent(h) => h,
             };
             let mat = &materials[h.material as usize];
@@ -1555,12 +1558,12 @@ impl Tracer {
                 }
             }
             if factor.max_element() < 1e-4 {
-                return DVec3::ZERO;
+                return (DVec3::ZERO, 0.0);
             }
             origin = h.point;
             remaining -= h.t;
         }
-        fogged(factor, solid_len)
+        (fogged(factor, solid_len), dist - remaining)
     }
 
     /// Whether the object of material `m` is solid for fog and media: not
