@@ -66,6 +66,25 @@ impl Name {
     }
 }
 
+/// `a == b`, names of up to 16 bytes compared inline by overlapping words
+/// (no call to the C library's `bcmp`).
+#[inline(always)]
+fn same_bytes(a: &[u8], b: &[u8]) -> bool {
+    let n = a.len();
+    if n != b.len() {
+        return false;
+    }
+    let w8 = |s: &[u8], at: usize| u64::from_le_bytes(s[at..at + 8].try_into().unwrap());
+    let w4 = |s: &[u8], at: usize| u32::from_le_bytes(s[at..at + 4].try_into().unwrap());
+    match n {
+        0 => true,
+        1..=3 => a[0] == b[0] && a[n / 2] == b[n / 2] && a[n - 1] == b[n - 1],
+        4..=7 => w4(a, 0) == w4(b, 0) && w4(a, n - 4) == w4(b, n - 4),
+        8..=16 => w8(a, 0) == w8(b, 0) && w8(a, n - 8) == w8(b, n - 8),
+        _ => a == b,
+    }
+}
+
 fn hash_name(s: &[u8]) -> u64 {
     use std::hash::Hasher;
     let mut h = crate::fxhash::FxHasher::default();
@@ -112,7 +131,7 @@ impl Interner {
     }
 
     /// The symbol of `s`, or the free slot where it would go.
-    #[inline]
+    #[inline(always)]
     fn find(&self, s: &[u8], h: u64) -> Result<Sym, usize> {
         let mask = self.slots.len() - 1;
         let mut i = (h >> 32) as usize & mask;
@@ -122,7 +141,7 @@ impl Interner {
             if slot.sym == EMPTY {
                 return Err(i);
             }
-            if slot.tag == tag && self.strs[slot.sym as usize].as_str().as_bytes() == s {
+            if slot.tag == tag && same_bytes(self.strs[slot.sym as usize].as_str().as_bytes(), s) {
                 return Ok(slot.sym);
             }
             i = (i + 1) & mask;
@@ -857,6 +876,12 @@ mod tests {
             "1e-320",
             "1e400",
             "12345678901234567890123",
+            "0.00000000000000000000123456789012345678901",
+            "00000000000000000000001234.5678901234567890e-3",
+            "1000000000000000000000000.5",
+            "000",
+            "0.",
+            ".0",
         ]
         .map(String::from)
         .to_vec();
@@ -881,6 +906,22 @@ mod tests {
             let (got, end) = lex_number(s.as_bytes(), 0);
             assert_eq!(end, s.len(), "{s}");
             assert_eq!(got.to_bits(), want.to_bits(), "{s}");
+        }
+    }
+
+    /// The inline name comparison agrees with slice equality for every
+    /// length and every differing byte.
+    #[test]
+    fn same_bytes_is_equality() {
+        for n in 0..40usize {
+            let a: Vec<u8> = (0..n).map(|k| b'a' + (k % 26) as u8).collect();
+            assert!(same_bytes(&a, &a.clone()));
+            assert!(!same_bytes(&a, &a[..n.saturating_sub(1)]) || n == 0);
+            for k in 0..n {
+                let mut b = a.clone();
+                b[k] ^= 1;
+                assert!(!same_bytes(&a, &b), "{n} {k}");
+            }
         }
     }
 
