@@ -210,6 +210,44 @@ pub enum Warp {
     Transform(DAffine3),
 }
 
+/// A repeated black hole's cell as POV-Ray fits it (measured, docs/noise.md
+/// "Warps"): along each axis with a repeat above 0 the centre (an offset
+/// into the cell) is raised to at least the radius, silently, and the
+/// repeat to at least `centre + radius` and then to at least
+/// `centre + radius + turbulence`, so that the hole, moved by up to its
+/// turbulence, stays inside its cell.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BlackHoleCell {
+    pub center: DVec3,
+    pub repeat: DVec3,
+    /// The axes whose repeat was widened (POV-Ray warns "repeat vector X
+    /// too small" for each).
+    pub widened: [bool; 3],
+}
+
+impl BlackHoleCell {
+    pub fn fit(center: DVec3, radius: f64, repeat: DVec3, turbulence: DVec3) -> Self {
+        let mut cell = BlackHoleCell {
+            center,
+            repeat,
+            widened: [false; 3],
+        };
+        for k in 0..3 {
+            if repeat[k] > 0.0 {
+                let c = center[k].max(radius);
+                // A negative turbulence widens nothing (measured).
+                let need = (c + radius).max(c + radius + turbulence[k]);
+                cell.center[k] = c;
+                if repeat[k] < need {
+                    cell.repeat[k] = need;
+                    cell.widened[k] = true;
+                }
+            }
+        }
+        cell
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub enum WaveType {
     #[default]

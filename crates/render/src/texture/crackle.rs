@@ -38,8 +38,16 @@ pub fn cells(p: DVec3) -> f64 {
 /// The feature point of the unit cell whose lower corner is `c`.
 #[inline]
 pub fn feature_point(c: DVec3) -> DVec3 {
-    let h = lattice(c);
-    c + DVec3::new(r(h), r(h + 1), r(h + 2))
+    c + cell_offset(c.x as i64, c.y as i64, c.z as i64)
+}
+
+/// `(r[h], r[h+1], r[h+2]) / 2³²` for the lattice hash `h` of the integer
+/// cell `(x, y, z)`: the feature point's place in its cell, each component
+/// in [0, 1). The turbulence of repeated black holes reads it too.
+#[inline]
+pub fn cell_offset(x: i64, y: i64, z: i64) -> DVec3 {
+    let h = cell_hash(x, y, z);
+    DVec3::new(r(h), r(h + 1), r(h + 2))
 }
 
 /// Crackle: `form` weighs the distances to the nearest three feature

@@ -589,6 +589,78 @@ fn repeated_black_holes_match_povray() {
     assert!(moved > 200, "{moved}");
 }
 
+/// `testdata/warps_turb.txt`: `index x y z` and where POV-Ray evaluates the
+/// pattern under the black hole of line `index` of
+/// `testdata/warps_turb.list`: repeated holes moved by `turbulence`
+/// (measured with `warps_repeat.pov`, points near the moved holes in cells
+/// -6..6, including a turbulence along an axis that does not repeat, a
+/// negative one and one that widens the cell).
+#[test]
+fn turbulent_black_holes_match_povray() {
+    use scene::Warp;
+    let v = DVec3::new;
+    let warps = [
+        (
+            v(0.5, 0.5, 0.0),
+            0.4,
+            1.0,
+            2.0,
+            false,
+            v(2.0, 2.0, 0.0),
+            v(0.8, 0.6, 0.3),
+        ),
+        (
+            v(0.6, 0.5, 0.4),
+            0.4,
+            1.5,
+            1.0,
+            true,
+            v(1.5, 1.4, 1.3),
+            v(0.4, 0.3, 0.2),
+        ),
+        (
+            v(0.5, 0.5, 0.5),
+            0.5,
+            2.0,
+            3.0,
+            false,
+            v(1.0, 1.0, 1.0),
+            v(0.5, -0.3, 0.25),
+        ),
+    ]
+    .map(
+        |(center, radius, strength, falloff, inverse, repeat, turbulence)| {
+            super::warp::PreparedWarp::new(&Warp::BlackHole {
+                center,
+                radius,
+                strength,
+                falloff,
+                inverse,
+                repeat: Some(repeat),
+                turbulence: Some(turbulence),
+            })
+        },
+    );
+    let names: Vec<&str> = include_str!("testdata/warps_turb.list").lines().collect();
+    assert_eq!(names.len(), warps.len());
+    let mut moved = 0;
+    for r in rows(include_str!("testdata/warps_turb.txt")) {
+        let k = r[0] as usize;
+        let p = DVec3::new(r[1], r[2], r[3]);
+        let want = DVec3::new(r[4], r[5], r[6]);
+        moved += usize::from((want - p).length() > 1e-9);
+        let got = warps[k].apply(p);
+        assert!(
+            (got - want).length() < 1e-8,
+            "{} at {p}: {got}, POV-Ray {want}",
+            names[k]
+        );
+    }
+    // Most sample points lie inside a moved hole, where a hole at its
+    // unmoved place would give other values.
+    assert!(moved > 100, "{moved}");
+}
+
 /// `testdata/warps_orient.txt`: `index x y z` and where POV-Ray evaluates
 /// the pattern under the mapping warp of line `index` of
 /// `testdata/warps_orient.list`, orientations off the axes (measured with

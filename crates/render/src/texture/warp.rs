@@ -5,6 +5,7 @@
 //!   warp { turbulence <0,1,1> octaves 3 lambda 1.5 omega 0.3 }
 //!   warp { repeat 2*x offset z*0.05 flip <1,1,0> }
 //!   warp { black_hole <0,0,0>, 0.5 falloff 2 strength 1 inverse }
+//!   warp { black_hole <1,1,0>, 0.5 repeat <3,3,0> turbulence <1,1,0> }
 //!   warp { cylindrical orientation y dist_exp 1 }   // also spherical, toroidal
 //!   warp { planar <0,0,1>, 0 }  warp { cubic }
 //!   scale 2                                        // order relative to warps matters
@@ -15,9 +16,10 @@
 //! `Warp::Transform(world_from_local)` for a transform written between
 //! warps. Evaluation walks the list backwards from the outer space.
 
+use super::crackle::cell_offset;
 use super::noise::{dturbulence, Turbulence};
 use glam::{DAffine3, DVec3};
-use scene::Warp;
+use scene::{BlackHoleCell, Warp};
 use std::f64::consts::{PI, TAU};
 
 #[derive(Clone, Debug)]
@@ -36,6 +38,9 @@ pub enum PreparedWarp {
         falloff: f64,
         inverse: bool,
         repeat: Option<DVec3>,
+        /// The most each repeated hole is moved by along each axis (zero
+        /// without `turbulence` or `repeat`).
+        turbulence: DVec3,
     },
     /// Maps around an axis (`orientation`, made unit) to a unit square.
     Cylindrical {
@@ -95,23 +100,20 @@ impl PreparedWarp {
                 falloff,
                 inverse,
                 repeat,
-                ..
+                turbulence,
             } => {
                 // Measured (testdata/warps_repeat.*): along each repeated
                 // axis the centre is an offset into the cell [0, repeat),
-                // raised to at least the radius, and the repeat is widened
-                // to at least centre + radius, so that each hole lies
-                // inside its cell (POV-Ray warns about the widening).
-                let mut center = *center;
-                let mut repeat = *repeat;
-                if let Some(r) = repeat.as_mut() {
-                    for k in 0..3 {
-                        if r[k] > 0.0 {
-                            center[k] = center[k].max(*radius);
-                            r[k] = r[k].max(center[k] + radius);
-                        }
+                // and the cell is fitted around the hole (BlackHoleCell).
+                // Turbulence needs a repeat: alone it does nothing.
+                let (center, repeat, turbulence) = match repeat {
+                    Some(r) => {
+                        let t = turbulence.unwrap_or(DVec3::ZERO);
+                        let cell = BlackHoleCell::fit(*center, *radius, *r, t);
+                        (cell.center, Some(cell.repeat), t)
                     }
-                }
+                    None => (*center, None, DVec3::ZERO),
+                };
                 PreparedWarp::BlackHole {
                     center,
                     radius: *radius,
@@ -119,6 +121,7 @@ impl PreparedWarp {
                     falloff: *falloff,
                     inverse: *inverse,
                     repeat,
+                    turbulence,
                 }
             }
             Warp::Cylindrical {
@@ -186,13 +189,24 @@ impl PreparedWarp {
                 falloff,
                 inverse,
                 repeat,
+                turbulence,
             } => {
                 let mut c = *center;
                 if let Some(r) = repeat {
+                    let mut cell = [0i64; 3];
                     for k in 0..3 {
                         if r[k] > 0.0 {
-                            c[k] += (p[k] / r[k]).floor() * r[k];
+                            let n = (p[k] / r[k]).floor();
+                            c[k] += n * r[k];
+                            cell[k] = n as i64;
                         }
+                    }
+                    // Measured: each cell's hole moves by the turbulence
+                    // times crackle's feature point offset of the cell
+                    // index (0 along axes that do not repeat), the same
+                    // for every scene.
+                    if *turbulence != DVec3::ZERO {
+                        c += *turbulence * cell_offset(cell[0], cell[1], cell[2]);
                     }
                 }
                 let d = p - c;

@@ -20,8 +20,8 @@
 use std::rc::Rc;
 
 use scene::{
-    Color, ColorMap, DVec3, Finish, ImageMap, Interior, Media, Normal, NormalKind, Pattern,
-    PatternSpec, PatternedTexture, Pigment, PigmentKind, Reflection, Scattering, Texture,
+    BlackHoleCell, Color, ColorMap, DVec3, Finish, ImageMap, Interior, Media, Normal, NormalKind,
+    Pattern, PatternSpec, PatternedTexture, Pigment, PigmentKind, Reflection, Scattering, Texture,
     Transform, Warp, WaveType,
 };
 
@@ -1115,6 +1115,55 @@ impl<'o> Parser<'o> {
         })
     }
 
+    /// POV-Ray's warnings for a repeated black hole whose cell is too small
+    /// (the renderer widens it, `scene::BlackHoleCell`): one when the
+    /// repeat is read, for a cell narrower than centre + radius, and one
+    /// more when the turbulence does not fit either.
+    fn check_black_hole_cell(
+        &mut self,
+        center: DVec3,
+        radius: f64,
+        repeat: Option<DVec3>,
+        turbulence: Option<DVec3>,
+        repeat_span: Span,
+        turbulence_span: Span,
+    ) {
+        let Some(repeat) = repeat else {
+            if turbulence.is_some() {
+                self.warn(
+                    turbulence_span,
+                    "black_hole turbulence has no effect without repeat",
+                );
+            }
+            return;
+        };
+        let plain = BlackHoleCell::fit(center, radius, repeat, DVec3::ZERO);
+        let moved = BlackHoleCell::fit(center, radius, repeat, turbulence.unwrap_or_default());
+        const AXES: [&str; 3] = ["x", "y", "z"];
+        for (k, axis) in AXES.into_iter().enumerate() {
+            if plain.widened[k] {
+                self.warn(
+                    repeat_span,
+                    format!(
+                        "black_hole repeat vector {axis} too small; increased to {}",
+                        plain.repeat[k]
+                    ),
+                );
+            }
+        }
+        for (k, axis) in AXES.into_iter().enumerate() {
+            if moved.repeat[k] > plain.repeat[k] {
+                self.warn(
+                    turbulence_span,
+                    format!(
+                        "black_hole repeat vector {axis} too small for the turbulence; increased to {}",
+                        moved.repeat[k]
+                    ),
+                );
+            }
+        }
+    }
+
     fn parse_warp(&mut self, span: Span) -> PResult<Warp> {
         self.expect(Punct::LBrace)?;
         let k = self.peek_kw()?;
@@ -1177,6 +1226,7 @@ impl<'o> Parser<'o> {
                 let radius = self.parse_float()?;
                 let (mut strength, mut falloff, mut inverse, mut repeat, mut turbulence) =
                     (1.0, 2.0, false, None, None);
+                let (mut repeat_span, mut turbulence_span) = (span, span);
                 loop {
                     match self.peek_kw()? {
                         Some("strength") => {
@@ -1192,19 +1242,24 @@ impl<'o> Parser<'o> {
                             inverse = true;
                         }
                         Some("repeat") => {
-                            self.bump();
+                            repeat_span = self.bump().span;
                             repeat = Some(self.parse_vector()?);
                         }
                         Some("turbulence") => {
-                            // The random jitter of repeated holes is not
-                            // reproduced (docs/noise.md).
-                            let span = self.bump().span;
-                            self.unsupported("black_hole turbulence", span);
+                            turbulence_span = self.bump().span;
                             turbulence = Some(self.parse_vector()?);
                         }
                         _ => break,
                     }
                 }
+                self.check_black_hole_cell(
+                    center,
+                    radius,
+                    repeat,
+                    turbulence,
+                    repeat_span,
+                    turbulence_span,
+                );
                 Warp::BlackHole {
                     center,
                     radius,
