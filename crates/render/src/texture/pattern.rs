@@ -528,9 +528,20 @@ pub fn fold(v: f64) -> f64 {
     } else if v > -PERIOD {
         1.0 + v
     } else if v > -2.0 * PERIOD {
-        1.0 + (v + PERIOD)
+        // `v % PERIOD` is `v + PERIOD` here, but −0 at v = −PERIOD.
+        let r = v + PERIOD;
+        if r < 0.0 {
+            1.0 + r
+        } else {
+            -0.0
+        }
     } else {
-        1.0 + v % PERIOD
+        let r = v % PERIOD;
+        if r < 0.0 {
+            1.0 + r
+        } else {
+            r
+        }
     }
 }
 
@@ -859,9 +870,29 @@ mod fold_tests {
     #[test]
     fn shortcuts_match_the_remainder() {
         const P: f64 = 1.00001;
-        let by_rem = |v: f64| if v >= 0.0 { v % P } else { 1.0 + v % P };
+        // Measured: a negative remainder gets 1 added; an exact negative
+        // multiple of the period has the remainder −0 and reads 0.
+        let by_rem = |v: f64| {
+            let r = v % P;
+            if r < 0.0 {
+                1.0 + r
+            } else {
+                r
+            }
+        };
         let above_one_by_rem = |v: f64| if v > 1.0 { v % 1.0 } else { v };
-        let mut values = vec![0.0, -0.0, 1.0, 2.0, 3.0, P, 2.0 * P, 3.0 * P, f64::INFINITY];
+        let mut values = vec![
+            0.0,
+            -0.0,
+            1.0,
+            2.0,
+            3.0,
+            P,
+            2.0 * P,
+            3.0 * P,
+            7.0 * P,
+            f64::INFINITY,
+        ];
         let mut x = 0x2545_f491_4f6c_dd1du64;
         for _ in 0..20000 {
             x ^= x << 13;
