@@ -170,8 +170,12 @@ fn pattern_offset(
         Pattern::Quilted { c0, c1 } => {
             // Measured: the normal leans away from the cell's centre by
             // `2/√3 · Q(|v|) · v`, `v` the point relative to the centre and
-            // `Q` the pattern's control cubic.
-            let v = q - q.floor() - DVec3::splat(0.5);
+            // `Q` the pattern's control cubic. POV-Ray's cell of a negative
+            // coordinate is the one below its truncation, so an exact
+            // negative integer lies at the top of the cell below (v = +½),
+            // where any other integer lies at the bottom (v = −½).
+            let cell = |x: f64| if x < 0.0 { x.trunc() - 1.0 } else { x.trunc() };
+            let v = q - DVec3::new(cell(q.x), cell(q.y), cell(q.z)) - DVec3::splat(0.5);
             v * (super::pattern::quilt_cubic(v.length(), *c0, *c1) * 2.0 / 3f64.sqrt())
         }
         Pattern::Ripples | Pattern::Waves => {

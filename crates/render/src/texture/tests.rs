@@ -359,6 +359,39 @@ fn quilted_normal_matches_povray() {
     }
 }
 
+/// `testdata/quilted_normal_edge.txt`: points of the plane `y = −1`, an
+/// exact cell boundary, and POV-Ray's normal there under `normal { quilted
+/// 0.6 control0 0.3 control1 0.8 translate <0.1, 0, 0.3> }` (measured with
+/// `quilted_edge.pov`). POV-Ray puts an exact negative integer at the top
+/// of the cell below, where y = 0 is at the bottom of its cell: the points
+/// are those where the two planes differ most (by 0.07 to 0.15).
+#[test]
+fn quilted_normal_at_negative_cell_boundaries_matches_povray() {
+    let mut s = spec(Pattern::Quilted { c0: 0.3, c1: 0.8 });
+    s.transform =
+        scene::Transform::new(glam::DAffine3::from_translation(DVec3::new(0.1, 0.0, 0.3)));
+    let normal = scene::Normal {
+        kind: scene::NormalKind::Pattern {
+            pattern: s,
+            slope_map: Vec::new(),
+        },
+        bump_size: 0.6,
+        accuracy: 0.02,
+        transform: scene::Transform::IDENTITY,
+        uv_mapping: false,
+    };
+    let prepared = super::normal::PreparedNormal::new(&normal, &super::TextureContext::default());
+    for r in rows(include_str!("testdata/quilted_normal_edge.txt")) {
+        let p = DVec3::new(r[0], r[1], r[2]);
+        let want = DVec3::new(r[3], r[4], r[5]);
+        let got = prepared.perturb(p, DVec3::Y);
+        assert!(
+            (got - want).length() < 2e-3,
+            "at {p}: {got}, POV-Ray {want}"
+        );
+    }
+}
+
 /// POV-Ray's shading normal on the plane `y = 0` under `normal { gradient x
 /// slope_map { [0 <0,1>] [0.2 <1,2>] [1 <0,-1>] } }` (default bump_size
 /// 0.5), read from a 16-bit render lit by three parallel lights. The two
