@@ -132,6 +132,9 @@ pub struct SurfaceHit {
 pub struct Scratch {
     local: Vec<LocalHit>,
     hits: Vec<CsgHit>,
+    /// A CSG node's candidate crossings, nearest first: (t, index into
+    /// `hits`, child index).
+    order: Vec<(f64, u32, u32)>,
 }
 
 /// A crossing found while evaluating CSG: which leaf, in object terms, and
@@ -849,6 +852,9 @@ impl Geometry {
                 });
             }
         }
+        if let NodeKind::Csg { op, children } = &node.kind {
+            return self.nearest_csg(node, *op, *children, wray, t_min, t_max, kind, scratch);
+        }
         let start = scratch.hits.len();
         self.collect(id, wray, t_min, t_max, false, scratch);
         let best = scratch.hits[start..]
@@ -856,6 +862,78 @@ impl Geometry {
             .filter(|h| !kind.skips(&self.leaf(h.leaf).flags))
             .min_by(|a, b| a.local.t.total_cmp(&b.local.t))
             .copied();
+        scratch.hits.truncate(start);
+        best
+    }
+
+    /// The nearest visible crossing of top-level CSG node `node` that
+    /// survives its rules and clipping: the hit `collect` would keep with
+    /// the least `t` (the first of equal ones), found by collecting each
+    /// child's crossings and judging them nearest first, so that the
+    /// inside tests stop at the first one kept (a ray entering an
+    /// intersection needs no tests of the crossings behind its entry).
+    /// Kept out of line: inlined, it made the plain leaves' path through
+    /// `nearest_in` slower.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
+    fn nearest_csg(
+        &self,
+        node: &Node,
+        op: CsgOp,
+        children: Span,
+        wray: &WorldRay,
+        t_min: f64,
+        t_max: f64,
+        kind: RayKind,
+        scratch: &mut Scratch,
+    ) -> Option<CsgHit> {
+        // The node's own tests, as in `collect`.
+        if node.surface != ALL
+            && node
+                .surface
+                .hit(wray.ray.origin, wray.inv_dir, t_min, t_max)
+                .is_none()
+        {
+            return None;
+        }
+        if node.bounded_by.len > 0 && !self.passes_bounds(node, wray, t_min, t_max, scratch) {
+            return None;
+        }
+        let start = scratch.hits.len();
+        let order_start = scratch.order.len();
+        let kids = &self.links[children.range()];
+        for (i, &child) in kids.iter().enumerate() {
+            let from = scratch.hits.len();
+            let subtracted = op == CsgOp::Difference && i > 0;
+            self.collect(child, wray, t_min, t_max, node.inverse ^ subtracted, scratch);
+            for (k, h) in scratch.hits.iter().enumerate().skip(from) {
+                scratch.order.push((h.local.t, k as u32, i as u32));
+            }
+        }
+        // Insertion sort, stable: equal crossings stay in collection order.
+        let order = &mut scratch.order[order_start..];
+        for j in 1..order.len() {
+            let mut k = j;
+            while k > 0 && order[k - 1].0.total_cmp(&order[k].0).is_gt() {
+                order.swap(k - 1, k);
+                k -= 1;
+            }
+        }
+        let clips = &self.links[node.clipped_by.range()];
+        let hits = &scratch.hits;
+        let best = order
+            .iter()
+            .map(|&(_, k, i)| (&hits[k as usize], i as usize))
+            .find(|&(h, i)| {
+                if kind.skips(&self.leaf(h.leaf).flags) {
+                    return false;
+                }
+                let p = wray.ray.at(h.local.t);
+                (op == CsgOp::Union || self.csg_keeps(op, kids, i, p))
+                    && clips.iter().all(|&c| self.inside_node(c, p))
+            })
+            .map(|(h, _)| *h);
+        scratch.order.truncate(order_start);
         scratch.hits.truncate(start);
         best
     }
