@@ -386,6 +386,9 @@ pub struct Tracer {
     texture_opaque: Vec<bool>,
     default_texture: PreparedTexture,
     interiors: Vec<Interior>,
+    /// Per interior that splits rays into wavelengths: the colour weight of
+    /// each of its `dispersion_samples` (empty for the others).
+    spectra: Vec<Vec<DVec3>>,
     lights: Vec<PreparedLight>,
     /// Per light group of the geometry, plus one for objects outside every
     /// group (index 0): which lights light its objects.
@@ -443,6 +446,17 @@ impl Tracer {
             .map(|t| PreparedTexture::new(t, &texture_ctx))
             .collect();
         let interiors = geometry.interiors().to_vec();
+        let spectra = interiors
+            .iter()
+            .map(|i| {
+                if disperses(i) {
+                    let n = dispersion_samples(i);
+                    (0..n).map(|k| spectrum_weight(k, n)).collect()
+                } else {
+                    Vec::new()
+                }
+            })
+            .collect();
         let media = if looks_like.is_empty() {
             crate::media::MediaSet::new(&scene.objects, &scene.media, &texture_ctx)
         } else {
@@ -486,6 +500,7 @@ impl Tracer {
             texture_opaque,
             default_texture,
             interiors,
+            spectra,
             lights: scene.lights.iter().map(PreparedLight::new).collect(),
             sky,
             media,
@@ -1163,14 +1178,12 @@ impl Tracer {
             return (Radiance::default(), false);
         }
         let mut ior = interior.map_or(1.0, |i| i.ior);
-        let dispersion = interior.map_or(1.0, |i| i.dispersion);
-        if (dispersion - 1.0).abs() > 1e-9 && (ior - 1.0).abs() > 1e-9 {
+        if let Some(i) = interior.filter(|i| disperses(i)) {
             match ctx.wavelength {
                 // A dispersed ray keeps its wavelength.
-                Some(s) => ior *= ctx.dispersion_power(dispersion, s),
+                Some(s) => ior *= ctx.dispersion_power(i.dispersion, s),
                 None => {
-                    let n = interior.map_or(7, |i| i.dispersion_samples.max(2));
-                    let r = self.disperse(ray, hit, entering, interior, n, depth, weight, ctx);
+                    let r = self.disperse(ray, hit, entering, i, depth, weight, ctx);
                     return (r, false);
                 }
             }
@@ -1227,18 +1240,25 @@ impl Tracer {
         ray: &Ray,
         hit: &SurfaceHit,
         entering: bool,
-        interior: Option<&Interior>,
-        n: u32,
+        interior: &Interior,
         depth: u32,
         weight: f64,
         ctx: &mut TraceContext,
     ) -> Radiance {
+        let n = dispersion_samples(interior);
+        // The weights prepared for the hit's interior (`interior` is it).
+        let weights = self.geometry.materials()[hit.material as usize]
+            .interior
+            .and_then(|i| self.spectra.get(i as usize))
+            .filter(|w| w.len() == n as usize);
         let mut sum = Radiance::default();
         for k in 0..n {
             ctx.wavelength = Some(0.5 - (k as f64 + 0.5) / n as f64);
             ctx.dispersion_power = None;
-            let (r, _) = self.transmit(ray, hit, entering, interior, depth, weight, weight, ctx);
-            sum.color += r.color * spectrum_weight(k, n);
+            let (r, _) =
+                self.transmit(ray, hit, entering, Some(interior), depth, weight, weight, ctx);
+            let w = weights.map_or_else(|| spectrum_weight(k, n), |w| w[k as usize]);
+            sum.color += r.color * w;
             sum.transparency += r.transparency / n as f64;
         }
         ctx.wavelength = None;
@@ -1771,8 +1791,25 @@ fn fade(interior: &Interior, dist: f64) -> DVec3 {
     if interior.fade_power >= 1000.0 {
         return (-(DVec3::ONE - c) * d).exp();
     }
-    let att = 1.0 / (1.0 + d.powf(interior.fade_power.max(0.0)));
+    // The common powers by multiplication: pow(d, 2) of the C library is
+    // off by an ulp in about 0.1% of cases, where d·d is exact to rounding.
+    let scaled = match interior.fade_power.max(0.0) {
+        1.0 => d,
+        2.0 => d * d,
+        power => d.powf(power),
+    };
+    let att = 1.0 / (1.0 + scaled);
     DVec3::splat(att) + c * (1.0 - att)
+}
+
+/// Whether the interior splits the rays it refracts into wavelengths.
+fn disperses(i: &Interior) -> bool {
+    (i.dispersion - 1.0).abs() > 1e-9 && (i.ior - 1.0).abs() > 1e-9
+}
+
+/// How many wavelength samples a dispersing interior traces.
+fn dispersion_samples(i: &Interior) -> u32 {
+    i.dispersion_samples.max(2)
 }
 
 /// The share of each of r, g, b that falls into sample `k` of `n` equal
