@@ -905,7 +905,14 @@ impl Geometry {
         for (i, &child) in kids.iter().enumerate() {
             let from = scratch.hits.len();
             let subtracted = op == CsgOp::Difference && i > 0;
-            self.collect(child, wray, t_min, t_max, node.inverse ^ subtracted, scratch);
+            self.collect(
+                child,
+                wray,
+                t_min,
+                t_max,
+                node.inverse ^ subtracted,
+                scratch,
+            );
             for (k, h) in scratch.hits.iter().enumerate().skip(from) {
                 scratch.order.push((h.local.t, k as u32, i as u32));
             }

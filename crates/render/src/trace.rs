@@ -1255,8 +1255,16 @@ impl Tracer {
         for k in 0..n {
             ctx.wavelength = Some(0.5 - (k as f64 + 0.5) / n as f64);
             ctx.dispersion_power = None;
-            let (r, _) =
-                self.transmit(ray, hit, entering, Some(interior), depth, weight, weight, ctx);
+            let (r, _) = self.transmit(
+                ray,
+                hit,
+                entering,
+                Some(interior),
+                depth,
+                weight,
+                weight,
+                ctx,
+            );
             let w = weights.map_or_else(|| spectrum_weight(k, n), |w| w[k as usize]);
             sum.color += r.color * w;
             sum.transparency += r.transparency / n as f64;

@@ -475,8 +475,14 @@ fn noise_sum_avx2<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
             }
             let d = _mm256_sub_pd(x, _mm256_cvtepi32_pd(c));
             d0[a] = d;
-            w1[a] = _mm256_mul_pd(_mm256_mul_pd(d, d), _mm256_sub_pd(three, _mm256_mul_pd(two, d)));
-            let masked = _mm_and_si128(_mm_add_epi32(c, _mm_set1_epi32(10000)), _mm_set1_epi32(0xFFF));
+            w1[a] = _mm256_mul_pd(
+                _mm256_mul_pd(d, d),
+                _mm256_sub_pd(three, _mm256_mul_pd(two, d)),
+            );
+            let masked = _mm_and_si128(
+                _mm_add_epi32(c, _mm_set1_epi32(10000)),
+                _mm_set1_epi32(0xFFF),
+            );
             // SAFETY: `cell[a]` holds four i32.
             unsafe { _mm_storeu_si128(cell[a].as_mut_ptr().cast(), masked) };
         }

@@ -477,6 +477,26 @@ pub struct ImageMap {
     pub modifiers: Option<Box<PatternSpec>>,
 }
 
+impl ImageMap {
+    /// A map of the image at `path` with POV-Ray's defaults: planar, not
+    /// interpolated, repeated, no filter or transmit, the file's gamma.
+    pub fn new(path: &str) -> Self {
+        ImageMap {
+            path: path.to_string(),
+            map_type: 0,
+            interpolate: 0,
+            once: false,
+            filter_all: None,
+            transmit_all: None,
+            filter: Vec::new(),
+            transmit: Vec::new(),
+            gamma: None,
+            use_alpha: false,
+            modifiers: None,
+        }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub enum NormalKind {
     /// A pattern used as a height field, scaled by `bump_size`.

@@ -350,19 +350,7 @@ mod tests {
         // scaled by 3; `scale <3, 1, 1>` divides the u tilt by 3.
         let ramp: Vec<u8> = (0..64 * 64).map(|i| 2 * (i % 64) as u8).collect();
         let img = image(64, 64, &ramp);
-        let map = ImageMap {
-            path: String::new(),
-            map_type: 0,
-            interpolate: 0,
-            once: false,
-            filter_all: None,
-            transmit_all: None,
-            filter: Vec::new(),
-            transmit: Vec::new(),
-            gamma: None,
-            use_alpha: false,
-            modifiers: None,
-        };
+        let map = ImageMap::new("");
         let p = DVec3::new(0.4, 0.3, 0.0);
         for (scale, want_x) in [
             (DVec3::ONE, 0.07819),

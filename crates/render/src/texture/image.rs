@@ -504,17 +504,8 @@ mod tests {
     #[test]
     fn planar_once_leaves_the_outside_uncovered() {
         let map = ImageMap {
-            path: String::new(),
-            map_type: 0,
-            interpolate: 0,
             once: true,
-            filter_all: None,
-            transmit_all: None,
-            filter: Vec::new(),
-            transmit: Vec::new(),
-            gamma: None,
-            use_alpha: false,
-            modifiers: None,
+            ..ImageMap::new("")
         };
         assert_eq!(
             map_point(DVec3::new(0.5, 0.25, 3.0), &map),

@@ -335,20 +335,31 @@ fn fractal_patterns_and_their_colourings_match_povray() {
 /// parallel lights (one per normal component).
 #[test]
 fn quilted_normal_matches_povray() {
+    check_quilted_normal(
+        glam::DAffine3::from_scale(DVec3::splat(0.7)),
+        0.4,
+        include_str!("testdata/quilted_normal.txt"),
+    );
+}
+
+/// Checks `normal { quilted control0 0.3 control1 0.8 }` with the given
+/// placement and bump_size against POV-Ray's normals of the plane `y = c`
+/// in `data` (rows of point, normal).
+fn check_quilted_normal(placement: glam::DAffine3, bump_size: f64, data: &str) {
     let mut s = spec(Pattern::Quilted { c0: 0.3, c1: 0.8 });
-    s.transform = scene::Transform::new(glam::DAffine3::from_scale(DVec3::splat(0.7)));
+    s.transform = scene::Transform::new(placement);
     let normal = scene::Normal {
         kind: scene::NormalKind::Pattern {
             pattern: s,
             slope_map: Vec::new(),
         },
-        bump_size: 0.4,
+        bump_size,
         accuracy: 0.02,
         transform: scene::Transform::IDENTITY,
         uv_mapping: false,
     };
     let prepared = super::normal::PreparedNormal::new(&normal, &super::TextureContext::default());
-    for r in rows(include_str!("testdata/quilted_normal.txt")) {
+    for r in rows(data) {
         let p = DVec3::new(r[0], r[1], r[2]);
         let want = DVec3::new(r[3], r[4], r[5]);
         let got = prepared.perturb(p, DVec3::Y);
@@ -367,29 +378,11 @@ fn quilted_normal_matches_povray() {
 /// are those where the two planes differ most (by 0.07 to 0.15).
 #[test]
 fn quilted_normal_at_negative_cell_boundaries_matches_povray() {
-    let mut s = spec(Pattern::Quilted { c0: 0.3, c1: 0.8 });
-    s.transform =
-        scene::Transform::new(glam::DAffine3::from_translation(DVec3::new(0.1, 0.0, 0.3)));
-    let normal = scene::Normal {
-        kind: scene::NormalKind::Pattern {
-            pattern: s,
-            slope_map: Vec::new(),
-        },
-        bump_size: 0.6,
-        accuracy: 0.02,
-        transform: scene::Transform::IDENTITY,
-        uv_mapping: false,
-    };
-    let prepared = super::normal::PreparedNormal::new(&normal, &super::TextureContext::default());
-    for r in rows(include_str!("testdata/quilted_normal_edge.txt")) {
-        let p = DVec3::new(r[0], r[1], r[2]);
-        let want = DVec3::new(r[3], r[4], r[5]);
-        let got = prepared.perturb(p, DVec3::Y);
-        assert!(
-            (got - want).length() < 2e-3,
-            "at {p}: {got}, POV-Ray {want}"
-        );
-    }
+    check_quilted_normal(
+        glam::DAffine3::from_translation(DVec3::new(0.1, 0.0, 0.3)),
+        0.6,
+        include_str!("testdata/quilted_normal_edge.txt"),
+    );
 }
 
 /// POV-Ray's shading normal on the plane `y = 0` under `normal { gradient x

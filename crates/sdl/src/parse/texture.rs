@@ -1352,7 +1352,7 @@ impl<'o> Parser<'o> {
             }
         }
         let path = self.file_path(span, "image")?;
-        let mut im = empty_image(&path);
+        let mut im = ImageMap::new(&path);
         let mut map = Vec::new();
         let mut transform = Transform::IDENTITY;
         loop {
@@ -1436,11 +1436,11 @@ impl<'o> Parser<'o> {
                 self.parse_float()?;
                 self.skip_block(span, "function")?;
                 self.skip_rest_of_block(span)?;
-                return Ok(empty_image(""));
+                return Ok(ImageMap::new(""));
             }
         }
         let path = self.file_path(span, "image")?;
-        let mut im = empty_image(&path);
+        let mut im = ImageMap::new(&path);
         loop {
             if self.eat(Punct::RBrace)? {
                 return Ok(im);
@@ -2145,22 +2145,6 @@ fn dummy_normal_kind() -> NormalKind {
 struct BumpModifiers {
     bump_size: Option<f64>,
     use_index: bool,
-}
-
-fn empty_image(path: &str) -> ImageMap {
-    ImageMap {
-        modifiers: None,
-        path: path.to_string(),
-        map_type: 0,
-        interpolate: 0,
-        once: false,
-        filter_all: None,
-        transmit_all: None,
-        filter: Vec::new(),
-        transmit: Vec::new(),
-        gamma: None,
-        use_alpha: false,
-    }
 }
 
 impl Parser<'_> {
