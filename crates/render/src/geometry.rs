@@ -211,7 +211,8 @@ struct Node {
     span_solve: bool,
     /// The surface box padded as the BVH holds it, where it is finite and
     /// not empty: the box test of the shadow query for the objects it tries
-    /// outside the BVH (`Geometry::may_cross`).
+    /// outside the BVH (`Geometry::may_cross`). Leaves only: a CSG node's
+    /// shadow test begins with its surface box.
     cull: Option<Aabb>,
 }
 
@@ -1253,6 +1254,11 @@ impl Geometry {
         let span_solve = matches!(&kind, NodeKind::Leaf(l) if matches!(l.prim, Primitive::Poly(_)))
             && !o.clipped_by.is_empty()
             && (o.bounded_by.is_empty() || o.bounded_by == o.clipped_by);
+        // A CSG node's shadow test starts with its surface box anyway.
+        let cull = (matches!(kind, NodeKind::Leaf(_))
+            && bounds::is_finite(&surface)
+            && !surface.is_empty())
+        .then(|| surface.padded(1e-9));
         self.nodes.push(Node {
             kind,
             inverse,
@@ -1263,8 +1269,7 @@ impl Geometry {
             forms,
             skipped,
             span_solve,
-            cull: (bounds::is_finite(&surface) && !surface.is_empty())
-                .then(|| surface.padded(1e-9)),
+            cull,
         });
         self.nodes.len() as u32 - 1
     }
