@@ -535,6 +535,33 @@ fn mapping_and_black_hole_warps_match_povray() {
     }
 }
 
+/// Checks rows `index x y z wx wy wz` of `data` (where POV-Ray evaluates
+/// the pattern at `x y z` under warp `index`, named by line `index` of
+/// `list`) to within `tol`; returns how many points the warps move.
+fn check_indexed_warps(
+    warps: &[super::warp::PreparedWarp],
+    list: &str,
+    data: &str,
+    tol: f64,
+) -> usize {
+    let names: Vec<&str> = list.lines().collect();
+    assert_eq!(names.len(), warps.len());
+    let mut moved = 0;
+    for r in rows(data) {
+        let k = r[0] as usize;
+        let p = DVec3::new(r[1], r[2], r[3]);
+        let want = DVec3::new(r[4], r[5], r[6]);
+        moved += usize::from((want - p).length() > 1e-9);
+        let got = warps[k].apply(p);
+        assert!(
+            (got - want).length() < tol,
+            "{} at {p}: {got}, POV-Ray {want}",
+            names[k]
+        );
+    }
+    moved
+}
+
 /// `testdata/warps_repeat.txt`: `index x y z` and where POV-Ray evaluates
 /// the pattern under the black hole of line `index` of
 /// `testdata/warps_repeat.list` (measured with `warps_repeat.pov`, points
@@ -596,21 +623,12 @@ fn repeated_black_holes_match_povray() {
             turbulence: None,
         })
     });
-    let names: Vec<&str> = include_str!("testdata/warps_repeat.list").lines().collect();
-    assert_eq!(names.len(), warps.len());
-    let mut moved = 0;
-    for r in rows(include_str!("testdata/warps_repeat.txt")) {
-        let k = r[0] as usize;
-        let p = DVec3::new(r[1], r[2], r[3]);
-        let want = DVec3::new(r[4], r[5], r[6]);
-        moved += usize::from((want - p).length() > 1e-9);
-        let got = warps[k].apply(p);
-        assert!(
-            (got - want).length() < 1e-6,
-            "{} at {p}: {got}, POV-Ray {want}",
-            names[k]
-        );
-    }
+    let moved = check_indexed_warps(
+        &warps,
+        include_str!("testdata/warps_repeat.list"),
+        include_str!("testdata/warps_repeat.txt"),
+        1e-6,
+    );
     // Most sample points lie inside a hole.
     assert!(moved > 200, "{moved}");
 }
@@ -667,21 +685,12 @@ fn turbulent_black_holes_match_povray() {
             })
         },
     );
-    let names: Vec<&str> = include_str!("testdata/warps_turb.list").lines().collect();
-    assert_eq!(names.len(), warps.len());
-    let mut moved = 0;
-    for r in rows(include_str!("testdata/warps_turb.txt")) {
-        let k = r[0] as usize;
-        let p = DVec3::new(r[1], r[2], r[3]);
-        let want = DVec3::new(r[4], r[5], r[6]);
-        moved += usize::from((want - p).length() > 1e-9);
-        let got = warps[k].apply(p);
-        assert!(
-            (got - want).length() < 1e-8,
-            "{} at {p}: {got}, POV-Ray {want}",
-            names[k]
-        );
-    }
+    let moved = check_indexed_warps(
+        &warps,
+        include_str!("testdata/warps_turb.list"),
+        include_str!("testdata/warps_turb.txt"),
+        1e-8,
+    );
     // Most sample points lie inside a moved hole, where a hole at its
     // unmoved place would give other values.
     assert!(moved > 100, "{moved}");
@@ -732,19 +741,12 @@ fn mapping_warps_with_any_orientation_match_povray() {
         },
     ]
     .map(|w| super::warp::PreparedWarp::new(&w));
-    let names: Vec<&str> = include_str!("testdata/warps_orient.list").lines().collect();
-    assert_eq!(names.len(), warps.len());
-    for r in rows(include_str!("testdata/warps_orient.txt")) {
-        let k = r[0] as usize;
-        let p = DVec3::new(r[1], r[2], r[3]);
-        let want = DVec3::new(r[4], r[5], r[6]);
-        let got = warps[k].apply(p);
-        assert!(
-            (got - want).length() < 1e-6,
-            "{} at {p}: {got}, POV-Ray {want}",
-            names[k]
-        );
-    }
+    let _ = check_indexed_warps(
+        &warps,
+        include_str!("testdata/warps_orient.list"),
+        include_str!("testdata/warps_orient.txt"),
+        1e-6,
+    );
 }
 
 /// `testdata/slopemt_dat_36.jpg` is a POV-Ray sample height-field image (a
