@@ -498,6 +498,19 @@ impl<'o> Parser<'o> {
             }
         }
         self.expect(Punct::Eq)?;
+        // POV-Ray 3.7 refuses to overwrite a function (in any visible
+        // scope, array elements too) and to turn another kind of
+        // identifier into a function; other changes of kind are allowed.
+        let existing = self.declared_kind(name, &index);
+        if existing == Some("function") {
+            return Err(self.err(
+                t.span,
+                format!(
+                    "'{}' is a function and cannot be redeclared; #undef it first",
+                    self.interner.str(name)
+                ),
+            ));
+        }
         let saved = self.decl_guard.replace(DeclGuard {
             frames: self.frames.len(),
             conds: self.conds.len(),
@@ -506,6 +519,15 @@ impl<'o> Parser<'o> {
         let value = self.parse_rvalue();
         self.decl_guard = saved;
         let value = value?;
+        if let (Value::Function(_), Some(kind)) = (&value, existing) {
+            return Err(self.err(
+                t.span,
+                format!(
+                    "'{}' is a {kind} identifier and cannot be redefined as a function",
+                    self.interner.str(name)
+                ),
+            ));
+        }
         let numeric = matches!(value, Value::Num(_));
         if index.is_empty() {
             self.charge(value.approx_size(), span)?;
@@ -523,6 +545,19 @@ impl<'o> Parser<'o> {
             self.bump();
         }
         Ok(())
+    }
+
+    /// The kind of value `name` (or its element at `index`) holds now, as
+    /// `#declare` and `#local` would see it.
+    fn declared_kind(&self, name: Sym, index: &[(f64, Span)]) -> Option<&'static str> {
+        let v = self.lookup(name)?;
+        if index.is_empty() {
+            return Some(v.type_name());
+        }
+        let Value::Array(arr) = v else { return None };
+        let idx: Vec<f64> = index.iter().map(|i| i.0).collect();
+        let i = flat_index(arr, &idx)?;
+        arr.data.get(i)?.as_ref().map(Value::type_name)
     }
 
     fn assign_element(
