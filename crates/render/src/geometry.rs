@@ -214,6 +214,38 @@ struct Node {
     /// outside the BVH (`Geometry::may_cross`). Leaves only: a CSG node's
     /// shadow test begins with its surface box.
     cull: Option<Aabb>,
+    /// A CSG node whose children are all simple leaves (`is_simple_leaf`),
+    /// at most `MAX_SIMPLE_KIDS` of them: its crossings are found without
+    /// hit lists (`Geometry::nearest_simple`).
+    simple_kids: bool,
+    /// `simple_kids`, and every child has the same material (contents,
+    /// not index): a shadow ray's verdict on the node is that of its
+    /// nearest kept crossing.
+    uniform_kids: bool,
+}
+
+/// At most this many children make a CSG node of simple leaves.
+const MAX_SIMPLE_KIDS: usize = 8;
+
+/// A crossing of a simple CSG child (see `Node::simple_kids`): its
+/// parameter, the child's index, and for boxes the face axis and slab side
+/// (`BoxShape::slabs`).
+#[derive(Clone, Copy)]
+struct SimpleCrossing {
+    t: f64,
+    kid: u32,
+    axis: u32,
+    sign: f64,
+}
+
+impl Node {
+    /// A plane or box leaf without clipping or bounding: its crossings
+    /// and inside test are cheap enough to judge in place.
+    fn is_simple_leaf(&self) -> bool {
+        matches!(&self.kind, NodeKind::Leaf(l) if matches!(l.prim, Primitive::Plane(_) | Primitive::Box(_)))
+            && self.clipped_by.len == 0
+            && self.bounded_by.len == 0
+    }
 }
 
 /// A quadric leaf's world-space forms, which narrow CSG boxes.
@@ -371,7 +403,8 @@ impl Geometry {
     /// finds them): only they are tested, without the BVH and the unbounded
     /// objects. `hint` is a top-level object to try first (the last
     /// blocker; `u32::MAX` for none); it is updated to the object that
-    /// blocked.
+    /// blocked. `opaque` must judge a material by its contents alone
+    /// (equal `LeafMaterial`s, equal verdicts).
     #[allow(clippy::too_many_arguments)]
     pub fn occlusion(
         &self,
@@ -516,9 +549,17 @@ impl Geometry {
         if node.bounded_by.len > 0 && !self.passes_bounds(node, wray, t_min, t_max, scratch) {
             return ShadowHit::None;
         }
+        let kids = &self.links[children.range()];
+        if node.uniform_kids {
+            // Every kept crossing is as opaque as the nearest one.
+            return match self.nearest_simple(node, *op, kids, wray, t_min, t_max, kind) {
+                Some(h) if opaque(self.hit_material(&h)) => ShadowHit::Opaque,
+                Some(h) => ShadowHit::Transparent(h),
+                None => ShadowHit::None,
+            };
+        }
         // As `collect` does for this node, child by child.
         let start = scratch.hits.len();
-        let kids = &self.links[children.range()];
         let clips = &self.links[node.clipped_by.range()];
         let kept = |i: usize, h: &CsgHit| {
             let p = wray.ray.at(h.local.t);
@@ -900,9 +941,12 @@ impl Geometry {
         if node.bounded_by.len > 0 && !self.passes_bounds(node, wray, t_min, t_max, scratch) {
             return None;
         }
+        let kids = &self.links[children.range()];
+        if node.simple_kids {
+            return self.nearest_simple(node, op, kids, wray, t_min, t_max, kind);
+        }
         let start = scratch.hits.len();
         let order_start = scratch.order.len();
-        let kids = &self.links[children.range()];
         for (i, &child) in kids.iter().enumerate() {
             let from = scratch.hits.len();
             let subtracted = op == CsgOp::Difference && i > 0;
@@ -944,6 +988,145 @@ impl Geometry {
         scratch.order.truncate(order_start);
         scratch.hits.truncate(start);
         best
+    }
+
+    /// [`Geometry::nearest_csg`] for a node of simple leaves
+    /// (`Node::simple_kids`), after the node's own tests: the same
+    /// crossings (each child's box test, then the primitive's own
+    /// arithmetic), sorted alike, judged nearest first by the same inside
+    /// tests, so the same hit, bit for bit; but in fixed arrays, and each
+    /// candidate is tested first against the child of the crossing after
+    /// it, which is the one that rejects it when the ray has not yet
+    /// entered that child (an intersection's entries come in a row).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
+    fn nearest_simple(
+        &self,
+        node: &Node,
+        op: CsgOp,
+        kids: &[u32],
+        wray: &WorldRay,
+        t_min: f64,
+        t_max: f64,
+        kind: RayKind,
+    ) -> Option<CsgHit> {
+        let ray = wray.ray;
+        let mut xs = [SimpleCrossing {
+            t: 0.0,
+            kid: 0,
+            axis: 0,
+            sign: 0.0,
+        }; 2 * MAX_SIMPLE_KIDS];
+        let mut n = 0;
+        for (i, &child) in kids.iter().enumerate() {
+            let cnode = &self.nodes[child as usize];
+            // (A box equal to the node's was passed by the caller.)
+            if cnode.surface != ALL
+                && cnode.surface != node.surface
+                && cnode
+                    .surface
+                    .hit(ray.origin, wray.inv_dir, t_min, t_max)
+                    .is_none()
+            {
+                continue;
+            }
+            let NodeKind::Leaf(leaf) = &cnode.kind else {
+                unreachable!("simple children are leaves");
+            };
+            let oray = leaf.placement.ray_to_object(ray);
+            match &leaf.prim {
+                Primitive::Plane(plane) => {
+                    if let Some(t) = plane.crossing(&oray, t_min, t_max) {
+                        xs[n] = SimpleCrossing {
+                            t,
+                            kid: i as u32,
+                            axis: 0,
+                            sign: 0.0,
+                        };
+                        n += 1;
+                    }
+                }
+                Primitive::Box(b) => {
+                    for (t, axis, sign) in b.slabs(&oray).into_iter().flatten() {
+                        if t > t_min && t < t_max {
+                            xs[n] = SimpleCrossing {
+                                t,
+                                kid: i as u32,
+                                axis: axis as u32,
+                                sign,
+                            };
+                            n += 1;
+                        }
+                    }
+                }
+                _ => unreachable!("simple children are planes and boxes"),
+            }
+        }
+        // Insertion sort, stable, as in `nearest_csg`.
+        let xs = &mut xs[..n];
+        for j in 1..xs.len() {
+            let mut k = j;
+            while k > 0 && xs[k - 1].t.total_cmp(&xs[k].t).is_gt() {
+                xs.swap(k - 1, k);
+                k -= 1;
+            }
+        }
+        let clips = &self.links[node.clipped_by.range()];
+        // `csg_keeps` for a simple child: whether child `j` holds `p` as
+        // the operation wants.
+        let keeps = |j: usize, p: DVec3| {
+            let other = &self.nodes[kids[j] as usize];
+            let inside = other.solid.contains(p)
+                && match &other.kind {
+                    NodeKind::Leaf(l) => {
+                        let q = l.placement.point_to_object(p);
+                        let shape_inside = match &l.prim {
+                            Primitive::Plane(plane) => plane.inside(q),
+                            Primitive::Box(b) => b.inside(q),
+                            _ => unreachable!("simple children are planes and boxes"),
+                        };
+                        shape_inside != other.inverse
+                    }
+                    NodeKind::Csg { .. } => unreachable!("simple children are leaves"),
+                };
+            match op {
+                CsgOp::Union => true,
+                CsgOp::Merge => !inside,
+                CsgOp::Intersection => inside,
+                CsgOp::Difference => inside == (j == 0),
+            }
+        };
+        for (k, x) in xs.iter().enumerate() {
+            let i = x.kid as usize;
+            let cnode = &self.nodes[kids[i] as usize];
+            let NodeKind::Leaf(leaf) = &cnode.kind else {
+                unreachable!("simple children are leaves");
+            };
+            if kind.skips(&leaf.flags) {
+                continue;
+            }
+            let p = ray.at(x.t);
+            let next = xs.get(k + 1).map_or(i, |y| y.kid as usize);
+            let kept = op == CsgOp::Union
+                || ((next == i || keeps(next, p))
+                    && (0..kids.len()).all(|j| j == i || j == next || keeps(j, p)));
+            if !kept || !clips.iter().all(|&c| self.inside_node(c, p)) {
+                continue;
+            }
+            let oray = leaf.placement.ray_to_object(ray);
+            let local = match &leaf.prim {
+                Primitive::Plane(plane) => plane.hit_at(&oray, x.t),
+                Primitive::Box(b) => b.hit(&oray, x.t, x.axis as usize, x.sign),
+                _ => unreachable!("simple children are planes and boxes"),
+            };
+            let subtracted = op == CsgOp::Difference && i > 0;
+            return Some(CsgHit {
+                leaf: kids[i],
+                flip: node.inverse ^ subtracted ^ cnode.inverse,
+                local,
+            });
+        }
+        None
     }
 
     /// Appends to `scratch.hits` every crossing of node `id`'s surface in
@@ -1254,6 +1437,26 @@ impl Geometry {
         let span_solve = matches!(&kind, NodeKind::Leaf(l) if matches!(l.prim, Primitive::Poly(_)))
             && !o.clipped_by.is_empty()
             && (o.bounded_by.is_empty() || o.bounded_by == o.clipped_by);
+        let (simple_kids, uniform_kids) = match &kind {
+            NodeKind::Csg { children, .. } => {
+                let kids = &self.links[children.range()];
+                let simple = kids.len() <= MAX_SIMPLE_KIDS
+                    && kids
+                        .iter()
+                        .all(|&k| self.nodes[k as usize].is_simple_leaf());
+                let material = |k: u32| match &self.nodes[k as usize].kind {
+                    NodeKind::Leaf(l) if l.material != u32::MAX => {
+                        Some(self.materials[l.material as usize])
+                    }
+                    _ => None,
+                };
+                let first = kids.first().and_then(|&k| material(k));
+                let uniform =
+                    simple && first.is_some() && kids.iter().all(|&k| material(k) == first);
+                (simple, uniform)
+            }
+            NodeKind::Leaf(_) => (false, false),
+        };
         // A CSG node's shadow test starts with its surface box anyway.
         let cull = (matches!(kind, NodeKind::Leaf(_))
             && bounds::is_finite(&surface)
@@ -1270,6 +1473,8 @@ impl Geometry {
             skipped,
             span_solve,
             cull,
+            simple_kids,
+            uniform_kids,
         });
         self.nodes.len() as u32 - 1
     }

@@ -43,7 +43,7 @@ impl BoxShape {
     /// A crossing; its uv is left zero, for [`BoxShape::uv`] to fill in
     /// for the one hit that is shaded (most crossings are shadow rays' or
     /// CSG's, which never need it).
-    fn hit(&self, ray: &Ray, t: f64, axis: usize, sign: f64) -> LocalHit {
+    pub(crate) fn hit(&self, ray: &Ray, t: f64, axis: usize, sign: f64) -> LocalHit {
         let mut n = DVec3::ZERO;
         // Entering through a face means moving against its normal.
         n[axis] = sign * ray.dir[axis].signum();
@@ -53,7 +53,7 @@ impl BoxShape {
     /// The entry and exit (ray parameter, face axis, sign) of the slabs
     /// test, or `None` when the ray misses.
     #[inline]
-    fn slabs(&self, ray: &Ray) -> Option<[(f64, usize, f64); 2]> {
+    pub(crate) fn slabs(&self, ray: &Ray) -> Option<[(f64, usize, f64); 2]> {
         let mut near = f64::NEG_INFINITY;
         let mut far = f64::INFINITY;
         let (mut near_axis, mut far_axis) = (0, 0);

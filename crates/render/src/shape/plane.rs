@@ -30,7 +30,13 @@ impl Plane {
     /// The crossing in `(t_min, t_max)`, if any.
     pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<LocalHit> {
         let t = self.crossing(ray, t_min, t_max)?;
-        Some(LocalHit::new(t, self.normal, Self::uv(ray.at(t))))
+        Some(self.hit_at(ray, t))
+    }
+
+    /// The hit at a crossing `t` that [`Plane::crossing`] found.
+    #[inline]
+    pub(crate) fn hit_at(&self, ray: &Ray, t: f64) -> LocalHit {
+        LocalHit::new(t, self.normal, Self::uv(ray.at(t)))
     }
 
     /// The parameter of the crossing in `(t_min, t_max)`, if any: the test
