@@ -201,11 +201,12 @@ fn parse_bytes(s: &str) -> Result<u64> {
         .ok_or_else(|| anyhow!("byte count '{s}' is too large"))
 }
 
-/// Lets glibc grow a thread's heap 8 MiB at a time. The parser runs on its
-/// own thread (for its stack), and glibc grows a non-main thread's heap by
-/// the bytes asked for: a scene with the standard includes made about 260
-/// `mprotect` calls, 8% of `strahl check`'s CPU time (measured with strace
-/// and perf). The pages are still only touched as used.
+/// Lets glibc grow a heap 8 MiB at a time. glibc grows a non-main thread's
+/// heap by the bytes asked for: with the parser on a thread of its own, a
+/// scene with the standard includes made about 260 `mprotect` calls, 8% of
+/// `strahl check`'s CPU time (measured with strace and perf); the main
+/// heap's `brk` steps are likewise few. The pages are still only touched
+/// as used.
 fn grow_heaps_in_large_steps() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     {

@@ -36,7 +36,7 @@ const STANDARD_INCLUDES: &[&str] = &[
     "/usr/local/share/povray-3.7/include",
 ];
 
-/// Stack for the parser thread: deep but bounded recursion (nesting is
+/// Stack for the parser: deep but bounded recursion (nesting is
 /// limited to `parse::MAX_NESTING` levels and calls to `MAX_CALL_DEPTH`).
 const PARSER_STACK: usize = 512 << 20;
 
@@ -193,35 +193,61 @@ fn run(
     text: String,
     opts: &ParseOptions,
 ) -> Result<Parsed, Failure> {
-    let name = name.to_string();
-    let opts = opts.clone();
-    // The result comes back as soon as it is complete; the parser thread
-    // then frees its own state (symbol tables, macros, prepared `trace`
-    // geometry: 2 to 5 % of the parse of a scene with the standard
-    // includes) while the caller goes on, and a process that exits first
-    // never pays for it.
-    let (tx, rx) = std::sync::mpsc::sync_channel(1);
-    // The parser recurses; give it a stack large enough for the nesting limits.
-    let worker = std::thread::Builder::new()
-        .stack_size(PARSER_STACK)
-        .spawn(move || {
-            parse_on_this_thread(&name, path, dir, text, &opts, |r| {
-                let _ = tx.send(r);
-            })
+    // The parser recurses; it runs on the calling thread, on a stack of
+    // its own large enough for the nesting limits. A thread of its own (as
+    // before) cost up to 1.5 ms of wall time per parse in waking it on
+    // another CPU.
+    on_parser_stack(|| parse_and_hand_back(name, path, dir, text, opts))
+        .unwrap_or_else(|why| Err(internal_failure(why)))
+}
+
+/// Runs `f` on the calling thread on a fresh stack of `PARSER_STACK`
+/// bytes, mapped as it is touched, with an inaccessible page below it so
+/// that an overflow faults. A panic in `f` comes back as an error.
+#[cfg(unix)]
+fn on_parser_stack<R>(f: impl FnOnce() -> R) -> Result<R, &'static str> {
+    // SAFETY: sysconf has no preconditions.
+    let page = usize::try_from(unsafe { libc::sysconf(libc::_SC_PAGESIZE) })
+        .ok()
+        .filter(|&p| p >= 4096 && p.is_power_of_two())
+        .unwrap_or(4096);
+    let len = PARSER_STACK + page;
+    // SAFETY: a new private anonymous mapping that nothing else uses; it
+    // is unmapped below, once `f` has returned and the stack is left.
+    unsafe {
+        let base = libc::mmap(
+            std::ptr::null_mut(),
+            len,
+            libc::PROT_READ | libc::PROT_WRITE,
+            libc::MAP_PRIVATE | libc::MAP_ANONYMOUS | libc::MAP_NORESERVE | libc::MAP_STACK,
+            -1,
+            0,
+        );
+        if base == libc::MAP_FAILED {
+            return Err("cannot map the parser's stack");
+        }
+        // Stacks grow down: the guard is the lowest page.
+        if libc::mprotect(base, page, libc::PROT_NONE) != 0 {
+            libc::munmap(base, len);
+            return Err("cannot map the parser's stack");
+        }
+        let stack = base.cast::<u8>().add(page);
+        // The callback must not unwind through the stack switch: a panic
+        // is caught on the new stack and reported after it.
+        let r = psm::on_stack(stack, PARSER_STACK, move || {
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))
         });
-    match worker {
-        Ok(h) => match rx.recv() {
-            Ok(r) => r.map_err(|f| *f),
-            // The thread ended without a result: it panicked.
-            Err(_) => {
-                let _ = h.join();
-                Err(internal_failure("the parser panicked"))
-            }
-        },
-        Err(e) => Err(internal_failure(&format!(
-            "cannot start the parser thread: {e}"
-        ))),
+        libc::munmap(base, len);
+        r.map_err(|_| "the parser panicked")
     }
+}
+
+#[cfg(not(unix))]
+fn on_parser_stack<R>(f: impl FnOnce() -> R) -> Result<R, &'static str> {
+    stacker::grow(PARSER_STACK, || {
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))
+    })
+    .map_err(|_| "the parser panicked")
 }
 
 fn internal_failure(msg: &str) -> Failure {
@@ -235,36 +261,93 @@ fn internal_failure(msg: &str) -> Failure {
     }
 }
 
-/// Parses on the calling thread and hands the result to `done` before the
-/// parser's own state is dropped.
-fn parse_on_this_thread(
+/// The parser's state once its result is out (symbol tables, macros,
+/// prepared `trace` geometry, file texts: 2 to 5 % of the parse of a scene
+/// with the standard includes to free), with the copy of the options it
+/// borrows.
+struct Leftover {
+    parser: std::mem::ManuallyDrop<parse::Parser<'static>>,
+    /// From `Box::into_raw`; `parser` borrows it, so it is freed after.
+    opts: *mut ParseOptions,
+}
+
+impl Drop for Leftover {
+    fn drop(&mut self) {
+        // SAFETY: the parser is dropped once, here, and nothing uses it
+        // after; then nothing borrows the options any more, and `opts`
+        // came from `Box::into_raw` and is freed once.
+        unsafe {
+            std::mem::ManuallyDrop::drop(&mut self.parser);
+            drop(Box::from_raw(self.opts));
+        }
+    }
+}
+
+// SAFETY: a `Leftover` is the whole state of one parse and nothing else
+// refers into it: what the parse returns (`Parsed`, `Failure`) is `Send`
+// (asserted below), so it holds none of the parser's `Rc`s, and the
+// parser keeps no thread-local state. Moving all of it to another thread
+// moves every owner of each `Rc` and `RefCell` together.
+unsafe impl Send for Leftover {}
+
+const _: () = {
+    const fn send<T: Send>() {}
+    send::<Parsed>();
+    send::<Failure>();
+};
+
+/// Frees the parser's state on a thread of its own that nobody waits for,
+/// so the caller has its result at once (a process that exits first never
+/// pays for it). The thread gets the parser's stack: dropping deep values
+/// recurses.
+fn free_in_background(leftover: Leftover) {
+    let spawned = std::thread::Builder::new()
+        .stack_size(PARSER_STACK)
+        .spawn(move || drop(leftover));
+    // Without a thread (a process limit), the closure and the state were
+    // dropped here, on the parser's stack.
+    drop(spawned);
+}
+
+/// Parses on the calling thread's current stack and returns the result;
+/// the parser's own state is freed in the background.
+#[allow(clippy::result_large_err)]
+fn parse_and_hand_back(
     name: &str,
     path: PathBuf,
     dir: PathBuf,
     text: String,
     opts: &ParseOptions,
-    done: impl FnOnce(Result<Parsed, Box<Failure>>),
-) {
+) -> Result<Parsed, Failure> {
+    let opts: *mut ParseOptions = Box::into_raw(Box::new(opts.clone()));
+    // SAFETY: the options live until the `Leftover` that holds this
+    // parser frees them, after the parser.
+    let opts_ref: &'static ParseOptions = unsafe { &*opts };
     let dir = parse::canonical(&dir);
-    let mut p = parse::Parser::new(opts, dir);
+    let mut p = parse::Parser::new(opts_ref, dir);
     let result = p
         .start(name, path, text.into())
         .and_then(|_| p.parse_scene());
     let warnings = std::mem::take(&mut p.warnings);
     let sources = std::mem::take(&mut p.sources);
     let debug_output = std::mem::take(&mut p.debug_output);
-    done(match result {
+    let out = match result {
         Ok(()) => Ok(Parsed {
             scene: std::mem::take(&mut p.scene),
             warnings,
             sources,
             debug_output,
         }),
-        Err(e) => Err(Box::new(Failure {
+        Err(e) => Err(Failure {
             error: *e,
             warnings,
             sources,
             debug_output,
-        })),
+        }),
+    };
+    free_in_background(Leftover {
+        parser: std::mem::ManuallyDrop::new(p),
+        opts,
     });
+    out
 }

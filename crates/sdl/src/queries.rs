@@ -22,7 +22,8 @@ use std::sync::Arc;
 use scene::DVec3;
 
 /// Prepares objects for repeated queries. Implemented by the caller over
-/// the renderer's geometry; must be shareable with the parser thread.
+/// the renderer's geometry; `Send + Sync`: the parser's state, options
+/// included, is freed on a thread of its own.
 pub trait SceneQueries: Send + Sync {
     /// Builds the query structure for one object (world space, transforms
     /// already folded in, as `scene::Object` holds them).
