@@ -93,6 +93,28 @@ fn symbolic_link_out_of_the_scene_folder_is_refused() {
     );
     assert_located(&e, "2:1", "writing");
     assert!(!outside.join("new.txt").exists());
+    // Resolved folders are cached: a file of the scene folder read first
+    // does not let a link beside it, or a file below a linked folder, pass.
+    std::fs::write(scene.join("ok.inc"), "#declare Ok = 1;\n").unwrap();
+    let e = error_of(
+        &scene,
+        "#version 3.7;\n#include \"ok.inc\"\n#include \"link.inc\"\n",
+        &ParseOptions::default(),
+    );
+    assert_located(&e, "3:1", "is outside the permitted folders");
+    let e = error_of(
+        &scene,
+        "#version 3.7;\n#include \"ok.inc\"\n#include \"linkdir/secret.inc\"\n",
+        &ParseOptions::default(),
+    );
+    assert_located(&e, "3:1", "is outside the permitted folders");
+    std::fs::create_dir_all(scene.join("sub")).unwrap();
+    let e = error_of(
+        &scene,
+        "#version 3.7;\n#include \"ok.inc\"\n#include \"sub/../linkdir/secret.inc\"\n",
+        &ParseOptions::default(),
+    );
+    assert_located(&e, "3:1", "is outside the permitted folders");
 }
 
 #[test]

@@ -207,11 +207,27 @@ impl AccessRoots {
         }
     }
 
+    /// `canonical(p)`, from the cached canonical folder of `p` where `p`
+    /// exists and is no symbolic link itself: one `lstat` instead of a
+    /// `readlink` per component (an include file's five or six). A path
+    /// spelled otherwise than its parent and name (`dir/`, `a//b`) takes
+    /// the full way: a trailing `/` would make `lstat` follow a link.
     fn canonical(&self, p: &Path) -> PathBuf {
         if let Some(c) = self.canonical.borrow().get(p) {
             return c.clone();
         }
-        let c = canonical(p);
+        let mut parts = p.components();
+        let c = match (parts.next_back(), parts.as_path()) {
+            (Some(std::path::Component::Normal(name)), parent)
+                if !parent.as_os_str().is_empty()
+                    && parent.join(name).as_os_str() == p.as_os_str()
+                    && p.symlink_metadata()
+                        .is_ok_and(|m| !m.file_type().is_symlink()) =>
+            {
+                self.canonical(parent).join(name)
+            }
+            _ => canonical(p),
+        };
         self.canonical
             .borrow_mut()
             .insert(p.to_path_buf(), c.clone());
