@@ -431,32 +431,41 @@ fn noise_sum_many<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
 
 /// `noise_sum_lanes` with AVX2 written out, four lanes at a time: each
 /// lane's value comes from exactly the same operations in the same order
-/// (so the bits are the same), but the corners' records are not copied
-/// into lane-major arrays. Each lane keeps only its eight record numbers
-/// (one byte each; a lane in the same cell as the one before it copies
-/// them in one move), and the sum loads the four lanes' records of a
-/// corner as rows and transposes them in registers. Writing the records
-/// component by component took about half the noise's instructions.
+/// (so the bits are the same). The hash chain runs on all lanes at once:
+/// three levels of gathers (8, 16, then 32 entries of the hash table, for
+/// the lattice planes below and above the point on each axis) give the
+/// record numbers of the four lanes' eight corners, where one lane at a
+/// time took 14 dependent loads. The sum loads the four lanes' records of
+/// a corner as rows and transposes them in registers.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn noise_sum_avx2<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
     use std::arch::x86_64::*;
     let t = tables();
-    let h = |k: usize| t.hash[k & 0x1FFF] as usize;
+    // The gathers read 32 bits at a u16 entry and keep its low 12 bits
+    // (after the XOR with the next plane), which is the entry itself: the
+    // table holds a permutation of 0..4096. Indices are masked to 12 bits
+    // (where `h` masks to 13: the table's second half repeats its first).
+    let hash = t.hash.as_ptr().cast::<i32>();
+    let m12 = _mm256_set1_epi32(0xFFF);
+    // SAFETY: every index is below 4096, so the four bytes read lie inside
+    // the 8192 entries.
+    let gather = |k: __m256i| unsafe {
+        _mm256_i32gather_epi32::<2>(hash, _mm256_and_si256(k, m12))
+    };
     let (zero, one) = (_mm256_set1_pd(0.0), _mm256_set1_pd(1.0));
     let (two, three) = (_mm256_set1_pd(2.0), _mm256_set1_pd(3.0));
     let below = _mm256_set1_pd(1.0 - 1e-5);
     let mut sum = [0.0; N];
-    // The cell and records of the lane before, for lanes sharing a cell.
-    let mut prev_cell = [usize::MAX; 3];
-    let mut prev_rec = [0u8; 8];
     for l in (0..N).step_by(4) {
         // Past the last lane, the last lane again (its results are dropped).
         let lanes = (N - l).min(4);
         let lane = |j: usize| (l + j).min(N - 1);
-        let mut cell = [[0i32; 4]; 3];
         let mut d0 = [zero; 3];
         let mut w1 = [zero; 3];
+        // Per axis, the lower and upper lattice planes' indices of the four
+        // lanes, repeated in both halves.
+        let mut planes = [(_mm256_setzero_si256(), _mm256_setzero_si256()); 3];
         for a in 0..3 {
             let x = _mm256_set_pd(p[lane(3)][a], p[lane(2)][a], p[lane(1)][a], p[lane(0)][a]);
             // Negative coordinates within 1e-5 below an integer stay in
@@ -479,34 +488,27 @@ fn noise_sum_avx2<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
                 _mm256_mul_pd(d, d),
                 _mm256_sub_pd(three, _mm256_mul_pd(two, d)),
             );
-            let masked = _mm_and_si128(
-                _mm_add_epi32(c, _mm_set1_epi32(10000)),
-                _mm_set1_epi32(0xFFF),
-            );
-            // SAFETY: `cell[a]` holds four i32.
-            unsafe { _mm_storeu_si128(cell[a].as_mut_ptr().cast(), masked) };
+            let lo = _mm_add_epi32(c, _mm_set1_epi32(10000));
+            let hi = _mm_add_epi32(lo, _mm_set1_epi32(1));
+            planes[a] = (_mm256_set_m128i(lo, lo), _mm256_set_m128i(hi, hi));
         }
         let d1 = d0.map(|d| _mm256_sub_pd(d, one));
         let w0 = w1.map(|s| _mm256_sub_pd(one, s));
-        // Corner k's record number for each lane (k as in `corner_lanes`).
-        let mut rec = [[0u8; 8]; 4];
-        for (j, r) in rec.iter_mut().enumerate().take(lanes) {
-            let here = [0, 1, 2].map(|a| cell[a][j] as usize);
-            if here != prev_cell {
-                let [xi, yi, zi] = here;
-                let (xj, yj, zj) = ((xi + 1) & 0xFFF, (yi + 1) & 0xFFF, (zi + 1) & 0xFFF);
-                let (hx0, hx1) = (h(xi), h(xj));
-                let hxy = [h(hx0 ^ yi), h(hx0 ^ yj), h(hx1 ^ yi), h(hx1 ^ yj)];
-                for (k, m) in prev_rec.iter_mut().enumerate() {
-                    let z = if k & 1 == 0 { zi } else { zj };
-                    *m = h(hxy[k >> 1] ^ z) as u8;
-                }
-                prev_cell = here;
-            }
-            *r = prev_rec;
-        }
-        for j in lanes..4 {
-            rec[j] = rec[lanes - 1];
+        // The x planes' hashes: the lower plane's in the low half, the
+        // upper's in the high half (each masked to 12 bits by `gather`).
+        let (x0, x1) = planes[0];
+        let hx = gather(_mm256_blend_epi32::<0xF0>(x0, x1));
+        let (y0, y1) = planes[1];
+        let hxy = [gather(_mm256_xor_si256(hx, y0)), gather(_mm256_xor_si256(hx, y1))];
+        let (z0, z1) = planes[2];
+        // Record numbers by y and z plane (`k & 3` of corner k); x is the
+        // half, four lanes each.
+        let mut rec = [[0i32; 8]; 4];
+        for (i, r) in rec.iter_mut().enumerate() {
+            let z = if i & 1 == 0 { z0 } else { z1 };
+            let m = _mm256_and_si256(gather(_mm256_xor_si256(hxy[i >> 1], z)), _mm256_set1_epi32(0xFF));
+            // SAFETY: `r` holds eight i32.
+            unsafe { _mm256_storeu_si256(r.as_mut_ptr().cast(), m) };
         }
         let mut acc = zero;
         for k in 0..8 {
@@ -519,8 +521,11 @@ fn noise_sum_avx2<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
                 }
             };
             let ((wx, dx), (wy, dy), (wz, dz)) = (pick(a, 0), pick(b, 1), pick(c, 2));
+            let numbers = &rec[k & 3][4 * a..4 * a + 4];
             // SAFETY: a record is four f64 (32 bytes), inside the table.
-            let row = |j: usize| unsafe { _mm256_loadu_pd(t.scalar[rec[j][k] as usize].as_ptr()) };
+            let row = |j: usize| unsafe {
+                _mm256_loadu_pd(t.scalar[numbers[j] as usize & 0xFF].as_ptr())
+            };
             let (ra, rb, rc, rd) = (row(0), row(1), row(2), row(3));
             let (lo_ab, hi_ab) = (_mm256_unpacklo_pd(ra, rb), _mm256_unpackhi_pd(ra, rb));
             let (lo_cd, hi_cd) = (_mm256_unpacklo_pd(rc, rd), _mm256_unpackhi_pd(rc, rd));
