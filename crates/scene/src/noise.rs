@@ -502,14 +502,17 @@ fn noise_sum_avx2<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
         let hxy = [gather(_mm256_xor_si256(hx, y0)), gather(_mm256_xor_si256(hx, y1))];
         let (z0, z1) = planes[2];
         // Record numbers by y and z plane (`k & 3` of corner k); x is the
-        // half, four lanes each.
-        let mut rec = [[0i32; 8]; 4];
+        // half, four lanes each. Kept as byte offsets into the record table
+        // (a record's 32 bytes are too wide for an address's scale), so
+        // that fetching a row is one load of its offset and one of the row.
+        let mut rec = [[0u32; 8]; 4];
         for (i, r) in rec.iter_mut().enumerate() {
             let z = if i & 1 == 0 { z0 } else { z1 };
             let m = _mm256_and_si256(gather(_mm256_xor_si256(hxy[i >> 1], z)), _mm256_set1_epi32(0xFF));
-            // SAFETY: `r` holds eight i32.
-            unsafe { _mm256_storeu_si256(r.as_mut_ptr().cast(), m) };
+            // SAFETY: `r` holds eight u32.
+            unsafe { _mm256_storeu_si256(r.as_mut_ptr().cast(), _mm256_slli_epi32::<5>(m)) };
         }
+        let records = t.scalar.as_ptr().cast::<u8>();
         let mut acc = zero;
         for k in 0..8 {
             let (a, b, c) = (k >> 2, (k >> 1) & 1, k & 1);
@@ -521,10 +524,11 @@ fn noise_sum_avx2<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
                 }
             };
             let ((wx, dx), (wy, dy), (wz, dz)) = (pick(a, 0), pick(b, 1), pick(c, 2));
-            let numbers = &rec[k & 3][4 * a..4 * a + 4];
-            // SAFETY: a record is four f64 (32 bytes), inside the table.
+            let offsets = &rec[k & 3][4 * a..4 * a + 4];
+            // SAFETY: an offset is a record number below 256 times 32, so
+            // the row's 32 bytes lie inside the 256 records.
             let row = |j: usize| unsafe {
-                _mm256_loadu_pd(t.scalar[numbers[j] as usize & 0xFF].as_ptr())
+                _mm256_loadu_pd(records.add(offsets[j] as usize).cast::<f64>())
             };
             let (ra, rb, rc, rd) = (row(0), row(1), row(2), row(3));
             let (lo_ab, hi_ab) = (_mm256_unpacklo_pd(ra, rb), _mm256_unpackhi_pd(ra, rb));
@@ -634,26 +638,38 @@ avx2_dispatch!(
 
 /// POV-Ray's solid noise at `N` points: `noise` of each, bit-identical,
 /// about twice as fast per point as `noise` where the CPU has AVX2.
+#[inline]
 pub fn noise_many<const N: usize>(p: &[DVec3; N], generator: NoiseGenerator) -> [f64; N] {
     if generator == NoiseGenerator::Perlin {
-        return perlin_sum_many(p).map(perlin_value);
+        let mut v = perlin_sum_many(p);
+        for x in v.iter_mut() {
+            *x = perlin_value(*x);
+        }
+        return v;
     }
-    noise_sum_many(p).map(|sum| {
-        let v = match generator {
-            NoiseGenerator::Original => sum + 0.5,
-            _ => (sum + 1.05242) * 0.48985582,
+    // In place: `array::map` over 24 lanes was a call of its own, which
+    // cost a tenth of granite's noise.
+    let mut v = noise_sum_many(p);
+    for x in v.iter_mut() {
+        let y = match generator {
+            NoiseGenerator::Original => *x + 0.5,
+            _ => (*x + 1.05242) * 0.48985582,
         };
-        v.clamp(0.0, 1.0)
-    })
+        *x = y.clamp(0.0, 1.0);
+    }
+    v
 }
 
 /// `stretched_noise` at `N` points, bit-identical.
+#[inline]
 pub fn stretched_noise_many<const N: usize>(p: &[DVec3; N], generator: NoiseGenerator) -> [f64; N] {
-    let n = noise_many(p, generator);
-    match generator {
-        NoiseGenerator::Original => n,
-        _ => n.map(|v| (2.0 * v - 0.5).clamp(0.0, 1.0)),
+    let mut n = noise_many(p, generator);
+    if generator != NoiseGenerator::Original {
+        for v in n.iter_mut() {
+            *v = (2.0 * *v - 0.5).clamp(0.0, 1.0);
+        }
     }
+    n
 }
 
 /// The noise as granite, wrinkles and scalar turbulence use it: generators

@@ -188,7 +188,11 @@ impl PreparedPattern {
         if self.block {
             return raw;
         }
-        raw.map(|v| self.shape(v))
+        let mut v = raw;
+        for x in v.iter_mut() {
+            *x = self.shape(*x);
+        }
+        v
     }
 
     /// A pattern-space point moved by the classic `turbulence` (image
