@@ -118,12 +118,14 @@ pub struct SurfaceHit {
     /// cut by `difference` and on `inverse` objects); for flat shapes their
     /// natural normal, for smooth triangles the interpolated one.
     pub normal: DVec3,
-    /// The hit in the primitive's own space.
-    pub object_point: DVec3,
-    /// Surface coordinates where the shape defines them, else zero.
+    /// Surface coordinates where the shape defines them, else zero; zero
+    /// too where the material's textures never read them
+    /// (`Geometry::set_uv_readers`).
     pub uv: DVec2,
     /// Index into `Geometry::materials()`.
     pub material: u32,
+    /// The leaf hit, for [`Geometry::object_point`].
+    leaf: u32,
 }
 
 /// Reusable per-thread buffers for ray queries, so that tracing allocates
@@ -228,14 +230,15 @@ struct Node {
 const MAX_SIMPLE_KIDS: usize = 8;
 
 /// A crossing of a simple CSG child (see `Node::simple_kids`): its
-/// parameter, the child's index, and for boxes the face axis and slab side
-/// (`BoxShape::slabs`).
+/// parameter, the child's index, and for boxes the face axis and whether
+/// it is the far side of the slabs (`BoxShape::slabs`). Small, as an array
+/// of them is cleared for every query.
 #[derive(Clone, Copy)]
 struct SimpleCrossing {
     t: f64,
-    kid: u32,
-    axis: u32,
-    sign: f64,
+    kid: u16,
+    axis: u8,
+    far: bool,
 }
 
 impl Node {
@@ -292,6 +295,9 @@ pub struct Geometry {
     /// Objects with unbounded surfaces, tested on every ray.
     unbounded: Vec<u32>,
     bounds: Aabb,
+    /// Per material: whether its textures read the surface's uv; empty
+    /// when all may.
+    uv_readers: Vec<bool>,
 }
 
 impl Geometry {
@@ -346,6 +352,19 @@ impl Geometry {
         &self.materials
     }
 
+    /// Which materials' textures read the surface's uv (`uv_mapping`),
+    /// one flag per material: the hits of the others get no uv, which for
+    /// spheres and boxes would be computed per shaded hit.
+    pub fn set_uv_readers(&mut self, readers: Vec<bool>) {
+        debug_assert_eq!(readers.len(), self.materials.len());
+        self.uv_readers = readers;
+    }
+
+    /// The hit point in the space of the primitive hit.
+    pub fn object_point(&self, hit: &SurfaceHit) -> DVec3 {
+        self.leaf(hit.leaf).placement.point_to_object(hit.point)
+    }
+
     /// The box around all bounded objects (empty when there are none).
     pub fn bounds(&self) -> Aabb {
         self.bounds
@@ -385,12 +404,47 @@ impl Geometry {
         );
         let mut t_end = t_end;
         for &id in &self.unbounded {
-            if let Some(h) = self.nearest_in(id, &wray, t_min, t_end, kind, scratch) {
+            if let Some(h) = self.nearest_unbounded(id, &wray, t_min, t_end, kind, scratch) {
                 t_end = h.local.t;
                 best = Some(h);
             }
         }
         best.map(|h| self.surface_hit(ray, &h))
+    }
+
+    /// [`Geometry::nearest_in`] for an unbounded object, with plain planes
+    /// (most of them: floors, walls, skies) tested in place: the same
+    /// arithmetic as `Plane::nearest` by way of `nearest_in`, without the
+    /// two calls and their dispatch, which cost more than the plane test
+    /// itself on every ray.
+    #[inline(always)]
+    fn nearest_unbounded(
+        &self,
+        id: u32,
+        wray: &WorldRay,
+        t_min: f64,
+        t_max: f64,
+        kind: RayKind,
+        scratch: &mut Scratch,
+    ) -> Option<CsgHit> {
+        let node = &self.nodes[id as usize];
+        if let NodeKind::Leaf(leaf) = &node.kind {
+            if let Primitive::Plane(plane) = &leaf.prim {
+                if node.clipped_by.len == 0 && node.bounded_by.len == 0 {
+                    if node.skipped[kind as usize] {
+                        return None;
+                    }
+                    let oray = leaf.placement.ray_to_object(wray.ray);
+                    let t = plane.crossing(&oray, t_min, t_max)?;
+                    return Some(CsgHit {
+                        leaf: id,
+                        flip: node.inverse,
+                        local: plane.hit_at(&oray, t),
+                    });
+                }
+            }
+        }
+        self.nearest_in(id, wray, t_min, t_max, kind, scratch)
     }
 
     /// The shadow query between `t_min` and `t_max`: whether an opaque
@@ -851,20 +905,22 @@ impl Geometry {
         }
         let material = self.hit_material(h);
         let uv = match &leaf.prim {
-            // Boxes leave uv to the hit that is kept.
+            _ if self.uv_readers.get(material as usize) == Some(&false) => DVec2::ZERO,
+            // Boxes and spheres leave uv to the hit that is kept.
             Primitive::Box(b) => {
                 let local = leaf.placement.ray_to_object(ray).at(h.local.t);
                 b.uv(local, h.local.normal)
             }
+            Primitive::Sphere(s) => s.uv(h.local.normal),
             _ => h.local.uv,
         };
         SurfaceHit {
             t: h.local.t,
             point,
             normal,
-            object_point: leaf.placement.point_to_object(point),
             uv,
             material,
+            leaf: h.leaf,
         }
     }
 
@@ -992,8 +1048,8 @@ impl Geometry {
 
     /// [`Geometry::nearest_csg`] for a node of simple leaves
     /// (`Node::simple_kids`), after the node's own tests: the same
-    /// crossings (each child's box test, then the primitive's own
-    /// arithmetic), sorted alike, judged nearest first by the same inside
+    /// crossings (the primitive's own arithmetic, kept where the ray meets
+    /// the child's box), sorted alike, judged nearest first by the same inside
     /// tests, so the same hit, bit for bit; but in fixed arrays, and each
     /// candidate is tested first against the child of the crossing after
     /// it, which is the one that rejects it when the ray has not yet
@@ -1015,33 +1071,24 @@ impl Geometry {
             t: 0.0,
             kid: 0,
             axis: 0,
-            sign: 0.0,
+            far: false,
         }; 2 * MAX_SIMPLE_KIDS];
         let mut n = 0;
         for (i, &child) in kids.iter().enumerate() {
             let cnode = &self.nodes[child as usize];
-            // (A box equal to the node's was passed by the caller.)
-            if cnode.surface != ALL
-                && cnode.surface != node.surface
-                && cnode
-                    .surface
-                    .hit(ray.origin, wray.inv_dir, t_min, t_max)
-                    .is_none()
-            {
-                continue;
-            }
             let NodeKind::Leaf(leaf) = &cnode.kind else {
                 unreachable!("simple children are leaves");
             };
+            let from = n;
             let oray = leaf.placement.ray_to_object(ray);
             match &leaf.prim {
                 Primitive::Plane(plane) => {
                     if let Some(t) = plane.crossing(&oray, t_min, t_max) {
                         xs[n] = SimpleCrossing {
                             t,
-                            kid: i as u32,
+                            kid: i as u16,
                             axis: 0,
-                            sign: 0.0,
+                            far: false,
                         };
                         n += 1;
                     }
@@ -1051,15 +1098,29 @@ impl Geometry {
                         if t > t_min && t < t_max {
                             xs[n] = SimpleCrossing {
                                 t,
-                                kid: i as u32,
-                                axis: axis as u32,
-                                sign,
+                                kid: i as u16,
+                                axis: axis as u8,
+                                far: sign > 0.0,
                             };
                             n += 1;
                         }
                     }
                 }
                 _ => unreachable!("simple children are planes and boxes"),
+            }
+            // `collect`'s box test, which drops the child's crossings where
+            // the ray misses its surface box: only needed where it has
+            // crossings (a box equal to the node's was passed by the
+            // caller).
+            if n > from
+                && cnode.surface != ALL
+                && cnode.surface != node.surface
+                && cnode
+                    .surface
+                    .hit(ray.origin, wray.inv_dir, t_min, t_max)
+                    .is_none()
+            {
+                n = from;
             }
         }
         // Insertion sort, stable, as in `nearest_csg`.
@@ -1116,7 +1177,10 @@ impl Geometry {
             let oray = leaf.placement.ray_to_object(ray);
             let local = match &leaf.prim {
                 Primitive::Plane(plane) => plane.hit_at(&oray, x.t),
-                Primitive::Box(b) => b.hit(&oray, x.t, x.axis as usize, x.sign),
+                Primitive::Box(b) => {
+                    let sign = if x.far { 1.0 } else { -1.0 };
+                    b.hit(&oray, x.t, x.axis as usize, sign)
+                }
                 _ => unreachable!("simple children are planes and boxes"),
             };
             let subtracted = op == CsgOp::Difference && i > 0;
@@ -1723,14 +1787,14 @@ mod tests {
         let h = hit(&g, DVec3::ZERO, DVec3::Z).unwrap();
         assert!((h.t - 8.0).abs() < 1e-12);
         assert!(close(h.normal, -DVec3::Z));
-        assert!(close(h.object_point, -DVec3::Z));
+        assert!(close(g.object_point(&h), -DVec3::Z));
         // Anisotropic scale: the normal is the inverse transpose, normalised.
         let mut e = sphere(DVec3::ZERO, 1.0);
         e.transform(&DAffine3::from_scale(DVec3::new(4.0, 1.0, 1.0)));
         let g = Geometry::build(&[e]);
         let h = hit(&g, DVec3::new(-10.0, 0.5, 0.0), DVec3::X).unwrap();
         assert!((h.normal.length() - 1.0).abs() < 1e-12);
-        let p = h.object_point;
+        let p = g.object_point(&h);
         let tangent = DAffine3::from_scale(DVec3::new(4.0, 1.0, 1.0))
             .transform_vector3(DVec3::new(p.y, -p.x, 0.0));
         assert!(h.normal.dot(tangent).abs() < 1e-9);
@@ -2156,6 +2220,99 @@ mod tests {
         g.bvh = Bvh::default();
         g.bvh_nodes.clear();
         g
+    }
+
+    /// CSG of 2 to 5 planes and boxes (some inverse, some turned, some
+    /// with faces on a shared grid so that rays meet edges and coincident
+    /// faces): the nodes that `nearest_simple` serves.
+    fn random_simple_csg(rng: &mut Lcg) -> Object {
+        let grid = |rng: &mut Lcg| (rng.range(-2.0, 2.0) * 2.0).round() / 2.0;
+        let kids = (0..2 + (rng.next_f64() * 4.0) as usize)
+            .map(|_| {
+                let mut k = if rng.next_f64() < 0.5 {
+                    let a = v3(grid(rng), grid(rng), grid(rng));
+                    obj(Shape::Box {
+                        corner1: a,
+                        corner2: a + v3(grid(rng), grid(rng), grid(rng)),
+                    })
+                } else if rng.next_f64() < 0.5 {
+                    let axis = [DVec3::X, DVec3::Y, DVec3::Z][(rng.next_f64() * 3.0) as usize];
+                    plane(if rng.next_f64() < 0.5 { axis } else { -axis }, grid(rng))
+                } else {
+                    plane(rng.unit(), rng.range(-1.0, 1.0))
+                };
+                if rng.next_f64() < 0.2 {
+                    k.flags.inverse = true;
+                }
+                if rng.next_f64() < 0.3 {
+                    k.transform(&DAffine3::from_axis_angle(rng.unit(), rng.range(0.0, 6.0)));
+                }
+                k
+            })
+            .collect();
+        match (rng.next_f64() * 4.0) as u32 {
+            0 => obj(Shape::Difference(kids)),
+            1 => obj(Shape::Merge(kids)),
+            _ => obj(Shape::Intersection(kids)),
+        }
+    }
+
+    /// `nearest_simple` finds the very hit of the general CSG path (every
+    /// field, bit for bit) for camera and shadow rays, including rays along
+    /// the axes through edges and faces of grid-aligned boxes and planes.
+    #[test]
+    fn simple_csg_matches_the_general_path() {
+        let mut rng = Lcg(11);
+        let mut scratch = Scratch::default();
+        let (mut hits, mut simple) = (0, 0);
+        for _ in 0..300 {
+            let objects = [random_simple_csg(&mut rng)];
+            let g = Geometry::build(&objects);
+            let mut general = Geometry::build(&objects);
+            for n in &mut general.nodes {
+                simple += usize::from(n.simple_kids);
+                n.simple_kids = false;
+                n.uniform_kids = false;
+            }
+            for k in 0..200 {
+                let ray = if k % 2 == 0 {
+                    let origin = rng.vec(-6.0, 6.0);
+                    Ray::new(origin, (rng.vec(-2.0, 2.0) - origin).normalize())
+                } else {
+                    let axis = [DVec3::X, DVec3::Y, DVec3::Z][k / 2 % 3];
+                    let on_grid = |rng: &mut Lcg| (rng.range(-3.0, 3.0) * 4.0).round() / 4.0;
+                    let origin = v3(on_grid(&mut rng), on_grid(&mut rng), on_grid(&mut rng));
+                    Ray::new(origin - axis * 8.0, axis)
+                };
+                for kind in [RayKind::Camera, RayKind::Shadow] {
+                    let a = g.intersect(&ray, EPSILON, f64::INFINITY, kind, &mut scratch);
+                    let b = general.intersect(&ray, EPSILON, f64::INFINITY, kind, &mut scratch);
+                    assert_eq!(a, b, "{ray:?}");
+                    hits += usize::from(a.is_some());
+                }
+                for opaque in [false, true] {
+                    let occlusion = |g: &Geometry, scratch: &mut Scratch| {
+                        let mut hint = u32::MAX;
+                        g.occlusion(
+                            None,
+                            &ray,
+                            EPSILON,
+                            20.0,
+                            RayKind::Shadow,
+                            scratch,
+                            |_| opaque,
+                            &mut hint,
+                        )
+                    };
+                    assert_eq!(
+                        occlusion(&g, &mut scratch),
+                        occlusion(&general, &mut scratch)
+                    );
+                }
+            }
+        }
+        assert!(simple >= 200, "only {simple} simple nodes");
+        assert!(hits > 20_000, "too few hits ({hits}) to mean anything");
     }
 
     /// Boxes of CSG built from infinite shapes cull nothing they should

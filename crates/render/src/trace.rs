@@ -427,7 +427,7 @@ impl Tracer {
                 Some(o)
             })
             .collect();
-        let geometry = if looks_like.is_empty() {
+        let mut geometry = if looks_like.is_empty() {
             Geometry::build(&scene.objects)
         } else {
             let mut objects = scene.objects.clone();
@@ -440,7 +440,7 @@ impl Tracer {
             .map(|t| !texture_may_transmit(t))
             .collect();
         let texture_ctx = TextureContext::new(scene);
-        let textures = geometry
+        let textures: Vec<PreparedTexture> = geometry
             .textures()
             .iter()
             .map(|t| PreparedTexture::new(t, &texture_ctx))
@@ -475,6 +475,18 @@ impl Tracer {
         });
         let default_texture =
             PreparedTexture::new(&scene::Texture::Plain(Box::default()), &texture_ctx);
+        let reads_uv = |t: Option<u32>| {
+            t.and_then(|i| textures.get(i as usize))
+                .unwrap_or(&default_texture)
+                .reads_uv()
+        };
+        // (Blobs with component textures are taken to read it.)
+        let uv_readers = geometry
+            .materials()
+            .iter()
+            .map(|m| m.blob.is_some() || reads_uv(m.texture) || reads_uv(m.interior_texture))
+            .collect();
+        geometry.set_uv_readers(uv_readers);
         let global: Vec<bool> = scene
             .lights
             .iter()
@@ -890,7 +902,8 @@ impl Tracer {
             // A blob whose components carry textures: each shaded, weighted
             // by its share of the field (crate::blob_texture).
             Some(b) => {
-                self.geometry.blob_texturings()[b as usize].for_each(hit.object_point, |t, w| {
+                let object_point = self.geometry.object_point(hit);
+                self.geometry.blob_texturings()[b as usize].for_each(object_point, |t, w| {
                     self.texture_of(t.or(mat.texture))
                         .evaluate(hit.point, n, w, &mut layers)
                 });
@@ -1144,8 +1157,10 @@ impl Tracer {
     ) -> DVec3 {
         let mut d = thickness;
         if turbulence != 0.0 {
-            let noise =
-                scene::noise::noise(hit.object_point, scene::noise::NoiseGenerator::default());
+            let noise = scene::noise::noise(
+                self.geometry.object_point(hit),
+                scene::noise::NoiseGenerator::default(),
+            );
             d += turbulence * (noise - 0.5);
         }
         let cos_view = view.dot(n).abs();

@@ -25,7 +25,11 @@ impl Sphere {
     }
 
     /// The nearest crossing in `(t_min, t_max)`: the same as the first hit
-    /// `intersect` reports, without a list (the common query).
+    /// `intersect` reports, without a list (the common query), but with
+    /// its uv left zero, for [`Sphere::uv`] of its normal to fill in for
+    /// the one hit that is shaded (an arctangent and an arcsine that most
+    /// nearest crossings, beaten by a nearer object or on shadow rays,
+    /// never need).
     pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<LocalHit> {
         let (t0, t1) = self.roots(ray)?;
         let t = if t0 > t_min && t0 < t_max {
@@ -36,7 +40,7 @@ impl Sphere {
             return None;
         };
         let p = ray.at(t) - self.center;
-        Some(LocalHit::new(t, p, self.uv(p)))
+        Some(LocalHit::new(t, p, DVec2::ZERO))
     }
 
     /// Both ray parameters where the ray meets the sphere, in order.
@@ -61,8 +65,9 @@ impl Sphere {
 
     /// POV-Ray's spherical uv (checked against `povray`): `u` is the
     /// longitude, 0 at +x rising through +z, -x (0.5) and -z; `v` the
-    /// latitude from the south pole (0) to the north pole (1).
-    fn uv(&self, p: DVec3) -> DVec2 {
+    /// latitude from the south pole (0) to the north pole (1). `p` is the
+    /// point less the centre (the normal of the sphere's hits).
+    pub fn uv(&self, p: DVec3) -> DVec2 {
         let n = p / self.radius;
         let u = (n.z.atan2(n.x) / std::f64::consts::TAU).rem_euclid(1.0);
         let v = 0.5 + n.y.clamp(-1.0, 1.0).asin() / std::f64::consts::PI;

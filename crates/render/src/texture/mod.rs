@@ -419,6 +419,20 @@ impl PreparedTexture {
         }
     }
 
+    /// Whether [`PreparedTexture::evaluate`] reads the surface's uv
+    /// (`SurfaceLayers::uv`): some layer's pigment or normal, or some
+    /// texture pattern, has `uv_mapping`.
+    pub fn reads_uv(&self) -> bool {
+        match self {
+            PreparedTexture::Layers(layers) => {
+                layers.iter().any(|l| l.uv_mapping || l.normal_uv_mapping)
+            }
+            PreparedTexture::Patterned {
+                map, uv_mapping, ..
+            } => *uv_mapping || map.iter().any(|(_, t)| t.reads_uv()),
+        }
+    }
+
     /// Collects the layer stacks to shade at world point `p` whose unit
     /// geometric normal is `n`.
     pub fn evaluate<'a>(&'a self, p: DVec3, n: DVec3, weight: f64, out: &mut SurfaceLayers<'a>) {
