@@ -382,8 +382,14 @@ fn parse_options(s: &Settings, policy: &Policy, frame: Option<Frame>) -> sdl::Pa
 }
 
 /// Parses the scene, printing warnings and `#debug` output; on failure
-/// prints the error and returns `None`.
-fn parse(s: &Settings, policy: &Policy, frame: Option<Frame>) -> Result<Option<sdl::Parsed>> {
+/// prints the error and returns `None`. With `exits_after` (the process
+/// ends after this parse) the parser's own state is never freed.
+fn parse(
+    s: &Settings,
+    policy: &Policy,
+    frame: Option<Frame>,
+    exits_after: bool,
+) -> Result<Option<sdl::Parsed>> {
     let input = s
         .input
         .as_ref()
@@ -391,7 +397,9 @@ fn parse(s: &Settings, policy: &Policy, frame: Option<Frame>) -> Result<Option<s
     if !input.exists() {
         bail!("cannot open scene file {}", input.display());
     }
-    match sdl::parse_file(input, &parse_options(s, policy, frame)) {
+    let mut opts = parse_options(s, policy, frame);
+    opts.leak_parser_state = exits_after;
+    match sdl::parse_file(input, &opts) {
         Ok(p) => {
             for line in &p.debug_output {
                 eprint!("{line}");
@@ -415,7 +423,7 @@ fn parse(s: &Settings, policy: &Policy, frame: Option<Frame>) -> Result<Option<s
 }
 
 fn check(s: &Settings, policy: &Policy) -> Result<ExitCode> {
-    Ok(match parse(s, policy, None)? {
+    Ok(match parse(s, policy, None, true)? {
         Some(parsed) => {
             // The process ends now: freeing the scene object by object
             // would only cost time (4 to 12 % of `check` on big scenes).
@@ -545,7 +553,7 @@ fn render_frame(
     out_path: &std::path::Path,
 ) -> Result<ExitCode> {
     let start = Instant::now();
-    let Some(parsed) = parse(s, policy, frame)? else {
+    let Some(parsed) = parse(s, policy, frame, false)? else {
         return Ok(ExitCode::from(1));
     };
     let parse_time = start.elapsed();

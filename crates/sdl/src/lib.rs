@@ -75,6 +75,11 @@ pub struct ParseOptions {
     /// scene's right, so the default is unlimited; fuzzing and corpus runs
     /// set a bound.
     pub max_tokens: u64,
+    /// Never free the parser's own state (symbol tables, macros, file
+    /// texts): for a process that ends right after the parse, as `strahl
+    /// check` does, where even handing it to a thread to free costs time.
+    /// Off by default: the state is freed on a detached thread.
+    pub leak_parser_state: bool,
 }
 
 impl Default for ParseOptions {
@@ -98,6 +103,7 @@ impl Default for ParseOptions {
             max_memory: 4 << 30,
             geometry: None,
             max_tokens: u64::MAX,
+            leak_parser_state: false,
         }
     }
 }
@@ -345,9 +351,14 @@ fn parse_and_hand_back(
             debug_output,
         }),
     };
-    free_in_background(Leftover {
+    let leftover = Leftover {
         parser: std::mem::ManuallyDrop::new(p),
         opts,
-    });
+    };
+    if opts_ref.leak_parser_state {
+        std::mem::forget(leftover);
+    } else {
+        free_in_background(leftover);
+    }
     out
 }
