@@ -561,7 +561,7 @@ impl Geometry {
             }
         }
         node.cull
-            .is_none_or(|b| b.hit(wray.ray.origin, wray.inv_dir, t_min, t_max).is_some())
+            .is_none_or(|b| b.crosses(wray.ray.origin, wray.inv_dir, t_min, t_max))
     }
 
     /// What a shadow ray meets on top-level node `id` in `(t_min, t_max)`:
@@ -593,10 +593,9 @@ impl Geometry {
             return ShadowHit::None;
         }
         if node.surface != ALL
-            && node
+            && !node
                 .surface
-                .hit(wray.ray.origin, wray.inv_dir, t_min, t_max)
-                .is_none()
+                .crosses(wray.ray.origin, wray.inv_dir, t_min, t_max)
         {
             return ShadowHit::None;
         }
@@ -646,10 +645,9 @@ impl Geometry {
                     // (A box equal to this node's was passed above.)
                     if cnode.surface != ALL
                         && cnode.surface != node.surface
-                        && cnode
+                        && !cnode
                             .surface
-                            .hit(wray.ray.origin, wray.inv_dir, t_min, t_max)
-                            .is_none()
+                            .crosses(wray.ray.origin, wray.inv_dir, t_min, t_max)
                     {
                         continue;
                     }
@@ -987,10 +985,9 @@ impl Geometry {
     ) -> Option<CsgHit> {
         // The node's own tests, as in `collect`.
         if node.surface != ALL
-            && node
+            && !node
                 .surface
-                .hit(wray.ray.origin, wray.inv_dir, t_min, t_max)
-                .is_none()
+                .crosses(wray.ray.origin, wray.inv_dir, t_min, t_max)
         {
             return None;
         }
@@ -1115,10 +1112,9 @@ impl Geometry {
             if n > from
                 && cnode.surface != ALL
                 && cnode.surface != node.surface
-                && cnode
+                && !cnode
                     .surface
-                    .hit(ray.origin, wray.inv_dir, t_min, t_max)
-                    .is_none()
+                    .crosses(ray.origin, wray.inv_dir, t_min, t_max)
             {
                 n = from;
             }

@@ -128,6 +128,31 @@ impl Aabb {
         Aabb { min, max }
     }
 
+    /// Whether the ray meets the box in `[t_min, t_max]`: exactly
+    /// `hit(..).is_some()`, but with plain comparisons where no slab
+    /// parameter is NaN. They pick the same values as the NaN-aware `min`
+    /// and `max` of `hit` (up to the sign of a zero, which `<=` does not
+    /// see), in a fraction of the instructions.
+    #[inline]
+    pub fn crosses(&self, origin: DVec3, inv_dir: DVec3, t_min: f64, t_max: f64) -> bool {
+        let t0 = (self.min - origin) * inv_dir;
+        let t1 = (self.max - origin) * inv_dir;
+        if t0.is_nan() || t1.is_nan() || t_min.is_nan() || t_max.is_nan() {
+            return self.hit(origin, inv_dir, t_min, t_max).is_some();
+        }
+        let lo = |a: f64, b: f64| if a < b { a } else { b };
+        let hi = |a: f64, b: f64| if a > b { a } else { b };
+        let near = hi(
+            hi(hi(lo(t0.x, t1.x), lo(t0.y, t1.y)), lo(t0.z, t1.z)),
+            t_min,
+        );
+        let far = lo(
+            lo(lo(hi(t0.x, t1.x), hi(t0.y, t1.y)), hi(t0.z, t1.z)),
+            t_max,
+        );
+        near <= far
+    }
+
     /// The entry and exit parameters of the ray in the box clipped to
     /// `[t_min, t_max]`, or `None` when the ray misses it there.
     #[inline]
@@ -308,5 +333,38 @@ mod tests {
         }
         let scaled = Placement::new(&DAffine3::from_scale(DVec3::new(1.0, 2.0, 1.0)));
         assert!(!scaled.translates_only);
+    }
+
+    /// `crosses` is `hit(..).is_some()`, also for rays along slab faces
+    /// (0·∞ slab parameters), boxes open on some sides and empty boxes.
+    #[test]
+    fn crosses_agrees_with_hit() {
+        let mut rng = Lcg(3);
+        let grid = |rng: &mut Lcg| (rng.range(-2.0, 2.0) * 2.0).round() / 2.0;
+        for k in 0..20_000 {
+            let a = DVec3::new(grid(&mut rng), grid(&mut rng), grid(&mut rng));
+            let b = DVec3::new(grid(&mut rng), grid(&mut rng), grid(&mut rng));
+            let mut bx = Aabb::new(a.min(b), a.max(b));
+            match k % 4 {
+                0 => bx.max.x = f64::INFINITY,
+                1 => bx.min.y = f64::NEG_INFINITY,
+                2 => bx = Aabb::EMPTY,
+                _ => {}
+            }
+            let origin = DVec3::new(grid(&mut rng), grid(&mut rng), grid(&mut rng));
+            let dir = if k % 3 == 0 {
+                [DVec3::X, DVec3::Y, -DVec3::Z][k % 9 / 3]
+            } else {
+                rng.unit()
+            };
+            let inv = dir.recip();
+            for (t_min, t_max) in [(0.0, f64::INFINITY), (1e-6, 2.5), (-1.0, 0.0)] {
+                assert_eq!(
+                    bx.crosses(origin, inv, t_min, t_max),
+                    bx.hit(origin, inv, t_min, t_max).is_some(),
+                    "{bx:?} {origin} {dir} {t_min} {t_max}"
+                );
+            }
+        }
     }
 }
