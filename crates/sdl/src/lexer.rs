@@ -262,7 +262,7 @@ impl Punct {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug)]
 pub enum Tok {
     Num(f64),
     /// An identifier or keyword.
@@ -273,6 +273,24 @@ pub enum Tok {
     Directive(Sym),
     P(Punct),
     Eof,
+}
+
+/// The derived comparison: written out to be inlined, so that a test like
+/// `tok == Tok::P(Punct::Comma)` (the parser makes them for most tokens)
+/// is a compare of tag and byte, not a call.
+impl PartialEq for Tok {
+    #[inline(always)]
+    fn eq(&self, other: &Tok) -> bool {
+        match (self, other) {
+            (Tok::Num(a), Tok::Num(b)) => a == b,
+            (Tok::Ident(a), Tok::Ident(b))
+            | (Tok::Str(a), Tok::Str(b))
+            | (Tok::Directive(a), Tok::Directive(b)) => a == b,
+            (Tok::P(a), Tok::P(b)) => a == b,
+            (Tok::Eof, Tok::Eof) => true,
+            _ => false,
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -651,7 +669,17 @@ const POW10: [f64; 23] = [
 /// most 22 either way, both are exact doubles and one correctly rounded
 /// multiplication or division gives the correctly rounded value (Clinger's
 /// fast path). Anything else goes to the standard library's parser.
+#[inline(always)]
 fn lex_number(b: &[u8], start: usize) -> (f64, usize) {
+    match lex_short_decimal(b, start) {
+        Some(short) => short,
+        None => lex_long_number(b, start),
+    }
+}
+
+/// [`lex_number`] for the numbers that [`lex_short_decimal`] does not take.
+#[inline(never)]
+fn lex_long_number(b: &[u8], start: usize) -> (f64, usize) {
     let mut i = start;
     let mut mantissa: u64 = 0;
     let mut digits = 0u32;
@@ -726,6 +754,88 @@ fn lex_number(b: &[u8], start: usize) -> (f64, usize) {
     let s = std::str::from_utf8(&b[start..i]).unwrap_or("0");
     let s = s.strip_suffix('.').unwrap_or(s);
     (s.parse::<f64>().unwrap_or(0.0), i)
+}
+
+/// Exact powers of ten as integers, for the digits after a point.
+const POW10_U64: [u64; 8] = [1, 10, 100, 1000, 10_000, 100_000, 1_000_000, 10_000_000];
+
+/// [`lex_number`] for the commonest numbers: at most seven digits before
+/// the point and seven after it, no exponent, with eight bytes of text at
+/// each of the two places (else `None`). The digits are found and
+/// converted eight bytes at a time; the mantissa is below 10^14, so it and
+/// the power of ten are exact doubles and their quotient is the correctly
+/// rounded value, as in `lex_number`'s own fast path.
+#[inline(always)]
+fn lex_short_decimal(b: &[u8], start: usize) -> Option<(f64, usize)> {
+    let w = word_at(b, start)?;
+    let n_int = leading_digits(w);
+    if n_int == 8 {
+        return None;
+    }
+    let int = match n_int {
+        0 => 0,
+        // One digit, the commonest integer part, needs no conversion.
+        1 => w & 0x0F,
+        _ => digits_value(w, n_int),
+    };
+    let mut i = start + n_int as usize;
+    // Below 10^7 here and below 10^14 with the fraction's digits: the
+    // signed conversion (one instruction) is exact.
+    let mut v = int as i64 as f64;
+    // `i` is within the eight bytes read.
+    if b[i] == b'.' {
+        i += 1;
+        let w = word_at(b, i)?;
+        let n_frac = leading_digits(w);
+        if n_frac == 8 {
+            return None;
+        }
+        if n_frac > 0 {
+            let m = int * POW10_U64[n_frac as usize] + digits_value(w, n_frac);
+            v = m as i64 as f64 / POW10[n_frac as usize];
+            i += n_frac as usize;
+        }
+    }
+    if matches!(b.get(i), Some(b'e' | b'E')) {
+        return None;
+    }
+    Some((v, i))
+}
+
+/// Bytes `at..at + 8` as a word, the first byte lowest, if there are eight.
+#[inline(always)]
+fn word_at(b: &[u8], at: usize) -> Option<u64> {
+    b.get(at..at + 8)
+        .map(|c| u64::from_le_bytes(c.try_into().expect("8 bytes")))
+}
+
+/// How many bytes of `w` (first byte lowest) are ASCII digits before the
+/// first that is not one: 8 when all are.
+#[inline(always)]
+fn leading_digits(w: u64) -> u32 {
+    const HIGH_NIBBLES: u64 = 0xF0F0_F0F0_F0F0_F0F0;
+    const THREES: u64 = 0x3030_3030_3030_3030;
+    // A digit's high nibble is 3, and stays 3 when 6 is added (its low
+    // nibble is at most 9). Adding 6 carries out of a byte only above
+    // 0xF9, which is no digit, so the carry changes only bytes after the
+    // first non-digit; the same holds for the carries of the next step.
+    let not_digit = ((w & HIGH_NIBBLES) ^ THREES)
+        | ((w.wrapping_add(0x0606_0606_0606_0606) & HIGH_NIBBLES) ^ THREES);
+    // The high bit of each byte of `not_digit` that is not zero.
+    let nonzero = (not_digit.wrapping_add(0x7F7F_7F7F_7F7F_7F7F) | not_digit) & HIGHS;
+    nonzero.trailing_zeros() / 8
+}
+
+/// The value of the first `n` (1 to 8) bytes of `w`, all ASCII digits, the
+/// first byte the most significant digit.
+#[inline(always)]
+fn digits_value(w: u64, n: u32) -> u64 {
+    // The digits move to the top bytes, zeros (leading digits) below.
+    let mut v = (w << (8 * (8 - n))) & 0x0F0F_0F0F_0F0F_0F0F;
+    // Pairs of digits, then of pairs, then of those: no lane overflows.
+    v = (v * 10 + (v >> 8)) & 0x00FF_00FF_00FF_00FF;
+    v = (v * 100 + (v >> 16)) & 0x0000_FFFF_0000_FFFF;
+    (v * 10_000 + (v >> 32)) & 0xFFFF_FFFF
 }
 
 /// Reads the string literal whose `"` is at `start`; returns its symbol and
@@ -903,9 +1013,42 @@ mod tests {
         }
         for s in &texts {
             let want: f64 = s.strip_suffix('.').unwrap_or(s).parse().unwrap();
-            let (got, end) = lex_number(s.as_bytes(), 0);
-            assert_eq!(end, s.len(), "{s}");
-            assert_eq!(got.to_bits(), want.to_bits(), "{s}");
+            // Alone (too short for the eight-byte reads) and followed by
+            // more text.
+            for text in [s.clone(), format!("{s},<1, 2>"), format!("{s} x\n// c")] {
+                let (got, end) = lex_number(text.as_bytes(), 0);
+                assert_eq!(end, s.len(), "{text:?}");
+                assert_eq!(got.to_bits(), want.to_bits(), "{text:?}");
+            }
+        }
+    }
+
+    /// The eight-byte digit reading agrees with reading byte by byte, for
+    /// every run length and every byte that ends a run.
+    #[test]
+    fn digits_are_found_and_converted_eight_at_a_time() {
+        let digits = b"90817263";
+        for n in 0..=8usize {
+            for stop in 0..=255u8 {
+                let mut bytes = *digits;
+                if n < 8 {
+                    bytes[n] = stop;
+                    // Bytes after the first non-digit may be anything.
+                    for k in n + 1..8 {
+                        bytes[k] = stop.wrapping_mul(k as u8 + 7);
+                    }
+                }
+                let w = u64::from_le_bytes(bytes);
+                let want = bytes.iter().take_while(|c| c.is_ascii_digit()).count();
+                assert_eq!(leading_digits(w) as usize, want, "{bytes:?}");
+                if want > 0 {
+                    let value: u64 = std::str::from_utf8(&bytes[..want])
+                        .unwrap()
+                        .parse()
+                        .unwrap();
+                    assert_eq!(digits_value(w, want as u32), value, "{bytes:?}");
+                }
+            }
         }
     }
 

@@ -433,13 +433,34 @@ impl<'o> Parser<'o> {
         if self.pushback.is_some() || self.tokens_read >= self.opts.max_tokens {
             return None;
         }
-        let t = self
+        let mut t = None;
+        if !self
             .frames
             .last_mut()?
             .src
-            .fetch_ready(&mut self.interner)?;
+            .fetch_ready(&mut self.interner, &mut t)
+        {
+            return None;
+        }
         self.tokens_read += 1;
-        Some(t)
+        t
+    }
+
+    /// `raw_next_ready` into `cur` (which is empty); whether there was a
+    /// token. Filling `cur` in place saves copies of it.
+    #[inline(always)]
+    fn raw_next_ready_into_cur(&mut self) -> bool {
+        if self.pushback.is_some() || self.tokens_read >= self.opts.max_tokens {
+            return false;
+        }
+        let Some(f) = self.frames.last_mut() else {
+            return false;
+        };
+        if !f.src.fetch_ready(&mut self.interner, &mut self.cur) {
+            return false;
+        }
+        self.tokens_read += 1;
+        true
     }
 
     #[inline(never)]
@@ -577,8 +598,46 @@ impl<'o> Parser<'o> {
         self.fill_expanding()
     }
 
+    /// The common case apart from the loop: a token at hand that expands
+    /// to nothing. Its path makes no call but the lexer's, so it saves and
+    /// moves little.
     #[inline(never)]
     fn fill_expanding(&mut self) -> PResult<()> {
+        if !self.raw_next_ready_into_cur() {
+            return self.fill_loop();
+        }
+        let expands = match self.cur {
+            Some(Token {
+                tok: Tok::Directive(_),
+                ..
+            }) => true,
+            Some(Token {
+                tok: Tok::Ident(s), ..
+            }) => self.may_be_macro(s),
+            _ => false,
+        };
+        if !expands {
+            return Ok(());
+        }
+        match self.cur.take() {
+            Some(t) => self.fill_from(t),
+            None => self.fill_loop(),
+        }
+    }
+
+    /// Expands `t`, then fills as `fill_loop` does.
+    #[inline(never)]
+    fn fill_from(&mut self, t: Token) -> PResult<()> {
+        match t.tok {
+            Tok::Directive(d) => self.expand_directive(d, t)?,
+            Tok::Ident(s) => self.expand_identifier(s, t)?,
+            _ => self.cur = Some(t),
+        }
+        self.fill_loop()
+    }
+
+    #[inline(never)]
+    fn fill_loop(&mut self) -> PResult<()> {
         while self.cur.is_none() {
             let t = match self.raw_next_ready() {
                 Some(t) => t,

@@ -74,21 +74,38 @@ impl TextCursor {
         }
     }
 
-    /// The next token when it is at hand: the lookahead, not the end and
-    /// not an error (those go through `fetch`).
+    /// The next token when it is at hand (the lookahead, not the end and
+    /// not an error: those go through `fetch`), stored in `out`; whether
+    /// there was one.
     #[inline(always)]
-    fn fetch_ready(&mut self, interner: &mut Interner) -> Option<Token> {
-        if self.replay.is_some() {
-            return None;
-        }
-        match self.next {
-            Some(Ok(t)) if t.tok != Tok::Eof => {
-                self.next_from = self.after;
-                self.next = Some(next_token(self.file, &self.text, &mut self.after, interner));
-                Some(t)
+    fn fetch_ready(&mut self, interner: &mut Interner, out: &mut Option<Token>) -> bool {
+        if let Some(i) = self.replay {
+            // A loop body's replay; its last token goes through `fetch`,
+            // which lexes on after the log.
+            if i + 1 >= self.log.len() {
+                return false;
             }
-            _ => None,
+            *out = Some(self.log[i]);
+            self.replay = Some(i + 1);
+            return true;
         }
+        // The token goes to `out` before the next one is lexed straight
+        // into the lookahead slot: storing a whole `Option<Result<..>>`
+        // would drop the old one (a call), and a token returned by value
+        // was copied three times more.
+        let Some(Ok(slot)) = &mut self.next else {
+            return false;
+        };
+        if matches!(slot.tok, Tok::Eof) {
+            return false;
+        }
+        *out = Some(*slot);
+        self.next_from = self.after;
+        match next_token(self.file, &self.text, &mut self.after, interner) {
+            Ok(n) => *slot = n,
+            Err(e) => self.next = Some(Err(e)),
+        }
+        true
     }
 
     /// The next token; at the end of the file `Eof`, again and again.
@@ -260,16 +277,19 @@ impl Source {
 
     /// What `fetch` gives when that is a token of the frame, neither its
     /// end nor an error: the parser's fast path, inlined where it reads.
+    /// The token goes to `out` (the parser's lookahead slot, which is
+    /// empty); the result says whether there was one.
     #[inline(always)]
-    pub(super) fn fetch_ready(&mut self, interner: &mut Interner) -> Option<Token> {
+    pub(super) fn fetch_ready(&mut self, interner: &mut Interner, out: &mut Option<Token>) -> bool {
         match self {
-            Source::Text(c) => c.fetch_ready(interner),
+            Source::Text(c) => c.fetch_ready(interner, out),
             Source::Tokens { toks, pos, end } => {
                 if *pos < *end {
+                    *out = Some(toks[*pos]);
                     *pos += 1;
-                    Some(toks[*pos - 1])
+                    true
                 } else {
-                    None
+                    false
                 }
             }
         }
