@@ -436,7 +436,10 @@ fn noise_sum_many<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
 /// the lattice planes below and above the point on each axis) give the
 /// record numbers of the four lanes' eight corners, where one lane at a
 /// time took 14 dependent loads. The sum loads the four lanes' records of
-/// a corner as rows and transposes them in registers.
+/// a corner in half rows, straight into the halves of four registers, and
+/// two unpacks finish the transpose. Four lanes in one cell (a normal's
+/// samples at granite's lower octaves, often) take one lane's hash chain
+/// and broadcast its records instead.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn noise_sum_avx2<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
@@ -450,9 +453,8 @@ fn noise_sum_avx2<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
     let m12 = _mm256_set1_epi32(0xFFF);
     // SAFETY: every index is below 4096, so the four bytes read lie inside
     // the 8192 entries.
-    let gather = |k: __m256i| unsafe {
-        _mm256_i32gather_epi32::<2>(hash, _mm256_and_si256(k, m12))
-    };
+    let gather =
+        |k: __m256i| unsafe { _mm256_i32gather_epi32::<2>(hash, _mm256_and_si256(k, m12)) };
     let (zero, one) = (_mm256_set1_pd(0.0), _mm256_set1_pd(1.0));
     let (two, three) = (_mm256_set1_pd(2.0), _mm256_set1_pd(3.0));
     let below = _mm256_set1_pd(1.0 - 1e-5);
@@ -466,6 +468,9 @@ fn noise_sum_avx2<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
         // Per axis, the lower and upper lattice planes' indices of the four
         // lanes, repeated in both halves.
         let mut planes = [(_mm256_setzero_si256(), _mm256_setzero_si256()); 3];
+        // Whether all four lanes lie in one cell, and lane 0's cell.
+        let mut same = _mm_set1_epi32(-1);
+        let mut cell0 = [0i32; 3];
         for a in 0..3 {
             let x = _mm256_set_pd(p[lane(3)][a], p[lane(2)][a], p[lane(1)][a], p[lane(0)][a]);
             // Negative coordinates within 1e-5 below an integer stay in
@@ -491,31 +496,14 @@ fn noise_sum_avx2<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
             let lo = _mm_add_epi32(c, _mm_set1_epi32(10000));
             let hi = _mm_add_epi32(lo, _mm_set1_epi32(1));
             planes[a] = (_mm256_set_m128i(lo, lo), _mm256_set_m128i(hi, hi));
+            same = _mm_and_si128(same, _mm_cmpeq_epi32(lo, _mm_shuffle_epi32::<0>(lo)));
+            cell0[a] = _mm_cvtsi128_si32(lo);
         }
         let d1 = d0.map(|d| _mm256_sub_pd(d, one));
         let w0 = w1.map(|s| _mm256_sub_pd(one, s));
-        // The x planes' hashes: the lower plane's in the low half, the
-        // upper's in the high half (each masked to 12 bits by `gather`).
-        let (x0, x1) = planes[0];
-        let hx = gather(_mm256_blend_epi32::<0xF0>(x0, x1));
-        let (y0, y1) = planes[1];
-        let hxy = [gather(_mm256_xor_si256(hx, y0)), gather(_mm256_xor_si256(hx, y1))];
-        let (z0, z1) = planes[2];
-        // Record numbers by y and z plane (`k & 3` of corner k); x is the
-        // half, four lanes each. Kept as byte offsets into the record table
-        // (a record's 32 bytes are too wide for an address's scale), so
-        // that fetching a row is one load of its offset and one of the row.
-        let mut rec = [[0u32; 8]; 4];
-        for (i, r) in rec.iter_mut().enumerate() {
-            let z = if i & 1 == 0 { z0 } else { z1 };
-            let m = _mm256_and_si256(gather(_mm256_xor_si256(hxy[i >> 1], z)), _mm256_set1_epi32(0xFF));
-            // SAFETY: `r` holds eight u32.
-            unsafe { _mm256_storeu_si256(r.as_mut_ptr().cast(), _mm256_slli_epi32::<5>(m)) };
-        }
-        let records = t.scalar.as_ptr().cast::<u8>();
-        let mut acc = zero;
-        for k in 0..8 {
-            let (a, b, c) = (k >> 2, (k >> 1) & 1, k & 1);
+        // Corner k's term (k as in `corner_lanes`), from its record's four
+        // numbers lane by lane.
+        let term = |k: usize, [r0, r1, r2, r3]: [__m256d; 4]| {
             let pick = |upper: usize, ax: usize| {
                 if upper == 0 {
                     (w0[ax], d0[ax])
@@ -523,25 +511,85 @@ fn noise_sum_avx2<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
                     (w1[ax], d1[ax])
                 }
             };
-            let ((wx, dx), (wy, dy), (wz, dz)) = (pick(a, 0), pick(b, 1), pick(c, 2));
-            let offsets = &rec[k & 3][4 * a..4 * a + 4];
-            // SAFETY: an offset is a record number below 256 times 32, so
-            // the row's 32 bytes lie inside the 256 records.
-            let row = |j: usize| unsafe {
-                _mm256_loadu_pd(records.add(offsets[j] as usize).cast::<f64>())
-            };
-            let (ra, rb, rc, rd) = (row(0), row(1), row(2), row(3));
-            let (lo_ab, hi_ab) = (_mm256_unpacklo_pd(ra, rb), _mm256_unpackhi_pd(ra, rb));
-            let (lo_cd, hi_cd) = (_mm256_unpacklo_pd(rc, rd), _mm256_unpackhi_pd(rc, rd));
-            let r0 = _mm256_permute2f128_pd::<0x20>(lo_ab, lo_cd);
-            let r1 = _mm256_permute2f128_pd::<0x20>(hi_ab, hi_cd);
-            let r2 = _mm256_permute2f128_pd::<0x31>(lo_ab, lo_cd);
-            let r3 = _mm256_permute2f128_pd::<0x31>(hi_ab, hi_cd);
+            let ((wx, dx), (wy, dy), (wz, dz)) =
+                (pick(k >> 2, 0), pick((k >> 1) & 1, 1), pick(k & 1, 2));
             let weight = _mm256_mul_pd(_mm256_mul_pd(wx, wy), wz);
             let mut v = _mm256_add_pd(r0, _mm256_mul_pd(r1, dx));
             v = _mm256_add_pd(v, _mm256_mul_pd(r2, dy));
             v = _mm256_add_pd(v, _mm256_mul_pd(r3, dz));
-            acc = _mm256_add_pd(acc, _mm256_mul_pd(weight, v));
+            _mm256_mul_pd(weight, v)
+        };
+        let mut acc = zero;
+        if _mm_movemask_epi8(same) == 0xFFFF {
+            // One cell (often so for a normal's samples at granite's low
+            // octaves): one lane's hash chain, and each record number
+            // broadcast to the four lanes.
+            let h = |k: i32| t.hash[(k & 0xFFF) as usize] as i32;
+            let [xi, yi, zi] = cell0;
+            let (hx0, hx1) = (h(xi), h(xi + 1));
+            let hxy = [
+                h(hx0 ^ yi),
+                h(hx0 ^ (yi + 1)),
+                h(hx1 ^ yi),
+                h(hx1 ^ (yi + 1)),
+            ];
+            for k in 0..8 {
+                let r = &t.scalar[(h(hxy[k >> 1] ^ (zi + (k & 1) as i32)) & 0xFF) as usize];
+                acc = _mm256_add_pd(acc, term(k, [0, 1, 2, 3].map(|c| _mm256_set1_pd(r[c]))));
+            }
+        } else {
+            // The x planes' hashes: the lower plane's in the low half, the
+            // upper's in the high half (each masked to 12 bits by `gather`).
+            let (x0, x1) = planes[0];
+            let hx = gather(_mm256_blend_epi32::<0xF0>(x0, x1));
+            let (y0, y1) = planes[1];
+            let hxy = [
+                gather(_mm256_xor_si256(hx, y0)),
+                gather(_mm256_xor_si256(hx, y1)),
+            ];
+            let (z0, z1) = planes[2];
+            // Record numbers by y and z plane (`k & 3` of corner k); x is
+            // the half, four lanes each. Kept as byte offsets into the
+            // record table (a record's 32 bytes are too wide for an
+            // address's scale), so that fetching a row is one load of its
+            // offset and one of the row.
+            let mut rec = [[0u32; 8]; 4];
+            for (i, r) in rec.iter_mut().enumerate() {
+                let z = if i & 1 == 0 { z0 } else { z1 };
+                let m = _mm256_and_si256(
+                    gather(_mm256_xor_si256(hxy[i >> 1], z)),
+                    _mm256_set1_epi32(0xFF),
+                );
+                // SAFETY: `r` holds eight u32.
+                unsafe { _mm256_storeu_si256(r.as_mut_ptr().cast(), _mm256_slli_epi32::<5>(m)) };
+            }
+            let records = t.scalar.as_ptr().cast::<u8>();
+            for k in 0..8 {
+                let offsets = &rec[k & 3][4 * (k >> 2)..4 * (k >> 2) + 4];
+                // Half a row (two numbers) of lane j's record. SAFETY: an
+                // offset is a record number below 256 times 32, so the
+                // half's 16 bytes lie inside the 256 records.
+                let half = |j: usize, upper: usize| unsafe {
+                    _mm_loadu_pd(records.add(offsets[j] as usize + 16 * upper).cast::<f64>())
+                };
+                // Halves loaded straight into place, so that two unpacks
+                // finish the transpose: [a0 a1 c0 c1], [b0 b1 d0 d1],
+                // [a2 a3 c2 c3], [b2 b3 d2 d3] for lanes a, b, c, d.
+                let pair = |j: usize, upper: usize| {
+                    _mm256_insertf128_pd::<1>(
+                        _mm256_castpd128_pd256(half(j, upper)),
+                        half(j + 2, upper),
+                    )
+                };
+                let (ac01, bd01, ac23, bd23) = (pair(0, 0), pair(1, 0), pair(0, 1), pair(1, 1));
+                let r = [
+                    _mm256_unpacklo_pd(ac01, bd01),
+                    _mm256_unpackhi_pd(ac01, bd01),
+                    _mm256_unpacklo_pd(ac23, bd23),
+                    _mm256_unpackhi_pd(ac23, bd23),
+                ];
+                acc = _mm256_add_pd(acc, term(k, r));
+            }
         }
         if lanes == 4 {
             // SAFETY: lanes l..l + 4 are inside `sum`.
