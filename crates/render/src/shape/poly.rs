@@ -316,16 +316,16 @@ impl Poly {
         let n = self.order;
         let mut roots = [0.0; MAX_DEGREE];
         let count = match n {
-            0..=4 => roots_in(&self.coefficients::<5, 15>(p0, d)[..=n], lo, hi, &mut roots),
-            5..=8 => roots_in(&self.coefficients::<9, 45>(p0, d)[..=n], lo, hi, &mut roots),
+            0..=4 => roots_in(&self.coefficients::<5, 16>(p0, d)[..=n], lo, hi, &mut roots),
+            5..=8 => roots_in(&self.coefficients::<9, 64>(p0, d)[..=n], lo, hi, &mut roots),
             9..=16 => roots_in(
-                &self.coefficients::<17, 153>(p0, d)[..=n],
+                &self.coefficients::<17, 256>(p0, d)[..=n],
                 lo,
                 hi,
                 &mut roots,
             ),
             _ => roots_in(
-                &self.coefficients::<{ MAX_DEGREE + 1 }, 666>(p0, d)[..=n],
+                &self.coefficients::<{ MAX_DEGREE + 1 }, 1024>(p0, d)[..=n],
                 lo,
                 hi,
                 &mut roots,
@@ -343,12 +343,17 @@ impl Poly {
     /// The coefficients in `s` of the polynomial along `p0 + d·s`, for an
     /// order below `N` (the tables are sized to fit: zeroing tables sized
     /// for degree 35 on every ray would dominate low orders).
-    /// `T` is `N (N + 1) / 2`, the size of the triangles of products.
+    /// `T` is a power of two of at least `N (N + 1) / 2`, the size of the
+    /// triangles of products: masking a monomial's indices by `T - 1` lets
+    /// the compiler drop their bounds checks.
     fn coefficients<const N: usize, const T: usize>(&self, p0: DVec3, d: DVec3) -> [f64; N] {
-        let n = self.order;
+        debug_assert!(T.is_power_of_two() && T >= N * (N + 1) / 2);
+        // The small tables are filled whole, with loops of constant length
+        // the compiler unrolls; the entries above the order are never read.
+        let top = if N <= 9 { N - 1 } else { self.order };
         let mut pw = [[1.0f64; N]; 6];
         for (row, x) in pw.iter_mut().zip([p0.x, d.x, p0.y, d.y, p0.z, d.z]) {
-            for e in 1..=n {
+            for e in 1..=top {
                 row[e] = row[e - 1] * x;
             }
         }
@@ -356,19 +361,21 @@ impl Poly {
         let mut products = [[0.0f64; T]; 3];
         for (axis, table) in products.iter_mut().enumerate() {
             let (p, q) = (&pw[2 * axis], &pw[2 * axis + 1]);
-            for i in 0..=n {
+            for i in 0..=top {
                 for a in 0..=i {
                     table[tri(i, a)] = p[i - a] * q[a];
                 }
             }
         }
+        let mask = T - 1;
+        let n = self.order;
         let mut c = [0.0f64; N];
         for (m, cm) in c[..=n].iter_mut().enumerate() {
             let terms = &self.ray_terms[self.ray_start[m] as usize..self.ray_start[m + 1] as usize];
             *cm = terms
                 .iter()
                 .map(|t| {
-                    let e = t.e.map(usize::from);
+                    let e = t.e.map(|x| usize::from(x) & mask);
                     t.k * products[0][e[0]] * products[1][e[1]] * products[2][e[2]]
                 })
                 .sum();
@@ -530,7 +537,7 @@ mod tests {
             let coeffs: Vec<f64> = (0..count).map(|_| rng.range(-1.0, 1.0)).collect();
             let p = Poly::new(order as u32, &coeffs).unwrap();
             let (p0, d) = (rng.vec(-1.0, 1.0), rng.vec(-1.0, 1.0));
-            let c = p.coefficients::<{ MAX_DEGREE + 1 }, 666>(p0, d);
+            let c = p.coefficients::<{ MAX_DEGREE + 1 }, 1024>(p0, d);
             for s in [-1.3, -0.2, 0.0, 0.7, 1.1] {
                 let want = p.eval(p0 + d * s);
                 let got = super::super::roots::eval(&c[..=order], s);

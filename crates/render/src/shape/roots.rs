@@ -23,13 +23,20 @@ pub fn eval(c: &[f64], x: f64) -> f64 {
 /// Roots of even multiplicity (tangencies) may be missed: a ray grazing a
 /// surface does not hit it. `c.len()` must not exceed `MAX_DEGREE + 1`.
 pub fn roots_in(c: &[f64], lo: f64, hi: f64, out: &mut [f64; MAX_DEGREE]) -> usize {
-    solve(c, lo, hi, out, true)
+    if c.len() <= 9 {
+        solve::<9>(c, lo, hi, out, true)
+    } else {
+        solve::<{ MAX_DEGREE + 1 }>(c, lo, hi, out, true)
+    }
 }
 
 /// [`roots_in`]; `narrow` first drops the parts of the interval where the
 /// polynomial keeps one sign (the roots of the derivatives, found by the
 /// recursion, need no such pass: the monotone pieces are found either way).
-fn solve(c: &[f64], lo: f64, hi: f64, out: &mut [f64; MAX_DEGREE], narrow: bool) -> usize {
+/// The scratch tables hold `N` entries, at least `c.len()`: zeroing tables
+/// sized for degree 35 at every level would cost the quartics more than
+/// their roots.
+fn solve<const N: usize>(c: &[f64], lo: f64, hi: f64, out: &mut [f64], narrow: bool) -> usize {
     let mut n = c.len();
     while n > 0 && c[n - 1] == 0.0 {
         n -= 1;
@@ -69,11 +76,7 @@ fn solve(c: &[f64], lo: f64, hi: f64, out: &mut [f64; MAX_DEGREE], narrow: bool)
     if narrow && n > 3 {
         // Scratch sized to fit: zeroing degree-35 tables would cost the
         // quartics more than the test saves.
-        let span = if n <= 9 {
-            sign_changing_span::<9>(c, lo, hi)
-        } else {
-            sign_changing_span::<{ MAX_DEGREE + 1 }>(c, lo, hi)
-        };
+        let span = sign_changing_span::<N>(c, lo, hi);
         match span {
             Some((a, b)) => (lo, hi) = (a, b),
             None => return 0,
@@ -86,12 +89,12 @@ fn solve(c: &[f64], lo: f64, hi: f64, out: &mut [f64; MAX_DEGREE], narrow: bool)
         }
         3 => quadratic(c[2], c[1], c[0], lo, hi, out),
         _ => {
-            let mut d = [0.0; MAX_DEGREE];
+            let mut d = [0.0; N];
             for i in 1..n {
                 d[i - 1] = c[i] * i as f64;
             }
-            let mut crit = [0.0; MAX_DEGREE];
-            let m = solve(&d[..n - 1], lo, hi, &mut crit, false);
+            let mut crit = [0.0; N];
+            let m = solve::<N>(&d[..n - 1], lo, hi, &mut crit, false);
             let mut count = 0;
             let mut a = lo;
             let mut fa = eval(c, a);
@@ -434,8 +437,8 @@ mod tests {
                 (a, a + rng.range(0.0, 6.0))
             };
             let (mut with, mut without) = ([0.0; MAX_DEGREE], [0.0; MAX_DEGREE]);
-            let n = solve(&c, lo, hi, &mut with, true);
-            let m = solve(&c, lo, hi, &mut without, false);
+            let n = solve::<{ MAX_DEGREE + 1 }>(&c, lo, hi, &mut with, true);
+            let m = solve::<{ MAX_DEGREE + 1 }>(&c, lo, hi, &mut without, false);
             assert_eq!(
                 n,
                 m,
