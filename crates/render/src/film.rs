@@ -272,15 +272,26 @@ impl CentreSamples {
         })
     }
 
-    fn get(&self, tracer: &Tracer, x: i64, y: i64, ctx: &mut TraceContext) -> Radiance {
+    /// The shared cell of pixel (`x`, `y`), if it lies on an edge line.
+    fn cell(&self, x: i64, y: i64) -> Option<&std::sync::OnceLock<Radiance>> {
         let (cx, cy) = ((x - self.x0) as usize, (y - self.y0) as usize);
         let (w, h) = (self.col_index.len(), self.row_index.len());
-        let cell = match (self.row_index.get(cy), self.col_index.get(cx)) {
-            (Some(&r), Some(_)) if r != u32::MAX => &self.rows[r as usize * w + cx],
-            (Some(_), Some(&c)) if c != u32::MAX => &self.cols[c as usize * h + cy],
-            _ => return centre_sample(tracer, x, y, ctx),
-        };
-        *cell.get_or_init(|| centre_sample(tracer, x, y, ctx))
+        match (self.row_index.get(cy), self.col_index.get(cx)) {
+            (Some(&r), Some(_)) if r != u32::MAX => Some(&self.rows[r as usize * w + cx]),
+            (Some(_), Some(&c)) if c != u32::MAX => Some(&self.cols[c as usize * h + cy]),
+            _ => None,
+        }
+    }
+
+    fn get(&self, tracer: &Tracer, x: i64, y: i64, ctx: &mut TraceContext) -> Radiance {
+        match self.cell(x, y) {
+            Some(cell) => *cell.get_or_init(|| centre_sample(tracer, x, y, ctx)),
+            None => centre_sample(tracer, x, y, ctx),
+        }
+    }
+
+    fn is_shared(&self, x: i64, y: i64) -> bool {
+        self.cell(x, y).is_some()
     }
 }
 
@@ -349,13 +360,22 @@ fn render_tile_adaptive(
     let (bx1, by1) = (tile.x1 as i64 + 1, tile.y1 as i64 + 1);
     let bw = (bx1 - bx0) as usize;
     let mut centre = Vec::with_capacity(bw * (by1 - by0) as usize);
+    // Focal blur keeps the lens samples of the centre samples for the
+    // supersamples of the same pixels (crate::focal_blur). Not those of
+    // shared centre samples, which this tile may or may not be the one to
+    // trace: its ray count stays a function of the tile alone.
+    ctx.lens_samples.keep_all(true);
     for y in by0..by1 {
         for x in bx0..bx1 {
             let corner = (x == bx0 || x == bx1 - 1) && (y == by0 || y == by1 - 1);
             centre.push(if corner {
                 Radiance::default()
             } else if let Some(s) = shared {
-                s.get(tracer, x, y, ctx)
+                let r = s.get(tracer, x, y, ctx);
+                if s.is_shared(x, y) {
+                    ctx.lens_samples.forget(x, y);
+                }
+                r
             } else {
                 centre_sample(tracer, x, y, ctx)
             });
@@ -447,6 +467,7 @@ fn render_tile_adaptive(
             }
         }
     }
+    ctx.lens_samples.keep_all(false);
     fin.into_iter().map(|r| to_pixel(r, 1.0)).collect()
 }
 

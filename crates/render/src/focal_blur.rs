@@ -16,6 +16,13 @@
 //!
 //! Determinism: the lens sequence is fixed and the jitter is a hash of the
 //! pixel and sample number, so the image does not depend on tile order.
+//!
+//! Every sample but the first depends only on the pixel and the sample
+//! number, not on the position inside the pixel: a pixel's centre sample
+//! and its anti-aliasing supersamples share them. They are kept for the
+//! last pixel traced, and while a tile is anti-aliased for all of its
+//! pixels (`PixelSamples`), and reused, so a supersampled pixel traces its
+//! later lens samples once instead of once per supersample.
 
 use crate::camera::FocalBlur;
 use crate::trace::{Radiance, TraceContext, Tracer};
@@ -34,27 +41,42 @@ pub fn trace(
     let z = blur.z;
     let (fx, fy) = (x.floor(), y.floor());
     let (px, py) = (fx as i64 as u64, fy as i64 as u64);
+    let reuse = tracer.rays_independent();
+    ctx.lens_samples.select(reuse.then_some((px, py)));
     let mut sum = DVec3::ZERO;
     let mut sum_sq = DVec3::ZERO;
     let mut transparency = 0.0;
     let mut n = 0u32;
     while n < n_max {
-        let lens = blur
-            .lens
-            .get(n as usize)
-            .copied()
-            .unwrap_or_else(|| lens_point(n, n_max));
-        let (jx, jy) = hash2(px, py, n as u64);
-        // The first ray goes through the pixel position itself.
-        let (sx, sy) = if n == 0 { (x, y) } else { (fx + jx, fy + jy) };
-        let r = match tracer.camera.ray_through_lens(sx, sy, lens) {
-            Some(ray) => tracer.trace_camera_ray(&ray, ctx),
-            None => Radiance::NO_RAY,
+        let known = (n as usize)
+            .checked_sub(1)
+            .and_then(|i| ctx.lens_samples.samples.get(i).copied());
+        let (c, t) = match known {
+            Some(s) => s,
+            None => {
+                let lens = blur
+                    .lens
+                    .get(n as usize)
+                    .copied()
+                    .unwrap_or_else(|| lens_point(n, n_max));
+                let (jx, jy) = hash2(px, py, n as u64);
+                // The first ray goes through the pixel position itself.
+                let (sx, sy) = if n == 0 { (x, y) } else { (fx + jx, fy + jy) };
+                let r = match tracer.camera.ray_through_lens(sx, sy, lens) {
+                    Some(ray) => tracer.trace_camera_ray(&ray, ctx),
+                    None => Radiance::NO_RAY,
+                };
+                let s = (r.color.clamp(DVec3::ZERO, DVec3::ONE), r.transparency);
+                // Samples are found in order: sample n is the n-th kept.
+                if n > 0 && reuse {
+                    ctx.lens_samples.samples.push(s);
+                }
+                s
+            }
         };
-        let c = r.color.clamp(DVec3::ZERO, DVec3::ONE);
         sum += c;
         sum_sq += c * c;
-        transparency += r.transparency;
+        transparency += t;
         n += 1;
         if n >= blur.min_samples.max(2) {
             let nf = n as f64;
@@ -70,6 +92,59 @@ pub fn trace(
     Radiance {
         color: sum / n as f64,
         transparency: transparency / n as f64,
+    }
+}
+
+/// A lens sample: colour (clamped) and transparency.
+type LensSample = (DVec3, f64);
+
+/// The lens samples after the first of the current pixel, in order
+/// (samples 1, 2, ...), and, while `kept` is on, those of the other pixels
+/// traced since, by pixel (as `trace` names it: the floor of its position,
+/// cast through i64).
+#[derive(Default)]
+pub(crate) struct PixelSamples {
+    pixel: Option<(u64, u64)>,
+    samples: Vec<LensSample>,
+    kept: Option<std::collections::HashMap<(u64, u64), Vec<LensSample>>>,
+}
+
+impl PixelSamples {
+    /// Makes `pixel` current, with the samples known for it (none for
+    /// `None`).
+    fn select(&mut self, pixel: Option<(u64, u64)>) {
+        if pixel.is_some() && pixel == self.pixel {
+            return;
+        }
+        let before = std::mem::take(&mut self.samples);
+        if let (Some(kept), Some(p)) = (&mut self.kept, self.pixel) {
+            if !before.is_empty() {
+                kept.insert(p, before);
+            }
+        }
+        self.samples = match (&mut self.kept, pixel) {
+            (Some(kept), Some(p)) => kept.remove(&p).unwrap_or_default(),
+            _ => Vec::new(),
+        };
+        self.pixel = pixel;
+    }
+
+    /// Starts (`true`) or ends keeping the samples of every pixel, not only
+    /// the current one's.
+    pub(crate) fn keep_all(&mut self, on: bool) {
+        self.kept = on.then(Default::default);
+    }
+
+    /// Forgets the samples of pixel (`x`, `y`).
+    pub(crate) fn forget(&mut self, x: i64, y: i64) {
+        let p = (x as u64, y as u64);
+        if self.pixel == Some(p) {
+            self.pixel = None;
+            self.samples.clear();
+        }
+        if let Some(kept) = &mut self.kept {
+            kept.remove(&p);
+        }
     }
 }
 
@@ -213,6 +288,88 @@ mod tests {
                 assert!((*p - *q).length() > 0.1);
             }
         }
+    }
+
+    /// A blurred camera over a checkered plane and a sphere, with `min`
+    /// to `max` lens samples.
+    fn blurred_scene(min: u32, max: u32) -> scene::Scene {
+        use scene::{Color, Object, Pigment, PlainTexture, Shape, Span, Texture};
+        let mut s = scene::Scene::default();
+        s.camera.location = DVec3::new(0.0, 2.0, -7.0);
+        s.camera.aperture = 0.8;
+        s.camera.blur_samples = (min, max);
+        s.camera.focal_point = DVec3::new(0.0, 2.0, 0.0);
+        s.camera.variance = 1e-5;
+        s.lights.push(scene::LightSource {
+            location: DVec3::new(-5.0, 10.0, -8.0),
+            ..Default::default()
+        });
+        let textured = |shape: Shape, color: Color| {
+            let mut o = Object::new(shape, Span::default());
+            o.texture = Some(Texture::Plain(Box::new(PlainTexture {
+                pigment: Pigment::solid(color),
+                normal: None,
+                finish: Default::default(),
+            })));
+            o
+        };
+        s.objects.push(textured(
+            Shape::Sphere {
+                center: DVec3::new(0.0, 2.0, 0.0),
+                radius: 1.0,
+            },
+            Color::rgb(1.0, 0.5, 0.3),
+        ));
+        s.objects.push(textured(
+            Shape::Plane {
+                normal: DVec3::Y,
+                distance: 0.0,
+            },
+            Color::gray(0.8),
+        ));
+        s
+    }
+
+    /// A pixel's supersamples reuse the lens samples the previous position
+    /// in the pixel traced: each gives what it gives traced alone, whether
+    /// it needs fewer samples than the one before or more.
+    #[test]
+    fn reused_lens_samples_change_nothing() {
+        let s = blurred_scene(4, 30);
+        let tracer = Tracer::new(&s, 40, 30, &Default::default());
+        let blur = tracer.camera.blur.as_ref().expect("blurred camera");
+        let alone = |x: f64, y: f64| trace(&tracer, blur, x, y, &mut TraceContext::default());
+        let mut ctx = TraceContext::default();
+        let mut distinct = 0;
+        for (px, py) in [(24.0, 15.0), (20.0, 27.0), (20.0, 15.0)] {
+            let mut first = None;
+            for (dx, dy) in [(0.5, 0.5), (0.1, 0.2), (0.9, 0.7), (0.3, 0.95)] {
+                let (x, y) = (px + dx, py + dy);
+                let got = trace(&tracer, blur, x, y, &mut ctx);
+                let want = alone(x, y);
+                assert_eq!(got.color, want.color, "at ({x}, {y})");
+                assert_eq!(got.transparency, want.transparency, "at ({x}, {y})");
+                if *first.get_or_insert(want.color) != want.color {
+                    distinct += 1;
+                }
+            }
+        }
+        // The first sample differs inside a pixel, so results do too: the
+        // reuse is not just handing back the whole pixel.
+        assert!(distinct > 0);
+        // Kept for every pixel: positions of three pixels, interleaved.
+        let mut ctx = TraceContext::default();
+        ctx.lens_samples.keep_all(true);
+        for (dx, dy) in [(0.5, 0.5), (0.1, 0.2), (0.9, 0.7)] {
+            for (px, py) in [(24.0, 15.0), (20.0, 27.0), (20.0, 15.0)] {
+                let (x, y) = (px + dx, py + dy);
+                let got = trace(&tracer, blur, x, y, &mut ctx);
+                let want = alone(x, y);
+                assert_eq!(got.color, want.color, "at ({x}, {y})");
+                assert_eq!(got.transparency, want.transparency, "at ({x}, {y})");
+            }
+        }
+        assert_eq!(ctx.lens_samples.kept.as_ref().map(|k| k.len()), Some(2));
     }
 
     #[test]

@@ -342,6 +342,9 @@ pub struct TraceContext {
     /// The interior (index) whose object the hit of the last traced ray
     /// leaves, if it is such an exit: `fade_distance` applies only then.
     exited: Option<u32>,
+    /// Focal blur: the lens samples after the first of the last pixel
+    /// traced (crate::focal_blur).
+    pub(crate) lens_samples: crate::focal_blur::PixelSamples,
     pub rays: u64,
 }
 
@@ -728,6 +731,13 @@ impl Tracer {
             return r;
         }
         self.trace(ray, 1, 1.0, RayKind::Camera, ctx).0
+    }
+
+    /// Whether a camera ray's radiance is a function of the ray alone. Not
+    /// under radiosity, where a pixel's rays share the samples its first
+    /// rays gathered (`TraceContext::rad_pixel`).
+    pub(crate) fn rays_independent(&self) -> bool {
+        self.radiosity.is_none()
     }
 
     fn miss(&self, ray: &Ray) -> Radiance {
