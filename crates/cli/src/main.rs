@@ -558,13 +558,37 @@ fn render_frame(
     };
     let parse_time = start.elapsed();
 
+    // Preparing, tracing, hashing and freeing the object tree recurse once
+    // per level of it, so the render threads get a stack sized for the
+    // scene's deepest tree (at most sdl's `MAX_OBJECT_DEPTH` levels), and
+    // the rest of the frame, down to freeing the scene, runs on one of them.
+    let stack = RENDER_STACK_BASE + parsed.scene.max_object_depth() * RENDER_STACK_PER_LEVEL;
     let pool = {
-        let mut b = rayon::ThreadPoolBuilder::new();
+        let mut b = rayon::ThreadPoolBuilder::new().stack_size(stack);
         if let Some(n) = s.threads {
             b = b.num_threads(n.max(1));
         }
         b.build().context("cannot start render threads")?
     };
+    pool.install(move || render_parsed(s, window, out_path, parsed, parse_time))
+}
+
+/// Bytes of stack for a render thread, and the bytes more for each level
+/// of the deepest object tree: a 2000-level chain of intersections,
+/// unions, differences and merges, with shadows and reflection, needed
+/// 3 MiB in all (2.5 MiB overflowed), about 1.5 KiB a level; the margin
+/// is tenfold.
+const RENDER_STACK_BASE: usize = 8 << 20;
+const RENDER_STACK_PER_LEVEL: usize = 16 << 10;
+
+/// Renders a parsed frame; runs on a render thread.
+fn render_parsed(
+    s: &Settings,
+    window: Option<render::Window>,
+    out_path: &std::path::Path,
+    parsed: sdl::Parsed,
+    parse_time: std::time::Duration,
+) -> Result<ExitCode> {
     let aa = s.antialias.then_some(render::AntiAlias {
         threshold: s.aa_threshold,
         method: s.aa_method,
@@ -631,18 +655,16 @@ fn render_frame(
     let new_tiles = std::sync::atomic::AtomicUsize::new(0);
     let last_save = std::sync::Mutex::new(Instant::now());
     let render_start = Instant::now();
-    let tracer = pool.install(|| {
-        render::Tracer::new(
-            &parsed.scene,
-            s.width,
-            s.height,
-            &render::TraceOptions {
-                alpha: s.alpha,
-                max_trace_level: None,
-            },
-        )
-    });
-    let (_, rays) = pool.install(|| {
+    let tracer = render::Tracer::new(
+        &parsed.scene,
+        s.width,
+        s.height,
+        &render::TraceOptions {
+            alpha: s.alpha,
+            max_trace_level: None,
+        },
+    );
+    let (_, rays) = {
         render::film::render_tiles(&tracer, &todo, aa, &|tile, px| {
             if let Some(b) = &bar {
                 b.inc(((tile.x1 - tile.x0) * (tile.y1 - tile.y0)) as u64);
@@ -666,7 +688,7 @@ fn render_frame(
                 || stop_after.is_some_and(|k| n >= k);
             !stop
         })
-    });
+    };
     if let Some(b) = &bar {
         b.finish_and_clear();
     }

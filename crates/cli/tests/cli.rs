@@ -477,3 +477,45 @@ fn trace_inside_and_extents_use_the_renderers_geometry() {
         stderr(&o)
     );
 }
+
+/// A declared object used inside its own new value deepens the tree without
+/// nesting braces: 2000 levels of CSG must render (building the geometry,
+/// tracing camera, shadow and reflected rays through it, hashing the scene
+/// for a shard and freeing it), not overflow a stack.
+#[test]
+fn deep_object_tree_renders() {
+    let d = tempdir("deep");
+    std::fs::write(
+        d.join("deep.pov"),
+        "camera { location <0,0,-10> look_at 0 }\n\
+         light_source { <5,5,-10> rgb 1 }\n\
+         #declare A = sphere { 0, 1 }\n\
+         #for (i, 1, 2000)\n\
+         #switch (mod(i, 4))\n\
+         #case (0) #declare A = intersection { object { A } sphere { 0, 1.5 } } #break\n\
+         #case (1) #declare A = union { object { A } sphere { 0.001*y, 0.9 } } #break\n\
+         #case (2) #declare A = difference { object { A } sphere { 5*x, 0.1 } } #break\n\
+         #case (3) #declare A = merge { object { A } sphere { 0, 0.5 } clipped_by { sphere { 0, 2 } } } #break\n\
+         #end\n\
+         #end\n\
+         object { A pigment { rgb 1 } finish { reflection 0.3 } }\n\
+         plane { y, -2 pigment { rgb 1 } }\n",
+    )
+    .unwrap();
+    for args in [
+        &["+Ideep.pov", "+W8", "+H8", "+Ofull.png", "-V"][..],
+        &[
+            "+Ideep.pov",
+            "+W8",
+            "+H8",
+            "+Opart.png",
+            "--shard",
+            "1/2",
+            "-V",
+        ][..],
+    ] {
+        let o = strahl(&d, args);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    assert!(d.join("full.png").exists() && d.join("part.png").exists());
+}

@@ -770,6 +770,27 @@ impl Object {
         }
     }
 
+    /// The levels of the object tree below and including this object:
+    /// 1 for a primitive, one more than its deepest child, clipping or
+    /// bounding object for the others. Walks the tree with a heap stack,
+    /// so any depth is safe to measure.
+    pub fn depth(&self) -> usize {
+        let mut deepest = 0;
+        let mut todo: Vec<(&Object, usize)> = vec![(self, 1)];
+        while let Some((o, d)) = todo.pop() {
+            deepest = deepest.max(d);
+            for c in o
+                .children()
+                .iter()
+                .chain(&o.bounded_by)
+                .chain(&o.clipped_by)
+            {
+                todo.push((c, d + 1));
+            }
+        }
+        deepest
+    }
+
     /// Applies a transform after everything applied so far: to the shape
     /// (or, for CSG, to every child), its textures, and its clipping and
     /// bounding objects.
@@ -957,4 +978,58 @@ pub struct Scene {
     pub declared_version: Option<f64>,
     /// Functions used by patterns (`Pattern::Function` indexes this).
     pub functions: Vec<function::Function>,
+}
+
+impl Scene {
+    /// The deepest object tree of the scene ([`Object::depth`]), counting
+    /// the objects of lights (`looks_like`, `projected_through`) too.
+    pub fn max_object_depth(&self) -> usize {
+        let lights = self.lights.iter().flat_map(|l| {
+            l.looks_like
+                .iter()
+                .chain(&l.projected_through)
+                .map(|o| o.depth())
+        });
+        self.objects
+            .iter()
+            .map(Object::depth)
+            .chain(lights)
+            .max()
+            .unwrap_or(0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sphere() -> Object {
+        Object::new(
+            Shape::Sphere {
+                center: DVec3::ZERO,
+                radius: 1.0,
+            },
+            Span::default(),
+        )
+    }
+
+    #[test]
+    fn depth_counts_csg_clipping_and_bounding_levels() {
+        assert_eq!(sphere().depth(), 1);
+        let mut clipped = sphere();
+        clipped
+            .clipped_by
+            .push(Object::new(Shape::Union(vec![sphere()]), Span::default()));
+        assert_eq!(clipped.depth(), 3);
+        let mut chain = sphere();
+        for _ in 0..100_000 {
+            chain = Object::new(Shape::Intersection(vec![chain, sphere()]), Span::default());
+        }
+        let mut top = Object::new(Shape::Union(vec![sphere(), clipped]), Span::default());
+        top.bounded_by.push(chain);
+        assert_eq!(top.depth(), 100_002);
+        // Freeing a tree this deep recurses too; it is left to leak here
+        // rather than sized for the test thread's stack.
+        std::mem::forget(top);
+    }
 }

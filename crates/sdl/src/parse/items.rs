@@ -22,7 +22,7 @@ use scene::{
     Camera, CameraKind, Color, DAffine3, DVec3, Fog, MeshCamera, Rainbow, SkySphere, Transform,
 };
 
-use super::object::is_object_keyword;
+use super::object::{is_object_keyword, MAX_OBJECT_DEPTH};
 use super::{PResult, Parser};
 use crate::lexer::{Interner, Punct, Tok};
 use crate::source::Span;
@@ -83,6 +83,23 @@ impl<'o> Parser<'o> {
     fn scene_statement(&mut self, k: &'static str, span: Span) -> PResult<()> {
         if is_object_keyword(k) {
             let o = self.parse_object(k)?;
+            let light_objects = o.lights.iter().flat_map(|l| {
+                l.looks_like
+                    .iter()
+                    .chain(&l.projected_through)
+                    .map(|b| &**b)
+            });
+            for obj in o.object.iter().chain(light_objects) {
+                let depth = obj.depth();
+                if depth > MAX_OBJECT_DEPTH {
+                    return Err(self.err(
+                        obj.span,
+                        format!(
+                            "this object's tree is {depth} levels deep, deeper than {MAX_OBJECT_DEPTH}"
+                        ),
+                    ));
+                }
+            }
             if let Some(obj) = o.object {
                 self.scene.objects.push(obj);
             }

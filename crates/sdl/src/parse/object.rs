@@ -64,6 +64,13 @@ use crate::source::Span;
 use crate::value::{Material, Obj, Value};
 
 /// POV-Ray's highest `poly` order.
+/// The deepest object tree a scene may hold (CSG levels, with clipping
+/// and bounding objects). A declared object used inside its own new value
+/// (`#declare A = union { object { A } ... }` in a loop) deepens the tree
+/// without nesting any braces, so `MAX_NESTING` does not bound it; the
+/// renderer's threads get a stack sized for this depth.
+pub const MAX_OBJECT_DEPTH: usize = 10_000;
+
 const MAX_POLY_ORDER: u32 = 35;
 
 /// Image types a height_field may name before its file.
