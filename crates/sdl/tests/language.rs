@@ -553,3 +553,75 @@ fn bump_map_keeps_its_bump_size_and_use_index() {
         .collect();
     assert_eq!(got, [(0.5, false), (3.0, true), (-2.0, false)]);
 }
+
+#[test]
+fn image_blocks_take_what_povray_takes() {
+    // Measured with POV-Ray 3.7: an image_map's interpolate must be 2, 3
+    // or 4 ("Invalid interpolate value", also for an earlier one that a
+    // later one would replace); filter/transmit belong to image_map,
+    // bump_size to bump_map, use_alpha to image_pattern.
+    let rejected = [
+        (
+            "pigment { image_map { png \"a.png\" interpolate 0 } }",
+            "interpolate",
+        ),
+        (
+            "pigment { image_map { png \"a.png\" interpolate 1.9 } }",
+            "interpolate",
+        ),
+        (
+            "pigment { image_map { png \"a.png\" interpolate 5 } }",
+            "interpolate",
+        ),
+        (
+            "pigment { image_map { png \"a.png\" interpolate 0 interpolate 2 } }",
+            "interpolate",
+        ),
+        (
+            "pigment { image_map { png \"a.png\" use_alpha } }",
+            "use_alpha",
+        ),
+        (
+            "pigment { image_map { png \"a.png\" bump_size 2 } }",
+            "bump_size",
+        ),
+        (
+            "pigment { image_pattern { png \"a.png\" filter all 0.5 } }",
+            "filter",
+        ),
+        (
+            "pigment { image_pattern { png \"a.png\" transmit 1, 0.5 } }",
+            "transmit",
+        ),
+        (
+            "normal { bump_map { png \"a.png\" transmit all 0.5 } }",
+            "transmit",
+        ),
+        (
+            "normal { bump_map { png \"a.png\" use_alpha } }",
+            "use_alpha",
+        ),
+    ];
+    for (block, word) in rejected {
+        let src = format!("plane {{ y, 0 {block} }}");
+        let f = parse_str("t.pov", &src, &ParseOptions::default()).unwrap_err();
+        assert!(
+            f.error.message.contains(word),
+            "{block}: {}",
+            f.error.message
+        );
+    }
+    let accepted = [
+        "pigment { image_map { png \"a.png\" interpolate 2.5 filter all 0.5 transmit 1, 0.3 } }",
+        "pigment { image_map { png \"a.png\" interpolate 4.9 } }",
+        "pigment { image_pattern { png \"a.png\" interpolate 0 use_alpha } }",
+        "pigment { image_pattern { png \"a.png\" interpolate 7 } }",
+        "normal { bump_map { png \"a.png\" interpolate 1 bump_size 2 } }",
+    ];
+    for block in accepted {
+        let src = format!("plane {{ y, 0 {block} }}");
+        if let Err(f) = parse_str("t.pov", &src, &ParseOptions::default()) {
+            panic!("{block}: {}", f.error.message);
+        }
+    }
+}

@@ -12,24 +12,9 @@
 //! and one pixel down-right and down-left of it; their differences tilt
 //! the normal in a frame built around the pattern's y axis.
 
-use super::image::{map_point, Image};
+use super::image::{filter_taps, map_point, Filter, Image};
 use glam::{DAffine3, DMat3, DVec3};
 use scene::ImageMap;
-
-/// How heights are read between texel centres (`interpolate`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Filter {
-    /// No `interpolate`: the texel the point lies in.
-    Nearest,
-    /// `interpolate 2`, and 3 (POV-Ray's bicubic, not reproduced).
-    Bilinear,
-    /// `interpolate 4`: the four nearest texels weighted by the inverse
-    /// square of their distance.
-    InverseSquare,
-    /// Any other value: POV-Ray draws no relief at all (measured with 1, 5,
-    /// 6, 7).
-    Flat,
-}
 
 /// The heights of an image's texels, rows from the top.
 #[derive(Clone, Debug)]
@@ -47,11 +32,7 @@ impl HeightField {
             // One unit of height per palette index (index 1 over index 0
             // tilts the normal by bump_size, measured).
             (Some(indices), true) => indices.iter().map(|&i| i as f64).collect(),
-            _ => image
-                .pixels
-                .iter()
-                .map(|c| texel_height(c, image.grey8_png))
-                .collect(),
+            _ => image.pixels.iter().map(texel_height).collect(),
         };
         HeightField {
             width: image.width,
@@ -60,64 +41,16 @@ impl HeightField {
         }
     }
 
-    /// The height of texel column `x`, row `y` counted up from the
-    /// bottom; outside the image the texels repeat, or with `once` the
-    /// edge texels continue.
-    fn texel(&self, x: i64, y: i64, once: bool) -> f64 {
-        let (w, h) = (self.width as i64, self.height as i64);
-        let (x, y) = if once {
-            (x.clamp(0, w - 1), y.clamp(0, h - 1))
-        } else {
-            (x.rem_euclid(w), y.rem_euclid(h))
-        };
-        self.heights[(h - 1 - y) as usize * self.width + x as usize]
-    }
-
     /// The height at pixel coordinates (x right, y up, texel centres at
-    /// half-integers). A point on a texel's edge reads the texel to its
-    /// right and the one above it, and the interpolating filters pick their
-    /// texels the same way (measured: it matters to `interpolate 4`, whose
-    /// four texels all count even at a texel's centre row or column).
-    /// Points outside the image read it repeated, also with `once`; but
-    /// then the filters do not reach across the image's edges to the
-    /// other side (measured).
+    /// half-integers), read with `filter` as an image map reads colours
+    /// (crate::texture::image::filter_taps). Points outside the image read
+    /// it repeated, also with `once` (measured).
     fn sample(&self, x: f64, y: f64, filter: Filter, once: bool) -> f64 {
-        let (x, y) = if once {
-            (
-                x.rem_euclid(self.width as f64),
-                y.rem_euclid(self.height as f64),
-            )
-        } else {
-            (x, y)
-        };
-        if filter == Filter::Nearest {
-            return self.texel(x.floor() as i64, y.floor() as i64, once);
-        }
-        let (fx, fy) = (x - 0.5, y - 0.5);
-        let (x0, y0) = (fx.floor(), fy.floor());
-        let (tx, ty) = (fx - x0, fy - y0);
-        let (x0, y0) = (x0 as i64, y0 as i64);
-        let corners = [
-            (self.texel(x0, y0, once), 1.0 - tx, 1.0 - ty),
-            (self.texel(x0 + 1, y0, once), tx, 1.0 - ty),
-            (self.texel(x0, y0 + 1, once), 1.0 - tx, ty),
-            (self.texel(x0 + 1, y0 + 1, once), tx, ty),
-        ];
-        if filter == Filter::Bilinear {
-            return corners.iter().map(|(h, wx, wy)| h * wx * wy).sum();
-        }
-        // Each corner's distance from the point is (1 − wx, 1 − wy).
         let mut sum = 0.0;
-        let mut weights = 0.0;
-        for (h, wx, wy) in corners {
-            let d2 = (1.0 - wx) * (1.0 - wx) + (1.0 - wy) * (1.0 - wy);
-            if d2 == 0.0 {
-                return h;
-            }
-            sum += h / d2;
-            weights += 1.0 / d2;
-        }
-        sum / weights
+        filter_taps(self.width, self.height, x, y, filter, once, |i, w| {
+            sum += self.heights[i] * w
+        });
+        sum
     }
 
     /// The tilts along u and v, per unit of bump_size, at pixel
@@ -132,14 +65,9 @@ impl HeightField {
 }
 
 /// A texel's height from its colour: the grey `0.297 r + 0.589 g + 0.114 b`
-/// of the values. For an 8-bit greyscale PNG POV-Ray keeps whole grey
-/// levels, computed in single precision and rounded down, so some levels
-/// read one lower (3, 5, 6, 10, ...; measured for all 256).
-fn texel_height(c: &[f32; 4], grey8_png: bool) -> f64 {
-    if grey8_png {
-        let grey = (0.297f32 * c[0] + 0.589f32 * c[1]) + 0.114f32 * c[2];
-        return (grey * 255.0).floor() as f64 / 255.0;
-    }
+/// of the values (an 8-bit greyscale PNG's are whole grey levels already,
+/// crate::texture::image).
+fn texel_height(c: &[f32; 4]) -> f64 {
     0.297 * c[0] as f64 + 0.589 * c[1] as f64 + 0.114 * c[2] as f64
 }
 
@@ -148,7 +76,8 @@ fn texel_height(c: &[f32; 4], grey8_png: bool) -> f64 {
 pub struct PreparedBumpMap {
     heights: HeightField,
     map: Box<ImageMap>,
-    filter: Filter,
+    /// `None` for the `interpolate` values that draw no relief.
+    filter: Option<Filter>,
     bump_size: f64,
     pattern_from_world: DAffine3,
     /// Carries world normals into pattern space (the transpose of the
@@ -167,12 +96,9 @@ impl PreparedBumpMap {
         world_from_pattern: DAffine3,
     ) -> Self {
         let pattern_from_world = world_from_pattern.inverse();
-        let filter = match map.interpolate {
-            0 => Filter::Nearest,
-            2 | 3 => Filter::Bilinear,
-            4 => Filter::InverseSquare,
-            _ => Filter::Flat,
-        };
+        // Any `interpolate` value other than 0, 2, 3 and 4 draws no relief
+        // at all (measured with 1, 5, 6 and 7).
+        let filter = Filter::of(map.interpolate);
         PreparedBumpMap {
             heights: HeightField::new(image, use_index),
             map: Box::new(map.clone()),
@@ -187,9 +113,9 @@ impl PreparedBumpMap {
     /// The perturbed unit normal at world point `p` for the unit normal `n`
     /// that faces the viewer.
     pub fn perturb(&self, p: DVec3, n: DVec3) -> DVec3 {
-        if self.filter == Filter::Flat {
+        let Some(filter) = self.filter else {
             return n;
-        }
+        };
         let local = self.pattern_from_world.transform_point3(p);
         // Outside a `once` image the normal is left alone; inside, the
         // samples beside the point wrap around the image (measured).
@@ -200,7 +126,7 @@ impl PreparedBumpMap {
         let (tu, tv) = h.tilts(
             u * h.width as f64,
             v * h.height as f64,
-            self.filter,
+            filter,
             self.map.once,
         );
         let Some(n_pattern) = (self.pattern_normal_from_world * n).try_normalize() else {
@@ -242,27 +168,9 @@ mod tests {
                 })
                 .collect(),
             indices: None,
+            alpha: false,
             grey8_png: false,
         }
-    }
-
-    #[test]
-    fn grey8_png_levels_read_as_measured() {
-        // The levels POV-Ray reads one lower from an 8-bit greyscale PNG
-        // (measured with one lone texel per level), up to 60.
-        let lower: Vec<u8> = (0..=60u8)
-            .filter(|&g| {
-                let v = g as f32 / 255.0;
-                texel_height(&[v, v, v, 1.0], true) < g as f64 / 255.0 - 1e-9
-            })
-            .collect();
-        assert_eq!(
-            lower,
-            [3, 5, 6, 10, 12, 20, 23, 24, 25, 29, 31, 35, 40, 43, 45, 46, 48, 50, 51, 53, 55, 58]
-        );
-        // An RGB file keeps the exact grey.
-        let v = 3.0f32 / 255.0;
-        assert!((texel_height(&[v, v, v, 1.0], false) - 3.0 / 255.0).abs() < 1e-9);
     }
 
     #[test]

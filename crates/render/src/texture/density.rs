@@ -134,7 +134,7 @@ impl DensityGrid {
 }
 
 /// Catmull-Rom weights of the four samples around fraction `t`.
-fn catmull_rom(t: f64) -> [f64; 4] {
+pub(super) fn catmull_rom(t: f64) -> [f64; 4] {
     let (t2, t3) = (t * t, t * t * t);
     [
         0.5 * (-t3 + 2.0 * t2 - t),

@@ -13,6 +13,7 @@
 //! (repeated unless `once`), 1 wraps it around a sphere, 2 around a
 //! cylinder (y from 0 to 1), 5 around a torus (major radius 1).
 
+use super::density::catmull_rom;
 use glam::DVec3;
 use scene::ImageMap;
 use std::f64::consts::{PI, TAU};
@@ -38,8 +39,11 @@ pub struct Image {
     pub height: usize,
     pub pixels: Vec<[f32; 4]>,
     pub indices: Option<Vec<u8>>,
-    /// An 8-bit (or lower) greyscale PNG without alpha, whose bump-map
-    /// heights POV-Ray rounds to whole grey levels (crate::texture::bump_map).
+    /// Whether the file has an alpha channel or a palette (whose entries
+    /// may be transparent): `image_pattern`'s `use_alpha` reads it.
+    pub alpha: bool,
+    /// An 8-bit (or lower) greyscale PNG without alpha, whose values
+    /// POV-Ray keeps as whole grey levels of the working space.
     pub grey8_png: bool,
 }
 
@@ -103,14 +107,21 @@ impl Image {
             message,
         };
         let lower = path.to_ascii_lowercase();
-        let (mut img, file_gamma) = if bytes.starts_with(b"\x89PNG") {
+        let (img, file_gamma) = if bytes.starts_with(b"\x89PNG") {
             decode_png(&bytes).map_err(decode_err)?
         } else if bytes.first() == Some(&b'P')
             && matches!(bytes.get(1), Some(b'2' | b'3' | b'5' | b'6'))
         {
-            // POV-Ray 3.7 reads PPM/PGM values as linear (measured: 128
-            // shows as linear 0.502).
-            (decode_pnm(&bytes).map_err(decode_err)?, Some(1.0))
+            // POV-Ray 3.7 takes PPM/PGM values as they are, in the working
+            // space (measured: 128 reads 0.502 with assumed_gamma 1, and
+            // 200 is written as linear (200/255)^2.2 with assumed_gamma 2.2).
+            let img = decode_pnm(&bytes).map_err(decode_err)?;
+            let space = if gamma.is_none() {
+                ImageSpace::Legacy
+            } else {
+                space
+            };
+            return Ok(decode_colours(img, gamma, None, space));
         } else if lower.ends_with(".tga") {
             (decode_tga(&bytes).map_err(decode_err)?, None)
         } else if bytes.starts_with(&[0xFF, 0xD8]) {
@@ -122,71 +133,182 @@ impl Image {
                 "unsupported format (strahl reads PNG, JPEG, GIF, PPM/PGM and TGA)".into(),
             ));
         };
-        let to_linear = |v: f32| -> f32 {
-            match gamma.or(file_gamma) {
-                Some(g) if (g - 1.0).abs() < 1e-9 => v,
-                Some(g) => v.powf(g as f32),
-                None => srgb_to_linear(v),
-            }
-        };
-        let decode = |v: f32| -> f32 {
-            match space {
-                ImageSpace::Linear => to_linear(v),
-                ImageSpace::Legacy if gamma.is_none() => v,
-                ImageSpace::Legacy => to_linear(v),
-                ImageSpace::Gamma(g) => to_linear(v).max(0.0).powf((1.0 / g) as f32),
-            }
-        };
-        for p in &mut img.pixels {
-            for c in p.iter_mut().take(3) {
-                *c = decode(*c);
-            }
-        }
-        Ok(img)
+        Ok(decode_colours(img, gamma, file_gamma, space))
     }
 
-    fn texel(&self, x: i64, y: i64) -> [f32; 4] {
-        let x = x.rem_euclid(self.width as i64) as usize;
-        let y = y.rem_euclid(self.height as i64) as usize;
-        self.pixels[y * self.width + x]
-    }
-
-    /// The texel index at (x, y), for palette images.
+    /// The texel index at (u, v), for palette images.
     pub fn index_at(&self, u: f64, v: f64) -> Option<u8> {
         let idx = self.indices.as_ref()?;
-        let (x, y) = self.pixel_of(u, v);
-        Some(idx[y * self.width + x])
+        let mut index = 0;
+        self.taps(u, v, Filter::Nearest, false, |i, _| index = idx[i]);
+        Some(index)
     }
 
-    fn pixel_of(&self, u: f64, v: f64) -> (usize, usize) {
-        let x = ((u * self.width as f64) as i64).clamp(0, self.width as i64 - 1) as usize;
-        let y = (((1.0 - v) * self.height as f64) as i64).clamp(0, self.height as i64 - 1) as usize;
-        (x, y)
+    /// Calls `tap(pixel, weight)` for the texels (indices into `pixels`)
+    /// that `filter` reads at image coordinates (u, v) in [0, 1)² (v up).
+    pub fn taps(&self, u: f64, v: f64, filter: Filter, once: bool, tap: impl FnMut(usize, f64)) {
+        let (x, y) = (u * self.width as f64, v * self.height as f64);
+        filter_taps(self.width, self.height, x, y, filter, once, tap);
     }
 
-    /// The colour at image coordinates (u, v) in [0, 1]² (v up), nearest or
-    /// bilinear (`interpolate 2`; 4, normalised distance, is drawn bilinear).
-    pub fn sample(&self, u: f64, v: f64, interpolate: u32) -> [f32; 4] {
-        if interpolate == 0 {
-            let (x, y) = self.pixel_of(u, v);
-            return self.pixels[y * self.width + x];
+    /// The colour at image coordinates (u, v) in [0, 1)² (v up).
+    pub fn sample(&self, u: f64, v: f64, filter: Filter, once: bool) -> [f32; 4] {
+        let mut sum = [0.0f64; 4];
+        self.taps(u, v, filter, once, |i, w| {
+            for (s, c) in sum.iter_mut().zip(self.pixels[i]) {
+                *s += c as f64 * w;
+            }
+        });
+        sum.map(|s| s as f32)
+    }
+}
+
+/// Takes a decoded image's colours (file values in [0, 1]) into `space`:
+/// `gamma` is the map's `gamma` (negative for `srgb`), `file_gamma` the
+/// file's own (`None`: sRGB).
+fn decode_colours(
+    mut img: Image,
+    gamma: Option<f64>,
+    file_gamma: Option<f64>,
+    space: ImageSpace,
+) -> Image {
+    let to_linear = |v: f32| -> f32 {
+        match gamma.or(file_gamma) {
+            Some(g) if (g - 1.0).abs() < 1e-9 => v,
+            Some(g) if g > 0.0 => v.powf(g as f32),
+            _ => srgb_to_linear(v),
         }
-        let fx = u * self.width as f64 - 0.5;
-        let fy = (1.0 - v) * self.height as f64 - 0.5;
-        let (x0, y0) = (fx.floor(), fy.floor());
-        let (tx, ty) = ((fx - x0) as f32, (fy - y0) as f32);
-        let (x0, y0) = (x0 as i64, y0 as i64);
-        let (a, b, c, d) = (
-            self.texel(x0, y0),
-            self.texel(x0 + 1, y0),
-            self.texel(x0, y0 + 1),
-            self.texel(x0 + 1, y0 + 1),
-        );
-        std::array::from_fn(|k| {
-            let top = a[k] + (b[k] - a[k]) * tx;
-            let bottom = c[k] + (d[k] - c[k]) * tx;
-            top + (bottom - top) * ty
-        })
+    };
+    let decode = |v: f32| -> f32 {
+        match space {
+            ImageSpace::Linear => to_linear(v),
+            ImageSpace::Legacy if gamma.is_none() => v,
+            ImageSpace::Legacy => to_linear(v),
+            ImageSpace::Gamma(g) => to_linear(v).max(0.0).powf((1.0 / g) as f32),
+        }
+    };
+    for p in &mut img.pixels {
+        for c in p.iter_mut().take(3) {
+            *c = decode(*c);
+        }
+        if img.grey8_png {
+            // POV-Ray keeps an 8-bit greyscale PNG as whole grey levels of
+            // the working space: the grey 0.297 r + 0.589 g + 0.114 b in
+            // single precision, rounded down (measured: levels 12, 90 and
+            // 200 read 11, 89 and 199 undecoded, and with assumed_gamma 2.2
+            // sRGB level 200 reads level 198).
+            let grey = (0.297f32 * p[0] + 0.589f32 * p[1]) + 0.114f32 * p[2];
+            let level = (grey * 255.0).floor() / 255.0;
+            p[0] = level;
+            p[1] = level;
+            p[2] = level;
+        }
+    }
+    img
+}
+
+/// How an image is read between texel centres: POV-Ray's `interpolate`
+/// (measured for image_map, image_pattern and bump_map; docs/noise.md
+/// "Image filters").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Filter {
+    /// No `interpolate` (or 0): the texel the point lies in.
+    Nearest,
+    /// `interpolate 2`: bilinear between the four nearest texel centres.
+    Bilinear,
+    /// `interpolate 3`: Catmull-Rom in x and in y over the 4×4 nearest
+    /// texels.
+    Bicubic,
+    /// `interpolate 4`: the four nearest texels weighted by the inverse
+    /// square of their distance (normalised; on a centre, that texel).
+    InverseSquare,
+}
+
+impl Filter {
+    /// The filter of an `interpolate` value, or `None` for the values
+    /// POV-Ray gives no filter (1 and 5 and up: an image_pattern then
+    /// reads 0 everywhere and a bump_map is flat; an image_map pigment
+    /// rejects them while parsing).
+    pub fn of(interpolate: u32) -> Option<Filter> {
+        match interpolate {
+            0 => Some(Filter::Nearest),
+            2 => Some(Filter::Bilinear),
+            3 => Some(Filter::Bicubic),
+            4 => Some(Filter::InverseSquare),
+            _ => None,
+        }
+    }
+}
+
+/// Calls `tap(pixel, weight)` for the texels of a `width`×`height` image
+/// (pixel = row from the top × width + column) that `filter` reads at
+/// pixel coordinates (x, y): x right, y up, texel centres at
+/// half-integers. A point on a texel's edge reads the texel right of and
+/// above the edge, and the filters choose their texels from the same
+/// rounding (measured, docs/noise.md). Beyond the image's edges the texels
+/// repeat; with `once` the point is first taken into the image (repeated)
+/// and the filters do not reach across its edges: the edge texels continue.
+pub fn filter_taps(
+    width: usize,
+    height: usize,
+    x: f64,
+    y: f64,
+    filter: Filter,
+    once: bool,
+    mut tap: impl FnMut(usize, f64),
+) {
+    let (w, h) = (width as i64, height as i64);
+    let (x, y) = if once {
+        (x.rem_euclid(width as f64), y.rem_euclid(height as f64))
+    } else {
+        (x, y)
+    };
+    let mut texel = |col: i64, row: i64, weight: f64| {
+        let (col, row) = if once {
+            (col.clamp(0, w - 1), row.clamp(0, h - 1))
+        } else {
+            (col.rem_euclid(w), row.rem_euclid(h))
+        };
+        tap((h - 1 - row) as usize * width + col as usize, weight);
+    };
+    if filter == Filter::Nearest {
+        return texel(x.floor() as i64, y.floor() as i64, 1.0);
+    }
+    let (fx, fy) = (x - 0.5, y - 0.5);
+    let (x0, y0) = (fx.floor(), fy.floor());
+    let (tx, ty) = (fx - x0, fy - y0);
+    let (x0, y0) = (x0 as i64, y0 as i64);
+    match filter {
+        Filter::Bilinear => {
+            texel(x0, y0, (1.0 - tx) * (1.0 - ty));
+            texel(x0 + 1, y0, tx * (1.0 - ty));
+            texel(x0, y0 + 1, (1.0 - tx) * ty);
+            texel(x0 + 1, y0 + 1, tx * ty);
+        }
+        Filter::Bicubic => {
+            let (wx, wy) = (catmull_rom(tx), catmull_rom(ty));
+            for (j, wy) in wy.iter().enumerate() {
+                for (i, wx) in wx.iter().enumerate() {
+                    texel(x0 - 1 + i as i64, y0 - 1 + j as i64, wx * wy);
+                }
+            }
+        }
+        _ => {
+            // Each corner's distance from the point is (tx − dx, ty − dy).
+            let corners = [(0, 0), (1, 0), (0, 1), (1, 1)];
+            let d2 = corners.map(|(dx, dy)| {
+                let (ex, ey) = (tx - dx as f64, ty - dy as f64);
+                ex * ex + ey * ey
+            });
+            if let Some(k) = d2.iter().position(|&d| d == 0.0) {
+                let (dx, dy) = corners[k];
+                return texel(x0 + dx, y0 + dy, 1.0);
+            }
+            let total: f64 = d2.iter().map(|d| 1.0 / d).sum();
+            for ((dx, dy), d) in corners.into_iter().zip(d2) {
+                texel(x0 + dx, y0 + dy, 1.0 / d / total);
+            }
+        }
     }
 }
 
@@ -325,6 +447,10 @@ fn decode_png(bytes: &[u8]) -> Result<(Image, Option<f64>), String> {
             height: h,
             pixels,
             indices,
+            alpha: matches!(
+                frame.color_type,
+                png::ColorType::GrayscaleAlpha | png::ColorType::Rgba | png::ColorType::Indexed
+            ),
             grey8_png: frame.color_type == png::ColorType::Grayscale
                 && source_depth != png::BitDepth::Sixteen,
         },
@@ -407,6 +533,7 @@ fn decode_pnm(bytes: &[u8]) -> Result<Image, String> {
         height: h,
         pixels,
         indices: None,
+        alpha: false,
         grey8_png: false,
     })
 }
@@ -464,6 +591,7 @@ fn decode_tga(bytes: &[u8]) -> Result<Image, String> {
         height: h,
         pixels,
         indices: None,
+        alpha: bpp == 4,
         grey8_png: false,
     })
 }
@@ -475,8 +603,14 @@ mod tests {
     #[test]
     fn reads_a_binary_pgm_and_samples_it() {
         let img = decode_pnm(b"P5\n2 1\n255\n\x00\xff").unwrap();
-        assert_eq!(img.sample(0.25, 0.5, 0), [0.0, 0.0, 0.0, 1.0]);
-        assert_eq!(img.sample(0.75, 0.5, 0), [1.0, 1.0, 1.0, 1.0]);
+        assert_eq!(
+            img.sample(0.25, 0.5, Filter::Nearest, false),
+            [0.0, 0.0, 0.0, 1.0]
+        );
+        assert_eq!(
+            img.sample(0.75, 0.5, Filter::Nearest, false),
+            [1.0, 1.0, 1.0, 1.0]
+        );
     }
 
     /// A 16-bit PNG keeps all 16 bits of each sample, as in POV-Ray
@@ -501,6 +635,79 @@ mod tests {
         assert!(!img.grey8_png);
     }
 
+    /// A `width`×`height` grey image, rows from the top.
+    fn grey_image(width: usize, height: usize, grey: &[f32]) -> Image {
+        Image {
+            width,
+            height,
+            pixels: grey.iter().map(|&g| [g, g, g, 1.0]).collect(),
+            indices: None,
+            alpha: false,
+            grey8_png: false,
+        }
+    }
+
+    #[test]
+    fn texel_edges_read_the_texel_right_and_above() {
+        // 4×4, rows from the top 0..3, value = row * 4 + column.
+        let v: Vec<f32> = (0..16).map(|i| i as f32).collect();
+        let img = grey_image(4, 4, &v);
+        let at = |u: f64, v: f64| img.sample(u, v, Filter::Nearest, false)[0];
+        // u = 1/4 is column 1; v = 3/4 is the top row (row 0 from the top),
+        // v = 1/4 the third from the top (measured with POV-Ray).
+        assert_eq!(at(0.25, 0.1), 13.0);
+        assert_eq!(at(0.1, 0.75), 0.0);
+        assert_eq!(at(0.1, 0.25), 8.0);
+        assert_eq!(at(0.0, 0.0), 12.0);
+    }
+
+    #[test]
+    fn filters_follow_the_measured_kernels() {
+        // A lone raised texel (column 1, row 1 from the top of 4×4); POV-Ray
+        // 3.7 measured 1/16 texel from its centre in x and y: bicubic
+        // 0.9813, inverse-square 0.9783; bicubic 1.4375 texels away in x
+        // and y 0.0048 (the product of two negative lobes).
+        let mut v = [0.0f32; 16];
+        v[5] = 1.0;
+        let img = grey_image(4, 4, &v);
+        let at = |x: f64, y_down: f64, f| img.sample(x / 4.0, 1.0 - y_down / 4.0, f, false)[0];
+        assert!((at(1.5625, 1.5625, Filter::Bicubic) - 0.9813).abs() < 1e-4);
+        assert!((at(1.5625, 1.5625, Filter::InverseSquare) - 0.9783).abs() < 1e-4);
+        assert!((at(0.0625, 0.0625, Filter::Bicubic) - 0.0048).abs() < 1e-4);
+        assert!((at(1.5, 1.5, Filter::InverseSquare) - 1.0).abs() < 1e-12);
+        assert!((at(1.75, 1.75, Filter::Bilinear) - 0.5625).abs() < 1e-6);
+        // The bicubic's neighbours dip below zero; 3.8125 texels down (the
+        // neighbourhood wraps to the top) it is positive again, measured
+        // 0.0023 at x = 0.0625.
+        assert!(at(1.5, 2.5625, Filter::Bicubic) < 0.0);
+        assert!((at(0.0625, 3.8125, Filter::Bicubic) - 0.0023).abs() < 1e-4);
+    }
+
+    #[test]
+    fn once_filters_keep_to_the_image() {
+        // Columns 0.2, 0.4, 0.6, 0.8 in one row: at u = 0 the bilinear
+        // filter reads the first texel alone with `once` (measured) and
+        // blends in the last without it; u = 1 is u = 0 again.
+        let img = grey_image(4, 1, &[0.2, 0.4, 0.6, 0.8]);
+        let at = |u: f64, once| img.sample(u, 0.5, Filter::Bilinear, once)[0];
+        assert!((at(0.0, true) - 0.2).abs() < 1e-6);
+        assert!((at(0.0, false) - 0.5).abs() < 1e-6);
+        let map = ImageMap {
+            once: true,
+            ..ImageMap::new("")
+        };
+        assert_eq!(map_point(DVec3::new(1.0, 1.0, 0.0), &map), Some((0.0, 0.0)));
+        assert_eq!(map_point(DVec3::new(1.0 + 1e-9, 0.5, 0.0), &map), None);
+    }
+
+    #[test]
+    fn interpolate_values_without_a_filter() {
+        assert_eq!(Filter::of(0), Some(Filter::Nearest));
+        assert_eq!(Filter::of(3), Some(Filter::Bicubic));
+        assert_eq!(Filter::of(1), None);
+        assert_eq!(Filter::of(5), None);
+    }
+
     #[test]
     fn planar_once_leaves_the_outside_uncovered() {
         let map = ImageMap {
@@ -512,6 +719,74 @@ mod tests {
             Some((0.5, 0.25))
         );
         assert_eq!(map_point(DVec3::new(1.5, 0.25, 0.0), &map), None);
+    }
+
+    #[test]
+    fn grey8_png_levels_read_as_measured() {
+        // The levels POV-Ray reads one lower from an 8-bit greyscale PNG
+        // taken as it is (measured with one lone texel per level, as
+        // bump_map heights and as image_map colours), up to 60.
+        let grey = |levels: &[u8], space| {
+            let img = Image {
+                width: levels.len(),
+                height: 1,
+                pixels: levels.iter().map(|&g| [g as f32 / 255.0; 4]).collect(),
+                indices: None,
+                alpha: false,
+                grey8_png: true,
+            };
+            decode_colours(img, None, None, space).pixels
+        };
+        let levels: Vec<u8> = (0..=60).collect();
+        let lower: Vec<u8> = levels
+            .iter()
+            .zip(grey(&levels, ImageSpace::Legacy))
+            .filter(|(&g, p)| p[0] < g as f32 / 255.0 - 1e-6)
+            .map(|(&g, _)| g)
+            .collect();
+        assert_eq!(
+            lower,
+            [3, 5, 6, 10, 12, 20, 23, 24, 25, 29, 31, 35, 40, 43, 45, 46, 48, 50, 51, 53, 55, 58]
+        );
+        // Decoded, the levels of the working space: sRGB 200 is level 147
+        // of linear light, and level 198 with assumed_gamma 2.2 (measured:
+        // written as 147 and as linear 146.2/255).
+        assert_eq!(grey(&[200], ImageSpace::Linear)[0][0], 147.0 / 255.0);
+        assert_eq!(grey(&[200], ImageSpace::Gamma(2.2))[0][0], 198.0 / 255.0);
+    }
+
+    #[test]
+    fn ppm_values_stay_in_the_working_space() {
+        let ppm = b"P6\n1 1\n255\n\xc8\x80\x00";
+        let path = std::env::temp_dir().join(format!("strahl-ppm-{}.ppm", std::process::id()));
+        std::fs::write(&path, ppm).unwrap();
+        let path = path.to_str().unwrap();
+        for space in [
+            ImageSpace::Linear,
+            ImageSpace::Gamma(2.2),
+            ImageSpace::Legacy,
+        ] {
+            let img = Image::load_into(path, None, space).unwrap();
+            assert_eq!(img.pixels[0], [200.0 / 255.0, 128.0 / 255.0, 0.0, 1.0]);
+        }
+        // A map's gamma still decodes them.
+        let img = Image::load_into(path, Some(2.0), ImageSpace::Linear).unwrap();
+        assert!((img.pixels[0][1] - (128.0f32 / 255.0).powi(2)).abs() < 1e-6);
+        let _ = std::fs::remove_file(path);
+    }
+
+    #[test]
+    fn gamma_srgb_decodes_with_the_srgb_curve() {
+        let img = Image {
+            width: 1,
+            height: 1,
+            pixels: vec![[0.5, 0.5, 0.5, 1.0]],
+            indices: None,
+            alpha: false,
+            grey8_png: false,
+        };
+        let img = decode_colours(img, Some(-1.0), Some(1.0), ImageSpace::Linear);
+        assert!((img.pixels[0][0] - 0.214041).abs() < 1e-5);
     }
 
     #[test]
@@ -547,6 +822,7 @@ pub(super) fn decode_jpeg(bytes: &[u8]) -> Result<Image, String> {
         height,
         pixels,
         indices: None,
+        alpha: false,
         grey8_png: false,
     })
 }
@@ -583,6 +859,7 @@ fn decode_gif(bytes: &[u8]) -> Result<Image, String> {
         height,
         pixels,
         indices: Some(indices),
+        alpha: true,
         grey8_png: false,
     })
 }

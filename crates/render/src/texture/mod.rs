@@ -25,7 +25,7 @@ pub mod warp;
 pub use scene::noise;
 
 use glam::{DAffine3, DVec2, DVec3};
-use image::{map_point, Image, ImageSpace};
+use image::{map_point, Filter, Image, ImageSpace};
 use noise::NoiseGenerator;
 use normal::PreparedNormal;
 pub use pattern::PreparedPattern;
@@ -71,10 +71,10 @@ impl TextureContext {
         self.image_in(map, self.image_space)
     }
 
-    /// The image of a `bump_map`: its file values as they are, unless the
-    /// map gives a `gamma` (POV-Ray reads a greyscale ramp as an even
-    /// slope whatever assumed_gamma is; measured).
-    pub fn bump_image(&self, map: &ImageMap) -> Option<Arc<Image>> {
+    /// The image of a `bump_map` or `image_pattern`: its file values as
+    /// they are, unless the map gives a `gamma` (POV-Ray reads a greyscale
+    /// ramp as an even slope whatever assumed_gamma is; measured).
+    pub fn raw_image(&self, map: &ImageMap) -> Option<Arc<Image>> {
         self.image_in(map, ImageSpace::Legacy)
     }
 
@@ -143,10 +143,9 @@ impl PreparedPigment {
                 };
                 if let Pattern::ImagePattern(im) = &pattern.pattern {
                     // Measured: image_pattern reads the file's values as
-                    // they are, without decoding their gamma.
-                    let mut raw = (**im).clone();
-                    raw.gamma = raw.gamma.or(Some(1.0));
-                    return match ctx.image(&raw) {
+                    // they are, without decoding their gamma, whatever
+                    // assumed_gamma is.
+                    return match ctx.raw_image(im) {
                         Some(image) => PreparedPigment::ImagePattern {
                             image,
                             map: im.clone(),
@@ -258,13 +257,28 @@ impl PreparedPigment {
                     return map_lookup(colors, 0.0, |a, b, k| a.lerp(*b, k))
                         .unwrap_or(Color::BLACK);
                 };
-                let c = image.sample(u, v, map.interpolate);
-                let value = if map.use_alpha {
-                    c[3] as f64
+                let Some(filter) = Filter::of(map.interpolate) else {
+                    // POV-Ray reads 0 for an `interpolate` it has no
+                    // filter for (measured with 1, 5 and 9).
+                    return map_lookup(colors, pattern.shape(0.0), |a, b, k| a.lerp(*b, k))
+                        .unwrap_or(Color::BLACK);
+                };
+                let c = image.sample(u, v, filter, map.once);
+                let value = if map.use_alpha && image.alpha {
+                    // The transparency: 1 for a clear texel (measured with
+                    // alpha channels and palette tRNS; an opaque palette
+                    // reads 0).
+                    1.0 - c[3] as f64
+                } else if map.use_alpha {
+                    // Measured: without an alpha channel POV-Ray reads the
+                    // red value.
+                    c[0] as f64
                 } else {
                     // POV-Ray's grey value of a colour.
                     (0.297 * c[0] + 0.589 * c[1] + 0.114 * c[2]) as f64
                 };
+                // Measured: Catmull-Rom's overshoots read 0 and 1.
+                let value = value.clamp(0.0, 1.0);
                 map_lookup(colors, pattern.shape(value), |a, b, k| a.lerp(*b, k))
                     .unwrap_or(Color::BLACK)
             }
@@ -273,30 +287,42 @@ impl PreparedPigment {
     }
 }
 
-/// An image map's colour with its `filter`/`transmit` modifiers.
+/// An image map's colour with its `filter`/`transmit` modifiers. A
+/// palette image's texels each have a filter and transmit (their alpha,
+/// their index's `filter`/`transmit`, or `filter all`/`transmit all`),
+/// interpolated with the colours; otherwise the alpha is interpolated
+/// and `transmit all` adds to its transparency (measured: alpha 128 with
+/// `transmit all 0.3` transmits 0.798, with 0.9 it transmits 1.398).
+/// With `interpolate 3` POV-Ray's transparency of an alpha image is not
+/// the Catmull-Rom of the alpha (up to 0.05 off; not reproduced, issue 4).
 fn image_color(image: &Image, map: &ImageMap, u: f64, v: f64) -> Color {
-    let c = image.sample(u, v, map.interpolate);
-    let mut color = Color::rgb(c[0] as f64, c[1] as f64, c[2] as f64);
-    if map.use_alpha || c[3] < 1.0 {
-        color.t = 1.0 - c[3] as f64;
-    }
-    if let Some(i) = image.index_at(u, v) {
-        let per_index =
-            |list: &[(u32, f64)]| list.iter().find(|(k, _)| *k == i as u32).map(|(_, a)| *a);
-        if let Some(f) = per_index(&map.filter) {
-            color.f = f;
+    // The parser accepts only the `interpolate` values with a filter.
+    let filter = Filter::of(map.interpolate).unwrap_or(Filter::Nearest);
+    let Some(indices) = &image.indices else {
+        let c = image.sample(u, v, filter, map.once);
+        let t = 1.0 - c[3] as f64 + map.transmit_all.unwrap_or(0.0);
+        let f = map.filter_all.unwrap_or(0.0);
+        return Color::rgbft(c[0] as f64, c[1] as f64, c[2] as f64, f, t);
+    };
+    let per_index = |list: &[(u32, f64)], i: usize| {
+        let index = indices[i] as u32;
+        list.iter().find(|(k, _)| *k == index).map(|(_, a)| *a)
+    };
+    let mut sum = [0.0f64; 5];
+    image.taps(u, v, filter, map.once, |i, w| {
+        let c = image.pixels[i];
+        let f = map.filter_all.or(per_index(&map.filter, i)).unwrap_or(0.0);
+        let t = map
+            .transmit_all
+            .or(per_index(&map.transmit, i))
+            .unwrap_or(1.0 - c[3] as f64);
+        let texel = [c[0] as f64, c[1] as f64, c[2] as f64, f, t];
+        for (s, c) in sum.iter_mut().zip(texel) {
+            *s += c * w;
         }
-        if let Some(t) = per_index(&map.transmit) {
-            color.t = t;
-        }
-    }
-    if let Some(f) = map.filter_all {
-        color.f = f;
-    }
-    if let Some(t) = map.transmit_all {
-        color.t = t;
-    }
-    color
+    });
+    let [r, g, b, f, t] = sum;
+    Color::rgbft(r, g, b, f, t)
 }
 
 pub(crate) fn block_entry<T>(map: &[(f64, T)], v: f64) -> Option<&(f64, T)> {

@@ -50,7 +50,7 @@ impl PreparedNormal {
                     .map(|(v, m)| (*v, PreparedNormal::new(m, ctx)))
                     .collect(),
             },
-            NormalKind::BumpMap { image, use_index } => match ctx.bump_image(image) {
+            NormalKind::BumpMap { image, use_index } => match ctx.raw_image(image) {
                 Some(img) => PreparedNormal::BumpMap(Box::new(PreparedBumpMap::new(
                     &img,
                     image,

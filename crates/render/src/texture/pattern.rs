@@ -16,7 +16,7 @@
 
 use super::crackle;
 use super::density::DensityGrid;
-use super::image::{map_point, Image};
+use super::image::{map_point, Filter, Image};
 use super::noise::{
     dnoise, dturbulence, noise, noise_many, stretched_noise, stretched_noise_many, turbulence,
     NoiseGenerator, Turbulence,
@@ -438,7 +438,7 @@ impl PreparedPattern {
                 (Some(image), Some((u, v))) => match image.index_at(u, v) {
                     Some(i) => i as f64,
                     None => {
-                        let c = image.sample(u, v, 0);
+                        let c = image.sample(u, v, Filter::Nearest, false);
                         (255.0 * (0.297 * c[0] + 0.589 * c[1] + 0.114 * c[2]) as f64).round()
                     }
                 },

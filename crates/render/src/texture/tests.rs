@@ -911,3 +911,38 @@ fn four_samples_at_once_are_bit_identical() {
         }
     }
 }
+
+#[test]
+fn image_alpha_transmits_with_transmit_all_added() {
+    // Measured with POV-Ray 3.7: alpha 128 with `transmit all 0.3`
+    // transmits 0.798, with 0.9 it transmits 1.398 (not clamped); a
+    // palette's transparent entry takes `transmit all` instead.
+    let a = 128.0f32 / 255.0;
+    let rgba = super::image::Image {
+        width: 1,
+        height: 1,
+        pixels: vec![[0.5, 0.5, 0.5, a]],
+        indices: None,
+        alpha: true,
+        grey8_png: false,
+    };
+    for (all, want) in [(0.3, 0.798), (0.9, 1.398)] {
+        let map = scene::ImageMap {
+            transmit_all: Some(all),
+            filter_all: Some(0.5),
+            ..scene::ImageMap::new("")
+        };
+        let c = super::image_color(&rgba, &map, 0.5, 0.5);
+        assert!((c.t - want).abs() < 1e-3 && c.f == 0.5, "{all}: {c:?}");
+    }
+    let palette = super::image::Image {
+        indices: Some(vec![0]),
+        pixels: vec![[0.5, 0.5, 0.5, 0.0]],
+        ..rgba
+    };
+    let map = scene::ImageMap {
+        transmit_all: Some(0.3),
+        ..scene::ImageMap::new("")
+    };
+    assert!((super::image_color(&palette, &map, 0.5, 0.5).t - 0.3).abs() < 1e-12);
+}

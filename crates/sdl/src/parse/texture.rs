@@ -317,7 +317,11 @@ impl<'o> Parser<'o> {
             if let Some(k) = self.peek_kw()? {
                 if k == "image_map" {
                     let span = self.bump().span;
-                    let im = self.parse_image_map(span)?;
+                    let im = self.parse_image_block(
+                        span,
+                        ImageBlock::ImageMap,
+                        &mut BumpModifiers::default(),
+                    )?;
                     pig = Some(Pigment {
                         kind: PigmentKind::Image(Box::new(im)),
                         ..Default::default()
@@ -1417,13 +1421,23 @@ impl<'o> Parser<'o> {
         })
     }
 
+    /// An `image_pattern` block.
     pub fn parse_image_map(&mut self, span: Span) -> PResult<ImageMap> {
-        self.parse_image_map_into(span, &mut BumpModifiers::default())
+        self.parse_image_block(
+            span,
+            ImageBlock::ImagePattern,
+            &mut BumpModifiers::default(),
+        )
     }
 
     /// An image map's block, with the modifiers only a `bump_map` reads
     /// (`bump_size`, `use_index`, `use_color`) stored in `bump`.
-    fn parse_image_map_into(&mut self, span: Span, bump: &mut BumpModifiers) -> PResult<ImageMap> {
+    fn parse_image_block(
+        &mut self,
+        span: Span,
+        block: ImageBlock,
+        bump: &mut BumpModifiers,
+    ) -> PResult<ImageMap> {
         self.expect(Punct::LBrace)?;
         if let Some(k) = self.peek_kw()? {
             if IMAGE_TYPES.contains(&k) {
@@ -1450,8 +1464,30 @@ impl<'o> Parser<'o> {
             };
             self.bump();
             match k {
+                "filter" | "transmit" | "bump_size" | "use_alpha" if !block.takes(k) => {
+                    return Err(self.err(
+                        self.last_span(),
+                        format!(
+                            "'{k}' is not a {} modifier (POV-Ray 3.7 rejects it here)",
+                            block.name()
+                        ),
+                    ))
+                }
                 "map_type" => im.map_type = self.parse_float()? as u32,
-                "interpolate" => im.interpolate = self.parse_float()? as u32,
+                "interpolate" => {
+                    let at = self.span()?;
+                    im.interpolate = self.parse_float()?.max(0.0) as u32;
+                    // POV-Ray 3.7 stops at each other value in an image_map
+                    // ("Invalid interpolate value"); image_pattern and
+                    // bump_map take any (measured).
+                    if block == ImageBlock::ImageMap && !matches!(im.interpolate, 2..=4) {
+                        return Err(self.err(
+                            at,
+                            "invalid interpolate value: an image_map takes 2 (bilinear), \
+                             3 (bicubic) or 4 (normalized distance)",
+                        ));
+                    }
+                }
                 "once" => im.once = true,
                 "use_alpha" => im.use_alpha = true,
                 "use_index" => bump.use_index = true,
@@ -1529,7 +1565,7 @@ impl<'o> Parser<'o> {
                 if k == "bump_map" {
                     let span = self.bump().span;
                     let mut mods = BumpModifiers::default();
-                    let im = self.parse_image_map_into(span, &mut mods)?;
+                    let im = self.parse_image_block(span, ImageBlock::BumpMap, &mut mods)?;
                     n = Some(Normal {
                         kind: NormalKind::BumpMap {
                             image: Box::new(im),
@@ -2145,6 +2181,35 @@ fn dummy_normal_kind() -> NormalKind {
 struct BumpModifiers {
     bump_size: Option<f64>,
     use_index: bool,
+}
+
+/// The blocks that read an image, which differ in what they accept.
+#[derive(Clone, Copy, PartialEq)]
+enum ImageBlock {
+    ImageMap,
+    ImagePattern,
+    BumpMap,
+}
+
+impl ImageBlock {
+    fn name(self) -> &'static str {
+        match self {
+            ImageBlock::ImageMap => "image_map",
+            ImageBlock::ImagePattern => "image_pattern",
+            ImageBlock::BumpMap => "bump_map",
+        }
+    }
+
+    /// Whether the block takes a modifier that only one kind reads
+    /// (measured: POV-Ray 3.7 stops with "No matching }" at the others).
+    fn takes(self, keyword: &str) -> bool {
+        match keyword {
+            "filter" | "transmit" => self == ImageBlock::ImageMap,
+            "bump_size" => self == ImageBlock::BumpMap,
+            "use_alpha" => self == ImageBlock::ImagePattern,
+            _ => true,
+        }
+    }
 }
 
 impl Parser<'_> {
