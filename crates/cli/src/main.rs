@@ -664,6 +664,9 @@ fn render_parsed(
             max_trace_level: None,
         },
     );
+    if report_image_errors(&parsed, &tracer.image_errors) {
+        return Ok(ExitCode::from(1));
+    }
     let (_, rays) = {
         render::film::render_tiles(&tracer, &todo, aa, &|tile, px| {
             if let Some(b) = &bar {
@@ -751,6 +754,35 @@ fn render_parsed(
 
 /// Set when the user presses Ctrl-C: the render stops after the tiles in
 /// flight and saves its state.
+/// Prints an error for each image the scene names that could not be read
+/// or decoded, at the place the scene names it, as POV-Ray stops on them;
+/// a missing file was warned about during the parse and renders as grey.
+/// Returns whether there was one.
+fn report_image_errors(
+    parsed: &sdl::Parsed,
+    errors: &[render::texture::image::ImageError],
+) -> bool {
+    use render::texture::image::ImageError;
+    let mut any = false;
+    for e in errors {
+        let path = match e {
+            ImageError::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound => {
+                continue
+            }
+            ImageError::Io { path, .. } | ImageError::Decode { path, .. } => path,
+        };
+        any = true;
+        match parsed.data_files.iter().find(|(p, _)| p == path) {
+            Some((_, span)) => eprintln!(
+                "{}",
+                sdl::diag::Diagnostic::error(*span, e.to_string()).render(&parsed.sources)
+            ),
+            None => eprintln!("strahl: error: {e}"),
+        }
+    }
+    any
+}
+
 fn interrupt_flag() -> &'static std::sync::atomic::AtomicBool {
     static FLAG: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
     static INSTALL: std::sync::Once = std::sync::Once::new();

@@ -161,6 +161,39 @@ fn failed_render_leaves_existing_output_untouched() {
 }
 
 #[test]
+fn unreadable_image_is_a_located_error() {
+    let d = tempdir("badimage");
+    // A file that claims to be a PNG but is not one (POV-Ray: "Cannot read
+    // PNG data"); a missing file is only warned about, as before.
+    std::fs::write(d.join("junk.png"), b"not an image").unwrap();
+    std::fs::write(
+        d.join("scene.pov"),
+        "camera { location -3*z look_at 0 }\n\
+         plane { z, 0 pigment { image_map { png \"junk.png\" } } }\n",
+    )
+    .unwrap();
+    std::fs::write(d.join("out.png"), b"previous").unwrap();
+    let o = strahl(&d, &["+Iscene.pov", "+Oout.png", "+W8", "+H8", "-V"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(
+        err.contains("scene.pov:2:")
+            && err.contains("error: cannot decode image")
+            && err.contains("junk.png"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read(d.join("out.png")).unwrap(), b"previous");
+    std::fs::write(
+        d.join("missing.pov"),
+        "plane { z, 0 pigment { image_map { png \"nowhere.png\" } } }\n",
+    )
+    .unwrap();
+    let o = strahl(&d, &["+Imissing.pov", "+Oout2.png", "+W8", "+H8", "-V"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).contains("warning: image file 'nowhere.png' not found"));
+}
+
+#[test]
 fn check_exits_zero_only_for_good_scenes() {
     let d = tempdir("check");
     let good = scenes().join("csg.pov");

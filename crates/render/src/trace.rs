@@ -414,6 +414,9 @@ pub struct Tracer {
     max_trace_level: u32,
     adc_bailout: f64,
     pub camera: PreparedCamera,
+    /// Images the scene names that could not be read or decoded (they
+    /// render as grey pigments and flat normals); the caller reports them.
+    pub image_errors: Vec<crate::texture::image::ImageError>,
 }
 
 impl Tracer {
@@ -534,6 +537,7 @@ impl Tracer {
                 .max(1),
             adc_bailout: scene.global.adc_bailout,
             camera: PreparedCamera::new(&scene.camera, width, height, &texture_ctx),
+            image_errors: texture_ctx.errors.take(),
             legacy_ambient: scene.version < 3.7,
             radiosity: scene.global.radiosity.as_ref().map(|r| RadiosityState {
                 settings: r.clone(),

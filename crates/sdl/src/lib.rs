@@ -130,6 +130,10 @@ pub struct Parsed {
     pub sources: SourceMap,
     /// `#debug` (and `#render`, `#statistics`) text, in order.
     pub debug_output: Vec<String>,
+    /// The data files (images, height fields, densities) the scene names,
+    /// each with the place it is first named, for errors found on reading
+    /// them after the parse.
+    pub data_files: Vec<(String, scene::Span)>,
 }
 
 /// A failed parse: the error, the warnings before it, and the sources.
@@ -343,6 +347,7 @@ fn parse_and_hand_back(
             warnings,
             sources,
             debug_output,
+            data_files: std::mem::take(&mut p.data_files),
         }),
         Err(e) => Err(Failure {
             error: *e,

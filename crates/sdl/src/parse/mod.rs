@@ -142,6 +142,9 @@ pub struct Parser<'o> {
     pub warnings: Vec<Diagnostic>,
     warned: crate::fxhash::FxHashSet<String>,
     pub debug_output: Vec<String>,
+    /// Every data file (image, height field, density) the scene names, as
+    /// resolved, with where it is named: the first place for each path.
+    pub data_files: Vec<(String, Span)>,
     pub default_texture: PlainTexture,
     pub version: f64,
     nesting: u32,
@@ -262,6 +265,7 @@ impl<'o> Parser<'o> {
             warnings: Vec::new(),
             warned: Default::default(),
             debug_output: Vec::new(),
+            data_files: Vec::new(),
             default_texture: PlainTexture::default(),
             version: 3.7,
             nesting: 0,

@@ -1411,14 +1411,18 @@ impl<'o> Parser<'o> {
     /// shows it as missing); one outside the permitted folders is an error.
     pub(crate) fn file_path(&mut self, span: Span, what: &str) -> PResult<String> {
         let name = self.parse_string()?;
-        Ok(match self.find_readable(&name, span, &[]) {
+        let path = match self.find_readable(&name, span, &[]) {
             Ok(p) => p.to_string_lossy().to_string(),
             Err(e) if e.message.contains("outside the permitted") => return Err(e),
             Err(_) => {
                 self.warn(span, format!("{what} file '{name}' not found"));
                 name.to_string()
             }
-        })
+        };
+        if !self.data_files.iter().any(|(p, _)| *p == path) {
+            self.data_files.push((path.clone(), span));
+        }
+        Ok(path)
     }
 
     /// An `image_pattern` block.
