@@ -1364,7 +1364,7 @@ impl Geometry {
         let f = &o.flags;
         let light_group = match &o.light_group {
             Some(g) => {
-                self.light_groups.push(g.clone());
+                self.light_groups.push((**g).clone());
                 Some(self.light_groups.len() as u32 - 1)
             }
             None => inh.light_group,
@@ -1383,8 +1383,8 @@ impl Geometry {
                 .or(inh.interior_texture),
             interior: o
                 .interior
-                .clone()
-                .map(|i| self.push_interior(i))
+                .as_deref()
+                .map(|i| self.push_interior(i.clone()))
                 .or(inh.interior),
             flags: ObjectFlags {
                 no_shadow: f.no_shadow || inh.flags.no_shadow,
@@ -1910,10 +1910,10 @@ mod tests {
     fn materials_and_flags_are_inherited() {
         let tex = scene::Texture::Plain(Box::default());
         let mut inner = sphere(DVec3::new(3.0, 0.0, 0.0), 1.0);
-        inner.interior = Some(scene::Interior {
+        inner.interior = Some(Box::new(scene::Interior {
             ior: 1.5,
             ..Default::default()
-        });
+        }));
         let mut u = obj(Shape::Union(vec![sphere(DVec3::ZERO, 1.0), inner]));
         u.texture = Some(tex);
         u.flags.no_shadow = true;

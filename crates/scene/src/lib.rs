@@ -722,13 +722,15 @@ pub struct Object {
     /// `None` means inherit from the enclosing CSG, else the default texture.
     pub texture: Option<Texture>,
     pub interior_texture: Option<Texture>,
-    pub interior: Option<Interior>,
+    /// Boxed, as `light_group`: most objects have neither, and an
+    /// `Object` is moved often while it is parsed.
+    pub interior: Option<Box<Interior>>,
     pub flags: ObjectFlags,
     pub bounded_by: Vec<Object>,
     pub clipped_by: Vec<Object>,
     /// Set on a `light_group`'s object: the groups whose lights light it
     /// (objects below inherit it, an inner group's own tag wins).
-    pub light_group: Option<LightGroup>,
+    pub light_group: Option<Box<LightGroup>>,
     pub span: Span,
 }
 

@@ -53,9 +53,9 @@ use std::rc::Rc;
 
 use scene::{
     BicubicPatch, Blob, BlobComponent, ContainedBy, DAffine3, DVec2, DVec3, HeightField,
-    HeightFieldSource, Isosurface, JuliaFractal, JuliaFunction, Lathe, Lemon, LightGroup,
-    LightKind, LightSource, Mesh, MeshFace, Object, Parametric, Poly, Prism, Shape, Sor,
-    SphereSweep, SplineKind, SweepKind, Text, Texture,
+    HeightFieldSource, Isosurface, JuliaFractal, JuliaFunction, Lathe, Lemon, LightKind,
+    LightSource, Mesh, MeshFace, Object, Parametric, Poly, Prism, Shape, Sor, SphereSweep,
+    SplineKind, SweepKind, Text, Texture,
 };
 
 use super::{PResult, Parser};
@@ -1152,7 +1152,7 @@ impl<'o> Parser<'o> {
             for l in &mut lights {
                 l.light_group.get_or_insert(id);
             }
-            let g = o.light_group.get_or_insert_with(LightGroup::default);
+            let g = o.light_group.get_or_insert_with(Box::default);
             if g.ids.is_empty() {
                 g.ids.push(id);
             }
@@ -1265,8 +1265,8 @@ impl<'o> Parser<'o> {
             }
             "interior" => {
                 self.bump();
-                let i = self.parse_interior_body(o.interior.take())?;
-                o.interior = Some(i);
+                let i = self.parse_interior_body(o.interior.take().map(|b| *b))?;
+                o.interior = Some(Box::new(i));
             }
             "material" => {
                 self.bump();
@@ -1278,7 +1278,7 @@ impl<'o> Parser<'o> {
                     o.interior_texture = Some(t);
                 }
                 if let Some(i) = m.interior {
-                    o.interior = Some(i);
+                    o.interior = Some(Box::new(i));
                 }
             }
             "bounded_by" | "clipped_by" => {
@@ -1354,9 +1354,7 @@ impl<'o> Parser<'o> {
                 self.bump();
                 let on = self.opt_bool()?;
                 if k == "light_group" || o.light_group.is_some() {
-                    o.light_group
-                        .get_or_insert_with(LightGroup::default)
-                        .global_lights = on;
+                    o.light_group.get_or_insert_with(Box::default).global_lights = on;
                 } else {
                     self.warn(span, "'global_lights' outside a light_group is ignored");
                 }
@@ -2068,7 +2066,7 @@ fn legacy_finish_interior(o: &mut scene::Object) {
     if ior.is_none() && caustics.is_none() {
         return;
     }
-    let i = o.interior.get_or_insert_with(scene::Interior::default);
+    let i = o.interior.get_or_insert_with(Box::default);
     if let Some(v) = ior {
         i.ior = v;
     }
