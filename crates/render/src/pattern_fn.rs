@@ -83,7 +83,7 @@ mod tests {
         install();
         let pigment = Pigment {
             kind: PigmentKind::ColorMapped {
-                pattern: PatternSpec::new(Pattern::Gradient(DVec3::X)),
+                pattern: Box::new(PatternSpec::new(Pattern::Gradient(DVec3::X))),
                 map: vec![
                     (0.0, Color::rgb(1.0, 0.0, 0.0)),
                     (1.0, Color::rgbft(0.0, 0.5, 1.0, 0.3, 0.6)),

@@ -384,18 +384,21 @@ pub enum Pattern {
 /// entries are the block colours in order and the value is the block index.
 pub type ColorMap = Vec<(f64, Color)>;
 
+/// The pattern variants box their `PatternSpec` (312 bytes) so that a solid
+/// pigment, the common case, stays small: the parser copies pigments and
+/// whole default textures once per object.
 #[derive(Clone, Debug, PartialEq)]
 pub enum PigmentKind {
     Solid(Color),
     /// A pattern through a colour map.
     ColorMapped {
-        pattern: PatternSpec,
+        pattern: Box<PatternSpec>,
         map: ColorMap,
     },
     /// A pattern through a pigment map (also `checker pigment{} pigment{}`
     /// and `average`).
     PigmentMapped {
-        pattern: PatternSpec,
+        pattern: Box<PatternSpec>,
         map: Vec<(f64, Pigment)>,
     },
     Image(Box<ImageMap>),
@@ -501,11 +504,11 @@ impl ImageMap {
 pub enum NormalKind {
     /// A pattern used as a height field, scaled by `bump_size`.
     Pattern {
-        pattern: PatternSpec,
+        pattern: Box<PatternSpec>,
         slope_map: Vec<(f64, (f64, f64))>,
     },
     NormalMapped {
-        pattern: PatternSpec,
+        pattern: Box<PatternSpec>,
         map: Vec<(f64, Normal)>,
     },
     /// `bump_map { }`; its `bump_size` is the normal's.

@@ -95,7 +95,7 @@ impl<'o> Parser<'o> {
                 self.expect(Punct::RBrace)?;
                 let mut spec = match pigment.kind {
                     PigmentKind::ColorMapped { pattern, .. }
-                    | PigmentKind::PigmentMapped { pattern, .. } => pattern,
+                    | PigmentKind::PigmentMapped { pattern, .. } => *pattern,
                     _ => return Err(self.err(kspan, "a pattern function needs a pattern")),
                 };
                 set_generator(&mut spec, self.scene.global.noise_generator);

@@ -350,7 +350,7 @@ fn check_quilted_normal(placement: glam::DAffine3, bump_size: f64, data: &str) {
     s.transform = scene::Transform::new(placement);
     let normal = scene::Normal {
         kind: scene::NormalKind::Pattern {
-            pattern: s,
+            pattern: Box::new(s),
             slope_map: Vec::new(),
         },
         bump_size,
@@ -394,7 +394,7 @@ fn quilted_normal_at_negative_cell_boundaries_matches_povray() {
 fn slope_map_normal_matches_povray() {
     let normal = scene::Normal {
         kind: scene::NormalKind::Pattern {
-            pattern: spec(Pattern::Gradient(DVec3::X)),
+            pattern: Box::new(spec(Pattern::Gradient(DVec3::X))),
             slope_map: vec![(0.0, (0.0, 1.0)), (0.2, (1.0, 2.0)), (1.0, (0.0, -1.0))],
         },
         bump_size: 0.5,

@@ -158,27 +158,32 @@ impl<'o> Parser<'o> {
             match (&mut tex, self.peek_kw()?) {
                 (Texture::Plain(p), Some("pigment")) => {
                     self.bump();
-                    p.pigment = self.parse_pigment_body_from(Some(p.pigment.clone()))?;
+                    p.pigment =
+                        self.parse_pigment_body_from(Some(std::mem::take(&mut p.pigment)))?;
                 }
                 (Texture::Plain(p), Some("normal")) => {
                     self.bump();
-                    p.normal = Some(self.parse_normal_body_from(p.normal.clone())?);
+                    p.normal = Some(self.parse_normal_body_from(p.normal.take())?);
                 }
                 (Texture::Plain(p), Some("finish")) => {
                     self.bump();
-                    p.finish = self.parse_finish_body(Some(p.finish.clone()))?;
+                    p.finish = self.parse_finish_body(Some(std::mem::take(&mut p.finish)))?;
                 }
                 (Texture::Layered(l), Some(k @ ("pigment" | "normal" | "finish"))) => {
                     self.bump();
                     if let Some(p) = l.last_mut() {
                         match k {
                             "pigment" => {
-                                p.pigment = self.parse_pigment_body_from(Some(p.pigment.clone()))?
+                                p.pigment = self
+                                    .parse_pigment_body_from(Some(std::mem::take(&mut p.pigment)))?
                             }
                             "normal" => {
-                                p.normal = Some(self.parse_normal_body_from(p.normal.clone())?)
+                                p.normal = Some(self.parse_normal_body_from(p.normal.take())?)
                             }
-                            _ => p.finish = self.parse_finish_body(Some(p.finish.clone()))?,
+                            _ => {
+                                p.finish =
+                                    self.parse_finish_body(Some(std::mem::take(&mut p.finish)))?
+                            }
                         }
                     }
                 }
@@ -328,10 +333,16 @@ impl<'o> Parser<'o> {
                     });
                 } else if let Some(spec) = self.parse_pattern(k)? {
                     let kind = match self.block_items(&spec.pattern, BlockKind::Pigment)? {
-                        MapSel::Pigments(map) => PigmentKind::PigmentMapped { pattern: spec, map },
-                        MapSel::Colors(map) => PigmentKind::ColorMapped { pattern: spec, map },
+                        MapSel::Pigments(map) => PigmentKind::PigmentMapped {
+                            pattern: Box::new(spec),
+                            map,
+                        },
+                        MapSel::Colors(map) => PigmentKind::ColorMapped {
+                            pattern: Box::new(spec),
+                            map,
+                        },
                         _ => PigmentKind::ColorMapped {
-                            pattern: spec,
+                            pattern: Box::new(spec),
                             map: Vec::new(),
                         },
                     };
@@ -478,7 +489,7 @@ impl<'o> Parser<'o> {
         kind: &mut PigmentKind,
         span: Span,
         what: &str,
-        make: impl FnOnce(PatternSpec) -> PigmentKind,
+        make: impl FnOnce(Box<PatternSpec>) -> PigmentKind,
     ) {
         *kind = match std::mem::replace(kind, PigmentKind::Solid(Color::BLACK)) {
             PigmentKind::ColorMapped { pattern, .. }
@@ -1592,9 +1603,12 @@ impl<'o> Parser<'o> {
                         bump_size = self.parse_float()?;
                     }
                     let kind = match block {
-                        MapSel::Normals(map) => NormalKind::NormalMapped { pattern: spec, map },
+                        MapSel::Normals(map) => NormalKind::NormalMapped {
+                            pattern: Box::new(spec),
+                            map,
+                        },
                         _ => NormalKind::Pattern {
-                            pattern: spec,
+                            pattern: Box::new(spec),
                             slope_map: Vec::new(),
                         },
                     };
@@ -1610,7 +1624,7 @@ impl<'o> Parser<'o> {
         }
         let mut n = n.or(base).unwrap_or_else(|| Normal {
             kind: NormalKind::Pattern {
-                pattern: PatternSpec::new(Pattern::Unsupported("no pattern")),
+                pattern: Box::new(PatternSpec::new(Pattern::Unsupported("no pattern"))),
                 slope_map: Vec::new(),
             },
             bump_size: 0.0,
@@ -2065,12 +2079,12 @@ impl<'o> Parser<'o> {
                     }
                     let kind = if list.is_empty() {
                         PigmentKind::ColorMapped {
-                            pattern: spec,
+                            pattern: Box::new(spec),
                             map: Vec::new(),
                         }
                     } else {
                         PigmentKind::PigmentMapped {
-                            pattern: spec,
+                            pattern: Box::new(spec),
                             map: list,
                         }
                     };
@@ -2175,7 +2189,7 @@ fn is_pattern_modifier(k: &str) -> bool {
 
 fn dummy_normal_kind() -> NormalKind {
     NormalKind::Pattern {
-        pattern: PatternSpec::new(Pattern::Planar),
+        pattern: Box::new(PatternSpec::new(Pattern::Planar)),
         slope_map: Vec::new(),
     }
 }
