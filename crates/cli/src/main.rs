@@ -764,20 +764,27 @@ fn report_image_errors(
 ) -> bool {
     use render::texture::image::ImageError;
     let mut any = false;
+    let mut reported = std::collections::HashSet::new();
     for e in errors {
         let path = match e {
             ImageError::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound => {
                 continue
             }
-            ImageError::Io { path, .. } | ImageError::Decode { path, .. } => path,
+            ImageError::Io { path, .. }
+            | ImageError::Decode { path, .. }
+            | ImageError::NoPalette { path } => path,
         };
+        let message = e.to_string();
+        if !reported.insert(message.clone()) {
+            continue;
+        }
         any = true;
         match parsed.data_files.iter().find(|(p, _)| p == path) {
             Some((_, span)) => eprintln!(
                 "{}",
-                sdl::diag::Diagnostic::error(*span, e.to_string()).render(&parsed.sources)
+                sdl::diag::Diagnostic::error(*span, message).render(&parsed.sources)
             ),
-            None => eprintln!("strahl: error: {e}"),
+            None => eprintln!("strahl: error: {message}"),
         }
     }
     any

@@ -191,6 +191,22 @@ fn unreadable_image_is_a_located_error() {
     let o = strahl(&d, &["+Imissing.pov", "+Oout2.png", "+W8", "+H8", "-V"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(stderr(&o).contains("warning: image file 'nowhere.png' not found"));
+    // Palette-index filter on an image without a palette (POV-Ray: "Keyword
+    // 'filter' cannot be used with non color-mapped image").
+    std::fs::write(d.join("rgb.ppm"), b"P6\n1 1\n255\n\xff\x00\x00").unwrap();
+    std::fs::write(
+        d.join("index.pov"),
+        "plane { z, 0\n  pigment { image_map { ppm \"rgb.ppm\" filter 0, 0.5 } } }\n",
+    )
+    .unwrap();
+    let o = strahl(&d, &["+Iindex.pov", "+Oout3.png", "+W8", "+H8", "-V"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(
+        err.contains("index.pov:2:13: error:") && err.contains("no palette"),
+        "{err}"
+    );
+    assert!(!d.join("out3.png").exists());
 }
 
 #[test]

@@ -29,6 +29,12 @@ pub enum ImageError {
     },
     #[error("cannot decode image {path}: {message}")]
     Decode { path: String, message: String },
+    /// `filter N, x` or `transmit N, x` in an image_map whose image has
+    /// no palette (POV-Ray: a parse error).
+    #[error(
+        "image {path} has no palette, so 'filter' and 'transmit' cannot name its colours by index"
+    )]
+    NoPalette { path: String },
 }
 
 /// A decoded image: linear RGB with alpha, rows from the top. Palette

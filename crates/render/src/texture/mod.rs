@@ -68,7 +68,13 @@ impl TextureContext {
 
     /// The decoded image a map names, loaded on first use.
     pub fn image(&self, map: &ImageMap) -> Option<Arc<Image>> {
-        self.image_in(map, self.image_space)
+        let img = self.image_in(map, self.image_space)?;
+        if (!map.filter.is_empty() || !map.transmit.is_empty()) && img.indices.is_none() {
+            self.errors.borrow_mut().push(image::ImageError::NoPalette {
+                path: map.path.clone(),
+            });
+        }
+        Some(img)
     }
 
     /// The image of a `bump_map` or `image_pattern`: its file values as
