@@ -207,6 +207,19 @@ fn unreadable_image_is_a_located_error() {
         "{err}"
     );
     assert!(!d.join("out3.png").exists());
+    // A height field's image too (it was left out without a word).
+    std::fs::write(
+        d.join("field.pov"),
+        "camera { location <0, 3, -3> look_at 0 }\nheight_field { png \"junk.png\" }\n",
+    )
+    .unwrap();
+    let o = strahl(&d, &["+Ifield.pov", "+Oout4.png", "+W8", "+H8", "-V"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(
+        err.contains("field.pov:2:") && err.contains("cannot decode image"),
+        "{err}"
+    );
 }
 
 #[test]

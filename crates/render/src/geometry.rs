@@ -279,6 +279,9 @@ struct Inherited {
 /// The scene's geometry, ready for ray queries.
 #[derive(Debug, Default)]
 pub struct Geometry {
+    /// Height-field images that could not be read or decoded (the field is
+    /// left out); the caller reports them.
+    pub load_errors: Vec<crate::texture::image::ImageError>,
     nodes: Vec<Node>,
     /// Child, clipping and bounding node lists, referred to by `Span`s.
     links: Vec<u32>,
@@ -1431,6 +1434,10 @@ impl Geometry {
         let prim = Primitive::from_scene(&o.shape).or_else(|| {
             crate::shape::Polyhedron::of_intersection(o).map(|p| Primitive::Polyhedron(Box::new(p)))
         });
+        if let (Some(Primitive::Empty), scene::Shape::HeightField(hf)) = (&prim, &o.shape) {
+            self.load_errors
+                .extend(crate::shape::height_field::HeightField::load_error(hf));
+        }
         let (kind, surface, solid, forms, skipped) = match prim {
             Some(prim) => self.leaf_node(o, prim, inherited, clipped_by.len > 0),
             None => {

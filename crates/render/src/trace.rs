@@ -493,6 +493,7 @@ impl Tracer {
             .map(|m| m.blob.is_some() || reads_uv(m.texture) || reads_uv(m.interior_texture))
             .collect();
         geometry.set_uv_readers(uv_readers);
+        let load_errors = std::mem::take(&mut geometry.load_errors);
         let global: Vec<bool> = scene
             .lights
             .iter()
@@ -537,7 +538,10 @@ impl Tracer {
                 .max(1),
             adc_bailout: scene.global.adc_bailout,
             camera: PreparedCamera::new(&scene.camera, width, height, &texture_ctx),
-            image_errors: texture_ctx.errors.take(),
+            image_errors: load_errors
+                .into_iter()
+                .chain(texture_ctx.errors.take())
+                .collect(),
             legacy_ambient: scene.version < 3.7,
             radiosity: scene.global.radiosity.as_ref().map(|r| RadiosityState {
                 settings: r.clone(),

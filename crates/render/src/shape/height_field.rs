@@ -130,6 +130,25 @@ fn function_height(v: f64) -> f64 {
 }
 
 impl HeightField {
+    /// Why an image height field could not be built: its image cannot be
+    /// read or decoded (`None` for a function field, a missing file, which
+    /// the front end has warned about, or a readable image). Called only
+    /// when `new` gave `None`, so the image is decoded again only then.
+    pub fn load_error(hf: &scene::HeightField) -> Option<crate::texture::image::ImageError> {
+        let scene::HeightFieldSource::Image(path) = &hf.source else {
+            return None;
+        };
+        match Image::load(path, Some(1.0)) {
+            Err(crate::texture::image::ImageError::Io { source, .. })
+                if source.kind() == std::io::ErrorKind::NotFound =>
+            {
+                None
+            }
+            Err(e) => Some(e),
+            Ok(_) => None,
+        }
+    }
+
     /// `None` when the image cannot be read (the front end has warned when
     /// the file was missing) or has fewer than 2×2 pixels.
     pub fn new(hf: &scene::HeightField) -> Option<HeightField> {
