@@ -575,11 +575,7 @@ impl<'o> Parser<'o> {
                 format!("'{nm}' stands for an array element and cannot be indexed"),
             ));
         }
-        let Some(Value::Array(arr)) = self
-            .scopes
-            .get_mut(target.depth)
-            .and_then(|t| t.get_mut(&target.sym))
-        else {
+        let Some(Value::Array(arr)) = self.scopes.get_mut(target.depth, target.sym) else {
             return Err(self.err(span, format!("'{nm}' is not an array")));
         };
         let arr = Rc::make_mut(arr);
@@ -702,7 +698,7 @@ impl<'o> Parser<'o> {
             span: t.span,
         };
         self.mark_macro_like(name);
-        self.scopes[0].insert(name, Value::Macro(Rc::new(m)));
+        self.scopes.insert(0, name, Value::Macro(Rc::new(m)));
         Ok(())
     }
 
@@ -783,7 +779,8 @@ impl<'o> Parser<'o> {
         for ((p, _), a) in m.params.iter().zip(args) {
             if let Some(v) = a {
                 self.mark_macro_like(*p);
-                self.scopes.last_mut().expect("macro scope").insert(*p, v);
+                let top = self.scopes.len() - 1;
+                self.scopes.insert(top, *p, v);
             }
         }
         Ok(())

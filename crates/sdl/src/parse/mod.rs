@@ -132,7 +132,7 @@ pub struct Parser<'o> {
     include_guards: StableHashMap<FileId, Option<Sym>>,
     frames: Vec<Frame>,
     conds: Vec<Cond>,
-    scopes: Vec<symbols::SymbolTable>,
+    scopes: symbols::Scopes,
     cur: Option<Token>,
     /// A token handed back to the stream (a directive that ended a value).
     pushback: Option<Token>,
@@ -253,7 +253,7 @@ impl<'o> Parser<'o> {
             // The standard includes declare about 1500 names (textures.inc,
             // colors.inc, ...): growing the global table step by step was a
             // visible part of their parse.
-            scopes: vec![symbols::SymbolTable::with_capacity(4096)],
+            scopes: symbols::Scopes::with_capacity(4096),
             cur: None,
             pushback: None,
             last_span: Span::default(),
@@ -292,7 +292,7 @@ impl<'o> Parser<'o> {
         });
         for (name, v) in &self.opts.declares {
             let s = self.interner.intern(name);
-            self.scopes[0].insert(s, Value::Num(Num::Float(*v)));
+            self.scopes.insert(0, s, Value::Num(Num::Float(*v)));
         }
         Ok(())
     }
@@ -322,11 +322,7 @@ impl<'o> Parser<'o> {
     /// (at most 1 for short names, 2 otherwise); ties go to the smaller name.
     fn similar_name(&self, name: &str) -> Option<String> {
         let limit = if name.len() <= 4 { 1 } else { 2 };
-        let declared = self
-            .scopes
-            .iter()
-            .flat_map(|m| m.keys())
-            .map(|&k| self.interner.str(k));
+        let declared = self.scopes.keys().map(|k| self.interner.str(k));
         let mut best: Option<(usize, &str)> = None;
         for cand in crate::keywords::KEYWORDS.iter().copied().chain(declared) {
             if cand == name || cand.len().abs_diff(name.len()) > limit {
@@ -585,7 +581,7 @@ impl<'o> Parser<'o> {
             cond_base: self.conds.len(),
             scoped: true,
         });
-        self.scopes.push(symbols::SymbolTable::default());
+        self.scopes.push();
         Ok(())
     }
 
@@ -875,16 +871,21 @@ impl<'o> Parser<'o> {
 
     /// The most local definition of `s`, following by-reference aliases
     /// (an element alias reads the array element).
+    #[inline]
     pub fn lookup(&self, s: Sym) -> Option<&Value> {
+        match self.scopes.innermost(s)? {
+            Value::Alias(..) => self.lookup_through_alias(s),
+            v => Some(v),
+        }
+    }
+
+    #[inline(never)]
+    fn lookup_through_alias(&self, s: Sym) -> Option<&Value> {
         let mut depth = self.scopes.len();
         let mut sym = s;
         let mut element = None;
         for _ in 0..(MAX_CALL_DEPTH + 2) {
-            let (d, v) = self.scopes[..depth]
-                .iter()
-                .enumerate()
-                .rev()
-                .find_map(|(i, t)| t.get(&sym).map(|v| (i, v)))?;
+            let (d, v) = self.scopes.find(sym, depth)?;
             match (v, element) {
                 (Value::Alias(at, target, e), None) => {
                     depth = (*at + 1).min(d);
@@ -906,11 +907,7 @@ impl<'o> Parser<'o> {
         let mut depth = self.scopes.len();
         let mut sym = s;
         for _ in 0..(MAX_CALL_DEPTH + 2) {
-            let found = self.scopes[..depth]
-                .iter()
-                .enumerate()
-                .rev()
-                .find_map(|(i, t)| t.get(&sym).map(|v| (i, v)));
+            let found = self.scopes.find(sym, depth);
             match found {
                 Some((i, Value::Alias(at, target, Some(e)))) => {
                     // The alias was made to the array's own table.
@@ -937,7 +934,7 @@ impl<'o> Parser<'o> {
     /// increments the identifier given to `Inc`; measured).
     pub(super) fn local_target(&self, s: Sym) -> Target {
         let top = self.scopes.len() - 1;
-        match self.scopes[top].get(&s) {
+        match self.scopes.get(top, s) {
             Some(Value::Alias(..)) => self.declare_target(s),
             _ => Target::plain(top, s),
         }
@@ -957,15 +954,15 @@ impl<'o> Parser<'o> {
     /// shared; an element outside the array, which a redeclared array can
     /// leave, is not written).
     pub(super) fn write_target(&mut self, target: Target, v: Value) {
-        let Some(table) = self.scopes.get_mut(target.depth) else {
+        if target.depth >= self.scopes.len() {
             return;
-        };
+        }
         match target.element {
             None => {
-                table.insert(target.sym, v);
+                self.scopes.insert(target.depth, target.sym, v);
             }
             Some(i) => {
-                if let Some(Value::Array(a)) = table.get_mut(&target.sym) {
+                if let Some(Value::Array(a)) = self.scopes.get_mut(target.depth, target.sym) {
                     if let Some(slot) = Rc::make_mut(a).data.get_mut(i) {
                         *slot = Some(v);
                     }
@@ -975,11 +972,7 @@ impl<'o> Parser<'o> {
     }
 
     fn undef(&mut self, s: Sym) {
-        for t in self.scopes.iter_mut().rev() {
-            if t.remove(&s).is_some() {
-                return;
-            }
-        }
+        self.scopes.remove_innermost(s);
     }
 
     pub fn is_defined(&self, s: Sym) -> bool {

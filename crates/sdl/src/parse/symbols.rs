@@ -1,86 +1,209 @@
-//! Symbol tables: one per scene, include file and macro call.
+//! Symbol tables: one per scene, include file and macro call, kept as one
+//! structure with shallow binding.
 //!
-//! The values live in one dense vector in declaration order, found through
-//! a hash index (small tables, most macro calls, are searched linearly and
-//! build no index). A hash map holding the values itself put each entry in
-//! a random slot of a table sized for the standard includes' 1500 names, so
-//! declaring colors.inc and textures.inc touched some 250 fresh memory
-//! pages (about 900 KB); the dense vector touches a dozen.
+//! Every symbol has a chain of its bindings, innermost table first, and
+//! `heads` holds, by symbol, the start of its chain. So the most local
+//! definition of a name is one array read, however many macro calls and
+//! include files are open (a search table by table cost a hash look-up or
+//! a scan per open table, and lookups were a tenth of the parse time of
+//! loop-heavy macros). Each table lists the bindings made in it, which a
+//! table's end unlinks: they are the innermost of their symbols.
+//!
+//! The bindings live in one dense vector of slots reused through a free
+//! list, so declaring the standard includes' 1500 names touches a few
+//! dozen fresh pages, not a hash table's worth of random ones.
 
-use crate::fxhash::FxHashMap;
 use crate::lexer::Sym;
 use crate::value::Value;
 
-/// Tables up to this size are searched without an index.
-const LINEAR: usize = 8;
+/// No binding (end of a chain).
+const NONE: u32 = u32::MAX;
 
-#[derive(Default)]
-pub struct SymbolTable {
-    entries: Vec<(Sym, Value)>,
-    /// Position of each entry; empty while the table is small.
-    index: FxHashMap<Sym, u32>,
+struct Slot {
+    sym: Sym,
+    /// The table the binding is in (0: the scene's global table).
+    depth: u32,
+    /// The next outer binding of `sym`.
+    outer: u32,
+    /// Position of the binding in its table's list.
+    at: u32,
+    value: Value,
 }
 
-impl SymbolTable {
-    pub fn with_capacity(n: usize) -> SymbolTable {
-        SymbolTable {
-            entries: Vec::with_capacity(n),
-            index: FxHashMap::with_capacity_and_hasher(n, Default::default()),
+/// The stack of symbol tables.
+pub struct Scopes {
+    /// By symbol: its innermost binding, or `NONE`.
+    heads: Vec<u32>,
+    slots: Vec<Slot>,
+    free: Vec<u32>,
+    /// By table: the slots of its bindings.
+    tables: Vec<Vec<u32>>,
+    /// Lists of ended tables, kept for their capacity.
+    spare: Vec<Vec<u32>>,
+}
+
+impl Scopes {
+    /// The global table alone, with room for `n` bindings.
+    pub fn with_capacity(n: usize) -> Scopes {
+        Scopes {
+            heads: Vec::with_capacity(n),
+            slots: Vec::with_capacity(n),
+            free: Vec::new(),
+            tables: vec![Vec::with_capacity(n)],
+            spare: Vec::new(),
         }
     }
 
+    /// The number of tables.
     #[inline]
-    fn position(&self, s: Sym) -> Option<usize> {
-        if self.index.is_empty() {
-            self.entries.iter().position(|e| e.0 == s)
-        } else {
-            self.index.get(&s).map(|&i| i as usize)
-        }
+    pub fn len(&self) -> usize {
+        self.tables.len()
     }
 
+    /// Opens a new innermost table.
+    pub fn push(&mut self) {
+        let list = self.spare.pop().unwrap_or_default();
+        self.tables.push(list);
+    }
+
+    /// Ends the innermost table and drops its bindings. The global table
+    /// is never ended.
+    pub fn pop(&mut self) {
+        if self.tables.len() <= 1 {
+            return;
+        }
+        let Some(mut list) = self.tables.pop() else {
+            return;
+        };
+        for &id in &list {
+            let s = &mut self.slots[id as usize];
+            // The innermost table's bindings head their chains.
+            self.heads[s.sym as usize] = s.outer;
+            s.value = Value::Unsupported("");
+            self.free.push(id);
+        }
+        list.clear();
+        self.spare.push(list);
+    }
+
+    /// The value of the innermost binding of `sym`.
     #[inline]
-    pub fn get(&self, s: &Sym) -> Option<&Value> {
-        self.position(*s).map(|i| &self.entries[i].1)
-    }
-
-    pub fn get_mut(&mut self, s: &Sym) -> Option<&mut Value> {
-        self.position(*s).map(|i| &mut self.entries[i].1)
-    }
-
-    /// Sets `s` to `v`, returning the value it replaces.
-    pub fn insert(&mut self, s: Sym, v: Value) -> Option<Value> {
-        if let Some(i) = self.position(s) {
-            return Some(std::mem::replace(&mut self.entries[i].1, v));
+    pub fn innermost(&self, sym: Sym) -> Option<&Value> {
+        match *self.heads.get(sym as usize)? {
+            NONE => None,
+            i => Some(&self.slots[i as usize].value),
         }
-        self.entries.push((s, v));
-        let n = self.entries.len();
-        if !self.index.is_empty() {
-            self.index.insert(s, (n - 1) as u32);
-        } else if n > LINEAR {
-            self.index.extend(
-                self.entries
-                    .iter()
-                    .enumerate()
-                    .map(|(i, e)| (e.0, i as u32)),
-            );
+    }
+
+    /// The innermost binding of `sym` in a table below `below`: the
+    /// table's depth and the value.
+    #[inline]
+    pub fn find(&self, sym: Sym, below: usize) -> Option<(usize, &Value)> {
+        let mut i = *self.heads.get(sym as usize)?;
+        while i != NONE {
+            let s = &self.slots[i as usize];
+            if (s.depth as usize) < below {
+                return Some((s.depth as usize, &s.value));
+            }
+            i = s.outer;
         }
         None
     }
 
-    pub fn remove(&mut self, s: &Sym) -> Option<Value> {
-        let i = self.position(*s)?;
-        let (_, v) = self.entries.swap_remove(i);
-        if !self.index.is_empty() {
-            self.index.remove(s);
-            if let Some(moved) = self.entries.get(i) {
-                self.index.insert(moved.0, i as u32);
+    /// The slot binding `sym` in table `depth`.
+    #[inline]
+    fn slot_in(&self, depth: usize, sym: Sym) -> Option<usize> {
+        let mut i = *self.heads.get(sym as usize)?;
+        while i != NONE {
+            let s = &self.slots[i as usize];
+            if s.depth as usize <= depth {
+                return (s.depth as usize == depth).then_some(i as usize);
             }
+            i = s.outer;
         }
-        Some(v)
+        None
     }
 
-    pub fn keys(&self) -> impl Iterator<Item = &Sym> {
-        self.entries.iter().map(|e| &e.0)
+    /// The value of `sym` in table `depth` itself.
+    #[inline]
+    pub fn get(&self, depth: usize, sym: Sym) -> Option<&Value> {
+        self.slot_in(depth, sym).map(|i| &self.slots[i].value)
+    }
+
+    pub fn get_mut(&mut self, depth: usize, sym: Sym) -> Option<&mut Value> {
+        self.slot_in(depth, sym).map(|i| &mut self.slots[i].value)
+    }
+
+    /// Sets `sym` to `v` in table `depth` (which must exist), returning the
+    /// value it replaces.
+    pub fn insert(&mut self, depth: usize, sym: Sym, v: Value) -> Option<Value> {
+        // The binding goes into the chain between the inner and the outer
+        // ones: `inner` is the slot before it, `NONE` for the head.
+        let mut inner = NONE;
+        let mut i = self.heads.get(sym as usize).copied().unwrap_or(NONE);
+        while i != NONE && self.slots[i as usize].depth as usize > depth {
+            inner = i;
+            i = self.slots[i as usize].outer;
+        }
+        if i != NONE && self.slots[i as usize].depth as usize == depth {
+            return Some(std::mem::replace(&mut self.slots[i as usize].value, v));
+        }
+        let list = &mut self.tables[depth];
+        let slot = Slot {
+            sym,
+            depth: depth as u32,
+            outer: i,
+            at: list.len() as u32,
+            value: v,
+        };
+        let id = match self.free.pop() {
+            Some(id) => {
+                self.slots[id as usize] = slot;
+                id
+            }
+            None => {
+                self.slots.push(slot);
+                (self.slots.len() - 1) as u32
+            }
+        };
+        list.push(id);
+        if inner == NONE {
+            let k = sym as usize;
+            if k >= self.heads.len() {
+                self.heads.resize(k + 1, NONE);
+            }
+            self.heads[k] = id;
+        } else {
+            self.slots[inner as usize].outer = id;
+        }
+        None
+    }
+
+    /// Removes the innermost binding of `sym`.
+    pub fn remove_innermost(&mut self, sym: Sym) -> Option<Value> {
+        let id = *self.heads.get(sym as usize)?;
+        if id == NONE {
+            return None;
+        }
+        let s = &mut self.slots[id as usize];
+        self.heads[sym as usize] = s.outer;
+        let value = std::mem::replace(&mut s.value, Value::Unsupported(""));
+        let (depth, at) = (s.depth as usize, s.at as usize);
+        let list = &mut self.tables[depth];
+        list.swap_remove(at);
+        if let Some(&moved) = list.get(at) {
+            self.slots[moved as usize].at = at as u32;
+        }
+        self.free.push(id);
+        Some(value)
+    }
+
+    /// Every bound symbol, table by table.
+    pub fn keys(&self) -> impl Iterator<Item = Sym> + '_ {
+        self.tables
+            .iter()
+            .flatten()
+            .map(|&i| self.slots[i as usize].sym)
     }
 }
 
@@ -88,22 +211,32 @@ impl SymbolTable {
 mod tests {
     use super::*;
 
-    #[test]
-    fn insert_get_remove_across_the_index_threshold() {
-        let mut t = SymbolTable::default();
-        for s in 0..40u32 {
-            assert!(t.insert(s, Value::Str(s.to_string().into())).is_none());
-        }
-        let text = |t: &SymbolTable, s: Sym| match t.get(&s) {
+    fn text(t: &Scopes, depth: usize, s: Sym) -> Option<String> {
+        match t.get(depth, s) {
             Some(Value::Str(v)) => Some(v.to_string()),
             _ => None,
-        };
-        assert_eq!(text(&t, 17).as_deref(), Some("17"));
-        assert!(t.insert(17, Value::Str("x".into())).is_some());
-        assert_eq!(text(&t, 17).as_deref(), Some("x"));
+        }
+    }
+
+    fn found(t: &Scopes, s: Sym, below: usize) -> Option<(usize, String)> {
+        match t.find(s, below) {
+            Some((d, Value::Str(v))) => Some((d, v.to_string())),
+            _ => None,
+        }
+    }
+
+    #[test]
+    fn insert_get_remove_in_one_table() {
+        let mut t = Scopes::with_capacity(4);
+        for s in 0..40u32 {
+            assert!(t.insert(0, s, Value::Str(s.to_string().into())).is_none());
+        }
+        assert_eq!(text(&t, 0, 17).as_deref(), Some("17"));
+        assert!(t.insert(0, 17, Value::Str("x".into())).is_some());
+        assert_eq!(text(&t, 0, 17).as_deref(), Some("x"));
         for s in (0..40u32).step_by(3) {
-            assert!(t.remove(&s).is_some());
-            assert!(t.remove(&s).is_none());
+            assert!(t.remove_innermost(s).is_some());
+            assert!(t.remove_innermost(s).is_none());
         }
         for s in 0..40u32 {
             let want = if s % 3 == 0 {
@@ -113,14 +246,43 @@ mod tests {
             } else {
                 Some(s.to_string())
             };
-            assert_eq!(text(&t, s), want, "symbol {s}");
+            assert_eq!(text(&t, 0, s), want, "symbol {s}");
         }
         assert_eq!(t.keys().count(), 26);
-        let mut small = SymbolTable::default();
-        small.insert(5, Value::Str("a".into()));
-        small.insert(6, Value::Str("b".into()));
-        small.remove(&5);
-        assert_eq!(text(&small, 6).as_deref(), Some("b"));
-        assert!(small.get(&5).is_none());
+        // Removed slots are reused.
+        assert!(t.insert(0, 3, Value::Str("again".into())).is_none());
+        assert_eq!(text(&t, 0, 3).as_deref(), Some("again"));
+        assert_eq!(t.keys().count(), 27);
+        assert!(t.remove_innermost(1000).is_none());
+    }
+
+    #[test]
+    fn inner_tables_shadow_and_end() {
+        let mut t = Scopes::with_capacity(4);
+        t.insert(0, 1, Value::Str("g1".into()));
+        t.push();
+        t.push();
+        t.insert(2, 1, Value::Str("m1".into()));
+        // A binding made in an outer table goes under the inner one.
+        t.insert(1, 1, Value::Str("i1".into()));
+        t.insert(1, 2, Value::Str("i2".into()));
+        assert_eq!(found(&t, 1, 3), Some((2, "m1".into())));
+        assert_eq!(found(&t, 1, 2), Some((1, "i1".into())));
+        assert_eq!(found(&t, 1, 1), Some((0, "g1".into())));
+        assert_eq!(found(&t, 2, 3), Some((1, "i2".into())));
+        assert_eq!(found(&t, 2, 1), None);
+        assert_eq!(text(&t, 1, 1).as_deref(), Some("i1"));
+        assert_eq!(text(&t, 2, 2), None);
+        assert_eq!(t.keys().count(), 4);
+        t.pop();
+        assert_eq!(found(&t, 1, 9), Some((1, "i1".into())));
+        assert!(t.remove_innermost(1).is_some());
+        assert_eq!(found(&t, 1, 9), Some((0, "g1".into())));
+        t.pop();
+        assert_eq!(found(&t, 2, 9), None);
+        assert_eq!(t.len(), 1);
+        t.pop();
+        assert_eq!(t.len(), 1, "the global table stays");
+        assert_eq!(found(&t, 1, 9), Some((0, "g1".into())));
     }
 }
