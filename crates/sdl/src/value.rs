@@ -67,20 +67,25 @@ impl Num {
     }
 
     /// Applies `f` component-wise after promoting both to the larger size.
+    /// Two floats, the common case, take no call.
+    #[inline]
     pub fn zip(self, o: Num, mut f: impl FnMut(f64, f64) -> f64) -> Num {
         match (self, o) {
             (Num::Float(a), Num::Float(b)) => Num::Float(f(a, b)),
-            _ => {
-                let n = self.size().max(o.size());
-                let a = self.components(n);
-                let b = o.components(n);
-                let mut out = [0.0; 5];
-                for i in 0..n {
-                    out[i] = f(a[i], b[i]);
-                }
-                Num::Vec(n as u8, out)
-            }
+            _ => self.zip_vectors(o, f),
         }
+    }
+
+    #[inline(never)]
+    fn zip_vectors(self, o: Num, mut f: impl FnMut(f64, f64) -> f64) -> Num {
+        let n = self.size().max(o.size());
+        let a = self.components(n);
+        let b = o.components(n);
+        let mut out = [0.0; 5];
+        for i in 0..n {
+            out[i] = f(a[i], b[i]);
+        }
+        Num::Vec(n as u8, out)
     }
 
     pub fn map(self, f: impl Fn(f64) -> f64) -> Num {

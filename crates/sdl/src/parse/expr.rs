@@ -24,6 +24,24 @@ use crate::value::{Array, Num, SplineKind, Value};
 
 const EPSILON: f64 = 1e-10;
 
+/// Binary operator precedences, lowest first (`? :` is below them all).
+const LOGICAL: u8 = 1;
+const RELATIONAL: u8 = 2;
+const ADDITIVE: u8 = 3;
+const MULTIPLICATIVE: u8 = 4;
+
+/// The precedence of a binary operator; 0 for other punctuation.
+#[inline]
+fn precedence(p: Punct) -> u8 {
+    match p {
+        Punct::And | Punct::Or => LOGICAL,
+        Punct::Lt | Punct::Le | Punct::Gt | Punct::Ge | Punct::Eq | Punct::Ne => RELATIONAL,
+        Punct::Plus | Punct::Minus => ADDITIVE,
+        Punct::Star | Punct::Slash => MULTIPLICATIVE,
+        _ => 0,
+    }
+}
+
 fn truth(b: bool) -> f64 {
     if b {
         1.0
@@ -110,16 +128,21 @@ impl<'o> Parser<'o> {
 
     // ----- grammar -------------------------------------------------------
 
-    /// A number token that is a whole expression: the raw token after it
-    /// cannot continue one (`full`: nor a relational, logical or
-    /// conditional one) and is no directive or identifier that might
-    /// expand. Most expressions in scenes are plain numbers (vector
-    /// components, keyword arguments), so this skips the descent through
-    /// every precedence level.
+    /// A number token, or an identifier declared as a number, that is a
+    /// whole expression: the raw token after it cannot continue one
+    /// (`full`: nor a relational, logical or conditional one) and is no
+    /// directive or identifier that might expand. Most expressions in
+    /// scenes are plain numbers (vector components, keyword arguments) or
+    /// loop variables (array indices), so this skips the descent.
     #[inline]
-    fn plain_number(&mut self, full: bool) -> PResult<Option<f64>> {
-        let Tok::Num(v) = self.peek()? else {
-            return Ok(None);
+    fn plain_operand(&mut self, full: bool) -> PResult<Option<Num>> {
+        let n = match self.peek()? {
+            Tok::Num(v) => Num::Float(v),
+            Tok::Ident(s) if Interner::keyword(s).is_none() => match self.lookup(s) {
+                Some(Value::Num(n)) => *n,
+                _ => return Ok(None),
+            },
+            _ => return Ok(None),
         };
         let ends = match self.raw_peek() {
             Some(Tok::P(p)) => match p {
@@ -133,7 +156,7 @@ impl<'o> Parser<'o> {
         };
         if ends {
             self.bump();
-            Ok(Some(v))
+            Ok(Some(n))
         } else {
             Ok(None)
         }
@@ -141,20 +164,20 @@ impl<'o> Parser<'o> {
 
     /// An arithmetic expression: `+ - * /`, unary operators, primaries.
     pub fn parse_num(&mut self) -> PResult<Num> {
-        if let Some(v) = self.plain_number(false)? {
-            return Ok(Num::Float(v));
+        if let Some(n) = self.plain_operand(false)? {
+            return Ok(n);
         }
         let span = self.span()?;
         self.enter(span)?;
-        let r = self.additive();
+        let r = self.binary(ADDITIVE);
         self.leave();
         r
     }
 
     /// A full expression: conditional, logical and relational operators too.
     pub fn parse_full(&mut self) -> PResult<Num> {
-        if let Some(v) = self.plain_number(true)? {
-            return Ok(Num::Float(v));
+        if let Some(n) = self.plain_operand(true)? {
+            return Ok(n);
         }
         let span = self.span()?;
         self.enter(span)?;
@@ -164,7 +187,7 @@ impl<'o> Parser<'o> {
     }
 
     fn conditional(&mut self) -> PResult<Num> {
-        let c = self.logical()?;
+        let c = self.binary(LOGICAL)?;
         if self.eat(Punct::Question)? {
             let a = self.conditional()?;
             self.expect(Punct::Colon)?;
@@ -178,101 +201,74 @@ impl<'o> Parser<'o> {
         Ok(c)
     }
 
-    fn logical(&mut self) -> PResult<Num> {
-        let mut l = self.relational()?;
-        loop {
-            let op = match self.peek()? {
-                Tok::P(p @ (Punct::And | Punct::Or)) => p,
-                _ => return Ok(l),
-            };
-            self.bump();
-            let r = self.relational()?;
-            l = l.zip(r, |a, b| match op {
-                Punct::And => truth(a != 0.0 && b != 0.0),
-                _ => truth(a != 0.0 || b != 0.0),
-            });
+    /// The binary operators of precedence `min` and above, by precedence
+    /// climbing: one call per operand instead of one per level. An operand
+    /// at the relational level may be a string comparison, which is a
+    /// whole relational term (`("a" = S) & B`, not `("a" = S) = 1`).
+    fn binary(&mut self, min: u8) -> PResult<Num> {
+        if min <= RELATIONAL && self.is_string_start()? {
+            let l = self.string_comparison()?;
+            return self.climb(l, min, LOGICAL);
         }
+        let l = self.unary()?;
+        self.climb(l, min, MULTIPLICATIVE)
     }
 
-    fn relational(&mut self) -> PResult<Num> {
-        // String comparisons: `("a" = S)`.
-        if self.is_string_start()? {
-            let a = self.parse_string()?;
-            let op = match self.peek()? {
-                Tok::P(
-                    p @ (Punct::Lt | Punct::Le | Punct::Gt | Punct::Ge | Punct::Eq | Punct::Ne),
-                ) => p,
-                _ => return self.unexpected("a comparison operator after the string"),
-            };
-            self.bump();
-            let b = self.parse_string()?;
-            let o = a.cmp(&b);
-            use std::cmp::Ordering::*;
-            let r = match op {
-                Punct::Lt => o == Less,
-                Punct::Le => o != Greater,
-                Punct::Gt => o == Greater,
-                Punct::Ge => o != Less,
-                Punct::Eq => o == Equal,
-                _ => o != Equal,
-            };
-            return Ok(Num::Float(truth(r)));
-        }
-        let mut l = self.additive()?;
+    /// Applies the operators of precedence `min..=max` that follow `l`,
+    /// left to right; a right operand takes the operators that bind more
+    /// tightly than its own.
+    fn climb(&mut self, mut l: Num, min: u8, max: u8) -> PResult<Num> {
         loop {
-            let op = match self.peek()? {
-                Tok::P(
-                    p @ (Punct::Lt | Punct::Le | Punct::Gt | Punct::Ge | Punct::Eq | Punct::Ne),
-                ) => p,
-                _ => return Ok(l),
+            let Tok::P(op) = self.peek()? else {
+                return Ok(l);
             };
-            self.bump();
-            let r = self.additive()?;
-            l = l.zip(r, |a, b| {
-                truth(match op {
-                    Punct::Lt => a < b,
-                    Punct::Le => a <= b,
-                    Punct::Gt => a > b,
-                    Punct::Ge => a >= b,
-                    Punct::Eq => (a - b).abs() < EPSILON,
-                    _ => (a - b).abs() >= EPSILON,
-                })
-            });
-        }
-    }
-
-    fn additive(&mut self) -> PResult<Num> {
-        let mut l = self.multiplicative()?;
-        loop {
-            let op = match self.peek()? {
-                Tok::P(p @ (Punct::Plus | Punct::Minus)) => p,
-                _ => return Ok(l),
-            };
-            self.bump();
-            let r = self.multiplicative()?;
-            l = if op == Punct::Plus {
-                l.zip(r, |a, b| a + b)
-            } else {
-                l.zip(r, |a, b| a - b)
-            };
-        }
-    }
-
-    fn multiplicative(&mut self) -> PResult<Num> {
-        let mut l = self.unary()?;
-        loop {
-            let op = match self.peek()? {
-                Tok::P(p @ (Punct::Star | Punct::Slash)) => p,
-                _ => return Ok(l),
-            };
+            let prec = precedence(op);
+            if prec < min || prec > max {
+                return Ok(l);
+            }
             let at = self.bump().span;
-            let r = self.unary()?;
-            l = if op == Punct::Star {
-                l.zip(r, |a, b| a * b)
+            let r = if prec == MULTIPLICATIVE {
+                self.unary()?
             } else {
-                self.divide(l, r, at)
+                self.binary(prec + 1)?
+            };
+            l = match op {
+                Punct::Plus => l.zip(r, |a, b| a + b),
+                Punct::Minus => l.zip(r, |a, b| a - b),
+                Punct::Star => l.zip(r, |a, b| a * b),
+                Punct::Slash => self.divide(l, r, at),
+                Punct::And => l.zip(r, |a, b| truth(a != 0.0 && b != 0.0)),
+                Punct::Or => l.zip(r, |a, b| truth(a != 0.0 || b != 0.0)),
+                Punct::Lt => l.zip(r, |a, b| truth(a < b)),
+                Punct::Le => l.zip(r, |a, b| truth(a <= b)),
+                Punct::Gt => l.zip(r, |a, b| truth(a > b)),
+                Punct::Ge => l.zip(r, |a, b| truth(a >= b)),
+                Punct::Eq => l.zip(r, |a, b| truth((a - b).abs() < EPSILON)),
+                _ => l.zip(r, |a, b| truth((a - b).abs() >= EPSILON)),
             };
         }
+    }
+
+    /// `("a" < S)`: strings compare by their bytes.
+    fn string_comparison(&mut self) -> PResult<Num> {
+        let a = self.parse_string()?;
+        let op = match self.peek()? {
+            Tok::P(p @ (Punct::Lt | Punct::Le | Punct::Gt | Punct::Ge | Punct::Eq | Punct::Ne)) => p,
+            _ => return self.unexpected("a comparison operator after the string"),
+        };
+        self.bump();
+        let b = self.parse_string()?;
+        let o = a.cmp(&b);
+        use std::cmp::Ordering::*;
+        let r = match op {
+            Punct::Lt => o == Less,
+            Punct::Le => o != Greater,
+            Punct::Gt => o == Greater,
+            Punct::Ge => o != Less,
+            Punct::Eq => o == Equal,
+            _ => o != Equal,
+        };
+        Ok(Num::Float(truth(r)))
     }
 
     /// `l / r` as POV-Ray computes it: dividing by zero warns and gives
@@ -293,29 +289,10 @@ impl<'o> Parser<'o> {
         q
     }
 
+    #[inline]
     fn unary(&mut self) -> PResult<Num> {
         match self.peek()? {
-            Tok::P(Punct::Minus) => {
-                let s = self.bump().span;
-                self.enter(s)?;
-                let v = self.unary();
-                self.leave();
-                Ok(v?.map(|a| -a))
-            }
-            Tok::P(Punct::Plus) => {
-                let s = self.bump().span;
-                self.enter(s)?;
-                let v = self.unary();
-                self.leave();
-                v
-            }
-            Tok::P(Punct::Not) => {
-                let s = self.bump().span;
-                self.enter(s)?;
-                let v = self.unary();
-                self.leave();
-                Ok(v?.map(|a| truth(a == 0.0)))
-            }
+            Tok::P(Punct::Minus | Punct::Plus | Punct::Not) => self.unary_operator(),
             _ => {
                 let p = self.primary()?;
                 self.postfix(p)
@@ -323,8 +300,33 @@ impl<'o> Parser<'o> {
         }
     }
 
+    /// `-`, `+` or `!` and its operand.
+    #[inline(never)]
+    fn unary_operator(&mut self) -> PResult<Num> {
+        let t = self.bump();
+        self.enter(t.span)?;
+        let v = self.unary();
+        self.leave();
+        let v = v?;
+        Ok(match t.tok {
+            Tok::P(Punct::Minus) => v.map(|a| -a),
+            Tok::P(Punct::Not) => v.map(|a| truth(a == 0.0)),
+            _ => v,
+        })
+    }
+
     /// `.x`, `.red`, ... component access.
-    pub(crate) fn postfix(&mut self, mut v: Num) -> PResult<Num> {
+    #[inline]
+    pub(crate) fn postfix(&mut self, v: Num) -> PResult<Num> {
+        if self.at(Punct::Dot)? {
+            self.components(v)
+        } else {
+            Ok(v)
+        }
+    }
+
+    #[inline(never)]
+    fn components(&mut self, mut v: Num) -> PResult<Num> {
         while self.at(Punct::Dot)? {
             self.bump();
             let t = self.peek_token()?;
@@ -364,6 +366,7 @@ impl<'o> Parser<'o> {
         Ok(v)
     }
 
+    #[inline]
     fn primary(&mut self) -> PResult<Num> {
         let t = self.peek_token()?;
         match t.tok {
@@ -371,12 +374,7 @@ impl<'o> Parser<'o> {
                 self.bump();
                 Ok(Num::Float(n))
             }
-            Tok::P(Punct::LParen) => {
-                self.bump();
-                let v = self.parse_full()?;
-                self.expect(Punct::RParen)?;
-                Ok(v)
-            }
+            Tok::P(Punct::LParen) => self.parenthesized(),
             Tok::P(Punct::Lt) => self.vector_literal(),
             Tok::Ident(s) => match Interner::keyword(s) {
                 Some(k) => self.keyword_primary(k, t.span),
@@ -386,6 +384,15 @@ impl<'o> Parser<'o> {
         }
     }
 
+    #[inline(never)]
+    fn parenthesized(&mut self) -> PResult<Num> {
+        self.bump();
+        let v = self.parse_full()?;
+        self.expect(Punct::RParen)?;
+        Ok(v)
+    }
+
+    #[inline(never)]
     fn vector_literal(&mut self) -> PResult<Num> {
         let open = self.bump().span;
         self.enter(open)?;
@@ -428,15 +435,23 @@ impl<'o> Parser<'o> {
         Ok(Num::Vec(n as u8, c))
     }
 
+    #[inline]
     fn ident_primary(&mut self, s: crate::lexer::Sym, span: Span) -> PResult<Num> {
         // Declared numbers are most identifiers in expressions: copy the
         // number, not the whole value.
+        if let Some(Value::Num(n)) = self.lookup(s) {
+            let n = *n;
+            self.bump();
+            return Ok(n);
+        }
+        self.ident_value(s, span)
+    }
+
+    /// An identifier whose value is no number: an array element, a
+    /// function or spline call.
+    #[inline(never)]
+    fn ident_value(&mut self, s: crate::lexer::Sym, span: Span) -> PResult<Num> {
         let v = match self.lookup(s) {
-            Some(Value::Num(n)) => {
-                let n = *n;
-                self.bump();
-                return Ok(n);
-            }
             Some(v) => v.clone(),
             None => return Err(self.undeclared(span, s)),
         };
@@ -575,6 +590,7 @@ impl<'o> Parser<'o> {
         Ok(out)
     }
 
+    #[inline(never)]
     fn keyword_primary(&mut self, k: &'static str, span: Span) -> PResult<Num> {
         let o = self.opts;
         let constant = match k {
@@ -825,29 +841,7 @@ impl<'o> Parser<'o> {
 
     /// The rest of an additive expression whose first operand is `first`.
     fn continue_additive(&mut self, first: Num) -> PResult<Num> {
-        let mut l = first;
-        while let Tok::P(op @ (Punct::Star | Punct::Slash)) = self.peek()? {
-            let at = self.bump().span;
-            let r = self.unary()?;
-            l = if op == Punct::Star {
-                l.zip(r, |a, b| a * b)
-            } else {
-                self.divide(l, r, at)
-            };
-        }
-        loop {
-            let op = match self.peek()? {
-                Tok::P(p @ (Punct::Plus | Punct::Minus)) => p,
-                _ => return Ok(l),
-            };
-            self.bump();
-            let r = self.multiplicative()?;
-            l = if op == Punct::Plus {
-                l.zip(r, |a, b| a + b)
-            } else {
-                l.zip(r, |a, b| a - b)
-            };
-        }
+        self.climb(first, ADDITIVE, MULTIPLICATIVE)
     }
 
     /// `array[N][M] [{ init, ... }]`.

@@ -500,7 +500,21 @@ impl<'o> Parser<'o> {
 
     /// The next raw token without consuming it (looks through frame ends).
     /// `None` when the next token is a lexing error (`raw_next` reports it).
+    #[inline]
     pub(crate) fn raw_peek(&self) -> Option<Tok> {
+        if self.pushback.is_none() {
+            if let Some(f) = self.frames.last() {
+                match f.src.peek() {
+                    Some(Tok::Eof) => {}
+                    other => return other,
+                }
+            }
+        }
+        self.raw_peek_through_frames()
+    }
+
+    #[inline(never)]
+    fn raw_peek_through_frames(&self) -> Option<Tok> {
         if let Some(t) = self.pushback {
             return Some(t.tok);
         }
