@@ -1094,15 +1094,19 @@ impl Geometry {
                     }
                 }
                 Primitive::Box(b) => {
-                    for (t, axis, sign) in b.slabs(&oray).into_iter().flatten() {
-                        if t > t_min && t < t_max {
-                            xs[n] = SimpleCrossing {
-                                t,
-                                kid: i as u16,
-                                axis: axis as u8,
-                                far: sign > 0.0,
-                            };
-                            n += 1;
+                    // (Not `flatten`ed: its iterator state went through
+                    // memory.)
+                    if let Some(slabs) = b.slabs(&oray) {
+                        for (t, axis, sign) in slabs {
+                            if t > t_min && t < t_max {
+                                xs[n] = SimpleCrossing {
+                                    t,
+                                    kid: i as u16,
+                                    axis: axis as u8,
+                                    far: sign > 0.0,
+                                };
+                                n += 1;
+                            }
                         }
                     }
                 }
@@ -1132,30 +1136,6 @@ impl Geometry {
             }
         }
         let clips = &self.links[node.clipped_by.range()];
-        // `csg_keeps` for a simple child: whether child `j` holds `p` as
-        // the operation wants.
-        let keeps = |j: usize, p: DVec3| {
-            let other = &self.nodes[kids[j] as usize];
-            let inside = other.solid.contains(p)
-                && match &other.kind {
-                    NodeKind::Leaf(l) => {
-                        let q = l.placement.point_to_object(p);
-                        let shape_inside = match &l.prim {
-                            Primitive::Plane(plane) => plane.inside(q),
-                            Primitive::Box(b) => b.inside(q),
-                            _ => unreachable!("simple children are planes and boxes"),
-                        };
-                        shape_inside != other.inverse
-                    }
-                    NodeKind::Csg { .. } => unreachable!("simple children are leaves"),
-                };
-            match op {
-                CsgOp::Union => true,
-                CsgOp::Merge => !inside,
-                CsgOp::Intersection => inside,
-                CsgOp::Difference => inside == (j == 0),
-            }
-        };
         for (k, x) in xs.iter().enumerate() {
             let i = x.kid as usize;
             let cnode = &self.nodes[kids[i] as usize];
@@ -1168,8 +1148,9 @@ impl Geometry {
             let p = ray.at(x.t);
             let next = xs.get(k + 1).map_or(i, |y| y.kid as usize);
             let kept = op == CsgOp::Union
-                || ((next == i || keeps(next, p))
-                    && (0..kids.len()).all(|j| j == i || j == next || keeps(j, p)));
+                || ((next == i || self.simple_keeps(op, kids, next, p))
+                    && (0..kids.len())
+                        .all(|j| j == i || j == next || self.simple_keeps(op, kids, j, p)));
             if !kept || !clips.iter().all(|&c| self.inside_node(c, p)) {
                 continue;
             }
@@ -1190,6 +1171,33 @@ impl Geometry {
             });
         }
         None
+    }
+
+    /// `csg_keeps` for a child of a `simple_kids` node: whether child `j`
+    /// holds `p` as the operation wants. Inlined into `nearest_simple`
+    /// (as a closure it was a call, 1.2M times in interior_dispersion).
+    #[inline(always)]
+    fn simple_keeps(&self, op: CsgOp, kids: &[u32], j: usize, p: DVec3) -> bool {
+        let other = &self.nodes[kids[j] as usize];
+        let inside = other.solid.contains(p)
+            && match &other.kind {
+                NodeKind::Leaf(l) => {
+                    let q = l.placement.point_to_object(p);
+                    let shape_inside = match &l.prim {
+                        Primitive::Plane(plane) => plane.inside(q),
+                        Primitive::Box(b) => b.inside(q),
+                        _ => unreachable!("simple children are planes and boxes"),
+                    };
+                    shape_inside != other.inverse
+                }
+                NodeKind::Csg { .. } => unreachable!("simple children are leaves"),
+            };
+        match op {
+            CsgOp::Union => true,
+            CsgOp::Merge => !inside,
+            CsgOp::Intersection => inside,
+            CsgOp::Difference => inside == (j == 0),
+        }
     }
 
     /// Appends to `scratch.hits` every crossing of node `id`'s surface in

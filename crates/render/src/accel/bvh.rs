@@ -91,9 +91,24 @@ impl Node {
 /// Whether a ray's slab parameters against finite boxes are never NaN
 /// (no `0·∞`): its origin and `inv_dir` are finite and `inv_dir` has no
 /// zero component.
+/// Tested on the bits, without branches: `|x|` below infinity (NaN is
+/// above it), and for `inv_dir` also above zero (`is_finite` and `cmpne`
+/// per component took 37 instructions, a fifth of a small scene's
+/// traversal).
 #[inline]
 fn finite_ray(origin: DVec3, inv_dir: DVec3) -> bool {
-    origin.is_finite() && inv_dir.is_finite() && inv_dir.cmpne(DVec3::ZERO).all()
+    const MAGNITUDE: u64 = !(1 << 63);
+    const INFINITE: u64 = 0x7ff0_0000_0000_0000;
+    let finite = |x: f64| ((x.to_bits() & MAGNITUDE) < INFINITE) as u8;
+    let finite_nonzero =
+        |x: f64| ((x.to_bits() & MAGNITUDE).wrapping_sub(1) < INFINITE - 1) as u8;
+    (finite(origin.x)
+        & finite(origin.y)
+        & finite(origin.z)
+        & finite_nonzero(inv_dir.x)
+        & finite_nonzero(inv_dir.y)
+        & finite_nonzero(inv_dir.z))
+        != 0
 }
 
 /// The hierarchy. Leaves refer to *slots* `0..n`; `Bvh::build` returns the
@@ -242,7 +257,11 @@ impl Bvh {
     ) -> f64 {
         // The stack is filled before use; a small tree gets a small one, as
         // clearing the full one took a sixth of a shadow query's time
-        // (lights/shadows.pov). Scenes of a few objects get 4 entries.
+        // (lights/shadows.pov). Scenes of a few objects get 4 entries, and
+        // two objects none.
+        if self.nodes.len() == 3 && finite_ray(origin, inv_dir) {
+            return self.traverse_pair(origin, inv_dir, t_min, t_max, visit);
+        }
         if self.depth + 2 <= 4 {
             self.traverse_with::<4>(origin, inv_dir, t_min, t_max, visit)
         } else if self.depth + 2 <= 8 {
@@ -252,6 +271,39 @@ impl Bvh {
         } else {
             self.traverse_with::<STACK>(origin, inv_dir, t_min, t_max, visit)
         }
+    }
+
+    /// [`Bvh::traverse_with`] for a root over two leaves (a tree of three
+    /// nodes) and a ray with `finite` slab parameters: the same leaf tests,
+    /// visits and order, without the stack, and without the root's box,
+    /// which holds the leaves' boxes (their union in f32), so that no ray
+    /// crosses a leaf's box and misses the root's (the slab parameters
+    /// are monotonic in the box's bounds).
+    #[inline]
+    fn traverse_pair(
+        &self,
+        origin: DVec3,
+        inv_dir: DVec3,
+        t_min: f64,
+        mut t_max: f64,
+        mut visit: impl FnMut(u32, u32, f64) -> f64,
+    ) -> f64 {
+        let (l, r) = (&self.nodes[1], &self.nodes[self.nodes[0].index as usize]);
+        let hl = l.hit(origin, inv_dir, t_min, t_max, true);
+        let hr = r.hit(origin, inv_dir, t_min, t_max, true);
+        let (first, second) = match (hl, hr) {
+            (Some(a), Some(b)) if a <= b => ((l, a), Some((r, b))),
+            (Some(a), Some(b)) => ((r, b), Some((l, a))),
+            (Some(a), None) => ((l, a), None),
+            (None, Some(b)) => ((r, b), None),
+            (None, None) => return t_max,
+        };
+        for (node, near) in std::iter::once(first).chain(second) {
+            if !(near > t_max) {
+                t_max = visit(node.index, node.count, t_max);
+            }
+        }
+        t_max
     }
 
     #[inline]
@@ -635,6 +687,68 @@ mod tests {
                 if b.hit(o, inv, 0.0, f64::INFINITY).is_some() {
                     assert!(visited[i], "box {i} crossed but not visited");
                 }
+            }
+        }
+    }
+
+    /// The two-leaf path visits what the stack traversal visits, in the
+    /// same order with the same interval ends, also where a visit cuts the
+    /// interval short (a hit) or ends the traversal (a shadow blocker).
+    #[test]
+    fn pair_traversal_matches_the_stack_traversal() {
+        let mut rng = Lcg(11);
+        let mut pairs = 0;
+        for k in 0..2000 {
+            let mut boxes = random_boxes(&mut rng, 2);
+            if k % 5 == 0 {
+                // Touching and overlapping boxes: equal entry distances.
+                boxes[1] = Aabb::new(boxes[0].max - DVec3::splat(0.5), boxes[0].max + DVec3::ONE);
+            }
+            let (bvh, _) = Bvh::build_objects(&boxes);
+            if bvh.nodes.len() != 3 {
+                continue;
+            }
+            pairs += 1;
+            let o = rng.vec(-15.0, 15.0);
+            let aim = boxes[k % 2].min + rng.vec(0.0, 1.5);
+            let d = (aim - o).normalize();
+            let inv = d.recip();
+            if !finite_ray(o, inv) {
+                continue;
+            }
+            let t_max = if k % 3 == 0 { 30.0 } else { f64::INFINITY };
+            let cut = rng.range(0.0, 40.0);
+            let run = |pair: bool| {
+                let mut calls = Vec::new();
+                let visit = |first: u32, count: u32, t: f64| {
+                    calls.push((first, count, t));
+                    match k % 4 {
+                        0 => t,
+                        1 => f64::NEG_INFINITY,
+                        _ => t.min(cut),
+                    }
+                };
+                let end = if pair {
+                    bvh.traverse_pair(o, inv, 0.0, t_max, visit)
+                } else {
+                    bvh.traverse_with::<4>(o, inv, 0.0, t_max, visit)
+                };
+                (calls, end)
+            };
+            assert_eq!(run(true), run(false), "case {k}");
+        }
+        assert!(pairs > 1000);
+    }
+
+    #[test]
+    fn finite_ray_as_the_components_say() {
+        let values = [0.0, -0.0, 1.0, -2.5, 1e-310, f64::MAX, f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
+        for &a in &values {
+            for &b in &values {
+                let o = DVec3::new(1.0, a, 2.0);
+                let inv = DVec3::new(b, 3.0, -1.0);
+                let expect = o.is_finite() && inv.is_finite() && inv.cmpne(DVec3::ZERO).all();
+                assert_eq!(finite_ray(o, inv), expect, "{a} {b}");
             }
         }
     }
