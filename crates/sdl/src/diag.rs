@@ -76,8 +76,20 @@ impl Diagnostic {
             let text = f.line_text(line);
             let num = line.to_string();
             let pad = " ".repeat(num.len());
-            // Carets cover the span, clipped to its first line.
-            let rest: String = text.chars().skip(col - 1).collect();
+            // Carets cover the span, clipped to its first line. A long line
+            // (generated scenes put a whole scene on one) is shown as a
+            // window around the caret, its cut ends marked with "...".
+            let chars: Vec<char> = text.chars().collect();
+            let c0 = (col - 1).min(chars.len());
+            let (from, to) = if chars.len() <= MAX_SHOWN {
+                (0, chars.len())
+            } else {
+                let from = c0.saturating_sub(SHOWN_BEFORE).min(chars.len() - MAX_SHOWN);
+                (from, from + MAX_SHOWN)
+            };
+            let head = if from > 0 { "..." } else { "" };
+            let tail = if to < chars.len() { "..." } else { "" };
+            let shown: String = chars[from..to].iter().collect();
             let span_len = (self.span.end.saturating_sub(self.span.start)) as usize;
             let width = f
                 .text
@@ -86,14 +98,14 @@ impl Diagnostic {
                         ..(self.span.start as usize + span_len).min(f.text.len()),
                 )
                 .map_or(1, |s| s.chars().take_while(|&c| c != '\n').count())
-                .clamp(1, rest.chars().count().max(1));
-            let lead: String = text
-                .chars()
-                .take(col - 1)
-                .map(|c| if c == '\t' { '\t' } else { ' ' })
-                .collect();
+                .clamp(1, to.saturating_sub(c0).max(1));
+            let lead: String = " ".repeat(head.len())
+                + &chars[from..c0]
+                    .iter()
+                    .map(|&c| if c == '\t' { '\t' } else { ' ' })
+                    .collect::<String>();
             out.push_str(&format!(
-                "{num} | {text}\n{pad} | {lead}{}\n",
+                "{num} | {head}{shown}{tail}\n{pad} | {lead}{}\n",
                 "^".repeat(width)
             ));
         }
@@ -106,6 +118,11 @@ impl Diagnostic {
         out
     }
 }
+
+/// The most characters of a source line shown under a diagnostic, and how
+/// many of them come before the caret when the line is cut.
+const MAX_SHOWN: usize = 160;
+const SHOWN_BEFORE: usize = 60;
 
 #[cfg(test)]
 mod tests {
@@ -125,5 +142,29 @@ mod tests {
             d.render(&m),
             "s.pov:1:18: error: expected ','\n1 | sphere { <0,0,0> 1 }\n  |                  ^\nnote: included from s.pov:1:1\n"
         );
+    }
+
+    #[test]
+    fn a_long_line_is_shown_as_a_window_around_the_caret() {
+        let mut m = SourceMap::new();
+        let line = format!("{}sphere {{ 0 1 }}{}", "x ".repeat(500), " y".repeat(500));
+        let id = m.add("l.pov".into(), "l.pov".into(), format!("{line}\n").into());
+        // The '1' after "sphere { 0 ".
+        let at = 1000 + 11;
+        let d = Diagnostic::error(Span::new(id, at, at + 1), "expected ','");
+        let shown = format!("...{}...", &line[at as usize - 60..at as usize + 100]);
+        assert_eq!(
+            d.render(&m),
+            format!(
+                "l.pov:1:{}: error: expected ','\n1 | {shown}\n  | {}^\n",
+                at + 1,
+                " ".repeat(63)
+            )
+        );
+        // Near the start only the end is cut.
+        let d = Diagnostic::error(Span::new(id, 2, 3), "here");
+        assert!(d
+            .render(&m)
+            .contains(&format!("1 | {}...\n  |   ^\n", &line[..160])));
     }
 }
