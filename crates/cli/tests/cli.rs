@@ -540,6 +540,42 @@ fn trace_inside_and_extents_use_the_renderers_geometry() {
     );
 }
 
+/// A chain of declared functions, each calling the one before, evaluates
+/// by recursion: 9000 levels render (they were walked again at every call
+/// site, quadratic in the chain), and a chain deeper than the limit is a
+/// located error, not a stack overflow on a render thread.
+#[test]
+fn deep_function_chains_render_or_are_located_errors() {
+    let d = tempdir("deepfn");
+    let chain = |n: usize| {
+        let mut s = String::from(
+            "camera { location <0,0,-4> look_at 0 }\nlight_source { <5,5,-10> rgb 1 }\n\
+             #declare F0 = function { x }\n",
+        );
+        for i in 1..n {
+            s += &format!("#declare F{i} = function {{ F{}(x,y,z)*1.0001 }}\n", i - 1);
+        }
+        s += &format!("sphere {{ 0, 1 pigment {{ function {{ F{}(x,y,z) }} }} }}\n", n - 1);
+        s
+    };
+    std::fs::write(d.join("ok.pov"), chain(9000)).unwrap();
+    let o = strahl(&d, &["+Iok.pov", "+W8", "+H8", "+Ook.png", "-V"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(d.join("ok.png").exists());
+    std::fs::write(d.join("deep.pov"), chain(10_000)).unwrap();
+    let o = strahl(&d, &["+Ideep.pov", "+W8", "+H8", "+Odeep.png", "-V"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(
+            "deep.pov:10003:34: error: this function nests 10001 levels deep (the functions \
+             it calls, their patterns and pigments), deeper than 10000"
+        ),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!d.join("deep.png").exists());
+}
+
 /// A declared object used inside its own new value deepens the tree without
 /// nesting braces: 2000 levels of CSG must render (building the geometry,
 /// tracing camera, shadow and reflected rays through it, hashing the scene

@@ -29,11 +29,18 @@ pub const INLINE_STACK: usize = 64;
 const SMALL_STACK: usize = 16;
 
 /// A float function of up to 255 parameters (`x, y, z` by default).
+/// Built by [`Function::new`], which also records what the code reaches
+/// through the functions it calls, so that no question about a chain of
+/// calls walks the chain again.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Function {
     pub params: Vec<String>,
     pub code: Vec<Op>,
     pub max_stack: usize,
+    /// [`Function::nesting`].
+    nesting: usize,
+    /// [`Function::unsupported_internal`].
+    unsupported: Option<u16>,
 }
 
 /// Built-in functions of one argument.
@@ -354,33 +361,58 @@ impl fmt::Debug for PigmentFunction {
 }
 
 impl Function {
+    /// A function of `code` (postfix, needing `max_stack` stack slots).
+    pub fn new(params: Vec<String>, code: Vec<Op>, max_stack: usize) -> Function {
+        let nesting = 1 + crate::depth::ops_nesting(&code);
+        let unsupported = code.iter().find_map(|op| match op {
+            Op::Internal(id, _) if !internal_supported(*id) => Some(*id),
+            Op::Call(f, _) => f.unsupported,
+            _ => None,
+        });
+        Function {
+            params,
+            code,
+            max_stack,
+            nesting,
+            unsupported,
+        }
+    }
+
+    /// Levels of evaluation, each a frame of the evaluator or of the
+    /// renderer's pattern code: 1, plus the most that any op needs (a
+    /// call its callee's nesting, a pattern or pigment function its
+    /// pattern's or pigment's depth, `crate::depth`).
+    pub fn nesting(&self) -> usize {
+        self.nesting
+    }
+
     /// `function { pattern { ... } }` over the parameters (the first three
     /// are the point).
     pub fn pattern(params: Vec<String>, spec: PatternSpec) -> Function {
-        Function {
+        Function::new(
             params,
-            code: vec![
+            vec![
                 Op::Arg(0),
                 Op::Arg(1),
                 Op::Arg(2),
                 Op::Pattern(Arc::new(PatternFunction::new(spec))),
             ],
-            max_stack: 3,
-        }
+            3,
+        )
     }
 
     /// `function { pigment { ... } }`; as a float it is the colour's grey.
     pub fn pigment(params: Vec<String>, pigment: Pigment) -> Function {
-        Function {
+        Function::new(
             params,
-            code: vec![
+            vec![
                 Op::Arg(0),
                 Op::Arg(1),
                 Op::Arg(2),
                 Op::Pigment(Arc::new(PigmentFunction::new(pigment)), Component::Gray),
             ],
-            max_stack: 3,
-        }
+            3,
+        )
     }
 
     /// A vector function: its arguments pushed in order, then
@@ -389,11 +421,7 @@ impl Function {
         let n = f.arity();
         let mut code: Vec<Op> = (0..n as u8).map(Op::Arg).collect();
         code.push(Op::Vector(Arc::new(f), 0));
-        Function {
-            params,
-            code,
-            max_stack: n,
-        }
+        Function::new(params, code, n)
     }
 
     /// The vector function of one built by [`Function::vector`].
@@ -427,11 +455,7 @@ impl Function {
     /// An internal function number this function uses (directly or through
     /// the functions it calls) that [`internal`] does not model.
     pub fn unsupported_internal(&self) -> Option<u16> {
-        self.code.iter().find_map(|op| match op {
-            Op::Internal(id, _) if !internal_supported(*id) => Some(*id),
-            Op::Call(f, _) => f.unsupported_internal(),
-            _ => None,
-        })
+        self.unsupported
     }
 
     /// The same function in fewer ops, for callers that evaluate it many
@@ -535,11 +559,7 @@ impl Function {
             };
             code.push(op);
         }
-        Function {
-            params: self.params.clone(),
-            code,
-            max_stack: self.max_stack,
-        }
+        Function::new(self.params.clone(), code, self.max_stack)
     }
 
     /// Evaluates with `args` bound to the parameters (missing ones are 0).
@@ -1983,9 +2003,9 @@ mod tests {
     #[test]
     fn evaluates_postfix() {
         // x*x + y*y - 1
-        let f = Function {
-            params: vec!["x".into(), "y".into(), "z".into()],
-            code: vec![
+        let f = Function::new(
+            vec!["x".into(), "y".into(), "z".into()],
+            vec![
                 Op::Arg(0),
                 Op::Arg(0),
                 Op::Mul,
@@ -1996,8 +2016,8 @@ mod tests {
                 Op::Const(1.0),
                 Op::Sub,
             ],
-            max_stack: 3,
-        };
+            3,
+        );
         assert_eq!(f.eval(&[2.0, 1.0, 0.0]), 4.0);
     }
 
@@ -2006,15 +2026,15 @@ mod tests {
     fn optimized_functions_give_the_same_bits() {
         let xyz = || vec!["x".into(), "y".into(), "z".into()];
         // f_sphere(x, y, z, r) as functions.inc declares it.
-        let sphere = Arc::new(Function {
-            params: vec!["x".into(), "y".into(), "z".into(), "r".into()],
-            code: vec![Op::Internal(57, ARGS_OF_CALLER)],
-            max_stack: 1,
-        });
+        let sphere = Arc::new(Function::new(
+            vec!["x".into(), "y".into(), "z".into(), "r".into()],
+            vec![Op::Internal(57, ARGS_OF_CALLER)],
+            1,
+        ));
         // 0.2*sin(6*x) - (1/3) + x/y - -(2) + f_r(x, y*1.5, z) * z
-        let f = Function {
-            params: xyz(),
-            code: vec![
+        let f = Function::new(
+            xyz(),
+            vec![
                 Op::Const(0.2),
                 Op::Const(6.0),
                 Op::Arg(0),
@@ -2042,14 +2062,14 @@ mod tests {
                 Op::Mul,
                 Op::Add,
             ],
-            max_stack: 5,
-        };
+            5,
+        );
         let g = f.optimized();
         assert!(g.code.len() < 20, "{:?}", g.code);
         // pow(pow(x, 1) + pow(y, 2), 1) + pow(2, 3)
-        let pow = Function {
-            params: xyz(),
-            code: vec![
+        let pow = Function::new(
+            xyz(),
+            vec![
                 Op::Arg(0),
                 Op::Const(1.0),
                 Op::Call2(Fn2::Pow),
@@ -2064,8 +2084,8 @@ mod tests {
                 Op::Call2(Fn2::Pow),
                 Op::Add,
             ],
-            max_stack: 3,
-        };
+            3,
+        );
         let q = pow.optimized();
         assert!(
             q.code.iter().all(|op| !matches!(op, Op::Call2(Fn2::Pow))),
@@ -2078,9 +2098,9 @@ mod tests {
         assert!(g.code.iter().all(|op| !matches!(op, Op::Call(..))));
         assert!(g.code.contains(&Op::ArgMulConst(1, 1.5)), "{:?}", g.code);
         // x*x*z + y*y - 0.5*z
-        let sq = Function {
-            params: xyz(),
-            code: vec![
+        let sq = Function::new(
+            xyz(),
+            vec![
                 Op::Arg(0),
                 Op::Arg(0),
                 Op::Mul,
@@ -2095,8 +2115,8 @@ mod tests {
                 Op::Mul,
                 Op::Sub,
             ],
-            max_stack: 3,
-        };
+            3,
+        );
         let s = sq.optimized();
         assert_eq!(
             s.code

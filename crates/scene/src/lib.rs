@@ -8,6 +8,7 @@
 //! space (`world_from_object`, `world_from_pattern`), and CSG nodes carry no
 //! transform of their own.
 
+pub mod depth;
 pub mod function;
 pub mod noise;
 pub mod texture;
@@ -774,23 +775,11 @@ impl Object {
 
     /// The levels of the object tree below and including this object:
     /// 1 for a primitive, one more than its deepest child, clipping or
-    /// bounding object for the others. Walks the tree with a heap stack,
-    /// so any depth is safe to measure.
+    /// bounding object, texture (with its maps, patterns and pattern
+    /// objects), interior or function ([`depth::object_depth`]). Walks the
+    /// tree with a heap stack, so any depth is safe to measure.
     pub fn depth(&self) -> usize {
-        let mut deepest = 0;
-        let mut todo: Vec<(&Object, usize)> = vec![(self, 1)];
-        while let Some((o, d)) = todo.pop() {
-            deepest = deepest.max(d);
-            for c in o
-                .children()
-                .iter()
-                .chain(&o.bounded_by)
-                .chain(&o.clipped_by)
-            {
-                todo.push((c, d + 1));
-            }
-        }
-        deepest
+        depth::object_depth(self)
     }
 
     /// Applies a transform after everything applied so far: to the shape
@@ -983,8 +972,10 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// The deepest object tree of the scene ([`Object::depth`]), counting
-    /// the objects of lights (`looks_like`, `projected_through`) too.
+    /// The deepest tree of the scene: its objects' ([`Object::depth`]),
+    /// counting the objects of lights (`looks_like`, `projected_through`),
+    /// the sky sphere's pigments, the camera's normal, the atmosphere's
+    /// densities and the pattern functions ([`function::Function::nesting`]).
     pub fn max_object_depth(&self) -> usize {
         let lights = self.lights.iter().flat_map(|l| {
             l.looks_like
@@ -992,10 +983,22 @@ impl Scene {
                 .chain(&l.projected_through)
                 .map(|o| o.depth())
         });
+        let sky = self
+            .sky_sphere
+            .iter()
+            .flat_map(|s| s.pigments.iter().map(depth::pigment_depth));
+        let media = self
+            .media
+            .iter()
+            .flat_map(|m| m.density.iter().map(depth::pigment_depth));
         self.objects
             .iter()
             .map(Object::depth)
             .chain(lights)
+            .chain(sky)
+            .chain(media)
+            .chain(self.camera.normal.iter().map(depth::normal_depth))
+            .chain(self.functions.iter().map(function::Function::nesting))
             .max()
             .unwrap_or(0)
     }

@@ -21,6 +21,7 @@ use crate::lexer::{Interner, Punct, Sym, Tok};
 use crate::parse::{PResult, Parser};
 use crate::source::Span;
 use crate::value::{Num, Value};
+use scene::depth::MAX_DEPTH as MAX_OBJECT_DEPTH;
 
 struct Code {
     ops: Vec<Op>,
@@ -61,8 +62,27 @@ fn set_pigment_generator(p: &mut Pigment, global: u32) {
 }
 
 impl<'o> Parser<'o> {
-    /// After `function`: `[(params)] { body }`.
+    /// After `function`: `[(params)] { body }`. A function whose calls
+    /// (with the patterns and pigments they reach) nest deeper than
+    /// [`MAX_OBJECT_DEPTH`] levels is an error at its start: each level is
+    /// a frame of the evaluator or of the renderer's pattern code.
     pub fn parse_function_body(&mut self) -> PResult<Rc<Function>> {
+        let span = self.span()?;
+        let f = self.function_definition()?;
+        if f.nesting() > MAX_OBJECT_DEPTH {
+            return Err(self.err(
+                span,
+                format!(
+                    "this function nests {} levels deep (the functions it calls, their \
+                     patterns and pigments), deeper than {MAX_OBJECT_DEPTH}",
+                    f.nesting()
+                ),
+            ));
+        }
+        Ok(f)
+    }
+
+    fn function_definition(&mut self) -> PResult<Rc<Function>> {
         let mut params = Vec::new();
         if self.eat(Punct::LParen)? {
             loop {
@@ -138,11 +158,7 @@ impl<'o> Parser<'o> {
         };
         self.fn_expr(&mut code)?;
         self.expect(Punct::RBrace)?;
-        Ok(Rc::new(Function {
-            params: names,
-            code: code.ops,
-            max_stack: code.max.max(1),
-        }))
+        Ok(Rc::new(Function::new(names, code.ops, code.max.max(1))))
     }
 
     fn fn_expr(&mut self, c: &mut Code) -> PResult<()> {

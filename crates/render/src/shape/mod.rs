@@ -647,11 +647,7 @@ mod tests {
         code.push(Op::Add);
         code.extend(sq(2));
         code.extend([Op::Add, Op::Const(r2), Op::Sub]);
-        scene::function::Function {
-            params: vec!["x".into(), "y".into(), "z".into()],
-            code,
-            max_stack: 3,
-        }
+        scene::function::Function::new(vec!["x".into(), "y".into(), "z".into()], code, 3)
     }
 
     fn pts(p: &[(f64, f64)]) -> Vec<DVec2> {

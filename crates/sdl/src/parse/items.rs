@@ -95,7 +95,8 @@ impl<'o> Parser<'o> {
                     return Err(self.err(
                         obj.span,
                         format!(
-                            "this object's tree is {depth} levels deep, deeper than {MAX_OBJECT_DEPTH}"
+                            "this object's tree (its CSG, textures, maps, patterns and \
+                             functions) is {depth} levels deep, deeper than {MAX_OBJECT_DEPTH}"
                         ),
                     ));
                 }

@@ -64,12 +64,15 @@ use crate::source::Span;
 use crate::value::{Material, Obj, Value};
 
 /// POV-Ray's highest `poly` order.
-/// The deepest object tree a scene may hold (CSG levels, with clipping
-/// and bounding objects). A declared object used inside its own new value
-/// (`#declare A = union { object { A } ... }` in a loop) deepens the tree
-/// without nesting any braces, so `MAX_NESTING` does not bound it; the
-/// renderer's threads get a stack sized for this depth.
-pub const MAX_OBJECT_DEPTH: usize = 10_000;
+/// The deepest tree a scene may hold: CSG levels with clipping and
+/// bounding objects, and below them textures, maps, patterns, pattern
+/// objects and functions (`scene::depth`), or a function's calls. A
+/// declared value used inside its own new value (`#declare A = union {
+/// object { A } ... }` or `#declare P = pigment { checker pigment { P } ...
+/// }` in a loop) deepens the tree without nesting any braces, so
+/// `MAX_NESTING` does not bound it; the renderer's threads get a stack
+/// sized for this depth.
+pub const MAX_OBJECT_DEPTH: usize = scene::depth::MAX_DEPTH;
 
 const MAX_POLY_ORDER: u32 = 35;
 
@@ -920,11 +923,11 @@ impl<'o> Parser<'o> {
 
     fn parse_isosurface(&mut self, span: Span) -> PResult<Isosurface> {
         let mut iso = Isosurface {
-            function: scene::function::Function {
-                params: Vec::new(),
-                code: vec![scene::function::Op::Const(1.0)],
-                max_stack: 1,
-            },
+            function: scene::function::Function::new(
+                Vec::new(),
+                vec![scene::function::Op::Const(1.0)],
+                1,
+            ),
             contained_by: ContainedBy::Box {
                 corner1: DVec3::splat(-1.0),
                 corner2: DVec3::splat(1.0),
