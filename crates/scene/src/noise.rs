@@ -431,46 +431,48 @@ fn noise_sum_many<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
 
 /// `noise_sum_lanes` with AVX2 written out, four lanes at a time: each
 /// lane's value comes from exactly the same operations in the same order
-/// (so the bits are the same). The hash chain runs on all lanes at once:
-/// three levels of gathers (8, 16, then 32 entries of the hash table, for
-/// the lattice planes below and above the point on each axis) give the
-/// record numbers of the four lanes' eight corners, where one lane at a
-/// time took 14 dependent loads. The sum loads the four lanes' records of
-/// a corner in half rows, straight into the halves of four registers, and
-/// two unpacks finish the transpose. Four lanes in one cell (a normal's
-/// samples at granite's lower octaves, often) take one lane's hash chain
-/// and broadcast its records instead.
+/// (so the bits are the same). A first pass finds every group of four
+/// lanes' cells, weights and corner record numbers (the hash chains lane
+/// by lane, one chain for four lanes in one cell); a second takes the
+/// sums, loading the four lanes' records of a corner in half rows,
+/// straight into the halves of four registers, so that two unpacks finish
+/// the transpose (four lanes in one cell broadcast one record instead).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn noise_sum_avx2<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
     use std::arch::x86_64::*;
     let t = tables();
-    // The gathers read 32 bits at a u16 entry and keep its low 12 bits
-    // (after the XOR with the next plane), which is the entry itself: the
-    // table holds a permutation of 0..4096. Indices are masked to 12 bits
-    // (where `h` masks to 13: the table's second half repeats its first).
-    let hash = t.hash.as_ptr().cast::<i32>();
-    let m12 = _mm256_set1_epi32(0xFFF);
-    // SAFETY: every index is below 4096, so the four bytes read lie inside
-    // the 8192 entries.
-    let gather =
-        |k: __m256i| unsafe { _mm256_i32gather_epi32::<2>(hash, _mm256_and_si256(k, m12)) };
     let (zero, one) = (_mm256_set1_pd(0.0), _mm256_set1_pd(1.0));
     let (two, three) = (_mm256_set1_pd(2.0), _mm256_set1_pd(3.0));
     let below = _mm256_set1_pd(1.0 - 1e-5);
-    let mut sum = [0.0; N];
-    for l in (0..N).step_by(4) {
+    /// One group of four lanes between the passes.
+    #[derive(Clone, Copy)]
+    struct Group {
+        /// Per axis, the offsets from the lower planes and the weights of
+        /// the upper ones.
+        d0: [__m256d; 3],
+        w1: [__m256d; 3],
+        /// Record byte offsets (a record's 32 bytes are too wide for an
+        /// address's scale) by corner and lane; in one cell, lane 0's only.
+        rec: [[u32; 4]; 8],
+        /// All four lanes in one cell.
+        same: bool,
+    }
+    // Two passes: the cells and hash chains of all groups first, then the
+    // sums, so that the groups' dependent loads overlap (one group's sum is
+    // too long for the next group's chain to start beside it). A group is
+    // written by the first pass before the second reads it.
+    let mut groups = [MaybeUninit::<Group>::uninit(); N];
+    for (g, l) in (0..N).step_by(4).enumerate() {
         // Past the last lane, the last lane again (its results are dropped).
-        let lanes = (N - l).min(4);
         let lane = |j: usize| (l + j).min(N - 1);
         let mut d0 = [zero; 3];
         let mut w1 = [zero; 3];
-        // Per axis, the lower and upper lattice planes' indices of the four
-        // lanes, repeated in both halves.
-        let mut planes = [(_mm256_setzero_si256(), _mm256_setzero_si256()); 3];
-        // Whether all four lanes lie in one cell, and lane 0's cell.
+        // Per axis, the four lanes' lower lattice planes (offset as in
+        // `axis`, masked in the chains), and whether all four lanes lie in
+        // one cell.
+        let mut cells = [[0i32; 4]; 3];
         let mut same = _mm_set1_epi32(-1);
-        let mut cell0 = [0i32; 3];
         for a in 0..3 {
             let x = _mm256_set_pd(p[lane(3)][a], p[lane(2)][a], p[lane(1)][a], p[lane(0)][a]);
             // Negative coordinates within 1e-5 below an integer stay in
@@ -494,11 +496,45 @@ fn noise_sum_avx2<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
                 _mm256_sub_pd(three, _mm256_mul_pd(two, d)),
             );
             let lo = _mm_add_epi32(c, _mm_set1_epi32(10000));
-            let hi = _mm_add_epi32(lo, _mm_set1_epi32(1));
-            planes[a] = (_mm256_set_m128i(lo, lo), _mm256_set_m128i(hi, hi));
+            // SAFETY: `cells[a]` holds four i32.
+            unsafe { _mm_storeu_si128(cells[a].as_mut_ptr().cast(), lo) };
             same = _mm_and_si128(same, _mm_cmpeq_epi32(lo, _mm_shuffle_epi32::<0>(lo)));
-            cell0[a] = _mm_cvtsi128_si32(lo);
         }
+        let same = _mm_movemask_epi8(same) == 0xFFFF;
+        // The hash chains, lane by lane: 14 loads per lane measured faster
+        // than the same lookups as three levels of gathers (8, 16 and 32
+        // entries for four lanes), whose elements cost more than loads.
+        let h = |k: i32| t.hash[(k & 0xFFF) as usize] as i32;
+        let mut rec = [[0u32; 4]; 8];
+        let mut chain = |j: usize, [xi, yi, zi]: [i32; 3]| {
+            let (hx0, hx1) = (h(xi), h(xi + 1));
+            let hxy = [
+                h(hx0 ^ yi),
+                h(hx0 ^ (yi + 1)),
+                h(hx1 ^ yi),
+                h(hx1 ^ (yi + 1)),
+            ];
+            for (k, r) in rec.iter_mut().enumerate() {
+                r[j] = ((h(hxy[k >> 1] ^ (zi + (k & 1) as i32)) & 0xFF) as u32) << 5;
+            }
+        };
+        // One cell (often so for a normal's samples at granite's low
+        // octaves): one lane's chain.
+        if same {
+            chain(0, [cells[0][0], cells[1][0], cells[2][0]]);
+        } else {
+            for j in 0..4 {
+                chain(j, [cells[0][j], cells[1][j], cells[2][j]]);
+            }
+        }
+        groups[g] = MaybeUninit::new(Group { d0, w1, rec, same });
+    }
+    let records = t.scalar.as_ptr().cast::<u8>();
+    let mut sum = [0.0; N];
+    for (g, l) in (0..N).step_by(4).enumerate() {
+        let lanes = (N - l).min(4);
+        // SAFETY: the first pass wrote group g.
+        let Group { d0, w1, rec, same } = unsafe { groups[g].assume_init() };
         let d1 = d0.map(|d| _mm256_sub_pd(d, one));
         let w0 = w1.map(|s| _mm256_sub_pd(one, s));
         // Corner k's term (k as in `corner_lanes`), from its record's four
@@ -520,55 +556,19 @@ fn noise_sum_avx2<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
             _mm256_mul_pd(weight, v)
         };
         let mut acc = zero;
-        if _mm_movemask_epi8(same) == 0xFFFF {
-            // One cell (often so for a normal's samples at granite's low
-            // octaves): one lane's hash chain, and each record number
-            // broadcast to the four lanes.
-            let h = |k: i32| t.hash[(k & 0xFFF) as usize] as i32;
-            let [xi, yi, zi] = cell0;
-            let (hx0, hx1) = (h(xi), h(xi + 1));
-            let hxy = [
-                h(hx0 ^ yi),
-                h(hx0 ^ (yi + 1)),
-                h(hx1 ^ yi),
-                h(hx1 ^ (yi + 1)),
-            ];
-            for k in 0..8 {
-                let r = &t.scalar[(h(hxy[k >> 1] ^ (zi + (k & 1) as i32)) & 0xFF) as usize];
-                acc = _mm256_add_pd(acc, term(k, [0, 1, 2, 3].map(|c| _mm256_set1_pd(r[c]))));
-            }
-        } else {
-            // The x planes' hashes: the lower plane's in the low half, the
-            // upper's in the high half (each masked to 12 bits by `gather`).
-            let (x0, x1) = planes[0];
-            let hx = gather(_mm256_blend_epi32::<0xF0>(x0, x1));
-            let (y0, y1) = planes[1];
-            let hxy = [
-                gather(_mm256_xor_si256(hx, y0)),
-                gather(_mm256_xor_si256(hx, y1)),
-            ];
-            let (z0, z1) = planes[2];
-            // Record numbers by y and z plane (`k & 3` of corner k); x is
-            // the half, four lanes each. Kept as byte offsets into the
-            // record table (a record's 32 bytes are too wide for an
-            // address's scale), so that fetching a row is one load of its
-            // offset and one of the row.
-            let mut rec = [[0u32; 8]; 4];
-            for (i, r) in rec.iter_mut().enumerate() {
-                let z = if i & 1 == 0 { z0 } else { z1 };
-                let m = _mm256_and_si256(
-                    gather(_mm256_xor_si256(hxy[i >> 1], z)),
-                    _mm256_set1_epi32(0xFF),
-                );
-                // SAFETY: `r` holds eight u32.
-                unsafe { _mm256_storeu_si256(r.as_mut_ptr().cast(), _mm256_slli_epi32::<5>(m)) };
-            }
-            let records = t.scalar.as_ptr().cast::<u8>();
-            for k in 0..8 {
-                let offsets = &rec[k & 3][4 * (k >> 2)..4 * (k >> 2) + 4];
-                // Half a row (two numbers) of lane j's record. SAFETY: an
-                // offset is a record number below 256 times 32, so the
-                // half's 16 bytes lie inside the 256 records.
+        for k in 0..8 {
+            let offsets = &rec[k];
+            let r = if same {
+                // Lane 0's record, each number broadcast to the four lanes.
+                // SAFETY: an offset is a record number below 256 times 32,
+                // so its 32 bytes lie inside the 256 records.
+                let number = |c: usize| unsafe {
+                    _mm256_broadcast_sd(&*records.add(offsets[0] as usize + 8 * c).cast::<f64>())
+                };
+                [number(0), number(1), number(2), number(3)]
+            } else {
+                // Half a row (two numbers) of lane j's record. SAFETY: as
+                // above, the half's 16 bytes lie inside the 256 records.
                 let half = |j: usize, upper: usize| unsafe {
                     _mm_loadu_pd(records.add(offsets[j] as usize + 16 * upper).cast::<f64>())
                 };
@@ -582,14 +582,14 @@ fn noise_sum_avx2<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
                     )
                 };
                 let (ac01, bd01, ac23, bd23) = (pair(0, 0), pair(1, 0), pair(0, 1), pair(1, 1));
-                let r = [
+                [
                     _mm256_unpacklo_pd(ac01, bd01),
                     _mm256_unpackhi_pd(ac01, bd01),
                     _mm256_unpacklo_pd(ac23, bd23),
                     _mm256_unpackhi_pd(ac23, bd23),
-                ];
-                acc = _mm256_add_pd(acc, term(k, r));
-            }
+                ]
+            };
+            acc = _mm256_add_pd(acc, term(k, r));
         }
         if lanes == 4 {
             // SAFETY: lanes l..l + 4 are inside `sum`.
@@ -785,6 +785,18 @@ mod tests {
         assert_eq!(t.rtable[5], -0.0161593);
     }
 
+    /// Every lane-sum path (portable, and AVX2 where the CPU has it) gives
+    /// each point's `noise_sum` bit for bit.
+    fn check_lane_paths<const N: usize>(p: &[DVec3; N]) {
+        let want = p.map(|q| noise_sum(q).to_bits());
+        assert_eq!(noise_sum_lanes(p).map(f64::to_bits), want, "portable");
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            assert_eq!(unsafe { noise_sum_avx2(p) }.map(f64::to_bits), want, "avx2");
+        }
+    }
+
     /// The batched noise gives each point's `noise` bit for bit, for
     /// points in cells of their own and for points sharing a cell.
     #[test]
@@ -810,6 +822,7 @@ mod tests {
                         DVec3::new(r(), r(), r())
                     }
                 });
+                check_lane_paths(&p);
                 let many = noise_many(&p, g);
                 let stretched = stretched_noise_many(&p, g);
                 for i in 0..6 {
@@ -820,6 +833,7 @@ mod tests {
                 let q: [DVec3; 24] = std::array::from_fn(|k| {
                     (c + 0.02 * DVec3::new(k as f64 % 4.0, 0.5, -1.0)) * (4 << (k / 4)) as f64
                 });
+                check_lane_paths(&q);
                 let many = noise_many(&q, g);
                 for k in 0..24 {
                     assert_eq!(many[k].to_bits(), noise(q[k], g).to_bits());
@@ -834,6 +848,7 @@ mod tests {
                 DVec3::new(-1e-6, -3.000001, -4.0000001),
                 DVec3::new(1e300, -1e300, f64::INFINITY),
             ];
+            check_lane_paths(&odd);
             let many = noise_many(&odd, g);
             for i in 0..odd.len() {
                 assert_eq!(many[i].to_bits(), noise(odd[i], g).to_bits());
