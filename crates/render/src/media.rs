@@ -38,7 +38,6 @@ struct PreparedScattering {
     kind: u32,
     color: DVec3,
     eccentricity: f64,
-    extinction: f64,
 }
 
 struct PreparedMedia {
@@ -46,6 +45,8 @@ struct PreparedMedia {
     emission: DVec3,
     scattering: Option<PreparedScattering>,
     density: Vec<PreparedPigment>,
+    /// `absorption + extinction·scattering`, per unit density.
+    extinction: DVec3,
     steps: u32,
     aa_level: u32,
     aa_threshold: f64,
@@ -53,14 +54,19 @@ struct PreparedMedia {
 
 impl PreparedMedia {
     fn new(m: &scene::Media, ctx: &TextureContext) -> Self {
+        let absorption = m.absorption.rgb_vec();
+        let extinction = absorption
+            + m.scattering
+                .as_ref()
+                .map_or(DVec3::ZERO, |s| s.color.rgb_vec() * s.extinction);
         PreparedMedia {
-            absorption: m.absorption.rgb_vec(),
+            absorption,
+            extinction,
             emission: m.emission.rgb_vec(),
             scattering: m.scattering.as_ref().map(|s| PreparedScattering {
                 kind: s.kind,
                 color: s.color.rgb_vec(),
                 eccentricity: s.eccentricity,
-                extinction: s.extinction,
             }),
             density: m
                 .density
@@ -91,14 +97,6 @@ impl PreparedMedia {
         }
         d
     }
-
-    fn extinction(&self) -> DVec3 {
-        self.absorption
-            + self
-                .scattering
-                .as_ref()
-                .map_or(DVec3::ZERO, |s| s.color * s.extinction)
-    }
 }
 
 /// An object whose interior holds media, or the atmosphere (no geometry:
@@ -111,7 +109,13 @@ struct Container {
     /// Absorbing or extinguishing media dim shadow rays, unless the
     /// container is `no_shadow`.
     casts_shadow: bool,
-    scatters: bool,
+    /// `(steps, aa_level, aa_threshold)`: the finest sampling any of the
+    /// media asks for ([`sampling`]).
+    sampling: (u32, u32, f64),
+    /// Where every density is constant (scattering or not): the extinction
+    /// of a shadow ray per unit length, the same at every sample, which no
+    /// aa split can refine (its ends never differ).
+    shadow_sigma: Option<DVec3>,
 }
 
 /// The scene's media containers.
@@ -247,7 +251,10 @@ fn collect(objects: &[scene::Object], ctx: &TextureContext, out: &mut Vec<Contai
                 shape.flags.no_image = false;
                 shape.flags.no_reflection = false;
                 shape.flags.no_shadow = false;
-                let geometry = Geometry::build(std::slice::from_ref(&shape));
+                let mut geometry = Geometry::build(std::slice::from_ref(&shape));
+                // Only the crossings' distances and sides are read.
+                let none = vec![false; geometry.materials().len()];
+                geometry.set_uv_readers(none);
                 out.push(Container::new(
                     Some(geometry),
                     &i.media,
@@ -282,14 +289,29 @@ impl Container {
                 Some((sigma, emission))
             })
             .flatten();
-        let casts_shadow = shadows && media.iter().any(|m| m.extinction().max_element() > 0.0);
+        let casts_shadow = shadows && media.iter().any(|m| m.extinction.max_element() > 0.0);
         let scatters = media.iter().any(|m| m.scattering.is_some());
+        let sampling = sampling(&media, scatters);
+        // The sum as a shadow ray's sample adds it up (`transmittance`).
+        let shadow_sigma = media
+            .iter()
+            .try_fold(DVec3::ZERO, |sigma, m| {
+                let d = m.constant_density()?;
+                Some(if m.extinction.max_element() > 0.0 {
+                    sigma + m.extinction * d
+                } else {
+                    sigma
+                })
+            })
+            // Equal ends split only under a negative threshold.
+            .filter(|s| s.is_finite() && (sampling.1 == 0 || !(0.0 > sampling.2)));
         Container {
             geometry,
-            scatters,
             media,
             constant,
             casts_shadow,
+            sampling,
+            shadow_sigma,
         }
     }
 }
@@ -384,7 +406,7 @@ impl Container {
                 if d == DVec3::ZERO {
                     continue;
                 }
-                sigma += m.extinction() * d;
+                sigma += m.extinction * d;
                 source += m.emission * d;
                 if let Some(sc) = &m.scattering {
                     let c = sc.color * d;
@@ -395,7 +417,7 @@ impl Container {
             }
             Sample { sigma, source }
         };
-        let (steps, level, threshold) = self.sampling();
+        let (steps, level, threshold) = self.sampling;
         let mut acc = (DVec3::ONE, DVec3::ZERO);
         let mut prev = sample(a);
         let mut s0 = a;
@@ -432,11 +454,31 @@ impl Container {
         if let Some((sigma, _)) = self.constant {
             return (-sigma * len).exp();
         }
+        let (steps, level, threshold) = self.sampling;
+        let h = len / steps as f64;
+        if let Some(sigma) = self.shadow_sigma {
+            // The trapezoid steps of the general case below, bit for bit:
+            // each multiplies by the exponential of its own length (which
+            // rounding varies slightly from step to step), computed once
+            // per distinct length.
+            let rate = -(sigma + sigma);
+            let mut t = DVec3::ONE;
+            let mut last = (f64::NAN, DVec3::ONE);
+            for i in 1..=steps {
+                let s1 = a + h * i as f64;
+                let hi = s1 - (s1 - h);
+                if hi != last.0 {
+                    last = (hi, exp3(rate * (0.5 * hi)));
+                }
+                t *= last.1;
+            }
+            return t;
+        }
         let mut sample = |s: f64| {
             let p = ray.at(s);
             let mut sigma = DVec3::ZERO;
             for m in &self.media {
-                let e = m.extinction();
+                let e = m.extinction;
                 if e.max_element() > 0.0 {
                     sigma += e * m.density_at(p);
                 }
@@ -446,8 +488,6 @@ impl Container {
                 source: DVec3::ZERO,
             }
         };
-        let (steps, level, threshold) = self.sampling();
-        let h = len / steps as f64;
         let mut acc = (DVec3::ONE, DVec3::ZERO);
         let mut prev = sample(a);
         for i in 1..=steps {
@@ -465,28 +505,22 @@ impl Container {
         }
         acc.0
     }
+}
 
-    /// The finest sampling any of the container's media asks for.
-    fn sampling(&self) -> (u32, u32, f64) {
-        // Scattered light varies along the ray with the light's shadow;
-        // two steps at least come closest to POV-Ray's integral (measured
-        // on a lit sphere of constant scattering media).
-        let least = if self.scatters { 2 } else { 1 };
-        let steps = self
-            .media
-            .iter()
-            .map(|m| m.steps)
-            .max()
-            .unwrap_or(1)
-            .max(least);
-        let level = self.media.iter().map(|m| m.aa_level).max().unwrap_or(0);
-        let threshold = self
-            .media
-            .iter()
-            .map(|m| m.aa_threshold)
-            .fold(f64::INFINITY, f64::min);
-        (steps, level, threshold)
-    }
+/// The finest sampling any of `media` asks for: `(steps, aa_level,
+/// aa_threshold)`.
+fn sampling(media: &[PreparedMedia], scatters: bool) -> (u32, u32, f64) {
+    // Scattered light varies along the ray with the light's shadow; two
+    // steps at least come closest to POV-Ray's integral (measured on a lit
+    // sphere of constant scattering media).
+    let least = if scatters { 2 } else { 1 };
+    let steps = media.iter().map(|m| m.steps).max().unwrap_or(1).max(least);
+    let level = media.iter().map(|m| m.aa_level).max().unwrap_or(0);
+    let threshold = media
+        .iter()
+        .map(|m| m.aa_threshold)
+        .fold(f64::INFINITY, f64::min);
+    (steps, level, threshold)
 }
 
 /// `∫₀ᴸ e·exp(−σs) ds`.
@@ -498,6 +532,22 @@ fn emitted(e: f64, sigma: f64, len: f64) -> f64 {
     } else {
         e * (1.0 - (-sigma * len).exp()) / sigma
     }
+}
+
+/// `v.exp()`, with one exponential for equal components (grey media), the
+/// same values.
+#[inline]
+fn exp3(v: DVec3) -> DVec3 {
+    let x = v.x.exp();
+    let y = if v.y == v.x { x } else { v.y.exp() };
+    let z = if v.z == v.x {
+        x
+    } else if v.z == v.y {
+        y
+    } else {
+        v.z.exp()
+    };
+    DVec3::new(x, y, z)
 }
 
 /// One trapezoid step from `(s0, v0)` to `(s1, v1)`, split at its middle
@@ -526,7 +576,7 @@ fn step(
     }
     let h = s1 - s0;
     let t0 = acc.0;
-    let t1 = t0 * (-(v0.sigma + v1.sigma) * (0.5 * h)).exp();
+    let t1 = t0 * exp3(-(v0.sigma + v1.sigma) * (0.5 * h));
     acc.1 += (v0.source * t0 + v1.source * t1) * (0.5 * h);
     acc.0 = t1;
 }
