@@ -415,6 +415,76 @@ impl Geometry {
         best.map(|h| self.surface_hit(ray, &h))
     }
 
+    /// Where the geometry is one box or sphere (a single bounded leaf
+    /// without clipping or bounding, not skipped by `kind`): the
+    /// crossings of `ray` with `t` in `(t_min, ∞)`, near to far, as `(t,
+    /// normal)` with the normal [`Geometry::intersect`] reports. Their `t`
+    /// and normals are those of the hits that `intersect` finds from
+    /// `t_min` and from just past each crossing (a box's slabs and a
+    /// sphere's roots do not depend on the interval), so a caller walking
+    /// the crossings needs one query instead of one per crossing (media
+    /// containers). `None` for any other geometry, and where the ray
+    /// misses the BVH's box, as `intersect` would.
+    pub fn convex_crossings(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        kind: RayKind,
+    ) -> Option<([(f64, DVec3); 2], usize)> {
+        let [id] = self.bvh_nodes[..] else {
+            return None;
+        };
+        if !self.unbounded.is_empty() {
+            return None;
+        }
+        let node = &self.nodes[id as usize];
+        let NodeKind::Leaf(leaf) = &node.kind else {
+            return None;
+        };
+        if node.clipped_by.len != 0 || node.bounded_by.len != 0 || node.skipped[kind as usize] {
+            return None;
+        }
+        if !matches!(leaf.prim, Primitive::Box(_) | Primitive::Sphere(_)) {
+            return None;
+        }
+        let mut out = [(0.0, DVec3::ZERO); 2];
+        let mut n = 0;
+        self.bvh.traverse(
+            ray.origin,
+            ray.dir.recip(),
+            t_min,
+            f64::INFINITY,
+            |_, _, t_end| {
+                let oray = leaf.placement.ray_to_object(ray);
+                let mut keep = |t: f64, local: DVec3| {
+                    if t > t_min && t < f64::INFINITY {
+                        out[n] = (t, world_normal(leaf, local, ray, node.inverse));
+                        n += 1;
+                    }
+                };
+                match &leaf.prim {
+                    Primitive::Box(b) => {
+                        if let Some(slabs) = b.slabs(&oray) {
+                            for (t, axis, sign) in slabs {
+                                keep(t, b.hit(&oray, t, axis, sign).normal);
+                            }
+                        }
+                    }
+                    Primitive::Sphere(s) => {
+                        if let Some((t0, t1)) = s.roots(&oray) {
+                            for t in [t0, t1] {
+                                keep(t, oray.at(t) - s.center);
+                            }
+                        }
+                    }
+                    _ => {}
+                }
+                t_end
+            },
+        );
+        Some((out, n))
+    }
+
     /// [`Geometry::nearest_in`] for an unbounded object, with plain planes
     /// (most of them: floors, walls, skies) tested in place: the same
     /// arithmetic as `Plane::nearest` by way of `nearest_in`, without the
@@ -896,14 +966,7 @@ impl Geometry {
     fn surface_hit(&self, ray: &Ray, h: &CsgHit) -> SurfaceHit {
         let leaf = self.leaf(h.leaf);
         let point = ray.at(h.local.t);
-        let mut normal = leaf.placement.normal_to_world(h.local.normal);
-        if normal == DVec3::ZERO {
-            // A degenerate spot (a cone's apex): face the ray.
-            normal = -ray.dir;
-        }
-        if h.flip {
-            normal = -normal;
-        }
+        let normal = world_normal(leaf, h.local.normal, ray, h.flip);
         let material = self.hit_material(h);
         let uv = match &leaf.prim {
             _ if self.uv_readers.get(material as usize) == Some(&false) => DVec2::ZERO,
@@ -1668,6 +1731,22 @@ impl Geometry {
 const MAX_FORM_CHILDREN: usize = 16;
 
 /// The surface and solid boxes of a CSG node from its children's.
+/// A hit's unit world normal from its object-space one, turned over on
+/// `inverse` objects.
+#[inline(always)]
+fn world_normal(leaf: &Leaf, local: DVec3, ray: &Ray, flip: bool) -> DVec3 {
+    let mut normal = leaf.placement.normal_to_world(local);
+    if normal == DVec3::ZERO {
+        // A degenerate spot (a cone's apex): face the ray.
+        normal = -ray.dir;
+    }
+    if flip {
+        -normal
+    } else {
+        normal
+    }
+}
+
 fn csg_bounds(op: CsgOp, kids: &[&Node]) -> (Aabb, Aabb) {
     match op {
         CsgOp::Union | CsgOp::Merge => (

@@ -331,18 +331,32 @@ fn inside_parts(
     let mut n = 0;
     let mut t = 0.0;
     let mut beyond = false;
-    while n < MAX_CROSSINGS {
-        let Some(h) = g.intersect(ray, t + 1e-6, f64::INFINITY, RayKind::Secondary, scratch) else {
-            break;
-        };
-        let step = if h.normal.dot(ray.dir) < 0.0 { 1 } else { -1 };
-        crossings[n] = (h.t, step);
-        n += 1;
-        t = h.t;
-        if h.t >= t_end {
-            // One crossing past the end tells whether the end is inside.
-            beyond = true;
-            break;
+    // Each crossing is the nearest one past the last (by 1e-6).
+    let mut record = |tc: f64, normal: DVec3, n: &mut usize, t: &mut f64| {
+        let step = if normal.dot(ray.dir) < 0.0 { 1 } else { -1 };
+        crossings[*n] = (tc, step);
+        *n += 1;
+        *t = tc;
+        // One crossing past the end tells whether the end is inside.
+        tc >= t_end
+    };
+    if let Some((list, m)) = g.convex_crossings(ray, t + 1e-6, RayKind::Secondary) {
+        for &(tc, normal) in &list[..m] {
+            if tc > t + 1e-6 && record(tc, normal, &mut n, &mut t) {
+                beyond = true;
+                break;
+            }
+        }
+    } else {
+        while n < MAX_CROSSINGS {
+            let Some(h) = g.intersect(ray, t + 1e-6, f64::INFINITY, RayKind::Secondary, scratch)
+            else {
+                break;
+            };
+            if record(h.t, h.normal, &mut n, &mut t) {
+                beyond = true;
+                break;
+            }
         }
     }
     let mut depth = 0;

@@ -45,7 +45,7 @@ impl Sphere {
 
     /// Both ray parameters where the ray meets the sphere, in order.
     #[inline]
-    fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
+    pub(crate) fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
         let oc = ray.origin - self.center;
         let a = ray.dir.length_squared();
         let b = oc.dot(ray.dir);
