@@ -373,6 +373,12 @@ impl Geometry {
         self.bounds
     }
 
+    /// Whether every object is bounded: all surfaces lie in
+    /// [`Geometry::bounds`].
+    pub fn all_bounded(&self) -> bool {
+        self.unbounded.is_empty()
+    }
+
     /// The nearest hit with `t` in `(t_min, t_max)`; `ray.dir` is unit
     /// length, in world space. Camera rays skip `no_image` leaves, secondary
     /// rays `no_reflection` leaves, shadow rays `no_shadow` leaves.

@@ -27,7 +27,7 @@
 //! on threads.
 
 use crate::geometry::{Geometry, RayKind, Scratch};
-use crate::math::Ray;
+use crate::math::{Aabb, Ray};
 use crate::texture::{PreparedPigment, TextureContext};
 use glam::DVec3;
 
@@ -103,6 +103,10 @@ impl PreparedMedia {
 /// everywhere).
 struct Container {
     geometry: Option<Geometry>,
+    /// A box that every crossing of the geometry lies in, where it has one
+    /// (no unbounded parts): a ray that misses it has no crossing, and no
+    /// part inside the container (`inside_parts`).
+    reach: Option<Aabb>,
     media: Vec<PreparedMedia>,
     /// Every density constant and nothing scattered: closed-form integrals.
     constant: Option<(DVec3, DVec3)>,
@@ -192,8 +196,12 @@ impl MediaSet {
                 effect.transmittance = t;
             }
         }
+        let inv_dir = ray.dir.recip();
         for c in &self.containers {
             let Some(g) = &c.geometry else { continue };
+            if !c.may_meet(ray, inv_dir) {
+                continue;
+            }
             let n = inside_parts(g, ray, t_end, scratch, &mut parts);
             // Far to near: each part dims what lies behind it.
             for &(a, b) in parts[..n].iter().rev() {
@@ -232,8 +240,12 @@ impl MediaSet {
         }
         let dist = crossed;
         let mut parts = [(0.0, 0.0); MAX_CROSSINGS];
+        let inv_dir = dir.recip();
         for c in self.containers.iter().filter(|c| c.casts_shadow) {
             let Some(g) = &c.geometry else { continue };
+            if !c.may_meet(&ray, inv_dir) {
+                continue;
+            }
             let n = inside_parts(g, &ray, dist, scratch, &mut parts);
             for &(a, b) in &parts[..n] {
                 t *= c.transmittance(&ray, a, b);
@@ -305,8 +317,13 @@ impl Container {
             })
             // Equal ends split only under a negative threshold.
             .filter(|s| s.is_finite() && (sampling.1 == 0 || !(0.0 > sampling.2)));
+        let reach = geometry
+            .as_ref()
+            .filter(|g| g.all_bounded())
+            .map(|g| g.bounds().padded(1e-7));
         Container {
             geometry,
+            reach,
             media,
             constant,
             casts_shadow,
@@ -392,6 +409,15 @@ fn inside_parts(
 }
 
 impl Container {
+    /// False where the line of `ray` (`inv_dir` its reciprocal direction)
+    /// misses the container's box: then it has no crossing anywhere along
+    /// the ray.
+    #[inline]
+    fn may_meet(&self, ray: &Ray, inv_dir: DVec3) -> bool {
+        self.reach
+            .is_none_or(|b| b.crosses(ray.origin, inv_dir, 0.0, f64::INFINITY))
+    }
+
     /// Transmittance and added light over `[a, b]` along `ray`.
     fn integrate(
         &self,
