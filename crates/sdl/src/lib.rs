@@ -18,6 +18,7 @@ pub mod function;
 pub mod fxhash;
 pub mod keywords;
 pub mod lexer;
+pub mod outfile;
 pub mod parse;
 pub mod queries;
 pub mod rand;
@@ -338,6 +339,18 @@ fn parse_and_hand_back(
     let result = p
         .start(name, path, text.into())
         .and_then(|_| p.parse_scene());
+    let closed = outfile::close_all(&p.out_files);
+    let result = match (result, closed) {
+        (Ok(()), Err(e)) => Err(e),
+        (Err(e), Err(c)) => {
+            p.warnings.push(Diagnostic {
+                severity: Severity::Warning,
+                ..*c
+            });
+            Err(e)
+        }
+        (r, Ok(())) => r,
+    };
     let warnings = std::mem::take(&mut p.warnings);
     let sources = std::mem::take(&mut p.sources);
     let debug_output = std::mem::take(&mut p.debug_output);

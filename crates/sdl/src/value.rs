@@ -177,7 +177,7 @@ pub struct Material {
 #[derive(Debug)]
 pub struct FileHandle {
     pub path: std::path::PathBuf,
-    pub write: Option<std::fs::File>,
+    pub write: Option<crate::outfile::OutFile>,
     /// Remaining text of a file opened for reading, and the read offset.
     pub text: String,
     pub pos: usize,

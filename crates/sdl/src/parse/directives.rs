@@ -17,7 +17,6 @@
 //! interning), counting nested blocks. A `#while` is re-run by jumping back
 //! to its directive, a `#for` to the token after its `)`.
 
-use std::io::Write;
 use std::rc::Rc;
 
 use super::{Cond, DeclGuard, FrameKind, PResult, Parser};
@@ -124,6 +123,10 @@ impl<'o> Parser<'o> {
             "fclose" => {
                 let t = self.raw_next()?;
                 if let Tok::Ident(s) = t.tok {
+                    if let Some(Value::File(f)) = self.lookup(s) {
+                        crate::outfile::close_handle(&mut f.borrow_mut())
+                            .map_err(|e| self.err(t.span, e))?;
+                    }
                     self.undef(s);
                 }
                 Ok(())
@@ -923,12 +926,7 @@ impl<'o> Parser<'o> {
                 self.bump();
                 let base = self.scene_dir.join(&*name);
                 let path = self.check_access(&base, true, span)?;
-                let f = std::fs::OpenOptions::new()
-                    .create(true)
-                    .write(true)
-                    .append(mode == Some("append"))
-                    .truncate(mode == Some("write"))
-                    .open(&path)
+                let f = crate::outfile::OutFile::open(&path, mode == Some("append"), span)
                     .map_err(|e| self.err(span, format!("cannot open {}: {e}", path.display())))?;
                 FileHandle {
                     path,
@@ -939,11 +937,9 @@ impl<'o> Parser<'o> {
             }
             _ => return Err(self.err(mode_span, "expected read, write or append")),
         };
-        self.set_var(
-            false,
-            var,
-            Value::File(Rc::new(std::cell::RefCell::new(handle))),
-        );
+        let handle = Rc::new(std::cell::RefCell::new(handle));
+        self.out_files.push(Rc::downgrade(&handle));
+        self.set_var(false, var, Value::File(handle));
         Ok(())
     }
 

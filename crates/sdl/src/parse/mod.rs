@@ -145,6 +145,8 @@ pub struct Parser<'o> {
     /// Every data file (image, height field, density) the scene names, as
     /// resolved, with where it is named: the first place for each path.
     pub data_files: Vec<(String, Span)>,
+    /// Every file opened for writing, closed at the end of the parse (`outfile`).
+    pub(crate) out_files: Vec<std::rc::Weak<std::cell::RefCell<crate::value::FileHandle>>>,
     pub default_texture: PlainTexture,
     pub version: f64,
     nesting: u32,
@@ -266,6 +268,7 @@ impl<'o> Parser<'o> {
             warned: Default::default(),
             debug_output: Vec::new(),
             data_files: Vec::new(),
+            out_files: Vec::new(),
             default_texture: PlainTexture::default(),
             version: 3.7,
             nesting: 0,
