@@ -31,12 +31,16 @@ pub const NOT_INTERNED: Sym = Sym::MAX;
 ///
 /// The table is open addressing over `(hash, symbol)` slots: the lexer
 /// hashes a name's bytes once (word by word) and compares bytes only on a
-/// matching hash, with no `String` made for a name already known.
+/// matching hash, with no `String` made for a name already known. The
+/// keywords' slots are built at compile time ([`KEYWORD_SLOTS`]) and their
+/// names are the static table's, so a new interner is one copy of them.
 #[derive(Debug)]
 pub struct Interner {
     /// Slots, a power of two of them, at most half full.
     slots: Vec<Slot>,
-    strs: Vec<Name>,
+    /// The names that are not keywords: symbol `KEYWORDS.len() + i` is
+    /// `names[i]`.
+    names: Vec<Rc<str>>,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -49,22 +53,13 @@ struct Slot {
 
 const EMPTY: Sym = Sym::MAX;
 
-/// An interned name: the keywords are the static table's, the rest owned.
-#[derive(Debug)]
-enum Name {
-    Keyword(&'static str),
-    Owned(Rc<str>),
-}
+/// Keywords as symbols: `0..KEYWORD_COUNT`.
+const KEYWORD_COUNT: usize = KEYWORDS.len();
 
-impl Name {
-    #[inline]
-    fn as_str(&self) -> &str {
-        match self {
-            Name::Keyword(s) => s,
-            Name::Owned(s) => s,
-        }
-    }
-}
+/// Slots of a new interner: room for the keywords and the names of the
+/// standard includes (textures.inc, colors.inc, woods.inc and the rest of
+/// a template scene's dozen declare about 1300) without growing, in 32 KB.
+const INITIAL_SLOTS: usize = 4096;
 
 /// `a == b`, names of up to 16 bytes compared inline by overlapping words
 /// (no call to the C library's `bcmp`).
@@ -89,26 +84,70 @@ fn hash_name(s: &[u8]) -> u64 {
     use std::hash::Hasher;
     let mut h = crate::fxhash::FxHasher::default();
     h.write(s);
-    // Fx hashing ends in a multiplication, whose high bits are the best
-    // mixed: they pick the slot, and are folded into the low half, the
-    // slot's tag (on its own the low half ignores the high bytes of the
-    // last word: `T_Stone1` and `T_Stone2` would share it).
-    let h = h.finish();
+    fold_hash(h.finish())
+}
+
+/// Fx hashing ends in a multiplication, whose high bits are the best
+/// mixed: they pick the slot, and are folded into the low half, the slot's
+/// tag (on its own the low half ignores the high bytes of the last word:
+/// `T_Stone1` and `T_Stone2` would share it).
+#[inline(always)]
+const fn fold_hash(h: u64) -> u64 {
     h ^ (h >> 32)
 }
 
+/// [`hash_name`] at compile time: the same words (eight bytes little-endian,
+/// the last one padded with zeros) through the same steps as
+/// `fxhash::FxHasher` (checked by a test).
+const fn hash_name_const(s: &[u8]) -> u64 {
+    const SEED: u64 = 0x51_7c_c1_b7_27_22_0a_95;
+    let mut h = 0u64;
+    let mut i = 0;
+    while i < s.len() {
+        let mut w = 0u64;
+        let mut k = 0;
+        while k < 8 && i + k < s.len() {
+            w |= (s[i + k] as u64) << (8 * k);
+            k += 1;
+        }
+        h = (h.rotate_left(5) ^ w).wrapping_mul(SEED);
+        i += 8;
+    }
+    fold_hash(h)
+}
+
+/// The slot a name hashed to `h` probes first in a table of `n` slots.
+#[inline(always)]
+const fn home_slot(h: u64, n: usize) -> usize {
+    (h >> 32) as usize & (n - 1)
+}
+
+/// The keywords' slots, as inserting them in order into an empty table
+/// of [`INITIAL_SLOTS`] leaves them.
+static KEYWORD_SLOTS: [Slot; INITIAL_SLOTS] = {
+    let mut t = [Slot { tag: 0, sym: EMPTY }; INITIAL_SLOTS];
+    let mut k = 0;
+    while k < KEYWORD_COUNT {
+        let h = hash_name_const(KEYWORDS[k].as_bytes());
+        let mut i = home_slot(h, INITIAL_SLOTS);
+        while t[i].sym != EMPTY {
+            i = (i + 1) & (INITIAL_SLOTS - 1);
+        }
+        t[i] = Slot {
+            tag: h as u32,
+            sym: k as Sym,
+        };
+        k += 1;
+    }
+    t
+};
+
 impl Default for Interner {
     fn default() -> Self {
-        // Room for the keywords and the names of the standard includes, in
-        // 16 KB of slots; include-heavy scenes grow it once or twice.
-        let mut i = Interner {
-            slots: vec![Slot { tag: 0, sym: EMPTY }; 2048],
-            strs: Vec::with_capacity(KEYWORDS.len() + 2048),
-        };
-        for k in KEYWORDS {
-            i.insert_new(k.as_bytes(), hash_name(k.as_bytes()), Name::Keyword(k));
+        Interner {
+            slots: KEYWORD_SLOTS.to_vec(),
+            names: Vec::with_capacity(INITIAL_SLOTS / 2 - KEYWORD_COUNT),
         }
-        i
     }
 }
 
@@ -117,16 +156,31 @@ impl Interner {
         self.intern_bytes(s.as_bytes())
     }
 
-    /// Interns a name given as bytes of the scene's text (valid UTF-8).
+    /// Interns a name given as bytes of the scene's text: a slice between
+    /// ASCII bytes of valid UTF-8 (or a string literal's escapes applied),
+    /// so valid UTF-8 itself.
     #[inline]
     fn intern_bytes(&mut self, s: &[u8]) -> Sym {
         let h = hash_name(s);
         match self.find(s, h) {
             Ok(sym) => sym,
-            Err(_) => {
-                let name = Name::Owned(String::from_utf8_lossy(s).into());
-                self.insert_new(s, h, name)
-            }
+            Err(_) => self.insert_new(s, h),
+        }
+    }
+
+    /// [`Interner::intern_bytes`] for [`next_token`], which is inlined
+    /// into the parser: a call there, not the interning itself.
+    #[inline(never)]
+    fn intern_name(&mut self, s: &[u8]) -> Sym {
+        self.intern_bytes(s)
+    }
+
+    /// The bytes of symbol `sym` (which exists).
+    #[inline(always)]
+    fn name_bytes(&self, sym: Sym) -> &[u8] {
+        match KEYWORDS.get(sym as usize) {
+            Some(k) => k.as_bytes(),
+            None => self.names[sym as usize - KEYWORD_COUNT].as_bytes(),
         }
     }
 
@@ -134,30 +188,39 @@ impl Interner {
     #[inline(always)]
     fn find(&self, s: &[u8], h: u64) -> Result<Sym, usize> {
         let mask = self.slots.len() - 1;
-        let mut i = (h >> 32) as usize & mask;
+        let mut i = home_slot(h, self.slots.len());
         let tag = h as u32;
         loop {
             let slot = self.slots[i];
             if slot.sym == EMPTY {
                 return Err(i);
             }
-            if slot.tag == tag && same_bytes(self.strs[slot.sym as usize].as_str().as_bytes(), s) {
+            if slot.tag == tag && same_bytes(self.name_bytes(slot.sym), s) {
                 return Ok(slot.sym);
             }
             i = (i + 1) & mask;
         }
     }
 
-    fn insert_new(&mut self, s: &[u8], h: u64, name: Name) -> Sym {
-        if (self.strs.len() + 1) * 2 > self.slots.len() {
+    #[inline(never)]
+    fn insert_new(&mut self, s: &[u8], h: u64) -> Sym {
+        // Names are ASCII but for strings that are not: no validation of
+        // those (the general check cost a hundred instructions a name).
+        let name: Rc<str> = if s.is_ascii() {
+            // SAFETY: ASCII bytes are UTF-8.
+            unsafe { std::str::from_utf8_unchecked(s) }.into()
+        } else {
+            String::from_utf8_lossy(s).into()
+        };
+        let sym = (KEYWORD_COUNT + self.names.len()) as Sym;
+        if (sym as usize + 1) * 2 > self.slots.len() {
             self.grow();
         }
-        let sym = self.strs.len() as Sym;
         let Err(at) = self.find(s, h) else {
             unreachable!("insert_new is given new names only")
         };
         self.slots[at] = Slot { tag: h as u32, sym };
-        self.strs.push(name);
+        self.names.push(name);
         sym
     }
 
@@ -166,8 +229,8 @@ impl Interner {
         let n = old.len() * 2;
         self.slots = vec![Slot { tag: 0, sym: EMPTY }; n];
         for slot in old.into_iter().filter(|s| s.sym != EMPTY) {
-            let h = hash_name(self.strs[slot.sym as usize].as_str().as_bytes());
-            let mut i = (h >> 32) as usize & (n - 1);
+            let h = hash_name(self.name_bytes(slot.sym));
+            let mut i = home_slot(h, n);
             while self.slots[i].sym != EMPTY {
                 i = (i + 1) & (n - 1);
             }
@@ -185,14 +248,22 @@ impl Interner {
     }
 
     pub fn str(&self, id: Sym) -> &str {
-        self.strs.get(id as usize).map_or("", Name::as_str)
+        match KEYWORDS.get(id as usize) {
+            Some(k) => k,
+            None => self
+                .names
+                .get((id as usize).wrapping_sub(KEYWORD_COUNT))
+                .map_or("", |s| s),
+        }
     }
 
     pub fn rc(&self, id: Sym) -> Rc<str> {
-        match self.strs.get(id as usize) {
-            Some(Name::Owned(s)) => s.clone(),
-            Some(Name::Keyword(k)) => (*k).into(),
-            None => "".into(),
+        match KEYWORDS.get(id as usize) {
+            Some(k) => (*k).into(),
+            None => self
+                .names
+                .get((id as usize).wrapping_sub(KEYWORD_COUNT))
+                .map_or_else(|| "".into(), Rc::clone),
         }
     }
 
@@ -342,15 +413,81 @@ impl Names for LookUp<'_> {
 /// Reads the token at or after byte `*pos` of `text` (after whitespace and
 /// comments) and moves `*pos` past it. At the end of the text it returns
 /// `Eof` and leaves `*pos` at the end.
-#[inline]
+///
+/// Most tokens are a name, a number or a one-byte punctuation mark after
+/// blanks: those are read here, inlined where the parser pulls tokens, and
+/// the rest (comments, strings, directives, two-byte operators, a `.` that
+/// may begin a number, errors, the end) by [`scan`], whose prologue and
+/// epilogue were a third of its cost per token.
+#[inline(always)]
 pub fn next_token(
     file: FileId,
     text: &str,
     pos: &mut usize,
     interner: &mut Interner,
 ) -> Result<Token, Box<Diagnostic>> {
+    let b = text.as_bytes();
+    let mut i = *pos;
+    while let Some(&c) = b.get(i) {
+        if class(c) & BLANK == 0 {
+            break;
+        }
+        i += 1;
+    }
+    if let Some(&c) = b.get(i) {
+        let span = |e: usize| Span::new(file, i as u32, e as u32);
+        let cl = class(c);
+        if cl & IDENT_START != 0 {
+            let e = eat_ident(b, i + 1);
+            *pos = e;
+            return Ok(Token {
+                tok: Tok::Ident(interner.intern_name(&b[i..e])),
+                span: span(e),
+            });
+        }
+        if cl & DIGIT != 0 {
+            let (v, e) = lex_number(b, i);
+            *pos = e;
+            return Ok(Token {
+                tok: Tok::Num(v),
+                span: span(e),
+            });
+        }
+        if let Some(p) = PUNCT1[c as usize] {
+            *pos = i + 1;
+            return Ok(Token {
+                tok: Tok::P(p),
+                span: span(i + 1),
+            });
+        }
+    }
+    *pos = i;
     scan(file, text, pos, interner)
 }
+
+/// The punctuation marks that are a token on their own whatever follows
+/// (not `<`, `>`, `!`, which may take a `=`, `.`, which may begin a number,
+/// or `/`, which may begin a comment).
+static PUNCT1: [Option<Punct>; 256] = {
+    let mut t = [None; 256];
+    t[b'{' as usize] = Some(Punct::LBrace);
+    t[b'}' as usize] = Some(Punct::RBrace);
+    t[b'(' as usize] = Some(Punct::LParen);
+    t[b')' as usize] = Some(Punct::RParen);
+    t[b'[' as usize] = Some(Punct::LBrack);
+    t[b']' as usize] = Some(Punct::RBrack);
+    t[b'=' as usize] = Some(Punct::Eq);
+    t[b',' as usize] = Some(Punct::Comma);
+    t[b';' as usize] = Some(Punct::Semi);
+    t[b'+' as usize] = Some(Punct::Plus);
+    t[b'-' as usize] = Some(Punct::Minus);
+    t[b'*' as usize] = Some(Punct::Star);
+    t[b'?' as usize] = Some(Punct::Question);
+    t[b':' as usize] = Some(Punct::Colon);
+    t[b'&' as usize] = Some(Punct::And);
+    t[b'|' as usize] = Some(Punct::Or);
+    t
+};
 
 /// [`next_token`] for text that is passed over: identifiers and strings get
 /// the symbol [`NOT_INTERNED`], directives their symbol if the name is
@@ -926,6 +1063,68 @@ mod tests {
         assert_eq!(i.get("T_Stone10000"), None);
     }
 
+    /// `next_token`'s inlined fast path reads what `scan` reads: the same
+    /// tokens and errors, and offsets after tokens, on random text made of
+    /// token bytes.
+    #[test]
+    fn the_fast_path_agrees_with_scan() {
+        let alphabet: Vec<char> = " \n\t\r{}()[]<>=!,;+-*/.?:&|\"#\\abz_AZ09eE@é"
+            .chars()
+            .collect();
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for _ in 0..3000 {
+            let len = (next() % 24) as usize;
+            let text: String = (0..len)
+                .map(|_| alphabet[(next() % alphabet.len() as u64) as usize])
+                .collect();
+            let (mut fast, mut slow) = (Interner::default(), Interner::default());
+            let (mut p, mut q) = (0, 0);
+            loop {
+                let a = next_token(0, &text, &mut p, &mut fast);
+                let b = scan(0, &text, &mut q, &mut slow);
+                assert_eq!(a, b, "{text:?}");
+                // (After an error the offset is not used again.)
+                match a {
+                    Ok(t) if t.tok != Tok::Eof => assert_eq!(p, q, "{text:?}"),
+                    _ => break,
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn keyword_slots_are_built_with_the_runtime_hash() {
+        for (k, kw) in KEYWORDS.iter().enumerate() {
+            assert_eq!(
+                hash_name_const(kw.as_bytes()),
+                hash_name(kw.as_bytes()),
+                "{kw}"
+            );
+            assert_eq!(Interner::default().get(kw), Some(k as Sym));
+        }
+        for n in [
+            "",
+            "a",
+            "abcdefg",
+            "abcdefgh",
+            "abcdefghi",
+            "T_Stone10",
+            "é \0 x",
+        ] {
+            assert_eq!(
+                hash_name_const(n.as_bytes()),
+                hash_name(n.as_bytes()),
+                "{n}"
+            );
+        }
+    }
+
     #[test]
     fn numbers() {
         assert_eq!(
@@ -1072,7 +1271,7 @@ mod tests {
     fn skipping_interns_nothing_but_finds_directives() {
         let mut i = Interner::default();
         let text = "Foo \"bar\\n\" #end // x\n#Baz";
-        let before = i.strs.len();
+        let before = i.names.len();
         let mut pos = 0;
         let mut seen = Vec::new();
         loop {
@@ -1082,7 +1281,7 @@ mod tests {
             }
             seen.push(t);
         }
-        assert_eq!(i.strs.len(), before);
+        assert_eq!(i.names.len(), before);
         assert_eq!(seen[0].tok, Tok::Ident(NOT_INTERNED));
         assert_eq!(seen[1].tok, Tok::Str(NOT_INTERNED));
         assert_eq!(seen[2].tok, Tok::Directive(i.get("end").unwrap()));
