@@ -58,9 +58,14 @@ const RTABLE_LEN: usize = 268;
 
 struct Tables {
     hash: [u16; 8192],
+    /// The gradient table itself (the tests' corner loop reads it).
+    #[cfg(test)]
     rtable: [f64; RTABLE_LEN],
     /// `(R[m]·0.5, R[m+1], R[m+2], R[m+3])` for each record `m`.
     scalar: [[f64; 4]; 256],
+    /// `R[m..m+12]` with `R[m]`, `R[m+4]` and `R[m+8]` halved (exact), for
+    /// each record `m`: the vector noise's three sums.
+    vector: [[f64; 12]; 256],
     /// `noise_generator 3`'s permutation and unit gradients.
     perlin: PerlinTables,
 }
@@ -74,6 +79,17 @@ fn tables() -> &'static Tables {
             scalar: std::array::from_fn(|m| {
                 [rtable[m] * 0.5, rtable[m + 1], rtable[m + 2], rtable[m + 3]]
             }),
+            vector: std::array::from_fn(|m| {
+                std::array::from_fn(|i| {
+                    let r = rtable[m + i];
+                    if i % 4 == 0 {
+                        r * 0.5
+                    } else {
+                        r
+                    }
+                })
+            }),
+            #[cfg(test)]
             rtable,
             perlin: perlin_tables(),
         }
@@ -216,29 +232,6 @@ fn axis(x: f64) -> Axis {
     }
 }
 
-/// Calls `f(record, weight, offset)` for each of the eight corners of the
-/// cell around `p`.
-#[inline]
-fn for_corners(p: DVec3, mut f: impl FnMut(&[f64], f64, DVec3)) {
-    let t = tables();
-    let (ax, ay, az) = (axis(p.x), axis(p.y), axis(p.z));
-    for (xi, xd, wx) in [(ax.i, ax.d0, 1.0 - ax.s), (ax.j, ax.d1, ax.s)] {
-        let hx = t.hash[xi] as usize;
-        for (yi, yd, wy) in [(ay.i, ay.d0, 1.0 - ay.s), (ay.j, ay.d1, ay.s)] {
-            let hxy = t.hash[hx ^ yi] as usize;
-            for (zi, zd, wz) in [(az.i, az.d0, 1.0 - az.s), (az.j, az.d1, az.s)] {
-                let m = (t.hash[hxy ^ zi] & 0xFF) as usize;
-                f(&t.rtable[m..m + 12], wx * wy * wz, DVec3::new(xd, yd, zd));
-            }
-        }
-    }
-}
-
-#[inline]
-fn corner_sum(r: &[f64], d: DVec3) -> f64 {
-    r[0] * 0.5 + r[1] * d.x + r[2] * d.y + r[3] * d.z
-}
-
 /// The hash of an integer lattice cell as crackle and cells use it:
 /// `H[H[H[x & 0xFFF] ^ (y & 0xFFF)] ^ (z & 0xFFF)]`, in 0..4096 (the cell
 /// indices are masked directly, without the noise's +10000 offset;
@@ -266,7 +259,8 @@ pub fn noise(p: DVec3, generator: NoiseGenerator) -> f64 {
 }
 
 /// The raw scalar noise sum: the same terms, summed in the same order, as
-/// `for_corners` with `corner_sum` (so the values are bit-identical), but
+/// the corner loop in docs/noise.md (the tests' `for_corners` with
+/// `corner_sum`, so the values are bit-identical), but
 /// the eight corner hashes come from four shared lookups, each record's
 /// four numbers (the first pre-halved, which is exact) sit together, and
 /// the eight terms are computed independently before the sum, which lets
@@ -731,50 +725,249 @@ pub fn stretched_noise(p: DVec3, generator: NoiseGenerator) -> f64 {
 
 /// POV-Ray's vector noise (`DNoise`); independent of the noise generator.
 pub fn dnoise(p: DVec3) -> DVec3 {
-    let mut v = DVec3::ZERO;
-    for_corners(p, |r, w, d| {
-        v += w * DVec3::new(
-            corner_sum(&r[0..4], d),
-            corner_sum(&r[4..8], d),
-            corner_sum(&r[8..12], d),
-        );
-    });
-    v
+    dnoise_lanes(&[p])[0]
 }
 
-/// Scalar turbulence: the noise summed over octaves.
-pub fn turbulence(p: DVec3, t: &Turbulence, generator: NoiseGenerator) -> f64 {
-    let mut value = stretched_noise(p, generator);
-    let (mut l, mut o) = (t.lambda, t.omega);
-    for _ in 2..=t.octaves {
-        let n = noise(p * l, generator);
-        // Only the first octave is clamped after stretching.
-        value += o * if generator == NoiseGenerator::Original {
-            n
-        } else {
-            2.0 * n - 0.5
-        };
-        l *= t.lambda;
-        o *= t.omega;
+/// `dnoise` at `N` points, each bit-identical to the corner loop (the
+/// tests' `for_corners` with three `corner_sum`s: the same terms in the
+/// same order), with the hash lookups shared as in `noise_sum` and each
+/// record's twelve numbers together. The hash chains of all points come
+/// first, then the sums, so that the points' chains overlap (four points
+/// take 0.68 of the time of four calls of the corner loop, measured).
+#[inline(always)]
+fn dnoise_lanes<const N: usize>(p: &[DVec3; N]) -> [DVec3; N] {
+    let t = tables();
+    let h = |k: usize| t.hash[k & 0x1FFF] as usize;
+    let mut axes = [[axis(0.0); 3]; N];
+    let mut rec = [[0u8; 8]; N];
+    for l in 0..N {
+        let a = [axis(p[l].x), axis(p[l].y), axis(p[l].z)];
+        let (hx0, hx1) = (h(a[0].i), h(a[0].j));
+        let hxy = [h(hx0 ^ a[1].i), h(hx0 ^ a[1].j), h(hx1 ^ a[1].i), h(hx1 ^ a[1].j)];
+        // Corner k: x from bit 2, y from bit 1, z from bit 0.
+        for (k, r) in rec[l].iter_mut().enumerate() {
+            let zi = if k & 1 == 0 { a[2].i } else { a[2].j };
+            *r = h(hxy[k >> 1] ^ zi) as u8;
+        }
+        axes[l] = a;
     }
+    let mut out = [DVec3::ZERO; N];
+    for l in 0..N {
+        let [ax, ay, az] = axes[l];
+        let (wx, wy, wz) = ([1.0 - ax.s, ax.s], [1.0 - ay.s, ay.s], [1.0 - az.s, az.s]);
+        let (dx, dy, dz) = ([ax.d0, ax.d1], [ay.d0, ay.d1], [az.d0, az.d1]);
+        let mut v = [0.0; 3];
+        for k in 0..8 {
+            let (a, b, c) = (k >> 2, (k >> 1) & 1, k & 1);
+            let r = &t.vector[rec[l][k] as usize];
+            let w = wx[a] * wy[b] * wz[c];
+            for (i, v) in v.iter_mut().enumerate() {
+                let r = &r[4 * i..4 * i + 4];
+                *v += w * (r[0] + r[1] * dx[a] + r[2] * dy[b] + r[3] * dz[c]);
+            }
+        }
+        out[l] = DVec3::from_array(v);
+    }
+    out
+}
+
+/// Calls `f` with up to four octaves' points at a time (as many as
+/// remain, padded with the last one) and how many of them count:
+/// octave k's point is `p·l`, where `l` starts at `l0` and is multiplied
+/// by `lambda` once per octave, as the octave loops take it.
+#[inline(always)]
+fn octave_points(p: DVec3, octaves: usize, l0: f64, lambda: f64, mut f: impl FnMut(&[DVec3; 4], usize)) {
+    let mut l = l0;
+    let mut k = 0;
+    while k < octaves {
+        let count = (octaves - k).min(4);
+        let mut q = [p; 4];
+        for j in 0..4 {
+            if j < count {
+                q[j] = p * l;
+                l *= lambda;
+            } else {
+                q[j] = q[j - 1];
+            }
+        }
+        f(&q, count);
+        k += count;
+    }
+}
+
+/// Scalar turbulence: the noise summed over octaves, four octaves' noise
+/// per `noise_many` call (each value bit-identical to `noise`'s).
+pub fn turbulence(p: DVec3, t: &Turbulence, generator: NoiseGenerator) -> f64 {
+    // Octave 1 is `p` itself (`p·1` is exact); the others `p·λ^(k-1)`.
+    let mut value = 0.0;
+    let mut o = t.omega;
+    let mut first = true;
+    octave_points(p, t.octaves.max(1) as usize, 1.0, t.lambda, |q, count| {
+        let n = match count {
+            4 => noise_many(q, generator),
+            _ => {
+                let mut n = [0.0; 4];
+                for j in 0..count {
+                    n[j] = noise(q[j], generator);
+                }
+                n
+            }
+        };
+        for &n in &n[..count] {
+            if first {
+                // Only the first octave is clamped after stretching.
+                value = match generator {
+                    NoiseGenerator::Original => n,
+                    _ => (2.0 * n - 0.5).clamp(0.0, 1.0),
+                };
+                first = false;
+                continue;
+            }
+            value += o * if generator == NoiseGenerator::Original {
+                n
+            } else {
+                2.0 * n - 0.5
+            };
+            o *= t.omega;
+        }
+    });
     value
 }
 
-/// Vector turbulence (`DTurbulence`): the vector noise summed over octaves.
+/// Vector turbulence (`DTurbulence`): the vector noise summed over
+/// octaves, four octaves at a time.
 pub fn dturbulence(p: DVec3, t: &Turbulence) -> DVec3 {
     let mut v = DVec3::ZERO;
-    let (mut l, mut o) = (1.0, 1.0);
-    for _ in 0..t.octaves {
-        v += o * dnoise(p * l);
-        l *= t.lambda;
-        o *= t.omega;
-    }
+    let mut o = 1.0;
+    octave_points(p, t.octaves as usize, 1.0, t.lambda, |q, count| {
+        let d = match count {
+            4 => dnoise_lanes(q),
+            3 => {
+                let d = dnoise_lanes(&[q[0], q[1], q[2]]);
+                [d[0], d[1], d[2], d[2]]
+            }
+            2 => {
+                let d = dnoise_lanes(&[q[0], q[1]]);
+                [d[0], d[1], d[1], d[1]]
+            }
+            _ => [dnoise(q[0]); 4],
+        };
+        for d in &d[..count] {
+            v += o * *d;
+            o *= t.omega;
+        }
+    });
     v
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Calls `f(record, weight, offset)` for each of the eight corners of the
+    /// cell around `p`.
+    fn for_corners(p: DVec3, mut f: impl FnMut(&[f64], f64, DVec3)) {
+        let t = tables();
+        let (ax, ay, az) = (axis(p.x), axis(p.y), axis(p.z));
+        for (xi, xd, wx) in [(ax.i, ax.d0, 1.0 - ax.s), (ax.j, ax.d1, ax.s)] {
+            let hx = t.hash[xi] as usize;
+            for (yi, yd, wy) in [(ay.i, ay.d0, 1.0 - ay.s), (ay.j, ay.d1, ay.s)] {
+                let hxy = t.hash[hx ^ yi] as usize;
+                for (zi, zd, wz) in [(az.i, az.d0, 1.0 - az.s), (az.j, az.d1, az.s)] {
+                    let m = (t.hash[hxy ^ zi] & 0xFF) as usize;
+                    f(&t.rtable[m..m + 12], wx * wy * wz, DVec3::new(xd, yd, zd));
+                }
+            }
+        }
+    }
+
+    fn corner_sum(r: &[f64], d: DVec3) -> f64 {
+        r[0] * 0.5 + r[1] * d.x + r[2] * d.y + r[3] * d.z
+    }
+
+    /// The vector noise as the corner loop defines it.
+    fn dnoise_reference(p: DVec3) -> DVec3 {
+        let mut v = DVec3::ZERO;
+        for_corners(p, |r, w, d| {
+            v += w * DVec3::new(
+                corner_sum(&r[0..4], d),
+                corner_sum(&r[4..8], d),
+                corner_sum(&r[8..12], d),
+            );
+        });
+        v
+    }
+
+    /// Scalar turbulence as the octave loop defines it.
+    fn turbulence_reference(p: DVec3, t: &Turbulence, generator: NoiseGenerator) -> f64 {
+        let mut value = stretched_noise(p, generator);
+        let (mut l, mut o) = (t.lambda, t.omega);
+        for _ in 2..=t.octaves {
+            let n = noise(p * l, generator);
+            value += o * if generator == NoiseGenerator::Original {
+                n
+            } else {
+                2.0 * n - 0.5
+            };
+            l *= t.lambda;
+            o *= t.omega;
+        }
+        value
+    }
+
+    /// Vector turbulence as the octave loop defines it.
+    fn dturbulence_reference(p: DVec3, t: &Turbulence) -> DVec3 {
+        let mut v = DVec3::ZERO;
+        let (mut l, mut o) = (1.0, 1.0);
+        for _ in 0..t.octaves {
+            v += o * dnoise_reference(p * l);
+            l *= t.lambda;
+            o *= t.omega;
+        }
+        v
+    }
+
+    /// `dnoise`, `turbulence` and `dturbulence` give the octave and corner
+    /// loops' bits, for every octave count up to 10 (each remainder of the
+    /// batches of four) and odd coordinates.
+    #[test]
+    fn batched_octaves_are_bit_identical() {
+        let mut s: u64 = 11;
+        let mut r = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64 * 40.0 - 20.0
+        };
+        let bits = |v: DVec3| v.to_array().map(f64::to_bits);
+        let mut points: Vec<DVec3> = (0..300).map(|_| DVec3::new(r(), r(), r())).collect();
+        points.extend([
+            DVec3::new(3e9, -1.0, 0.5),
+            DVec3::new(f64::NAN, 0.0, 1.0),
+            DVec3::new(-1e-6, -3.000001, -4.0000001),
+        ]);
+        for p in &points {
+            assert_eq!(bits(dnoise(*p)), bits(dnoise_reference(*p)));
+            let four = [*p, *p * 2.0, *p * -0.3, *p + DVec3::splat(0.01)];
+            for (d, q) in dnoise_lanes(&four).into_iter().zip(four) {
+                assert_eq!(bits(d), bits(dnoise_reference(q)));
+            }
+            for octaves in 0..=10 {
+                let t = Turbulence::new(DVec3::ONE, octaves, 0.6, 2.3);
+                assert_eq!(bits(dturbulence(*p, &t)), bits(dturbulence_reference(*p, &t)));
+                for g in [
+                    NoiseGenerator::Original,
+                    NoiseGenerator::RangeCorrected,
+                    NoiseGenerator::Perlin,
+                ] {
+                    assert_eq!(
+                        turbulence(*p, &t, g).to_bits(),
+                        turbulence_reference(*p, &t, g).to_bits()
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn gradient_table_starts_like_povrays() {
