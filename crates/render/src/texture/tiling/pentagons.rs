@@ -17,7 +17,9 @@
 //! A point is located by walking down from one big pentagon at the origin,
 //! level by level keeping every child that may still hold the point (its
 //! descendants reach at most `reach` tile sizes from its centre): about
-//! four tiles a level, `ln |p| / ln φ²` levels, no allocation.
+//! three tiles a level, `ln |p| / ln φ²` levels, no allocation. A grid
+//! over each class's frame says which of its children may hold points
+//! there, so that only about 1.4 of a tile's 11 children are tried.
 //!
 //! The value is `(t + b) / 6` with the tile type `t` (pentagons 0, 1, 2,
 //! star 3, boat 4, diamond 5) and the bevel `b = max(0, 1 − k·d)`,
@@ -28,6 +30,7 @@
 //! bevel runs past the concave corners as straight lines.
 
 use glam::DVec2;
+use std::sync::OnceLock;
 
 use super::penrose::UNIT_36;
 
@@ -251,10 +254,115 @@ fn bevel_distance(shape: Shape, q: DVec2) -> f64 {
     }
 }
 
-const CAPACITY: usize = 48;
+/// Tiles kept a level at most: 5 are seen (3.4 on average without the
+/// child masks, 2.6 with them).
+const CAPACITY: usize = 16;
+
+/// Side of the grid of `ChildMasks`, in cells.
+const GRID: usize = 32;
+/// The grid covers ±`GRID_HALF` child sizes around a parent's centre:
+/// more than the parent's reach (at most 1.3764 φ² = 3.604).
+const GRID_HALF: f64 = 3.7;
+const CELL: f64 = 2.0 * GRID_HALF / GRID as f64;
+/// How much bigger than the descendants' discs a cell's children are
+/// taken to be, in child sizes: far more than the rounding of a point's
+/// frame below `FAR`.
+const MARGIN: f64 = 1e-3;
+/// Beyond this distance from the origin `locate` tries every child.
+const FAR: f64 = 1e8;
+/// How many levels below a child its descendants' discs are taken to
+/// bound the region it covers.
+const REFINE: u32 = 2;
+
+/// Which children of a tile can hold points of each cell of a grid over
+/// the tile's frame (in child sizes): bit `k` for `children[k]`, set where
+/// the discs of the child's descendants `REFINE` levels down (which hold
+/// all of its descendants) come within `MARGIN` of the cell. Only a hint
+/// for `locate`, which still tests each child it tries against its own
+/// disc: a child left out could never hold the point, so the tile found
+/// and the order of the candidates, hence the value, are the same as when
+/// every child is tried, but far fewer are.
+struct ChildMasks {
+    cells: Vec<[u16; GRID * GRID]>,
+}
+
+impl ChildMasks {
+    fn get() -> &'static ChildMasks {
+        static MASKS: OnceLock<ChildMasks> = OnceLock::new();
+        MASKS.get_or_init(ChildMasks::new)
+    }
+
+    fn new() -> Self {
+        let mut cells = vec![[0u16; GRID * GRID]; CLASSES.len()];
+        for (class, mask) in CLASSES.iter().zip(&mut cells) {
+            for (k, child) in class.children.iter().enumerate() {
+                let tile = Piece {
+                    class: child.class,
+                    turn: child.turn,
+                    centre: DVec2::from(UNIT_36[child.dir as usize]) * DIST[child.dist as usize],
+                };
+                mark(mask, 1 << k, tile, 1.0, REFINE);
+            }
+        }
+        ChildMasks { cells }
+    }
+
+    /// The children of a tile of class `class` that may hold the point at
+    /// `q` of its frame (in child sizes).
+    #[inline]
+    fn at(&self, class: u8, q: DVec2) -> u16 {
+        let x = (q.x + GRID_HALF) * (1.0 / CELL);
+        let y = (q.y + GRID_HALF) * (1.0 / CELL);
+        if x >= 0.0 && y >= 0.0 && x < GRID as f64 && y < GRID as f64 {
+            self.cells[class as usize][y as usize * GRID + x as usize]
+        } else {
+            (1u16 << CLASSES[class as usize].children.len()) - 1
+        }
+    }
+}
+
+/// Sets `bit` in the cells of `mask` near the discs of the descendants
+/// `levels` down of `tile` (of size `size`).
+fn mark(mask: &mut [u16; GRID * GRID], bit: u16, tile: Piece, size: f64, levels: u32) {
+    let class = &CLASSES[tile.class as usize];
+    if levels > 0 {
+        for child in class.children {
+            let child = Piece {
+                class: child.class,
+                turn: (tile.turn + child.turn) % 10,
+                centre: tile.centre
+                    + unit(tile.turn + child.dir) * (DIST[child.dist as usize] * size / PHI2),
+            };
+            mark(mask, bit, child, size / PHI2, levels - 1);
+        }
+        return;
+    }
+    let centre = tile.centre;
+    let r = class.reach * size + MARGIN;
+    let cell_range = |c: f64| {
+        let lo = ((c - r + GRID_HALF) / CELL).floor().max(0.0) as usize;
+        let hi = ((c + r + GRID_HALF) / CELL).floor().min(GRID as f64 - 1.0) as usize;
+        lo..=hi
+    };
+    for j in cell_range(centre.y) {
+        for i in cell_range(centre.x) {
+            let lo = DVec2::new(i as f64, j as f64) * CELL - GRID_HALF;
+            let nearest = centre.clamp(lo, lo + CELL);
+            if nearest.distance(centre) <= r {
+                mask[j * GRID + i] |= bit;
+            }
+        }
+    }
+}
 
 /// The tile that holds `p`, or none beyond the deepest level.
 fn locate(p: DVec2) -> Option<Piece> {
+    locate_with(p, false)
+}
+
+/// `locate`, trying every child of each tile kept (as when the child
+/// masks are not trusted) if `every_child`.
+fn locate_with(p: DVec2, every_child: bool) -> Option<Piece> {
     let r = p.length();
     let mut level = 0;
     let mut size = 1.0;
@@ -264,26 +372,37 @@ fn locate(p: DVec2) -> Option<Piece> {
     }
     level += 1;
     size *= PHI2;
+    // Far out, rounding in the frames of the small tiles outgrows the
+    // margin of the child masks: there every child is tried.
+    let masks = (!every_child && r <= FAR).then(ChildMasks::get);
     // The pentagon at the origin is its own centre child, turned by 36°.
-    let mut now = [Piece {
+    let root = Piece {
         class: ORIGIN as u8,
         turn: ((level + 1) % 2) as u8,
         centre: DVec2::ZERO,
-    }; CAPACITY];
+    };
+    let [mut now, mut next] = [&mut [root; CAPACITY], &mut [root; CAPACITY]];
     let mut count = 1;
-    let mut next = now;
     for _ in 0..level {
         size /= PHI2;
+        let inv_size = 1.0 / size;
+        let tol = 1e-6 * size;
         let mut n = 0;
         for parent in &now[..count] {
-            for child in CLASSES[parent.class as usize].children {
+            let children = CLASSES[parent.class as usize].children;
+            let mut candidates = match masks {
+                Some(masks) => masks.at(parent.class, parent.local(p) * inv_size),
+                None => (1u16 << children.len()) - 1,
+            };
+            while candidates != 0 {
+                let child = &children[candidates.trailing_zeros() as usize];
+                candidates &= candidates - 1;
                 let class = &CLASSES[child.class as usize];
                 let v = unit(parent.turn + child.dir) * (DIST[child.dist as usize] * size);
                 let centre = parent.centre + v;
                 if p.distance(centre) > class.reach * size * (1.0 + 1e-9) {
                     continue;
                 }
-                let tol = 1e-6 * size;
                 if next[..n]
                     .iter()
                     .any(|q| q.centre.distance_squared(centre) < tol * tol)
@@ -373,6 +492,41 @@ mod tests {
             check(include_str!("../testdata/pentagons.txt"), (0, 1, 2)),
             1008
         );
+    }
+
+    /// The child masks only skip children that cannot hold the point: the
+    /// tile found is the same, to the bit, as when every child is tried,
+    /// at random points out to beyond `FAR` and on the mirror lines.
+    #[test]
+    fn child_masks_change_no_tile() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut random = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let same = |a: Option<Piece>, b: Option<Piece>| match (a, b) {
+            (Some(a), Some(b)) => {
+                a.class == b.class
+                    && a.turn == b.turn
+                    && a.centre.x.to_bits() == b.centre.x.to_bits()
+                    && a.centre.y.to_bits() == b.centre.y.to_bits()
+            }
+            (None, None) => true,
+            _ => false,
+        };
+        for i in 0..20_000 {
+            let r = 10f64.powf(-2.0 + 11.0 * random());
+            let turn = if i % 4 == 0 {
+                // On a mirror line of the tiling.
+                std::f64::consts::PI / 5.0 * (random() * 10.0).floor()
+            } else {
+                std::f64::consts::TAU * random()
+            };
+            let p = DVec2::from_angle(turn) * r;
+            assert!(same(locate(p), locate_with(p, true)), "at {p}");
+        }
     }
 
     #[test]
