@@ -387,6 +387,10 @@ pub struct Tracer {
     /// Per texture: whether no point of it lets light through, so that a
     /// shadow ray hitting it is blocked without evaluating it.
     texture_opaque: Vec<bool>,
+    /// Per texture: the filter of a shadow ray crossing it where that is
+    /// the same everywhere (every layer a plain colour), as
+    /// `shadow_filter` would compute it from the evaluated layers.
+    texture_shadow_filter: Vec<Option<DVec3>>,
     default_texture: PreparedTexture,
     interiors: Vec<Interior>,
     /// Per interior that splits rays into wavelengths: the colour weight of
@@ -451,6 +455,7 @@ impl Tracer {
             .iter()
             .map(|t| PreparedTexture::new(t, &texture_ctx))
             .collect();
+        let texture_shadow_filter = textures.iter().map(constant_shadow_filter).collect();
         let interiors = geometry.interiors().to_vec();
         let spectra = interiors
             .iter()
@@ -517,6 +522,7 @@ impl Tracer {
             geometry,
             textures,
             texture_opaque,
+            texture_shadow_filter,
             default_texture,
             interiors,
             spectra,
@@ -1574,6 +1580,17 @@ impl Tracer {
                 Occlusion::Transparent(h) => h,
             };
             let mat = &materials[h.material as usize];
+            let interior = mat.interior.and_then(|i| self.interiors.get(i as usize));
+            // Simulated caustics (`interior { caustics P }`): each surface
+            // the shadow ray crosses brightens the light it lets through by
+            // 1 + |cos θ|^(45·P), θ between the ray and the (perturbed)
+            // normal. Measured in POV-Ray 3.7: the exponent is 45·P to
+            // 0.01% over θ 5°–60° and P 0.1–3, for both faces of a slab.
+            let caustics = interior.map_or(0.0, |i| i.caustics);
+            let fixed = mat
+                .texture
+                .filter(|_| !(caustics > 0.0))
+                .and_then(|i| self.texture_shadow_filter[i as usize]);
             let mut layers = SurfaceLayers::at_uv(h.uv);
             // As for camera rays, the texture sees the normal facing the
             // ray's origin (normal patterns perturb it on that side).
@@ -1582,16 +1599,11 @@ impl Tracer {
             } else {
                 h.normal
             };
-            self.texture_of(mat.texture)
-                .evaluate(h.point, facing, 1.0, &mut layers);
-            let interior = mat.interior.and_then(|i| self.interiors.get(i as usize));
-            // Simulated caustics (`interior { caustics P }`): each surface
-            // the shadow ray crosses brightens the light it lets through by
-            // 1 + |cos θ|^(45·P), θ between the ray and the (perturbed)
-            // normal. Measured in POV-Ray 3.7: the exponent is 45·P to
-            // 0.01% over θ 5°–60° and P 0.1–3, for both faces of a slab.
-            let caustics = interior.map_or(0.0, |i| i.caustics);
-            let mut through = DVec3::ZERO;
+            if fixed.is_none() {
+                self.texture_of(mat.texture)
+                    .evaluate(h.point, facing, 1.0, &mut layers);
+            }
+            let mut through = fixed.unwrap_or(DVec3::ZERO);
             for &(w, start, end) in &layers.stacks {
                 let mut f = DVec3::ONE;
                 for l in &layers.layers[start..end] {
@@ -1667,6 +1679,25 @@ fn cone_crossings(ray: &Ray, apex: DVec3, axis: DVec3, cos: f64) -> [f64; 2] {
     }
     let r = disc.sqrt();
     [(-b - r) / (2.0 * a), (-b + r) / (2.0 * a)]
+}
+
+/// The filter `Tracer::shadow_filter` computes for a shadow ray crossing
+/// `t` (without caustics), where it is the same at every point: the
+/// product over the layers of `filter·C + transmit`, for a texture whose
+/// layers are all plain colours (one stack of weight 1), with the same
+/// operations in the same order.
+fn constant_shadow_filter(t: &PreparedTexture) -> Option<DVec3> {
+    let PreparedTexture::Layers(layers) = t else {
+        return None;
+    };
+    let mut f = DVec3::ONE;
+    for l in layers {
+        let PreparedPigment::Solid(c) = &l.pigment else {
+            return None;
+        };
+        f *= c.rgb_vec() * c.f + DVec3::splat(c.t);
+    }
+    Some(DVec3::ZERO + f * 1.0)
 }
 
 /// Whether any point of a texture may let light through (filter or
