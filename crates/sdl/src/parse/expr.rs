@@ -136,15 +136,32 @@ impl<'o> Parser<'o> {
     /// loop variables (array indices), so this skips the descent.
     #[inline]
     fn plain_operand(&mut self, full: bool) -> PResult<Option<Num>> {
-        let n = match self.peek()? {
-            Tok::Num(v) => Num::Float(v),
-            Tok::Ident(s) if Interner::keyword(s).is_none() => match self.lookup(s) {
-                Some(Value::Num(n)) => *n,
-                _ => return Ok(None),
-            },
+        match self.peek()? {
+            Tok::Num(v) => Ok(self.ends_expression(full).then(|| {
+                self.bump();
+                Num::Float(v)
+            })),
+            Tok::Ident(s) if Interner::keyword(s).is_none() => self.plain_identifier(s, full),
+            _ => Ok(None),
+        }
+    }
+
+    #[inline(never)]
+    fn plain_identifier(&mut self, s: crate::lexer::Sym, full: bool) -> PResult<Option<Num>> {
+        let n = match self.lookup(s) {
+            Some(Value::Num(n)) => *n,
             _ => return Ok(None),
         };
-        let ends = match self.raw_peek() {
+        Ok(self.ends_expression(full).then(|| {
+            self.bump();
+            n
+        }))
+    }
+
+    /// Whether the raw token after the loaded one ends the expression.
+    #[inline]
+    fn ends_expression(&self, full: bool) -> bool {
+        match self.raw_peek() {
             Some(Tok::P(p)) => match p {
                 Punct::Plus | Punct::Minus | Punct::Star | Punct::Slash | Punct::Dot => false,
                 Punct::Comma | Punct::RParen | Punct::RBrace | Punct::RBrack | Punct::Semi => true,
@@ -153,12 +170,6 @@ impl<'o> Parser<'o> {
             Some(Tok::Num(_) | Tok::Str(_) | Tok::Eof) => true,
             Some(Tok::Ident(s)) => Interner::keyword(s).is_some(),
             Some(Tok::Directive(_)) | None => false,
-        };
-        if ends {
-            self.bump();
-            Ok(Some(n))
-        } else {
-            Ok(None)
         }
     }
 
@@ -217,7 +228,17 @@ impl<'o> Parser<'o> {
     /// Applies the operators of precedence `min..=max` that follow `l`,
     /// left to right; a right operand takes the operators that bind more
     /// tightly than its own.
-    fn climb(&mut self, mut l: Num, min: u8, max: u8) -> PResult<Num> {
+    #[inline]
+    fn climb(&mut self, l: Num, min: u8, max: u8) -> PResult<Num> {
+        // Most operands are followed by no operator of the range.
+        match self.peek()? {
+            Tok::P(op) if (min..=max).contains(&precedence(op)) => self.climb_operators(l, min, max),
+            _ => Ok(l),
+        }
+    }
+
+    #[inline(never)]
+    fn climb_operators(&mut self, mut l: Num, min: u8, max: u8) -> PResult<Num> {
         loop {
             let Tok::P(op) = self.peek()? else {
                 return Ok(l);
@@ -305,7 +326,15 @@ impl<'o> Parser<'o> {
     fn unary_operator(&mut self) -> PResult<Num> {
         let t = self.bump();
         self.enter(t.span)?;
-        let v = self.unary();
+        // A signed number (`-1.5`) is the common operand.
+        let v = match self.peek() {
+            Ok(Tok::Num(n)) => {
+                self.bump();
+                self.postfix(Num::Float(n))
+            }
+            Ok(_) => self.unary(),
+            Err(e) => Err(e),
+        };
         self.leave();
         let v = v?;
         Ok(match t.tok {
@@ -576,7 +605,8 @@ impl<'o> Parser<'o> {
     /// `( f, f, ... )` evaluated as floats.
     pub fn float_args(&mut self) -> PResult<Vec<f64>> {
         self.expect(Punct::LParen)?;
-        let mut out = Vec::new();
+        // Room for most calls' arguments, allocated once.
+        let mut out = Vec::with_capacity(4);
         if self.eat(Punct::RParen)? {
             return Ok(out);
         }

@@ -2054,18 +2054,21 @@ fn other_layered(_old: Texture, t: Texture) -> Texture {
 /// that has one counts. Measured in POV-Ray 3.7: finish `caustics c` draws
 /// the highlight of interior `caustics c/45` (docs/architecture.md, Rules).
 fn legacy_finish_interior(o: &mut scene::Object) {
-    fn finishes(t: &Texture, out: &mut Vec<(Option<f64>, Option<f64>)>) {
+    /// Calls `f` on every finish of `t`, layers and map entries in order.
+    fn finishes(t: &Texture, f: &mut impl FnMut(&scene::Finish)) {
         match t {
-            Texture::Plain(p) => out.push((p.finish.ior, p.finish.caustics)),
-            Texture::Layered(l) => out.extend(l.iter().map(|p| (p.finish.ior, p.finish.caustics))),
-            Texture::Patterned(p) => p.map.iter().for_each(|(_, t)| finishes(t, out)),
+            Texture::Plain(p) => f(&p.finish),
+            Texture::Layered(l) => l.iter().for_each(|p| f(&p.finish)),
+            Texture::Patterned(p) => p.map.iter().for_each(|(_, t)| finishes(t, f)),
         }
     }
     let Some(t) = &o.texture else { return };
-    let mut found = Vec::new();
-    finishes(t, &mut found);
-    let ior = found.iter().find_map(|f| f.0);
-    let caustics = found.iter().find_map(|f| f.1);
+    // The first finish that sets each wins.
+    let (mut ior, mut caustics) = (None, None);
+    finishes(t, &mut |f| {
+        ior = ior.or(f.ior);
+        caustics = caustics.or(f.caustics);
+    });
     if ior.is_none() && caustics.is_none() {
         return;
     }
