@@ -308,15 +308,21 @@ impl ChildMasks {
     }
 
     /// The children of a tile of class `class` that may hold the point at
-    /// `q` of its frame (in child sizes).
+    /// `q` of its frame (in child sizes), and how far (in child sizes) `q`
+    /// may move with the same answer (0 off the grid).
     #[inline]
-    fn at(&self, class: u8, q: DVec2) -> u16 {
+    fn at(&self, class: u8, q: DVec2) -> (u16, f64) {
         let x = (q.x + GRID_HALF) * (1.0 / CELL);
         let y = (q.y + GRID_HALF) * (1.0 / CELL);
         if x >= 0.0 && y >= 0.0 && x < GRID as f64 && y < GRID as f64 {
-            self.cells[class as usize][y as usize * GRID + x as usize]
+            // Truncation is `floor` here, and needs no call into libm.
+            let (i, j) = (x as usize, y as usize);
+            let (fx, fy) = (x - i as f64, y - j as f64);
+            let slack = fx.min(1.0 - fx).min(fy.min(1.0 - fy)) * CELL;
+            let mask = self.cells[class as usize][j * GRID + i];
+            (mask, slack)
         } else {
-            (1u16 << CLASSES[class as usize].children.len()) - 1
+            ((1u16 << CLASSES[class as usize].children.len()) - 1, 0.0)
         }
     }
 }
@@ -340,99 +346,222 @@ fn mark(mask: &mut [u16; GRID * GRID], bit: u16, tile: Piece, size: f64, levels:
     let centre = tile.centre;
     let r = class.reach * size + MARGIN;
     let cell_range = |c: f64| {
-        let lo = ((c - r + GRID_HALF) / CELL).floor().max(0.0) as usize;
-        let hi = ((c + r + GRID_HALF) / CELL).floor().min(GRID as f64 - 1.0) as usize;
+        let lo = ((c - r + GRID_HALF) / CELL).max(0.0) as usize;
+        let hi = ((c + r + GRID_HALF) / CELL).min(GRID as f64 - 1.0) as usize;
         lo..=hi
     };
     for j in cell_range(centre.y) {
         for i in cell_range(centre.x) {
             let lo = DVec2::new(i as f64, j as f64) * CELL - GRID_HALF;
             let nearest = centre.clamp(lo, lo + CELL);
-            if nearest.distance(centre) <= r {
+            if nearest.distance_squared(centre) <= r * r {
                 mask[j * GRID + i] |= bit;
             }
         }
     }
 }
 
-/// The tile that holds `p`, or none beyond the deepest level.
-fn locate(p: DVec2) -> Option<Piece> {
-    locate_with(p, false)
-}
-
-/// `locate`, trying every child of each tile kept (as when the child
-/// masks are not trusted) if `every_child`.
-fn locate_with(p: DVec2, every_child: bool) -> Option<Piece> {
-    let r = p.length();
+/// The number of levels of the walk for a point `r` from the origin and
+/// the size of the pentagon it starts from.
+fn top(r: f64) -> (usize, f64) {
     let mut level = 0;
     let mut size = 1.0;
     while 0.5 * size < r && level < MAX_LEVEL {
         level += 1;
         size *= PHI2;
     }
-    level += 1;
-    size *= PHI2;
-    // Far out, rounding in the frames of the small tiles outgrows the
-    // margin of the child masks: there every child is tried.
-    let masks = (!every_child && r <= FAR).then(ChildMasks::get);
-    // The pentagon at the origin is its own centre child, turned by 36°.
-    let root = Piece {
+    (level as usize + 1, size * PHI2)
+}
+
+/// The pentagon at the origin that a walk of `levels` levels starts from:
+/// it is its own centre child, turned by 36°.
+fn root(levels: usize) -> Piece {
+    Piece {
         class: ORIGIN as u8,
-        turn: ((level + 1) % 2) as u8,
+        turn: ((levels + 1) % 2) as u8,
         centre: DVec2::ZERO,
-    };
-    let [mut now, mut next] = [&mut [root; CAPACITY], &mut [root; CAPACITY]];
-    let mut count = 1;
-    for _ in 0..level {
-        size /= PHI2;
-        let inv_size = 1.0 / size;
-        let tol = 1e-6 * size;
-        let mut n = 0;
-        for parent in &now[..count] {
-            let children = CLASSES[parent.class as usize].children;
-            let mut candidates = match masks {
-                Some(masks) => masks.at(parent.class, parent.local(p) * inv_size),
-                None => (1u16 << children.len()) - 1,
-            };
-            while candidates != 0 {
-                let child = &children[candidates.trailing_zeros() as usize];
-                candidates &= candidates - 1;
-                let class = &CLASSES[child.class as usize];
-                let v = unit(parent.turn + child.dir) * (DIST[child.dist as usize] * size);
-                let centre = parent.centre + v;
-                if p.distance(centre) > class.reach * size * (1.0 + 1e-9) {
-                    continue;
-                }
-                if next[..n]
-                    .iter()
-                    .any(|q| q.centre.distance_squared(centre) < tol * tol)
-                {
-                    continue;
-                }
-                if n < CAPACITY {
-                    next[n] = Piece {
-                        class: child.class,
-                        turn: (parent.turn + child.turn) % 10,
-                        centre,
-                    };
-                    n += 1;
-                }
+    }
+}
+
+/// One level of the walk: the children of `parents` (of size `size`)
+/// that may hold `p`, into `out`; returns how many, and how far `p` may
+/// move with the same children kept (every test made comes out the same
+/// there).
+fn step(
+    parents: &[Piece],
+    size: f64,
+    p: DVec2,
+    masks: Option<&ChildMasks>,
+    out: &mut [Piece; CAPACITY],
+) -> (usize, f64) {
+    let inv_size = 1.0 / size;
+    let tol = 1e-6 * size;
+    let mut slack = f64::INFINITY;
+    let mut n = 0;
+    for parent in parents {
+        let children = CLASSES[parent.class as usize].children;
+        let mut candidates = match masks {
+            Some(masks) => {
+                let (mask, cell_slack) = masks.at(parent.class, parent.local(p) * inv_size);
+                slack = slack.min(cell_slack * size);
+                mask
+            }
+            None => (1u16 << children.len()) - 1,
+        };
+        while candidates != 0 {
+            let child = &children[candidates.trailing_zeros() as usize];
+            candidates &= candidates - 1;
+            let class = &CLASSES[child.class as usize];
+            let v = unit(parent.turn + child.dir) * (DIST[child.dist as usize] * size);
+            let centre = parent.centre + v;
+            let (d, reach) = (p.distance(centre), class.reach * size * (1.0 + 1e-9));
+            slack = slack.min((d - reach).abs());
+            if d > reach {
+                continue;
+            }
+            if out[..n]
+                .iter()
+                .any(|q| q.centre.distance_squared(centre) < tol * tol)
+            {
+                continue;
+            }
+            if n < CAPACITY {
+                out[n] = Piece {
+                    class: child.class,
+                    turn: (parent.turn + child.turn) % 10,
+                    centre,
+                };
+                n += 1;
             }
         }
-        if n == 0 {
-            return None;
-        }
-        std::mem::swap(&mut now, &mut next);
-        count = n;
     }
+    // Far more than the rounding of the distances and frames compared.
+    (n, slack - 1e-9 * size)
+}
+
+/// Of the tiles left at the last level, the one `p` lies deepest in.
+fn deepest(tiles: &[Piece], p: DVec2) -> Option<Piece> {
     let mut best: Option<(Piece, f64)> = None;
-    for t in &now[..count] {
+    for t in tiles {
         let d = depth(CLASSES[t.class as usize].shape, t.local(p));
         if best.is_none_or(|(_, b)| d > b) {
             best = Some((*t, d));
         }
     }
     best.map(|(t, _)| t)
+}
+
+/// The tile that holds `p`, or none beyond the deepest level.
+fn locate(p: DVec2) -> Option<Piece> {
+    let r = p.length();
+    if r > FAR {
+        // Far out, rounding in the frames of the small tiles outgrows
+        // the margin of the child masks: there every child is tried.
+        return locate_with(p, false);
+    }
+    WALK.with_borrow_mut(|walk| walk.locate(p, r))
+}
+
+/// `locate` without the walk of the last point, trying every child of each
+/// tile kept if `every_child` (or beyond `FAR`) instead of those its child
+/// masks name.
+fn locate_with(p: DVec2, every_child: bool) -> Option<Piece> {
+    let r = p.length();
+    let (levels, mut size) = top(r);
+    let masks = (!every_child && r <= FAR).then(ChildMasks::get);
+    let root = root(levels);
+    let [mut now, mut next] = [&mut [root; CAPACITY], &mut [root; CAPACITY]];
+    let mut count = 1;
+    for _ in 0..levels {
+        size /= PHI2;
+        let (n, _) = step(&now[..count], size, p, masks, next);
+        if n == 0 {
+            return None;
+        }
+        std::mem::swap(&mut now, &mut next);
+        count = n;
+    }
+    deepest(&now[..count], p)
+}
+
+/// The levels of the walk to one point, kept per thread for the next:
+/// points of a pattern come in runs of close ones (neighbouring pixels and
+/// samples), and a level whose tests all come out the same for the next
+/// point holds the same tiles, so the walk to that point starts below the
+/// deepest such level. Every tile it then keeps and the one it finds are
+/// those of a walk from the top, to the bit, whatever points came before.
+struct Walk {
+    /// Levels of the walk stored (0: none); a point with another number
+    /// of levels starts from the top.
+    levels: usize,
+    steps: [Step; MAX_LEVEL as usize + 1],
+}
+
+#[derive(Clone, Copy)]
+struct Step {
+    /// The size of the level's tiles.
+    size: f64,
+    /// The point that the level was made for, and the square of the
+    /// distance from it within which its tests all come out the same
+    /// (negative where none may be skipped).
+    point: DVec2,
+    slack2: f64,
+    count: usize,
+    tiles: [Piece; CAPACITY],
+}
+
+thread_local! {
+    static WALK: std::cell::RefCell<Box<Walk>> = std::cell::RefCell::new(Box::new(Walk {
+        levels: 0,
+        steps: [Step {
+            size: 0.0,
+            point: DVec2::ZERO,
+            slack2: -1.0,
+            count: 0,
+            tiles: [root(0); CAPACITY],
+        }; MAX_LEVEL as usize + 1],
+    }));
+}
+
+impl Walk {
+    /// `locate` for a point `r` (at most `FAR`) from the origin.
+    fn locate(&mut self, p: DVec2, r: f64) -> Option<Piece> {
+        let (levels, root_size) = top(r);
+        let mut start = 0;
+        if self.levels == levels {
+            while start < levels
+                && self.steps[start].point.distance_squared(p) < self.steps[start].slack2
+            {
+                start += 1;
+            }
+        } else {
+            self.levels = levels;
+        }
+        let masks = Some(ChildMasks::get());
+        let root = [root(levels)];
+        for i in start..levels {
+            let (done, rest) = self.steps.split_at_mut(i);
+            let (parents, size) = match done.last() {
+                Some(parent) => (&parent.tiles[..parent.count], parent.size),
+                None => (&root[..], root_size),
+            };
+            let step_now = &mut rest[0];
+            step_now.size = size / PHI2;
+            let (n, slack) = step(parents, step_now.size, p, masks, &mut step_now.tiles);
+            step_now.point = p;
+            step_now.count = n;
+            step_now.slack2 = if slack > 0.0 && n > 0 {
+                slack * slack
+            } else {
+                -1.0
+            };
+            if n == 0 {
+                return None;
+            }
+        }
+        let last = &self.steps[levels - 1];
+        deepest(&last.tiles[..last.count], p)
+    }
 }
 
 /// Tiling 25 at a point of the x-z plane.
@@ -527,6 +656,51 @@ mod tests {
             let p = DVec2::from_angle(turn) * r;
             assert!(same(locate(p), locate_with(p, true)), "at {p}");
         }
+    }
+
+    /// Runs of close points, as neighbouring pixels and samples give, from
+    /// the walk kept per thread find the same tiles as walks from the top
+    /// trying every child.
+    #[test]
+    fn walks_from_the_last_point_change_no_tile() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut random = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut skipped, mut levels) = (0, 0);
+        for _ in 0..200 {
+            let r = 10f64.powf(-1.0 + 9.0 * random());
+            let mut p = DVec2::from_angle(std::f64::consts::TAU * random()) * r;
+            let step = 10f64.powf(-6.0 + 6.0 * random());
+            for _ in 0..100 {
+                p += DVec2::new(random() - 0.5, random() - 0.5) * step;
+                let got = locate(p);
+                WALK.with_borrow(|walk| {
+                    let steps = &walk.steps[..walk.levels];
+                    skipped += steps.iter().filter(|s| s.point != p).count();
+                    levels += steps.len();
+                });
+                let want = locate_with(p, true);
+                assert!(
+                    match (got, want) {
+                        (Some(a), Some(b)) => {
+                            a.class == b.class
+                                && a.turn == b.turn
+                                && a.centre.x.to_bits() == b.centre.x.to_bits()
+                                && a.centre.y.to_bits() == b.centre.y.to_bits()
+                        }
+                        (None, None) => true,
+                        _ => false,
+                    },
+                    "at {p}"
+                );
+            }
+        }
+        // Most levels are skipped.
+        assert!(2 * skipped > levels, "{skipped} of {levels} levels skipped");
     }
 
     #[test]
