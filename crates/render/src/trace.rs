@@ -394,8 +394,9 @@ pub struct Tracer {
     default_texture: PreparedTexture,
     interiors: Vec<Interior>,
     /// Per interior that splits rays into wavelengths: the colour weight of
-    /// each of its `dispersion_samples` (empty for the others).
-    spectra: Vec<Vec<DVec3>>,
+    /// each of its `dispersion_samples` and `dispersion^s` for its exponent
+    /// `s` (empty for the others).
+    spectra: Vec<Vec<(DVec3, f64)>>,
     lights: Vec<PreparedLight>,
     /// Per light group of the geometry, plus one for objects outside every
     /// group (index 0): which lights light its objects.
@@ -462,7 +463,12 @@ impl Tracer {
             .map(|i| {
                 if disperses(i) {
                     let n = dispersion_samples(i);
-                    (0..n).map(|k| spectrum_weight(k, n)).collect()
+                    (0..n)
+                        .map(|k| {
+                            let s = wavelength_exponent(k, n);
+                            (spectrum_weight(k, n), i.dispersion.powf(s))
+                        })
+                        .collect()
                 } else {
                     Vec::new()
                 }
@@ -1285,15 +1291,17 @@ impl Tracer {
         ctx: &mut TraceContext,
     ) -> Radiance {
         let n = dispersion_samples(interior);
-        // The weights prepared for the hit's interior (`interior` is it).
+        // The weights and powers prepared for the hit's interior
+        // (`interior` is it).
         let weights = self.geometry.materials()[hit.material as usize]
             .interior
             .and_then(|i| self.spectra.get(i as usize))
             .filter(|w| w.len() == n as usize);
         let mut sum = Radiance::default();
         for k in 0..n {
-            ctx.wavelength = Some(0.5 - (k as f64 + 0.5) / n as f64);
-            ctx.dispersion_power = None;
+            ctx.wavelength = Some(wavelength_exponent(k, n));
+            // The power its crossings of this interior use, known.
+            ctx.dispersion_power = weights.map(|w| (interior.dispersion, w[k as usize].1));
             let (r, _) = self.transmit(
                 ray,
                 hit,
@@ -1304,7 +1312,7 @@ impl Tracer {
                 weight,
                 ctx,
             );
-            let w = weights.map_or_else(|| spectrum_weight(k, n), |w| w[k as usize]);
+            let w = weights.map_or_else(|| spectrum_weight(k, n), |w| w[k as usize].0);
             sum.color += r.color * w;
             sum.transparency += r.transparency / n as f64;
         }
@@ -1882,6 +1890,12 @@ fn disperses(i: &Interior) -> bool {
 /// How many wavelength samples a dispersing interior traces.
 fn dispersion_samples(i: &Interior) -> u32 {
     i.dispersion_samples.max(2)
+}
+
+/// The exponent `s` of wavelength sample `k` of `n` (its index of
+/// refraction is `ior·dispersion^s`), violet first.
+fn wavelength_exponent(k: u32, n: u32) -> f64 {
+    0.5 - (k as f64 + 0.5) / n as f64
 }
 
 /// The share of each of r, g, b that falls into sample `k` of `n` equal
