@@ -173,6 +173,9 @@ struct Leaf {
     /// texture k has material `face_materials + k`.
     face_materials: u32,
     flags: ObjectFlags,
+    /// Planes: their object-space normal, which all their hits carry, and
+    /// its world normal, so that a hit's normal is not normalised again.
+    flat_normal: Option<(DVec3, DVec3)>,
 }
 
 /// A range of `Geometry::links`.
@@ -1714,12 +1717,19 @@ impl Geometry {
             .map(|k| k.skips(&flags)),
             None => [true; 4],
         };
+        let flat_normal = match &prim {
+            Primitive::Plane(plane) => {
+                Some((plane.normal, placement.normal_to_world(plane.normal)))
+            }
+            _ => None,
+        };
         let leaf = Leaf {
             prim,
             placement,
             material,
             face_materials,
             flags,
+            flat_normal,
         };
         (
             NodeKind::Leaf(Box::new(leaf)),
@@ -1736,12 +1746,14 @@ impl Geometry {
 /// costs the square of the count).
 const MAX_FORM_CHILDREN: usize = 16;
 
-/// The surface and solid boxes of a CSG node from its children's.
 /// A hit's unit world normal from its object-space one, turned over on
 /// `inverse` objects.
 #[inline(always)]
 fn world_normal(leaf: &Leaf, local: DVec3, ray: &Ray, flip: bool) -> DVec3 {
-    let mut normal = leaf.placement.normal_to_world(local);
+    let mut normal = match leaf.flat_normal {
+        Some((flat, world)) if flat == local => world,
+        _ => leaf.placement.normal_to_world(local),
+    };
     if normal == DVec3::ZERO {
         // A degenerate spot (a cone's apex): face the ray.
         normal = -ray.dir;
@@ -1753,6 +1765,7 @@ fn world_normal(leaf: &Leaf, local: DVec3, ray: &Ray, flip: bool) -> DVec3 {
     }
 }
 
+/// The surface and solid boxes of a CSG node from its children's.
 fn csg_bounds(op: CsgOp, kids: &[&Node]) -> (Aabb, Aabb) {
     match op {
         CsgOp::Union | CsgOp::Merge => (

@@ -298,7 +298,10 @@ impl Bvh {
             (None, Some(b)) => ((r, b), None),
             (None, None) => return t_max,
         };
-        for (node, near) in std::iter::once(first).chain(second) {
+        if !(first.1 > t_max) {
+            t_max = visit(first.0.index, first.0.count, t_max);
+        }
+        if let Some((node, near)) = second {
             if !(near > t_max) {
                 t_max = visit(node.index, node.count, t_max);
             }
