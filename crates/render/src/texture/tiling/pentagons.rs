@@ -623,19 +623,19 @@ mod tests {
         );
     }
 
-    /// The child masks only skip children that cannot hold the point: the
-    /// tile found is the same, to the bit, as when every child is tried,
-    /// at random points out to beyond `FAR` and on the mirror lines.
-    #[test]
-    fn child_masks_change_no_tile() {
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut random = move || {
+    /// Uniform numbers in [0, 1) from a xorshift sequence.
+    fn xorshift(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
             seed ^= seed << 13;
             seed ^= seed >> 7;
             seed ^= seed << 17;
             (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let same = |a: Option<Piece>, b: Option<Piece>| match (a, b) {
+        }
+    }
+
+    /// The same tile, to the bit (or no tile on both sides).
+    fn same_piece(a: Option<Piece>, b: Option<Piece>) -> bool {
+        match (a, b) {
             (Some(a), Some(b)) => {
                 a.class == b.class
                     && a.turn == b.turn
@@ -644,7 +644,15 @@ mod tests {
             }
             (None, None) => true,
             _ => false,
-        };
+        }
+    }
+
+    /// The child masks only skip children that cannot hold the point: the
+    /// tile found is the same, to the bit, as when every child is tried,
+    /// at random points out to beyond `FAR` and on the mirror lines.
+    #[test]
+    fn child_masks_change_no_tile() {
+        let mut random = xorshift(0x2545_f491_4f6c_dd1d);
         for i in 0..20_000 {
             let r = 10f64.powf(-2.0 + 11.0 * random());
             let turn = if i % 4 == 0 {
@@ -654,7 +662,7 @@ mod tests {
                 std::f64::consts::TAU * random()
             };
             let p = DVec2::from_angle(turn) * r;
-            assert!(same(locate(p), locate_with(p, true)), "at {p}");
+            assert!(same_piece(locate(p), locate_with(p, true)), "at {p}");
         }
     }
 
@@ -663,13 +671,7 @@ mod tests {
     /// trying every child.
     #[test]
     fn walks_from_the_last_point_change_no_tile() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut random = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut random = xorshift(0x9e37_79b9_7f4a_7c15);
         let (mut skipped, mut levels) = (0, 0);
         for _ in 0..200 {
             let r = 10f64.powf(-1.0 + 9.0 * random());
@@ -684,19 +686,7 @@ mod tests {
                     levels += steps.len();
                 });
                 let want = locate_with(p, true);
-                assert!(
-                    match (got, want) {
-                        (Some(a), Some(b)) => {
-                            a.class == b.class
-                                && a.turn == b.turn
-                                && a.centre.x.to_bits() == b.centre.x.to_bits()
-                                && a.centre.y.to_bits() == b.centre.y.to_bits()
-                        }
-                        (None, None) => true,
-                        _ => false,
-                    },
-                    "at {p}"
-                );
+                assert!(same_piece(got, want), "at {p}");
             }
         }
         // Most levels are skipped.
