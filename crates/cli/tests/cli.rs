@@ -555,7 +555,10 @@ fn deep_function_chains_render_or_are_located_errors() {
         for i in 1..n {
             s += &format!("#declare F{i} = function {{ F{}(x,y,z)*1.0001 }}\n", i - 1);
         }
-        s += &format!("sphere {{ 0, 1 pigment {{ function {{ F{}(x,y,z) }} }} }}\n", n - 1);
+        s += &format!(
+            "sphere {{ 0, 1 pigment {{ function {{ F{}(x,y,z) }} }} }}\n",
+            n - 1
+        );
         s
     };
     std::fs::write(d.join("ok.pov"), chain(9000)).unwrap();

@@ -743,7 +743,12 @@ fn dnoise_lanes<const N: usize>(p: &[DVec3; N]) -> [DVec3; N] {
     for l in 0..N {
         let a = [axis(p[l].x), axis(p[l].y), axis(p[l].z)];
         let (hx0, hx1) = (h(a[0].i), h(a[0].j));
-        let hxy = [h(hx0 ^ a[1].i), h(hx0 ^ a[1].j), h(hx1 ^ a[1].i), h(hx1 ^ a[1].j)];
+        let hxy = [
+            h(hx0 ^ a[1].i),
+            h(hx0 ^ a[1].j),
+            h(hx1 ^ a[1].i),
+            h(hx1 ^ a[1].j),
+        ];
         // Corner k: x from bit 2, y from bit 1, z from bit 0.
         for (k, r) in rec[l].iter_mut().enumerate() {
             let zi = if k & 1 == 0 { a[2].i } else { a[2].j };
@@ -776,7 +781,13 @@ fn dnoise_lanes<const N: usize>(p: &[DVec3; N]) -> [DVec3; N] {
 /// octave k's point is `p·l`, where `l` starts at `l0` and is multiplied
 /// by `lambda` once per octave, as the octave loops take it.
 #[inline(always)]
-fn octave_points(p: DVec3, octaves: usize, l0: f64, lambda: f64, mut f: impl FnMut(&[DVec3; 4], usize)) {
+fn octave_points(
+    p: DVec3,
+    octaves: usize,
+    l0: f64,
+    lambda: f64,
+    mut f: impl FnMut(&[DVec3; 4], usize),
+) {
     let mut l = l0;
     let mut k = 0;
     while k < octaves {
@@ -954,7 +965,10 @@ mod tests {
             }
             for octaves in 0..=10 {
                 let t = Turbulence::new(DVec3::ONE, octaves, 0.6, 2.3);
-                assert_eq!(bits(dturbulence(*p, &t)), bits(dturbulence_reference(*p, &t)));
+                assert_eq!(
+                    bits(dturbulence(*p, &t)),
+                    bits(dturbulence_reference(*p, &t))
+                );
                 for g in [
                     NoiseGenerator::Original,
                     NoiseGenerator::RangeCorrected,

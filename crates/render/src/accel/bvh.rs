@@ -100,8 +100,7 @@ fn finite_ray(origin: DVec3, inv_dir: DVec3) -> bool {
     const MAGNITUDE: u64 = !(1 << 63);
     const INFINITE: u64 = 0x7ff0_0000_0000_0000;
     let finite = |x: f64| ((x.to_bits() & MAGNITUDE) < INFINITE) as u8;
-    let finite_nonzero =
-        |x: f64| ((x.to_bits() & MAGNITUDE).wrapping_sub(1) < INFINITE - 1) as u8;
+    let finite_nonzero = |x: f64| ((x.to_bits() & MAGNITUDE).wrapping_sub(1) < INFINITE - 1) as u8;
     (finite(origin.x)
         & finite(origin.y)
         & finite(origin.z)
@@ -745,7 +744,17 @@ mod tests {
 
     #[test]
     fn finite_ray_as_the_components_say() {
-        let values = [0.0, -0.0, 1.0, -2.5, 1e-310, f64::MAX, f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
+        let values = [
+            0.0,
+            -0.0,
+            1.0,
+            -2.5,
+            1e-310,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
         for &a in &values {
             for &b in &values {
                 let o = DVec3::new(1.0, a, 2.0);

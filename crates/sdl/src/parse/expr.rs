@@ -232,7 +232,9 @@ impl<'o> Parser<'o> {
     fn climb(&mut self, l: Num, min: u8, max: u8) -> PResult<Num> {
         // Most operands are followed by no operator of the range.
         match self.peek()? {
-            Tok::P(op) if (min..=max).contains(&precedence(op)) => self.climb_operators(l, min, max),
+            Tok::P(op) if (min..=max).contains(&precedence(op)) => {
+                self.climb_operators(l, min, max)
+            }
             _ => Ok(l),
         }
     }
@@ -274,7 +276,9 @@ impl<'o> Parser<'o> {
     fn string_comparison(&mut self) -> PResult<Num> {
         let a = self.parse_string()?;
         let op = match self.peek()? {
-            Tok::P(p @ (Punct::Lt | Punct::Le | Punct::Gt | Punct::Ge | Punct::Eq | Punct::Ne)) => p,
+            Tok::P(p @ (Punct::Lt | Punct::Le | Punct::Gt | Punct::Ge | Punct::Eq | Punct::Ne)) => {
+                p
+            }
             _ => return self.unexpected("a comparison operator after the string"),
         };
         self.bump();
