@@ -1615,7 +1615,7 @@ impl Tracer {
             for &(w, start, end) in &layers.stacks {
                 let mut f = DVec3::ONE;
                 for l in &layers.layers[start..end] {
-                    f *= l.color.rgb_vec() * l.color.f + DVec3::splat(l.color.t);
+                    f *= layer_shadow_filter(&l.color);
                 }
                 if caustics > 0.0 {
                     let n = layers.layers.get(start).map_or(facing, |l| l.normal);
@@ -1689,6 +1689,14 @@ fn cone_crossings(ray: &Ray, apex: DVec3, axis: DVec3, cos: f64) -> [f64; 2] {
     [(-b - r) / (2.0 * a), (-b + r) / (2.0 * a)]
 }
 
+/// What a layer of colour `c` lets through a shadow ray: `filter·C +
+/// transmit`. One function for the evaluated layers and the prepared
+/// constant filters, so that both give the same bits.
+#[inline]
+fn layer_shadow_filter(c: &Color) -> DVec3 {
+    c.rgb_vec() * c.f + DVec3::splat(c.t)
+}
+
 /// The filter `Tracer::shadow_filter` computes for a shadow ray crossing
 /// `t` (without caustics), where it is the same at every point: the
 /// product over the layers of `filter·C + transmit`, for a texture whose
@@ -1703,7 +1711,7 @@ fn constant_shadow_filter(t: &PreparedTexture) -> Option<DVec3> {
         let PreparedPigment::Solid(c) = &l.pigment else {
             return None;
         };
-        f *= c.rgb_vec() * c.f + DVec3::splat(c.t);
+        f *= layer_shadow_filter(c);
     }
     Some(DVec3::ZERO + f * 1.0)
 }
