@@ -1063,6 +1063,16 @@ mod tests {
         assert_eq!(i.get("T_Stone10000"), None);
     }
 
+    /// A xorshift sequence of 64-bit numbers.
+    fn xorshift(mut state: u64) -> impl FnMut() -> u64 {
+        move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        }
+    }
+
     /// `next_token`'s inlined fast path reads what `scan` reads: the same
     /// tokens and errors, and offsets after tokens, on random text made of
     /// token bytes.
@@ -1071,13 +1081,7 @@ mod tests {
         let alphabet: Vec<char> = " \n\t\r{}()[]<>=!,;+-*/.?:&|\"#\\abz_AZ09eE@é"
             .chars()
             .collect();
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
+        let mut next = xorshift(0x9e37_79b9_7f4a_7c15);
         for _ in 0..3000 {
             let len = (next() % 24) as usize;
             let text: String = (0..len)
@@ -1158,13 +1162,7 @@ mod tests {
     /// value for every number it takes.
     #[test]
     fn numbers_are_correctly_rounded() {
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
+        let mut next = xorshift(0x2545_f491_4f6c_dd1d);
         let mut texts: Vec<String> = [
             "0.1",
             "0.2",
