@@ -58,6 +58,10 @@ const RTABLE_LEN: usize = 268;
 
 struct Tables {
     hash: [u16; 8192],
+    /// For each hash value `k` in 0..4096, the byte offset of its record
+    /// in `scalar`: `(H[k] & 0xFF)·32` (the AVX2 lane sum's last lookup,
+    /// which then needs no mask and shift per corner).
+    record_offset: [u16; 4096],
     /// The gradient table itself (the tests' corner loop reads it).
     #[cfg(test)]
     rtable: [f64; RTABLE_LEN],
@@ -74,8 +78,10 @@ fn tables() -> &'static Tables {
     static TABLES: OnceLock<Tables> = OnceLock::new();
     TABLES.get_or_init(|| {
         let rtable = gradient_table();
+        let hash = hash_table();
         Tables {
-            hash: hash_table(),
+            hash,
+            record_offset: std::array::from_fn(|k| (hash[k] & 0xFF) << 5),
             scalar: std::array::from_fn(|m| {
                 [rtable[m] * 0.5, rtable[m + 1], rtable[m + 2], rtable[m + 3]]
             }),
@@ -462,11 +468,12 @@ fn noise_sum_avx2<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
         let lane = |j: usize| (l + j).min(N - 1);
         let mut d0 = [zero; 3];
         let mut w1 = [zero; 3];
-        // Per axis, the four lanes' lower lattice planes (offset as in
-        // `axis`, masked in the chains), and whether all four lanes lie in
-        // one cell.
+        // Per axis, the four lanes' lower and upper lattice planes (as
+        // `axis` numbers them), and whether all four lanes lie in one cell.
         let mut cells = [[0i32; 4]; 3];
+        let mut uppers = [[0i32; 4]; 3];
         let mut same = _mm_set1_epi32(-1);
+        let fff = _mm_set1_epi32(0xFFF);
         for a in 0..3 {
             let x = _mm256_set_pd(p[lane(3)][a], p[lane(2)][a], p[lane(1)][a], p[lane(0)][a]);
             // Negative coordinates within 1e-5 below an integer stay in
@@ -489,36 +496,45 @@ fn noise_sum_avx2<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
                 _mm256_mul_pd(d, d),
                 _mm256_sub_pd(three, _mm256_mul_pd(two, d)),
             );
-            let lo = _mm_add_epi32(c, _mm_set1_epi32(10000));
-            // SAFETY: `cells[a]` holds four i32.
-            unsafe { _mm_storeu_si128(cells[a].as_mut_ptr().cast(), lo) };
+            // The lower and upper lattice planes, offset and masked as in
+            // `axis`, for four lanes at once (so the chains mask nothing).
+            let lo = _mm_and_si128(_mm_add_epi32(c, _mm_set1_epi32(10000)), fff);
+            let hi = _mm_and_si128(_mm_add_epi32(lo, _mm_set1_epi32(1)), fff);
+            // SAFETY: `cells[a]` and `uppers[a]` hold four i32 each.
+            unsafe {
+                _mm_storeu_si128(cells[a].as_mut_ptr().cast(), lo);
+                _mm_storeu_si128(uppers[a].as_mut_ptr().cast(), hi);
+            }
+            // Cells equal modulo 4096 have the same records.
             same = _mm_and_si128(same, _mm_cmpeq_epi32(lo, _mm_shuffle_epi32::<0>(lo)));
         }
         let same = _mm_movemask_epi8(same) == 0xFFFF;
         // The hash chains, lane by lane: 14 loads per lane measured faster
         // than the same lookups as three levels of gathers (8, 16 and 32
         // entries for four lanes), whose elements cost more than loads.
-        let h = |k: i32| t.hash[(k & 0xFFF) as usize] as i32;
+        // SAFETY (both lookups): every index is below 4096, the tables'
+        // length or less: the planes are masked to 0..4096 above, hash
+        // values are a permutation of 0..4096, and the xor of two numbers
+        // below 4096 is below 4096.
+        let h = |k: i32| unsafe { *t.hash.get_unchecked(k as usize) } as i32;
+        let offset = |k: i32| unsafe { *t.record_offset.get_unchecked(k as usize) } as u32;
         let mut rec = [[0u32; 4]; 8];
-        let mut chain = |j: usize, [xi, yi, zi]: [i32; 3]| {
-            let (hx0, hx1) = (h(xi), h(xi + 1));
-            let hxy = [
-                h(hx0 ^ yi),
-                h(hx0 ^ (yi + 1)),
-                h(hx1 ^ yi),
-                h(hx1 ^ (yi + 1)),
-            ];
+        let mut chain = |j: usize| {
+            let [xi, yi, zi] = [cells[0][j], cells[1][j], cells[2][j]];
+            let [xj, yj, zj] = [uppers[0][j], uppers[1][j], uppers[2][j]];
+            let (hx0, hx1) = (h(xi), h(xj));
+            let hxy = [h(hx0 ^ yi), h(hx0 ^ yj), h(hx1 ^ yi), h(hx1 ^ yj)];
             for (k, r) in rec.iter_mut().enumerate() {
-                r[j] = ((h(hxy[k >> 1] ^ (zi + (k & 1) as i32)) & 0xFF) as u32) << 5;
+                r[j] = offset(hxy[k >> 1] ^ if k & 1 == 0 { zi } else { zj });
             }
         };
         // One cell (often so for a normal's samples at granite's low
         // octaves): one lane's chain.
         if same {
-            chain(0, [cells[0][0], cells[1][0], cells[2][0]]);
+            chain(0);
         } else {
             for j in 0..4 {
-                chain(j, [cells[0][j], cells[1][j], cells[2][j]]);
+                chain(j);
             }
         }
         groups[g] = MaybeUninit::new(Group { d0, w1, rec, same });
@@ -1059,6 +1075,22 @@ mod tests {
             let many = noise_many(&odd, g);
             for i in 0..odd.len() {
                 assert_eq!(many[i].to_bits(), noise(odd[i], g).to_bits());
+            }
+            // Four lanes in cells 4096 apart (one cell modulo the hash's
+            // period, as the AVX2 sum compares them), and at the period's
+            // upper edge.
+            let c = DVec3::new(0.3, -1.7, 2.2);
+            let wrapped: [DVec3; 4] = std::array::from_fn(|i| {
+                c + 4096.0 * DVec3::new(i as f64, -(i as f64), 2.0 * i as f64)
+            });
+            let edge: [DVec3; 4] =
+                std::array::from_fn(|i| DVec3::splat(-10000.0 + 4095.5 + i as f64 * 0.25));
+            for q in [wrapped, edge] {
+                check_lane_paths(&q);
+                let many = noise_many(&q, g);
+                for i in 0..4 {
+                    assert_eq!(many[i].to_bits(), noise(q[i], g).to_bits());
+                }
             }
         }
     }
