@@ -8,9 +8,11 @@
 //! located by walking down that hierarchy: start from a ring big enough to
 //! hold it, and at each level keep the one child triangle that holds it.
 //! That is O(log |p|) levels of two or three triangle tests, in f64, with
-//! no allocation. The ring is deflated a number of times fixed modulo 4
-//! (the central patch repeats with period 4 in the level count), so every
-//! ring size gives the same tiling.
+//! no allocation. Each thread keeps its last walk per tiling, and a close
+//! point starts below the levels whose tests must come out the same for
+//! it (`Walk`). The ring is deflated a number of times fixed modulo 4 (the
+//! central patch repeats with period 4 in the level count), so every ring
+//! size gives the same tiling.
 //!
 //! The value is `(t + b) / 2` with `t` 0 for kites and thick rhombs and 1
 //! for darts and thin rhombs, and the bevel `b = max(0, 1 − d/w)`, `d` the
@@ -91,11 +93,12 @@ impl Half {
 }
 
 /// The triangle of `candidates` that holds `p`: the first one that holds
-/// it, or where rounding leaves it in none, the one it is deepest in.
+/// it, or where rounding leaves it in none, the one it is deepest in (and
+/// then `false`).
 #[inline]
-fn pick(candidates: &[Half], p: DVec2) -> Half {
+fn pick(candidates: &[Half], p: DVec2) -> (Half, bool) {
     if let Some(t) = candidates.iter().find(|t| t.holds(p)) {
-        return *t;
+        return (*t, true);
     }
     let mut best = candidates[0];
     let mut deepest = best.depth(p);
@@ -105,7 +108,7 @@ fn pick(candidates: &[Half], p: DVec2) -> Half {
             (best, deepest) = (*t, d);
         }
     }
-    best
+    (best, false)
 }
 
 #[inline]
@@ -221,8 +224,8 @@ impl Kind {
 /// built; points beyond them read the outermost triangle's value.
 const MAX_LEVEL: u32 = 88;
 
-/// The half tile that holds `p` (the deepest one where it lies on edges).
-fn locate(kind: Kind, p: DVec2) -> Half {
+/// The number of deflations of the walk to `p` and the legs of its ring.
+fn ring_size(kind: Kind, p: DVec2) -> (u32, f64) {
     // The ring's inner radius is cos 18° ≈ 0.951 of its legs.
     let reach = p.length() / 0.9;
     let mut level = kind.residue();
@@ -231,17 +234,111 @@ fn locate(kind: Kind, p: DVec2) -> Half {
         level += 4;
         r *= PHI * PHI * PHI * PHI;
     }
+    (level, r)
+}
+
+/// The ring's triangle that holds `p`.
+fn ring_pick(kind: Kind, r: f64, p: DVec2) -> (Half, bool) {
     let mut ring = [Half::new(false, DVec2::ZERO, DVec2::ZERO, DVec2::ZERO); 10];
     for (i, t) in ring.iter_mut().enumerate() {
         *t = kind.seed(r, i);
     }
-    let mut best = pick(&ring, p);
-    let mut children = [best; 3];
-    for _ in 0..level {
-        let n = kind.deflate(&best, &mut children);
-        best = pick(&children[..n], p);
+    pick(&ring, p)
+}
+
+/// The half tile that holds `p` (the deepest one where it lies on edges),
+/// by the walk down from the ring, starting from the walk to this thread's
+/// last point of the tiling.
+fn locate(kind: Kind, p: DVec2) -> Half {
+    WALKS.with_borrow_mut(|walks| walks[kind as usize].locate(kind, p))
+}
+
+/// The levels of the walk to one point, kept per thread and tiling for
+/// the next: points of a pattern come in runs of close ones (neighbouring
+/// pixels and samples). Each level's triangle lies inside its parent's,
+/// and its siblings tile the parent, so a point that lies inside one of
+/// the stored triangles by more than a margin far above rounding (1e-9 of
+/// the ring: closer to the point that the level was made for than that
+/// point's depth in it, less the margin) lies that deep inside every
+/// triangle above it too, outside their siblings, and every sign test down
+/// to there comes out as it did. The walk to the next point starts below
+/// the deepest level where this holds, and every triangle it keeps and
+/// the one it finds are those of a walk from the top, to the bit,
+/// whatever points came before.
+struct Walk {
+    /// The deflations of the walk stored (`u32::MAX`: none); a point with
+    /// another ring starts from the top.
+    level: u32,
+    /// Step `i`: the triangle after `i` deflations (0: the ring's); each
+    /// is a child of the one before.
+    steps: [Step; MAX_LEVEL as usize + 1],
+}
+
+#[derive(Clone, Copy)]
+struct Step {
+    tri: Half,
+    /// The point that the step was made for, and the square of the
+    /// distance from it within which points lie deeper than the margin in
+    /// `tri` (negative where none may be taken to).
+    point: DVec2,
+    slack2: f64,
+}
+
+thread_local! {
+    static WALKS: std::cell::RefCell<Box<[Walk; 2]>> =
+        std::cell::RefCell::new(Box::new([Walk::new(), Walk::new()]));
+}
+
+impl Walk {
+    /// A walk with no levels stored.
+    fn new() -> Self {
+        Walk {
+            level: u32::MAX,
+            steps: [Step {
+                tri: Half::new(false, DVec2::ZERO, DVec2::ZERO, DVec2::ZERO),
+                point: DVec2::ZERO,
+                slack2: -1.0,
+            }; MAX_LEVEL as usize + 1],
+        }
     }
-    best
+
+    fn locate(&mut self, kind: Kind, p: DVec2) -> Half {
+        let (level, r) = ring_size(kind, p);
+        let last = level as usize;
+        let mut start = 0;
+        if self.level == level {
+            if let Some(i) = self.steps[..=last]
+                .iter()
+                .rposition(|s| s.point.distance_squared(p) < s.slack2)
+            {
+                if i == last {
+                    return self.steps[last].tri;
+                }
+                start = i + 1;
+            }
+        } else {
+            self.level = level;
+        }
+        // Far above the rounding of the vertices and the sign tests (a few
+        // ulps of the ring, which reaches beyond |p|).
+        let margin = 1e-9 * r;
+        let mut children = [self.steps[0].tri; 3];
+        for i in start..=last {
+            let (tri, held) = if i == 0 {
+                ring_pick(kind, r, p)
+            } else {
+                let n = kind.deflate(&self.steps[i - 1].tri, &mut children);
+                pick(&children[..n], p)
+            };
+            let slack = if held { tri.depth(p) - margin } else { -1.0 };
+            self.steps[i] = Step {
+                tri,
+                point: p,
+                slack2: if slack > 0.0 { slack * slack } else { -1.0 },
+            };
+        }
+        self.steps[last].tri
+    }
 }
 
 fn value(kind: Kind, p: DVec2) -> f64 {
@@ -310,6 +407,65 @@ mod tests {
                 want[2]
             );
         }
+    }
+
+    /// Uniform numbers in [0, 1) from a xorshift sequence.
+    fn xorshift(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// The walk from the ring, with no levels stored.
+    fn locate_from_top(kind: Kind, p: DVec2) -> Half {
+        Walk::new().locate(kind, p)
+    }
+
+    fn same_half(a: &Half, b: &Half) -> bool {
+        let bits = |t: &Half| [t.a.x, t.a.y, t.b.x, t.b.y, t.c.x, t.c.y].map(f64::to_bits);
+        a.obtuse == b.obtuse && bits(a) == bits(b)
+    }
+
+    /// Runs of close points, as neighbouring pixels and samples give, from
+    /// the walk kept per thread find the same triangles, to the bit, as
+    /// walks from the top, for both tilings, including runs along the
+    /// ring's edges (multiples of 36°) and steps down to 1e-13.
+    #[test]
+    fn walks_from_the_last_point_change_no_tile() {
+        let mut random = xorshift(0x9e37_79b9_7f4a_7c15);
+        let (mut skipped, mut steps) = (0, 0);
+        for run in 0..400 {
+            let kind = if run % 2 == 0 {
+                Kind::KitesDarts
+            } else {
+                Kind::Rhombs
+            };
+            let r = 10f64.powf(-2.0 + 11.0 * random());
+            let turn = if run % 5 == 0 {
+                std::f64::consts::PI / 5.0 * (random() * 10.0).floor()
+            } else {
+                std::f64::consts::TAU * random()
+            };
+            let mut p = DVec2::from_angle(turn) * r;
+            let step = 10f64.powf(-13.0 + 13.0 * random());
+            for _ in 0..100 {
+                p += DVec2::new(random() - 0.5, random() - 0.5) * step;
+                let got = locate(kind, p);
+                WALKS.with_borrow(|walks| {
+                    let walk = &walks[kind as usize];
+                    let stored = &walk.steps[..=walk.level as usize];
+                    skipped += stored.iter().filter(|s| s.point != p).count();
+                    steps += stored.len();
+                });
+                let want = locate_from_top(kind, p);
+                assert!(same_half(&got, &want), "at {p}");
+            }
+        }
+        // Most levels are skipped.
+        assert!(2 * skipped > steps, "{skipped} of {steps} steps skipped");
     }
 
     #[test]
