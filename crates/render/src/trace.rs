@@ -1145,7 +1145,7 @@ impl Tracer {
             let w = weight * amount.max_element();
             if w >= self.adc_bailout {
                 let m = Mirror {
-                    dir: reflect_dir.normalize(),
+                    dir: mirror_direction(ray.dir, n, hit.normal, reflect_dir),
                     weight: w,
                     amount,
                     exponent: refl.exponent,
@@ -1813,6 +1813,29 @@ fn hash2(seed: u64) -> (f64, f64) {
     (next(), next())
 }
 
+/// The unit direction of the mirror ray for view direction `d` at a
+/// surface whose shading normal is `n` and whose normal before any
+/// `normal { }` perturbation is `raw` (on either side), given `reflected`,
+/// `d` reflected about `n`. Where `reflected` would leave below the
+/// surface, POV-Ray 3.7 turns it back (measured, reading directions off a
+/// sky_sphere: bumps, gradient and function normals): it is mirrored
+/// across the surface's tangent plane where `n` faces the viewer, and
+/// replaced by the reflection about the unperturbed normal where `n` faces
+/// away. Highlights keep the plain reflection (measured with phong), and a
+/// smooth triangle's interpolated normal is its unperturbed one.
+fn mirror_direction(d: DVec3, n: DVec3, raw: DVec3, reflected: DVec3) -> DVec3 {
+    let up = if raw.dot(d) < 0.0 { raw } else { -raw };
+    let rise = reflected.dot(up);
+    let dir = if rise >= 0.0 {
+        reflected
+    } else if d.dot(n) > 0.0 {
+        d - up * (2.0 * d.dot(up))
+    } else {
+        reflected - up * (2.0 * rise)
+    };
+    dir.normalize()
+}
+
 /// Schlick-free exact Fresnel reflectance for unpolarised light going from
 /// a medium of index 1 into one of index `ior`.
 fn fresnel(cos_i: f64, ior: f64) -> f64 {
@@ -1829,6 +1852,29 @@ fn fresnel(cos_i: f64, ior: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn mirror_rays_stay_above_the_surface() {
+        let reflect = |d: DVec3, n: DVec3| d - n * (2.0 * d.dot(n));
+        let d = DVec3::new(0.0, -0.2, 1.0).normalize();
+        // Unperturbed (either side of the raw normal): the plain reflection.
+        for raw in [DVec3::Y, -DVec3::Y] {
+            let r = mirror_direction(d, DVec3::Y, raw, reflect(d, DVec3::Y));
+            assert_eq!(r, reflect(d, DVec3::Y).normalize());
+        }
+        // Tilted so that the reflection dives, the normal still facing the
+        // viewer: mirrored across the plane.
+        let n = DVec3::new(0.0, 1.0, 0.15).normalize();
+        assert!(d.dot(n) < 0.0 && reflect(d, n).y < 0.0);
+        let r = mirror_direction(d, n, DVec3::Y, reflect(d, n));
+        let want = reflect(d, n) * DVec3::new(1.0, -1.0, 1.0);
+        assert!((r - want.normalize()).length() < 1e-15);
+        // Tilted past facing away: the reflection about the raw normal.
+        let n = DVec3::new(0.0, 0.3, 0.95).normalize();
+        assert!(d.dot(n) > 0.0 && reflect(d, n).y < 0.0);
+        let r = mirror_direction(d, n, DVec3::Y, reflect(d, n));
+        assert!((r - reflect(d, DVec3::Y).normalize()).length() < 1e-15);
+    }
 
     #[test]
     fn fresnel_limits() {
