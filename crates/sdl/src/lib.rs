@@ -112,15 +112,28 @@ impl Default for ParseOptions {
 impl ParseOptions {
     /// The library paths followed by the standard include folders that exist.
     pub fn all_library_paths(&self) -> Vec<PathBuf> {
+        self.library_paths_then(&standard_include_folders())
+    }
+
+    /// The library paths followed by those of `standard` not among them.
+    pub(crate) fn library_paths_then(&self, standard: &[PathBuf]) -> Vec<PathBuf> {
         let mut v = self.library_paths.clone();
-        for s in STANDARD_INCLUDES {
-            let p = PathBuf::from(s);
-            if p.is_dir() && !v.contains(&p) {
-                v.push(p);
+        for p in standard {
+            if !v.contains(p) {
+                v.push(p.clone());
             }
         }
         v
     }
+}
+
+/// The standard include folders that exist, in search order.
+pub(crate) fn standard_include_folders() -> Vec<PathBuf> {
+    STANDARD_INCLUDES
+        .iter()
+        .map(PathBuf::from)
+        .filter(|p| p.is_dir())
+        .collect()
 }
 
 /// A parsed scene.
@@ -159,8 +172,8 @@ impl std::error::Error for Failure {}
 #[allow(clippy::result_large_err)]
 pub fn parse_file(path: &Path, opts: &ParseOptions) -> Result<Parsed, Failure> {
     let name = path.display().to_string();
-    let text = match std::fs::read(path) {
-        Ok(b) => source::decode(b),
+    let text = match source::read_text(path) {
+        Ok(t) => t,
         Err(e) => {
             let mut sources = SourceMap::new();
             let id = sources.add(name.clone(), path.to_path_buf(), "".into());
@@ -193,7 +206,7 @@ pub fn parse_file(path: &Path, opts: &ParseOptions) -> Result<Parsed, Failure> {
 #[allow(clippy::result_large_err)]
 pub fn parse_str(name: &str, text: &str, opts: &ParseOptions) -> Result<Parsed, Failure> {
     let dir = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
-    run(name, dir.join(name), dir, text.to_string(), opts)
+    run(name, dir.join(name), dir, text.into(), opts)
 }
 
 #[allow(clippy::result_large_err)]
@@ -201,7 +214,7 @@ fn run(
     name: &str,
     path: PathBuf,
     dir: PathBuf,
-    text: String,
+    text: std::sync::Arc<str>,
     opts: &ParseOptions,
 ) -> Result<Parsed, Failure> {
     // The parser recurses; it runs on the calling thread, on a stack of
@@ -327,18 +340,15 @@ fn parse_and_hand_back(
     name: &str,
     path: PathBuf,
     dir: PathBuf,
-    text: String,
+    text: std::sync::Arc<str>,
     opts: &ParseOptions,
 ) -> Result<Parsed, Failure> {
     let opts: *mut ParseOptions = Box::into_raw(Box::new(opts.clone()));
     // SAFETY: the options live until the `Leftover` that holds this
     // parser frees them, after the parser.
     let opts_ref: &'static ParseOptions = unsafe { &*opts };
-    let dir = parse::canonical(&dir);
     let mut p = parse::Parser::new(opts_ref, dir);
-    let result = p
-        .start(name, path, text.into())
-        .and_then(|_| p.parse_scene());
+    let result = p.start(name, path, text).and_then(|_| p.parse_scene());
     let closed = outfile::close_all(&p.out_files);
     let result = match (result, closed) {
         (Ok(()), Err(e)) => Err(e),

@@ -125,16 +125,28 @@ pub fn resolve(
     dirs: &[PathBuf],
     exts: &[&str],
 ) -> Option<PathBuf> {
+    resolve_with(name, first, dirs, exts, &mut |p| p.is_file())
+}
+
+/// [`resolve`] with `is_file` answering whether a candidate path is a
+/// file (the parser answers from what it has probed before).
+pub fn resolve_with(
+    name: &str,
+    first: Option<&Path>,
+    dirs: &[PathBuf],
+    exts: &[&str],
+    is_file: &mut dyn FnMut(&Path) -> bool,
+) -> Option<PathBuf> {
     let p = Path::new(name);
-    let try_one = |base: &Path| -> Option<PathBuf> {
+    let mut try_one = |base: &Path| -> Option<PathBuf> {
         let cand = base.join(p);
-        if cand.is_file() {
+        if is_file(&cand) {
             return Some(cand);
         }
         if p.extension().is_none() {
             for e in exts {
                 let c = base.join(format!("{name}{e}"));
-                if c.is_file() {
+                if is_file(&c) {
                     return Some(c);
                 }
             }
@@ -157,10 +169,79 @@ pub fn resolve(
         .find_map(|(_, d)| try_one(d))
 }
 
-/// File bytes as text: valid UTF-8 as is (validated quickly), anything
-/// else with invalid sequences replaced, as POV-Ray reads bytes anyway.
-pub fn decode(bytes: Vec<u8>) -> String {
-    String::from_utf8(bytes).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
+/// A file's text, read into one allocation of the file's size: valid
+/// UTF-8 as is (validated quickly), anything else with invalid sequences
+/// replaced, as POV-Ray reads bytes anyway. (Reading into a `Vec` and
+/// copying it into an `Arc<str>` touched every page of the text twice: a
+/// template scene's dozen standard includes, 300 KB, cost about 60 page
+/// faults more.)
+pub fn read_text(path: &Path) -> std::io::Result<Arc<str>> {
+    let bytes = read_bytes(path)?;
+    Ok(match std::str::from_utf8(&bytes) {
+        // SAFETY: `str` has the layout of `[u8]`, and the bytes were just
+        // checked to be UTF-8; the pointer comes from `Arc::into_raw` and
+        // goes back to an `Arc` once.
+        Ok(_) => unsafe { Arc::from_raw(Arc::into_raw(bytes) as *const str) },
+        Err(_) => String::from_utf8_lossy(&bytes).into(),
+    })
+}
+
+/// The bytes of a file in an `Arc` of their length, read straight into it.
+#[cfg(unix)]
+fn read_bytes(path: &Path) -> std::io::Result<Arc<[u8]>> {
+    use std::os::fd::AsRawFd;
+    let file = std::fs::File::open(path)?;
+    let len = file.metadata()?.len();
+    let Ok(len) = usize::try_from(len) else {
+        return std::fs::read(path).map(Arc::from);
+    };
+    let mut buf = Arc::<[u8]>::new_uninit_slice(len);
+    let dst = Arc::get_mut(&mut buf).expect("a new Arc has no other owner");
+    let mut filled = 0;
+    // One byte past the expected end shows whether the file ended there.
+    let mut probe = [0u8; 1];
+    loop {
+        let (ptr, want) = if filled < len {
+            (
+                dst[filled..].as_mut_ptr().cast::<libc::c_void>(),
+                len - filled,
+            )
+        } else {
+            (probe.as_mut_ptr().cast::<libc::c_void>(), 1)
+        };
+        // SAFETY: `ptr` points to `want` writable bytes (of `dst` or of
+        // `probe`), which `read` fills with at most that many.
+        let n = unsafe { libc::read(file.as_raw_fd(), ptr, want) };
+        if n < 0 {
+            let e = std::io::Error::last_os_error();
+            if e.kind() == std::io::ErrorKind::Interrupted {
+                continue;
+            }
+            return Err(e);
+        }
+        let n = n as usize;
+        if filled == len {
+            if n == 0 {
+                break;
+            }
+            // The file grew while it was read: read it again the plain way.
+            return std::fs::read(path).map(Arc::from);
+        }
+        if n == 0 {
+            // It shrank: keep what there is.
+            // SAFETY: the first `filled` bytes were written by `read`.
+            let got = unsafe { std::slice::from_raw_parts(dst.as_ptr().cast::<u8>(), filled) };
+            return Ok(Arc::from(got));
+        }
+        filled += n;
+    }
+    // SAFETY: all `len` bytes were written by `read`.
+    Ok(unsafe { buf.assume_init() })
+}
+
+#[cfg(not(unix))]
+fn read_bytes(path: &Path) -> std::io::Result<Arc<[u8]>> {
+    std::fs::read(path).map(Arc::from)
 }
 
 #[cfg(test)]
@@ -177,5 +258,31 @@ mod tests {
         assert_eq!(f.line_col(8), (3, 1));
         assert_eq!(f.line_text(2), "cdé");
         assert_eq!(m.location(Span::new(id, 3, 4)), "a.pov:2:1");
+    }
+
+    #[test]
+    fn read_text_reads_whole_files_and_replaces_invalid_utf8() {
+        let dir = std::env::temp_dir().join(format!("sdl-read-text-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let cases: [(&[u8], &str); 4] = [
+            (b"", ""),
+            (b"sphere{0,1}\n", "sphere{0,1}\n"),
+            ("// caf\u{e9}\n".as_bytes(), "// caf\u{e9}\n"),
+            (b"a\xffb", "a\u{fffd}b"),
+        ];
+        for (i, (bytes, text)) in cases.iter().enumerate() {
+            let p = dir.join(format!("{i}.inc"));
+            std::fs::write(&p, bytes).unwrap();
+            assert_eq!(&*read_text(&p).unwrap(), *text);
+        }
+        let big: String = (0..200_000)
+            .map(|i| char::from(b'a' + (i % 26) as u8))
+            .collect();
+        let p = dir.join("big.inc");
+        std::fs::write(&p, &big).unwrap();
+        assert_eq!(&*read_text(&p).unwrap(), big);
+        assert!(read_text(&dir.join("missing.inc")).is_err());
+        assert!(read_text(&dir).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -305,3 +305,34 @@ fn deep_nesting_is_a_located_error_not_a_stack_overflow() {
     let e = error_of(&scene, &src, &ParseOptions::default());
     assert!(e.contains("nesting deeper than 500 levels"), "{e}");
 }
+
+/// The include search remembers what it probed, but a file the scene
+/// writes is found afterwards (by `file_exists` and `#include`), and an
+/// include reached through a symbolic link is read.
+#[test]
+fn files_written_during_the_parse_are_found() {
+    let (scene, _) = sandbox("written");
+    std::fs::write(scene.join("real.inc"), "#declare Linked = 5;\n").unwrap();
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(scene.join("real.inc"), scene.join("link.inc")).unwrap();
+    #[cfg(not(unix))]
+    std::fs::copy(scene.join("real.inc"), scene.join("link.inc")).unwrap();
+    let path = scene.join("scene.pov");
+    std::fs::write(
+        &path,
+        "#version 3.7;\n\
+         #declare Before = file_exists(\"made.inc\");\n\
+         #fopen F \"made.inc\" write\n\
+         #write(F, \"#declare Made = 7;\\n\")\n\
+         #fclose F\n\
+         #declare After = file_exists(\"made.inc\");\n\
+         #include \"made\"\n\
+         #include \"link.inc\"\n\
+         #debug concat(str(Before,0,0), \" \", str(After,0,0), \" \", str(Made,0,0), \" \", str(Linked,0,0), \"\\n\")\n",
+    )
+    .unwrap();
+    match parse_file(&path, &ParseOptions::default()) {
+        Ok(p) => assert_eq!(p.debug_output.concat(), "0 1 7 5\n"),
+        Err(f) => panic!("{}", f.error.render(&f.sources)),
+    }
+}

@@ -928,6 +928,7 @@ impl<'o> Parser<'o> {
                 let path = self.check_access(&base, true, span)?;
                 let f = crate::outfile::OutFile::open(&path, mode == Some("append"), span)
                     .map_err(|e| self.err(span, format!("cannot open {}: {e}", path.display())))?;
+                self.files_changed();
                 FileHandle {
                     path,
                     write: Some(f),

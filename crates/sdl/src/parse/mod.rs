@@ -180,43 +180,107 @@ struct AccessRoots {
     standard: Vec<PathBuf>,
     /// Canonical forms of the paths checked so far.
     canonical: std::cell::RefCell<StableHashMap<PathBuf, PathBuf>>,
+    /// What `lstat` (and `stat` for a link) told of the paths probed so
+    /// far: a template scene resolves its dozen includes and their
+    /// includes of each other (math.inc four times) through the same
+    /// folders, each failed try a system call. Files the scene writes
+    /// clear it (`forget_probes`), so `#include` and `file_exists` find a
+    /// file written earlier in the same parse.
+    probes: std::cell::RefCell<StableHashMap<PathBuf, Probe>>,
+}
+
+/// What a path named when it was probed.
+#[derive(Clone, Copy)]
+enum Probe {
+    /// Nothing (or nothing this process may look at).
+    Missing,
+    /// Something; `file`: a file, directly or through links; `link`: the
+    /// path itself is a symbolic link.
+    Exists { file: bool, link: bool },
 }
 
 impl AccessRoots {
-    fn new(opts: &ParseOptions, scene_dir: &Path) -> Self {
-        let mut search = vec![scene_dir.to_path_buf()];
-        search.extend(opts.all_library_paths());
+    /// The roots for a scene in `scene_dir`, and that folder's canonical
+    /// form.
+    fn new(opts: &ParseOptions, scene_dir: &Path) -> (Self, PathBuf) {
+        // Each folder is resolved once (the scene's folder is a read and a
+        // write root, a standard folder a library path too), and the
+        // results seed the cache of canonical paths: every include found
+        // in a library folder has it as its parent.
+        let mut known: StableHashMap<PathBuf, PathBuf> = StableHashMap::default();
+        let given = scene_dir;
+        let scene_dir = canonical(given);
+        known.insert(given.to_path_buf(), scene_dir.clone());
+        // A canonical path is its own canonical form.
+        known.insert(scene_dir.clone(), scene_dir.clone());
+        let mut canon = |p: &Path| -> PathBuf {
+            known
+                .entry(p.to_path_buf())
+                .or_insert_with(|| canonical(p))
+                .clone()
+        };
+        let standard_dirs = crate::standard_include_folders();
+        let mut search = vec![scene_dir.clone()];
+        search.extend(opts.library_paths_then(&standard_dirs));
         let read = search
             .iter()
             .chain(&opts.allow_read)
-            .map(|p| canonical(p))
+            .map(|p| canon(p))
             .collect();
-        let scene_dir = scene_dir.to_path_buf();
         let write = std::iter::once(&scene_dir)
             .filter(|_| opts.scene_dir_writable)
             .chain(&opts.allow_write)
-            .map(|p| canonical(p))
+            .map(|p| canon(p))
             .collect();
-        let standard = crate::STANDARD_INCLUDES
-            .iter()
-            .map(Path::new)
-            .filter(|d| d.is_dir())
-            .map(canonical)
-            .collect();
-        AccessRoots {
+        let standard = standard_dirs.iter().map(|p| canon(p)).collect();
+        let roots = AccessRoots {
             search,
             read,
             write,
             standard,
-            canonical: Default::default(),
+            canonical: std::cell::RefCell::new(known),
+            probes: Default::default(),
+        };
+        (roots, scene_dir)
+    }
+
+    /// What `p` is, from the probe cache or one `lstat` (and a `stat` when
+    /// `p` is a symbolic link).
+    fn probe(&self, p: &Path) -> Probe {
+        if let Some(&k) = self.probes.borrow().get(p) {
+            return k;
         }
+        let k = match p.symlink_metadata() {
+            Ok(m) if m.file_type().is_symlink() => Probe::Exists {
+                file: p.is_file(),
+                link: true,
+            },
+            Ok(m) => Probe::Exists {
+                file: m.is_file(),
+                link: false,
+            },
+            Err(_) => Probe::Missing,
+        };
+        self.probes.borrow_mut().insert(p.to_path_buf(), k);
+        k
+    }
+
+    /// Whether `p` is a file, following links (`Path::is_file`).
+    fn is_file(&self, p: &Path) -> bool {
+        matches!(self.probe(p), Probe::Exists { file: true, .. })
+    }
+
+    /// Forgets what the probes found: the scene has created a file.
+    fn forget_probes(&self) {
+        self.probes.borrow_mut().clear();
     }
 
     /// `canonical(p)`, from the cached canonical folder of `p` where `p`
     /// exists and is no symbolic link itself: one `lstat` instead of a
-    /// `readlink` per component (an include file's five or six). A path
-    /// spelled otherwise than its parent and name (`dir/`, `a//b`) takes
-    /// the full way: a trailing `/` would make `lstat` follow a link.
+    /// `readlink` per component (an include file's five or six), none for
+    /// a path found by the include search. A path spelled otherwise than
+    /// its parent and name (`dir/`, `a//b`) takes the full way: a trailing
+    /// `/` would make `lstat` follow a link.
     fn canonical(&self, p: &Path) -> PathBuf {
         if let Some(c) = self.canonical.borrow().get(p) {
             return c.clone();
@@ -226,8 +290,7 @@ impl AccessRoots {
             (Some(std::path::Component::Normal(name)), parent)
                 if !parent.as_os_str().is_empty()
                     && parent.join(name).as_os_str() == p.as_os_str()
-                    && p.symlink_metadata()
-                        .is_ok_and(|m| !m.file_type().is_symlink()) =>
+                    && matches!(self.probe(p), Probe::Exists { link: false, .. }) =>
             {
                 self.canonical(parent).join(name)
             }
@@ -241,8 +304,9 @@ impl AccessRoots {
 }
 
 impl<'o> Parser<'o> {
+    /// A parser for a scene in `scene_dir` (made canonical here).
     pub fn new(opts: &'o ParseOptions, scene_dir: PathBuf) -> Self {
-        let access = AccessRoots::new(opts, &scene_dir);
+        let (access, scene_dir) = AccessRoots::new(opts, &scene_dir);
         Parser {
             access,
             opts,
@@ -1008,9 +1072,8 @@ impl<'o> Parser<'o> {
         if let Some(c) = self.file_cache.get(path) {
             return Ok(c.clone());
         }
-        let text = std::fs::read(path)
+        let text = crate::source::read_text(path)
             .map_err(|e| self.err(span, format!("cannot read {}: {e}", path.display())))?;
-        let text: Arc<str> = crate::source::decode(text).into();
         self.charge(text.len() as u64, span)?;
         let id = self
             .sources
@@ -1033,8 +1096,11 @@ impl<'o> Parser<'o> {
     /// Finds a file named by the scene and checks the read policy.
     pub fn find_readable(&mut self, name: &str, span: Span, exts: &[&str]) -> PResult<PathBuf> {
         let here = self.current_dir();
-        let Some(p) = crate::source::resolve(name, here.as_deref(), &self.access.search, exts)
-        else {
+        let a = &self.access;
+        let found = crate::source::resolve_with(name, here.as_deref(), &a.search, exts, &mut |p| {
+            a.is_file(p)
+        });
+        let Some(p) = found else {
             return Err(self.err(span, format!("cannot find file '{name}'")));
         };
         self.check_access(&p, false, span)?;
@@ -1067,6 +1133,12 @@ impl<'o> Parser<'o> {
 
     pub fn intern(&mut self, s: &str) -> Sym {
         self.interner.intern(s)
+    }
+
+    /// Notes that the scene has created or written a file: the include
+    /// search looks at the folders again.
+    pub(crate) fn files_changed(&self) {
+        self.access.forget_probes();
     }
 
     /// Whether `path` names an entry of a standard include folder. Those
