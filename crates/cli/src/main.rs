@@ -553,10 +553,13 @@ fn render_frame(
     out_path: &std::path::Path,
 ) -> Result<ExitCode> {
     let start = Instant::now();
-    let Some(parsed) = parse(s, policy, frame, false)? else {
+    let Some(mut parsed) = parse(s, policy, frame, false)? else {
         return Ok(ExitCode::from(1));
     };
     let parse_time = start.elapsed();
+    // Freed on a thread of its own once the render threads are started
+    // (sdl::Parsed::parser_state).
+    let parser_state = std::mem::take(&mut parsed.parser_state);
 
     // Preparing, tracing, hashing and freeing the object tree recurse once
     // per level of it, so the render threads get a stack sized for the
@@ -570,6 +573,7 @@ fn render_frame(
         }
         b.build().context("cannot start render threads")?
     };
+    drop(parser_state);
     pool.install(move || render_parsed(s, window, out_path, parsed, parse_time))
 }
 

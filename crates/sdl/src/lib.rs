@@ -79,7 +79,9 @@ pub struct ParseOptions {
     /// Never free the parser's own state (symbol tables, macros, file
     /// texts): for a process that ends right after the parse, as `strahl
     /// check` does, where even handing it to a thread to free costs time.
-    /// Off by default: the state is freed on a detached thread.
+    /// Off by default: the state goes with the result
+    /// ([`Parsed::parser_state`]) and is freed on a detached thread when
+    /// that is dropped (after a failed parse, at once).
     pub leak_parser_state: bool,
 }
 
@@ -148,6 +150,36 @@ pub struct Parsed {
     /// each with the place it is first named, for errors found on reading
     /// them after the parse.
     pub data_files: Vec<(String, scene::Span)>,
+    /// The parser's own state, freed on a thread of its own when this is
+    /// dropped. Its holder picks the moment: a process's first thread
+    /// costs about 0.15 ms to start (most of an empty scene's parse when
+    /// it was started before the result was handed back), and the CLI
+    /// starts its render threads first.
+    pub parser_state: ParserState,
+}
+
+/// What a parse leaves besides its result (symbol tables, macros,
+/// prepared `trace` geometry, file texts); dropping it frees that on a
+/// detached thread. The default holds nothing.
+#[derive(Default)]
+pub struct ParserState(Option<Leftover>);
+
+impl Drop for ParserState {
+    fn drop(&mut self) {
+        if let Some(leftover) = self.0.take() {
+            free_in_background(leftover);
+        }
+    }
+}
+
+impl std::fmt::Debug for ParserState {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(if self.0.is_some() {
+            "ParserState(held)"
+        } else {
+            "ParserState(none)"
+        })
+    }
 }
 
 /// A failed parse: the error, the warnings before it, and the sources.
@@ -308,15 +340,20 @@ impl Drop for Leftover {
 }
 
 // SAFETY: a `Leftover` is the whole state of one parse and nothing else
-// refers into it: what the parse returns (`Parsed`, `Failure`) is `Send`
-// (asserted below), so it holds none of the parser's `Rc`s, and the
-// parser keeps no thread-local state. Moving all of it to another thread
-// moves every owner of each `Rc` and `RefCell` together.
+// refers into it: the rest of what the parse returns (`Parsed` but for
+// its `parser_state`, `Failure`) is `Send` (asserted below), so it holds
+// none of the parser's `Rc`s, and the parser keeps no thread-local state.
+// Moving all of it to another thread moves every owner of each `Rc` and
+// `RefCell` together.
 unsafe impl Send for Leftover {}
 
 const _: () = {
     const fn send<T: Send>() {}
-    send::<Parsed>();
+    send::<scene::Scene>();
+    send::<Vec<Diagnostic>>();
+    send::<SourceMap>();
+    send::<Vec<String>>();
+    send::<Vec<(String, scene::Span)>>();
     send::<Failure>();
 };
 
@@ -325,12 +362,17 @@ const _: () = {
 /// pays for it). The thread gets the parser's stack: dropping deep values
 /// recurses.
 fn free_in_background(leftover: Leftover) {
+    let ours = std::sync::Arc::new(std::sync::Mutex::new(Some(leftover)));
+    let theirs = ours.clone();
     let spawned = std::thread::Builder::new()
         .stack_size(PARSER_STACK)
-        .spawn(move || drop(leftover));
-    // Without a thread (a process limit), the closure and the state were
-    // dropped here, on the parser's stack.
-    drop(spawned);
+        .spawn(move || drop(theirs.lock().ok().and_then(|mut l| l.take())));
+    if spawned.is_err() {
+        // Without a thread (a process limit), on a stack of its own here.
+        if let Some(l) = ours.lock().ok().and_then(|mut l| l.take()) {
+            let _ = on_parser_stack(move || drop(l));
+        }
+    }
 }
 
 /// Parses on the calling thread's current stack and returns the result;
@@ -371,6 +413,7 @@ fn parse_and_hand_back(
             sources,
             debug_output,
             data_files: std::mem::take(&mut p.data_files),
+            parser_state: ParserState::default(),
         }),
         Err(e) => Err(Failure {
             error: *e,
@@ -385,8 +428,16 @@ fn parse_and_hand_back(
     };
     if opts_ref.leak_parser_state {
         std::mem::forget(leftover);
-    } else {
-        free_in_background(leftover);
+        return out;
     }
-    out
+    match out {
+        Ok(mut parsed) => {
+            parsed.parser_state = ParserState(Some(leftover));
+            Ok(parsed)
+        }
+        Err(f) => {
+            free_in_background(leftover);
+            Err(f)
+        }
+    }
 }
