@@ -12,13 +12,14 @@
 //! the plain step and keeps to plain steps from there; a sign change found
 //! that way is narrowed by bisection down to `accuracy`. Normals are central
 //! differences of f. `max_trace` limits how many surface crossings a ray
-//! reports (all with `all_intersections`).
+//! reports (all with `all_intersections`); the nearest-hit query stops at
+//! the first.
 
 use glam::{DVec2, DVec3};
 use scene::function::Function;
 use scene::ContainedBy;
 
-use super::LocalHit;
+use super::{HitSink, LocalHit, NearestHit};
 use crate::math::{Aabb, Ray};
 
 /// Steps a ray may take before it is given up (a function far steeper than
@@ -139,7 +140,24 @@ impl Isosurface {
         }
     }
 
-    pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
+    /// Offers every crossing in `(t_min, t_max)` (up to `max_trace`).
+    pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut impl HitSink) {
+        self.search(ray, t_min, t_max, false, out);
+    }
+
+    /// The nearest crossing in `(t_min, t_max)`: the search offers its
+    /// crossings nearest first, so it stops at the first one, the hit that
+    /// the minimum over `intersect`'s would be.
+    pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<LocalHit> {
+        let mut sink = NearestHit::default();
+        self.search(ray, t_min, t_max, true, &mut sink);
+        sink.0
+    }
+
+    /// The march along the ray, offering crossings in increasing `t`: the
+    /// container's near wall, the surface crossings, the far wall. With
+    /// `first_only` it returns after the first.
+    fn search(&self, ray: &Ray, t_min: f64, t_max: f64, first_only: bool, out: &mut impl HitSink) {
         let Some((a, b, na, nb)) = self.span(ray) else {
             return;
         };
@@ -152,17 +170,27 @@ impl Isosurface {
             return;
         }
         let mut found = 0;
-        // The container's walls where they cut the inside.
-        if !self.open && a > t_min && a < t_max && self.f(ray.at(a)) < 0.0 {
-            out.push(LocalHit::new(a, na, DVec2::ZERO));
-            found += 1;
+        // The container's walls where they cut the inside. Where the near
+        // wall is tested, the march starts there (`lo` is `a`), from the
+        // same value.
+        let mut f_lo = None;
+        if !self.open && a > t_min && a < t_max {
+            let fa = self.f(ray.at(a));
+            if fa < 0.0 {
+                out.offer(a, || LocalHit::new(a, na, DVec2::ZERO));
+                if first_only {
+                    return;
+                }
+                found += 1;
+            }
+            f_lo = Some(fa);
         }
         // Distances below are in object units along the unit direction.
         // Reciprocals keep two divisions out of the step's dependency chain.
         let step_min = self.accuracy;
         let (inv_gradient, inv_len) = (1.0 / self.max_gradient, 1.0 / len);
         let mut t = lo;
-        let mut ft = self.f(ray.at(t));
+        let mut ft = f_lo.unwrap_or_else(|| self.f(ray.at(t)));
         let mut steps = 0;
         let mut relax = OVER_RELAXATION;
         while t < hi && found < self.max_hits && steps < MAX_STEPS {
@@ -200,22 +228,131 @@ impl Isosurface {
                 // `accuracy` off it: it must not find its own start again.
                 let own_start = a < lo && (th - lo) * len < self.accuracy;
                 if th > t_min && th < t_max && !own_start {
-                    let g = self.gradient(ray.at(th));
-                    let n = if g == DVec3::ZERO { -ray.dir } else { g };
-                    out.push(LocalHit::new(th, n, DVec2::ZERO));
+                    out.offer(th, || {
+                        let g = self.gradient(ray.at(th));
+                        let n = if g == DVec3::ZERO { -ray.dir } else { g };
+                        LocalHit::new(th, n, DVec2::ZERO)
+                    });
+                    if first_only {
+                        return;
+                    }
                     found += 1;
                 }
             }
             t = tn;
             ft = fn_;
         }
-        if !self.open && b > t_min && b < t_max && found <= self.max_hits && self.f(ray.at(b)) < 0.0
+        // A march that ran to the far wall has its value there (`t` is
+        // `hi`, which is `b` where the wall lies before `t_max`).
+        if !self.open
+            && b > t_min
+            && b < t_max
+            && found <= self.max_hits
+            && (if t == b { ft } else { self.f(ray.at(b)) }) < 0.0
         {
-            out.push(LocalHit::new(b, nb, DVec2::ZERO));
+            out.offer(b, || LocalHit::new(b, nb, DVec2::ZERO));
         }
     }
 
     pub fn inside(&self, p: DVec3) -> bool {
         self.in_container(p) && self.f(p) < 0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use scene::function::{Fn1, Op};
+
+    /// Two nested shells, | x² + y² + z² - 0.5 | - 0.15: up to four
+    /// crossings a ray.
+    fn shells() -> Function {
+        let sq = |i| [Op::Arg(i), Op::Arg(i), Op::Mul];
+        let mut code: Vec<Op> = sq(0).into();
+        code.extend(sq(1));
+        code.push(Op::Add);
+        code.extend(sq(2));
+        code.extend([
+            Op::Add,
+            Op::Const(0.5),
+            Op::Sub,
+            Op::Call1(Fn1::Abs),
+            Op::Const(0.15),
+            Op::Sub,
+        ]);
+        Function::new(vec!["x".into(), "y".into(), "z".into()], code, 3)
+    }
+
+    /// The nearest-hit query stops at the first crossing and gives the hit,
+    /// to the bit, that the minimum over every crossing gives: open and
+    /// closed, box and sphere containers, any max_trace, rays from outside,
+    /// inside and on the container's walls.
+    #[test]
+    fn nearest_is_the_first_of_all_crossings() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut random = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let containers = [
+            ContainedBy::Box {
+                corner1: DVec3::new(-0.9, -0.7, -1.0),
+                corner2: DVec3::new(0.8, 0.9, 0.6),
+            },
+            ContainedBy::Sphere {
+                center: DVec3::new(0.1, 0.0, -0.1),
+                radius: 0.85,
+            },
+        ];
+        let (mut hits, mut several) = (0, 0);
+        for container in containers {
+            for (open, max_trace, all_intersections) in [
+                (false, 1, false),
+                (true, 2, false),
+                (false, 3, true),
+                (true, 1, true),
+            ] {
+                let iso = Isosurface::new(&scene::Isosurface {
+                    function: shells(),
+                    contained_by: container,
+                    threshold: 0.0,
+                    accuracy: 1e-4,
+                    max_gradient: 2.5,
+                    evaluate: None,
+                    open,
+                    max_trace,
+                    all_intersections,
+                });
+                for i in 0..300 {
+                    let origin = DVec3::new(random(), random(), random()) * 2.0;
+                    // Aimed at the shells' middle from anywhere (some
+                    // rays start inside them or inside the container).
+                    let target = DVec3::new(random(), random(), random()) * 0.6;
+                    let ray = Ray::new(origin, target - origin);
+                    let t_min = if i % 3 == 0 {
+                        0.0
+                    } else {
+                        0.3 * random().abs()
+                    };
+                    let mut all = Vec::new();
+                    iso.intersect(&ray, t_min, f64::INFINITY, &mut all);
+                    let want = all.iter().copied().min_by(|a, b| a.t.total_cmp(&b.t));
+                    let got = iso.nearest(&ray, t_min, f64::INFINITY);
+                    let bits = |h: Option<LocalHit>| {
+                        h.map(|h| [h.t, h.normal.x, h.normal.y, h.normal.z].map(f64::to_bits))
+                    };
+                    assert_eq!(bits(got), bits(want), "ray {ray:?} from {t_min}");
+                    hits += usize::from(got.is_some());
+                    several += usize::from(all.len() > 1);
+                }
+            }
+        }
+        // The rays meet the shells, and often more than once.
+        assert!(
+            hits > 600 && several > 300,
+            "{hits} hits, {several} with more"
+        );
     }
 }

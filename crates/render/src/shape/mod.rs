@@ -284,6 +284,7 @@ impl Primitive {
             Primitive::Polyhedron(s) => return s.nearest(ray, t_min, t_max),
             Primitive::Prism(s) => return s.nearest(ray, t_min, t_max),
             Primitive::Text(s) => return s.nearest(ray, t_min, t_max),
+            Primitive::Isosurface(s) => return s.nearest(ray, t_min, t_max),
             Primitive::Cylinder(s) => return nearest_of(|h| s.intersect(ray, t_min, t_max, h)),
             Primitive::Cone(s) => return nearest_of(|h| s.intersect(ray, t_min, t_max, h)),
             Primitive::Disc(s) => return nearest_of(|h| s.intersect(ray, t_min, t_max, h)),
