@@ -32,6 +32,11 @@ pub struct Poly {
     /// `ray_terms[ray_start[m]..ray_start[m + 1]]` make the coefficient of
     /// s^m.
     ray_start: Vec<u32>,
+    /// Whether a ray's monomials take their products of powers one by one
+    /// (the same products, so the same bits) instead of from the whole
+    /// triangles of them: where there are fewer monomials than triangle
+    /// entries, as for most polynomials of low order.
+    products_per_monomial: bool,
     /// The radius of a ball around the origin outside which f > 0, where
     /// one can be proved (`bounding_radius`): the surface and the inside
     /// lie within it, so the shape gets a finite box and a ray's roots are
@@ -112,11 +117,13 @@ fn bounding_radius(terms: &[(f64, [u8; 3])]) -> Option<f64> {
 
 /// `k · p0ₓ^(i-a) dₓ^a · p0ᵧ^(j-b) dᵧ^b · p0_z^(l-m) d_z^m`, one monomial of
 /// the coefficient of s^(a + b + m); `e` holds the pairs as indices into
-/// the per-axis triangle of products `p0^(i-a) d^a` ([`tri`]).
+/// the per-axis triangle of products `p0^(i-a) d^a` ([`tri`]), `powers`
+/// the six exponents (i-a, a, j-b, b, l-m, m).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct RayMonomial {
     k: f64,
     e: [u16; 3],
+    powers: [u8; 6],
 }
 
 /// The index of `p0^(i-a) d^a` in a triangle stored row by row.
@@ -133,7 +140,8 @@ fn binomial(n: usize, k: usize) -> f64 {
 
 /// The monomial table of `Poly::ray_terms` and its starts per power of s.
 fn ray_table(order: usize, terms: &[(f64, [u8; 3])]) -> (Vec<RayMonomial>, Vec<u32>) {
-    let mut merged: std::collections::BTreeMap<(usize, [u16; 3]), f64> = Default::default();
+    let mut merged: std::collections::BTreeMap<(usize, [u16; 3]), (f64, [u8; 6])> =
+        Default::default();
     for &(c, [i, j, l]) in terms {
         let (i, j, l) = (i as usize, j as usize, l as usize);
         for a in 0..=i {
@@ -141,16 +149,17 @@ fn ray_table(order: usize, terms: &[(f64, [u8; 3])]) -> (Vec<RayMonomial>, Vec<u
                 for m in 0..=l {
                     let k = c * binomial(i, a) * binomial(j, b) * binomial(l, m);
                     let e = [tri(i, a), tri(j, b), tri(l, m)].map(|x| x as u16);
-                    *merged.entry((a + b + m, e)).or_insert(0.0) += k;
+                    let powers = [i - a, a, j - b, b, l - m, m].map(|x| x as u8);
+                    merged.entry((a + b + m, e)).or_insert((0.0, powers)).0 += k;
                 }
             }
         }
     }
     let mut table = Vec::with_capacity(merged.len());
     let mut start = vec![0u32; order + 2];
-    for ((power, e), k) in merged {
+    for ((power, e), (k, powers)) in merged {
         if k != 0.0 {
-            table.push(RayMonomial { k, e });
+            table.push(RayMonomial { k, e, powers });
             start[power + 1] += 1;
         }
     }
@@ -226,6 +235,7 @@ impl Poly {
             q
         });
         let (ray_terms, ray_start) = ray_table(order, &terms);
+        let products_per_monomial = ray_terms.len() <= 3 * tri(order + 1, 0);
         let radius = bounding_radius(&terms);
         Some(Poly {
             order,
@@ -233,6 +243,7 @@ impl Poly {
             quadric,
             ray_terms,
             ray_start,
+            products_per_monomial,
             radius,
         })
     }
@@ -303,7 +314,7 @@ impl Poly {
             // The same polynomial in s, from the matrix form: no tables.
             let ad = q.a * d;
             let c = [q.eval(p0), 2.0 * p0.dot(ad) + q.b.dot(d), d.dot(ad)];
-            let mut roots = [0.0; MAX_DEGREE];
+            let mut roots = [0.0; 2];
             let count = roots_in(&c, lo, hi, &mut roots);
             for &s in &roots[..count] {
                 let t = (s + u0) / len;
@@ -313,30 +324,37 @@ impl Poly {
             }
             return;
         }
-        let n = self.order;
-        let mut roots = [0.0; MAX_DEGREE];
-        let count = match n {
-            0..=4 => roots_in(&self.coefficients::<5, 16>(p0, d)[..=n], lo, hi, &mut roots),
-            5..=8 => roots_in(&self.coefficients::<9, 64>(p0, d)[..=n], lo, hi, &mut roots),
-            9..=16 => roots_in(
-                &self.coefficients::<17, 256>(p0, d)[..=n],
-                lo,
-                hi,
-                &mut roots,
-            ),
-            _ => roots_in(
-                &self.coefficients::<{ MAX_DEGREE + 1 }, 1024>(p0, d)[..=n],
-                lo,
-                hi,
-                &mut roots,
-            ),
-        };
-        for &s in &roots[..count] {
+        let mut hit = |s: f64| {
             let t = (s + u0) / len;
             if t > t_min && t < t_max {
                 let p = p0 + d * s;
                 out.push(LocalHit::new(t, self.gradient(p), DVec2::ZERO));
             }
+        };
+        match self.order {
+            0..=4 => self.roots_along::<5, 16>(p0, d, lo, hi, &mut hit),
+            5..=8 => self.roots_along::<9, 64>(p0, d, lo, hi, &mut hit),
+            9..=16 => self.roots_along::<17, 256>(p0, d, lo, hi, &mut hit),
+            _ => self.roots_along::<{ MAX_DEGREE + 1 }, 1024>(p0, d, lo, hi, &mut hit),
+        }
+    }
+
+    /// The roots in `[lo, hi]` of the polynomial along `p0 + d·s`, in
+    /// ascending order, for an order below `N` (tables as `coefficients`).
+    fn roots_along<const N: usize, const T: usize>(
+        &self,
+        p0: DVec3,
+        d: DVec3,
+        lo: f64,
+        hi: f64,
+        hit: &mut impl FnMut(f64),
+    ) {
+        let c = self.coefficients::<N, T>(p0, d);
+        // At most `order` roots: a table sized to the order, not to 35.
+        let mut roots = [0.0; N];
+        let count = roots_in(&c[..=self.order], lo, hi, &mut roots);
+        for &s in &roots[..count] {
+            hit(s);
         }
     }
 
@@ -357,22 +375,42 @@ impl Poly {
                 row[e] = row[e - 1] * x;
             }
         }
+        let n = self.order;
+        let mut c = [0.0f64; N];
+        let monomials =
+            |m: usize| &self.ray_terms[self.ray_start[m] as usize..self.ray_start[m + 1] as usize];
+        if self.products_per_monomial {
+            for (m, cm) in c[..=n].iter_mut().enumerate() {
+                *cm = monomials(m)
+                    .iter()
+                    .map(|t| {
+                        let [xp, xd, yp, yd, zp, zd] = t.powers.map(usize::from);
+                        t.k * (pw[0][xp] * pw[1][xd])
+                            * (pw[2][yp] * pw[3][yd])
+                            * (pw[4][zp] * pw[5][zd])
+                    })
+                    .sum();
+            }
+            return c;
+        }
         // Per axis, every p0^(i-a) d^a, so a monomial costs three products.
         let mut products = [[0.0f64; T]; 3];
         for (axis, table) in products.iter_mut().enumerate() {
             let (p, q) = (&pw[2 * axis], &pw[2 * axis + 1]);
+            // Row i holds p^(i-a) q^a from `tri(i, 0)` on, filled by
+            // iterators: no bounds check per entry.
+            let mut rows = table.as_mut_slice();
             for i in 0..=top {
-                for a in 0..=i {
-                    table[tri(i, a)] = p[i - a] * q[a];
+                let (row, rest) = rows.split_at_mut(i + 1);
+                for (slot, (&pi, &qa)) in row.iter_mut().zip(p[..=i].iter().rev().zip(&q[..=i])) {
+                    *slot = pi * qa;
                 }
+                rows = rest;
             }
         }
         let mask = T - 1;
-        let n = self.order;
-        let mut c = [0.0f64; N];
         for (m, cm) in c[..=n].iter_mut().enumerate() {
-            let terms = &self.ray_terms[self.ray_start[m] as usize..self.ray_start[m + 1] as usize];
-            *cm = terms
+            *cm = monomials(m)
                 .iter()
                 .map(|t| {
                     let e = t.e.map(|x| usize::from(x) & mask);
@@ -628,6 +666,65 @@ mod tests {
         .unwrap()
         .bounds()
         .is_none());
+    }
+
+    /// The coefficients along a ray by the table of order `N`'s size.
+    fn ray_coefficients(p: &Poly, p0: DVec3, d: DVec3) -> Vec<f64> {
+        let n = p.order;
+        match n {
+            0..=4 => p.coefficients::<5, 16>(p0, d)[..=n].to_vec(),
+            5..=8 => p.coefficients::<9, 64>(p0, d)[..=n].to_vec(),
+            9..=16 => p.coefficients::<17, 256>(p0, d)[..=n].to_vec(),
+            _ => p.coefficients::<{ MAX_DEGREE + 1 }, 1024>(p0, d)[..=n].to_vec(),
+        }
+    }
+
+    /// Products of powers taken per monomial give the coefficients along a
+    /// ray to the bit, sparse and dense, low and high orders.
+    #[test]
+    fn products_per_monomial_change_no_coefficient() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut random = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut both = [0; 2];
+        for order in [3, 4, 4, 6, 8, 11, 17, 24] {
+            let count = (order + 1) * (order + 2) * (order + 3) / 6;
+            // Every third polynomial dense, the others with a few terms.
+            let dense = order % 3 == 0;
+            let coefficients: Vec<f64> = (0..count)
+                .map(|_| {
+                    let c = random();
+                    if dense || c.abs() > 0.8 {
+                        c * 10.0
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            let Some(poly) = Poly::new(order as u32, &coefficients) else {
+                continue;
+            };
+            both[usize::from(poly.products_per_monomial)] += 1;
+            let mut other = poly.clone();
+            other.products_per_monomial = !poly.products_per_monomial;
+            for _ in 0..50 {
+                let p0 = DVec3::new(random(), random(), random()) * 3.0;
+                let d = DVec3::new(random(), random(), random()).normalize();
+                let bits = |p: &Poly| {
+                    ray_coefficients(p, p0, d)
+                        .into_iter()
+                        .map(f64::to_bits)
+                        .collect::<Vec<_>>()
+                };
+                assert_eq!(bits(&poly), bits(&other), "order {order}");
+            }
+        }
+        // Both ways are chosen for some of them.
+        assert!(both[0] > 0 && both[1] > 0, "{both:?}");
     }
 
     fn r_is_loose_but_finite(p: &Poly) -> bool {

@@ -21,8 +21,10 @@ pub fn eval(c: &[f64], x: f64) -> f64 {
 /// Writes the real roots of `c[0] + c[1] x + ... + c[n] x^n` that lie in
 /// `[lo, hi]` into `out` in ascending order and returns how many there are.
 /// Roots of even multiplicity (tangencies) may be missed: a ray grazing a
-/// surface does not hit it. `c.len()` must not exceed `MAX_DEGREE + 1`.
-pub fn roots_in(c: &[f64], lo: f64, hi: f64, out: &mut [f64; MAX_DEGREE]) -> usize {
+/// surface does not hit it. `c.len()` must not exceed `MAX_DEGREE + 1`,
+/// nor `M + 1` (`out` holds as many roots as the degree).
+pub fn roots_in<const M: usize>(c: &[f64], lo: f64, hi: f64, out: &mut [f64; M]) -> usize {
+    assert!(c.len() <= M + 1, "degree {} above {M}", c.len() - 1);
     if c.len() <= 9 {
         solve::<9>(c, lo, hi, out, true)
     } else {
