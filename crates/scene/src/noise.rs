@@ -530,10 +530,13 @@ fn noise_sum_avx2<const N: usize>(p: &[DVec3; N]) -> [f64; N] {
         };
         // One cell (often so for a normal's samples at granite's low
         // octaves): one lane's chain.
+        // Lanes past the last point keep record 0's offsets: their sums
+        // are dropped (a 6-point batch, granite's pigment, walks 6 chains,
+        // not 8).
         if same {
             chain(0);
         } else {
-            for j in 0..4 {
+            for j in 0..(N - l).min(4) {
                 chain(j);
             }
         }
@@ -696,7 +699,7 @@ avx2_dispatch!(
 
 /// POV-Ray's solid noise at `N` points: `noise` of each, bit-identical,
 /// about twice as fast per point as `noise` where the CPU has AVX2.
-#[inline]
+#[inline(always)]
 pub fn noise_many<const N: usize>(p: &[DVec3; N], generator: NoiseGenerator) -> [f64; N] {
     if generator == NoiseGenerator::Perlin {
         let mut v = perlin_sum_many(p);
@@ -719,7 +722,7 @@ pub fn noise_many<const N: usize>(p: &[DVec3; N], generator: NoiseGenerator) -> 
 }
 
 /// `stretched_noise` at `N` points, bit-identical.
-#[inline]
+#[inline(always)]
 pub fn stretched_noise_many<const N: usize>(p: &[DVec3; N], generator: NoiseGenerator) -> [f64; N] {
     let mut n = noise_many(p, generator);
     if generator != NoiseGenerator::Original {

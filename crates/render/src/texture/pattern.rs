@@ -625,11 +625,28 @@ pub(crate) fn wave_frequency(i: usize) -> f64 {
     WAVE_FREQUENCIES[i]
 }
 
-/// Bricks in x (length), y (courses) and z; every other course is shifted
-/// by half a brick in x and z. Mortar is 0, brick 1.
 /// Granite: `Σ_{i=0..5} |0.5 − G(4·2ⁱ·p)| / 2ⁱ` with `G` the stretched
-/// noise (docs/noise.md); the six octaves are one batch of noise.
+/// noise (docs/noise.md); the six octaves are one batch of noise. Where
+/// the CPU has AVX2 the whole sum is compiled for it (the octave loops
+/// around the noise kernel too); AVX2 fuses no multiply-add, so both give
+/// the same bits.
 fn granite(p: DVec3, g: NoiseGenerator) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        return unsafe { granite_avx2(p, g) };
+    }
+    granite_at(p, g)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn granite_avx2(p: DVec3, g: NoiseGenerator) -> f64 {
+    granite_at(p, g)
+}
+
+#[inline(always)]
+fn granite_at(p: DVec3, g: NoiseGenerator) -> f64 {
     let n = stretched_noise_many(
         &std::array::from_fn::<_, 6, _>(|i| p * (4.0 * OCTAVE[i])),
         g,
@@ -642,8 +659,25 @@ fn granite(p: DVec3, g: NoiseGenerator) -> f64 {
 }
 
 /// Granite at four points (a normal's samples), the 24 noise values in
-/// one batch; each value bit-identical to `granite`'s.
+/// one batch; each value bit-identical to `granite`'s. With AVX2 where the
+/// CPU has it, as `granite`.
 fn granite4(p: &[DVec3; 4], g: NoiseGenerator) -> [f64; 4] {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        return unsafe { granite4_avx2(p, g) };
+    }
+    granite4_at(p, g)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn granite4_avx2(p: &[DVec3; 4], g: NoiseGenerator) -> [f64; 4] {
+    granite4_at(p, g)
+}
+
+#[inline(always)]
+fn granite4_at(p: &[DVec3; 4], g: NoiseGenerator) -> [f64; 4] {
     // Filled octave by octave in place (an array built by `from_fn` was
     // copied once more before the call).
     let mut q = [DVec3::ZERO; 24];
@@ -672,6 +706,8 @@ const OCTAVE: [f64; 6] = [1.0, 2.0, 4.0, 8.0, 16.0, 32.0];
 /// exact quotient, rounded once), without six or 24 divisions per call.
 const OCTAVE_WEIGHT: [f64; 6] = [1.0, 0.5, 0.25, 0.125, 0.0625, 0.03125];
 
+/// Bricks in x (length), y (courses) and z; every other course is shifted
+/// by half a brick in x and z. Mortar is 0, brick 1.
 fn brick(p: DVec3, size: DVec3, mortar: f64) -> f64 {
     // Measured layout: courses of height size.y; even courses are shifted
     // half a brick along z, odd ones half a brick along x; the mortar is
