@@ -541,6 +541,15 @@ impl Geometry {
     /// blocker; `u32::MAX` for none); it is updated to the object that
     /// blocked. `opaque` must judge a material by its contents alone
     /// (equal `LeafMaterial`s, equal verdicts).
+    ///
+    /// `through` names the materials whose surfaces the caller passes
+    /// without looking at the hit (a constant shadow filter: a clear
+    /// container's walls): every crossing in the segment of a plain leaf
+    /// of such a material (no CSG, clipping or bounding; not a mesh) is
+    /// written to `crossings` as `(t, material)`, near to far, instead of
+    /// being a transparent hit, so one query walks through any number of
+    /// them. Only those nearer than the `Transparent` hit are kept. A
+    /// material `opaque` accepts blocks, whatever `through` says.
     #[allow(clippy::too_many_arguments)]
     pub fn occlusion(
         &self,
@@ -551,16 +560,23 @@ impl Geometry {
         kind: RayKind,
         scratch: &mut Scratch,
         opaque: impl Fn(u32) -> bool,
+        through: impl Fn(u32) -> bool,
+        crossings: &mut Vec<(f64, u32)>,
         hint: &mut u32,
     ) -> Occlusion {
         let wray = WorldRay {
             ray,
             inv_dir: ray.dir.recip(),
         };
+        crossings.clear();
         let mut best: Option<CsgHit> = None;
         // Whether object `id` blocks the segment; else its transparent hit
-        // is kept if it is the nearest so far.
-        let test = |id: u32, best: &mut Option<CsgHit>, scratch: &mut Scratch| -> bool {
+        // is kept if it is the nearest so far, or its crossings recorded.
+        let mut test = |id: u32, best: &mut Option<CsgHit>, scratch: &mut Scratch| -> bool {
+            if let Some(m) = self.passed_leaf(id, kind, &opaque, &through) {
+                self.leaf_crossings(id, &wray, t_min, t_max, scratch, |t| crossings.push((t, m)));
+                return false;
+            }
             match self.shadow_hit_in(id, &wray, t_min, t_max, kind, scratch, &opaque) {
                 ShadowHit::Opaque => true,
                 ShadowHit::Transparent(h) => {
@@ -618,9 +634,101 @@ impl Geometry {
             *hint = id;
             return Occlusion::Opaque;
         }
+        if !crossings.is_empty() {
+            if let Some(h) = &best {
+                crossings.retain(|c| c.0 < h.local.t);
+            }
+            crossings.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        }
         match best {
             Some(h) => Occlusion::Transparent(self.surface_hit(ray, &h)),
             None => Occlusion::Clear,
+        }
+    }
+
+    /// The material of top-level node `id` where the shadow query takes
+    /// all its crossings whole (`occlusion`'s `through`): a plain leaf of
+    /// one of the shapes `leaf_crossings` knows, not skipped by `kind`, whose
+    /// material is passed through and not opaque.
+    #[inline]
+    fn passed_leaf(
+        &self,
+        id: u32,
+        kind: RayKind,
+        opaque: &impl Fn(u32) -> bool,
+        through: &impl Fn(u32) -> bool,
+    ) -> Option<u32> {
+        let node = &self.nodes[id as usize];
+        let NodeKind::Leaf(leaf) = &node.kind else {
+            return None;
+        };
+        let plain =
+            node.clipped_by.len == 0 && node.bounded_by.len == 0 && !node.skipped[kind as usize];
+        let known = matches!(
+            leaf.prim,
+            Primitive::Box(_)
+                | Primitive::Sphere(_)
+                | Primitive::Plane(_)
+                | Primitive::Cylinder(_)
+                | Primitive::Cone(_)
+                | Primitive::Disc(_)
+                | Primitive::Torus(_)
+                | Primitive::Triangle(_)
+                | Primitive::SmoothTriangle(_)
+                | Primitive::Polygon(_)
+        );
+        let m = leaf.material;
+        (plain && known && m != u32::MAX && through(m) && !opaque(m)).then_some(m)
+    }
+
+    /// Every crossing of plain leaf `id` (a shape `passed_leaf` accepts)
+    /// with `t` in `(t_min, t_max)`, each `t` as its `nearest` query
+    /// computes it.
+    fn leaf_crossings(
+        &self,
+        id: u32,
+        wray: &WorldRay,
+        t_min: f64,
+        t_max: f64,
+        scratch: &mut Scratch,
+        mut found: impl FnMut(f64),
+    ) {
+        let NodeKind::Leaf(leaf) = &self.nodes[id as usize].kind else {
+            return;
+        };
+        let oray = leaf.placement.ray_to_object(wray.ray);
+        let mut keep = |t: f64| {
+            if t > t_min && t < t_max {
+                found(t);
+            }
+        };
+        match &leaf.prim {
+            Primitive::Box(b) => {
+                if let Some(slabs) = b.slabs(&oray) {
+                    for (t, _, _) in slabs {
+                        keep(t);
+                    }
+                }
+            }
+            Primitive::Sphere(s) => {
+                if let Some((t0, t1)) = s.roots(&oray) {
+                    keep(t0);
+                    keep(t1);
+                }
+            }
+            Primitive::Plane(p) => {
+                if let Some(t) = p.crossing(&oray, t_min, t_max) {
+                    keep(t);
+                }
+            }
+            prim => {
+                let from = scratch.local.len();
+                prim.intersect(&oray, t_min, t_max, &mut scratch.local);
+                for h in &scratch.local[from..] {
+                    keep(h.t);
+                }
+                scratch.local.truncate(from);
+            }
         }
     }
 
@@ -2410,6 +2518,8 @@ mod tests {
                             RayKind::Shadow,
                             scratch,
                             |_| opaque,
+                            |_| false,
+                            &mut Vec::new(),
                             &mut hint,
                         )
                     };

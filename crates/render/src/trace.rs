@@ -312,6 +312,8 @@ pub struct TraceContext {
     /// Per light: the top-level object that last blocked a shadow ray
     /// towards it (`u32::MAX`: none), tried first by the next one.
     blockers: Vec<u32>,
+    /// The crossings a shadow query passed whole (`Geometry::occlusion`).
+    shadow_crossings: Vec<(f64, u32)>,
     /// Adaptive area-light samples of the current lit point, by grid cell,
     /// valid where the stamp equals `area_stamp`: cells share their edge
     /// samples, which are computed once.
@@ -391,6 +393,10 @@ pub struct Tracer {
     /// the same everywhere (every layer a plain colour), as
     /// `shadow_filter` would compute it from the evaluated layers.
     texture_shadow_filter: Vec<Option<DVec3>>,
+    /// Per material: its texture's constant shadow filter where a shadow
+    /// ray crossing it needs nothing else (no caustics, no fade), so that
+    /// the query may pass it whole.
+    material_filter: Vec<Option<DVec3>>,
     default_texture: PreparedTexture,
     interiors: Vec<Interior>,
     /// Per interior that splits rays into wavelengths: the colour weight of
@@ -456,8 +462,22 @@ impl Tracer {
             .iter()
             .map(|t| PreparedTexture::new(t, &texture_ctx))
             .collect();
-        let texture_shadow_filter = textures.iter().map(constant_shadow_filter).collect();
+        let texture_shadow_filter: Vec<Option<DVec3>> =
+            textures.iter().map(constant_shadow_filter).collect();
         let interiors = geometry.interiors().to_vec();
+        let material_filter = geometry
+            .materials()
+            .iter()
+            .map(|m| {
+                let plain = m
+                    .interior
+                    .and_then(|i| interiors.get(i as usize))
+                    .is_none_or(|i| !(i.caustics > 0.0) && !(i.fade_power > 0.0));
+                m.texture
+                    .filter(|_| plain)
+                    .and_then(|i| texture_shadow_filter[i as usize])
+            })
+            .collect();
         let spectra = interiors
             .iter()
             .map(|i| {
@@ -529,6 +549,7 @@ impl Tracer {
             textures,
             texture_opaque,
             texture_shadow_filter,
+            material_filter,
             default_texture,
             interiors,
             spectra,
@@ -1567,8 +1588,16 @@ impl Tracer {
                 .texture
                 .is_none_or(|i| self.texture_opaque[i as usize])
         };
-        for _ in 0..64 {
-            ctx.rays += 1;
+        // Surfaces whose filter is a constant and that need nothing else
+        // (no caustics, no fade, not a solid that fog skips) are passed
+        // whole by one query, which lists their crossings: a clear
+        // container's walls need no query each.
+        let through =
+            |m: u32| self.material_filter[m as usize].is_some() && !(fog_dims && self.is_solid(m));
+        // At most 64 surfaces are crossed; each counts as one shadow ray,
+        // as when every surface began a query of its own.
+        let mut surfaces = 0;
+        while surfaces < 64 {
             let ray = Ray::new(origin, dir);
             // Area lights' shadow rays test only the objects in reach.
             let fan = ctx.fan_known.then_some(&ctx.fan[..]);
@@ -1580,13 +1609,55 @@ impl Tracer {
                 RayKind::Shadow,
                 &mut ctx.scratch,
                 opaque,
+                through,
+                &mut ctx.shadow_crossings,
                 &mut ctx.blockers[li],
             );
+            if matches!(seen, Occlusion::Opaque) {
+                ctx.rays += 1;
+                return (DVec3::ZERO, 0.0);
+            }
+            // The passed surfaces near to far, each as the query from the
+            // last would find it: not within T_MIN of it.
+            let mut last = 0.0;
+            for &(t, m) in &ctx.shadow_crossings {
+                if t - last <= T_MIN {
+                    continue;
+                }
+                ctx.rays += 1;
+                if let Some(f) = self.material_filter[m as usize] {
+                    factor *= f;
+                }
+                if factor.max_element() < 1e-4 {
+                    return (DVec3::ZERO, 0.0);
+                }
+                last = t;
+                surfaces += 1;
+                if surfaces == 64 {
+                    break;
+                }
+            }
             let h = match seen {
-                Occlusion::Clear => return (fogged(factor, solid_len), dist - remaining),
-                Occlusion::Opaque => return (DVec3::ZERO, 0.0),
-                Occlusion::Transparent(h) => h,
+                _ if surfaces == 64 => {
+                    remaining -= last;
+                    break;
+                }
+                Occlusion::Transparent(h) if h.t - last > T_MIN => h,
+                Occlusion::Transparent(_) => {
+                    // The next surface lies within T_MIN of the last
+                    // passed one: the query goes on from there.
+                    origin = ray.at(last);
+                    remaining -= last;
+                    continue;
+                }
+                _ => {
+                    ctx.rays += 1;
+                    remaining -= last;
+                    return (fogged(factor, solid_len), dist - remaining);
+                }
             };
+            ctx.rays += 1;
+            surfaces += 1;
             let mat = &materials[h.material as usize];
             let interior = mat.interior.and_then(|i| self.interiors.get(i as usize));
             // Simulated caustics (`interior { caustics P }`): each surface
@@ -1629,13 +1700,15 @@ impl Tracer {
             // the previous surface (or the lit point) was inside it. POV-Ray
             // leaves shadows alone when fade_power is 0 (measured).
             if dir.dot(h.normal) > 0.0 {
+                // From the last surface passed in this query.
+                let inside = h.t - last;
                 if let Some(i) = interior {
                     if i.fade_power > 0.0 {
-                        factor *= fade(i, h.t);
+                        factor *= fade(i, inside);
                     }
                 }
                 if fog_dims && self.is_solid(h.material) {
-                    solid_len += h.t;
+                    solid_len += inside;
                 }
             }
             if factor.max_element() < 1e-4 {
