@@ -427,19 +427,19 @@ impl Geometry {
     /// Where the geometry is one box or sphere (a single bounded leaf
     /// without clipping or bounding, not skipped by `kind`): the
     /// crossings of `ray` with `t` in `(t_min, ∞)`, near to far, as `(t,
-    /// normal)` with the normal [`Geometry::intersect`] reports. Their `t`
-    /// and normals are those of the hits that `intersect` finds from
-    /// `t_min` and from just past each crossing (a box's slabs and a
-    /// sphere's roots do not depend on the interval), so a caller walking
-    /// the crossings needs one query instead of one per crossing (media
-    /// containers). `None` for any other geometry, and where the ray
-    /// misses the BVH's box, as `intersect` would.
+    /// entering)`: the `t` of the hits that [`Geometry::intersect`] finds
+    /// from `t_min` and from just past each crossing (a box's slabs and a
+    /// sphere's roots do not depend on the interval), and whether the ray
+    /// enters the solid there (the near slab or root; the far one of an
+    /// `inverse` shape), so a caller walking the crossings needs one query
+    /// instead of one per crossing (media containers). `None` for any
+    /// other geometry.
     pub fn convex_crossings(
         &self,
         ray: &Ray,
         t_min: f64,
         kind: RayKind,
-    ) -> Option<([(f64, DVec3); 2], usize)> {
+    ) -> Option<([(f64, bool); 2], usize)> {
         let [id] = self.bvh_nodes[..] else {
             return None;
         };
@@ -453,44 +453,26 @@ impl Geometry {
         if node.clipped_by.len != 0 || node.bounded_by.len != 0 || node.skipped[kind as usize] {
             return None;
         }
-        if !matches!(leaf.prim, Primitive::Box(_) | Primitive::Sphere(_)) {
-            return None;
-        }
-        let mut out = [(0.0, DVec3::ZERO); 2];
-        let mut n = 0;
-        self.bvh.traverse(
-            ray.origin,
-            ray.dir.recip(),
-            t_min,
-            f64::INFINITY,
-            |_, _, t_end| {
-                let oray = leaf.placement.ray_to_object(ray);
-                let mut keep = |t: f64, local: DVec3| {
-                    if t > t_min && t < f64::INFINITY {
-                        out[n] = (t, world_normal(leaf, local, ray, node.inverse));
-                        n += 1;
-                    }
-                };
-                match &leaf.prim {
-                    Primitive::Box(b) => {
-                        if let Some(slabs) = b.slabs(&oray) {
-                            for (t, axis, sign) in slabs {
-                                keep(t, b.hit(&oray, t, axis, sign).normal);
-                            }
-                        }
-                    }
-                    Primitive::Sphere(s) => {
-                        if let Some((t0, t1)) = s.roots(&oray) {
-                            for t in [t0, t1] {
-                                keep(t, oray.at(t) - s.center);
-                            }
-                        }
-                    }
-                    _ => {}
-                }
-                t_end
+        let oray = leaf.placement.ray_to_object(ray);
+        let (near, far) = match &leaf.prim {
+            Primitive::Box(b) => match b.slabs(&oray) {
+                Some([(t0, _, _), (t1, _, _)]) => (t0, t1),
+                None => return Some(([(0.0, false); 2], 0)),
             },
-        );
+            Primitive::Sphere(s) => match s.roots(&oray) {
+                Some(roots) => roots,
+                None => return Some(([(0.0, false); 2], 0)),
+            },
+            _ => return None,
+        };
+        let mut out = [(0.0, false); 2];
+        let mut n = 0;
+        for (t, entering) in [(near, !node.inverse), (far, node.inverse)] {
+            if t > t_min && t < f64::INFINITY {
+                out[n] = (t, entering);
+                n += 1;
+            }
+        }
         Some((out, n))
     }
 

@@ -202,7 +202,11 @@ impl MediaSet {
             if !c.may_meet(ray, inv_dir) {
                 continue;
             }
-            let n = inside_parts(g, ray, t_end, scratch, &mut parts);
+            let mut n = 0;
+            inside_parts(g, ray, t_end, scratch, |a, b| {
+                parts[n] = (a, b);
+                n += 1;
+            });
             // Far to near: each part dims what lies behind it.
             for &(a, b) in parts[..n].iter().rev() {
                 let (t, add) = c.integrate(ray, a, b, splits, in_scatter);
@@ -239,17 +243,15 @@ impl MediaSet {
             return t;
         }
         let dist = crossed;
-        let mut parts = [(0.0, 0.0); MAX_CROSSINGS];
         let inv_dir = dir.recip();
         for c in self.containers.iter().filter(|c| c.casts_shadow) {
             let Some(g) = &c.geometry else { continue };
             if !c.may_meet(&ray, inv_dir) {
                 continue;
             }
-            let n = inside_parts(g, &ray, dist, scratch, &mut parts);
-            for &(a, b) in &parts[..n] {
+            inside_parts(g, &ray, dist, scratch, |a, b| {
                 t *= c.transmittance(&ray, a, b);
-            }
+            });
         }
         t
     }
@@ -334,63 +336,78 @@ impl Container {
 }
 
 /// The parts of `ray` between its origin and `t_end` that lie inside the
-/// container, near to far; returns how many were written. Entries and
-/// exits are counted, so overlapping pieces of a union work; the depth at
-/// the origin is the least that never goes negative.
+/// container, near to far, each given to `part(a, b)`. Entries and exits
+/// are counted, so overlapping pieces of a union work; the depth at the
+/// origin is the least that never goes negative.
 fn inside_parts(
     g: &Geometry,
     ray: &Ray,
     t_end: f64,
     scratch: &mut Scratch,
-    out: &mut [(f64, f64); MAX_CROSSINGS],
-) -> usize {
+    part: impl FnMut(f64, f64),
+) {
+    // Each crossing is the nearest one past the last (by 1e-6); one
+    // crossing past the end tells whether the end is inside.
+    if let Some((list, m)) = g.convex_crossings(ray, 1e-6, RayKind::Secondary) {
+        let mut crossings = [(0.0f64, 0i32); 2];
+        let mut n = 0;
+        let mut t = 0.0;
+        let mut beyond = false;
+        for &(tc, entering) in &list[..m] {
+            if tc > t + 1e-6 {
+                crossings[n] = (tc, if entering { 1 } else { -1 });
+                n += 1;
+                t = tc;
+                if tc >= t_end {
+                    beyond = true;
+                    break;
+                }
+            }
+        }
+        return parts_between(&crossings[..n], beyond, t_end, part);
+    }
     let mut crossings = [(0.0f64, 0i32); MAX_CROSSINGS];
     let mut n = 0;
     let mut t = 0.0;
     let mut beyond = false;
-    // Each crossing is the nearest one past the last (by 1e-6).
-    let mut record = |tc: f64, normal: DVec3, n: &mut usize, t: &mut f64| {
-        let step = if normal.dot(ray.dir) < 0.0 { 1 } else { -1 };
-        crossings[*n] = (tc, step);
-        *n += 1;
-        *t = tc;
-        // One crossing past the end tells whether the end is inside.
-        tc >= t_end
-    };
-    if let Some((list, m)) = g.convex_crossings(ray, t + 1e-6, RayKind::Secondary) {
-        for &(tc, normal) in &list[..m] {
-            if tc > t + 1e-6 && record(tc, normal, &mut n, &mut t) {
-                beyond = true;
-                break;
-            }
-        }
-    } else {
-        while n < MAX_CROSSINGS {
-            let Some(h) = g.intersect(ray, t + 1e-6, f64::INFINITY, RayKind::Secondary, scratch)
-            else {
-                break;
-            };
-            if record(h.t, h.normal, &mut n, &mut t) {
-                beyond = true;
-                break;
-            }
+    while n < MAX_CROSSINGS {
+        let Some(h) = g.intersect(ray, t + 1e-6, f64::INFINITY, RayKind::Secondary, scratch) else {
+            break;
+        };
+        crossings[n] = (h.t, if h.normal.dot(ray.dir) < 0.0 { 1 } else { -1 });
+        n += 1;
+        t = h.t;
+        if h.t >= t_end {
+            beyond = true;
+            break;
         }
     }
+    parts_between(&crossings[..n], beyond, t_end, part)
+}
+
+/// The inside parts of `[0, t_end]` from the crossings `(t, +1 entering or
+/// -1 leaving)` near to far; `beyond`: the last lies at or past `t_end`.
+fn parts_between(
+    crossings: &[(f64, i32)],
+    beyond: bool,
+    t_end: f64,
+    mut part: impl FnMut(f64, f64),
+) {
     let mut depth = 0;
     let mut lowest = 0;
-    for &(_, s) in &crossings[..n] {
+    for &(_, s) in crossings {
         depth += s;
         lowest = lowest.min(depth);
     }
     let mut depth = -lowest;
     let mut start = 0.0;
     let mut parts = 0;
-    for &(tc, s) in &crossings[..n] {
+    for &(tc, s) in crossings {
         let was_inside = depth > 0;
         depth += s;
         let tc = tc.min(t_end);
         if was_inside && depth <= 0 && tc > start {
-            out[parts] = (start, tc);
+            part(start, tc);
             parts += 1;
         } else if !was_inside && depth > 0 {
             start = tc;
@@ -402,10 +419,8 @@ fn inside_parts(
     // Inside at the end of a finite segment that no crossing closed (the
     // search stopped early).
     if depth > 0 && !beyond && t_end.is_finite() && parts < MAX_CROSSINGS && t_end > start {
-        out[parts] = (start, t_end);
-        parts += 1;
+        part(start, t_end);
     }
-    parts
 }
 
 impl Container {
