@@ -34,13 +34,21 @@ pub const NOT_INTERNED: Sym = Sym::MAX;
 /// matching hash, with no `String` made for a name already known. The
 /// keywords' slots are built at compile time ([`KEYWORD_SLOTS`]) and their
 /// names are the static table's, so a new interner is one copy of them.
+/// The other names are kept one after another in one string, not an
+/// allocation each (the standard includes of a template scene intern
+/// about 1350 names; their mallocs were 1.3 % of its parse).
 #[derive(Debug)]
 pub struct Interner {
     /// Slots, a power of two of them, at most half full.
     slots: Vec<Slot>,
-    /// The names that are not keywords: symbol `KEYWORDS.len() + i` is
-    /// `names[i]`.
-    names: Vec<Rc<str>>,
+    /// The names that are not keywords, one after another.
+    text: String,
+    /// By name: where it ends in `text` (it starts where the one before
+    /// ends). Symbol `KEYWORDS.len() + i` is name `i`.
+    ends: Vec<u32>,
+    /// String literals handed out as `Rc<str>` (`rc`), by name, made
+    /// once each.
+    shared: Vec<Option<Rc<str>>>,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -60,6 +68,10 @@ const KEYWORD_COUNT: usize = KEYWORDS.len();
 /// standard includes (textures.inc, colors.inc, woods.inc and the rest of
 /// a template scene's dozen declare about 1300) without growing, in 32 KB.
 const INITIAL_SLOTS: usize = 4096;
+
+/// Bytes of names a new interner has room for (a template scene's are
+/// about 16 KB).
+const INITIAL_NAME_BYTES: usize = 16 << 10;
 
 /// `a == b`, names of up to 16 bytes compared inline by overlapping words
 /// (no call to the C library's `bcmp`).
@@ -146,7 +158,9 @@ impl Default for Interner {
     fn default() -> Self {
         Interner {
             slots: KEYWORD_SLOTS.to_vec(),
-            names: Vec::with_capacity(INITIAL_SLOTS / 2 - KEYWORD_COUNT),
+            text: String::with_capacity(INITIAL_NAME_BYTES),
+            ends: Vec::with_capacity(INITIAL_SLOTS / 2 - KEYWORD_COUNT),
+            shared: Vec::new(),
         }
     }
 }
@@ -180,8 +194,22 @@ impl Interner {
     fn name_bytes(&self, sym: Sym) -> &[u8] {
         match KEYWORDS.get(sym as usize) {
             Some(k) => k.as_bytes(),
-            None => self.names[sym as usize - KEYWORD_COUNT].as_bytes(),
+            None => self.nth_name(sym as usize - KEYWORD_COUNT).as_bytes(),
         }
+    }
+
+    /// Name `i` (not a keyword), or "" when there is none.
+    #[inline(always)]
+    fn nth_name(&self, i: usize) -> &str {
+        let Some(&end) = self.ends.get(i) else {
+            return "";
+        };
+        let start = match i {
+            0 => 0,
+            _ => self.ends[i - 1],
+        };
+        // Names end on whole characters: each was pushed whole.
+        self.text.get(start as usize..end as usize).unwrap_or("")
     }
 
     /// The symbol of `s`, or the free slot where it would go.
@@ -206,13 +234,7 @@ impl Interner {
     fn insert_new(&mut self, s: &[u8], h: u64) -> Sym {
         // Names are ASCII but for strings that are not: no validation of
         // those (the general check cost a hundred instructions a name).
-        let name: Rc<str> = if s.is_ascii() {
-            // SAFETY: ASCII bytes are UTF-8.
-            unsafe { std::str::from_utf8_unchecked(s) }.into()
-        } else {
-            String::from_utf8_lossy(s).into()
-        };
-        let sym = (KEYWORD_COUNT + self.names.len()) as Sym;
+        let sym = (KEYWORD_COUNT + self.ends.len()) as Sym;
         if (sym as usize + 1) * 2 > self.slots.len() {
             self.grow();
         }
@@ -220,7 +242,15 @@ impl Interner {
             unreachable!("insert_new is given new names only")
         };
         self.slots[at] = Slot { tag: h as u32, sym };
-        self.names.push(name);
+        if s.is_ascii() {
+            // SAFETY: ASCII bytes are UTF-8.
+            self.text
+                .push_str(unsafe { std::str::from_utf8_unchecked(s) });
+        } else {
+            self.text.push_str(&String::from_utf8_lossy(s));
+        }
+        let end = u32::try_from(self.text.len()).expect("names fit in 4 GB");
+        self.ends.push(end);
         sym
     }
 
@@ -250,21 +280,29 @@ impl Interner {
     pub fn str(&self, id: Sym) -> &str {
         match KEYWORDS.get(id as usize) {
             Some(k) => k,
-            None => self
-                .names
-                .get((id as usize).wrapping_sub(KEYWORD_COUNT))
-                .map_or("", |s| s),
+            None => self.nth_name((id as usize).wrapping_sub(KEYWORD_COUNT)),
         }
     }
 
-    pub fn rc(&self, id: Sym) -> Rc<str> {
-        match KEYWORDS.get(id as usize) {
-            Some(k) => (*k).into(),
-            None => self
-                .names
-                .get((id as usize).wrapping_sub(KEYWORD_COUNT))
-                .map_or_else(|| "".into(), Rc::clone),
+    /// The text of `id` as a shared string (made on the first call for
+    /// each name, shared after).
+    pub fn rc(&mut self, id: Sym) -> Rc<str> {
+        if let Some(k) = KEYWORDS.get(id as usize) {
+            return (*k).into();
         }
+        let i = (id as usize).wrapping_sub(KEYWORD_COUNT);
+        if i >= self.ends.len() {
+            return "".into();
+        }
+        if i >= self.shared.len() {
+            self.shared.resize(i + 1, None);
+        }
+        if let Some(r) = &self.shared[i] {
+            return r.clone();
+        }
+        let r: Rc<str> = self.nth_name(i).into();
+        self.shared[i] = Some(r.clone());
+        r
     }
 
     /// The keyword spelled by `id`, if it is one.
@@ -1269,7 +1307,7 @@ mod tests {
     fn skipping_interns_nothing_but_finds_directives() {
         let mut i = Interner::default();
         let text = "Foo \"bar\\n\" #end // x\n#Baz";
-        let before = i.names.len();
+        let before = i.ends.len();
         let mut pos = 0;
         let mut seen = Vec::new();
         loop {
@@ -1279,7 +1317,7 @@ mod tests {
             }
             seen.push(t);
         }
-        assert_eq!(i.names.len(), before);
+        assert_eq!(i.ends.len(), before);
         assert_eq!(seen[0].tok, Tok::Ident(NOT_INTERNED));
         assert_eq!(seen[1].tok, Tok::Str(NOT_INTERNED));
         assert_eq!(seen[2].tok, Tok::Directive(i.get("end").unwrap()));
