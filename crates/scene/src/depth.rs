@@ -7,16 +7,23 @@
 //! it allows and the render threads get a stack sized for the deepest one.
 //! Declared values make any depth cheap to write (`#declare P =
 //! pigment { checker pigment { P } pigment { rgb 0 } }` in a loop), so the
-//! depth is measured here with a heap stack, never by recursion.
+//! depth is measured here with a heap stack, never by recursion. A map
+//! that several entries share (`pigment { checker pigment { P } pigment
+//! { P } }`, declared values are shared, not copied) is walked again only
+//! where it is reached at a deeper level than before, so a tree that
+//! doubles at every level costs its number of distinct maps, not 2^n.
 
 use crate::function::{Function, Op};
-use crate::texture::{NormalKind, Pattern, PatternSpec, PigmentKind, PlainTexture};
+use std::collections::HashMap;
+
+use crate::texture::{NormalKind, Pattern, PatternSpec, PigmentKind, PlainTexture, SharedMap};
 use crate::{Interior, Normal, Object, Pigment, Shape, Texture};
 
 /// The deepest tree the front end accepts (`sdl`'s `MAX_OBJECT_DEPTH`).
 pub const MAX_DEPTH: usize = 10_000;
 
 /// A node of the walk.
+#[derive(Clone, Copy)]
 enum Node<'a> {
     Object(&'a Object),
     Texture(&'a Texture),
@@ -32,7 +39,24 @@ enum Node<'a> {
 /// its own [`Function::nesting`] to the level of the node that uses it.
 fn deepest(root: Node<'_>) -> usize {
     let mut deepest = 0;
-    let mut todo: Vec<(Node<'_>, usize)> = vec![(root, 1)];
+    let mut todo = Todo::new();
+    todo.push((root, 1));
+    // The deepest level each shared map's entries were walked at, by the
+    // map's address (the tree is borrowed for the whole walk, so addresses
+    // are not reused). A map reached again at no deeper level can add
+    // nothing deeper than its first walk did. A map held once (most maps)
+    // is reached only as often as its holder, so it needs no entry.
+    let mut walked: Option<HashMap<usize, usize>> = None;
+    let mut first_walk = |map: usize, level: usize| {
+        let walked = walked.get_or_insert_with(HashMap::new);
+        match walked.get(&map) {
+            Some(&before) if before >= level => false,
+            _ => {
+                walked.insert(map, level);
+                true
+            }
+        }
+    };
     while let Some((node, d)) = todo.pop() {
         deepest = deepest.max(d);
         let below = d + 1;
@@ -85,8 +109,10 @@ fn deepest(root: Node<'_>) -> usize {
                 }
                 Texture::Patterned(p) => {
                     todo.push((Node::Pattern(&p.pattern), below));
-                    for (_, t) in &p.map {
-                        todo.push((Node::Texture(t), below));
+                    if shared(&p.map).is_none_or(|m| first_walk(m, below)) {
+                        for (_, t) in p.map.iter() {
+                            todo.push((Node::Texture(t), below));
+                        }
                     }
                 }
             },
@@ -103,8 +129,10 @@ fn deepest(root: Node<'_>) -> usize {
                 }
                 PigmentKind::PigmentMapped { pattern, map } => {
                     todo.push((Node::Pattern(pattern), below));
-                    for (_, p) in map {
-                        todo.push((Node::Pigment(p), below));
+                    if shared(map).is_none_or(|m| first_walk(m, below)) {
+                        for (_, p) in map.iter() {
+                            todo.push((Node::Pigment(p), below));
+                        }
                     }
                 }
                 PigmentKind::Image(im) => {
@@ -117,8 +145,10 @@ fn deepest(root: Node<'_>) -> usize {
                 NormalKind::Pattern { pattern, .. } => todo.push((Node::Pattern(pattern), below)),
                 NormalKind::NormalMapped { pattern, map } => {
                     todo.push((Node::Pattern(pattern), below));
-                    for (_, n) in map {
-                        todo.push((Node::Normal(n), below));
+                    if shared(map).is_none_or(|m| first_walk(m, below)) {
+                        for (_, n) in map.iter() {
+                            todo.push((Node::Normal(n), below));
+                        }
                     }
                 }
                 NormalKind::BumpMap { .. } => {}
@@ -139,6 +169,47 @@ fn deepest(root: Node<'_>) -> usize {
         }
     }
     deepest
+}
+
+/// The walk's stack: the first few entries inline, so that the usual
+/// object (a primitive, its texture, pigment and finish) costs no heap
+/// allocation; LIFO order throughout.
+struct Todo<'a> {
+    inline: [Option<(Node<'a>, usize)>; 8],
+    len: usize,
+    spill: Vec<(Node<'a>, usize)>,
+}
+
+impl<'a> Todo<'a> {
+    fn new() -> Self {
+        Todo {
+            inline: [None; 8],
+            len: 0,
+            spill: Vec::new(),
+        }
+    }
+
+    fn push(&mut self, entry: (Node<'a>, usize)) {
+        if self.len < self.inline.len() {
+            self.inline[self.len] = Some(entry);
+            self.len += 1;
+        } else {
+            self.spill.push(entry);
+        }
+    }
+
+    fn pop(&mut self) -> Option<(Node<'a>, usize)> {
+        if let Some(entry) = self.spill.pop() {
+            return Some(entry);
+        }
+        self.len = self.len.checked_sub(1)?;
+        self.inline[self.len].take()
+    }
+}
+
+/// A shared map's address, or `None` for a map held only here.
+fn shared<T>(map: &SharedMap<T>) -> Option<usize> {
+    (std::sync::Arc::strong_count(map) > 1).then(|| std::sync::Arc::as_ptr(map) as usize)
 }
 
 /// The levels of an object's tree: 1 for a primitive, one more than its
@@ -190,7 +261,7 @@ mod tests {
         Pigment {
             kind: PigmentKind::PigmentMapped {
                 pattern: Box::new(PatternSpec::new(Pattern::Checker)),
-                map: vec![(0.0, a), (1.0, b)],
+                map: vec![(0.0, a), (1.0, b)].into(),
             },
             ..Pigment::default()
         }
@@ -222,6 +293,21 @@ mod tests {
         // (also when the assertion fails).
         std::mem::forget(o);
         assert_eq!(depth, 50_004);
+    }
+
+    #[test]
+    fn a_shared_map_is_walked_once_per_level() {
+        // 200 levels that each use the level below twice: 2^200 paths
+        // through 200 distinct maps.
+        let mut p = Pigment::solid(Color::WHITE);
+        for _ in 0..200 {
+            p = checker(p.clone(), p);
+        }
+        assert_eq!(pigment_depth(&p), 201);
+        // A map reached deeper on a later path is walked again there.
+        let shallow = checker(Pigment::solid(Color::WHITE), Pigment::solid(Color::BLACK));
+        let deep = checker(checker(shallow.clone(), shallow.clone()), shallow);
+        assert_eq!(pigment_depth(&deep), 4);
     }
 
     #[test]

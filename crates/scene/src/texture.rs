@@ -8,6 +8,8 @@
 //! }
 //! ```
 
+use std::sync::Arc;
+
 use crate::{Color, DAffine3, DVec3, Object, Transform};
 
 #[derive(Clone, Debug, PartialEq)]
@@ -30,7 +32,7 @@ impl Texture {
                 if !p.uv_mapping {
                     p.pattern.transform = p.pattern.transform.then(m);
                 }
-                for (_, t) in &mut p.map {
+                for (_, t) in Arc::make_mut(&mut p.map) {
                     t.transform(m);
                 }
             }
@@ -47,7 +49,7 @@ impl Texture {
             Texture::Layered(l) => l.iter_mut().for_each(|p| p.set_uv_mapping()),
             Texture::Patterned(p) => {
                 p.uv_mapping = true;
-                for (_, t) in &mut p.map {
+                for (_, t) in Arc::make_mut(&mut p.map) {
                     t.set_uv_mapping();
                 }
             }
@@ -58,7 +60,9 @@ impl Texture {
 #[derive(Clone, Debug, PartialEq)]
 pub struct PatternedTexture {
     pub pattern: PatternSpec,
-    pub map: Vec<(f64, Texture)>,
+    /// Shared with the declared texture or map it came from; a transform
+    /// copies it first (see [`SharedMap`]).
+    pub map: SharedMap<Texture>,
     /// `uv_mapping`: the pattern is read at the surface's (u, v, 0).
     pub uv_mapping: bool,
 }
@@ -87,6 +91,15 @@ impl PlainTexture {
         }
     }
 }
+
+/// The entries of a pigment, normal or texture map, `(value, entry)` in
+/// ascending value order. A use of a declared value (`pigment { P }`,
+/// `pigment_map { M }`) shares its map instead of copying the tree below
+/// it, so a chain of declarations that each use the one before costs
+/// linear time, not quadratic; changing an entry (a transform, which
+/// moves every entry) copies the map first if it is shared, so the
+/// declared value never changes.
+pub type SharedMap<T> = Arc<Vec<(f64, T)>>;
 
 /// A pattern with the modifiers every pattern takes, in its own space.
 #[derive(Clone, Debug, PartialEq)]
@@ -399,7 +412,7 @@ pub enum PigmentKind {
     /// and `average`).
     PigmentMapped {
         pattern: Box<PatternSpec>,
-        map: Vec<(f64, Pigment)>,
+        map: SharedMap<Pigment>,
     },
     Image(Box<ImageMap>),
 }
@@ -448,7 +461,7 @@ impl Pigment {
             }
             PigmentKind::PigmentMapped { pattern, map } => {
                 pattern.transform = pattern.transform.then(m);
-                for (_, p) in map {
+                for (_, p) in Arc::make_mut(map) {
                     p.transform(m);
                 }
             }
@@ -509,7 +522,7 @@ pub enum NormalKind {
     },
     NormalMapped {
         pattern: Box<PatternSpec>,
-        map: Vec<(f64, Normal)>,
+        map: SharedMap<Normal>,
     },
     /// `bump_map { }`; its `bump_size` is the normal's.
     BumpMap {
@@ -535,7 +548,7 @@ impl Normal {
     pub fn set_uv_mapping(&mut self) {
         self.uv_mapping = true;
         if let NormalKind::NormalMapped { map, .. } = &mut self.kind {
-            for (_, n) in map {
+            for (_, n) in Arc::make_mut(map) {
                 n.set_uv_mapping();
             }
         }
@@ -551,7 +564,7 @@ impl Normal {
             NormalKind::Pattern { pattern, .. } => pattern.transform = pattern.transform.then(m),
             NormalKind::NormalMapped { pattern, map } => {
                 pattern.transform = pattern.transform.then(m);
-                for (_, n) in map {
+                for (_, n) in Arc::make_mut(map) {
                     n.transform(m);
                 }
             }

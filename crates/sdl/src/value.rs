@@ -9,7 +9,7 @@ use std::rc::Rc;
 
 use scene::{
     Camera, Color, ColorMap, DAffine3, DVec3, Finish, Fog, Interior, LightSource, Normal, Object,
-    Pigment, Rainbow, SkySphere, Texture,
+    Pigment, Rainbow, SharedMap, SkySphere, Texture,
 };
 
 use crate::lexer::Sym;
@@ -197,14 +197,15 @@ pub enum Value {
     Media(Rc<scene::Media>),
     /// `density { }`: kept as a pigment whose grey level is the density.
     Density(Rc<Pigment>),
-    DensityMap(Rc<Vec<(f64, Pigment)>>),
+    DensityMap(SharedMap<Pigment>),
     Material(Rc<Material>),
     Camera(Rc<Camera>),
     Transform(DAffine3),
     ColorMap(Rc<ColorMap>),
-    PigmentMap(Rc<Vec<(f64, Pigment)>>),
-    NormalMap(Rc<Vec<(f64, Normal)>>),
-    TextureMap(Rc<Vec<(f64, Texture)>>),
+    /// Maps are shared with the scene values that use them (`SharedMap`).
+    PigmentMap(SharedMap<Pigment>),
+    NormalMap(SharedMap<Normal>),
+    TextureMap(SharedMap<Texture>),
     SlopeMap(Rc<Vec<(f64, (f64, f64))>>),
     Spline(Rc<Spline>),
     Function(Rc<scene::function::Function>),

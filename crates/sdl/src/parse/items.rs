@@ -258,7 +258,7 @@ impl<'o> Parser<'o> {
             }
             "density_map" => {
                 self.bump();
-                Value::DensityMap(Rc::new(self.density_map_body()?))
+                Value::DensityMap(self.density_map_body()?)
             }
             "photons" | "interior_texture" | "radiosity" => {
                 self.bump();

@@ -18,11 +18,12 @@
 //! the pattern's built-in default colours.
 
 use std::rc::Rc;
+use std::sync::Arc;
 
 use scene::{
     BlackHoleCell, Color, ColorMap, DVec3, Finish, ImageMap, Interior, Media, Normal, NormalKind,
-    Pattern, PatternSpec, PatternedTexture, Pigment, PigmentKind, Reflection, Scattering, Texture,
-    Transform, Warp, WaveType,
+    Pattern, PatternSpec, PatternedTexture, Pigment, PigmentKind, Reflection, Scattering,
+    SharedMap, Texture, Transform, Warp, WaveType,
 };
 
 use super::{PResult, Parser};
@@ -115,7 +116,7 @@ impl<'o> Parser<'o> {
                     });
                     tex = Some(Texture::Patterned(Box::new(PatternedTexture {
                         pattern: PatternSpec::new(Pattern::Checker),
-                        map: vec![(0.0, second), (1.0, first)],
+                        map: vec![(0.0, second), (1.0, first)].into(),
                         uv_mapping: false,
                     })));
                 } else if k == "material_map" {
@@ -129,7 +130,7 @@ impl<'o> Parser<'o> {
                     };
                     tex = Some(Texture::Patterned(Box::new(PatternedTexture {
                         pattern: spec,
-                        map,
+                        map: map.into(),
                         uv_mapping: false,
                     })));
                 }
@@ -218,10 +219,10 @@ impl<'o> Parser<'o> {
         }
     }
 
-    fn texture_map_body(&mut self) -> PResult<Vec<(f64, Texture)>> {
+    fn texture_map_body(&mut self) -> PResult<SharedMap<Texture>> {
         self.map_body(
             |v| match v {
-                Value::TextureMap(m) => Some((**m).clone()),
+                Value::TextureMap(m) => Some(m.clone()),
                 _ => None,
             },
             |p| p.texture_contents(Punct::RBrack),
@@ -231,12 +232,13 @@ impl<'o> Parser<'o> {
     /// `{ [value ENTRY] ... }` or `{ DeclaredMap }`: the body shared by
     /// texture_map, pigment_map and normal_map. `declared` picks a map of
     /// the right kind out of an identifier's value; `entry` parses one
-    /// entry's contents up to its `]`.
+    /// entry's contents up to its `]`. A declared map is shared, not
+    /// copied.
     fn map_body<T>(
         &mut self,
-        declared: impl Fn(&Value) -> Option<Vec<(f64, T)>>,
+        declared: impl Fn(&Value) -> Option<SharedMap<T>>,
         mut entry: impl FnMut(&mut Self) -> PResult<T>,
-    ) -> PResult<Vec<(f64, T)>> {
+    ) -> PResult<SharedMap<T>> {
         self.expect(Punct::LBrace)?;
         let t = self.peek_token()?;
         if let Tok::Ident(s) = t.tok {
@@ -253,7 +255,7 @@ impl<'o> Parser<'o> {
             out.push((v, entry(self)?));
         }
         self.expect(Punct::RBrace)?;
-        Ok(out)
+        Ok(Arc::new(out))
     }
 
     // ----- pigment -------------------------------------------------------
@@ -335,7 +337,7 @@ impl<'o> Parser<'o> {
                     let kind = match self.block_items(&spec.pattern, BlockKind::Pigment)? {
                         MapSel::Pigments(map) => PigmentKind::PigmentMapped {
                             pattern: Box::new(spec),
-                            map,
+                            map: map.into(),
                         },
                         MapSel::Colors(map) => PigmentKind::ColorMapped {
                             pattern: Box::new(spec),
@@ -501,20 +503,20 @@ impl<'o> Parser<'o> {
         };
     }
 
-    fn pigment_map_body(&mut self) -> PResult<Vec<(f64, Pigment)>> {
+    fn pigment_map_body(&mut self) -> PResult<SharedMap<Pigment>> {
         self.map_body(
             |v| match v {
-                Value::PigmentMap(m) => Some((**m).clone()),
+                Value::PigmentMap(m) => Some(m.clone()),
                 _ => None,
             },
             |p| p.pigment_contents(None, Punct::RBrack),
         )
     }
 
-    fn normal_map_body(&mut self) -> PResult<Vec<(f64, Normal)>> {
+    fn normal_map_body(&mut self) -> PResult<SharedMap<Normal>> {
         self.map_body(
             |v| match v {
-                Value::NormalMap(m) => Some((**m).clone()),
+                Value::NormalMap(m) => Some(m.clone()),
                 _ => None,
             },
             |p| p.normal_contents(None, Punct::RBrack),
@@ -558,9 +560,9 @@ impl<'o> Parser<'o> {
         self.bump();
         Ok(match k {
             "color_map" | "colour_map" => Value::ColorMap(Rc::new(self.color_map_body()?)),
-            "pigment_map" => Value::PigmentMap(Rc::new(self.pigment_map_body()?)),
-            "normal_map" => Value::NormalMap(Rc::new(self.normal_map_body()?)),
-            "texture_map" => Value::TextureMap(Rc::new(self.texture_map_body()?)),
+            "pigment_map" => Value::PigmentMap(self.pigment_map_body()?),
+            "normal_map" => Value::NormalMap(self.normal_map_body()?),
+            "texture_map" => Value::TextureMap(self.texture_map_body()?),
             _ => Value::SlopeMap(Rc::new(self.slope_map_body()?)),
         })
     }
@@ -1406,7 +1408,7 @@ impl<'o> Parser<'o> {
         spec.transform = transform;
         let mut tex = Texture::Patterned(Box::new(PatternedTexture {
             pattern: PatternSpec::new(Pattern::Checker),
-            map,
+            map: map.into(),
             uv_mapping: false,
         }));
         // The transforms inside the map move the image and its textures.
@@ -1605,7 +1607,7 @@ impl<'o> Parser<'o> {
                     let kind = match block {
                         MapSel::Normals(map) => NormalKind::NormalMapped {
                             pattern: Box::new(spec),
-                            map,
+                            map: map.into(),
                         },
                         _ => NormalKind::Pattern {
                             pattern: Box::new(spec),
@@ -2085,7 +2087,7 @@ impl<'o> Parser<'o> {
                     } else {
                         PigmentKind::PigmentMapped {
                             pattern: Box::new(spec),
-                            map: list,
+                            map: list.into(),
                         }
                     };
                     d = Some(Pigment {
@@ -2149,10 +2151,10 @@ impl<'o> Parser<'o> {
     }
 
     /// `density_map { [F DENSITY_BODY] ... }` or `{ Ident }`.
-    pub fn density_map_body(&mut self) -> PResult<Vec<(f64, Pigment)>> {
+    pub fn density_map_body(&mut self) -> PResult<SharedMap<Pigment>> {
         self.map_body(
             |v| match v {
-                Value::DensityMap(m) => Some((**m).clone()),
+                Value::DensityMap(m) => Some(m.clone()),
                 _ => None,
             },
             |p| p.density_contents(Punct::RBrack),
