@@ -447,9 +447,11 @@ pub enum Shape {
     Triangle {
         p: [DVec3; 3],
     },
+    /// The normals are boxed: they would make every `Shape`, and so every
+    /// `Object` the parser moves, 64 bytes larger.
     SmoothTriangle {
         p: [DVec3; 3],
-        n: [DVec3; 3],
+        n: Box<[DVec3; 3]>,
     },
     /// Closed polygons in one plane; each sub-polygon is a closed point list.
     Polygon {

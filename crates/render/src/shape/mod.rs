@@ -200,7 +200,7 @@ impl Primitive {
             } => Primitive::Disc(Box::new(Disc::new(*center, *normal, *radius, *hole_radius))),
             S::Triangle { p } => Primitive::Triangle(Box::new(Triangle { p: *p })),
             S::SmoothTriangle { p, n } => {
-                Primitive::SmoothTriangle(Box::new(SmoothTriangle { p: *p, n: *n }))
+                Primitive::SmoothTriangle(Box::new(SmoothTriangle { p: *p, n: **n }))
             }
             S::Polygon { points } => {
                 Polygon::new(points).map_or(Primitive::Empty, |p| Primitive::Polygon(Box::new(p)))

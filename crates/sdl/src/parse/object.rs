@@ -311,7 +311,7 @@ impl<'o> Parser<'o> {
                 let v = self.points::<6>()?;
                 Shape::SmoothTriangle {
                     p: [v[0], v[2], v[4]],
-                    n: [v[1], v[3], v[5]],
+                    n: Box::new([v[1], v[3], v[5]]),
                 }
             }
             "polygon" => {
