@@ -25,6 +25,21 @@ const MAX_LEAF: usize = 8;
 const BINS: usize = 16;
 /// Cost of visiting a node relative to testing one item (SAH).
 const TRAVERSAL_COST: f32 = 1.0;
+/// The same for whole objects, whose tests cost several node visits each
+/// (a sphere about one and a half, a box three, a cylinder six): at the
+/// items' cost two stacked objects stayed one leaf, and every ray meeting
+/// the pair's box tested both (granite's 19,200 camera rays made 40,890
+/// object tests; POV-Ray reports 20,695, one per object box crossed).
+const OBJECT_TRAVERSAL_COST: f32 = 0.25;
+
+/// When a node stops splitting: at `min` items or fewer, and where the
+/// surface area heuristic, with a node visit costing `traversal_cost`
+/// item tests, finds no cheaper split.
+#[derive(Clone, Copy)]
+struct LeafRule {
+    min: usize,
+    traversal_cost: f32,
+}
 
 #[derive(Clone, Copy, Debug)]
 struct Node {
@@ -178,7 +193,11 @@ impl Bvh {
     /// Builds over `n` items whose boxes `bounds_of` gives, so that callers
     /// with many items (a mesh's faces) need not keep a box per item.
     pub fn build_with(n: usize, bounds_of: impl Fn(usize) -> Aabb) -> (Bvh, Vec<u32>) {
-        Bvh::build_leaves(n, bounds_of, MIN_LEAF)
+        let rule = LeafRule {
+            min: MIN_LEAF,
+            traversal_cost: TRAVERSAL_COST,
+        };
+        Bvh::build_leaves(n, bounds_of, rule)
     }
 
     /// Builds over the boxes of whole objects, whose tests cost several
@@ -187,13 +206,17 @@ impl Bvh {
     /// does not test its neighbour (camera_blur tested its cylinder on most
     /// rays past the sphere).
     pub fn build_objects(bounds: &[Aabb]) -> (Bvh, Vec<u32>) {
-        Bvh::build_leaves(bounds.len(), |i| bounds[i], 1)
+        let rule = LeafRule {
+            min: 1,
+            traversal_cost: OBJECT_TRAVERSAL_COST,
+        };
+        Bvh::build_leaves(bounds.len(), |i| bounds[i], rule)
     }
 
     fn build_leaves(
         n: usize,
         bounds_of: impl Fn(usize) -> Aabb,
-        min_leaf: usize,
+        rule: LeafRule,
     ) -> (Bvh, Vec<u32>) {
         let down = |v: DVec3| Vec3A::new(round_down(v.x), round_down(v.y), round_down(v.z));
         let up = |v: DVec3| Vec3A::new(round_up(v.x), round_up(v.y), round_up(v.z));
@@ -220,7 +243,7 @@ impl Bvh {
                 0,
                 0,
                 0,
-                min_leaf,
+                rule,
                 &mut nodes,
             );
         }
@@ -516,7 +539,7 @@ fn build_node(
     offset: u32,
     depth: usize,
     base: u32,
-    min_leaf: usize,
+    rule: LeafRule,
     nodes: &mut Vec<Node>,
 ) {
     let index = nodes.len();
@@ -527,7 +550,7 @@ fn build_node(
         max: ext.max.to_array(),
         count: n as u32,
     });
-    if n <= min_leaf || depth >= MAX_DEPTH {
+    if n <= rule.min || depth >= MAX_DEPTH {
         return;
     }
     let extent = ext.cmax - ext.cmin;
@@ -539,6 +562,7 @@ fn build_node(
             ext.cmin[axis],
             extent[axis],
             half_area(ext.min, ext.max),
+            rule.traversal_cost,
         ) {
             Some(split) => split,
             None => return,
@@ -556,18 +580,8 @@ fn build_node(
         // interior links moved to their final place.
         let mut right_nodes = Vec::new();
         rayon::join(
-            || build_node(litems, left, offset, depth + 1, base, min_leaf, nodes),
-            || {
-                build_node(
-                    ritems,
-                    right,
-                    roffset,
-                    depth + 1,
-                    0,
-                    min_leaf,
-                    &mut right_nodes,
-                )
-            },
+            || build_node(litems, left, offset, depth + 1, base, rule, nodes),
+            || build_node(ritems, right, roffset, depth + 1, 0, rule, &mut right_nodes),
         );
         let shift = base + nodes.len() as u32;
         nodes.extend(right_nodes.into_iter().map(|mut node| {
@@ -578,9 +592,9 @@ fn build_node(
         }));
         shift
     } else {
-        build_node(litems, left, offset, depth + 1, base, min_leaf, nodes);
+        build_node(litems, left, offset, depth + 1, base, rule, nodes);
         let r = base + nodes.len() as u32;
-        build_node(ritems, right, roffset, depth + 1, base, min_leaf, nodes);
+        build_node(ritems, right, roffset, depth + 1, base, rule, nodes);
         r
     };
     let node = &mut nodes[index];
@@ -597,6 +611,7 @@ fn sah_split(
     cmin: f32,
     extent: f32,
     area: f32,
+    traversal_cost: f32,
 ) -> Option<(usize, Extent, Extent)> {
     let n = items.refs.len();
     // Small nodes need fewer bins, and a node's fixed cost dominates there.
@@ -631,7 +646,7 @@ fn sah_split(
             best = (cost, i);
         }
     }
-    let split_cost = TRAVERSAL_COST + best.0 / area.max(f32::MIN_POSITIVE);
+    let split_cost = traversal_cost + best.0 / area.max(f32::MIN_POSITIVE);
     if best.0.is_infinite() || (n <= MAX_LEAF && split_cost >= n as f32) {
         return (n > MAX_LEAF).then(|| items.halves());
     }
