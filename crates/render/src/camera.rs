@@ -89,6 +89,9 @@ pub struct FocalBlur {
     pub lens: Vec<DVec2>,
     /// The normal quantile of `confidence` (`focal_blur::confidence_z`).
     pub z: f64,
+    /// The stopping test's factors by sample count
+    /// (`focal_blur::stop_factors`).
+    pub stop_factors: Vec<(f64, f64)>,
 }
 
 impl PreparedCamera {
@@ -115,6 +118,7 @@ impl PreparedCamera {
             }
         };
         let focal_distance = (c.focal_point - c.location).dot(d_hat);
+        let z = crate::focal_blur::confidence_z(c.confidence);
         let blur = (c.aperture > 0.0 && c.blur_samples.1 > 0).then(|| FocalBlur {
             aperture: c.aperture,
             focal_distance: if focal_distance > 1e-9 {
@@ -127,7 +131,8 @@ impl PreparedCamera {
             confidence: c.confidence,
             variance: c.variance,
             lens: crate::focal_blur::lens_points(c.blur_samples.1),
-            z: crate::focal_blur::confidence_z(c.confidence),
+            z,
+            stop_factors: crate::focal_blur::stop_factors(z, c.blur_samples.1),
         });
         PreparedCamera {
             kind: c.kind,

@@ -27,7 +27,9 @@
 use crate::camera::FocalBlur;
 use crate::trace::{Radiance, TraceContext, Tracer};
 use glam::{DVec2, DVec3};
+use std::collections::HashMap;
 use std::f64::consts::TAU;
+use std::hash::{BuildHasherDefault, Hasher};
 
 /// The mean colour of the pixel at (`x`, `y`) over lens samples.
 pub fn trace(
@@ -42,7 +44,8 @@ pub fn trace(
     let (fx, fy) = (x.floor(), y.floor());
     let (px, py) = (fx as i64 as u64, fy as i64 as u64);
     let reuse = tracer.rays_independent();
-    ctx.lens_samples.select(reuse.then_some((px, py)));
+    ctx.lens_samples
+        .select(reuse.then_some((px, py)), n_max as usize - 1);
     let mut sum = DVec3::ZERO;
     let mut sum_sq = DVec3::ZERO;
     let mut transparency = 0.0;
@@ -80,11 +83,19 @@ pub fn trace(
         n += 1;
         if n >= blur.min_samples.max(2) {
             let nf = n as f64;
+            // `nf / (nf - 1)` and `z² / nf`, computed once per camera.
+            let (bessel, scale) = blur
+                .stop_factors
+                .get(n as usize)
+                .copied()
+                .unwrap_or_else(|| stop_factor(z, n));
             let mean = sum / nf;
-            let var = ((sum_sq / nf - mean * mean) * (nf / (nf - 1.0))).max(DVec3::ZERO);
+            let var = ((sum_sq / nf - mean * mean) * bessel).max(DVec3::ZERO);
             // Half width of the confidence interval of the mean, squared.
-            let spread = var * (z * z / nf);
-            if spread.max_element() <= blur.variance {
+            let spread = var * scale;
+            // The components are never NaN (colours are clamped, `max`
+            // drops NaN), so this is `spread.max_element() <= variance`.
+            if spread.x <= blur.variance && spread.y <= blur.variance && spread.z <= blur.variance {
                 break;
             }
         }
@@ -99,40 +110,58 @@ pub fn trace(
 type LensSample = (DVec3, f64);
 
 /// The lens samples after the first of the current pixel, in order
-/// (samples 1, 2, ...), and, while `kept` is on, those of the other pixels
+/// (samples 1, 2, ...), and, while `keep` is on, those of the other pixels
 /// traced since, by pixel (as `trace` names it: the floor of its position,
-/// cast through i64).
+/// cast through i64). Vectors no longer needed are kept for later pixels
+/// (`spare`) and new ones are made with room for a pixel's samples: each
+/// pixel's vector was grown several times, and hashing the pixel with
+/// SipHash cost more than the test of a sample (together about 4% of
+/// camera_blur.pov).
 #[derive(Default)]
 pub(crate) struct PixelSamples {
     pixel: Option<(u64, u64)>,
     samples: Vec<LensSample>,
-    kept: Option<std::collections::HashMap<(u64, u64), Vec<LensSample>>>,
+    keep: bool,
+    kept: HashMap<(u64, u64), Vec<LensSample>, BuildHasherDefault<PixelHasher>>,
+    spare: Vec<Vec<LensSample>>,
 }
 
 impl PixelSamples {
     /// Makes `pixel` current, with the samples known for it (none for
-    /// `None`).
-    fn select(&mut self, pixel: Option<(u64, u64)>) {
+    /// `None`); a pixel without any gets room for `room` of them (at most
+    /// 64: each is a new allocation, as a tile's context is new).
+    fn select(&mut self, pixel: Option<(u64, u64)>, room: usize) {
         if pixel.is_some() && pixel == self.pixel {
             return;
         }
         let before = std::mem::take(&mut self.samples);
-        if let (Some(kept), Some(p)) = (&mut self.kept, self.pixel) {
-            if !before.is_empty() {
-                kept.insert(p, before);
+        match self.pixel {
+            Some(p) if self.keep && !before.is_empty() => {
+                if let Some(old) = self.kept.insert(p, before) {
+                    recycle(&mut self.spare, old);
+                }
             }
+            _ => recycle(&mut self.spare, before),
         }
-        self.samples = match (&mut self.kept, pixel) {
-            (Some(kept), Some(p)) => kept.remove(&p).unwrap_or_default(),
-            _ => Vec::new(),
+        let known = match pixel {
+            Some(p) if self.keep => self.kept.remove(&p),
+            _ => None,
         };
+        self.samples = known.unwrap_or_else(|| {
+            self.spare
+                .pop()
+                .unwrap_or_else(|| Vec::with_capacity(room.min(64)))
+        });
         self.pixel = pixel;
     }
 
     /// Starts (`true`) or ends keeping the samples of every pixel, not only
-    /// the current one's.
+    /// the current one's; either way the samples kept so far are dropped.
     pub(crate) fn keep_all(&mut self, on: bool) {
-        self.kept = on.then(Default::default);
+        for (_, v) in self.kept.drain() {
+            recycle(&mut self.spare, v);
+        }
+        self.keep = on;
     }
 
     /// Forgets the samples of pixel (`x`, `y`).
@@ -142,9 +171,38 @@ impl PixelSamples {
             self.pixel = None;
             self.samples.clear();
         }
-        if let Some(kept) = &mut self.kept {
-            kept.remove(&p);
+        if let Some(v) = self.kept.remove(&p) {
+            recycle(&mut self.spare, v);
         }
+    }
+}
+
+/// Keeps `v`'s allocation for a later pixel.
+fn recycle(spare: &mut Vec<Vec<LensSample>>, mut v: Vec<LensSample>) {
+    if v.capacity() > 0 {
+        v.clear();
+        spare.push(v);
+    }
+}
+
+/// A hasher for pixel coordinates (two `u64`s): one multiply-rotate step
+/// per word (as FxHash), where the map's order never matters.
+#[derive(Default)]
+pub(crate) struct PixelHasher(u64);
+
+impl Hasher for PixelHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
     }
 }
 
@@ -154,6 +212,21 @@ impl PixelSamples {
 pub(crate) fn lens_points(total: u32) -> Vec<DVec2> {
     let total = total.max(1);
     (0..total.min(4096)).map(|i| lens_point(i, total)).collect()
+}
+
+/// Per sample count `n` (index, up to 4096): the factors of the stopping
+/// test, `n / (n − 1)` (the unbiased variance) and `z² / n` (the squared
+/// confidence half width of the mean per unit variance), computed once per
+/// camera instead of by two divisions per sample.
+pub(crate) fn stop_factors(z: f64, total: u32) -> Vec<(f64, f64)> {
+    (0..=total.clamp(1, 4096))
+        .map(|n| stop_factor(z, n))
+        .collect()
+}
+
+fn stop_factor(z: f64, n: u32) -> (f64, f64) {
+    let nf = n as f64;
+    (nf / (nf - 1.0), z * z / nf)
 }
 
 /// The two-sided normal quantile for a confidence in [0, 1).
@@ -369,7 +442,7 @@ mod tests {
                 assert_eq!(got.transparency, want.transparency, "at ({x}, {y})");
             }
         }
-        assert_eq!(ctx.lens_samples.kept.as_ref().map(|k| k.len()), Some(2));
+        assert_eq!(ctx.lens_samples.kept.len(), 2);
     }
 
     #[test]
