@@ -281,6 +281,22 @@ impl PreparedLight {
     }
 }
 
+/// `v.max_element() > t` by three comparisons, without `f64::max`'s NaN
+/// handling (about 8 instructions a component, several times per shaded
+/// layer). The same answer: `max` skips NaN components, and a NaN is not
+/// greater than `t`.
+#[inline(always)]
+fn exceeds(v: DVec3, t: f64) -> bool {
+    v.x > t || v.y > t || v.z > t
+}
+
+/// `v.max_element() <= 0.0`: no component is positive, and not all are NaN
+/// (their `max_element` is NaN, which is not `<= 0`).
+#[inline(always)]
+fn nowhere_positive(v: DVec3) -> bool {
+    !exceeds(v, 0.0) && !(v.x.is_nan() && v.y.is_nan() && v.z.is_nan())
+}
+
 /// `cos^brilliance`, without a `powf` for the default brilliance of 1.
 fn brilliance(cos: f64, b: f64) -> f64 {
     if b == 1.0 {
@@ -634,7 +650,9 @@ impl Tracer {
 
     /// The irradiance arriving at `p` (unit normal `n`, seen from `dist`
     /// away): from the cache, else gathered on the spot (and, in the
-    /// pretrace, reported as a new sample).
+    /// pretrace, reported as a new sample). Kept out of `shade`, which
+    /// needs it only under radiosity.
+    #[inline(never)]
     fn irradiance(
         &self,
         rad: &RadiosityState,
@@ -950,18 +968,7 @@ impl Tracer {
             .blob
             .filter(|_| entering || mat.interior_texture.is_none())
         {
-            // A blob whose components carry textures: each shaded, weighted
-            // by its share of the field (crate::blob_texture).
-            Some(b) => {
-                let object_point = self.geometry.object_point(hit);
-                self.geometry.blob_texturings()[b as usize].for_each(object_point, |t, w| {
-                    self.texture_of(t.or(mat.texture))
-                        .evaluate(hit.point, n, w, &mut layers)
-                });
-                if layers.stacks.is_empty() {
-                    texture.evaluate(hit.point, n, 1.0, &mut layers);
-                }
-            }
+            Some(b) => self.evaluate_blob(b, hit, n, mat.texture, texture, &mut layers),
             None => texture.evaluate(hit.point, n, 1.0, &mut layers),
         }
 
@@ -1016,7 +1023,7 @@ impl Tracer {
                 remaining *= lit.1;
                 mirror = mirror.or(lit.2);
             }
-            if remaining.max_element() > 1e-6 {
+            if exceeds(remaining, 1e-6) {
                 let (t, total) = self.transmit(
                     ray,
                     hit,
@@ -1044,6 +1051,29 @@ impl Tracer {
         Radiance {
             color,
             transparency,
+        }
+    }
+
+    /// The layers of blob `b`, whose components carry textures: each
+    /// component's texture (`own` where it has none), weighted by its share
+    /// of the field (crate::blob_texture); `fallback` where no component
+    /// reaches the point. Out of line: `shade` needs it rarely.
+    #[inline(never)]
+    fn evaluate_blob<'a>(
+        &'a self,
+        b: u32,
+        hit: &SurfaceHit,
+        n: DVec3,
+        own: Option<u32>,
+        fallback: &'a PreparedTexture,
+        layers: &mut SurfaceLayers<'a>,
+    ) {
+        let object_point = self.geometry.object_point(hit);
+        self.geometry.blob_texturings()[b as usize].for_each(object_point, |t, w| {
+            self.texture_of(t.or(own)).evaluate(hit.point, n, w, layers)
+        });
+        if layers.stacks.is_empty() {
+            fallback.evaluate(hit.point, n, 1.0, layers);
         }
     }
 
@@ -1093,7 +1123,7 @@ impl Tracer {
                     continue;
                 }
                 let (l_dir, dist, mut intensity) = self.light_towards(light, hit.point);
-                if intensity.max_element() <= 0.0 {
+                if nowhere_positive(intensity) {
                     continue;
                 }
                 let mut cos_i = n.dot(l_dir);
@@ -1106,7 +1136,7 @@ impl Tracer {
                 }
                 if !light.shadowless || light.projected_through.is_some() {
                     intensity *= self.light_visibility(li, light, hit.point, l_dir, dist, ctx);
-                    if intensity.max_element() <= 0.0 {
+                    if nowhere_positive(intensity) {
                         continue;
                     }
                 }
@@ -1147,8 +1177,9 @@ impl Tracer {
 
         let mut mirror = None;
         let refl = &finish.reflection;
-        let max_refl = refl.max.rgb_vec().max(refl.min.rgb_vec());
-        if max_refl.max_element() > 0.0 && depth < self.max_trace_level {
+        // `max.max(min).max_element() > 0`: some component of either.
+        let reflects = exceeds(refl.max.rgb_vec(), 0.0) || exceeds(refl.min.rgb_vec(), 0.0);
+        if reflects && depth < self.max_trace_level {
             let cos_v = (-ray.dir.dot(n)).clamp(0.0, 1.0);
             let (lo, hi) = (refl.min.rgb_vec(), refl.max.rgb_vec());
             let mut amount = if refl.fresnel {
