@@ -51,38 +51,28 @@ impl BoxShape {
     }
 
     /// The entry and exit (ray parameter, face axis, sign) of the slabs
-    /// test, or `None` when the ray misses.
+    /// test, or `None` when the ray misses. The axes are taken x, y, z, as
+    /// written out: as a loop (not unrolled) each axis cost about 35
+    /// instructions, most of them picking the components by index.
     #[inline]
     pub(crate) fn slabs(&self, ray: &Ray) -> Option<[(f64, usize, f64); 2]> {
-        let mut near = f64::NEG_INFINITY;
-        let mut far = f64::INFINITY;
-        let (mut near_axis, mut far_axis) = (0, 0);
-        for i in 0..3 {
-            let (o, d) = (ray.origin[i], ray.dir[i]);
-            if d == 0.0 {
-                // Parallel to this pair of faces: inside the slab or a miss.
-                if o < self.min[i] || o > self.max[i] {
-                    return None;
-                }
-                continue;
-            }
-            let (mut t0, mut t1) = ((self.min[i] - o) / d, (self.max[i] - o) / d);
-            if t0 > t1 {
-                std::mem::swap(&mut t0, &mut t1);
-            }
-            if t0 > near {
-                near = t0;
-                near_axis = i;
-            }
-            if t1 < far {
-                far = t1;
-                far_axis = i;
-            }
-        }
-        if near > far {
+        let mut s = Slabs {
+            near: f64::NEG_INFINITY,
+            far: f64::INFINITY,
+            near_axis: 0,
+            far_axis: 0,
+        };
+        let (o, d) = (ray.origin, ray.dir);
+        if !(s.axis(0, o.x, d.x, self.min.x, self.max.x)
+            && s.axis(1, o.y, d.y, self.min.y, self.max.y)
+            && s.axis(2, o.z, d.z, self.min.z, self.max.z))
+        {
             return None;
         }
-        Some([(near, near_axis, -1.0), (far, far_axis, 1.0)])
+        if s.near > s.far {
+            return None;
+        }
+        Some([(s.near, s.near_axis, -1.0), (s.far, s.far_axis, 1.0)])
     }
 
     /// POV-Ray's box uv map (checked against `povray`): the faces unfolded
@@ -120,6 +110,40 @@ impl BoxShape {
             min: self.min,
             max: self.max,
         }
+    }
+}
+
+/// The slabs test's state: the latest entry and earliest exit so far, and
+/// the axes of their faces.
+struct Slabs {
+    near: f64,
+    far: f64,
+    near_axis: usize,
+    far_axis: usize,
+}
+
+impl Slabs {
+    /// Narrows the interval by the slab of axis `i` (ray origin `o` and
+    /// direction `d` along it, slab `lo..hi`); false where the ray misses.
+    #[inline(always)]
+    fn axis(&mut self, i: usize, o: f64, d: f64, lo: f64, hi: f64) -> bool {
+        if d == 0.0 {
+            // Parallel to this pair of faces: inside the slab or a miss.
+            return !(o < lo || o > hi);
+        }
+        let (mut t0, mut t1) = ((lo - o) / d, (hi - o) / d);
+        if t0 > t1 {
+            std::mem::swap(&mut t0, &mut t1);
+        }
+        if t0 > self.near {
+            self.near = t0;
+            self.near_axis = i;
+        }
+        if t1 < self.far {
+            self.far = t1;
+            self.far_axis = i;
+        }
+        true
     }
 }
 
