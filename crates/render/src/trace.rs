@@ -12,7 +12,7 @@
 use crate::camera::PreparedCamera;
 use crate::geometry::{Geometry, Occlusion, RayKind, Scratch, SurfaceHit};
 use crate::math::Ray;
-use crate::texture::{PreparedPigment, PreparedTexture, SurfaceLayers, TextureContext};
+use crate::texture::{Layer, PreparedPigment, PreparedTexture, SurfaceLayers, TextureContext};
 use glam::{DAffine3, DVec3};
 use scene::{Color, Finish, Interior, LightKind, LightSource, Scene};
 
@@ -279,6 +279,30 @@ impl PreparedLight {
             }
         }
     }
+}
+
+/// A surface's texture evaluated at `p` (unit normal `n`) into
+/// `layers`: what `texture.evaluate(p, n, 1.0, layers)` gives, with the
+/// usual plain colour (one layer, a solid pigment, no normal) pushed in
+/// place: the evaluation's call, and the pigment's, cost more than the
+/// layer itself.
+#[inline(always)]
+fn evaluate<'a>(texture: &'a PreparedTexture, p: DVec3, n: DVec3, layers: &mut SurfaceLayers<'a>) {
+    if let PreparedTexture::Layers(plain) = texture {
+        if let [l] = &plain[..] {
+            if let (PreparedPigment::Solid(c), None) = (&l.pigment, &l.normal) {
+                let start = layers.layers.len();
+                layers.layers.push(Layer {
+                    color: *c,
+                    finish: &l.finish,
+                    normal: n,
+                });
+                layers.stacks.push((1.0, start, start + 1));
+                return;
+            }
+        }
+    }
+    texture.evaluate(p, n, 1.0, layers);
 }
 
 /// `v.max_element() > t` by three comparisons, without `f64::max`'s NaN
@@ -969,7 +993,7 @@ impl Tracer {
             .filter(|_| entering || mat.interior_texture.is_none())
         {
             Some(b) => self.evaluate_blob(b, hit, n, mat.texture, texture, &mut layers),
-            None => texture.evaluate(hit.point, n, 1.0, &mut layers),
+            None => evaluate(texture, hit.point, n, &mut layers),
         }
 
         // Radiosity replaces the ambient term; past recursion_limit it is
