@@ -11,7 +11,7 @@ fn textured(shape: Shape, color: Color, finish: Finish) -> Object {
     o.texture = Some(Texture::Plain(Box::new(PlainTexture {
         pigment: Pigment::solid(color),
         normal: None,
-        finish,
+        finish: finish.into(),
     })));
     o
 }

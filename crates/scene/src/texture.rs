@@ -71,7 +71,10 @@ pub struct PatternedTexture {
 pub struct PlainTexture {
     pub pigment: Pigment,
     pub normal: Option<Normal>,
-    pub finish: Finish,
+    /// Shared with the declared or `#default` finish it came from (a
+    /// texture is copied per object; its finish, 344 bytes, rarely
+    /// changes); a change copies it first (`Arc::make_mut`).
+    pub finish: Arc<Finish>,
 }
 
 impl PlainTexture {

@@ -192,7 +192,8 @@ pub enum Value {
     Texture(Rc<Texture>),
     Pigment(Rc<Pigment>),
     Normal(Rc<Normal>),
-    Finish(Rc<Finish>),
+    /// Shared with the textures that use it (`PlainTexture::finish`).
+    Finish(std::sync::Arc<Finish>),
     Interior(Rc<Interior>),
     Media(Rc<scene::Media>),
     /// `density { }`: kept as a pigment whose grey level is the density.

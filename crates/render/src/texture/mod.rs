@@ -532,7 +532,7 @@ impl PreparedPlain {
             uv_mapping: p.pigment.uv_mapping,
             normal: p.normal.as_ref().map(|n| PreparedNormal::new(n, ctx)),
             normal_uv_mapping: p.normal.as_ref().is_some_and(|n| n.uv_mapping),
-            finish: p.finish.clone(),
+            finish: (*p.finish).clone(),
         }
     }
 

@@ -204,7 +204,7 @@ impl<'o> Parser<'o> {
                 // POV-Ray 3.7 (measured: `#default { finish { ambient 0 } }`
                 // then `#declare F = finish { diffuse 0.7 }` has ambient 0).
                 let base = self.default_texture.finish.clone();
-                Value::Finish(Rc::new(self.parse_finish_body(Some(base))?))
+                Value::Finish(self.parse_finish_body(Some(base))?)
             }
             "interior" => {
                 self.bump();

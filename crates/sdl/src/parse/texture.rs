@@ -168,7 +168,7 @@ impl<'o> Parser<'o> {
                 }
                 (Texture::Plain(p), Some("finish")) => {
                     self.bump();
-                    p.finish = self.parse_finish_body(Some(std::mem::take(&mut p.finish)))?;
+                    p.finish = self.parse_finish_body(Some(p.finish.clone()))?;
                 }
                 (Texture::Layered(l), Some(k @ ("pigment" | "normal" | "finish"))) => {
                     self.bump();
@@ -181,10 +181,7 @@ impl<'o> Parser<'o> {
                             "normal" => {
                                 p.normal = Some(self.parse_normal_body_from(p.normal.take())?)
                             }
-                            _ => {
-                                p.finish =
-                                    self.parse_finish_body(Some(std::mem::take(&mut p.finish)))?
-                            }
+                            _ => p.finish = self.parse_finish_body(Some(p.finish.clone()))?,
                         }
                     }
                 }
@@ -1706,12 +1703,14 @@ impl<'o> Parser<'o> {
     // ----- finish --------------------------------------------------------
 
     /// `{ ... }` of a finish, modifying `base` (or the default finish).
-    pub fn parse_finish_body(&mut self, base: Option<Finish>) -> PResult<Finish> {
+    /// The finish stays shared with `base` or the declared finish it names
+    /// until an item changes it.
+    pub fn parse_finish_body(&mut self, base: Option<Arc<Finish>>) -> PResult<Arc<Finish>> {
         self.expect(Punct::LBrace)?;
-        let mut f = base.unwrap_or_default();
+        let mut shared = base.unwrap_or_default();
         let span = self.span()?;
         match self.take_ident_value()? {
-            Some(Value::Finish(x)) => f = (*x).clone(),
+            Some(Value::Finish(x)) => shared = x,
             Some(other) => {
                 return Err(self.err(
                     span,
@@ -1722,13 +1721,14 @@ impl<'o> Parser<'o> {
         }
         loop {
             if self.eat(Punct::RBrace)? {
-                return Ok(f);
+                return Ok(shared);
             }
             let span = self.span()?;
             let Some(k) = self.peek_kw()? else {
                 return self.unexpected("a finish item or '}'");
             };
             self.bump();
+            let f = Arc::make_mut(&mut shared);
             match k {
                 "ambient" => f.ambient = self.parse_color()?,
                 "emission" => f.emission = self.parse_color()?,
