@@ -80,6 +80,20 @@ pub enum Occlusion {
     Transparent(SurfaceHit),
 }
 
+/// A crossing that the shadow query passed whole (`Geometry::occlusion`'s
+/// `through`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Passed {
+    pub t: f64,
+    /// Index into `Geometry::materials()`.
+    pub material: u32,
+    /// The top-level node crossed.
+    pub node: u32,
+    /// Whether the ray enters the solid there, for boxes and spheres (as
+    /// `Geometry::convex_crossings` tells it); false for other shapes.
+    pub entering: bool,
+}
+
 /// What a shadow ray meets on one top-level object.
 enum ShadowHit {
     None,
@@ -476,6 +490,52 @@ impl Geometry {
         Some((out, n))
     }
 
+    /// Where this geometry is one box or sphere (as for
+    /// [`Geometry::convex_crossings`]): the top-level node of `other` that
+    /// is the same shape in the same place (equal data, so its crossings
+    /// have the same `t` bit for bit), when exactly one is, and it is a
+    /// plain leaf.
+    pub fn same_convex_in(&self, other: &Geometry) -> Option<u32> {
+        let [id] = self.bvh_nodes[..] else {
+            return None;
+        };
+        if !self.unbounded.is_empty() {
+            return None;
+        }
+        let node = &self.nodes[id as usize];
+        let NodeKind::Leaf(leaf) = &node.kind else {
+            return None;
+        };
+        if node.clipped_by.len != 0 || node.bounded_by.len != 0 {
+            return None;
+        }
+        let same = |o: &Node| {
+            let NodeKind::Leaf(l) = &o.kind else {
+                return false;
+            };
+            let shape = match (&leaf.prim, &l.prim) {
+                (Primitive::Box(a), Primitive::Box(b)) => a == b,
+                (Primitive::Sphere(a), Primitive::Sphere(b)) => a == b,
+                _ => false,
+            };
+            shape
+                && l.placement == leaf.placement
+                && o.inverse == node.inverse
+                && o.clipped_by.len == 0
+                && o.bounded_by.len == 0
+        };
+        let mut found = None;
+        for &(top, _) in &other.top {
+            if same(&other.nodes[top as usize]) {
+                if found.is_some() {
+                    return None;
+                }
+                found = Some(top);
+            }
+        }
+        found
+    }
+
     /// [`Geometry::nearest_in`] for an unbounded object, with plain planes
     /// (most of them: floors, walls, skies) tested in place: the same
     /// arithmetic as `Plane::nearest` by way of `nearest_in`, without the
@@ -528,7 +588,7 @@ impl Geometry {
     /// without looking at the hit (a constant shadow filter: a clear
     /// container's walls): every crossing in the segment of a plain leaf
     /// of such a material (no CSG, clipping or bounding; not a mesh) is
-    /// written to `crossings` as `(t, material)`, near to far, instead of
+    /// written to `crossings`, near to far, instead of
     /// being a transparent hit, so one query walks through any number of
     /// them. Only those nearer than the `Transparent` hit are kept. A
     /// material `opaque` accepts blocks, whatever `through` says.
@@ -543,7 +603,7 @@ impl Geometry {
         scratch: &mut Scratch,
         opaque: impl Fn(u32) -> bool,
         through: impl Fn(u32) -> bool,
-        crossings: &mut Vec<(f64, u32)>,
+        crossings: &mut Vec<Passed>,
         hint: &mut u32,
     ) -> Occlusion {
         let wray = WorldRay {
@@ -556,7 +616,14 @@ impl Geometry {
         // is kept if it is the nearest so far, or its crossings recorded.
         let mut test = |id: u32, best: &mut Option<CsgHit>, scratch: &mut Scratch| -> bool {
             if let Some(m) = self.passed_leaf(id, kind, &opaque, &through) {
-                self.leaf_crossings(id, &wray, t_min, t_max, scratch, |t| crossings.push((t, m)));
+                self.leaf_crossings(id, &wray, t_min, t_max, scratch, |t, entering| {
+                    crossings.push(Passed {
+                        t,
+                        material: m,
+                        node: id,
+                        entering,
+                    })
+                });
                 return false;
             }
             match self.shadow_hit_in(id, &wray, t_min, t_max, kind, scratch, &opaque) {
@@ -618,9 +685,9 @@ impl Geometry {
         }
         if !crossings.is_empty() {
             if let Some(h) = &best {
-                crossings.retain(|c| c.0 < h.local.t);
+                crossings.retain(|c| c.t < h.local.t);
             }
-            crossings.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+            crossings.sort_unstable_by(|a, b| a.t.total_cmp(&b.t));
         }
         match best {
             Some(h) => Occlusion::Transparent(self.surface_hit(ray, &h)),
@@ -665,7 +732,8 @@ impl Geometry {
 
     /// Every crossing of plain leaf `id` (a shape `passed_leaf` accepts)
     /// with `t` in `(t_min, t_max)`, each `t` as its `nearest` query
-    /// computes it.
+    /// computes it, and for boxes and spheres whether the ray enters there
+    /// (as [`Geometry::convex_crossings`] has it).
     fn leaf_crossings(
         &self,
         id: u32,
@@ -673,41 +741,41 @@ impl Geometry {
         t_min: f64,
         t_max: f64,
         scratch: &mut Scratch,
-        mut found: impl FnMut(f64),
+        mut found: impl FnMut(f64, bool),
     ) {
-        let NodeKind::Leaf(leaf) = &self.nodes[id as usize].kind else {
+        let node = &self.nodes[id as usize];
+        let NodeKind::Leaf(leaf) = &node.kind else {
             return;
         };
         let oray = leaf.placement.ray_to_object(wray.ray);
-        let mut keep = |t: f64| {
+        let mut keep = |t: f64, entering: bool| {
             if t > t_min && t < t_max {
-                found(t);
+                found(t, entering);
             }
         };
         match &leaf.prim {
             Primitive::Box(b) => {
-                if let Some(slabs) = b.slabs(&oray) {
-                    for (t, _, _) in slabs {
-                        keep(t);
-                    }
+                if let Some([(t0, _, _), (t1, _, _)]) = b.slabs(&oray) {
+                    keep(t0, !node.inverse);
+                    keep(t1, node.inverse);
                 }
             }
             Primitive::Sphere(s) => {
                 if let Some((t0, t1)) = s.roots(&oray) {
-                    keep(t0);
-                    keep(t1);
+                    keep(t0, !node.inverse);
+                    keep(t1, node.inverse);
                 }
             }
             Primitive::Plane(p) => {
                 if let Some(t) = p.crossing(&oray, t_min, t_max) {
-                    keep(t);
+                    keep(t, false);
                 }
             }
             prim => {
                 let from = scratch.local.len();
                 prim.intersect(&oray, t_min, t_max, &mut scratch.local);
                 for h in &scratch.local[from..] {
-                    keep(h.t);
+                    keep(h.t, false);
                 }
                 scratch.local.truncate(from);
             }

@@ -26,7 +26,7 @@
 //! sample points are fixed by the segment, so the result does not depend
 //! on threads.
 
-use crate::geometry::{Geometry, RayKind, Scratch};
+use crate::geometry::{Geometry, Passed, RayKind, Scratch};
 use crate::math::{Aabb, Ray};
 use crate::texture::{PreparedPigment, TextureContext};
 use glam::DVec3;
@@ -120,6 +120,10 @@ struct Container {
     /// of a shadow ray per unit length, the same at every sample, which no
     /// aa split can refine (its ends never differ).
     shadow_sigma: Option<DVec3>,
+    /// The top-level node of the scene's geometry that is this container's
+    /// one box or sphere ([`Geometry::same_convex_in`]): the shadow query's
+    /// crossings of it are this container's.
+    scene_node: Option<u32>,
 }
 
 /// The scene's media containers.
@@ -217,13 +221,24 @@ impl MediaSet {
         effect
     }
 
+    /// Links each container that is one box or sphere to the same shape in
+    /// the scene's geometry, whose crossings a shadow query lists.
+    pub fn link(&mut self, scene: &Geometry) {
+        for c in &mut self.containers {
+            c.scene_node = c.geometry.as_ref().and_then(|g| g.same_convex_in(scene));
+        }
+    }
+
     /// The transmittance of the shadow-casting containers from `p` along
     /// `dir` over `crossed`, the distance to the last surface the shadow
     /// ray passed through (POV-Ray 3.7, measured: media dims the light only
     /// up to there, so a light inside a container shines undimmed on what
     /// shares the container with it), and of the atmosphere over
     /// `atmosphere` (the distance to the light, when it has
-    /// `media_attenuation on`).
+    /// `media_attenuation on`). `walked`: where one shadow query from `p`
+    /// along `dir` (the same ray) found all that `crossed` comes from, the
+    /// crossings it passed, every one between `t_min` (1e-6) and the light
+    /// less `t_min`: a linked container's crossings are taken from there.
     pub fn shadow(
         &self,
         p: DVec3,
@@ -231,6 +246,7 @@ impl MediaSet {
         crossed: f64,
         atmosphere: Option<f64>,
         scratch: &mut Scratch,
+        walked: Option<&[Passed]>,
     ) -> DVec3 {
         let ray = Ray::new(p, dir);
         let mut t = DVec3::ONE;
@@ -246,6 +262,34 @@ impl MediaSet {
         let inv_dir = dir.recip();
         for c in self.containers.iter().filter(|c| c.casts_shadow) {
             let Some(g) = &c.geometry else { continue };
+            if let (Some(node), Some(walked)) = (c.scene_node, walked) {
+                // The crossings the convex query would give, past 1e-6
+                // as the walk's are: those short of the light are all
+                // listed, and where one is, the rest lie past `dist` and
+                // change no part (docs/media.md). Where none is, the
+                // origin may be inside: the container's own query tells.
+                let mut crossings = [(0.0f64, 0i32); 2];
+                let mut n = 0;
+                let mut last = 0.0;
+                let mut beyond = false;
+                for w in walked.iter().filter(|w| w.node == node) {
+                    if n == 2 || beyond {
+                        break;
+                    }
+                    if w.t > last + 1e-6 {
+                        crossings[n] = (w.t, if w.entering { 1 } else { -1 });
+                        n += 1;
+                        last = w.t;
+                        beyond = w.t >= dist;
+                    }
+                }
+                if n > 0 {
+                    parts_between(&crossings[..n], beyond, dist, |a, b| {
+                        t *= c.transmittance(&ray, a, b);
+                    });
+                    continue;
+                }
+            }
             if !c.may_meet(&ray, inv_dir) {
                 continue;
             }
@@ -331,6 +375,7 @@ impl Container {
             casts_shadow,
             sampling,
             shadow_sigma,
+            scene_node: None,
         }
     }
 }

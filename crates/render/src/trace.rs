@@ -353,7 +353,7 @@ pub struct TraceContext {
     /// towards it (`u32::MAX`: none), tried first by the next one.
     blockers: Vec<u32>,
     /// The crossings a shadow query passed whole (`Geometry::occlusion`).
-    shadow_crossings: Vec<(f64, u32)>,
+    shadow_crossings: Vec<crate::geometry::Passed>,
     /// Adaptive area-light samples of the current lit point, by grid cell,
     /// valid where the stamp equals `area_stamp`: cells share their edge
     /// samples, which are computed once.
@@ -534,13 +534,16 @@ impl Tracer {
                 }
             })
             .collect();
-        let media = if looks_like.is_empty() {
+        let mut media = if looks_like.is_empty() {
             crate::media::MediaSet::new(&scene.objects, &scene.media, &texture_ctx)
         } else {
             let mut objects = scene.objects.clone();
             objects.extend(looks_like.iter().cloned());
             crate::media::MediaSet::new(&objects, &scene.media, &texture_ctx)
         };
+        if let Some(m) = &mut media {
+            m.link(&geometry);
+        }
         let sky = scene.sky_sphere.as_ref().map(|s| PreparedSky {
             pigments: s
                 .pigments
@@ -1595,11 +1598,14 @@ impl Tracer {
                 return DVec3::ONE;
             }
         }
-        let (f, crossed) = self.shadow_filter(li, p, dir, reach, ctx);
+        let (f, crossed, one_query) = self.shadow_filter(li, p, dir, reach, ctx);
         match &self.media {
             Some(m) if m.casts_shadow && f.max_element() > 0.0 => {
                 let atmosphere = light.media_attenuation.then_some(reach);
-                f * m.shadow(p, dir, crossed, atmosphere, &mut ctx.scratch)
+                // One query from `p` along `dir` listed every crossing of
+                // the containers linked to the scene's shapes.
+                let walked = one_query.then_some(&ctx.shadow_crossings[..]);
+                f * m.shadow(p, dir, crossed, atmosphere, &mut ctx.scratch, walked)
             }
             _ => f,
         }
@@ -1609,7 +1615,9 @@ impl Tracer {
     /// zero behind an opaque object, tinted by `filter·C + transmit` through
     /// each transparent surface; and the distance from `p` to the last
     /// transparent surface the shadow ray crossed (0 when none), the part
-    /// of the path where POV-Ray lets media dim the light.
+    /// of the path where POV-Ray lets media dim the light; and whether one
+    /// query from `p` found that all (`ctx.shadow_crossings` then lists
+    /// every crossing it passed).
     fn shadow_filter(
         &self,
         li: usize,
@@ -1617,7 +1625,7 @@ impl Tracer {
         dir: DVec3,
         dist: f64,
         ctx: &mut TraceContext,
-    ) -> (DVec3, f64) {
+    ) -> (DVec3, f64, bool) {
         if ctx.blockers.len() < self.lights.len() {
             ctx.blockers.resize(self.lights.len(), u32::MAX);
         }
@@ -1652,7 +1660,9 @@ impl Tracer {
         // At most 64 surfaces are crossed; each counts as one shadow ray,
         // as when every surface began a query of its own.
         let mut surfaces = 0;
+        let mut queries = 0;
         while surfaces < 64 {
+            queries += 1;
             let ray = Ray::new(origin, dir);
             // Area lights' shadow rays test only the objects in reach.
             let fan = ctx.fan_known.then_some(&ctx.fan[..]);
@@ -1670,23 +1680,23 @@ impl Tracer {
             );
             if matches!(seen, Occlusion::Opaque) {
                 ctx.rays += 1;
-                return (DVec3::ZERO, 0.0);
+                return (DVec3::ZERO, 0.0, false);
             }
             // The passed surfaces near to far, each as the query from the
             // last would find it: not within T_MIN of it.
             let mut last = 0.0;
-            for &(t, m) in &ctx.shadow_crossings {
-                if t - last <= T_MIN {
+            for c in &ctx.shadow_crossings {
+                if c.t - last <= T_MIN {
                     continue;
                 }
                 ctx.rays += 1;
-                if let Some(f) = self.material_filter[m as usize] {
+                if let Some(f) = self.material_filter[c.material as usize] {
                     factor *= f;
                 }
                 if factor.max_element() < 1e-4 {
-                    return (DVec3::ZERO, 0.0);
+                    return (DVec3::ZERO, 0.0, false);
                 }
-                last = t;
+                last = c.t;
                 surfaces += 1;
                 if surfaces == 64 {
                     break;
@@ -1708,7 +1718,7 @@ impl Tracer {
                 _ => {
                     ctx.rays += 1;
                     remaining -= last;
-                    return (fogged(factor, solid_len), dist - remaining);
+                    return (fogged(factor, solid_len), dist - remaining, queries == 1);
                 }
             };
             ctx.rays += 1;
@@ -1767,12 +1777,12 @@ impl Tracer {
                 }
             }
             if factor.max_element() < 1e-4 {
-                return (DVec3::ZERO, 0.0);
+                return (DVec3::ZERO, 0.0, false);
             }
             origin = h.point;
             remaining -= h.t;
         }
-        (fogged(factor, solid_len), dist - remaining)
+        (fogged(factor, solid_len), dist - remaining, false)
     }
 
     /// Whether the object of material `m` is solid for fog and media: not
