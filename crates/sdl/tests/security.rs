@@ -336,3 +336,30 @@ fn files_written_during_the_parse_are_found() {
         Err(f) => panic!("{}", f.error.render(&f.sources)),
     }
 }
+
+/// A file included, written anew and included again is read again, as
+/// POV-Ray 3.7 does (it prints "first 1" then "second 2" for this scene).
+#[test]
+fn a_file_rewritten_during_the_parse_is_read_again() {
+    let (scene, _) = sandbox("rewritten");
+    let path = scene.join("scene.pov");
+    std::fs::write(
+        &path,
+        "#version 3.7;\n\
+         #fopen F \"gen.inc\" write\n\
+         #write(F, \"#declare A = 1;\\n\")\n\
+         #fclose F\n\
+         #include \"gen.inc\"\n\
+         #debug concat(\"first \", str(A,0,0), \"\\n\")\n\
+         #fopen F \"gen.inc\" write\n\
+         #write(F, \"#declare A = 2;\\n\")\n\
+         #fclose F\n\
+         #include \"gen.inc\"\n\
+         #debug concat(\"second \", str(A,0,0), \"\\n\")\n",
+    )
+    .unwrap();
+    match parse_file(&path, &ParseOptions::default()) {
+        Ok(p) => assert_eq!(p.debug_output.concat(), "first 1\nsecond 2\n"),
+        Err(f) => panic!("{}", f.error.render(&f.sources)),
+    }
+}

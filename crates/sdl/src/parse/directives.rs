@@ -126,6 +126,7 @@ impl<'o> Parser<'o> {
                     if let Some(Value::File(f)) = self.lookup(s) {
                         crate::outfile::close_handle(&mut f.borrow_mut())
                             .map_err(|e| self.err(t.span, e))?;
+                        self.files_changed();
                     }
                     self.undef(s);
                 }

@@ -127,6 +127,8 @@ pub struct Parser<'o> {
     pub opts: &'o ParseOptions,
     pub sources: SourceMap,
     pub interner: Interner,
+    /// Texts of the files read so far, by path; emptied when the scene
+    /// writes a file (`files_changed`).
     file_cache: StableHashMap<PathBuf, (FileId, Arc<str>)>,
     /// Include files wrapped whole in `#ifndef (X) ... #end`, by file: X.
     include_guards: StableHashMap<FileId, Option<Sym>>,
@@ -1135,10 +1137,13 @@ impl<'o> Parser<'o> {
         self.interner.intern(s)
     }
 
-    /// Notes that the scene has created or written a file: the include
-    /// search looks at the folders again.
-    pub(crate) fn files_changed(&self) {
+    /// Notes that the scene has created, written or closed a file: the
+    /// include search looks at the folders again, and a file included
+    /// before is read again (a scene may `#include` what it wrote, write it
+    /// anew and include it again, as POV-Ray allows).
+    pub(crate) fn files_changed(&mut self) {
         self.access.forget_probes();
+        self.file_cache.clear();
     }
 
     /// Whether `path` names an entry of a standard include folder. Those
