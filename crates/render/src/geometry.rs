@@ -2347,6 +2347,78 @@ mod tests {
         o
     }
 
+    /// The shadow query that passes plain surfaces whole (`through`) finds
+    /// the surfaces a chain of queries finds, each started just past the
+    /// last surface (as shadow rays were traced before it): the same ones,
+    /// at the same distances, in the same order, CSG (never passed whole)
+    /// included.
+    #[test]
+    fn one_shadow_query_passes_what_restarted_queries_find() {
+        // Every surface on the segment, near to far: a query from just
+        // past the last one found, `through` passing all it may.
+        fn walk(g: &Geometry, ray: &Ray, passes: bool, listed: &mut usize) -> Vec<f64> {
+            let (mut scratch, mut list, mut hint) = (Scratch::default(), Vec::new(), u32::MAX);
+            let mut found: Vec<f64> = Vec::new();
+            loop {
+                let from = found.last().map_or(EPSILON, |&t| t + EPSILON);
+                let seen = g.occlusion(
+                    None,
+                    ray,
+                    from,
+                    40.0,
+                    RayKind::Shadow,
+                    &mut scratch,
+                    |_| false,
+                    |_| passes,
+                    &mut list,
+                    &mut hint,
+                );
+                // As `shadow_filter` takes them: none within EPSILON of
+                // the one before.
+                *listed += list.len();
+                for c in &list {
+                    if found.last().is_none_or(|&t| c.t - t > EPSILON) {
+                        found.push(c.t);
+                    }
+                }
+                match seen {
+                    Occlusion::Transparent(h) => found.push(h.t),
+                    Occlusion::Clear => return found,
+                    Occlusion::Opaque => panic!("nothing is opaque"),
+                }
+            }
+        }
+        let mut rng = Lcg(37);
+        let (mut surfaces, mut listed, mut none) = (0, 0, 0);
+        for _ in 0..12 {
+            let objects: Vec<Object> = (0..80).map(|_| random_object(&mut rng)).collect();
+            let g = Geometry::build(&objects);
+            for _ in 0..500 {
+                let origin = rng.vec(-12.0, 12.0);
+                let ray = Ray::new(origin, (rng.vec(-8.0, 8.0) - origin).normalize());
+                let passed = walk(&g, &ray, true, &mut listed);
+                let restarted = walk(&g, &ray, false, &mut none);
+                assert_eq!(passed.len(), restarted.len(), "{ray:?}");
+                for (a, b) in passed.iter().zip(&restarted) {
+                    assert!(
+                        (a - b).abs() <= 1e-9 * b.max(1.0),
+                        "{a} against {b}: {ray:?}"
+                    );
+                }
+                surfaces += passed.len();
+            }
+        }
+        assert!(
+            surfaces > 3000,
+            "too few surfaces ({surfaces}) to mean anything"
+        );
+        assert_eq!(none, 0, "surfaces passed whole without `through`");
+        assert!(
+            listed * 2 > surfaces,
+            "only {listed} of {surfaces} surfaces passed whole"
+        );
+    }
+
     /// The BVH finds the same nearest hit as testing every object.
     #[test]
     fn bvh_matches_brute_force() {
