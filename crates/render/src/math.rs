@@ -368,3 +368,15 @@ mod tests {
         }
     }
 }
+
+/// Uniform numbers in [0, 1) from a xorshift sequence: random inputs for
+/// the tests that compare a fast path with the general one, bit for bit.
+#[cfg(test)]
+pub(crate) fn xorshift(mut seed: u64) -> impl FnMut() -> f64 {
+    move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    }
+}

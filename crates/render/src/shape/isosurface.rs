@@ -289,13 +289,8 @@ mod tests {
     /// inside and on the container's walls.
     #[test]
     fn nearest_is_the_first_of_all_crossings() {
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut random = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut uniform = crate::math::xorshift(0x2545_f491_4f6c_dd1d);
+        let mut random = move || uniform() * 2.0 - 1.0;
         let containers = [
             ContainedBy::Box {
                 corner1: DVec3::new(-0.9, -0.7, -1.0),

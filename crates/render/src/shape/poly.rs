@@ -683,13 +683,8 @@ mod tests {
     /// ray to the bit, sparse and dense, low and high orders.
     #[test]
     fn products_per_monomial_change_no_coefficient() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut random = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut uniform = crate::math::xorshift(0x9e37_79b9_7f4a_7c15);
+        let mut random = move || uniform() * 2.0 - 1.0;
         let mut both = [0; 2];
         for order in [3, 4, 4, 6, 8, 11, 17, 24] {
             let count = (order + 1) * (order + 2) * (order + 3) / 6;

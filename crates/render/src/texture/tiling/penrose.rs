@@ -368,6 +368,7 @@ pub fn rhombs(p: DVec2) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::xorshift;
 
     /// `testdata/penrose.txt`: POV-Ray 3.7's tilings 25 to 27 at random
     /// points out to 10⁵ (rendered from `testdata/penrose.pov`; single
@@ -406,16 +407,6 @@ mod tests {
                 "tiling 27 at {p}: {got} vs {}",
                 want[2]
             );
-        }
-    }
-
-    /// Uniform numbers in [0, 1) from a xorshift sequence.
-    fn xorshift(mut seed: u64) -> impl FnMut() -> f64 {
-        move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
         }
     }
 

@@ -581,6 +581,7 @@ pub fn pentagons(p: DVec2) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::xorshift;
 
     fn check(data: &str, columns: (usize, usize, usize)) -> usize {
         let mut n = 0;
@@ -621,16 +622,6 @@ mod tests {
             check(include_str!("../testdata/pentagons.txt"), (0, 1, 2)),
             1008
         );
-    }
-
-    /// Uniform numbers in [0, 1) from a xorshift sequence.
-    fn xorshift(mut seed: u64) -> impl FnMut() -> f64 {
-        move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        }
     }
 
     /// The same tile, to the bit (or no tile on both sides).
