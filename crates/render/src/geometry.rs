@@ -438,6 +438,25 @@ impl Geometry {
         best.map(|h| self.surface_hit(ray, &h))
     }
 
+    /// The geometry's only object, where it is one bounded leaf without
+    /// clipping or bounding (whatever its shape).
+    fn single_plain_leaf(&self) -> Option<(&Node, &Leaf)> {
+        let [id] = self.bvh_nodes[..] else {
+            return None;
+        };
+        if !self.unbounded.is_empty() {
+            return None;
+        }
+        let node = &self.nodes[id as usize];
+        let NodeKind::Leaf(leaf) = &node.kind else {
+            return None;
+        };
+        if node.clipped_by.len != 0 || node.bounded_by.len != 0 {
+            return None;
+        }
+        Some((node, leaf))
+    }
+
     /// Where the geometry is one box or sphere (a single bounded leaf
     /// without clipping or bounding, not skipped by `kind`): the
     /// crossings of `ray` with `t` in `(t_min, ∞)`, near to far, as `(t,
@@ -454,30 +473,13 @@ impl Geometry {
         t_min: f64,
         kind: RayKind,
     ) -> Option<([(f64, bool); 2], usize)> {
-        let [id] = self.bvh_nodes[..] else {
-            return None;
-        };
-        if !self.unbounded.is_empty() {
-            return None;
-        }
-        let node = &self.nodes[id as usize];
-        let NodeKind::Leaf(leaf) = &node.kind else {
-            return None;
-        };
-        if node.clipped_by.len != 0 || node.bounded_by.len != 0 || node.skipped[kind as usize] {
+        let (node, leaf) = self.single_plain_leaf()?;
+        if node.skipped[kind as usize] {
             return None;
         }
         let oray = leaf.placement.ray_to_object(ray);
-        let (near, far) = match &leaf.prim {
-            Primitive::Box(b) => match b.slabs(&oray) {
-                Some([(t0, _, _), (t1, _, _)]) => (t0, t1),
-                None => return Some(([(0.0, false); 2], 0)),
-            },
-            Primitive::Sphere(s) => match s.roots(&oray) {
-                Some(roots) => roots,
-                None => return Some(([(0.0, false); 2], 0)),
-            },
-            _ => return None,
+        let Some((near, far)) = convex_pair(&leaf.prim, &oray)? else {
+            return Some(([(0.0, false); 2], 0));
         };
         let mut out = [(0.0, false); 2];
         let mut n = 0;
@@ -496,19 +498,7 @@ impl Geometry {
     /// have the same `t` bit for bit), when exactly one is, and it is a
     /// plain leaf.
     pub fn same_convex_in(&self, other: &Geometry) -> Option<u32> {
-        let [id] = self.bvh_nodes[..] else {
-            return None;
-        };
-        if !self.unbounded.is_empty() {
-            return None;
-        }
-        let node = &self.nodes[id as usize];
-        let NodeKind::Leaf(leaf) = &node.kind else {
-            return None;
-        };
-        if node.clipped_by.len != 0 || node.bounded_by.len != 0 {
-            return None;
-        }
+        let (node, leaf) = self.single_plain_leaf()?;
         let same = |o: &Node| {
             let NodeKind::Leaf(l) = &o.kind else {
                 return false;
@@ -753,19 +743,14 @@ impl Geometry {
                 found(t, entering);
             }
         };
+        if let Some(pair) = convex_pair(&leaf.prim, &oray) {
+            if let Some((t0, t1)) = pair {
+                keep(t0, !node.inverse);
+                keep(t1, node.inverse);
+            }
+            return;
+        }
         match &leaf.prim {
-            Primitive::Box(b) => {
-                if let Some([(t0, _, _), (t1, _, _)]) = b.slabs(&oray) {
-                    keep(t0, !node.inverse);
-                    keep(t1, node.inverse);
-                }
-            }
-            Primitive::Sphere(s) => {
-                if let Some((t0, t1)) = s.roots(&oray) {
-                    keep(t0, !node.inverse);
-                    keep(t1, node.inverse);
-                }
-            }
             Primitive::Plane(p) => {
                 if let Some(t) = p.crossing(&oray, t_min, t_max) {
                     keep(t, false);
@@ -2002,6 +1987,18 @@ fn retain_from<T: Copy>(v: &mut Vec<T>, from: usize, mut keep: impl FnMut(&T) ->
         }
     }
     v.truncate(w);
+}
+
+/// A box's or a sphere's two crossings of the object-space ray `oray`,
+/// near then far, whatever the interval (its slabs, its roots); `Some(None)`
+/// where the line misses it, `None` for any other shape.
+#[inline(always)]
+fn convex_pair(prim: &Primitive, oray: &Ray) -> Option<Option<(f64, f64)>> {
+    match prim {
+        Primitive::Box(b) => Some(b.slabs(oray).map(|[(t0, _, _), (t1, _, _)]| (t0, t1))),
+        Primitive::Sphere(s) => Some(s.roots(oray)),
+        _ => None,
+    }
 }
 
 #[cfg(test)]
