@@ -1657,11 +1657,13 @@ impl Tracer {
         // container's walls need no query each.
         let through =
             |m: u32| self.material_filter[m as usize].is_some() && !(fog_dims && self.is_solid(m));
-        // At most 64 surfaces are crossed; each counts as one shadow ray,
-        // as when every surface began a query of its own.
-        let mut surfaces = 0;
+        // Every surface crossed counts as one shadow ray, as when each began
+        // a query of its own. There is no limit on how many are crossed:
+        // POV-Ray 3.7 filters the light through all of them (200 filtering
+        // planes dim it by 0.99^200, measured), and each step moves on by
+        // more than T_MIN, so the walk ends.
         let mut queries = 0;
-        while surfaces < 64 {
+        loop {
             queries += 1;
             let ray = Ray::new(origin, dir);
             // Area lights' shadow rays test only the objects in reach.
@@ -1697,16 +1699,8 @@ impl Tracer {
                     return (DVec3::ZERO, 0.0, false);
                 }
                 last = c.t;
-                surfaces += 1;
-                if surfaces == 64 {
-                    break;
-                }
             }
             let h = match seen {
-                _ if surfaces == 64 => {
-                    remaining -= last;
-                    break;
-                }
                 Occlusion::Transparent(h) if h.t - last > T_MIN => h,
                 Occlusion::Transparent(_) => {
                     // The next surface lies within T_MIN of the last
@@ -1722,7 +1716,6 @@ impl Tracer {
                 }
             };
             ctx.rays += 1;
-            surfaces += 1;
             let mat = &materials[h.material as usize];
             let interior = mat.interior.and_then(|i| self.interiors.get(i as usize));
             // Simulated caustics (`interior { caustics P }`): each surface
@@ -1782,7 +1775,6 @@ impl Tracer {
             origin = h.point;
             remaining -= h.t;
         }
-        (fogged(factor, solid_len), dist - remaining, false)
     }
 
     /// Whether the object of material `m` is solid for fog and media: not
