@@ -201,7 +201,9 @@ pub enum Value {
     DensityMap(SharedMap<Pigment>),
     Material(Rc<Material>),
     Camera(Rc<Camera>),
-    Transform(DAffine3),
+    /// Boxed: a 96-byte matrix would make every value (and every symbol
+    /// table slot, and every move of a value) twice as big.
+    Transform(Rc<DAffine3>),
     ColorMap(Rc<ColorMap>),
     /// Maps are shared with the scene values that use them (`SharedMap`).
     PigmentMap(SharedMap<Pigment>),

@@ -220,7 +220,7 @@ impl<'o> Parser<'o> {
             }
             "transform" => {
                 self.bump();
-                Value::Transform(self.parse_transform_value()?)
+                Value::Transform(Rc::new(self.parse_transform_value()?))
             }
             "color_map" | "colour_map" | "pigment_map" | "normal_map" | "texture_map"
             | "slope_map" => self.parse_map_value(k)?,

@@ -1495,7 +1495,7 @@ impl<'o> Parser<'o> {
             match t.tok {
                 Tok::Ident(s) => match self.lookup(s) {
                     Some(Value::Transform(m)) => {
-                        let m = *m;
+                        let m = **m;
                         self.bump();
                         Ok(m)
                     }
@@ -1524,7 +1524,7 @@ impl<'o> Parser<'o> {
             let t = self.peek_token()?;
             if let Tok::Ident(s) = t.tok {
                 if let Some(Value::Transform(x)) = self.lookup(s) {
-                    let x = *x;
+                    let x = **x;
                     self.bump();
                     m = x * m;
                     continue;

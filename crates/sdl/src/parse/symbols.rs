@@ -225,6 +225,15 @@ mod tests {
         }
     }
 
+    /// A value is a number's size (its big variants are boxed), so a slot
+    /// is one 64-byte line and the standard includes' names touch half the
+    /// pages they did with 120-byte slots.
+    #[test]
+    fn slots_stay_small() {
+        assert_eq!(std::mem::size_of::<Value>(), 48);
+        assert_eq!(std::mem::size_of::<Slot>(), 64);
+    }
+
     #[test]
     fn insert_get_remove_in_one_table() {
         let mut t = Scopes::with_capacity(4);
