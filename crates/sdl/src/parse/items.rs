@@ -28,9 +28,18 @@ use crate::lexer::{Interner, Punct, Tok};
 use crate::source::Span;
 use crate::value::{Spline, SplineKind, Value};
 
+/// Top-level objects a scene's object list has room for from the start.
+const TOP_LEVEL_OBJECTS: usize = 4096;
+
 impl<'o> Parser<'o> {
     /// Top-level statements up to the end of the scene file.
     pub fn parse_scene(&mut self) -> PResult<()> {
+        // Room for the objects of most scenes, reserved before the first:
+        // an object is 320 bytes, and a vector grown by doubling copied
+        // float5's 2,700 into fresh pages at every step (about 320 page
+        // faults of its 730). Pages of the reserve that no object reaches
+        // are never touched.
+        self.scene.objects.reserve(TOP_LEVEL_OBJECTS);
         loop {
             let t = self.peek_token()?;
             match t.tok {
