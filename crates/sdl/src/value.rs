@@ -32,21 +32,32 @@ impl Num {
     }
 
     /// Components after promotion to `n` components.
+    ///
+    /// Written as fixed five-component loops, which compile to selects:
+    /// a copy of a slice of variable length was a call to `memcpy` for
+    /// every colour read.
     pub fn components(self, n: usize) -> [f64; 5] {
+        let mut out = [0.0; 5];
         match self {
             Num::Float(f) => {
                 // A float fills only the components asked for: `rgb 0.8` has
                 // no filter or transmit, `color 0.8` (five) sets all of them.
-                let mut out = [0.0; 5];
-                out[..n.min(5)].fill(f);
-                out
+                for (i, x) in out.iter_mut().enumerate() {
+                    if i < n {
+                        *x = f;
+                    }
+                }
             }
             Num::Vec(k, v) => {
-                let mut out = [0.0; 5];
-                out[..n.min(k as usize)].copy_from_slice(&v[..n.min(k as usize)]);
-                out
+                let m = n.min(k as usize);
+                for (i, x) in out.iter_mut().enumerate() {
+                    if i < m {
+                        *x = v[i];
+                    }
+                }
             }
         }
+        out
     }
 
     pub fn size(self) -> usize {
