@@ -2031,9 +2031,23 @@ fn unreachable_obj() -> Obj {
 
 /// Lays texture `t` over `old` (later textures are upper layers).
 pub fn layer(old: Texture, t: Texture) -> Texture {
+    let added = match &t {
+        Texture::Plain(_) => 1,
+        Texture::Layered(l) => l.len(),
+        Texture::Patterned(_) => 0,
+    };
     let mut layers = match old {
-        Texture::Layered(l) => l,
-        Texture::Plain(p) => vec![*p],
+        Texture::Layered(mut l) => {
+            l.reserve(added);
+            l
+        }
+        // Room for the layers there are: a vector grown from one layer
+        // would have room for four.
+        Texture::Plain(p) => {
+            let mut l = Vec::with_capacity(1 + added);
+            l.push(*p);
+            l
+        }
         other => return other_layered(other, t),
     };
     match t {
