@@ -31,6 +31,36 @@ fn arithmetic_precedence_and_promotion() {
 }
 
 #[test]
+fn negative_numbers_match_povray() {
+    // Results checked against POV-Ray 3.7 `#debug` output: a signed number
+    // alone, one that continues an expression, components without commas,
+    // one from a macro that ends before the operator, and a negated vector.
+    let out = debug(concat!(
+        "#macro M() -2 #end\n",
+        "#declare V = <-1, -2*3, -4/2+1, - 5>;\n",
+        "#debug vstr(4, V, \",\", 0, 0)\n",
+        "#declare W = < -1 0 -0.5 >;\n",
+        "#debug vstr(3, W, \",\", 0, 1)\n",
+        "#declare A = -2 - -3; #declare B = -1.5*-2; #declare C = M()*3; #declare D = -x;\n",
+        "#debug concat(str(A,0,0), \" \", str(B,0,0), \" \", str(C,0,0), \" \", vstr(3, D, \",\", 0, 0))\n",
+        "#declare E = <1 -2 3>;\n",
+        "#debug vstr(2, E, \",\", 0, 0)\n",
+        "#declare F = <-2.5e1, -1, -.5>;\n",
+        "#debug vstr(3, F, \",\", 0, 1)\n",
+    ));
+    assert_eq!(
+        out,
+        [
+            "-1,-6,-1,-5",
+            "-1.0,-0.5,0.0",
+            "1 3 -6 -1,-0,-0",
+            "-1,3",
+            "-25.0,-1.0,-0.5"
+        ]
+    );
+}
+
+#[test]
 fn colour_rules_match_povray() {
     // Results checked against POV-Ray 3.7 `#debug` output.
     assert_eq!(

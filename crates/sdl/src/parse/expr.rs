@@ -142,8 +142,45 @@ impl<'o> Parser<'o> {
                 Num::Float(v)
             })),
             Tok::Ident(s) if Interner::keyword(s).is_none() => self.plain_identifier(s, full),
+            Tok::P(Punct::Minus) if !full => self.negative_number(),
             _ => Ok(None),
         }
+    }
+
+    /// A `-` (loaded) and a number token, the usual negative vector
+    /// component or argument of meshes and other generated data
+    /// (`<1.3297,-0.4467,2.4>`); `None`, consuming nothing, when no number
+    /// follows the `-`. The same steps as the descent (parse_num, binary,
+    /// unary_operator), with their nesting levels, without its calls; a
+    /// number that does not end the expression continues it as the
+    /// descent would.
+    #[inline(never)]
+    fn negative_number(&mut self) -> PResult<Option<Num>> {
+        if !matches!(self.raw_peek(), Some(Tok::Num(_))) {
+            return Ok(None);
+        }
+        let t = self.bump();
+        self.enter(t.span)?;
+        self.enter(t.span)?;
+        let v = match self.peek() {
+            Ok(Tok::Num(n)) => {
+                if self.ends_expression(false) {
+                    self.bump();
+                    self.leave();
+                    self.leave();
+                    return Ok(Some(Num::Float(-n)));
+                }
+                self.bump();
+                self.postfix(Num::Float(n))
+            }
+            Ok(_) => self.unary(),
+            Err(e) => Err(e),
+        };
+        self.leave();
+        let v = v?.map(|a| -a);
+        let r = self.climb(v, ADDITIVE, MULTIPLICATIVE);
+        self.leave();
+        r.map(Some)
     }
 
     #[inline(never)]
@@ -432,19 +469,26 @@ impl<'o> Parser<'o> {
         let mut c = [0.0; 5];
         let mut n = 0;
         loop {
-            let span = self.span()?;
-            let v = self.parse_num()?;
-            let f = match v {
-                Num::Float(f) => f,
-                Num::Vec(..) => {
-                    return Err(self.err(
-                        span.to(self.last_span()),
-                        "a vector component must be a float",
-                    ))
+            let t = self.peek_token()?;
+            let f = match t.tok {
+                // A number token that is the whole component, the usual
+                // case, as parse_num would take it, without its call.
+                Tok::Num(f) if self.ends_expression(false) => {
+                    self.bump();
+                    f
                 }
+                _ => match self.parse_num()? {
+                    Num::Float(f) => f,
+                    Num::Vec(..) => {
+                        return Err(self.err(
+                            t.span.to(self.last_span()),
+                            "a vector component must be a float",
+                        ))
+                    }
+                },
             };
             if n == 5 {
-                return Err(self.err(span, "a vector has at most 5 components"));
+                return Err(self.err(t.span, "a vector has at most 5 components"));
             }
             c[n] = f;
             n += 1;
