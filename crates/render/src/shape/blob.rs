@@ -10,11 +10,15 @@
 //! Along a ray every d² is a quadratic in t, so between the points where
 //! the ray enters or leaves component regions the field is one quartic:
 //! the ray is cut there and each piece solved exactly, as POV-Ray does.
+//! A stretch where the field cannot reach the threshold (every term at its
+//! own peak) is not solved, and the nearest-hit query stops at the first
+//! root.
 //! `sturm` and `hierarchy` change nothing.
 
 use glam::{DAffine3, DMat3, DVec2, DVec3};
+use smallvec::SmallVec;
 
-use super::roots::{roots_in, MAX_DEGREE};
+use super::roots::roots_in;
 use super::LocalHit;
 use crate::math::{Aabb, Ray};
 
@@ -39,13 +43,38 @@ pub struct Blob {
     bounds: Aabb,
 }
 
-/// A piece of a ray inside one component region: `d²(t) = q0 + q1 t + q2 t²`.
+/// A piece of a ray inside one component region, from `t0` to `t1`.
 #[derive(Clone, Copy)]
 struct Piece {
     t0: f64,
     t1: f64,
-    comp: usize,
-    q: [f64; 3],
+    strength: f64,
+    /// `1 - d²(t)/r² = k0 + k1 t + k2 t²`.
+    k: [f64; 3],
+    /// The component's field `s·(1 - d²/r²)²` as a quartic in `t`.
+    field: [f64; 5],
+}
+
+impl Piece {
+    /// The piece of component `c` from `t0` to `t1` where `d²(t) = q0 + q1
+    /// t + q2 t²`.
+    fn new(t0: f64, t1: f64, c: &Component, q: [f64; 3]) -> Piece {
+        let k = [1.0 - q[0] / c.r2, -q[1] / c.r2, -q[2] / c.r2];
+        let s = c.strength;
+        Piece {
+            t0,
+            t1,
+            strength: s,
+            k,
+            field: [
+                s * k[0] * k[0],
+                s * 2.0 * k[0] * k[1],
+                s * (k[1] * k[1] + 2.0 * k[0] * k[2]),
+                s * 2.0 * k[1] * k[2],
+                s * k[2] * k[2],
+            ],
+        }
+    }
 }
 
 impl Blob {
@@ -116,11 +145,11 @@ impl Blob {
 
     /// Appends the pieces of the ray (origin `o`, direction `d` in blob
     /// space) inside component `i`'s region.
-    fn pieces(&self, i: usize, o: DVec3, d: DVec3, out: &mut Vec<Piece>) {
+    fn pieces(&self, i: usize, o: DVec3, d: DVec3, out: &mut SmallVec<[Piece; 16]>) {
         let c = &self.components[i];
         let lo = c.local_from_blob.transform_point3(o) - c.a;
         let ld = c.local_from_blob.transform_vector3(d);
-        let sphere = |center: DVec3, out: &mut Vec<Piece>| {
+        let sphere = |center: DVec3, out: &mut SmallVec<[Piece; 16]>| {
             let w = lo - center;
             let (qa, qb, qc) = (ld.dot(ld), 2.0 * w.dot(ld), w.dot(w));
             let disc = qb * qb - 4.0 * qa * (qc - c.r2);
@@ -129,12 +158,7 @@ impl Blob {
             }
             let r = disc.sqrt();
             let (t0, t1) = ((-qb - r) / (2.0 * qa), (-qb + r) / (2.0 * qa));
-            out.push(Piece {
-                t0,
-                t1,
-                comp: i,
-                q: [qc, qb, qa],
-            });
+            out.push(Piece::new(t0, t1, c, [qc, qb, qa]));
         };
         if c.length == 0.0 {
             sphere(DVec3::ZERO, out);
@@ -169,12 +193,7 @@ impl Blob {
             };
             let (t0, t1) = (sa.max(ca), sb.min(cb));
             if t0 < t1 {
-                out.push(Piece {
-                    t0,
-                    t1,
-                    comp: i,
-                    q: [qc, qb, qa],
-                });
+                out.push(Piece::new(t0, t1, c, [qc, qb, qa]));
             }
         }
         // Hemispheres: each sphere's span, clipped to its side of the slab.
@@ -212,6 +231,32 @@ impl Blob {
     }
 
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
+        self.crossings(ray, t_min, t_max, |t| {
+            out.push(self.hit(ray, t));
+            false
+        });
+    }
+
+    /// The nearest crossing: the pieces are solved near to far and the
+    /// search ends at the first root, whose normal alone is worked out.
+    pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<LocalHit> {
+        let mut first = None;
+        self.crossings(ray, t_min, t_max, |t| {
+            first = Some(t);
+            true
+        });
+        first.map(|t| self.hit(ray, t))
+    }
+
+    fn hit(&self, ray: &Ray, t: f64) -> LocalHit {
+        let (_, g) = self.field(ray.at(t));
+        LocalHit::new(t, -g, DVec2::ZERO)
+    }
+
+    /// Calls `found(t)` for each crossing in `(t_min, t_max)`, in ascending
+    /// order (the stretches between cuts come near to far and each gives
+    /// its roots ascending), until it returns true.
+    fn crossings(&self, ray: &Ray, t_min: f64, t_max: f64, mut found: impl FnMut(f64) -> bool) {
         let Some((u0, u1)) =
             self.bounds
                 .padded(1e-9)
@@ -222,7 +267,7 @@ impl Blob {
         // Solve from the box entry for well-sized coefficients; `t` below is
         // measured from there.
         let o = ray.at(u0);
-        let mut pieces = Vec::new();
+        let mut pieces = SmallVec::<[Piece; 16]>::new();
         for i in 0..self.components.len() {
             self.pieces(i, o, ray.dir, &mut pieces);
         }
@@ -230,42 +275,56 @@ impl Blob {
             return;
         }
         let span = u1 - u0;
-        let mut cuts: Vec<f64> = pieces
-            .iter()
-            .flat_map(|p| [p.t0, p.t1])
-            .filter(|&t| t > 0.0 && t < span)
-            .collect();
+        let mut cuts = SmallVec::<[f64; 36]>::new();
+        cuts.extend(
+            pieces
+                .iter()
+                .flat_map(|p| [p.t0, p.t1])
+                .filter(|&t| t > 0.0 && t < span),
+        );
         cuts.push(0.0);
         cuts.push(span);
-        cuts.sort_by(f64::total_cmp);
+        cuts.sort_unstable_by(f64::total_cmp);
         cuts.dedup();
-        let mut roots = [0.0; MAX_DEGREE];
+        let mut roots = [0.0; 4];
         for w in cuts.windows(2) {
             let (a, b) = (w[0], w[1]);
             let mid = 0.5 * (a + b);
             // Σ s·(1 - d²/r²)² - threshold over the pieces covering (a, b).
             let mut poly = [-self.threshold, 0.0, 0.0, 0.0, 0.0];
             let mut any = false;
+            // The most the sum can reach on [a, b] (each positive term at
+            // its own peak), and a bound on the rounding of the expanded
+            // polynomial there, far above the true one.
+            let (mut top, mut slack) = (0.0, 1e-9 * self.threshold.abs());
             for p in pieces.iter().filter(|p| p.t0 <= mid && p.t1 >= mid) {
-                let c = &self.components[p.comp];
-                let k = [1.0 - p.q[0] / c.r2, -p.q[1] / c.r2, -p.q[2] / c.r2];
-                let s = c.strength;
-                poly[0] += s * k[0] * k[0];
-                poly[1] += s * 2.0 * k[0] * k[1];
-                poly[2] += s * (k[1] * k[1] + 2.0 * k[0] * k[2]);
-                poly[3] += s * 2.0 * k[1] * k[2];
-                poly[4] += s * k[2] * k[2];
+                for (sum, term) in poly.iter_mut().zip(p.field) {
+                    *sum += term;
+                }
                 any = true;
+                let (k, s) = (p.k, p.strength);
+                let k_at = |t: f64| k[0] + t * (k[1] + t * k[2]);
+                let size = k[0].abs() + b * (k[1].abs() + b * k[2].abs());
+                slack += 1e-12 * s.abs() * size * size;
+                if s > 0.0 {
+                    // k is concave in t: its square peaks at an end or at
+                    // k's own peak.
+                    let mut k2 = k_at(a).powi(2).max(k_at(b).powi(2));
+                    if k[2] < 0.0 {
+                        k2 = k2.max(k_at((-k[1] / (2.0 * k[2])).clamp(a, b)).powi(2));
+                    }
+                    top += s * k2;
+                }
             }
-            if !any {
+            if !any || top < self.threshold - slack {
+                // The field stays below the threshold: no crossing.
                 continue;
             }
             let n = roots_in(&poly, a, b, &mut roots);
             for &t in &roots[..n] {
                 let t = u0 + t;
-                if t > t_min && t < t_max {
-                    let (_, g) = self.field(ray.at(t));
-                    out.push(LocalHit::new(t, -g, DVec2::ZERO));
+                if t > t_min && t < t_max && found(t) {
+                    return;
                 }
             }
         }

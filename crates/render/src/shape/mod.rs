@@ -285,6 +285,8 @@ impl Primitive {
             Primitive::Prism(s) => return s.nearest(ray, t_min, t_max),
             Primitive::Text(s) => return s.nearest(ray, t_min, t_max),
             Primitive::Isosurface(s) => return s.nearest(ray, t_min, t_max),
+            Primitive::Blob(s) => return s.nearest(ray, t_min, t_max),
+            Primitive::Sor(s) => return s.nearest(ray, t_min, t_max),
             Primitive::Cylinder(s) => return nearest_of(|h| s.intersect(ray, t_min, t_max, h)),
             Primitive::Cone(s) => return nearest_of(|h| s.intersect(ray, t_min, t_max, h)),
             Primitive::Disc(s) => return nearest_of(|h| s.intersect(ray, t_min, t_max, h)),
@@ -699,6 +701,64 @@ mod tests {
                         "{name}: parity at {s} on {ray:?}, hits {hits:?}"
                     );
                 }
+            }
+        }
+    }
+
+    /// `nearest` gives the hit that `intersect` lists with the least `t`
+    /// (the first of equal ones), bit for bit, whatever the window:
+    /// shapes that search near to far or skip parts must not change it.
+    #[test]
+    fn nearest_is_the_least_of_all_hits() {
+        let mut rng = Lcg(13);
+        let mut open_sor = solids();
+        open_sor.push((
+            "open sor",
+            Primitive::from_scene(&S::Sor(Box::new(scene::Sor {
+                points: pts(&[(0.0, -0.2), (0.8, 0.0), (0.4, 0.8), (0.8, 1.6), (0.5, 2.0)]),
+                open: true,
+            })))
+            .unwrap(),
+        ));
+        for (name, p) in open_sor {
+            for i in 0..3000 {
+                let origin = rng.unit() * 5.0;
+                let target = rng.vec(-1.0, 1.0);
+                // Some rays start inside, some leave from a surface.
+                let (origin, dir) = match i % 4 {
+                    0 => (origin, target - origin),
+                    1 => (target, origin - target),
+                    2 => (origin, DVec3::new(0.0, target.y - origin.y, 0.0)),
+                    _ => (
+                        origin,
+                        DVec3::new(target.x - origin.x, 0.0, target.z - origin.z),
+                    ),
+                };
+                let ray = Ray::new(origin, dir);
+                let t_min = if i % 2 == 0 { 0.0 } else { rng.range(0.0, 6.0) };
+                let t_max = if i % 5 == 0 {
+                    rng.range(t_min, 8.0)
+                } else {
+                    f64::INFINITY
+                };
+                let mut all = Vec::new();
+                p.intersect(&ray, t_min, t_max, &mut all);
+                let least = all.iter().copied().min_by(|a, b| a.t.total_cmp(&b.t));
+                let near = p.nearest(&ray, t_min, t_max, &mut Vec::new());
+                // Spheres and boxes leave uv to the hit that is shaded.
+                let key = |h: Option<LocalHit>| {
+                    h.map(|h| match p {
+                        Primitive::Sphere(_) | Primitive::Box(_) => {
+                            (h.t, h.normal, DVec2::ZERO, h.face)
+                        }
+                        _ => (h.t, h.normal, h.uv, h.face),
+                    })
+                };
+                assert_eq!(
+                    key(near),
+                    key(least),
+                    "{name}: {ray:?} in ({t_min}, {t_max})"
+                );
             }
         }
     }

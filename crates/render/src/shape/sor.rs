@@ -11,6 +11,8 @@
 //! bottom cap (0) to the top (1), an equal share per segment.
 
 use glam::{DVec2, DVec3};
+use smallvec::SmallVec;
+use std::cell::Cell;
 use std::f64::consts::TAU;
 
 use super::roots::{roots_in, MAX_DEGREE};
@@ -19,12 +21,25 @@ use crate::math::{Aabb, Ray};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sor {
-    /// Per segment: y range and [D, C, B, A] (ascending powers of h).
-    segments: Vec<(f64, f64, [f64; 4])>,
+    segments: Vec<Segment>,
+    /// How far above a segment's largest r² the squared distance from the
+    /// axis must stay for the segment to be passed unsolved: a margin far
+    /// above the rounding of the cubic's coefficients.
+    cull_margin: f64,
     base: (f64, f64),
     cap: (f64, f64),
     open: bool,
     bounds: Aabb,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+struct Segment {
+    y0: f64,
+    y1: f64,
+    /// r² = k[0] + k[1] y + k[2] y² + k[3] y³ between `y0` and `y1`.
+    k: [f64; 4],
+    /// The largest r² between `y0` and `y1`.
+    r2_max: f64,
 }
 
 /// Solves the 4x4 system `m x = b` by Gaussian elimination with pivoting.
@@ -83,7 +98,12 @@ impl Sor {
                 r2 = r2.max(super::roots::eval(&c, h));
             }
             rmax = rmax.max(r2.max(0.0).sqrt());
-            segments.push((p1.y, p2.y, c));
+            segments.push(Segment {
+                y0: p1.y,
+                y1: p2.y,
+                k: c,
+                r2_max: r2,
+            });
         }
         let first = points[1];
         let last = points[points.len() - 2];
@@ -93,6 +113,7 @@ impl Sor {
                 DVec3::new(rmax, last.y, rmax),
             ),
             segments,
+            cull_margin: 1e-6 * rmax * rmax,
             base: (first.y, first.x.abs()),
             cap: (last.y, last.x.abs()),
             open,
@@ -107,9 +128,9 @@ impl Sor {
         let seg = self
             .segments
             .iter()
-            .find(|s| y >= s.0 && y <= s.1)
-            .or_else(|| self.segments.last().filter(|s| y == s.1))?;
-        Some(super::roots::eval(&seg.2, y))
+            .find(|s| y >= s.y0 && y <= s.y1)
+            .or_else(|| self.segments.last().filter(|s| y == s.y1))?;
+        Some(super::roots::eval(&seg.k, y))
     }
 
     /// POV-Ray's sor uv (measured with `uv_mapping` gradients): u the angle
@@ -121,16 +142,76 @@ impl Sor {
         let k = self
             .segments
             .iter()
-            .position(|s| p.y <= s.1)
+            .position(|s| p.y <= s.y1)
             .unwrap_or(n.saturating_sub(1));
-        let v = self.segments.get(k).map_or(0.0, |&(y0, y1, _)| {
+        let v = self.segments.get(k).map_or(0.0, |&Segment { y0, y1, .. }| {
             let s = if y1 > y0 { (p.y - y0) / (y1 - y0) } else { 0.0 };
             (k as f64 + s.clamp(0.0, 1.0)) / n as f64
         });
         DVec2::new(u, v)
     }
 
+    /// Every crossing, segment by segment from the bottom, then the caps.
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
+        let mut found = SmallVec::<[(f64, usize); 8]>::new();
+        self.crossings(ray, t_min, t_max, |_| true, |t, part| found.push((t, part)));
+        // Stable: each segment's roots stay ascending.
+        found.sort_by_key(|&(_, part)| part);
+        out.extend(found.iter().map(|&(t, part)| self.hit(ray, t, part)));
+    }
+
+    /// The nearest crossing, the first of equal ones in `intersect`'s order
+    /// (segments bottom to top, then the base and top caps): the same hit
+    /// as the least of `intersect`'s. Segments wholly behind the nearest
+    /// crossing so far are not solved, and only the hit kept gets its
+    /// normal and uv.
+    pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<LocalHit> {
+        let best: Cell<Option<(f64, usize)>> = Cell::new(None);
+        self.crossings(
+            ray,
+            t_min,
+            t_max,
+            |from| best.get().is_none_or(|b| from <= b.0),
+            |t, part| {
+                if best
+                    .get()
+                    .is_none_or(|b| t < b.0 || (t == b.0 && part < b.1))
+                {
+                    best.set(Some((t, part)));
+                }
+            },
+        );
+        best.get().map(|(t, part)| self.hit(ray, t, part))
+    }
+
+    /// The hit at `t` on segment `part`, or on the base (`part` = the
+    /// number of segments) or top cap (one more).
+    fn hit(&self, ray: &Ray, t: f64, part: usize) -> LocalHit {
+        let p = ray.at(t);
+        let normal = match self.segments.get(part) {
+            Some(seg) => {
+                let k = seg.k;
+                let dr2 = k[1] + 2.0 * k[2] * p.y + 3.0 * k[3] * p.y * p.y;
+                DVec3::new(2.0 * p.x, -dr2, 2.0 * p.z)
+            }
+            None if part == self.segments.len() => DVec3::new(0.0, -1.0, 0.0),
+            None => DVec3::new(0.0, 1.0, 0.0),
+        };
+        LocalHit::new(t, normal, self.uv(p))
+    }
+
+    /// Calls `found(t, part)` for each crossing in `(t_min, t_max)` (`part`
+    /// as [`Sor::hit`] takes it). The caps come first and the segments in
+    /// the order the ray meets them; `wanted(t)` says whether a segment
+    /// whose stretch begins at `t` is still of use.
+    fn crossings(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        mut wanted: impl FnMut(f64) -> bool,
+        mut found: impl FnMut(f64, usize),
+    ) {
         let len = ray.dir.length();
         let Some((u0, _)) = self
             .bounds
@@ -144,26 +225,53 @@ impl Sor {
         }
         let d = ray.dir / len;
         let o = ray.at(u0);
+        let nseg = self.segments.len();
+        if !self.open && d.y != 0.0 {
+            for (i, (y, r)) in [self.base, self.cap].into_iter().enumerate() {
+                let s = (y - o.y) / d.y;
+                let t = u0 + s / len;
+                if t > t_min && t < t_max {
+                    let p = ray.at(t);
+                    if p.x * p.x + p.z * p.z <= r * r {
+                        found(t, nseg + i);
+                    }
+                }
+            }
+        }
         let (a, b, c) = (
             d.x * d.x + d.z * d.z,
             2.0 * (o.x * d.x + o.z * d.z),
             o.x * o.x + o.z * o.z,
         );
-        let mut roots = [0.0; MAX_DEGREE];
-        for &(y0, y1, k) in &self.segments {
+        let mut roots = [0.0; 3];
+        for j in 0..nseg {
+            // Downward rays meet the segments top first.
+            let j = if d.y < 0.0 { nseg - 1 - j } else { j };
+            let seg = &self.segments[j];
             // x² + z² - r²(y) along the ray: a cubic in the unit parameter.
             let (ta, tb) = if d.y != 0.0 {
-                let (ta, tb) = ((y0 - o.y) / d.y, (y1 - o.y) / d.y);
+                let (ta, tb) = ((seg.y0 - o.y) / d.y, (seg.y1 - o.y) / d.y);
                 (ta.min(tb), ta.max(tb))
-            } else if o.y >= y0 && o.y <= y1 {
+            } else if o.y >= seg.y0 && o.y <= seg.y1 {
                 (0.0, (t_max - u0) * len)
             } else {
                 continue;
             };
             let ta = ta.max(0.0);
-            if tb < ta {
+            if tb < ta || !wanted(u0 + ta / len) {
                 continue;
             }
+            // Where the ray stays farther from the axis than the segment
+            // ever reaches, x² + z² - r² keeps its sign: nothing to solve.
+            let s = if a > 0.0 {
+                (-b / (2.0 * a)).clamp(ta, tb)
+            } else {
+                ta
+            };
+            if (a * s + b) * s + c > seg.r2_max + self.cull_margin {
+                continue;
+            }
+            let k = seg.k;
             // r²(oy + dy·s) expanded in s.
             let (oy, dy) = (o.y, d.y);
             let r2 = [
@@ -177,29 +285,7 @@ impl Sor {
             for &s in &roots[..n] {
                 let t = u0 + s / len;
                 if t > t_min && t < t_max {
-                    let p = ray.at(t);
-                    let dr2 = k[1] + 2.0 * k[2] * p.y + 3.0 * k[3] * p.y * p.y;
-                    out.push(LocalHit::new(
-                        t,
-                        DVec3::new(2.0 * p.x, -dr2, 2.0 * p.z),
-                        self.uv(p),
-                    ));
-                }
-            }
-        }
-        if self.open || d.y == 0.0 {
-            return;
-        }
-        for (y, r, ny) in [
-            (self.base.0, self.base.1, -1.0),
-            (self.cap.0, self.cap.1, 1.0),
-        ] {
-            let s = (y - o.y) / d.y;
-            let t = u0 + s / len;
-            if t > t_min && t < t_max {
-                let p = ray.at(t);
-                if p.x * p.x + p.z * p.z <= r * r {
-                    out.push(LocalHit::new(t, DVec3::new(0.0, ny, 0.0), self.uv(p)));
+                    found(t, j);
                 }
             }
         }
