@@ -133,7 +133,14 @@ pub struct Bvh {
     nodes: Vec<Node>,
     /// The deepest node level: traversal needs a stack of `depth + 2`.
     depth: usize,
+    /// Trees of three or four leaves (five or seven nodes): the leaves'
+    /// node indices, in tree order, and how many there are (0 for other
+    /// trees), for [`Bvh::traverse_few`].
+    few: ([u32; FEW], usize),
 }
+
+/// The most leaves a tree may have for [`Bvh::traverse_few`].
+const FEW: usize = 4;
 
 /// An item's box in f32, rounded outwards (SIMD lanes: the builder is
 /// bound by these min/max operations). The item's index travels beside it
@@ -249,7 +256,8 @@ impl Bvh {
         }
         nodes.shrink_to_fit();
         let depth = tree_depth(&nodes);
-        (Bvh { nodes, depth }, ids)
+        let few = few_leaves(&nodes);
+        (Bvh { nodes, depth, few }, ids)
     }
 
     pub fn is_empty(&self) -> bool {
@@ -283,6 +291,12 @@ impl Bvh {
         // two objects none.
         if self.nodes.len() == 3 && finite_ray(origin, inv_dir) {
             return self.traverse_pair(origin, inv_dir, t_min, t_max, visit);
+        }
+        let mut visit = visit;
+        if self.few.1 > 0 && finite_ray(origin, inv_dir) {
+            if let Some(t) = self.traverse_few(origin, inv_dir, t_min, t_max, &mut visit) {
+                return t;
+            }
         }
         if self.depth + 2 <= 4 {
             self.traverse_with::<4>(origin, inv_dir, t_min, t_max, visit)
@@ -329,6 +343,43 @@ impl Bvh {
             }
         }
         t_max
+    }
+
+    /// [`Bvh::traverse_with`] for a tree of a few leaves (`few`) and a
+    /// ray with `finite` slab parameters, where the ray crosses at most one
+    /// leaf's box: each leaf's box is tested, none of the interior nodes'.
+    /// A ray crossing no leaf's box is visited nowhere, as in the tree; one
+    /// crossing a single leaf's box also crosses the boxes of its
+    /// ancestors, which hold it (the slab parameters are monotonic in the
+    /// bounds), so the tree visits that leaf alone, with the same `t_max`.
+    /// `None` where the ray crosses two leaves' boxes or more: the tree's
+    /// order decides which comes first, and the caller traverses it. Small
+    /// scenes' rays mostly cross the root's and an interior node's boxes
+    /// and no leaf's (camera_blur: 378,223 camera rays, 96,159 leaf visits).
+    #[inline]
+    fn traverse_few(
+        &self,
+        origin: DVec3,
+        inv_dir: DVec3,
+        t_min: f64,
+        t_max: f64,
+        visit: &mut impl FnMut(u32, u32, f64) -> f64,
+    ) -> Option<f64> {
+        let (leaves, n) = &self.few;
+        let mut crossed: Option<&Node> = None;
+        for &i in &leaves[..*n] {
+            let node = &self.nodes[i as usize];
+            if node.hit(origin, inv_dir, t_min, t_max, true).is_some() {
+                if crossed.is_some() {
+                    return None;
+                }
+                crossed = Some(node);
+            }
+        }
+        Some(match crossed {
+            Some(node) => visit(node.index, node.count, t_max),
+            None => t_max,
+        })
     }
 
     #[inline]
@@ -442,6 +493,22 @@ impl Bvh {
         }
         false
     }
+}
+
+/// The leaves of a tree of three or four leaves, for `Bvh::few`.
+fn few_leaves(nodes: &[Node]) -> ([u32; FEW], usize) {
+    let mut few = ([0; FEW], 0);
+    let leaves = nodes.iter().filter(|n| n.count > 0).count();
+    if !(3..=FEW).contains(&leaves) {
+        return few;
+    }
+    for (i, n) in nodes.iter().enumerate() {
+        if n.count > 0 {
+            few.0[few.1] = i as u32;
+            few.1 += 1;
+        }
+    }
+    few
 }
 
 /// The deepest level of a built tree (the root is level 0).
@@ -755,6 +822,66 @@ mod tests {
             assert_eq!(run(true), run(false), "case {k}");
         }
         assert!(pairs > 1000);
+    }
+
+    #[test]
+    fn few_leaves_traversal_matches_the_stack_traversal() {
+        let mut rng = Lcg(17);
+        let (mut trees, mut single, mut several) = (0, 0, 0);
+        for k in 0..3000 {
+            let mut boxes = random_boxes(&mut rng, 3 + k % 2);
+            if k % 5 == 0 {
+                // Touching and overlapping boxes: equal entry distances.
+                boxes[1] = Aabb::new(boxes[0].max - DVec3::splat(0.5), boxes[0].max + DVec3::ONE);
+            }
+            let (bvh, _) = Bvh::build_objects(&boxes);
+            if bvh.few.1 == 0 {
+                continue;
+            }
+            trees += 1;
+            let o = rng.vec(-15.0, 15.0);
+            let aim = boxes[k % boxes.len()].min + rng.vec(0.0, 1.5);
+            let d = (aim - o).normalize();
+            let inv = d.recip();
+            if !finite_ray(o, inv) {
+                continue;
+            }
+            let t_max = if k % 3 == 0 { 30.0 } else { f64::INFINITY };
+            let cut = rng.range(0.0, 40.0);
+            let run = |few: bool| {
+                let mut calls = Vec::new();
+                let mut visit = |first: u32, count: u32, t: f64| {
+                    calls.push((first, count, t));
+                    match k % 4 {
+                        0 => t,
+                        1 => f64::NEG_INFINITY,
+                        _ => t.min(cut),
+                    }
+                };
+                let end = if few {
+                    bvh.traverse_few(o, inv, 0.0, t_max, &mut visit)
+                } else {
+                    Some(bvh.traverse_with::<8>(o, inv, 0.0, t_max, &mut visit))
+                };
+                (calls, end)
+            };
+            let (calls, end) = run(true);
+            match end {
+                Some(_) => {
+                    single += (calls.len() == 1) as u32;
+                    assert_eq!((calls, end), run(false), "case {k}");
+                }
+                None => {
+                    several += 1;
+                    assert!(calls.is_empty(), "case {k}");
+                    assert!(run(false).0.len() <= 4);
+                }
+            }
+        }
+        assert!(
+            trees > 2000 && single > 500 && several > 30,
+            "{trees} {single} {several}"
+        );
     }
 
     #[test]
