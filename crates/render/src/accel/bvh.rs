@@ -76,19 +76,7 @@ impl Node {
         }
         let min = DVec3::new(self.min[0] as f64, self.min[1] as f64, self.min[2] as f64);
         let max = DVec3::new(self.max[0] as f64, self.max[1] as f64, self.max[2] as f64);
-        let lo = |a: f64, b: f64| if b < a { b } else { a };
-        let hi = |a: f64, b: f64| if b > a { b } else { a };
-        let t0 = (min - origin) * inv_dir;
-        let t1 = (max - origin) * inv_dir;
-        let near = hi(
-            hi(hi(lo(t0.x, t1.x), lo(t0.y, t1.y)), lo(t0.z, t1.z)),
-            t_min,
-        );
-        let far = lo(
-            lo(lo(hi(t0.x, t1.x), hi(t0.y, t1.y)), hi(t0.z, t1.z)),
-            t_max,
-        );
-        (near <= far).then_some(near)
+        slab_entry(min, max, origin, inv_dir, t_min, t_max)
     }
 
     /// [`Node::hit`] for a ray whose slab parameters can be NaN.
@@ -101,6 +89,32 @@ impl Node {
             .hit(origin, inv_dir, t_min, t_max)
             .map(|(near, _)| near)
     }
+}
+
+/// The entry parameter of a ray whose slab parameters are never NaN in the
+/// box `min`..`max` (the test of [`Node::hit`]).
+#[inline(always)]
+fn slab_entry(
+    min: DVec3,
+    max: DVec3,
+    origin: DVec3,
+    inv_dir: DVec3,
+    t_min: f64,
+    t_max: f64,
+) -> Option<f64> {
+    let lo = |a: f64, b: f64| if b < a { b } else { a };
+    let hi = |a: f64, b: f64| if b > a { b } else { a };
+    let t0 = (min - origin) * inv_dir;
+    let t1 = (max - origin) * inv_dir;
+    let near = hi(
+        hi(hi(lo(t0.x, t1.x), lo(t0.y, t1.y)), lo(t0.z, t1.z)),
+        t_min,
+    );
+    let far = lo(
+        lo(lo(hi(t0.x, t1.x), hi(t0.y, t1.y)), hi(t0.z, t1.z)),
+        t_max,
+    );
+    (near <= far).then_some(near)
 }
 
 /// Whether a ray's slab parameters against finite boxes are never NaN
@@ -133,10 +147,20 @@ pub struct Bvh {
     nodes: Vec<Node>,
     /// The deepest node level: traversal needs a stack of `depth + 2`.
     depth: usize,
-    /// Trees of three or four leaves (five or seven nodes): the leaves'
-    /// node indices, in tree order, and how many there are (0 for other
+    /// Trees of three or four leaves (five or seven nodes): the leaves,
+    /// in tree order, and how many there are (0 for other
     /// trees), for [`Bvh::traverse_few`].
-    few: ([u32; FEW], usize),
+    few: ([FewLeaf; FEW], usize),
+}
+
+/// A leaf of a small tree, with its node's box in f64 (exactly the f32
+/// bounds), for [`Bvh::traverse_few`].
+#[derive(Clone, Copy, Debug, Default)]
+struct FewLeaf {
+    min: DVec3,
+    max: DVec3,
+    index: u32,
+    count: u32,
 }
 
 /// The most leaves a tree may have for [`Bvh::traverse_few`].
@@ -366,18 +390,17 @@ impl Bvh {
         visit: &mut impl FnMut(u32, u32, f64) -> f64,
     ) -> Option<f64> {
         let (leaves, n) = &self.few;
-        let mut crossed: Option<&Node> = None;
-        for &i in &leaves[..*n] {
-            let node = &self.nodes[i as usize];
-            if node.hit(origin, inv_dir, t_min, t_max, true).is_some() {
+        let mut crossed: Option<&FewLeaf> = None;
+        for leaf in &leaves[..*n] {
+            if slab_entry(leaf.min, leaf.max, origin, inv_dir, t_min, t_max).is_some() {
                 if crossed.is_some() {
                     return None;
                 }
-                crossed = Some(node);
+                crossed = Some(leaf);
             }
         }
         Some(match crossed {
-            Some(node) => visit(node.index, node.count, t_max),
+            Some(leaf) => visit(leaf.index, leaf.count, t_max),
             None => t_max,
         })
     }
@@ -496,17 +519,20 @@ impl Bvh {
 }
 
 /// The leaves of a tree of three or four leaves, for `Bvh::few`.
-fn few_leaves(nodes: &[Node]) -> ([u32; FEW], usize) {
-    let mut few = ([0; FEW], 0);
+fn few_leaves(nodes: &[Node]) -> ([FewLeaf; FEW], usize) {
+    let mut few = ([FewLeaf::default(); FEW], 0);
     let leaves = nodes.iter().filter(|n| n.count > 0).count();
     if !(3..=FEW).contains(&leaves) {
         return few;
     }
-    for (i, n) in nodes.iter().enumerate() {
-        if n.count > 0 {
-            few.0[few.1] = i as u32;
-            few.1 += 1;
-        }
+    for n in nodes.iter().filter(|n| n.count > 0) {
+        few.0[few.1] = FewLeaf {
+            min: DVec3::new(n.min[0] as f64, n.min[1] as f64, n.min[2] as f64),
+            max: DVec3::new(n.max[0] as f64, n.max[1] as f64, n.max[2] as f64),
+            index: n.index,
+            count: n.count,
+        };
+        few.1 += 1;
     }
     few
 }
