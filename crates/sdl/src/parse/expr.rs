@@ -17,7 +17,7 @@ use std::rc::Rc;
 
 use scene::{Color, DVec2, DVec3};
 
-use super::{PResult, Parser};
+use super::{PResult, Parser, MAX_NESTING};
 use crate::lexer::{Interner, Punct, Tok};
 use crate::source::Span;
 use crate::value::{Array, Num, SplineKind, Value};
@@ -150,26 +150,19 @@ impl<'o> Parser<'o> {
     /// A `-` (loaded) and a number token, the usual negative vector
     /// component or argument of meshes and other generated data
     /// (`<1.3297,-0.4467,2.4>`); `None`, consuming nothing, when no number
-    /// follows the `-`. The same steps as the descent (parse_num, binary,
-    /// unary_operator), with their nesting levels, without its calls; a
-    /// number that does not end the expression continues it as the
-    /// descent would.
+    /// follows the `-` or the nesting is near its limit. The same steps
+    /// as the descent (parse_num, binary, unary_operator), with their
+    /// nesting levels, without its calls.
     #[inline(never)]
     fn negative_number(&mut self) -> PResult<Option<Num>> {
-        if !matches!(self.raw_peek(), Some(Tok::Num(_))) {
+        // The descent's two levels cannot exceed the limit here.
+        if self.nesting + 2 > MAX_NESTING || !matches!(self.raw_peek(), Some(Tok::Num(_))) {
             return Ok(None);
         }
-        let t = self.bump();
-        self.enter(t.span)?;
-        self.enter(t.span)?;
+        self.bump();
+        self.nesting += 2;
         let v = match self.peek() {
             Ok(Tok::Num(n)) => {
-                if self.ends_expression(false) {
-                    self.bump();
-                    self.leave();
-                    self.leave();
-                    return Ok(Some(Num::Float(-n)));
-                }
                 self.bump();
                 self.postfix(Num::Float(n))
             }
@@ -181,6 +174,23 @@ impl<'o> Parser<'o> {
         let r = self.climb(v, ADDITIVE, MULTIPLICATIVE);
         self.leave();
         r.map(Some)
+    }
+
+    /// The additive expression whose first operand `v` (a number token
+    /// and its components) was read outside the descent: the operators
+    /// that follow, at parse_num's nesting level as the descent would
+    /// apply them. The caller has checked that the level fits.
+    #[inline]
+    fn continue_operand(&mut self, v: Num) -> PResult<Num> {
+        match self.peek()? {
+            Tok::P(op) if (ADDITIVE..=MULTIPLICATIVE).contains(&precedence(op)) => {
+                self.nesting += 1;
+                let r = self.climb_operators(v, ADDITIVE, MULTIPLICATIVE);
+                self.leave();
+                r
+            }
+            _ => Ok(v),
+        }
     }
 
     #[inline(never)]
@@ -436,7 +446,7 @@ impl<'o> Parser<'o> {
         Ok(v)
     }
 
-    #[inline]
+    #[inline(always)]
     fn primary(&mut self) -> PResult<Num> {
         let t = self.peek_token()?;
         match t.tok {
@@ -470,22 +480,27 @@ impl<'o> Parser<'o> {
         let mut n = 0;
         loop {
             let t = self.peek_token()?;
-            let f = match t.tok {
-                // A number token that is the whole component, the usual
-                // case, as parse_num would take it, without its call.
-                Tok::Num(f) if self.ends_expression(false) => {
+            let component = match t.tok {
+                // A number token, the usual component: taken as parse_num
+                // would take it, without its call, and continued by the
+                // operators that follow it, if any. The token after it is
+                // loaded here, not looked at twice (the comma check needs
+                // it anyway).
+                Tok::Num(f) if self.nesting < MAX_NESTING => {
                     self.bump();
-                    f
+                    let v = self.postfix(Num::Float(f))?;
+                    self.continue_operand(v)?
                 }
-                _ => match self.parse_num()? {
-                    Num::Float(f) => f,
-                    Num::Vec(..) => {
-                        return Err(self.err(
-                            t.span.to(self.last_span()),
-                            "a vector component must be a float",
-                        ))
-                    }
-                },
+                _ => self.parse_num()?,
+            };
+            let f = match component {
+                Num::Float(f) => f,
+                Num::Vec(..) => {
+                    return Err(self.err(
+                        t.span.to(self.last_span()),
+                        "a vector component must be a float",
+                    ))
+                }
             };
             if n == 5 {
                 return Err(self.err(t.span, "a vector has at most 5 components"));
