@@ -133,23 +133,29 @@ pub fn render_tiles(
         Some(a) if a.method != 2 => CentreSamples::around(tiles),
         _ => None,
     };
+    // A context serves the tiles of one rayon job in turn, keeping its
+    // allocations (hit lists, the lens samples' vectors and map), which a
+    // context per tile made anew: its caches change only speed, and the
+    // lens samples are dropped between tiles, so each tile's pixels and
+    // ray count are as a fresh context gives them.
     let results: Vec<Option<(TileResult, u64)>> = tiles
         .par_iter()
-        .map(|tile| {
+        .map_init(TraceContext::default, |ctx, tile| {
             if stop.load(std::sync::atomic::Ordering::Relaxed) {
                 return None;
             }
-            let mut ctx = TraceContext::default();
+            ctx.lens_samples.clear();
+            let rays_before = ctx.rays;
             let px = match aa {
                 Some(a) if a.method != 2 => {
-                    render_tile_adaptive(tracer, *tile, a, shared.as_ref(), &mut ctx)
+                    render_tile_adaptive(tracer, *tile, a, shared.as_ref(), ctx)
                 }
-                _ => render_tile(tracer, *tile, aa, &mut ctx),
+                _ => render_tile(tracer, *tile, aa, ctx),
             };
             if !on_tile(*tile, &px) {
                 stop.store(true, std::sync::atomic::Ordering::Relaxed);
             }
-            Some(((*tile, px), ctx.rays))
+            Some(((*tile, px), ctx.rays - rays_before))
         })
         .collect();
     let mut rays = 0;

@@ -129,7 +129,7 @@ pub(crate) struct PixelSamples {
 impl PixelSamples {
     /// Makes `pixel` current, with the samples known for it (none for
     /// `None`); a pixel without any gets room for `room` of them (at most
-    /// 64: each is a new allocation, as a tile's context is new).
+    /// 64).
     fn select(&mut self, pixel: Option<(u64, u64)>, room: usize) {
         if pixel.is_some() && pixel == self.pixel {
             return;
@@ -162,6 +162,14 @@ impl PixelSamples {
             recycle(&mut self.spare, v);
         }
         self.keep = on;
+    }
+
+    /// Forgets every pixel's samples and stops keeping them all, as a new
+    /// `PixelSamples` (keeping the vectors' allocations).
+    pub(crate) fn clear(&mut self) {
+        self.keep_all(false);
+        recycle(&mut self.spare, std::mem::take(&mut self.samples));
+        self.pixel = None;
     }
 
     /// Forgets the samples of pixel (`x`, `y`).
