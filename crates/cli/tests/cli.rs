@@ -620,3 +620,39 @@ fn deep_object_tree_renders() {
     }
     assert!(d.join("full.png").exists() && d.join("part.png").exists());
 }
+
+/// Declared maps are shared, so a tree that uses the level below twice
+/// has 2^n paths through n maps, and a chain of moved declared values
+/// (`pigment { checker pigment { Q } pigment { rgb 0 } scale 1.001 }`)
+/// kept copying the levels below: 40 doubling levels of pigments (moved
+/// differently on each path), normals and textures, and 6000 moved levels,
+/// render (they took 2^40 preparation steps, and 6000^2/2 copies).
+#[test]
+fn shared_maps_render_in_the_number_of_maps() {
+    let d = tempdir("sharedmaps");
+    std::fs::write(
+        d.join("maps.pov"),
+        "camera { location <0,0,-4> look_at 0 }\n\
+         light_source { <5,5,-10> rgb 1 }\n\
+         #declare P = pigment { gradient x }\n\
+         #declare N = normal { bumps 0.5 scale 0.1 }\n\
+         #declare T = texture { pigment { rgb <1,0.8,0.2> transmit 0.2 } normal { N } }\n\
+         #declare Q = pigment { rgb 1 }\n\
+         #for (I, 1, 40)\n\
+         #declare P = pigment { checker pigment { P } pigment { P rotate 90*z } scale 1.01 }\n\
+         #declare N = normal { hexagon normal { N } normal { N } normal { N } rotate 10*y }\n\
+         #declare T = texture { checker texture { T } texture { T } scale 1.01 }\n\
+         #end\n\
+         #for (I, 1, 6000)\n\
+         #declare Q = pigment { checker pigment { Q } pigment { rgb 0 } scale 1.001 }\n\
+         #end\n\
+         sphere { -x, 0.5 pigment { P } rotate 5*y }\n\
+         sphere { x, 0.5 pigment { rgb 1 } normal { N } }\n\
+         sphere { y, 0.5 texture { T } translate 0.1*y }\n\
+         sphere { -y, 0.5 pigment { Q } }\n",
+    )
+    .unwrap();
+    let o = strahl(&d, &["+Imaps.pov", "+W160", "+H120", "+Omaps.png", "-V"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(d.join("maps.png").exists());
+}

@@ -491,12 +491,12 @@ impl Tracer {
             objects.extend(looks_like.iter().cloned());
             Geometry::build(&objects)
         };
+        let texture_ctx = TextureContext::new(scene);
         let texture_opaque = geometry
             .textures()
             .iter()
-            .map(|t| !texture_may_transmit(t))
+            .map(|t| !texture_ctx.texture_may_transmit(t))
             .collect();
-        let texture_ctx = TextureContext::new(scene);
         let textures: Vec<PreparedTexture> = geometry
             .textures()
             .iter()
@@ -1844,26 +1844,6 @@ fn constant_shadow_filter(t: &PreparedTexture) -> Option<DVec3> {
         f *= layer_shadow_filter(c);
     }
     Some(DVec3::ZERO + f * 1.0)
-}
-
-/// Whether any point of a texture may let light through (filter or
-/// transmit above zero). Conservative: image maps may.
-fn texture_may_transmit(t: &scene::Texture) -> bool {
-    fn pigment(p: &scene::Pigment) -> bool {
-        let see_through = |c: &Color| c.f > 0.0 || c.t > 0.0;
-        match &p.kind {
-            scene::PigmentKind::Solid(c) => see_through(c),
-            scene::PigmentKind::ColorMapped { map, .. } => map.iter().any(|(_, c)| see_through(c)),
-            scene::PigmentKind::PigmentMapped { map, .. } => map.iter().any(|(_, p)| pigment(p)),
-            scene::PigmentKind::Image(_) => true,
-        }
-    }
-    match t {
-        scene::Texture::Plain(p) => pigment(&p.pigment),
-        // Light passes a layered texture only where every layer lets it.
-        scene::Texture::Layered(l) => l.iter().all(|p| pigment(&p.pigment)),
-        scene::Texture::Patterned(p) => p.map.iter().any(|(_, t)| texture_may_transmit(t)),
-    }
 }
 
 /// POV-Ray's adaptive area-light sampling of the grid cell

@@ -110,7 +110,7 @@ fn deepest(root: Node<'_>) -> usize {
                 Texture::Patterned(p) => {
                     todo.push((Node::Pattern(&p.pattern), below));
                     if shared(&p.map).is_none_or(|m| first_walk(m, below)) {
-                        for (_, t) in p.map.iter() {
+                        for (_, t) in p.map.entries() {
                             todo.push((Node::Texture(t), below));
                         }
                     }
@@ -130,7 +130,7 @@ fn deepest(root: Node<'_>) -> usize {
                 PigmentKind::PigmentMapped { pattern, map } => {
                     todo.push((Node::Pattern(pattern), below));
                     if shared(map).is_none_or(|m| first_walk(m, below)) {
-                        for (_, p) in map.iter() {
+                        for (_, p) in map.entries() {
                             todo.push((Node::Pigment(p), below));
                         }
                     }
@@ -146,7 +146,7 @@ fn deepest(root: Node<'_>) -> usize {
                 NormalKind::NormalMapped { pattern, map } => {
                     todo.push((Node::Pattern(pattern), below));
                     if shared(map).is_none_or(|m| first_walk(m, below)) {
-                        for (_, n) in map.iter() {
+                        for (_, n) in map.entries() {
                             todo.push((Node::Normal(n), below));
                         }
                     }
@@ -209,7 +209,8 @@ impl<'a> Todo<'a> {
 
 /// A shared map's address, or `None` for a map held only here.
 fn shared<T>(map: &SharedMap<T>) -> Option<usize> {
-    (std::sync::Arc::strong_count(map) > 1).then(|| std::sync::Arc::as_ptr(map) as usize)
+    let entries = map.shared();
+    (std::sync::Arc::strong_count(entries) > 1).then(|| std::sync::Arc::as_ptr(entries) as usize)
 }
 
 /// The levels of an object's tree: 1 for a primitive, one more than its

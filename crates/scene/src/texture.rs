@@ -32,9 +32,7 @@ impl Texture {
                 if !p.uv_mapping {
                     p.pattern.transform = p.pattern.transform.then(m);
                 }
-                for (_, t) in Arc::make_mut(&mut p.map) {
-                    t.transform(m);
-                }
+                p.map.transform(m);
             }
         }
     }
@@ -49,7 +47,7 @@ impl Texture {
             Texture::Layered(l) => l.iter_mut().for_each(|p| p.set_uv_mapping()),
             Texture::Patterned(p) => {
                 p.uv_mapping = true;
-                for (_, t) in Arc::make_mut(&mut p.map) {
+                for (_, t) in p.map.make_mut() {
                     t.set_uv_mapping();
                 }
             }
@@ -60,8 +58,8 @@ impl Texture {
 #[derive(Clone, Debug, PartialEq)]
 pub struct PatternedTexture {
     pub pattern: PatternSpec,
-    /// Shared with the declared texture or map it came from; a transform
-    /// copies it first (see [`SharedMap`]).
+    /// Shared with the declared texture or map it came from (see
+    /// [`SharedMap`]).
     pub map: SharedMap<Texture>,
     /// `uv_mapping`: the pattern is read at the surface's (u, v, 0).
     pub uv_mapping: bool,
@@ -95,14 +93,112 @@ impl PlainTexture {
     }
 }
 
-/// The entries of a pigment, normal or texture map, `(value, entry)` in
-/// ascending value order. A use of a declared value (`pigment { P }`,
-/// `pigment_map { M }`) shares its map instead of copying the tree below
-/// it, so a chain of declarations that each use the one before costs
-/// linear time, not quadratic; changing an entry (a transform, which
-/// moves every entry) copies the map first if it is shared, so the
-/// declared value never changes.
-pub type SharedMap<T> = Arc<Vec<(f64, T)>>;
+/// The entries of a pigment, normal, texture or density map, `(value,
+/// entry)` in ascending value order. A use of a declared value
+/// (`pigment { P }`, `pigment_map { M }`) shares its map instead of
+/// copying the tree below it, so a chain of declarations that each use the
+/// one before costs linear time, not quadratic.
+///
+/// A transform moves every entry of a map. Applied to the entries of a
+/// shared map it would copy the map, and the maps below it, each level of
+/// a chain of declared, transformed values (`#declare P = pigment {
+/// checker pigment { P } pigment { rgb 0 } scale 1.001 }`) copying all
+/// the levels below again. So a shared map keeps the transforms given to
+/// it since it was shared, composed into one (`moved`), and the entries
+/// take it only when they are read: the renderer prepares a map's entries
+/// moved by it ([`SharedMap::moved`]), and [`SharedMap::make_mut`]
+/// applies it before it lets an entry change. A map held only here, with
+/// nothing kept, takes a transform at once, as an entry's own transforms
+/// would (no copy; its entries' transforms compose in scene order).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SharedMap<T> {
+    entries: Arc<Vec<(f64, T)>>,
+    /// `world_from_map`: the transforms not yet applied to the entries,
+    /// the latest outermost.
+    moved: Option<Box<DAffine3>>,
+}
+
+/// A map entry: what a transform of its map moves.
+pub trait MapEntry: Clone {
+    fn transform(&mut self, m: &DAffine3);
+}
+
+impl MapEntry for Pigment {
+    fn transform(&mut self, m: &DAffine3) {
+        Pigment::transform(self, m)
+    }
+}
+
+impl MapEntry for Normal {
+    fn transform(&mut self, m: &DAffine3) {
+        Normal::transform(self, m)
+    }
+}
+
+impl MapEntry for Texture {
+    fn transform(&mut self, m: &DAffine3) {
+        Texture::transform(self, m)
+    }
+}
+
+impl<T> From<Vec<(f64, T)>> for SharedMap<T> {
+    fn from(entries: Vec<(f64, T)>) -> Self {
+        SharedMap {
+            entries: Arc::new(entries),
+            moved: None,
+        }
+    }
+}
+
+impl<T> SharedMap<T> {
+    /// The entries as they are stored, without the transform [`moved`]
+    /// still holds: for what a transform does not change (colours,
+    /// finishes, depth). Whoever places an entry applies `moved` to it.
+    ///
+    /// [`moved`]: SharedMap::moved
+    pub fn entries(&self) -> &[(f64, T)] {
+        &self.entries
+    }
+
+    /// The transform still to be applied to every entry (`world_from_map`;
+    /// `None` for none).
+    pub fn moved(&self) -> Option<&DAffine3> {
+        self.moved.as_deref()
+    }
+
+    /// The shared entries themselves, for identity: every map that shares
+    /// them has the same address here, whatever its `moved`.
+    pub fn shared(&self) -> &Arc<Vec<(f64, T)>> {
+        &self.entries
+    }
+}
+
+impl<T: MapEntry> SharedMap<T> {
+    /// Moves every entry by `m` (after the transforms given before).
+    pub fn transform(&mut self, m: &DAffine3) {
+        match (&mut self.moved, Arc::get_mut(&mut self.entries)) {
+            (None, Some(entries)) => {
+                for (_, e) in entries {
+                    e.transform(m);
+                }
+            }
+            (Some(moved), _) => **moved = *m * **moved,
+            (None, None) => self.moved = Some(Box::new(*m)),
+        }
+    }
+
+    /// The entries to change, copied first if they are shared, with the
+    /// transform `moved` held applied to them.
+    pub fn make_mut(&mut self) -> &mut Vec<(f64, T)> {
+        let entries = Arc::make_mut(&mut self.entries);
+        if let Some(m) = self.moved.take() {
+            for (_, e) in entries.iter_mut() {
+                e.transform(&m);
+            }
+        }
+        entries
+    }
+}
 
 /// A pattern with the modifiers every pattern takes, in its own space.
 #[derive(Clone, Debug, PartialEq)]
@@ -464,9 +560,7 @@ impl Pigment {
             }
             PigmentKind::PigmentMapped { pattern, map } => {
                 pattern.transform = pattern.transform.then(m);
-                for (_, p) in Arc::make_mut(map) {
-                    p.transform(m);
-                }
+                map.transform(m);
             }
             PigmentKind::Image(im) => {
                 if let Some(spec) = &mut im.modifiers {
@@ -551,7 +645,7 @@ impl Normal {
     pub fn set_uv_mapping(&mut self) {
         self.uv_mapping = true;
         if let NormalKind::NormalMapped { map, .. } = &mut self.kind {
-            for (_, n) in Arc::make_mut(map) {
+            for (_, n) in map.make_mut() {
                 n.set_uv_mapping();
             }
         }
@@ -567,9 +661,7 @@ impl Normal {
             NormalKind::Pattern { pattern, .. } => pattern.transform = pattern.transform.then(m),
             NormalKind::NormalMapped { pattern, map } => {
                 pattern.transform = pattern.transform.then(m);
-                for (_, n) in Arc::make_mut(map) {
-                    n.transform(m);
-                }
+                map.transform(m);
             }
             NormalKind::BumpMap { .. } => {}
         }
@@ -727,7 +819,124 @@ pub fn default_color_map(p: &Pattern) -> ColorMap {
 
 #[cfg(test)]
 mod tests {
-    use super::pavement_corner;
+    use super::*;
+
+    fn checker(a: Pigment, b: Pigment) -> Pigment {
+        Pigment {
+            kind: PigmentKind::PigmentMapped {
+                pattern: Box::new(PatternSpec::new(Pattern::Checker)),
+                map: vec![(0.0, a), (1.0, b)].into(),
+            },
+            ..Pigment::default()
+        }
+    }
+
+    fn map_of(p: &Pigment) -> &SharedMap<Pigment> {
+        match &p.kind {
+            PigmentKind::PigmentMapped { map, .. } => map,
+            _ => panic!("not a pigment map"),
+        }
+    }
+
+    #[test]
+    fn a_transformed_chain_shares_every_level() {
+        // `#declare Q = pigment { checker pigment { Q } pigment { rgb 0 }
+        // scale 1.001 }` 6000 times: each level's transform moves the
+        // shared level below without copying it (which copied all the
+        // levels below again, quadratic in the chain).
+        let scale = DAffine3::from_scale(DVec3::splat(1.001));
+        let mut declared = Pigment::solid(Color::WHITE);
+        for level in 0..6000 {
+            let mut q = checker(declared.clone(), Pigment::solid(Color::BLACK));
+            q.transform(&scale);
+            let below = &map_of(&q).entries()[0].1;
+            if level > 0 {
+                let (old, new) = (map_of(&declared), map_of(below));
+                assert!(Arc::ptr_eq(old.shared(), new.shared()), "level {level}");
+                assert_eq!(old.moved(), None);
+                assert_eq!(new.moved(), Some(&scale));
+                assert_eq!(
+                    below.transform.world_from_local,
+                    scale * declared.transform.world_from_local
+                );
+            }
+            declared = q;
+        }
+        // Freeing the chain recurses; keep it off the test thread's stack.
+        std::mem::forget(declared);
+    }
+
+    #[test]
+    fn a_map_held_once_takes_a_transform_at_once() {
+        let mut p = checker(Pigment::solid(Color::WHITE), Pigment::solid(Color::BLACK));
+        let m = DAffine3::from_translation(DVec3::X);
+        p.transform(&m);
+        let map = map_of(&p);
+        assert_eq!(map.moved(), None);
+        assert_eq!(map.entries()[1].1.transform.world_from_local, m);
+    }
+
+    #[test]
+    fn moved_transforms_compose_and_are_applied_before_a_change() {
+        let inner = checker(Pigment::solid(Color::WHITE), Pigment::solid(Color::BLACK));
+        let mut p = inner.clone();
+        let (a, b) = (
+            DAffine3::from_rotation_y(0.5),
+            DAffine3::from_translation(DVec3::new(1.0, 2.0, 3.0)),
+        );
+        p.transform(&a);
+        p.transform(&b);
+        let PigmentKind::PigmentMapped { map, .. } = &mut p.kind else {
+            unreachable!()
+        };
+        assert_eq!(map.moved(), Some(&(b * a)));
+        // A change copies the shared entries and moves them first; the
+        // declared value keeps its own.
+        map.make_mut()[0].1.quick_color = Some(Color::WHITE);
+        assert_eq!(map.moved(), None);
+        assert_eq!(map.entries()[0].1.transform.world_from_local, b * a);
+        assert_eq!(map_of(&inner).entries()[0].1.transform, Transform::IDENTITY);
+        assert_eq!(map_of(&inner).entries()[0].1.quick_color, None);
+    }
+
+    #[test]
+    fn uv_mapping_a_texture_moves_its_shared_map_first() {
+        // `texture { T scale 2 uv_mapping }` with T declared: the scale
+        // moves T's map entries, then uv_mapping fixes their pigments (a
+        // later transform, the object's, no longer moves them).
+        let plain = |c| {
+            Texture::Plain(Box::new(PlainTexture {
+                pigment: checker(Pigment::solid(c), Pigment::solid(Color::BLACK)),
+                ..PlainTexture::default()
+            }))
+        };
+        let declared = Texture::Patterned(Box::new(PatternedTexture {
+            pattern: PatternSpec::new(Pattern::Checker),
+            map: vec![(0.0, plain(Color::WHITE)), (1.0, plain(Color::BLACK))].into(),
+            uv_mapping: false,
+        }));
+        let mut t = declared.clone();
+        let (scale, object) = (
+            DAffine3::from_scale(DVec3::splat(2.0)),
+            DAffine3::from_translation(DVec3::X),
+        );
+        t.transform(&scale);
+        t.set_uv_mapping();
+        t.transform(&object);
+        let Texture::Patterned(p) = &t else {
+            unreachable!()
+        };
+        assert_eq!(p.pattern.transform.world_from_local, scale);
+        for (_, e) in p.map.entries() {
+            let Texture::Plain(e) = e else { unreachable!() };
+            assert!(e.pigment.uv_mapping);
+            assert_eq!(e.pigment.transform.world_from_local, scale);
+        }
+        let Texture::Patterned(d) = &declared else {
+            unreachable!()
+        };
+        assert!(!d.uv_mapping && d.map.moved().is_none());
+    }
 
     #[test]
     fn pavement_corners_read_as_povray_reads_them() {

@@ -53,7 +53,7 @@ fn set_pigment_generator(p: &mut Pigment, global: u32) {
         PigmentKind::ColorMapped { pattern, .. } => set_generator(pattern, global),
         PigmentKind::PigmentMapped { pattern, map } => {
             set_generator(pattern, global);
-            for (_, m) in std::sync::Arc::make_mut(map) {
+            for (_, m) in map.make_mut() {
                 set_pigment_generator(m, global);
             }
         }

@@ -29,7 +29,9 @@ use image::{map_point, Filter, Image, ImageSpace};
 use noise::NoiseGenerator;
 use normal::PreparedNormal;
 pub use pattern::PreparedPattern;
-use scene::{Color, Finish, ImageMap, Pattern, Pigment, PigmentKind, Scene, Texture};
+use scene::{
+    Color, Finish, ImageMap, Normal, Pattern, Pigment, PigmentKind, Scene, SharedMap, Texture,
+};
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -51,6 +53,84 @@ pub struct TextureContext {
     /// Images that could not be loaded; they render as grey pigments and
     /// flat normals. The caller reports them.
     pub errors: RefCell<Vec<image::ImageError>>,
+    pigment_maps: MapMemo<Pigment, Arc<[(f64, PreparedPigment)]>>,
+    pub(crate) normal_maps: MapMemo<Normal, Arc<[(f64, PreparedNormal)]>>,
+    /// Prepared texture maps, and whether some entry reads the surface's uv.
+    texture_maps: MapMemo<Texture, (Arc<[(f64, PreparedTexture)]>, bool)>,
+    transmitting_pigment_maps: MapMemo<Pigment, bool>,
+    transmitting_texture_maps: MapMemo<Texture, bool>,
+}
+
+/// What the renderer made of each map of the scene, by the map's shared
+/// entries (their address) and the transform the entries still take
+/// there (`SharedMap::moved`, composed with the transforms of the values
+/// above it). Declared values share their maps, so a map can be reached
+/// by many paths: `pigment { checker pigment { P } pigment { P } }`
+/// declared forty times over has 2^40 paths through 40 maps. Each is
+/// prepared once per context, so preparing costs the number of distinct
+/// (map, transform) pairs. Each record holds its scene map, so no address
+/// is reused while the context lives; the result is the same whatever
+/// the addresses are.
+pub(crate) struct MapMemo<S, P> {
+    done: RefCell<HashMap<MapKey, (Arc<Vec<(f64, S)>>, P)>>,
+}
+
+type MapKey = (usize, Option<[u64; 12]>);
+
+impl<S, P> Default for MapMemo<S, P> {
+    fn default() -> Self {
+        MapMemo {
+            done: RefCell::default(),
+        }
+    }
+}
+
+impl<S, P> std::fmt::Debug for MapMemo<S, P> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "MapMemo({} maps)", self.done.borrow().len())
+    }
+}
+
+impl<S, P: Clone> MapMemo<S, P> {
+    /// What `make` makes of `map` with its entries moved by `moved`, made
+    /// once.
+    pub(crate) fn get_or_make(
+        &self,
+        map: &SharedMap<S>,
+        moved: Option<&DAffine3>,
+        make: impl FnOnce() -> P,
+    ) -> P {
+        let shared = map.shared();
+        let key = (
+            Arc::as_ptr(shared) as usize,
+            moved.map(|m| m.to_cols_array().map(f64::to_bits)),
+        );
+        if let Some((_, made)) = self.done.borrow().get(&key) {
+            return made.clone();
+        }
+        let made = make();
+        self.done
+            .borrow_mut()
+            .insert(key, (shared.clone(), made.clone()));
+        made
+    }
+}
+
+/// The transform a map's entries take when the value holding the map is
+/// moved by `outer`: the map's own `moved` first, then `outer`.
+pub(crate) fn entries_moved(map: Option<&DAffine3>, outer: Option<&DAffine3>) -> Option<DAffine3> {
+    match (map, outer) {
+        (Some(m), Some(o)) => Some(*o * *m),
+        (m, o) => m.or(o).copied(),
+    }
+}
+
+/// `world_from_local` moved by `moved` after it (as `Transform::then`).
+pub(crate) fn moved_by(world_from_local: &DAffine3, moved: Option<&DAffine3>) -> DAffine3 {
+    match moved {
+        Some(m) => *m * *world_from_local,
+        None => *world_from_local,
+    }
 }
 
 impl TextureContext {
@@ -84,6 +164,42 @@ impl TextureContext {
         self.image_in(map, ImageSpace::Legacy)
     }
 
+    /// Whether any point of a texture may let light through (filter or
+    /// transmit above zero). Conservative: image maps may. Each map is
+    /// looked at once per context, however many paths reach it.
+    pub fn texture_may_transmit(&self, t: &Texture) -> bool {
+        match t {
+            Texture::Plain(p) => self.pigment_may_transmit(&p.pigment),
+            // Light passes a layered texture only where every layer lets it.
+            Texture::Layered(l) => l.iter().all(|p| self.pigment_may_transmit(&p.pigment)),
+            Texture::Patterned(p) => {
+                self.transmitting_texture_maps
+                    .get_or_make(&p.map, None, || {
+                        p.map
+                            .entries()
+                            .iter()
+                            .any(|(_, t)| self.texture_may_transmit(t))
+                    })
+            }
+        }
+    }
+
+    fn pigment_may_transmit(&self, p: &Pigment) -> bool {
+        let see_through = |c: &Color| c.f > 0.0 || c.t > 0.0;
+        match &p.kind {
+            PigmentKind::Solid(c) => see_through(c),
+            PigmentKind::ColorMapped { map, .. } => map.iter().any(|(_, c)| see_through(c)),
+            PigmentKind::PigmentMapped { map, .. } => {
+                self.transmitting_pigment_maps.get_or_make(map, None, || {
+                    map.entries()
+                        .iter()
+                        .any(|(_, p)| self.pigment_may_transmit(p))
+                })
+            }
+            PigmentKind::Image(_) => true,
+        }
+    }
+
     fn image_in(&self, map: &ImageMap, space: ImageSpace) -> Option<Arc<Image>> {
         let key = (
             map.path.clone(),
@@ -114,10 +230,18 @@ pub enum PreparedPigment {
     },
     PigmentMapped {
         pattern: PreparedPattern,
-        map: Vec<(f64, PreparedPigment)>,
+        /// Shared by every use of the scene map it was prepared from
+        /// ([`MapMemo`]), as it was before the map was moved.
+        map: Arc<[(f64, PreparedPigment)]>,
+        /// Where the entries are read, if the map was moved after it was
+        /// shared.
+        moved: Option<Box<MapFrame>>,
     },
     /// `average`: the map's pigments weighted by their map values.
-    Average(Vec<(f64, PreparedPigment)>),
+    Average {
+        map: Arc<[(f64, PreparedPigment)]>,
+        moved: Option<Box<MapFrame>>,
+    },
     Image {
         image: Arc<Image>,
         map: Box<ImageMap>,
@@ -138,10 +262,19 @@ pub enum PreparedPigment {
 
 impl PreparedPigment {
     pub fn new(p: &Pigment, ctx: &TextureContext) -> Self {
+        Self::moved(p, None, ctx)
+    }
+
+    /// `p` moved by `moved` (a map's transform not yet applied to its
+    /// entries, `scene::SharedMap`), as `Pigment::transform` would move it.
+    fn moved(p: &Pigment, moved: Option<&DAffine3>, ctx: &TextureContext) -> Self {
+        // A uv-mapped pigment lives in the surface's uv space: no later
+        // transform moves it.
+        let moved = moved.filter(|_| !p.uv_mapping);
         match &p.kind {
             PigmentKind::Solid(c) => PreparedPigment::Solid(*c),
             PigmentKind::ColorMapped { pattern, map } => {
-                let prepared = PreparedPattern::with_context(pattern, ctx);
+                let prepared = PreparedPattern::with_context_moved(pattern, moved, ctx);
                 let map = if map.is_empty() {
                     &scene::texture::default_color_map(&pattern.pattern)
                 } else {
@@ -167,27 +300,37 @@ impl PreparedPigment {
                 }
             }
             PigmentKind::PigmentMapped { pattern, map } => {
-                let map = map
-                    .iter()
-                    .map(|(v, p)| (*v, PreparedPigment::new(p, ctx)))
-                    .collect();
+                // The entries are prepared unmoved, once per map, and read
+                // the point moved back (a map used by 2^n paths with a
+                // different transform on each is still n maps).
+                let frame = entries_moved(map.moved(), moved).map(|m| Box::new(MapFrame::new(&m)));
+                let entries = ctx.pigment_maps.get_or_make(map, None, || {
+                    map.entries()
+                        .iter()
+                        .map(|(v, p)| (*v, PreparedPigment::new(p, ctx)))
+                        .collect()
+                });
                 if matches!(pattern.pattern, Pattern::Average) {
-                    return PreparedPigment::Average(map);
+                    return PreparedPigment::Average {
+                        map: entries,
+                        moved: frame,
+                    };
                 }
                 PreparedPigment::PigmentMapped {
-                    pattern: PreparedPattern::with_context(pattern, ctx),
-                    map,
+                    pattern: PreparedPattern::with_context_moved(pattern, moved, ctx),
+                    map: entries,
+                    moved: frame,
                 }
             }
             PigmentKind::Image(im) => match ctx.image(im) {
                 Some(image) => PreparedPigment::Image {
                     image,
                     map: im.clone(),
-                    pattern_from_world: p.transform.world_from_local.inverse(),
+                    pattern_from_world: moved_by(&p.transform.world_from_local, moved).inverse(),
                     modifiers: im
                         .modifiers
                         .as_ref()
-                        .map(|s| Box::new(PreparedPattern::with_context(s, ctx))),
+                        .map(|s| Box::new(PreparedPattern::with_context_moved(s, moved, ctx))),
                 },
                 None => PreparedPigment::Missing,
             },
@@ -212,8 +355,13 @@ impl PreparedPigment {
                     map_lookup(map, v, |a, b, k| a.lerp(*b, k)).unwrap_or(Color::BLACK)
                 }
             }
-            PreparedPigment::PigmentMapped { pattern, map } => {
+            PreparedPigment::PigmentMapped {
+                pattern,
+                map,
+                moved,
+            } => {
                 let v = pattern.value(p, n);
+                let (p, n) = MapFrame::read(moved, p, n);
                 if pattern.block {
                     return block_entry(map, v)
                         .map(|(_, pg)| pg.color_at_normal(p, n))
@@ -228,11 +376,12 @@ impl PreparedPigment {
                     _ => Color::BLACK,
                 }
             }
-            PreparedPigment::Average(map) => {
+            PreparedPigment::Average { map, moved } => {
                 let total: f64 = map.iter().map(|(w, _)| *w).sum();
                 if total == 0.0 {
                     return Color::BLACK;
                 }
+                let (p, n) = MapFrame::read(moved, p, n);
                 map.iter().fold(Color::BLACK, |acc, (w, pg)| {
                     acc.add(pg.color_at_normal(p, n).scale(w / total))
                 })
@@ -289,6 +438,40 @@ impl PreparedPigment {
                     .unwrap_or(Color::BLACK)
             }
             PreparedPigment::Missing => Color::gray(0.5),
+        }
+    }
+}
+
+/// Where the entries of a pigment map moved after it was shared
+/// (`scene::SharedMap::moved`) are read: the entries are prepared as the
+/// map was shared, and read the point and normal taken back there, which
+/// is where the moved entries would read them. (A uv-mapped pigment in
+/// such a map moves with it: only a texture's own pigment reads uv.)
+#[derive(Clone, Debug)]
+pub struct MapFrame {
+    map_from_world: DAffine3,
+    /// `transpose(world_from_map)`: a world normal in map space, as a
+    /// pattern takes normals (the patterns that read one make it unit).
+    map_normal_from_world: glam::DMat3,
+}
+
+impl MapFrame {
+    fn new(world_from_map: &DAffine3) -> Self {
+        MapFrame {
+            map_from_world: world_from_map.inverse(),
+            map_normal_from_world: world_from_map.matrix3.transpose(),
+        }
+    }
+
+    /// The point and normal where a map's entries read world point `p`
+    /// with normal `n`.
+    fn read(frame: &Option<Box<MapFrame>>, p: DVec3, n: DVec3) -> (DVec3, DVec3) {
+        match frame {
+            Some(f) => (
+                f.map_from_world.transform_point3(p),
+                f.map_normal_from_world * n,
+            ),
+            None => (p, n),
         }
     }
 }
@@ -383,9 +566,13 @@ pub enum PreparedTexture {
     Layers(Vec<PreparedPlain>),
     Patterned {
         pattern: Box<PreparedPattern>,
-        map: Vec<(f64, PreparedTexture)>,
+        /// Shared by every use of the scene map it was prepared from
+        /// ([`MapMemo`]).
+        map: Arc<[(f64, PreparedTexture)]>,
         /// `uv_mapping`: the pattern reads the surface's (u, v, 0).
         uv_mapping: bool,
+        /// Some texture of the map reads the surface's uv.
+        map_reads_uv: bool,
     },
 }
 
@@ -434,20 +621,46 @@ impl Default for SurfaceLayers<'_> {
 
 impl PreparedTexture {
     pub fn new(t: &Texture, ctx: &TextureContext) -> Self {
+        Self::moved(t, None, ctx)
+    }
+
+    /// `t` moved by `moved` (a map's transform not yet applied to its
+    /// entries, `scene::SharedMap`), as `Texture::transform` would move it.
+    fn moved(t: &Texture, moved: Option<&DAffine3>, ctx: &TextureContext) -> Self {
         match t {
-            Texture::Plain(p) => PreparedTexture::Layers(vec![PreparedPlain::new(p, ctx)]),
+            Texture::Plain(p) => PreparedTexture::Layers(vec![PreparedPlain::new(p, moved, ctx)]),
             Texture::Layered(l) => PreparedTexture::Layers(
-                l.iter().rev().map(|p| PreparedPlain::new(p, ctx)).collect(),
-            ),
-            Texture::Patterned(p) => PreparedTexture::Patterned {
-                pattern: Box::new(PreparedPattern::with_context(&p.pattern, ctx)),
-                map: p
-                    .map
-                    .iter()
-                    .map(|(v, t)| (*v, PreparedTexture::new(t, ctx)))
+                l.iter()
+                    .rev()
+                    .map(|p| PreparedPlain::new(p, moved, ctx))
                     .collect(),
-                uv_mapping: p.uv_mapping,
-            },
+            ),
+            Texture::Patterned(p) => {
+                // A uv-mapped pattern stays; the textures of its map move.
+                let pattern_moved = moved.filter(|_| !p.uv_mapping);
+                let inner = entries_moved(p.map.moved(), moved);
+                let inner = inner.as_ref();
+                let (map, map_reads_uv) = ctx.texture_maps.get_or_make(&p.map, inner, || {
+                    let map: Arc<[_]> = p
+                        .map
+                        .entries()
+                        .iter()
+                        .map(|(v, t)| (*v, PreparedTexture::moved(t, inner, ctx)))
+                        .collect();
+                    let reads_uv = map.iter().any(|(_, t)| t.reads_uv());
+                    (map, reads_uv)
+                });
+                PreparedTexture::Patterned {
+                    pattern: Box::new(PreparedPattern::with_context_moved(
+                        &p.pattern,
+                        pattern_moved,
+                        ctx,
+                    )),
+                    map,
+                    uv_mapping: p.uv_mapping,
+                    map_reads_uv,
+                }
+            }
         }
     }
 
@@ -460,8 +673,10 @@ impl PreparedTexture {
                 layers.iter().any(|l| l.uv_mapping || l.normal_uv_mapping)
             }
             PreparedTexture::Patterned {
-                map, uv_mapping, ..
-            } => *uv_mapping || map.iter().any(|(_, t)| t.reads_uv()),
+                uv_mapping,
+                map_reads_uv,
+                ..
+            } => *uv_mapping || *map_reads_uv,
         }
     }
 
@@ -490,12 +705,13 @@ impl PreparedTexture {
                 pattern,
                 map,
                 uv_mapping,
+                ..
             } => {
                 if matches!(pattern.pattern, Pattern::Average) {
                     // `average`: every entry shaded, weighted by its value.
                     let total: f64 = map.iter().map(|(w, _)| *w).sum();
                     if total != 0.0 {
-                        for (w, t) in map {
+                        for (w, t) in map.iter() {
                             t.evaluate(p, n, weight * w / total, out);
                         }
                     }
@@ -507,7 +723,7 @@ impl PreparedTexture {
                     pattern.value(p, n)
                 };
                 if pattern.block {
-                    if let Some((_, t)) = block_entry(map, v) {
+                    if let Some((_, t)) = block_entry(&map[..], v) {
                         t.evaluate(p, n, weight, out);
                     }
                     return;
@@ -526,11 +742,15 @@ impl PreparedTexture {
 }
 
 impl PreparedPlain {
-    fn new(p: &scene::PlainTexture, ctx: &TextureContext) -> Self {
+    /// `p` moved by `moved` (see [`PreparedTexture::moved`]).
+    fn new(p: &scene::PlainTexture, moved: Option<&DAffine3>, ctx: &TextureContext) -> Self {
         PreparedPlain {
-            pigment: PreparedPigment::new(&p.pigment, ctx),
+            pigment: PreparedPigment::moved(&p.pigment, moved, ctx),
             uv_mapping: p.pigment.uv_mapping,
-            normal: p.normal.as_ref().map(|n| PreparedNormal::new(n, ctx)),
+            normal: p
+                .normal
+                .as_ref()
+                .map(|n| PreparedNormal::moved(n, moved, ctx)),
             normal_uv_mapping: p.normal.as_ref().is_some_and(|n| n.uv_mapping),
             finish: (*p.finish).clone(),
         }
@@ -543,5 +763,7 @@ impl PreparedPlain {
     }
 }
 
+#[cfg(test)]
+mod shared_map_tests;
 #[cfg(test)]
 mod tests;

@@ -12,10 +12,11 @@
 use super::bump_map::PreparedBumpMap;
 use super::noise::{dnoise, noise};
 use super::pattern::PreparedPattern;
-use super::TextureContext;
-use glam::DVec3;
+use super::{entries_moved, moved_by, TextureContext};
+use glam::{DAffine3, DVec3};
 use scene::{Normal, NormalKind, Pattern};
 use std::f64::consts::TAU;
+use std::sync::Arc;
 
 #[derive(Clone, Debug)]
 pub enum PreparedNormal {
@@ -27,7 +28,9 @@ pub enum PreparedNormal {
     },
     Mapped {
         pattern: PreparedPattern,
-        map: Vec<(f64, PreparedNormal)>,
+        /// Shared by every use of the scene map it was prepared from
+        /// (`MapMemo`).
+        map: Arc<[(f64, PreparedNormal)]>,
     },
     BumpMap(Box<PreparedBumpMap>),
     /// A bump map whose image could not be loaded: no perturbation.
@@ -36,27 +39,41 @@ pub enum PreparedNormal {
 
 impl PreparedNormal {
     pub fn new(n: &Normal, ctx: &TextureContext) -> Self {
+        Self::moved(n, None, ctx)
+    }
+
+    /// `n` moved by `moved` (a map's transform not yet applied to its
+    /// entries, `scene::SharedMap`), as `Normal::transform` would move it.
+    pub(crate) fn moved(n: &Normal, moved: Option<&DAffine3>, ctx: &TextureContext) -> Self {
+        // A uv-mapped normal lives in the surface's uv space.
+        let moved = moved.filter(|_| !n.uv_mapping);
         match &n.kind {
             NormalKind::Pattern { pattern, slope_map } => PreparedNormal::Pattern {
-                pattern: PreparedPattern::with_context(pattern, ctx),
+                pattern: PreparedPattern::with_context_moved(pattern, moved, ctx),
                 slope_map: slope_map.clone(),
                 bump_size: n.bump_size,
                 accuracy: if n.accuracy > 0.0 { n.accuracy } else { 0.02 },
             },
-            NormalKind::NormalMapped { pattern, map } => PreparedNormal::Mapped {
-                pattern: PreparedPattern::with_context(pattern, ctx),
-                map: map
-                    .iter()
-                    .map(|(v, m)| (*v, PreparedNormal::new(m, ctx)))
-                    .collect(),
-            },
+            NormalKind::NormalMapped { pattern, map } => {
+                let inner = entries_moved(map.moved(), moved);
+                let inner = inner.as_ref();
+                PreparedNormal::Mapped {
+                    pattern: PreparedPattern::with_context_moved(pattern, moved, ctx),
+                    map: ctx.normal_maps.get_or_make(map, inner, || {
+                        map.entries()
+                            .iter()
+                            .map(|(v, m)| (*v, PreparedNormal::moved(m, inner, ctx)))
+                            .collect()
+                    }),
+                }
+            }
             NormalKind::BumpMap { image, use_index } => match ctx.raw_image(image) {
                 Some(img) => PreparedNormal::BumpMap(Box::new(PreparedBumpMap::new(
                     &img,
                     image,
                     n.bump_size,
                     *use_index,
-                    n.transform.world_from_local,
+                    moved_by(&n.transform.world_from_local, moved),
                 ))),
                 None => PreparedNormal::Unperturbed,
             },

@@ -86,7 +86,18 @@ pub struct PreparedPattern {
 
 impl PreparedPattern {
     pub fn new(spec: &PatternSpec, global_generator: NoiseGenerator) -> Self {
-        let pattern_from_world = spec.transform.world_from_local.inverse();
+        Self::moved(spec, None, global_generator)
+    }
+
+    /// The pattern moved by `moved` after its own transform (a map's
+    /// transform not yet applied to its entries, `scene::SharedMap`).
+    fn moved(
+        spec: &PatternSpec,
+        moved: Option<&DAffine3>,
+        global_generator: NoiseGenerator,
+    ) -> Self {
+        let world_from_pattern = super::moved_by(&spec.transform.world_from_local, moved);
+        let pattern_from_world = world_from_pattern.inverse();
         let pattern = match &spec.pattern {
             // POV-Ray normalises the gradient direction.
             Pattern::Gradient(v) => Pattern::Gradient(v.normalize_or_zero()),
@@ -97,7 +108,7 @@ impl PreparedPattern {
             pattern,
             pattern_from_world,
             world_gradient_from_pattern: pattern_from_world.matrix3.transpose(),
-            pattern_normal_from_world: spec.transform.world_from_local.matrix3.transpose(),
+            pattern_normal_from_world: world_from_pattern.matrix3.transpose(),
             warps: spec.warps.iter().rev().map(PreparedWarp::new).collect(),
             turbulence: spec
                 .turbulence
@@ -126,7 +137,17 @@ impl PreparedPattern {
     /// voxels; a file that cannot be read is reported in `ctx.errors` and
     /// reads 0).
     pub fn with_context(spec: &PatternSpec, ctx: &TextureContext) -> Self {
-        let mut prepared = PreparedPattern::new(spec, ctx.noise_generator);
+        Self::with_context_moved(spec, None, ctx)
+    }
+
+    /// [`PreparedPattern::with_context`], moved by `moved` after the
+    /// pattern's own transform.
+    pub(crate) fn with_context_moved(
+        spec: &PatternSpec,
+        moved: Option<&DAffine3>,
+        ctx: &TextureContext,
+    ) -> Self {
+        let mut prepared = PreparedPattern::moved(spec, moved, ctx.noise_generator);
         prepared.set_number_of_waves(ctx.number_of_waves);
         match &spec.pattern {
             Pattern::PigmentPattern(pg) => {

@@ -2068,18 +2068,32 @@ fn other_layered(_old: Texture, t: Texture) -> Texture {
 /// that has one counts. Measured in POV-Ray 3.7: finish `caustics c` draws
 /// the highlight of interior `caustics c/45` (docs/architecture.md, Rules).
 fn legacy_finish_interior(o: &mut scene::Object) {
-    /// Calls `f` on every finish of `t`, layers and map entries in order.
-    fn finishes(t: &Texture, f: &mut impl FnMut(&scene::Finish)) {
+    /// Calls `f` on every finish of `t`, layers and map entries in order,
+    /// except in a map `seen` holds: one already walked, which a later
+    /// walk could only repeat (declared texture maps are shared, so a map
+    /// may be reached by 2^n paths).
+    fn finishes(
+        t: &Texture,
+        seen: &mut std::collections::HashSet<*const ()>,
+        f: &mut impl FnMut(&scene::Finish),
+    ) {
         match t {
             Texture::Plain(p) => f(&p.finish),
             Texture::Layered(l) => l.iter().for_each(|p| f(&p.finish)),
-            Texture::Patterned(p) => p.map.iter().for_each(|(_, t)| finishes(t, f)),
+            Texture::Patterned(p) => {
+                if seen.insert(std::sync::Arc::as_ptr(p.map.shared()).cast()) {
+                    p.map
+                        .entries()
+                        .iter()
+                        .for_each(|(_, t)| finishes(t, seen, f));
+                }
+            }
         }
     }
     let Some(t) = &o.texture else { return };
     // The first finish that sets each wins.
     let (mut ior, mut caustics) = (None, None);
-    finishes(t, &mut |f| {
+    finishes(t, &mut Default::default(), &mut |f| {
         ior = ior.or(f.ior);
         caustics = caustics.or(f.caustics);
     });

@@ -252,7 +252,7 @@ impl<'o> Parser<'o> {
             out.push((v, entry(self)?));
         }
         self.expect(Punct::RBrace)?;
-        Ok(Arc::new(out))
+        Ok(out.into())
     }
 
     // ----- pigment -------------------------------------------------------
