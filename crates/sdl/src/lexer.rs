@@ -32,14 +32,18 @@ pub const NOT_INTERNED: Sym = Sym::MAX;
 /// The table is open addressing over `(hash, symbol)` slots: the lexer
 /// hashes a name's bytes once (word by word) and compares bytes only on a
 /// matching hash, with no `String` made for a name already known. The
-/// keywords' slots are built at compile time ([`KEYWORD_SLOTS`]) and their
-/// names are the static table's, so a new interner is one copy of them.
+/// keywords' slots are built at compile time ([`KEYWORD_SLOTS`]) and stay
+/// there, read-only: a name is looked for among them first, then in the
+/// interner's own table, which holds the other names only. (A new
+/// interner was a 32 KB copy of the keyword table, eight fresh pages and
+/// 33,000 instructions of every parse, an empty scene's among them.)
 /// The other names are kept one after another in one string, not an
 /// allocation each (the standard includes of a template scene intern
 /// about 1350 names; their mallocs were 1.3 % of its parse).
 #[derive(Debug)]
 pub struct Interner {
-    /// Slots, a power of two of them, at most half full.
+    /// Slots of the names that are not keywords, a power of two of them,
+    /// at most half full.
     slots: Vec<Slot>,
     /// The names that are not keywords, one after another.
     text: String,
@@ -64,10 +68,14 @@ const EMPTY: Sym = Sym::MAX;
 /// Keywords as symbols: `0..KEYWORD_COUNT`.
 const KEYWORD_COUNT: usize = KEYWORDS.len();
 
-/// Slots of a new interner: room for the keywords and the names of the
-/// standard includes (textures.inc, colors.inc, woods.inc and the rest of
-/// a template scene's dozen declare about 1300) without growing, in 32 KB.
-const INITIAL_SLOTS: usize = 4096;
+/// Slots of the keyword table: a tenth of them full, so that a name that
+/// is no keyword usually meets a free slot at once.
+const KEYWORD_TABLE_SLOTS: usize = 4096;
+
+/// Slots of a new interner's table of other names: 512 names before it
+/// grows (colors.inc declares about 130, a template scene's dozen
+/// standard includes about 1300), in 8 KB.
+const INITIAL_SLOTS: usize = 1024;
 
 /// Bytes of names a new interner has room for (a template scene's are
 /// about 16 KB).
@@ -135,15 +143,15 @@ const fn home_slot(h: u64, n: usize) -> usize {
 }
 
 /// The keywords' slots, as inserting them in order into an empty table
-/// of [`INITIAL_SLOTS`] leaves them.
-static KEYWORD_SLOTS: [Slot; INITIAL_SLOTS] = {
-    let mut t = [Slot { tag: 0, sym: EMPTY }; INITIAL_SLOTS];
+/// of [`KEYWORD_TABLE_SLOTS`] leaves them.
+static KEYWORD_SLOTS: [Slot; KEYWORD_TABLE_SLOTS] = {
+    let mut t = [Slot { tag: 0, sym: EMPTY }; KEYWORD_TABLE_SLOTS];
     let mut k = 0;
     while k < KEYWORD_COUNT {
         let h = hash_name_const(KEYWORDS[k].as_bytes());
-        let mut i = home_slot(h, INITIAL_SLOTS);
+        let mut i = home_slot(h, KEYWORD_TABLE_SLOTS);
         while t[i].sym != EMPTY {
-            i = (i + 1) & (INITIAL_SLOTS - 1);
+            i = (i + 1) & (KEYWORD_TABLE_SLOTS - 1);
         }
         t[i] = Slot {
             tag: h as u32,
@@ -157,9 +165,9 @@ static KEYWORD_SLOTS: [Slot; INITIAL_SLOTS] = {
 impl Default for Interner {
     fn default() -> Self {
         Interner {
-            slots: KEYWORD_SLOTS.to_vec(),
+            slots: vec![Slot { tag: 0, sym: EMPTY }; INITIAL_SLOTS],
             text: String::with_capacity(INITIAL_NAME_BYTES),
-            ends: Vec::with_capacity(INITIAL_SLOTS / 2 - KEYWORD_COUNT),
+            ends: Vec::with_capacity(INITIAL_SLOTS / 2),
             shared: Vec::new(),
         }
     }
@@ -212,18 +220,32 @@ impl Interner {
         self.text.get(start as usize..end as usize).unwrap_or("")
     }
 
-    /// The symbol of `s`, or the free slot where it would go.
+    /// The symbol of `s`, or the free slot of the names' table where it
+    /// would go.
     #[inline(always)]
     fn find(&self, s: &[u8], h: u64) -> Result<Sym, usize> {
+        let tag = h as u32;
+        let mut i = home_slot(h, KEYWORD_TABLE_SLOTS);
+        loop {
+            let slot = KEYWORD_SLOTS[i];
+            if slot.sym == EMPTY {
+                break;
+            }
+            if slot.tag == tag && same_bytes(KEYWORDS[slot.sym as usize].as_bytes(), s) {
+                return Ok(slot.sym);
+            }
+            i = (i + 1) & (KEYWORD_TABLE_SLOTS - 1);
+        }
         let mask = self.slots.len() - 1;
         let mut i = home_slot(h, self.slots.len());
-        let tag = h as u32;
         loop {
             let slot = self.slots[i];
             if slot.sym == EMPTY {
                 return Err(i);
             }
-            if slot.tag == tag && same_bytes(self.name_bytes(slot.sym), s) {
+            if slot.tag == tag
+                && same_bytes(self.nth_name(slot.sym as usize - KEYWORD_COUNT).as_bytes(), s)
+            {
                 return Ok(slot.sym);
             }
             i = (i + 1) & mask;
@@ -235,7 +257,7 @@ impl Interner {
         // Names are ASCII but for strings that are not: no validation of
         // those (the general check cost a hundred instructions a name).
         let sym = (KEYWORD_COUNT + self.ends.len()) as Sym;
-        if (sym as usize + 1) * 2 > self.slots.len() {
+        if (self.ends.len() + 1) * 2 > self.slots.len() {
             self.grow();
         }
         let Err(at) = self.find(s, h) else {
