@@ -320,9 +320,11 @@ fn internal_failure(msg: &str) -> Failure {
 /// The parser's state once its result is out (symbol tables, macros,
 /// prepared `trace` geometry, file texts: 2 to 5 % of the parse of a scene
 /// with the standard includes to free), with the copy of the options it
-/// borrows.
+/// borrows. The parser is boxed, so that `Parsed`, which holds this, is
+/// small: results of 3.4 KB moved by value through the parse's first
+/// frames made them 14 KB, four fresh pages of the parser's stack.
 struct Leftover {
-    parser: std::mem::ManuallyDrop<parse::Parser<'static>>,
+    parser: std::mem::ManuallyDrop<Box<parse::Parser<'static>>>,
     /// From `Box::into_raw`; `parser` borrows it, so it is freed after.
     opts: *mut ParseOptions,
 }
@@ -389,7 +391,7 @@ fn parse_and_hand_back(
     // SAFETY: the options live until the `Leftover` that holds this
     // parser frees them, after the parser.
     let opts_ref: &'static ParseOptions = unsafe { &*opts };
-    let mut p = parse::Parser::new(opts_ref, dir);
+    let mut p = Box::new(parse::Parser::new(opts_ref, dir));
     let result = p.start(name, path, text).and_then(|_| p.parse_scene());
     let closed = outfile::close_all(&p.out_files);
     let result = match (result, closed) {
