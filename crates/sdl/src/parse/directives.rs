@@ -800,7 +800,16 @@ impl<'o> Parser<'o> {
             end,
         } = &*body
         {
-            let mut toks = Vec::new();
+            // Room for a token per three bytes of text: the bodies of the
+            // standard includes' macros have one per 4.5 bytes (median; one
+            // in ten has more than one per 2.9), so most are lexed without
+            // the doublings' copies, each into fresh memory (a 40-line
+            // macro is 20 KB of tokens). What is left unused is never
+            // touched, and it is freed when the tokens are copied into
+            // the body's slice. (A scratch vector kept for all bodies saved
+            // the copies too but kept its pages from other allocations:
+            // five more page faults for double_illuminate.pov.)
+            let mut toks = Vec::with_capacity((*end - *start) / 3 + 16);
             let mut pos = *start;
             loop {
                 let t = crate::lexer::next_token(*file, text, &mut pos, &mut self.interner)

@@ -22,6 +22,7 @@ mod stream;
 mod symbols;
 mod texture;
 
+use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
 use std::sync::Arc;
@@ -29,7 +30,7 @@ use std::sync::Arc;
 use scene::{PlainTexture, Scene};
 
 use crate::diag::Diagnostic;
-use crate::fxhash::StableHashMap;
+use crate::fxhash::{FxHashMap, StableHashMap};
 use crate::lexer::{Interner, Punct, Sym, Tok, Token};
 use crate::source::{FileId, SourceMap, Span};
 use crate::value::{Num, Value};
@@ -129,7 +130,7 @@ pub struct Parser<'o> {
     pub interner: Interner,
     /// Texts of the files read so far, by path; emptied when the scene
     /// writes a file (`files_changed`).
-    file_cache: StableHashMap<PathBuf, (FileId, Arc<str>)>,
+    file_cache: FxHashMap<PathBuf, (FileId, Arc<str>)>,
     /// Include files wrapped whole in `#ifndef (X) ... #end`, by file: X.
     include_guards: StableHashMap<FileId, Option<Sym>>,
     frames: Vec<Frame>,
@@ -180,15 +181,19 @@ struct AccessRoots {
     read: Vec<PathBuf>,
     write: Vec<PathBuf>,
     standard: Vec<PathBuf>,
-    /// Canonical forms of the paths checked so far.
-    canonical: std::cell::RefCell<StableHashMap<PathBuf, PathBuf>>,
+    /// Canonical forms of the paths checked so far, by their bytes (as
+    /// the probes).
+    canonical: std::cell::RefCell<FxHashMap<OsString, PathBuf>>,
     /// What `lstat` (and `stat` for a link) told of the paths probed so
     /// far: a template scene resolves its dozen includes and their
     /// includes of each other (math.inc four times) through the same
     /// folders, each failed try a system call. Files the scene writes
     /// clear it (`forget_probes`), so `#include` and `file_exists` find a
-    /// file written earlier in the same parse.
-    probes: std::cell::RefCell<StableHashMap<PathBuf, Probe>>,
+    /// file written earlier in the same parse. Keyed by the path's bytes:
+    /// `Path`'s own hash and equality go component by component (a
+    /// thousand instructions a path with SipHash), and they would take
+    /// `dir/` for `dir`, which `lstat` does not.
+    probes: std::cell::RefCell<FxHashMap<OsString, Probe>>,
 }
 
 /// What a path named when it was probed.
@@ -209,15 +214,15 @@ impl AccessRoots {
         // write root, a standard folder a library path too), and the
         // results seed the cache of canonical paths: every include found
         // in a library folder has it as its parent.
-        let mut known: StableHashMap<PathBuf, PathBuf> = StableHashMap::default();
+        let mut known: FxHashMap<OsString, PathBuf> = FxHashMap::default();
         let given = scene_dir;
         let scene_dir = canonical(given);
-        known.insert(given.to_path_buf(), scene_dir.clone());
+        known.insert(given.as_os_str().to_owned(), scene_dir.clone());
         // A canonical path is its own canonical form.
-        known.insert(scene_dir.clone(), scene_dir.clone());
+        known.insert(scene_dir.as_os_str().to_owned(), scene_dir.clone());
         let mut canon = |p: &Path| -> PathBuf {
             known
-                .entry(p.to_path_buf())
+                .entry(p.as_os_str().to_owned())
                 .or_insert_with(|| canonical(p))
                 .clone()
         };
@@ -249,7 +254,7 @@ impl AccessRoots {
     /// What `p` is, from the probe cache or one `lstat` (and a `stat` when
     /// `p` is a symbolic link).
     fn probe(&self, p: &Path) -> Probe {
-        if let Some(&k) = self.probes.borrow().get(p) {
+        if let Some(&k) = self.probes.borrow().get(p.as_os_str()) {
             return k;
         }
         let k = match p.symlink_metadata() {
@@ -263,7 +268,7 @@ impl AccessRoots {
             },
             Err(_) => Probe::Missing,
         };
-        self.probes.borrow_mut().insert(p.to_path_buf(), k);
+        self.probes.borrow_mut().insert(p.as_os_str().to_owned(), k);
         k
     }
 
@@ -284,7 +289,7 @@ impl AccessRoots {
     /// its parent and name (`dir/`, `a//b`) takes the full way: a trailing
     /// `/` would make `lstat` follow a link.
     fn canonical(&self, p: &Path) -> PathBuf {
-        if let Some(c) = self.canonical.borrow().get(p) {
+        if let Some(c) = self.canonical.borrow().get(p.as_os_str()) {
             return c.clone();
         }
         let mut parts = p.components();
@@ -300,7 +305,7 @@ impl AccessRoots {
         };
         self.canonical
             .borrow_mut()
-            .insert(p.to_path_buf(), c.clone());
+            .insert(p.as_os_str().to_owned(), c.clone());
         c
     }
 }
@@ -314,7 +319,7 @@ impl<'o> Parser<'o> {
             opts,
             sources: SourceMap::new(),
             interner: Interner::default(),
-            file_cache: StableHashMap::default(),
+            file_cache: FxHashMap::default(),
             include_guards: StableHashMap::default(),
             frames: Vec::new(),
             conds: Vec::new(),
