@@ -318,7 +318,18 @@ pub struct Geometry {
     /// Per material: whether its textures read the surface's uv; empty
     /// when all may.
     uv_readers: Vec<bool>,
+    /// Per node: the top-level object it belongs to (filled as they are
+    /// built), then, once the geometry is built, that object where it is
+    /// isolated (`u32::MAX` elsewhere): its box is clear of every other
+    /// object's box and of every unbounded plane, so a ray starting on its
+    /// surface meets it before anything else if it meets it at all
+    /// ([`Geometry::intersect_from`]).
+    isolated: Vec<u32>,
 }
+
+/// At most this many top-level objects are checked for isolation (pair by
+/// pair).
+const ISOLATION_OBJECTS: usize = 64;
 
 impl Geometry {
     /// Prepares the scene's objects. A leaf without a texture takes its
@@ -345,9 +356,104 @@ impl Geometry {
         }
         let (bvh, order) = Bvh::build_objects(&boxes);
         g.bounds = boxes.iter().fold(Aabb::EMPTY, |a, b| a.union(*b));
+        g.mark_isolated(&boxes, &ids);
         g.bvh_nodes = order.iter().map(|&k| ids[k as usize]).collect();
         g.bvh = bvh;
         g
+    }
+
+    /// Turns `isolated` from each node's top-level object into that object
+    /// where it is isolated: bounded (`boxes[k]` for `ids[k]`, as the BVH
+    /// holds them), its box apart from every other one by a gap far beyond
+    /// rounding, and every unbounded object a plain plane with the whole
+    /// box on one side of it. A ray from a point of such an object's
+    /// surface that meets it there meets nothing else first: its path up to
+    /// that hit lies in the box, and every other surface outside.
+    fn mark_isolated(&mut self, boxes: &[Aabb], ids: &[u32]) {
+        let margin = |b: &Aabb| 1e-7 * (1.0 + b.min.abs().max(b.max.abs()).max_element());
+        let apart = |a: &Aabb, b: &Aabb| {
+            let m = margin(a).max(margin(b));
+            a.max.x + m < b.min.x
+                || b.max.x + m < a.min.x
+                || a.max.y + m < b.min.y
+                || b.max.y + m < a.min.y
+                || a.max.z + m < b.min.z
+                || b.max.z + m < a.min.z
+        };
+        let beside_planes = |b: &Aabb| {
+            self.unbounded.iter().all(|&u| {
+                let node = &self.nodes[u as usize];
+                let NodeKind::Leaf(leaf) = &node.kind else {
+                    return false;
+                };
+                let Primitive::Plane(plane) = &leaf.prim else {
+                    return false;
+                };
+                if node.clipped_by.len != 0 || node.bounded_by.len != 0 {
+                    return false;
+                }
+                let m = margin(b);
+                let (mut below, mut above) = (true, true);
+                for k in 0..8 {
+                    let c = DVec3::new(
+                        if k & 1 == 0 { b.min.x } else { b.max.x },
+                        if k & 2 == 0 { b.min.y } else { b.max.y },
+                        if k & 4 == 0 { b.min.z } else { b.max.z },
+                    );
+                    let q = leaf.placement.point_to_object(c);
+                    let s = plane.normal.dot(q) - plane.distance;
+                    let scale = m * (1.0 + q.abs().max_element());
+                    below &= s < -scale;
+                    above &= s > scale;
+                }
+                below || above
+            })
+        };
+        let mut alone = vec![false; self.nodes.len()];
+        if ids.len() <= ISOLATION_OBJECTS {
+            for (k, b) in boxes.iter().enumerate() {
+                alone[ids[k] as usize] = beside_planes(b)
+                    && boxes.iter().enumerate().all(|(j, o)| j == k || apart(b, o));
+            }
+        }
+        for top in &mut self.isolated {
+            if !alone[*top as usize] {
+                *top = u32::MAX;
+            }
+        }
+    }
+
+    /// The top-level object of `hit` where it is isolated (see
+    /// [`Geometry::intersect_from`]).
+    #[inline]
+    pub fn isolated_object(&self, hit: &SurfaceHit) -> Option<u32> {
+        let top = *self.isolated.get(hit.leaf as usize)?;
+        (top != u32::MAX).then_some(top)
+    }
+
+    /// [`Geometry::intersect`] for a ray from a point of the surface of
+    /// `object`, an isolated object ([`Geometry::isolated_object`]), such
+    /// as one refracted into it: where `object` has a hit it is the
+    /// nearest (the ray meets nothing else on the way there), so the other
+    /// objects are tested only when it has none. The same hit as
+    /// `intersect`, which would find it with `nearest_in` too.
+    pub fn intersect_from(
+        &self,
+        object: u32,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        kind: RayKind,
+        scratch: &mut Scratch,
+    ) -> Option<SurfaceHit> {
+        let wray = WorldRay {
+            ray,
+            inv_dir: ray.dir.recip(),
+        };
+        match self.nearest_in(object, &wray, t_min, t_max, kind, scratch) {
+            Some(h) => Some(self.surface_hit(ray, &h)),
+            None => self.intersect(ray, t_min, t_max, kind, scratch),
+        }
     }
 
     pub fn textures(&self) -> &[scene::Texture] {
@@ -1573,6 +1679,8 @@ impl Geometry {
         let inherited = self.inherit(o, inh);
         let id = self.build_node(o, Some(inherited), false);
         self.top.push((id, inherited.interior));
+        // The object's nodes are the ones built since the last one's.
+        self.isolated.resize(self.nodes.len(), id);
     }
 
     fn push_interior(&mut self, i: scene::Interior) -> u32 {
@@ -2651,6 +2759,85 @@ mod tests {
         }
         assert!(simple >= 200, "only {simple} simple nodes");
         assert!(hits > 20_000, "too few hits ({hits}) to mean anything");
+    }
+
+    /// Rays from a point of an isolated object's surface: `intersect_from`
+    /// finds the hit `intersect` finds, bit for bit, over scenes of
+    /// scattered objects and CSG of planes and boxes, some with a floor.
+    #[test]
+    fn isolated_objects_are_hit_first() {
+        let mut rng = Lcg(53);
+        let mut scratch = Scratch::default();
+        let (mut isolated, mut served) = (0, 0);
+        for scene_no in 0..24 {
+            let mut objects: Vec<Object> = (0..6 + scene_no % 7)
+                .map(|k| {
+                    let mut o = if k % 3 == 0 {
+                        // A prism: a box cut by planes (`nearest_simple`).
+                        let mut kids = vec![cube(1.0)];
+                        kids.extend((0..1 + k % 3).map(|_| plane(rng.unit(), rng.range(0.0, 0.8))));
+                        let mut o = obj(Shape::Intersection(kids));
+                        o.transform(&DAffine3::from_axis_angle(rng.unit(), rng.range(0.0, 6.0)));
+                        o
+                    } else {
+                        let mut o = random_object(&mut rng);
+                        o.transform(&DAffine3::from_scale(DVec3::splat(0.4)));
+                        o
+                    };
+                    // Every third scene crowded: few objects isolated.
+                    let spread = if scene_no % 3 == 0 { 2.0 } else { 10.0 };
+                    o.transform(&DAffine3::from_translation(rng.vec(-spread, spread)));
+                    o
+                })
+                .collect();
+            if scene_no % 2 == 0 {
+                // A floor through some of the objects.
+                objects.push(plane(DVec3::Y, rng.range(-6.0, 0.0)));
+            }
+            let g = Geometry::build(&objects);
+            isolated += g
+                .top
+                .iter()
+                .filter(|&&(id, _)| g.isolated[id as usize] == id)
+                .count();
+            for _ in 0..1000 {
+                let origin = rng.vec(-20.0, 20.0);
+                let ray = Ray::new(origin, (rng.vec(-10.0, 10.0) - origin).normalize());
+                let Some(h) =
+                    g.intersect(&ray, EPSILON, f64::INFINITY, RayKind::Camera, &mut scratch)
+                else {
+                    continue;
+                };
+                let Some(object) = g.isolated_object(&h) else {
+                    continue;
+                };
+                for _ in 0..4 {
+                    let mut dir = rng.unit();
+                    if dir.dot(h.normal) > 0.0 && rng.next_f64() < 0.8 {
+                        dir = -dir;
+                    }
+                    let next = Ray::new(h.point, dir);
+                    let full =
+                        g.intersect(&next, EPSILON, f64::INFINITY, RayKind::Camera, &mut scratch);
+                    let from = g.intersect_from(
+                        object,
+                        &next,
+                        EPSILON,
+                        f64::INFINITY,
+                        RayKind::Camera,
+                        &mut scratch,
+                    );
+                    assert_eq!(full, from, "{next:?}");
+                    served +=
+                        usize::from(full.is_some_and(|f| g.isolated[f.leaf as usize] == object));
+                }
+            }
+        }
+        assert!(isolated > 120, "only {isolated} isolated objects");
+        assert!(
+            served > 1500,
+            "only {served} rays met their isolated object"
+        );
     }
 
     /// Boxes of CSG built from infinite shapes cull nothing they should

@@ -732,7 +732,14 @@ impl Tracer {
         let mut used = 0u32;
         for d in rad.directions.iter().step_by(stride) {
             let w = t1 * d.x + t2 * d.y + n * d.z;
-            let (r, t) = self.trace(&Ray::new(p, w), depth + 1, share, RayKind::Radiosity, ctx);
+            let (r, t) = self.trace(
+                &Ray::new(p, w),
+                depth + 1,
+                share,
+                RayKind::Radiosity,
+                None,
+                ctx,
+            );
             let mut c = r.color;
             if s.max_sample > 0.0 {
                 let m = c.max_element();
@@ -816,7 +823,7 @@ impl Tracer {
             }
             return r;
         }
-        self.trace(ray, 1, 1.0, RayKind::Camera, ctx).0
+        self.trace(ray, 1, 1.0, RayKind::Camera, None, ctx).0
     }
 
     /// Whether a camera ray's radiance is a function of the ray alone. Not
@@ -857,19 +864,31 @@ impl Tracer {
     }
 
     /// Traces `ray`; returns the radiance and the hit distance (infinite
-    /// on a miss).
+    /// on a miss). `from`: an isolated object whose surface the ray leaves
+    /// into it (see [`Tracer::entering_isolated`]), tested first.
     fn trace(
         &self,
         ray: &Ray,
         depth: u32,
         weight: f64,
         kind: RayKind,
+        from: Option<u32>,
         ctx: &mut TraceContext,
     ) -> (Radiance, f64) {
         ctx.rays += 1;
-        let hit = self
-            .geometry
-            .intersect(ray, T_MIN, f64::INFINITY, kind, &mut ctx.scratch);
+        let hit = match from {
+            Some(object) => self.geometry.intersect_from(
+                object,
+                ray,
+                T_MIN,
+                f64::INFINITY,
+                kind,
+                &mut ctx.scratch,
+            ),
+            None => self
+                .geometry
+                .intersect(ray, T_MIN, f64::INFINITY, kind, &mut ctx.scratch),
+        };
         let (mut r, dist, exited) = match hit {
             None => (self.miss(ray), f64::INFINITY, None),
             Some(h) => {
@@ -965,6 +984,19 @@ impl Tracer {
             sum += intensity * crate::media::phase(kind, eccentricity, l_dir.dot(view));
         }
         sum
+    }
+
+    /// The isolated object (`Geometry::isolated_object`) of `hit` where a
+    /// ray from it along `dir` goes into it (a refracted ray entering,
+    /// a mirror ray inside): its next hit is most likely on the same
+    /// object, which is then the only one tested.
+    #[inline]
+    fn entering_isolated(&self, hit: &SurfaceHit, dir: DVec3) -> Option<u32> {
+        if dir.dot(hit.normal) < 0.0 {
+            self.geometry.isolated_object(hit)
+        } else {
+            None
+        }
     }
 
     fn texture_of(&self, index: Option<u32>) -> &PreparedTexture {
@@ -1071,7 +1103,8 @@ impl Tracer {
             }
             if let Some(m) = &mirror {
                 let rray = Ray::new(hit.point, m.dir);
-                let (r, _) = self.trace(&rray, depth + 1, m.weight, RayKind::Secondary, ctx);
+                let from = self.entering_isolated(hit, m.dir);
+                let (r, _) = self.trace(&rray, depth + 1, m.weight, RayKind::Secondary, from, ctx);
                 color += m.light(r.color) * w;
             }
         }
@@ -1233,7 +1266,8 @@ impl Tracer {
                     mirror = Some(m);
                 } else {
                     let rray = Ray::new(hit.point, m.dir);
-                    let (r, _) = self.trace(&rray, depth + 1, w, RayKind::Secondary, ctx);
+                    let from = self.entering_isolated(hit, m.dir);
+                    let (r, _) = self.trace(&rray, depth + 1, w, RayKind::Secondary, from, ctx);
                     out += m.light(r.color);
                 }
             }
@@ -1339,7 +1373,12 @@ impl Tracer {
             };
         }
         let w = if total { total_weight } else { weight };
-        let (mut r, dist) = self.trace(&tray, depth + 1, w, RayKind::Secondary, ctx);
+        let from = if inside_after {
+            self.geometry.isolated_object(hit)
+        } else {
+            None
+        };
+        let (mut r, dist) = self.trace(&tray, depth + 1, w, RayKind::Secondary, from, ctx);
         ctx.solid = solid_before;
         // Light travelling inside an interior with fade_distance is absorbed
         // where the ray leaves that object again. POV-Ray 3.7 (measured)
