@@ -914,6 +914,26 @@ impl Geometry {
     ) -> ShadowHit {
         let node = &self.nodes[id as usize];
         let NodeKind::Csg { op, children } = &node.kind else {
+            if let NodeKind::Leaf(leaf) = &node.kind {
+                // An opaque plain leaf blocks wherever the ray crosses it:
+                // the crossing's normal is never needed (an isosurface's
+                // costs six function evaluations). A mesh's faces may differ.
+                if node.clipped_by.len == 0
+                    && node.bounded_by.len == 0
+                    && !matches!(leaf.prim, Primitive::Mesh(_))
+                    && opaque(leaf.material)
+                {
+                    if node.skipped[kind as usize] {
+                        return ShadowHit::None;
+                    }
+                    let oray = leaf.placement.ray_to_object(wray.ray);
+                    return if leaf.prim.crosses(&oray, t_min, t_max, &mut scratch.local) {
+                        ShadowHit::Opaque
+                    } else {
+                        ShadowHit::None
+                    };
+                }
+            }
             return match self.nearest_in(id, wray, t_min, t_max, kind, scratch) {
                 Some(h) if opaque(self.hit_material(&h)) => ShadowHit::Opaque,
                 Some(h) => ShadowHit::Transparent(h),

@@ -248,6 +248,16 @@ impl Blob {
         first.map(|t| self.hit(ray, t))
     }
 
+    /// Whether `nearest` finds a hit, without its normal.
+    pub fn crosses(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        let mut any = false;
+        self.crossings(ray, t_min, t_max, |_| {
+            any = true;
+            true
+        });
+        any
+    }
+
     fn hit(&self, ray: &Ray, t: f64) -> LocalHit {
         let (_, g) = self.field(ray.at(t));
         LocalHit::new(t, -g, DVec2::ZERO)

@@ -154,6 +154,21 @@ impl Isosurface {
         sink.0
     }
 
+    /// Whether `nearest` finds a hit: the same search, stopped at the first
+    /// crossing before its normal is worked out.
+    pub fn crosses(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        /// Notes that a crossing was offered, and builds no hit.
+        struct Any(bool);
+        impl HitSink for Any {
+            fn offer(&mut self, _t: f64, _hit: impl FnOnce() -> LocalHit) {
+                self.0 = true;
+            }
+        }
+        let mut any = Any(false);
+        self.search(ray, t_min, t_max, true, &mut any);
+        any.0
+    }
+
     /// The march along the ray, offering crossings in increasing `t`: the
     /// container's near wall, the surface crossings, the far wall. With
     /// `first_only` it returns after the first.

@@ -414,8 +414,8 @@ impl Julia {
     }
 
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
-        self.march(ray, t_min, t_max, |h| {
-            out.push(h);
+        self.march(ray, t_min, t_max, |t, p| {
+            out.push(self.hit(t, p));
             true
         });
     }
@@ -423,16 +423,30 @@ impl Julia {
     /// The nearest crossing: the march stops at the first one.
     pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<LocalHit> {
         let mut first = None;
-        self.march(ray, t_min, t_max, |h| {
-            first = Some(h);
+        self.march(ray, t_min, t_max, |t, p| {
+            first = Some(self.hit(t, p));
             false
         });
         first
     }
 
-    /// Marches along the ray, passing each crossing in order of distance
-    /// to `found`, which says whether to go on.
-    fn march(&self, ray: &Ray, t_min: f64, t_max: f64, mut found: impl FnMut(LocalHit) -> bool) {
+    /// Whether `nearest` finds a hit, without its normal (six orbits).
+    pub fn crosses(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        let mut any = false;
+        self.march(ray, t_min, t_max, |_, _| {
+            any = true;
+            false
+        });
+        any
+    }
+
+    fn hit(&self, t: f64, p: DVec3) -> LocalHit {
+        LocalHit::new(t, self.normal(p), DVec2::ZERO)
+    }
+
+    /// Marches along the ray, passing each crossing (its `t` and point) in
+    /// order of distance to `found`, which says whether to go on.
+    fn march(&self, ray: &Ray, t_min: f64, t_max: f64, mut found: impl FnMut(f64, DVec3) -> bool) {
         let len = ray.dir.length();
         if len == 0.0 {
             return;
@@ -467,7 +481,7 @@ impl Julia {
                 let t = 0.5 * (a + c) / len;
                 if t > t_min && t < t_max {
                     let p = o + d * (t * len);
-                    if !found(LocalHit::new(t, self.normal(p), DVec2::ZERO)) {
+                    if !found(t, p) {
                         return;
                     }
                 }

@@ -308,6 +308,18 @@ impl Primitive {
         best
     }
 
+    /// Whether the ray crosses the surface in `(t_min, t_max)`: `nearest`
+    /// finds a hit exactly then. Shapes whose normals are dear find out
+    /// without one.
+    pub fn crosses(&self, ray: &Ray, t_min: f64, t_max: f64, scratch: &mut Vec<LocalHit>) -> bool {
+        match self {
+            Primitive::Isosurface(s) => s.crosses(ray, t_min, t_max),
+            Primitive::Blob(s) => s.crosses(ray, t_min, t_max),
+            Primitive::Julia(s) => s.crosses(ray, t_min, t_max),
+            _ => self.nearest(ray, t_min, t_max, scratch).is_some(),
+        }
+    }
+
     /// Whether an object-space point is inside the solid. Flat shapes
     /// (triangles, polygons, meshes without `inside_vector`) never are.
     pub fn inside(&self, p: DVec3) -> bool {
@@ -707,7 +719,8 @@ mod tests {
 
     /// `nearest` gives the hit that `intersect` lists with the least `t`
     /// (the first of equal ones), bit for bit, whatever the window:
-    /// shapes that search near to far or skip parts must not change it.
+    /// shapes that search near to far or skip parts must not change it;
+    /// and `crosses` says whether there is one.
     #[test]
     fn nearest_is_the_least_of_all_hits() {
         let mut rng = Lcg(13);
@@ -758,6 +771,11 @@ mod tests {
                     key(near),
                     key(least),
                     "{name}: {ray:?} in ({t_min}, {t_max})"
+                );
+                assert_eq!(
+                    p.crosses(&ray, t_min, t_max, &mut Vec::new()),
+                    near.is_some(),
+                    "{name} crosses: {ray:?} in ({t_min}, {t_max})"
                 );
             }
         }
