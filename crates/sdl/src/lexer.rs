@@ -244,7 +244,10 @@ impl Interner {
                 return Err(i);
             }
             if slot.tag == tag
-                && same_bytes(self.nth_name(slot.sym as usize - KEYWORD_COUNT).as_bytes(), s)
+                && same_bytes(
+                    self.nth_name(slot.sym as usize - KEYWORD_COUNT).as_bytes(),
+                    s,
+                )
             {
                 return Ok(slot.sym);
             }
