@@ -161,14 +161,7 @@ impl<'o> Parser<'o> {
         }
         self.bump();
         self.nesting += 2;
-        let v = match self.peek() {
-            Ok(Tok::Num(n)) => {
-                self.bump();
-                self.postfix(Num::Float(n))
-            }
-            Ok(_) => self.unary(),
-            Err(e) => Err(e),
-        };
+        let v = self.signed_operand();
         self.leave();
         let v = v?.map(|a| -a);
         let r = self.climb(v, ADDITIVE, MULTIPLICATIVE);
@@ -374,18 +367,23 @@ impl<'o> Parser<'o> {
 
     /// `-`, `+` or `!` and its operand.
     #[inline(never)]
-    fn unary_operator(&mut self) -> PResult<Num> {
-        let t = self.bump();
-        self.enter(t.span)?;
-        // A signed number (`-1.5`) is the common operand.
-        let v = match self.peek() {
+    /// The operand after a sign: a number token at once (`-1.5`, the
+    /// common case, with its postfix), else a unary expression.
+    fn signed_operand(&mut self) -> PResult<Num> {
+        match self.peek() {
             Ok(Tok::Num(n)) => {
                 self.bump();
                 self.postfix(Num::Float(n))
             }
             Ok(_) => self.unary(),
             Err(e) => Err(e),
-        };
+        }
+    }
+
+    fn unary_operator(&mut self) -> PResult<Num> {
+        let t = self.bump();
+        self.enter(t.span)?;
+        let v = self.signed_operand();
         self.leave();
         let v = v?;
         Ok(match t.tok {
