@@ -30,9 +30,14 @@ impl std::fmt::Write for HashWriter {
 }
 
 /// A checksum of the parsed scene and the options that decide its pixels.
+/// Shared maps are hashed once each ([`scene::debug_shared_once`]): a map
+/// used twice at every level of a deep chain does not make the text
+/// exponential.
 pub fn checksum(scene: &scene::Scene, pixel_options: &str) -> u64 {
     let mut w = HashWriter(fnv::FnvHasher::default());
-    let _ = write!(w, "{scene:?}\n{pixel_options}");
+    scene::debug_shared_once(|| {
+        let _ = write!(w, "{scene:?}\n{pixel_options}");
+    });
     w.0.finish()
 }
 
@@ -332,6 +337,29 @@ pub fn load_state(path: &Path) -> Result<Option<State>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn checksums_of_deeply_shared_maps_are_quick_and_tell_scenes_apart() {
+        // 40 levels, each using the one below twice: 2^40 paths through
+        // the maps, which the scene's plain Debug text would spell out.
+        let scene = |top: &str| {
+            let src = format!(
+                "#declare P = pigment {{ rgb 1 }}
+                 #for (I, 1, 40)
+                   #declare P = pigment {{ checker pigment {{ P }} pigment {{ P }} scale 1.5 }}
+                 #end
+                 sphere {{ 0, 1 pigment {{ P }} }}
+                 sphere {{ 0, 2 pigment {{ {top} }} }}"
+            );
+            sdl::parse_str("deep.pov", &src, &sdl::ParseOptions::default())
+                .unwrap_or_else(|_| panic!("parses"))
+                .scene
+        };
+        let a = checksum(&scene("P"), "+W8");
+        assert_eq!(a, checksum(&scene("P"), "+W8"));
+        assert_ne!(a, checksum(&scene("rgb 1"), "+W8"));
+        assert_ne!(a, checksum(&scene("P"), "+W9"));
+    }
 
     #[test]
     fn shards_tile_the_rows_exactly() {

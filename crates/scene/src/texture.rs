@@ -8,6 +8,9 @@
 //! }
 //! ```
 
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::fmt;
 use std::sync::Arc;
 
 use crate::{Color, DAffine3, DVec3, Object, Transform};
@@ -110,12 +113,61 @@ impl PlainTexture {
 /// applies it before it lets an entry change. A map held only here, with
 /// nothing kept, takes a transform at once, as an entry's own transforms
 /// would (no copy; its entries' transforms compose in scene order).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, PartialEq)]
 pub struct SharedMap<T> {
     entries: Arc<Vec<(f64, T)>>,
     /// `world_from_map`: the transforms not yet applied to the entries,
     /// the latest outermost.
     moved: Option<Box<DAffine3>>,
+}
+
+thread_local! {
+    /// While [`debug_shared_once`] runs on this thread: the shared maps
+    /// its `Debug` text has printed, by address, each with its ordinal.
+    static PRINTED: RefCell<Option<HashMap<usize, usize>>> = const { RefCell::new(None) };
+}
+
+/// Runs `f` (which formats values with `Debug`) so that a shared map met
+/// again prints as `same_as: K`, the ordinal of its first print, instead of
+/// its entries once more. A map used twice at each of 40 levels prints in
+/// 40 steps, not 2^40. The text depends only on which maps the scene
+/// shares, not on addresses, so it is the same on every run and machine
+/// (the render farm's scene checksum relies on that).
+pub fn debug_shared_once<R>(f: impl FnOnce() -> R) -> R {
+    struct Reset(Option<HashMap<usize, usize>>);
+    impl Drop for Reset {
+        fn drop(&mut self) {
+            let old = self.0.take();
+            PRINTED.with(|p| *p.borrow_mut() = old);
+        }
+    }
+    let outer = PRINTED.with(|p| p.borrow_mut().replace(HashMap::new()));
+    let _reset = Reset(outer);
+    f()
+}
+
+impl<T: fmt::Debug> fmt::Debug for SharedMap<T> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let address = Arc::as_ptr(&self.entries) as usize;
+        let again = PRINTED.with(|p| {
+            let mut p = p.borrow_mut();
+            let printed = p.as_mut()?;
+            let next = printed.len();
+            match printed.entry(address) {
+                std::collections::hash_map::Entry::Occupied(e) => Some(*e.get()),
+                std::collections::hash_map::Entry::Vacant(e) => {
+                    e.insert(next);
+                    None
+                }
+            }
+        });
+        let mut s = f.debug_struct("SharedMap");
+        match again {
+            Some(k) => s.field("same_as", &k),
+            None => s.field("entries", &self.entries),
+        };
+        s.field("moved", &self.moved).finish()
+    }
 }
 
 /// A map entry: what a transform of its map moves.
@@ -836,6 +888,26 @@ mod tests {
             PigmentKind::PigmentMapped { map, .. } => map,
             _ => panic!("not a pigment map"),
         }
+    }
+
+    #[test]
+    fn debug_text_prints_each_shared_map_once() {
+        // Each level uses the one below twice: 2^40 paths, 40 maps; every
+        // level but the lowest (two plain colours) meets its map again.
+        let mut p = Pigment::solid(Color::WHITE);
+        for _ in 0..40 {
+            p = checker(p.clone(), p);
+        }
+        let text = debug_shared_once(|| format!("{p:?}"));
+        assert_eq!(text.matches("same_as").count(), 39);
+        // About 1.4 KB a level: linear in the depth, where 2^40 paths would
+        // never finish.
+        assert!(text.len() < 40 * 2_000, "{} bytes", text.len());
+        // The same text again (ordinals, not addresses), and the ordinary
+        // text outside debug_shared_once.
+        assert_eq!(debug_shared_once(|| format!("{p:?}")), text);
+        let small = checker(Pigment::solid(Color::WHITE), Pigment::default());
+        assert!(!format!("{small:?}").contains("same_as"));
     }
 
     #[test]
