@@ -62,9 +62,20 @@ Parse times (--parse):
     waiting. `check` has no image size option: scenes see its default
     image_width and image_height (800x600), not 1x1, which matters only
     to scenes that loop over the image size (mesh_camera/ess/ess-*.pov).
+  Runs: POV-Ray --runs times; strahl three times as often, at least 9
+    (a run costs it milliseconds, POV-Ray's start-up alone 0.7 s): on a
+    shared machine a few-millisecond parse is sometimes several times
+    slower because another process took the core, and the median of more
+    runs rejects those. Each side's figure is the median of its runs.
   Processes are timed to about 0.1 ms. Ratios are strahl / POV-Ray; the
   summary gives their geometric mean and the scenes above --over.
 ";
+
+/// How many times `--parse` runs strahl for `runs` runs of POV-Ray (see
+/// PARSE_HELP).
+fn strahl_parse_runs(runs: usize) -> usize {
+    (runs * 3).max(9)
+}
 
 struct Options {
     list: PathBuf,
@@ -299,21 +310,26 @@ fn parse_bench(
     };
     let clock = StrahlClock::new(strahl, &settings, o.runs, o.cpu, scratch)?;
     println!(
-        "bench --parse: {} scenes, {} runs; {} vs {version} Parse Time at 1x1",
+        "bench --parse: {} scenes, {} runs of POV-Ray, {} of strahl; {} vs {version} Parse Time at 1x1",
         list.len(),
         o.runs,
+        strahl_parse_runs(o.runs),
         clock.describe()
     );
     let mut rows = Vec::new();
     for scene in list {
         let mut times = [Vec::new(), Vec::new()];
         let mut failed = [None, None];
-        for _ in 0..o.runs {
-            if failed[0].is_none() {
+        let strahl_runs = strahl_parse_runs(o.runs);
+        for run in 0..strahl_runs.max(o.runs) {
+            if failed[0].is_none() && run < strahl_runs {
                 match clock.parse_seconds(&scene.path)? {
                     Ok(seconds) => times[0].push(seconds),
                     Err(status) => failed[0] = Some(status),
                 }
+            }
+            if run >= o.runs {
+                continue;
             }
             if failed[1].is_none() {
                 let log = scratch.join("povray.log");
@@ -481,7 +497,12 @@ impl StrahlClock {
 /// The parse seconds of strahl's render summary line (`strahl: out.png
 /// 1x1: parse 0.0123s, render ...`) and how many decimals they have.
 pub fn strahl_parse_seconds(log: &str) -> Option<(f64, usize)> {
-    let line = log.lines().find(|l| l.starts_with("strahl: "))?;
+    // The summary is the last line that has it: a scene's `#debug` text
+    // before it may not end its line (older strahl did not break it).
+    let line = log
+        .lines()
+        .rev()
+        .find_map(|l| Some(&l[l.find("strahl: ")?..]))?;
     let figure = line.split(": parse ").nth(1)?.split('s').next()?;
     let digits = figure.split_once('.').map_or(0, |(_, d)| d.len());
     Some((figure.parse().ok()?, digits))
@@ -710,6 +731,8 @@ mod tests {
         let coarse = "strahl: o.png 1x1: parse 0.00s, render 0.01s, 1 rays, 80 rays/s\n";
         assert_eq!(strahl_parse_seconds(coarse), Some((0.0, 2)));
         assert_eq!(strahl_parse_seconds("x.pov:1:1: error: e"), None);
+        let unbroken = "Generated o.htmlstrahl: o.png 1x1: parse 0.0058s, render 0.00s\n";
+        assert_eq!(strahl_parse_seconds(unbroken), Some((0.0058, 4)));
     }
 
     #[test]

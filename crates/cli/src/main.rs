@@ -401,24 +401,37 @@ fn parse(
     opts.leak_parser_state = exits_after;
     match sdl::parse_file(input, &opts) {
         Ok(p) => {
-            for line in &p.debug_output {
-                eprint!("{line}");
-            }
+            print_debug_output(&p.debug_output);
             for w in &p.warnings {
                 eprintln!("{}", w.render(&p.sources));
             }
             Ok(Some(p))
         }
         Err(f) => {
-            for line in &f.debug_output {
-                eprint!("{line}");
-            }
+            print_debug_output(&f.debug_output);
             for w in &f.warnings {
                 eprintln!("{}", w.render(&f.sources));
             }
             eprintln!("{}", f.error.render(&f.sources));
             Ok(None)
         }
+    }
+}
+
+/// The scene's `#debug` text as it wrote it; when it ends inside a line,
+/// a line break follows, so that warnings, errors and the summary line
+/// after it start a line of their own (`FILE:LINE:COL: ...`, `strahl: ...`).
+fn print_debug_output(chunks: &[String]) {
+    for chunk in chunks {
+        eprint!("{chunk}");
+    }
+    if chunks
+        .iter()
+        .rev()
+        .find(|c| !c.is_empty())
+        .is_some_and(|c| !c.ends_with('\n'))
+    {
+        eprintln!();
     }
 }
 

@@ -656,3 +656,25 @@ fn shared_maps_render_in_the_number_of_maps() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(d.join("maps.png").exists());
 }
+
+#[test]
+fn messages_after_unterminated_debug_text_start_their_own_line() {
+    let d = tempdir("debugline");
+    std::fs::write(
+        d.join("a.pov"),
+        "#debug \"no line break\"\nsphere { 0, 1 pigment { rgb 1 } }\n",
+    )
+    .unwrap();
+    let o = strahl(&d, &["+Ia.pov", "+Oa.png", "+W2", "+H2", "-D"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(err.contains("no line break\nstrahl: "), "{err}");
+    std::fs::write(d.join("b.pov"), "#debug \"x\"\n#error \"stop\"\n").unwrap();
+    let o = strahl(&d, &["check", "b.pov"]);
+    let err = stderr(&o);
+    assert!(err.starts_with("x\nb.pov:2:"), "{err}");
+    // Text that ends its own line gets no blank line after it.
+    std::fs::write(d.join("c.pov"), "#debug \"y\\n\"\n#error \"stop\"\n").unwrap();
+    let err = stderr(&strahl(&d, &["check", "c.pov"]));
+    assert!(err.starts_with("y\nc.pov:2:"), "{err}");
+}
