@@ -316,6 +316,7 @@ impl Primitive {
             Primitive::Isosurface(s) => s.crosses(ray, t_min, t_max),
             Primitive::Blob(s) => s.crosses(ray, t_min, t_max),
             Primitive::Julia(s) => s.crosses(ray, t_min, t_max),
+            Primitive::Prism(s) => s.crosses(ray, t_min, t_max),
             _ => self.nearest(ray, t_min, t_max, scratch).is_some(),
         }
     }
@@ -528,6 +529,25 @@ mod tests {
                         (0.3, -0.3),
                         (0.3, 0.3),
                         (-0.3, 0.3),
+                    ]),
+                    open: false,
+                })),
+            ),
+            (
+                "cubic prism",
+                S::Prism(Box::new(scene::Prism {
+                    spline: scene::SplineKind::Cubic,
+                    conic: false,
+                    height1: -0.5,
+                    height2: 0.7,
+                    points: pts(&[
+                        (-1.0, 1.0),
+                        (-0.8, -0.8),
+                        (0.9, -0.7),
+                        (0.8, 0.9),
+                        (-0.7, 0.8),
+                        (-0.8, -0.8),
+                        (0.9, -0.7),
                     ]),
                     open: false,
                 })),

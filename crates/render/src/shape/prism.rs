@@ -82,6 +82,23 @@ fn inner_sides(region: &Region) -> Vec<i8> {
         .collect()
 }
 
+/// Whether the cubic `c[0] + c[1] s + c[2] s² + c[3] s³` keeps one sign
+/// on `[0, 1]` with a margin that rounding cannot cross, so `roots01`
+/// would find no root there: its Bernstein coefficients (the curve lies in
+/// their hull) are all positive or all negative, each by more than the
+/// error of evaluating it (a few units in the last place of the sum of
+/// the coefficients' sizes).
+#[inline(always)]
+fn keeps_sign(c: &[f64; 4]) -> bool {
+    let b1 = c[0] + c[1] / 3.0;
+    let b2 = b1 + (c[1] + c[2]) / 3.0;
+    let b3 = c[0] + c[1] + c[2] + c[3];
+    let margin = 1e-12 * (c[0].abs() + c[1].abs() + c[2].abs() + c[3].abs());
+    let lo = c[0].min(b1).min(b2).min(b3);
+    let hi = c[0].max(b1).max(b2).max(b3);
+    lo > margin || hi < -margin
+}
+
 impl Prism {
     /// `None` when the points make no closed curve.
     pub fn new(p: &scene::Prism) -> Option<Prism> {
@@ -148,20 +165,49 @@ impl Prism {
         self.hits(ray, t_min, t_max, &mut |h| out.push(h));
     }
 
-    /// The nearest crossing in `(t_min, t_max)`.
+    /// The nearest crossing in `(t_min, t_max)`: the first of the least `t`
+    /// that `hits` emits, found with the search bounded by the nearest so
+    /// far (a crossing at or beyond it would not replace it).
     pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<LocalHit> {
         let mut best: Option<LocalHit> = None;
-        self.hits(ray, t_min, t_max, &mut |h| {
-            if best.is_none_or(|b| h.t < b.t) {
-                best = Some(h);
-            }
+        self.hits_below(ray, t_min, t_max, &mut |h| {
+            best = Some(h);
+            h.t
         });
         best
+    }
+
+    /// Whether the ray crosses the surface in `(t_min, t_max)`: the search
+    /// stops at the first crossing it finds.
+    pub fn crosses(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        let mut found = false;
+        self.hits_below(ray, t_min, t_max, &mut |_| {
+            found = true;
+            t_min
+        });
+        found
     }
 
     /// Calls `emit` with every crossing in `(t_min, t_max)`, in no
     /// particular order.
     pub fn hits(&self, ray: &Ray, t_min: f64, t_max: f64, emit: &mut impl FnMut(LocalHit)) {
+        self.hits_below(ray, t_min, t_max, &mut |h| {
+            emit(h);
+            t_max
+        });
+    }
+
+    /// `hits` (sides first, then the nearer cap), where `emit` returns the
+    /// new upper end of the interval: crossings at or beyond it are not
+    /// computed (nor their normals and inside tests), and none is emitted
+    /// once it is at most `t_min`.
+    fn hits_below(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        emit: &mut impl FnMut(LocalHit) -> f64,
+    ) {
         let Some((u0, u1)) =
             self.bounds
                 .padded(1e-9)
@@ -186,13 +232,20 @@ impl Prism {
         } else {
             (d.z, -d.x, d.x * o.z - d.z * o.x)
         };
+        let mut limit = t_max;
         let side = |i: usize| {
+            if limit <= t_min {
+                return;
+            }
             let seg = &self.region.segments[i];
             let mut c = [0.0; 4];
             for (ci, (x, z)) in c.iter_mut().zip(seg.x.iter().zip(&seg.y)) {
                 *ci = cx * x + cz * z;
             }
             c[0] += c0;
+            if keeps_sign(&c) {
+                return;
+            }
             let mut roots = [0.0; 3];
             let n = roots01(&c, &mut roots);
             for &s in &roots[..n] {
@@ -215,7 +268,7 @@ impl Prism {
                     continue;
                 };
                 let t = u0 + dist / len;
-                if t <= t_min || t >= t_max {
+                if t <= t_min || t >= limit {
                     continue;
                 }
                 let p = ray.at(t);
@@ -246,7 +299,7 @@ impl Prism {
                 if flip {
                     n = -n;
                 }
-                emit(LocalHit::new(t, n, DVec2::new(q.x, q.y)));
+                limit = emit(LocalHit::new(t, n, DVec2::new(q.x, q.y)));
             }
         };
         // The ray's footprint in the curve plane, to skip far segments. A
@@ -271,15 +324,23 @@ impl Prism {
         if self.open || d.y == 0.0 {
             return;
         }
-        for (y, ny) in [(self.y0, -1.0), (self.y1, 1.0)] {
-            let t = u0 + (y - o.y) / d.y / len;
-            if t <= t_min || t >= t_max {
+        // The nearer cap first, so that a hit on it bounds the other's
+        // test. (Their t differ: the heights do.)
+        let cap_t = |y: f64| u0 + (y - o.y) / d.y / len;
+        let (t0, t1) = (cap_t(self.y0), cap_t(self.y1));
+        let caps = if t1 < t0 {
+            [(self.y1, 1.0, t1), (self.y0, -1.0, t0)]
+        } else {
+            [(self.y0, -1.0, t0), (self.y1, 1.0, t1)]
+        };
+        for (y, ny, t) in caps {
+            if t <= t_min || t >= limit {
                 continue;
             }
             let p = ray.at(t);
             if let Some(q) = self.section(DVec3::new(p.x, y, p.z)) {
                 if self.inside_section(q) {
-                    emit(LocalHit::new(t, DVec3::new(0.0, ny, 0.0), q));
+                    limit = emit(LocalHit::new(t, DVec3::new(0.0, ny, 0.0), q));
                 }
             }
         }
