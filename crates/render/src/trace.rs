@@ -1668,13 +1668,79 @@ impl Tracer {
         if ctx.blockers.len() < self.lights.len() {
             ctx.blockers.resize(self.lights.len(), u32::MAX);
         }
+        // `media_attenuation`: fog dims the light over the stretches of the
+        // shadow ray outside solid objects (POV-Ray 3.7, measured).
+        let fog_dims = self.lights[li].media_attenuation && !self.fogs.is_empty();
+        // The first query from `p`; most shadow rays end with it, behind an
+        // opaque surface or with nothing in the way, and skip the walk's
+        // set-up (the rest is out of line, in `shadow_walk`).
+        let ray = Ray::new(p, dir);
+        // Area lights' shadow rays test only the objects in reach.
+        let fan = ctx.fan_known.then_some(&ctx.fan[..]);
+        let seen = self.geometry.occlusion(
+            fan,
+            &ray,
+            T_MIN,
+            dist - T_MIN,
+            RayKind::Shadow,
+            &mut ctx.scratch,
+            |m| self.shadow_opaque(m),
+            |m| self.shadow_passes(m, fog_dims),
+            &mut ctx.shadow_crossings,
+            &mut ctx.blockers[li],
+        );
+        match seen {
+            Occlusion::Opaque => {
+                ctx.rays += 1;
+                (DVec3::ZERO, 0.0, false)
+            }
+            // What the walk returns when its first query passed nothing.
+            Occlusion::Clear if !fog_dims && ctx.shadow_crossings.is_empty() => {
+                ctx.rays += 1;
+                (DVec3::ONE, dist - dist, true)
+            }
+            _ => self.shadow_walk(li, p, dir, dist, fog_dims, seen, ctx),
+        }
+    }
+
+    /// Whether material `m` stops a shadow ray whole. The default texture
+    /// is opaque black.
+    #[inline]
+    fn shadow_opaque(&self, m: u32) -> bool {
+        self.geometry.materials()[m as usize]
+            .texture
+            .is_none_or(|i| self.texture_opaque[i as usize])
+    }
+
+    /// Surfaces whose filter is a constant and that need nothing else
+    /// (no caustics, no fade, not a solid that fog skips) are passed
+    /// whole by one shadow query, which lists their crossings: a clear
+    /// container's walls need no query each.
+    #[inline]
+    fn shadow_passes(&self, m: u32, fog_dims: bool) -> bool {
+        self.material_filter[m as usize].is_some() && !(fog_dims && self.is_solid(m))
+    }
+
+    /// [`Tracer::shadow_filter`] past its first query, whose result is
+    /// `first`: the light filtered through the surfaces passed, the
+    /// transparent ones met, the queries on from each.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
+    fn shadow_walk(
+        &self,
+        li: usize,
+        p: DVec3,
+        dir: DVec3,
+        dist: f64,
+        fog_dims: bool,
+        first: Occlusion,
+        ctx: &mut TraceContext,
+    ) -> (DVec3, f64, bool) {
+        let mut first = Some(first);
         let mut factor = DVec3::ONE;
         let mut origin = p;
         let mut remaining = dist;
         let materials = self.geometry.materials();
-        // `media_attenuation`: fog dims the light over the stretches of the
-        // shadow ray outside solid objects (POV-Ray 3.7, measured).
-        let fog_dims = self.lights[li].media_attenuation && !self.fogs.is_empty();
         let mut solid_len = 0.0;
         let fogged = |factor: DVec3, solid_len: f64| {
             if fog_dims && dist.is_finite() {
@@ -1684,18 +1750,6 @@ impl Tracer {
                 factor
             }
         };
-        // The default texture is opaque black.
-        let opaque = |m: u32| {
-            materials[m as usize]
-                .texture
-                .is_none_or(|i| self.texture_opaque[i as usize])
-        };
-        // Surfaces whose filter is a constant and that need nothing else
-        // (no caustics, no fade, not a solid that fog skips) are passed
-        // whole by one query, which lists their crossings: a clear
-        // container's walls need no query each.
-        let through =
-            |m: u32| self.material_filter[m as usize].is_some() && !(fog_dims && self.is_solid(m));
         // Every surface crossed counts as one shadow ray, as when each began
         // a query of its own. There is no limit on how many are crossed:
         // POV-Ray 3.7 filters the light through all of them (200 filtering
@@ -1705,20 +1759,24 @@ impl Tracer {
         loop {
             queries += 1;
             let ray = Ray::new(origin, dir);
-            // Area lights' shadow rays test only the objects in reach.
-            let fan = ctx.fan_known.then_some(&ctx.fan[..]);
-            let seen = self.geometry.occlusion(
-                fan,
-                &ray,
-                T_MIN,
-                remaining - T_MIN,
-                RayKind::Shadow,
-                &mut ctx.scratch,
-                opaque,
-                through,
-                &mut ctx.shadow_crossings,
-                &mut ctx.blockers[li],
-            );
+            let seen = match first.take() {
+                Some(seen) => seen,
+                None => {
+                    let fan = ctx.fan_known.then_some(&ctx.fan[..]);
+                    self.geometry.occlusion(
+                        fan,
+                        &ray,
+                        T_MIN,
+                        remaining - T_MIN,
+                        RayKind::Shadow,
+                        &mut ctx.scratch,
+                        |m| self.shadow_opaque(m),
+                        |m| self.shadow_passes(m, fog_dims),
+                        &mut ctx.shadow_crossings,
+                        &mut ctx.blockers[li],
+                    )
+                }
+            };
             if matches!(seen, Occlusion::Opaque) {
                 ctx.rays += 1;
                 return (DVec3::ZERO, 0.0, false);
