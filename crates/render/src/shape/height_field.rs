@@ -50,11 +50,32 @@ pub struct HeightField {
     bounds: Aabb,
 }
 
+/// `n` as a float: the same value as `n as f64` for any grid size, in one
+/// instruction (an unsigned 64-bit conversion takes six on x86-64, and the
+/// walk converts a cell index at every step).
+#[inline]
+fn float(n: usize) -> f64 {
+    n as i64 as f64
+}
+
+/// The lesser of two floats in one instruction: `f64::min`'s care for NaN
+/// costs the walk's every step several more, and no NaN reaches it (the
+/// ray met the field's box).
+#[inline]
+fn least(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
 /// The ray's parameter interval in each cell of a grid over the x-z plane
 /// (cells `size` wide from 0, columns `is`, rows `js`), visited in order
 /// along the ray from t0 to t1 until `visit` returns false. At a corner
 /// both side cells are visited (one with an empty interval), so no cell the
-/// ray touches is skipped.
+/// ray touches is skipped. A boundary's t is computed again only when the
+/// walk crosses it.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn walk(
@@ -71,32 +92,41 @@ fn walk(
         return;
     }
     let p = o + d * t0;
+    // floor(x / s) when it lies in the range, clamped to it: floor(k) >
+    // r.0 exactly when k >= r.0 + 1, and then `as` truncates as floor
+    // would (k is positive), with no call to floor.
     let cell = |x: f64, s: f64, r: (usize, usize)| {
-        let k = (x / s).floor();
-        if k > r.0 as f64 {
+        let k = x / s;
+        if k >= float(r.0 + 1) {
             (k as usize).min(r.1 - 1)
         } else {
             r.0
         }
     };
     let (mut i, mut j) = (cell(p.x, size.x, is), cell(p.z, size.y, js));
+    let bound_x = |i: usize| {
+        if d.x > 0.0 {
+            (float(i + 1) * size.x - o.x) / d.x
+        } else if d.x < 0.0 {
+            (float(i) * size.x - o.x) / d.x
+        } else {
+            f64::INFINITY
+        }
+    };
+    let bound_z = |j: usize| {
+        if d.z > 0.0 {
+            (float(j + 1) * size.y - o.z) / d.z
+        } else if d.z < 0.0 {
+            (float(j) * size.y - o.z) / d.z
+        } else {
+            f64::INFINITY
+        }
+    };
+    let (mut tx, mut tz) = (bound_x(i), bound_z(j));
     let mut ta = t0;
     loop {
-        let tx = if d.x > 0.0 {
-            ((i + 1) as f64 * size.x - o.x) / d.x
-        } else if d.x < 0.0 {
-            (i as f64 * size.x - o.x) / d.x
-        } else {
-            f64::INFINITY
-        };
-        let tz = if d.z > 0.0 {
-            ((j + 1) as f64 * size.y - o.z) / d.z
-        } else if d.z < 0.0 {
-            (j as f64 * size.y - o.z) / d.z
-        } else {
-            f64::INFINITY
-        };
-        let tb = tx.min(tz).min(t1).max(ta);
+        let tb = least(least(tz, tx), t1);
+        let tb = if tb < ta { ta } else { tb };
         if !visit(i, j, ta, tb) || tb >= t1 {
             return;
         }
@@ -108,12 +138,16 @@ fn walk(
             } else {
                 return;
             }
-        } else if d.z > 0.0 && j + 1 < js.1 {
-            j += 1;
-        } else if d.z < 0.0 && j > js.0 {
-            j -= 1;
+            tx = bound_x(i);
         } else {
-            return;
+            if d.z > 0.0 && j + 1 < js.1 {
+                j += 1;
+            } else if d.z < 0.0 && j > js.0 {
+                j -= 1;
+            } else {
+                return;
+            }
+            tz = bound_z(j);
         }
         ta = tb;
     }
@@ -308,9 +342,9 @@ impl HeightField {
     #[inline]
     fn point(&self, (i, j): (usize, usize)) -> DVec3 {
         DVec3::new(
-            i as f64 / (self.width - 1) as f64,
+            float(i) / float(self.width - 1),
             self.heights[j * self.width + i],
-            j as f64 / (self.depth - 1) as f64,
+            float(j) / float(self.depth - 1),
         )
     }
 
@@ -340,10 +374,14 @@ impl HeightField {
         let squares = (self.width - 1, self.depth - 1);
         let cell = DVec2::new(1.0 / squares.0 as f64, 1.0 / squares.1 as f64);
         let block = cell * BLOCK as f64;
+        // The rounding margin of the height test, for the largest height
+        // the ray has in the box (y is linear in t, so at an end): once per
+        // ray, not per cell.
+        let pad = 1e-9 * (1.0 + (o.y + d.y * t0).abs().max((o.y + d.y * t1).abs()));
         let overlaps = |(lo, hi): (f64, f64), ta: f64, tb: f64| {
             let (ya, yb) = (o.y + d.y * ta, o.y + d.y * tb);
-            let pad = 1e-9 * (1.0 + ya.abs().max(yb.abs()));
-            ya.min(yb) <= hi + pad && ya.max(yb) >= lo - pad
+            let (y0, y1) = if ya < yb { (ya, yb) } else { (yb, ya) };
+            y0 <= hi + pad && y1 >= lo - pad
         };
         let mut go_on = true;
         walk(
