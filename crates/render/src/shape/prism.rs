@@ -39,12 +39,43 @@ pub struct Prism {
     conic: bool,
     open: bool,
     bounds: Aabb,
+    /// `bounds` padded for the ray's first test (kept, not padded per ray).
+    padded: Aabb,
+}
+
+/// Whether two straight segments stay more than `eps` apart: neither's
+/// ends come within `eps` of the other, and they do not cross.
+fn lines_apart(a: (DVec2, DVec2), b: (DVec2, DVec2), eps: f64) -> bool {
+    let to_piece = |p: DVec2, (q0, q1): (DVec2, DVec2)| {
+        let d = q1 - q0;
+        let s = if d == DVec2::ZERO {
+            0.0
+        } else {
+            ((p - q0).dot(d) / d.length_squared()).clamp(0.0, 1.0)
+        };
+        p.distance(q0 + d * s)
+    };
+    let near = to_piece(a.0, b) <= eps
+        || to_piece(a.1, b) <= eps
+        || to_piece(b.0, a) <= eps
+        || to_piece(b.1, a) <= eps;
+    if near {
+        return false;
+    }
+    // With every end more than eps from the other piece, the sides the
+    // ends lie on are clear, and the pieces cross exactly where each
+    // separates the other's ends.
+    let side = |p: DVec2, (q0, q1): (DVec2, DVec2)| (q1 - q0).perp_dot(p - q0) > 0.0;
+    let cross = side(a.0, b) != side(a.1, b) && side(b.0, a) != side(b.1, a);
+    !cross
 }
 
 /// The side of each segment that is inside the region (see
 /// `Prism::inner_side`). A segment that no other segment comes near, but
 /// the ones it joins, is crossed by no other, so by the even-odd rule one
 /// side of it is inside all along; it is found by probing a few points.
+/// Boxes that meet tell which segments may come near; two straight
+/// segments whose boxes meet are then measured.
 fn inner_sides(region: &Region) -> Vec<i8> {
     let segs = &region.segments;
     let joined = |i: usize, j: usize| {
@@ -52,11 +83,19 @@ fn inner_sides(region: &Region) -> Vec<i8> {
         let eps = 1e-9 * (1.0 + a.at(0.0).abs().max(a.at(1.0).abs()).max_element());
         a.at(1.0).distance(b.at(0.0)) <= eps || b.at(1.0).distance(a.at(0.0)) <= eps
     };
+    // Far beyond the hit test's probe (1e-7 of the point's size).
+    let gap = 1e-5 * (1.0 + region.lo.abs().max(region.hi.abs()).max_element());
+    let apart = |i: usize, j: usize| {
+        let (a, b) = (&segs[i], &segs[j]);
+        a.degree() == 1
+            && b.degree() == 1
+            && lines_apart((a.at(0.0), a.at(1.0)), (b.at(0.0), b.at(1.0)), gap)
+    };
     (0..segs.len())
         .map(|i| {
             let (lo, hi) = region.boxes[i];
             let mut alone = true;
-            region.for_each_near(lo, hi, |j| alone &= j == i || joined(i, j));
+            region.for_each_near(lo, hi, |j| alone &= j == i || joined(i, j) || apart(i, j));
             if !alone {
                 return 0;
             }
@@ -140,6 +179,7 @@ impl Prism {
             conic,
             open,
             bounds,
+            padded: bounds.padded(1e-9),
         })
     }
 
@@ -208,11 +248,7 @@ impl Prism {
         t_max: f64,
         emit: &mut impl FnMut(LocalHit) -> f64,
     ) {
-        let Some((u0, u1)) =
-            self.bounds
-                .padded(1e-9)
-                .hit(ray.origin, ray.dir.recip(), t_min, t_max)
-        else {
+        let Some((u0, u1)) = self.padded.hit(ray.origin, ray.dir.recip(), t_min, t_max) else {
             return;
         };
         let len = ray.dir.length();
@@ -351,5 +387,65 @@ impl Prism {
             return false;
         }
         self.section(p).is_some_and(|q| self.inside_section(q))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use scene::SplineKind;
+
+    fn v(x: f64, y: f64) -> DVec2 {
+        DVec2::new(x, y)
+    }
+
+    #[test]
+    fn straight_segments_are_apart_only_when_clear() {
+        let a = (v(0.0, 0.0), v(1.0, 0.0));
+        assert!(lines_apart(a, (v(0.0, 1.0), v(1.0, 1.0)), 1e-6));
+        assert!(lines_apart(a, (v(2.0, -1.0), v(2.0, 1.0)), 1e-6));
+        // Crossing, touching at an end, and passing just within eps.
+        assert!(!lines_apart(a, (v(0.5, -1.0), v(0.5, 1.0)), 1e-6));
+        assert!(!lines_apart(a, (v(0.5, 0.0), v(0.5, 1.0)), 1e-6));
+        assert!(!lines_apart(a, (v(0.5, 1e-7), v(0.5, 1.0)), 1e-6));
+        assert!(!lines_apart(a, (v(-1.0, -1.0), v(2.0, 2.0)), 1e-6));
+    }
+
+    /// The star of objects/prism1.pov, whose segments' boxes meet at
+    /// corners: each segment knows its inner side, and it is the side a
+    /// probe finds inside.
+    #[test]
+    fn straight_segments_with_meeting_boxes_know_their_inner_side() {
+        let points = [
+            v(0.2, -1.0),
+            v(0.2, 0.2),
+            v(1.0, -0.2),
+            v(1.0, 0.2),
+            v(0.2, 1.0),
+            v(-0.2, 1.0),
+            v(-1.0, 0.2),
+            v(-1.0, -0.2),
+            v(-0.2, 0.2),
+            v(-0.2, -1.0),
+            v(0.2, -1.0),
+        ];
+        let region = Region::new(prism_segments(SplineKind::Linear, &points));
+        let sides = inner_sides(&region);
+        for (seg, &side) in region.segments.iter().zip(&sides) {
+            assert_ne!(side, 0, "{seg:?}");
+            let t = seg.tangent(0.5);
+            let n = DVec2::new(t.y, -t.x).normalize() * 1e-4;
+            assert_eq!(region.inside(seg.at(0.5) + n), side > 0, "{seg:?}");
+        }
+        // A segment crossed by another keeps no side.
+        let crossed = [
+            v(0.0, 0.0),
+            v(2.0, 0.0),
+            v(0.0, 1.0),
+            v(2.0, 1.0),
+            v(0.0, 0.0),
+        ];
+        let region = Region::new(prism_segments(SplineKind::Linear, &crossed));
+        assert!(inner_sides(&region).contains(&0));
     }
 }
