@@ -1950,17 +1950,43 @@ fn constant_shadow_filter(t: &PreparedTexture) -> Option<DVec3> {
 /// cells are one grid step wide.
 fn adaptive_cell(
     sample: &mut impl FnMut(&[(u32, u32)], &mut [DVec3], &mut TraceContext),
+    cell: (u32, u32, u32, u32),
+    c: &[DVec3; 4],
+    force: u32,
+    ctx: &mut TraceContext,
+) -> DVec3 {
+    if cell_settled(cell, c, force) {
+        return corner_mean(c);
+    }
+    adaptive_split(sample, cell, c, force, ctx)
+}
+
+/// Whether [`adaptive_cell`] takes the mean of cell `cell`'s corners `c`
+/// as it is: one grid step wide, or no split forced and the corners agree.
+#[inline(always)]
+fn cell_settled((i0, j0, i1, j1): (u32, u32, u32, u32), c: &[DVec3; 4], force: u32) -> bool {
+    let splittable = i1 - i0 > 1 || j1 - j0 > 1;
+    // Shadow samples are mostly exactly 0 or 1: equal corners agree at once.
+    let agree = |x: &DVec3| *x == c[0] || (*x - c[0]).abs().max_element() < 1.0 / 128.0;
+    !splittable || (force == 0 && agree(&c[1]) && agree(&c[2]) && agree(&c[3]))
+}
+
+#[inline(always)]
+fn corner_mean(c: &[DVec3; 4]) -> DVec3 {
+    (c[0] + c[1] + c[2] + c[3]) * 0.25
+}
+
+/// [`adaptive_cell`] of a cell that is split: its middle points sampled,
+/// and each quarter that is settled averaged here, without a call of its
+/// own (most are: 515,000 of 672,000 quarters in lights/arealit3 at
+/// 160x120 +A0.3).
+fn adaptive_split(
+    sample: &mut impl FnMut(&[(u32, u32)], &mut [DVec3], &mut TraceContext),
     (i0, j0, i1, j1): (u32, u32, u32, u32),
     c: &[DVec3; 4],
     force: u32,
     ctx: &mut TraceContext,
 ) -> DVec3 {
-    let splittable = i1 - i0 > 1 || j1 - j0 > 1;
-    // Shadow samples are mostly exactly 0 or 1: equal corners agree at once.
-    let agree = |x: &DVec3| *x == c[0] || (*x - c[0]).abs().max_element() < 1.0 / 128.0;
-    if !splittable || (force == 0 && agree(&c[1]) && agree(&c[2]) && agree(&c[3])) {
-        return (c[0] + c[1] + c[2] + c[3]) * 0.25;
-    }
     let im = (i0 + i1) / 2;
     let jm = (j0 + j1) / 2;
     let mut m = [DVec3::ZERO; 5];
@@ -1971,16 +1997,33 @@ fn adaptive_cell(
     );
     let [top, left, mid, right, bottom] = m;
     let f = force.saturating_sub(1);
-    let sum = adaptive_cell(sample, (i0, j0, im, jm), &[c[0], top, left, mid], f, ctx)
-        + adaptive_cell(sample, (im, j0, i1, jm), &[top, c[1], mid, right], f, ctx)
-        + adaptive_cell(sample, (i0, jm, im, j1), &[left, mid, c[2], bottom], f, ctx)
-        + adaptive_cell(
-            sample,
-            (im, jm, i1, j1),
-            &[mid, right, bottom, c[3]],
-            f,
-            ctx,
-        );
+    // Written out, not a closure: the compiler kept a closure out of line,
+    // a call per quarter again.
+    let (c0, q0) = ((i0, j0, im, jm), [c[0], top, left, mid]);
+    let s0 = if cell_settled(c0, &q0, f) {
+        corner_mean(&q0)
+    } else {
+        adaptive_split(sample, c0, &q0, f, ctx)
+    };
+    let (c1, q1) = ((im, j0, i1, jm), [top, c[1], mid, right]);
+    let s1 = if cell_settled(c1, &q1, f) {
+        corner_mean(&q1)
+    } else {
+        adaptive_split(sample, c1, &q1, f, ctx)
+    };
+    let (c2, q2) = ((i0, jm, im, j1), [left, mid, c[2], bottom]);
+    let s2 = if cell_settled(c2, &q2, f) {
+        corner_mean(&q2)
+    } else {
+        adaptive_split(sample, c2, &q2, f, ctx)
+    };
+    let (c3, q3) = ((im, jm, i1, j1), [mid, right, bottom, c[3]]);
+    let s3 = if cell_settled(c3, &q3, f) {
+        corner_mean(&q3)
+    } else {
+        adaptive_split(sample, c3, &q3, f, ctx)
+    };
+    let sum = s0 + s1 + s2 + s3;
     sum * 0.25
 }
 
