@@ -53,14 +53,16 @@ struct Node {
 
 impl Node {
     /// The entry parameter of the ray in the box, as [`Aabb::hit`] finds
-    /// it. With `finite` (the ray's origin and `inv_dir` are finite and
-    /// `inv_dir` has no zero component, see [`finite_ray`]) no slab
-    /// parameter can be NaN, and plain comparisons give the same answer
-    /// without the NaN-aware `min`/`max` (five instructions each, about a
-    /// third of a BVH query's instructions).
+    /// it. With [`RayClass::Finite`] (the ray's origin and `inv_dir` are
+    /// finite and `inv_dir` has no zero component) no slab parameter can
+    /// be NaN, and plain comparisons give the same answer without the
+    /// NaN-aware `min`/`max` (five instructions each, about a third of a
+    /// BVH query's instructions); [`RayClass::Parallel`] rays (some
+    /// component of `inv_dir` infinite) have their `0·∞` parameters
+    /// replaced first ([`slab_entry_parallel`]).
     ///
-    /// Inlined into the traversal loop, with the rare non-finite case out
-    /// of line (otherwise the whole test was a call, ~40 instructions, 4.5M
+    /// Inlined into the traversal loop, with the rare other rays out of
+    /// line (otherwise the whole test was a call, ~40 instructions, 4.5M
     /// times in camera_blur).
     #[inline(always)]
     fn hit(
@@ -69,14 +71,15 @@ impl Node {
         inv_dir: DVec3,
         t_min: f64,
         t_max: f64,
-        finite: bool,
+        class: RayClass,
     ) -> Option<f64> {
-        if !finite {
-            return self.hit_nan_aware(origin, inv_dir, t_min, t_max);
-        }
         let min = DVec3::new(self.min[0] as f64, self.min[1] as f64, self.min[2] as f64);
         let max = DVec3::new(self.max[0] as f64, self.max[1] as f64, self.max[2] as f64);
-        slab_entry(min, max, origin, inv_dir, t_min, t_max)
+        match class {
+            RayClass::Finite => slab_entry(min, max, origin, inv_dir, t_min, t_max),
+            RayClass::Parallel => slab_entry_parallel(min, max, origin, inv_dir, t_min, t_max),
+            RayClass::Other => self.hit_nan_aware(origin, inv_dir, t_min, t_max),
+        }
     }
 
     /// [`Node::hit`] for a ray whose slab parameters can be NaN.
@@ -102,10 +105,17 @@ fn slab_entry(
     t_min: f64,
     t_max: f64,
 ) -> Option<f64> {
-    let lo = |a: f64, b: f64| if b < a { b } else { a };
-    let hi = |a: f64, b: f64| if b > a { b } else { a };
     let t0 = (min - origin) * inv_dir;
     let t1 = (max - origin) * inv_dir;
+    slab_parameters_entry(t0, t1, t_min, t_max)
+}
+
+/// The entry parameter from the slab parameters `t0` (at `min`) and `t1`
+/// (at `max`), none of them NaN, by plain comparisons.
+#[inline(always)]
+fn slab_parameters_entry(t0: DVec3, t1: DVec3, t_min: f64, t_max: f64) -> Option<f64> {
+    let lo = |a: f64, b: f64| if b < a { b } else { a };
+    let hi = |a: f64, b: f64| if b > a { b } else { a };
     let near = hi(
         hi(hi(lo(t0.x, t1.x), lo(t0.y, t1.y)), lo(t0.z, t1.z)),
         t_min,
@@ -115,6 +125,80 @@ fn slab_entry(
         t_max,
     );
     (near <= far).then_some(near)
+}
+
+/// [`slab_entry`] for a ray with a finite origin whose `inv_dir` has no
+/// NaN or zero component but may have infinite ones (a direction parallel
+/// to an axis plane, as an orthographic camera's along `z` gives): the
+/// answer of [`Aabb::hit`], whose NaN-aware `min`/`max` drop a NaN
+/// parameter, without them (the rule out of line cost 111 instructions a
+/// node, a quarter of tex_pavement3.pov's instructions). A parameter is NaN
+/// only as `0·∞`, the origin on a side's plane with the ray parallel to
+/// it. On the near side (`min`) that NaN is taken as `inv_dir` and on the
+/// far side (`max`) as `-inv_dir`, which gives the axis the interval
+/// Aabb::hit gives it for a box with `min <= max`: where one side's
+/// parameter is NaN the other's is the same infinity, and with both NaN
+/// (a flat box) the axis bounds nothing.
+#[inline(always)]
+fn slab_entry_parallel(
+    min: DVec3,
+    max: DVec3,
+    origin: DVec3,
+    inv_dir: DVec3,
+    t_min: f64,
+    t_max: f64,
+) -> Option<f64> {
+    let or = |t: f64, v: f64| if t.is_nan() { v } else { t };
+    let t0 = (min - origin) * inv_dir;
+    let t1 = (max - origin) * inv_dir;
+    let t0 = DVec3::new(
+        or(t0.x, inv_dir.x),
+        or(t0.y, inv_dir.y),
+        or(t0.z, inv_dir.z),
+    );
+    let t1 = DVec3::new(
+        or(t1.x, -inv_dir.x),
+        or(t1.y, -inv_dir.y),
+        or(t1.z, -inv_dir.z),
+    );
+    slab_parameters_entry(t0, t1, t_min, t_max)
+}
+
+/// How a ray's slab parameters are computed: [`RayClass::Finite`] where
+/// none can be NaN ([`finite_ray`]), [`RayClass::Parallel`] where only
+/// `0·∞` can make one NaN ([`parallel_ray`]), and by the NaN-aware rule
+/// otherwise.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum RayClass {
+    Finite,
+    Parallel,
+    Other,
+}
+
+fn ray_class(origin: DVec3, inv_dir: DVec3) -> RayClass {
+    if finite_ray(origin, inv_dir) {
+        RayClass::Finite
+    } else if parallel_ray(origin, inv_dir) {
+        RayClass::Parallel
+    } else {
+        RayClass::Other
+    }
+}
+
+/// Whether the ray's origin is finite and `inv_dir` has neither NaN nor
+/// zero components (infinite ones allowed), on the bits as [`finite_ray`].
+fn parallel_ray(origin: DVec3, inv_dir: DVec3) -> bool {
+    const MAGNITUDE: u64 = !(1 << 63);
+    const INFINITE: u64 = 0x7ff0_0000_0000_0000;
+    let finite = |x: f64| ((x.to_bits() & MAGNITUDE) < INFINITE) as u8;
+    let nonzero_number = |x: f64| ((x.to_bits() & MAGNITUDE).wrapping_sub(1) < INFINITE) as u8;
+    (finite(origin.x)
+        & finite(origin.y)
+        & finite(origin.z)
+        & nonzero_number(inv_dir.x)
+        & nonzero_number(inv_dir.y)
+        & nonzero_number(inv_dir.z))
+        != 0
 }
 
 /// Whether a ray's slab parameters against finite boxes are never NaN
@@ -349,8 +433,8 @@ impl Bvh {
         mut visit: impl FnMut(u32, u32, f64) -> f64,
     ) -> f64 {
         let (l, r) = (&self.nodes[1], &self.nodes[self.nodes[0].index as usize]);
-        let hl = l.hit(origin, inv_dir, t_min, t_max, true);
-        let hr = r.hit(origin, inv_dir, t_min, t_max, true);
+        let hl = l.hit(origin, inv_dir, t_min, t_max, RayClass::Finite);
+        let hr = r.hit(origin, inv_dir, t_min, t_max, RayClass::Finite);
         let (first, second) = match (hl, hr) {
             (Some(a), Some(b)) if a <= b => ((l, a), Some((r, b))),
             (Some(a), Some(b)) => ((r, b), Some((l, a))),
@@ -417,8 +501,8 @@ impl Bvh {
         let Some(root) = self.nodes.first() else {
             return t_max;
         };
-        let finite = finite_ray(origin, inv_dir);
-        let Some(near) = root.hit(origin, inv_dir, t_min, t_max, finite) else {
+        let class = ray_class(origin, inv_dir);
+        let Some(near) = root.hit(origin, inv_dir, t_min, t_max, class) else {
             return t_max;
         };
         let mut stack = [(0u32, 0.0f64); N];
@@ -436,8 +520,8 @@ impl Bvh {
                 continue;
             }
             let (l, r) = (index + 1, node.index);
-            let hl = self.nodes[l as usize].hit(origin, inv_dir, t_min, t_max, finite);
-            let hr = self.nodes[r as usize].hit(origin, inv_dir, t_min, t_max, finite);
+            let hl = self.nodes[l as usize].hit(origin, inv_dir, t_min, t_max, class);
+            let hr = self.nodes[r as usize].hit(origin, inv_dir, t_min, t_max, class);
             match (hl, hr) {
                 (Some(a), Some(b)) => {
                     let (first, second) = if a <= b {
@@ -908,6 +992,84 @@ mod tests {
             trees > 2000 && single > 500 && several > 30,
             "{trees} {single} {several}"
         );
+    }
+
+    /// Rays parallel to axis planes (infinite `inv_dir` components) from
+    /// origins on the boxes' planes, where `0·∞` is NaN: the class's test
+    /// gives the entry parameter of the NaN-aware rule, bit for bit, and
+    /// the NaN case is met.
+    #[test]
+    fn parallel_rays_enter_boxes_as_the_nan_aware_rule_says() {
+        let mut rng = Lcg(23);
+        let grid = |rng: &mut Lcg| (rng.range(-3.0, 3.0)).round();
+        let (mut nan, mut hits, mut misses) = (0, 0, 0);
+        for k in 0..20000 {
+            let a = DVec3::new(grid(&mut rng), grid(&mut rng), grid(&mut rng));
+            let b = DVec3::new(grid(&mut rng), grid(&mut rng), grid(&mut rng));
+            let node = Node {
+                min: [
+                    a.x.min(b.x) as f32,
+                    a.y.min(b.y) as f32,
+                    a.z.min(b.z) as f32,
+                ],
+                index: 0,
+                max: [
+                    a.x.max(b.x) as f32,
+                    a.y.max(b.y) as f32,
+                    a.z.max(b.z) as f32,
+                ],
+                count: 1,
+            };
+            let o = DVec3::new(grid(&mut rng), grid(&mut rng), grid(&mut rng) - 7.0);
+            let aim = a + (b - a) * rng.next_f64();
+            let mut d = (aim - o).normalize();
+            // One or two components zero, of either sign.
+            let zero = if k % 2 == 0 { 0.0 } else { -0.0 };
+            d.x = zero;
+            if k % 3 == 0 {
+                d.y = -zero;
+            }
+            let d = d.normalize();
+            let inv = d.recip();
+            assert_eq!(ray_class(o, inv), RayClass::Parallel);
+            let (t_min, t_max) = if k % 4 == 0 {
+                (0.0, 4.0)
+            } else {
+                (1e-6, f64::INFINITY)
+            };
+            let want = node.hit_nan_aware(o, inv, t_min, t_max);
+            let got = node.hit(o, inv, t_min, t_max, RayClass::Parallel);
+            assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "case {k}");
+            let min = DVec3::new(node.min[0] as f64, node.min[1] as f64, node.min[2] as f64);
+            let max = DVec3::new(node.max[0] as f64, node.max[1] as f64, node.max[2] as f64);
+            nan += ((min - o) * inv).is_nan() as u32 | ((max - o) * inv).is_nan() as u32;
+            hits += want.is_some() as u32;
+            misses += want.is_none() as u32;
+        }
+        assert!(
+            nan > 2000 && hits > 1000 && misses > 1000,
+            "{nan} {hits} {misses}"
+        );
+    }
+
+    #[test]
+    fn ray_classes_as_the_components_say() {
+        let values = [0.0, -0.0, 1.0, f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
+        for &a in &values {
+            for &b in &values {
+                let o = DVec3::new(1.0, a, 2.0);
+                let inv = DVec3::new(b, 3.0, -1.0);
+                let numbers = inv.cmpne(DVec3::ZERO).all() && !inv.is_nan();
+                let expect = if !(o.is_finite() && numbers) {
+                    RayClass::Other
+                } else if inv.is_finite() {
+                    RayClass::Finite
+                } else {
+                    RayClass::Parallel
+                };
+                assert_eq!(ray_class(o, inv), expect, "{a} {b}");
+            }
+        }
     }
 
     #[test]
