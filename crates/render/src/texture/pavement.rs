@@ -65,12 +65,28 @@ pub fn pavement(pattern: &Pattern, p: DVec3) -> f64 {
     }
 }
 
-/// The edge bits of the layout's cell at `(i, j)` (wrapped to its period).
+/// The edge bits of the layout's cells around `(i, j)`: `f(di, dj)` reads
+/// cell `(i + di, j + dj)` (wrapped to the period) for offsets of -1 to 1.
+/// The point's cell is wrapped once, its neighbours by a step across the
+/// period's border (two `rem_euclid`s a cell were most of a triangle's
+/// nine reads).
 #[inline]
-fn flags(layout: &Layout, i: i64, j: i64) -> u8 {
+fn cells(layout: &Layout, i: i64, j: i64) -> impl Fn(i64, i64) -> u8 + '_ {
     let (w, h) = (layout.width as i64, layout.height as i64);
-    let (a, b) = (i.rem_euclid(w), j.rem_euclid(h));
-    layout.edges[(b * w + a) as usize] - b'0'
+    let (a0, b0) = (i.rem_euclid(w), j.rem_euclid(h));
+    let wrap = |x: i64, n: i64| {
+        if x < 0 {
+            x + n
+        } else if x >= n {
+            x - n
+        } else {
+            x
+        }
+    };
+    move |di, dj| {
+        let (a, b) = (wrap(a0 + di, w), wrap(b0 + dj, h));
+        layout.edges[(b * w + a) as usize] - b'0'
+    }
 }
 
 /// The corner shapes a pavement asks for: `exterior`, `interior` (0 to
@@ -114,7 +130,7 @@ fn squares(layout: &Layout, q: DVec2, corners: Corners) -> f64 {
     let (u, v) = (q.x - i, q.y - j);
     let (i, j) = (i as i64, j as i64);
     // Bit 1: the cell's low-x edge is a tile edge; bit 2: its low-z edge.
-    let f = |di: i64, dj: i64| flags(layout, i + di, j + dj);
+    let f = cells(layout, i, j);
     let here = f(0, 0);
     let (left, low) = (here & 1 != 0, here & 2 != 0);
     let (right, high) = (f(1, 0) & 1 != 0, f(0, 1) & 2 != 0);
@@ -191,7 +207,7 @@ fn triangles(layout: &Layout, q: DVec2, corners: Corners) -> f64 {
     let (fa, fb) = (a - i, b - j);
     let (i, j) = (i as i64, j as i64);
     let local = DVec2::new(fa + 0.5 * fb, fb * H);
-    let f = |di: i64, dj: i64| flags(layout, i + di, j + dj);
+    let f = cells(layout, i, j);
     // Corners as (skew offset, index of this triangle among the six
     // around the corner, counter-clockwise from +x).
     let tips = if fa + fb < 1.0 {
@@ -227,8 +243,7 @@ fn triangles(layout: &Layout, q: DVec2, corners: Corners) -> f64 {
         };
         let set = |r: usize| rays & (1 << (r % 6)) != 0;
         // Triangle k lies between rays k and k + 1.
-        let ccw = (1..=6).find(|&m| set(k + m)).unwrap_or(6);
-        let cw = (0..6).find(|&m| set(k + 6 - m)).unwrap_or(0);
+        let (ccw, cw) = edge_steps(rays, k);
         let bisector = DIRS30[(2 * k + 12 + ccw - cw) % 12];
         if dist < nearest.0 {
             nearest = (dist, ccw + cw, v, bisector);
@@ -264,6 +279,21 @@ fn triangles(layout: &Layout, q: DVec2, corners: Corners) -> f64 {
     (1.0 - d / W).clamp(0.0, 1.0)
 }
 
+/// From triangle `k` at a corner whose tile edges are the bits of `rays`
+/// (not 0), the steps to the first tile edge counter-clockwise from ray
+/// `k` (1 to 6) and clockwise from ray `k` (0 to 5): the lowest and
+/// highest set bits of the rays turned so that ray `k + 1` is bit 0 and
+/// ray `k` bit 5.
+#[inline]
+fn edge_steps(rays: u8, k: usize) -> (usize, usize) {
+    let s = (k + 1) % 6;
+    let turned = u32::from((rays >> s | rays << (6 - s)) & 63);
+    (
+        turned.trailing_zeros() as usize + 1,
+        turned.leading_zeros() as usize - 26,
+    )
+}
+
 /// Polyhexes: hexagons of circumradius 1 bevelled over √3/6, a third of
 /// their inradius (measured, docs/noise.md "Pavement"). Three hexagons
 /// meet at a corner, so by default a concave corner's mitre never
@@ -296,12 +326,8 @@ fn hexagons(layout: &Layout, q: DVec2, corners: Corners) -> f64 {
     }
     let (i, j, c) = centre;
     let r = p - c;
-    let (here, left, below, upper_left) = (
-        flags(layout, i, j),
-        flags(layout, i - 1, j),
-        flags(layout, i, j - 1),
-        flags(layout, i - 1, j + 1),
-    );
+    let f = cells(layout, i, j);
+    let (here, left, below, upper_left) = (f(0, 0), f(-1, 0), f(0, -1), f(-1, 1));
     // Edge m joins corners m and m + 1 (corner m at m·60°); its normal is
     // at m·60° + 30°.
     let edge = [
@@ -364,6 +390,18 @@ mod tests {
             form: 0,
         };
         pavement(&pattern, p)
+    }
+
+    #[test]
+    fn edge_steps_are_the_first_set_rays_either_way() {
+        for rays in 1u8..64 {
+            let set = |r: usize| rays & (1 << (r % 6)) != 0;
+            for k in 0..6 {
+                let ccw = (1..=6).find(|&m| set(k + m)).unwrap();
+                let cw = (0..6).find(|&m| set(k + 6 - m)).unwrap();
+                assert_eq!(edge_steps(rays, k), (ccw, cw), "rays {rays:06b}, k {k}");
+            }
+        }
     }
 
     #[test]
