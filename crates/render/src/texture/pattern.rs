@@ -74,6 +74,11 @@ pub struct PreparedPattern {
     phase: f64,
     wave: WaveType,
     pub block: bool,
+    /// A `checker` without warps or turbulence: [`PreparedPattern::value`]
+    /// reads it straight from the transformed point (a checkered floor's
+    /// value took about 180 instructions through the general path's
+    /// calls).
+    plain_checker: bool,
     /// The pigment of a `pigment_pattern`, prepared by `with_context`.
     pigment: Option<Arc<PreparedPigment>>,
     /// The voxels of a `density_file`, loaded by `with_context`.
@@ -103,17 +108,21 @@ impl PreparedPattern {
             Pattern::Gradient(v) => Pattern::Gradient(v.normalize_or_zero()),
             p => p.clone(),
         };
+        let turbulence = spec
+            .turbulence
+            .filter(|t| *t != DVec3::ZERO)
+            .map(|t| Turbulence::new(t, spec.octaves, spec.omega, spec.lambda));
         PreparedPattern {
             block: is_block(&pattern),
+            plain_checker: matches!(pattern, Pattern::Checker)
+                && spec.warps.is_empty()
+                && turbulence.is_none(),
             pattern,
             pattern_from_world,
             world_gradient_from_pattern: pattern_from_world.matrix3.transpose(),
             pattern_normal_from_world: world_from_pattern.matrix3.transpose(),
             warps: spec.warps.iter().rev().map(PreparedWarp::new).collect(),
-            turbulence: spec
-                .turbulence
-                .filter(|t| *t != DVec3::ZERO)
-                .map(|t| Turbulence::new(t, spec.octaves, spec.omega, spec.lambda)),
+            turbulence,
             generator: spec
                 .noise_generator
                 .map_or(global_generator, NoiseGenerator::from_number),
@@ -176,7 +185,12 @@ impl PreparedPattern {
     /// The pattern's value at a world point with unit world normal `n`:
     /// in [0, 1] for continuous patterns, the block index for block
     /// patterns.
+    #[inline]
     pub fn value(&self, p_world: DVec3, n_world: DVec3) -> f64 {
+        if self.plain_checker {
+            // What `local_point`, `raw_at_local` and `raw` give it.
+            return checker_at(self.pattern_from_world.transform_point3(p_world));
+        }
         self.value_at_local(self.local_point(p_world), n_world)
     }
 
@@ -256,11 +270,7 @@ impl PreparedPattern {
             Pattern::Dents => noise(p, g).powi(3),
             Pattern::Brick { size, mortar } => brick(p, *size, *mortar),
             Pattern::Cells => crackle::cells(p),
-            Pattern::Checker => {
-                // A tiny nudge keeps faces lying exactly on integer planes
-                // (a checkered plane at y=0) on one consistent side.
-                checker_parity(p + DVec3::splat(1e-10))
-            }
+            Pattern::Checker => checker_at(p),
             Pattern::Crackle {
                 form,
                 metric,
@@ -509,11 +519,20 @@ impl PreparedPattern {
     }
 }
 
+/// Checker's value at pattern-space point `p`.
+#[inline]
+fn checker_at(p: DVec3) -> f64 {
+    // A tiny nudge keeps faces lying exactly on integer planes (a
+    // checkered plane at y=0) on one consistent side.
+    checker_parity(p + DVec3::splat(1e-10))
+}
+
 /// Checker's value at `q`: the parity (0 or 1) of the sum of its cell's
 /// integer coordinates, `(⌊x⌋ + ⌊y⌋ + ⌊z⌋) mod 2`. Computed in integers
 /// where the coordinates allow it (the float `floor` and `rem_euclid` are
 /// library calls, a few percent of a checkered scene's time); the result is
 /// the same as the float formula's, which far points and NaN still use.
+#[inline]
 fn checker_parity(q: DVec3) -> f64 {
     // Below 2^50 the float sum of three cells is exact, as is the integer.
     const EXACT: f64 = (1u64 << 50) as f64;

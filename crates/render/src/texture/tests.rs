@@ -265,6 +265,33 @@ fn checker_alternates_and_slope_reads_the_normal() {
     assert!((s.value(DVec3::ZERO, DVec3::X) - 0.5).abs() < 1e-9);
 }
 
+/// A plain checker's value (read straight from the transformed point)
+/// is the general path's (`local_point`, `value_at_local`), bit for bit,
+/// scaled, rotated and moved, and on the cells' planes.
+#[test]
+fn plain_checker_reads_as_the_general_path() {
+    let mut s = spec(Pattern::Checker);
+    s.transform = scene::Transform::new(
+        glam::DAffine3::from_translation(DVec3::new(0.3, -2.0, 0.1))
+            * glam::DAffine3::from_rotation_y(0.4)
+            * glam::DAffine3::from_scale(DVec3::new(0.7, 1.0, 2.5)),
+    );
+    let c = PreparedPattern::new(&s, NoiseGenerator::RangeCorrected);
+    let mut rng = crate::math::Lcg(5);
+    let (mut zeros, mut ones) = (0, 0);
+    for k in 0..2000 {
+        let mut p = rng.vec(-6.0, 6.0);
+        if k % 3 == 0 {
+            p = p.round();
+        }
+        let want = c.value_at_local(c.local_point(p), DVec3::Y);
+        assert_eq!(c.value(p, DVec3::Y).to_bits(), want.to_bits(), "at {p}");
+        zeros += (want == 0.0) as u32;
+        ones += (want == 1.0) as u32;
+    }
+    assert!(zeros > 500 && ones > 500, "{zeros} {ones}");
+}
+
 /// The patterns of `testdata/fractals.list`, in its order.
 fn fractal_specs() -> Vec<PatternSpec> {
     let mandel = |iterations, exponent, interior, exterior| {
