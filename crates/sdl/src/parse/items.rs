@@ -28,18 +28,22 @@ use crate::lexer::{Interner, Punct, Tok};
 use crate::source::Span;
 use crate::value::{Spline, SplineKind, Value};
 
-/// Top-level objects a scene's object list has room for from the start.
+/// Top-level objects a scene's object list has room for from the start
+/// (20 KB of the heap), and once it outgrows them (a fresh mapping).
+const FIRST_OBJECTS: usize = 64;
 const TOP_LEVEL_OBJECTS: usize = 4096;
 
 impl<'o> Parser<'o> {
     /// Top-level statements up to the end of the scene file.
     pub fn parse_scene(&mut self) -> PResult<()> {
-        // Room for the objects of most scenes, reserved before the first:
-        // an object is 320 bytes, and a vector grown by doubling copied
+        // Room for the objects of small scenes, reserved before the first.
+        // An object is 320 bytes, and a vector grown by doubling copied
         // float5's 2,700 into fresh pages at every step (about 320 page
-        // faults of its 730). Pages of the reserve that no object reaches
-        // are never touched.
-        self.scene.objects.reserve(TOP_LEVEL_OBJECTS);
+        // faults of its 730), so the list's first growth makes room for
+        // 4096 at once, whose pages no object reaches are never touched.
+        // A first reserve that large was a fresh 1.3 MB mapping for every
+        // scene, a system call and a page fault.
+        self.scene.objects.reserve(FIRST_OBJECTS);
         loop {
             let t = self.peek_token()?;
             match t.tok {
@@ -111,6 +115,10 @@ impl<'o> Parser<'o> {
                 }
             }
             if let Some(obj) = o.object {
+                let n = self.scene.objects.len();
+                if n == self.scene.objects.capacity() && n < TOP_LEVEL_OBJECTS {
+                    self.scene.objects.reserve_exact(TOP_LEVEL_OBJECTS - n);
+                }
                 self.scene.objects.push(obj);
             }
             self.scene.lights.extend(o.lights);

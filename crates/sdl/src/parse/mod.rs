@@ -325,8 +325,10 @@ impl<'o> Parser<'o> {
             conds: Vec::new(),
             // The standard includes declare about 1500 names (textures.inc,
             // colors.inc, ...): growing the global table step by step was a
-            // visible part of their parse.
-            scopes: symbols::Scopes::with_capacity(4096),
+            // visible part of their parse, so its first growth makes room
+            // for 4096 (`Scopes::insert`). It starts with room for colors.inc's
+            // 130 in 16 KB of the heap, not a fresh 256 KB mapping.
+            scopes: symbols::Scopes::with_capacity(256),
             cur: None,
             pushback: None,
             last_span: Span::default(),

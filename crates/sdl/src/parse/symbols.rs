@@ -19,6 +19,9 @@ use crate::value::Value;
 /// No binding (end of a chain).
 const NONE: u32 = u32::MAX;
 
+/// Slots the table has room for once it outgrows its first ones.
+const GROWN_SLOTS: usize = 4096;
+
 struct Slot {
     sym: Sym,
     /// The table the binding is in (0: the scene's global table).
@@ -51,6 +54,18 @@ impl Scopes {
             free: Vec::new(),
             tables: vec![Vec::with_capacity(n)],
             spare: Vec::new(),
+        }
+    }
+
+    /// Room for [`GROWN_SLOTS`] bindings at once when the slots outgrow
+    /// their first room (later growth doubles): the standard includes
+    /// declare about 1500 names, and a table that starts that large is a
+    /// fresh mapping (a system call) that scenes with few names never need.
+    #[inline]
+    fn reserve_slots(slots: &mut Vec<Slot>) {
+        let n = slots.len();
+        if n == slots.capacity() && n < GROWN_SLOTS {
+            slots.reserve_exact(GROWN_SLOTS - n);
         }
     }
 
@@ -162,6 +177,7 @@ impl Scopes {
                 id
             }
             None => {
+                Self::reserve_slots(&mut self.slots);
                 self.slots.push(slot);
                 (self.slots.len() - 1) as u32
             }
