@@ -177,13 +177,29 @@ pub fn resolve_with(
 /// faults more.)
 pub fn read_text(path: &Path) -> std::io::Result<Arc<str>> {
     let bytes = read_bytes(path)?;
-    Ok(match std::str::from_utf8(&bytes) {
+    Ok(if ascii(&bytes) || std::str::from_utf8(&bytes).is_ok() {
         // SAFETY: `str` has the layout of `[u8]`, and the bytes were just
-        // checked to be UTF-8; the pointer comes from `Arc::into_raw` and
-        // goes back to an `Arc` once.
-        Ok(_) => unsafe { Arc::from_raw(Arc::into_raw(bytes) as *const str) },
-        Err(_) => String::from_utf8_lossy(&bytes).into(),
+        // checked to be UTF-8 (ASCII is); the pointer comes from
+        // `Arc::into_raw` and goes back to an `Arc` once.
+        unsafe { Arc::from_raw(Arc::into_raw(bytes) as *const str) }
+    } else {
+        String::from_utf8_lossy(&bytes).into()
     })
+}
+
+/// Whether `b` is all ASCII, 32 bytes a step (the standard includes are):
+/// a fifth of the instructions of the UTF-8 check, which remains for the
+/// rest.
+fn ascii(b: &[u8]) -> bool {
+    const HIGHS: u64 = 0x8080_8080_8080_8080;
+    let word = |c: &[u8]| u64::from_le_bytes(c.try_into().expect("8 bytes"));
+    let mut chunks = b.chunks_exact(32);
+    for c in &mut chunks {
+        if (word(&c[..8]) | word(&c[8..16]) | word(&c[16..24]) | word(&c[24..])) & HIGHS != 0 {
+            return false;
+        }
+    }
+    chunks.remainder().is_ascii()
 }
 
 /// The bytes of a file in an `Arc` of their length, read straight into it.
@@ -198,20 +214,27 @@ fn read_bytes(path: &Path) -> std::io::Result<Arc<[u8]>> {
     let mut buf = Arc::<[u8]>::new_uninit_slice(len);
     let dst = Arc::get_mut(&mut buf).expect("a new Arc has no other owner");
     let mut filled = 0;
-    // One byte past the expected end shows whether the file ended there.
+    // One byte past the expected end, read by the same call, shows whether
+    // the file ended there: a read of a file stops short of what it was
+    // asked for only at the end, so a read that leaves this byte unfilled
+    // has met it (a second read to see the end cost a system call, 2 to
+    // 3 µs here, per file).
     let mut probe = [0u8; 1];
     loop {
-        let (ptr, want) = if filled < len {
-            (
-                dst[filled..].as_mut_ptr().cast::<libc::c_void>(),
-                len - filled,
-            )
-        } else {
-            (probe.as_mut_ptr().cast::<libc::c_void>(), 1)
-        };
-        // SAFETY: `ptr` points to `want` writable bytes (of `dst` or of
-        // `probe`), which `read` fills with at most that many.
-        let n = unsafe { libc::read(file.as_raw_fd(), ptr, want) };
+        let rest = len - filled;
+        let parts = [
+            libc::iovec {
+                iov_base: dst[filled..].as_mut_ptr().cast::<libc::c_void>(),
+                iov_len: rest,
+            },
+            libc::iovec {
+                iov_base: probe.as_mut_ptr().cast::<libc::c_void>(),
+                iov_len: 1,
+            },
+        ];
+        // SAFETY: the two parts are `rest` writable bytes of `dst` and the
+        // byte of `probe`, which `readv` fills with at most that many.
+        let n = unsafe { libc::readv(file.as_raw_fd(), parts.as_ptr(), 2) };
         if n < 0 {
             let e = std::io::Error::last_os_error();
             if e.kind() == std::io::ErrorKind::Interrupted {
@@ -220,20 +243,20 @@ fn read_bytes(path: &Path) -> std::io::Result<Arc<[u8]>> {
             return Err(e);
         }
         let n = n as usize;
-        if filled == len {
-            if n == 0 {
-                break;
-            }
+        if n > rest {
             // The file grew while it was read: read it again the plain way.
             return std::fs::read(path).map(Arc::from);
         }
-        if n == 0 {
+        if n == 0 && filled < len {
             // It shrank: keep what there is.
             // SAFETY: the first `filled` bytes were written by `read`.
             let got = unsafe { std::slice::from_raw_parts(dst.as_ptr().cast::<u8>(), filled) };
             return Ok(Arc::from(got));
         }
         filled += n;
+        if filled == len {
+            break;
+        }
     }
     // SAFETY: all `len` bytes were written by `read`.
     Ok(unsafe { buf.assume_init() })
@@ -258,6 +281,19 @@ mod tests {
         assert_eq!(f.line_col(8), (3, 1));
         assert_eq!(f.line_text(2), "cdé");
         assert_eq!(m.location(Span::new(id, 3, 4)), "a.pov:2:1");
+    }
+
+    #[test]
+    fn ascii_finds_any_high_byte() {
+        for n in [0, 1, 31, 32, 33, 64, 100] {
+            let mut b = vec![b'a'; n];
+            assert!(ascii(&b));
+            for i in 0..n {
+                b[i] = 0xc3;
+                assert!(!ascii(&b), "length {n}, high byte at {i}");
+                b[i] = b'a';
+            }
+        }
     }
 
     #[test]
