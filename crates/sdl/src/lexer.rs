@@ -489,6 +489,25 @@ pub fn next_token(
     pos: &mut usize,
     interner: &mut Interner,
 ) -> Result<Token, Box<Diagnostic>> {
+    let mut t = Token {
+        tok: Tok::Eof,
+        span: Span::default(),
+    };
+    next_token_into(file, text, pos, interner, &mut t)?;
+    Ok(t)
+}
+
+/// [`next_token`] stored into `out` (left as it was on an error): the
+/// parser's lookahead slot is written in place, where a token returned
+/// by value was built on the stack and copied into it field by field.
+#[inline(always)]
+pub fn next_token_into(
+    file: FileId,
+    text: &str,
+    pos: &mut usize,
+    interner: &mut Interner,
+    out: &mut Token,
+) -> Result<(), Box<Diagnostic>> {
     let b = text.as_bytes();
     let mut i = *pos;
     while let Some(&c) = b.get(i) {
@@ -503,29 +522,33 @@ pub fn next_token(
         if cl & IDENT_START != 0 {
             let e = eat_ident(b, i + 1);
             *pos = e;
-            return Ok(Token {
+            *out = Token {
                 tok: Tok::Ident(interner.intern_name(&b[i..e])),
                 span: span(e),
-            });
+            };
+            return Ok(());
         }
         if cl & DIGIT != 0 {
             let (v, e) = lex_number(b, i);
             *pos = e;
-            return Ok(Token {
+            *out = Token {
                 tok: Tok::Num(v),
                 span: span(e),
-            });
+            };
+            return Ok(());
         }
         if let Some(p) = PUNCT1[c as usize] {
             *pos = i + 1;
-            return Ok(Token {
+            *out = Token {
                 tok: Tok::P(p),
                 span: span(i + 1),
-            });
+            };
+            return Ok(());
         }
     }
     *pos = i;
-    scan(file, text, pos, interner)
+    *out = scan(file, text, pos, interner)?;
+    Ok(())
 }
 
 /// The punctuation marks that are a token on their own whatever follows

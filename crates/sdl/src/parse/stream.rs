@@ -17,7 +17,7 @@ use std::rc::Rc;
 use std::sync::Arc;
 
 use crate::diag::Diagnostic;
-use crate::lexer::{next_token, skip_to_directive, Interner, Tok, Token};
+use crate::lexer::{next_token, next_token_into, skip_to_directive, Interner, Tok, Token};
 use crate::source::{FileId, Span};
 
 /// A file being read token by token.
@@ -101,9 +101,8 @@ impl TextCursor {
         }
         *out = Some(*slot);
         self.next_from = self.after;
-        match next_token(self.file, &self.text, &mut self.after, interner) {
-            Ok(n) => *slot = n,
-            Err(e) => self.next = Some(Err(e)),
+        if let Err(e) = next_token_into(self.file, &self.text, &mut self.after, interner, slot) {
+            self.next = Some(Err(e));
         }
         true
     }
