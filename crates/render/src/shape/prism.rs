@@ -210,7 +210,7 @@ impl Prism {
     /// far (a crossing at or beyond it would not replace it).
     pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<LocalHit> {
         let mut best: Option<LocalHit> = None;
-        self.hits_below(ray, t_min, t_max, &mut |h| {
+        self.hits_below::<false, _>(ray, t_min, t_max, &mut |h| {
             best = Some(h);
             h.t
         });
@@ -218,10 +218,12 @@ impl Prism {
     }
 
     /// Whether the ray crosses the surface in `(t_min, t_max)`: the search
-    /// stops at the first crossing it finds.
+    /// stops at the first crossing it finds, trying the caps first (one
+    /// inside test each, where the sides need every near segment's roots;
+    /// which crossing is found does not matter).
     pub fn crosses(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
         let mut found = false;
-        self.hits_below(ray, t_min, t_max, &mut |_| {
+        self.hits_below::<true, _>(ray, t_min, t_max, &mut |_| {
             found = true;
             t_min
         });
@@ -231,22 +233,23 @@ impl Prism {
     /// Calls `emit` with every crossing in `(t_min, t_max)`, in no
     /// particular order.
     pub fn hits(&self, ray: &Ray, t_min: f64, t_max: f64, emit: &mut impl FnMut(LocalHit)) {
-        self.hits_below(ray, t_min, t_max, &mut |h| {
+        self.hits_below::<false, _>(ray, t_min, t_max, &mut |h| {
             emit(h);
             t_max
         });
     }
 
-    /// `hits` (sides first, then the nearer cap), where `emit` returns the
+    /// `hits` (sides first, then the nearer cap; the caps first where
+    /// `CAPS_FIRST`), where `emit` returns the
     /// new upper end of the interval: crossings at or beyond it are not
     /// computed (nor their normals and inside tests), and none is emitted
     /// once it is at most `t_min`.
-    fn hits_below(
+    fn hits_below<const CAPS_FIRST: bool, F: FnMut(LocalHit) -> f64>(
         &self,
         ray: &Ray,
         t_min: f64,
         t_max: f64,
-        emit: &mut impl FnMut(LocalHit) -> f64,
+        emit: &mut F,
     ) {
         let Some((u0, u1)) = self.padded.hit(ray.origin, ray.dir.recip(), t_min, t_max) else {
             return;
@@ -268,7 +271,35 @@ impl Prism {
         } else {
             (d.z, -d.x, d.x * o.z - d.z * o.x)
         };
+        // The nearer cap first, so that a hit on it bounds the other's
+        // test. (Their t differ: the heights do.)
+        let test_caps = |limit: &mut f64, emit: &mut F| {
+            if self.open || d.y == 0.0 {
+                return;
+            }
+            let cap_t = |y: f64| u0 + (y - o.y) / d.y / len;
+            let (t0, t1) = (cap_t(self.y0), cap_t(self.y1));
+            let caps = if t1 < t0 {
+                [(self.y1, 1.0, t1), (self.y0, -1.0, t0)]
+            } else {
+                [(self.y0, -1.0, t0), (self.y1, 1.0, t1)]
+            };
+            for (y, ny, t) in caps {
+                if t <= t_min || t >= *limit {
+                    continue;
+                }
+                let p = ray.at(t);
+                if let Some(q) = self.section(DVec3::new(p.x, y, p.z)) {
+                    if self.inside_section(q) {
+                        *limit = emit(LocalHit::new(t, DVec3::new(0.0, ny, 0.0), q));
+                    }
+                }
+            }
+        };
         let mut limit = t_max;
+        if CAPS_FIRST {
+            test_caps(&mut limit, emit);
+        }
         let side = |i: usize| {
             if limit <= t_min {
                 return;
@@ -357,28 +388,8 @@ impl Prism {
         } else {
             (0..self.region.segments.len()).for_each(side);
         }
-        if self.open || d.y == 0.0 {
-            return;
-        }
-        // The nearer cap first, so that a hit on it bounds the other's
-        // test. (Their t differ: the heights do.)
-        let cap_t = |y: f64| u0 + (y - o.y) / d.y / len;
-        let (t0, t1) = (cap_t(self.y0), cap_t(self.y1));
-        let caps = if t1 < t0 {
-            [(self.y1, 1.0, t1), (self.y0, -1.0, t0)]
-        } else {
-            [(self.y0, -1.0, t0), (self.y1, 1.0, t1)]
-        };
-        for (y, ny, t) in caps {
-            if t <= t_min || t >= limit {
-                continue;
-            }
-            let p = ray.at(t);
-            if let Some(q) = self.section(DVec3::new(p.x, y, p.z)) {
-                if self.inside_section(q) {
-                    limit = emit(LocalHit::new(t, DVec3::new(0.0, ny, 0.0), q));
-                }
-            }
+        if !CAPS_FIRST {
+            test_caps(&mut limit, emit);
         }
     }
 
