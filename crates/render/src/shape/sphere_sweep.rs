@@ -43,9 +43,17 @@ impl Part {
     }
 }
 
+/// Parts per group of the coarse bounding test.
+const GROUP: usize = 8;
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct SphereSweep {
     parts: Vec<(Part, Aabb)>,
+    /// The boxes of `parts` in runs of `GROUP` (neighbours along the
+    /// sweep, so the runs are compact): a ray or point outside a run's box
+    /// is outside all of its parts' boxes, and a curved sweep has hundreds
+    /// of parts.
+    groups: Vec<Aabb>,
     bounds: Aabb,
 }
 
@@ -82,6 +90,39 @@ fn samples(kind: SweepKind, s: &[(DVec3, f64)]) -> Vec<(DVec3, f64)> {
         }
     }
     out
+}
+
+/// Whether the ray may meet the box in `(t_min, t_max)`: `Aabb::hit`'s
+/// slab test with plain comparisons (a third of its instructions, which go
+/// to NaN handling), where an axis whose slab gives NaN (a ray in a face's
+/// plane) leaves the span as it is. So it passes wherever `Aabb::hit` does
+/// (it can only also pass a box a ray grazes along a face, and a part lies
+/// strictly inside its padded box), on a part's box or its run's.
+#[inline]
+fn meets(b: &Aabb, o: DVec3, inv: DVec3, t_min: f64, t_max: f64) -> bool {
+    let (mut near, mut far) = (t_min, t_max);
+    // Written out per axis: a loop over the components stays a loop.
+    let mut slab = |min: f64, max: f64, o: f64, inv: f64| {
+        let a = (min - o) * inv;
+        let c = (max - o) * inv;
+        let (lo, hi) = if a < c {
+            (a, c)
+        } else if c <= a {
+            (c, a)
+        } else {
+            return;
+        };
+        if lo > near {
+            near = lo;
+        }
+        if hi < far {
+            far = hi;
+        }
+    };
+    slab(b.min.x, b.max.x, o.x, inv.x);
+    slab(b.min.y, b.max.y, o.y, inv.y);
+    slab(b.min.z, b.max.z, o.z, inv.z);
+    near <= far
 }
 
 impl SphereSweep {
@@ -131,11 +172,36 @@ impl SphereSweep {
             })
             .collect();
         let bounds = parts.iter().fold(Aabb::EMPTY, |a, p| a.union(p.1));
-        (!parts.is_empty()).then_some(SphereSweep { parts, bounds })
+        let groups = parts
+            .chunks(GROUP)
+            .map(|run| run.iter().fold(Aabb::EMPTY, |a, p| a.union(p.1)))
+            .collect();
+        (!parts.is_empty()).then_some(SphereSweep {
+            parts,
+            groups,
+            bounds,
+        })
     }
 
     pub fn bounds(&self) -> Aabb {
         self.bounds
+    }
+
+    /// The parts of the runs whose box passes `test`, with their indices,
+    /// in order.
+    fn parts_where<'a>(
+        &'a self,
+        test: impl Fn(&Aabb) -> bool + 'a,
+    ) -> impl Iterator<Item = (usize, &'a (Part, Aabb))> + 'a {
+        self.groups
+            .iter()
+            .enumerate()
+            .filter(move |(_, g)| test(g))
+            .flat_map(move |(g, _)| {
+                let from = g * GROUP;
+                let to = (from + GROUP).min(self.parts.len());
+                (from..to).zip(&self.parts[from..to])
+            })
     }
 
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
@@ -143,28 +209,35 @@ impl SphereSweep {
         if self.bounds.hit(ray.origin, inv, t_min, t_max).is_none() {
             return;
         }
-        let mut local = Vec::new();
-        for (i, (part, b)) in self.parts.iter().enumerate() {
-            if b.hit(ray.origin, inv, t_min, t_max).is_none() {
+        let meets = |b: &Aabb| meets(b, ray.origin, inv, t_min, t_max);
+        for (i, (part, b)) in self.parts_where(meets) {
+            if !meets(b) {
                 continue;
             }
-            local.clear();
-            part.intersect(ray, t_min, t_max, &mut local);
-            for h in &local {
+            // The part's crossings go straight to `out`; those inside
+            // another part are taken out again, the rest keep their order.
+            let start = out.len();
+            part.intersect(ray, t_min, t_max, out);
+            let mut kept = start;
+            for k in start..out.len() {
+                let h = out[k];
                 let p = ray.at(h.t);
                 let covered = self
-                    .parts
-                    .iter()
-                    .enumerate()
+                    .parts_where(|g| g.contains(p))
                     .any(|(j, (q, qb))| j != i && qb.contains(p) && q.inside(p));
                 if !covered {
-                    out.push(*h);
+                    out[kept] = h;
+                    kept += 1;
                 }
             }
+            out.truncate(kept);
         }
     }
 
     pub fn inside(&self, p: DVec3) -> bool {
-        self.bounds.contains(p) && self.parts.iter().any(|(q, b)| b.contains(p) && q.inside(p))
+        self.bounds.contains(p)
+            && self
+                .parts_where(|g| g.contains(p))
+                .any(|(_, (q, b))| b.contains(p) && q.inside(p))
     }
 }
