@@ -1674,21 +1674,7 @@ impl Tracer {
         // The first query from `p`; most shadow rays end with it, behind an
         // opaque surface or with nothing in the way, and skip the walk's
         // set-up (the rest is out of line, in `shadow_walk`).
-        let ray = Ray::new(p, dir);
-        // Area lights' shadow rays test only the objects in reach.
-        let fan = ctx.fan_known.then_some(&ctx.fan[..]);
-        let seen = self.geometry.occlusion(
-            fan,
-            &ray,
-            T_MIN,
-            dist - T_MIN,
-            RayKind::Shadow,
-            &mut ctx.scratch,
-            |m| self.shadow_opaque(m),
-            |m| self.shadow_passes(m, fog_dims),
-            &mut ctx.shadow_crossings,
-            &mut ctx.blockers[li],
-        );
+        let seen = self.shadow_query(li, &Ray::new(p, dir), dist - T_MIN, fog_dims, ctx);
         match seen {
             Occlusion::Opaque => {
                 ctx.rays += 1;
@@ -1719,6 +1705,33 @@ impl Tracer {
     #[inline]
     fn shadow_passes(&self, m: u32, fog_dims: bool) -> bool {
         self.material_filter[m as usize].is_some() && !(fog_dims && self.is_solid(m))
+    }
+
+    /// One occlusion query of a shadow ray towards light `li`, from `T_MIN`
+    /// to `t_max` along `ray`; an area light's shadow rays test only the
+    /// objects in its reach (`ctx.fan`, when known).
+    #[inline(always)]
+    fn shadow_query(
+        &self,
+        li: usize,
+        ray: &Ray,
+        t_max: f64,
+        fog_dims: bool,
+        ctx: &mut TraceContext,
+    ) -> Occlusion {
+        let fan = ctx.fan_known.then_some(&ctx.fan[..]);
+        self.geometry.occlusion(
+            fan,
+            ray,
+            T_MIN,
+            t_max,
+            RayKind::Shadow,
+            &mut ctx.scratch,
+            |m| self.shadow_opaque(m),
+            |m| self.shadow_passes(m, fog_dims),
+            &mut ctx.shadow_crossings,
+            &mut ctx.blockers[li],
+        )
     }
 
     /// [`Tracer::shadow_filter`] past its first query, whose result is
@@ -1761,21 +1774,7 @@ impl Tracer {
             let ray = Ray::new(origin, dir);
             let seen = match first.take() {
                 Some(seen) => seen,
-                None => {
-                    let fan = ctx.fan_known.then_some(&ctx.fan[..]);
-                    self.geometry.occlusion(
-                        fan,
-                        &ray,
-                        T_MIN,
-                        remaining - T_MIN,
-                        RayKind::Shadow,
-                        &mut ctx.scratch,
-                        |m| self.shadow_opaque(m),
-                        |m| self.shadow_passes(m, fog_dims),
-                        &mut ctx.shadow_crossings,
-                        &mut ctx.blockers[li],
-                    )
-                }
+                None => self.shadow_query(li, &ray, remaining - T_MIN, fog_dims, ctx),
             };
             if matches!(seen, Occlusion::Opaque) {
                 ctx.rays += 1;
