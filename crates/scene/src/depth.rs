@@ -255,18 +255,8 @@ pub(crate) fn ops_nesting(code: &[Op]) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::texture::PatternSpec;
+    use crate::texture::tests::checker;
     use crate::{Color, Span};
-
-    fn checker(a: Pigment, b: Pigment) -> Pigment {
-        Pigment {
-            kind: PigmentKind::PigmentMapped {
-                pattern: Box::new(PatternSpec::new(Pattern::Checker)),
-                map: vec![(0.0, a), (1.0, b)].into(),
-            },
-            ..Pigment::default()
-        }
-    }
 
     #[test]
     fn a_pigment_chain_counts_every_level() {

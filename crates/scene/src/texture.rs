@@ -870,10 +870,11 @@ pub fn default_color_map(p: &Pattern) -> ColorMap {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn checker(a: Pigment, b: Pigment) -> Pigment {
+    /// A checker pigment of `a` and `b` (also the depth tests' builder).
+    pub(crate) fn checker(a: Pigment, b: Pigment) -> Pigment {
         Pigment {
             kind: PigmentKind::PigmentMapped {
                 pattern: Box::new(PatternSpec::new(Pattern::Checker)),
