@@ -41,6 +41,7 @@ Times strahl against POV-Ray, alternating them, median of N runs.
                    (default 0.5, the target: half POV-Ray's parse time)
   --cpu            with --parse: compare CPU time, not wall time (for a
                    loaded machine)
+  --jobs N         with --parse: POV-Ray runs at once (default 2; see below)
 ";
 
 /// How `--parse` compares, printed with `--help`.
@@ -62,11 +63,19 @@ Parse times (--parse):
     waiting. `check` has no image size option: scenes see its default
     image_width and image_height (800x600), not 1x1, which matters only
     to scenes that loop over the image size (mesh_camera/ess/ess-*.pov).
-  Runs: POV-Ray --runs times; strahl three times as often, at least 9
-    (a run costs it milliseconds, POV-Ray's start-up alone 0.7 s): on a
-    shared machine a few-millisecond parse is sometimes several times
-    slower because another process took the core, and the median of more
-    runs rejects those. Each side's figure is the median of its runs.
+  Runs: POV-Ray --runs times, and as often as strahl when its median
+    reading is under 10 ms; strahl three times as often, at least 9 (a run
+    costs it milliseconds, POV-Ray's start-up alone 0.7 s): on a shared
+    machine a few-millisecond parse is sometimes several times slower
+    because another process took the core, and the median of more runs
+    rejects those. strahl's figure is the median of its runs. POV-Ray's
+    readings are whole milliseconds (a 1 ms clock read twice: a 1.4 ms
+    parse reads 1 or 2, an empty scene's 0.3 ms 0 or 1), so under 10 ms its
+    figure is their mean, less the readings more than a tick above the
+    median; from 10 ms on, their median.
+  --jobs: POV-Ray's runs of a scene start --jobs at a time (a run is 0.7 s
+    of wall time but about 20 ms of CPU, mostly asleep); strahl's runs
+    are one at a time.
   Processes are timed to about 0.1 ms. Ratios are strahl / POV-Ray; the
   summary gives their geometric mean and the scenes above --over.
 ";
@@ -91,6 +100,7 @@ struct Options {
     include: PathBuf,
     over: f64,
     cpu: bool,
+    jobs: usize,
 }
 
 fn parse_options(mut args: Args) -> Result<Options> {
@@ -109,6 +119,7 @@ fn parse_options(mut args: Args) -> Result<Options> {
         include: PathBuf::from(scenes::DEFAULT_INCLUDE_DIR),
         over: 0.5,
         cpu: false,
+        jobs: 2,
     };
     while let Some(arg) = args.next_arg() {
         let Arg::Flag(flag, inline) = arg else {
@@ -135,6 +146,7 @@ fn parse_options(mut args: Args) -> Result<Options> {
             "samples" => o.samples = args.value(&flag, inline)?.into(),
             "include" => o.include = args.value(&flag, inline)?.into(),
             "over" => o.over = args.parsed(&flag, inline)?,
+            "jobs" => o.jobs = args.parsed::<usize>(&flag, inline)?.max(1),
             "cpu" => {
                 args::no_value(&flag, &inline)?;
                 o.cpu = true;
@@ -317,47 +329,49 @@ fn parse_bench(
         clock.describe()
     );
     let mut rows = Vec::new();
+    let strahl_runs = strahl_parse_runs(o.runs);
     for scene in list {
         let mut times = [Vec::new(), Vec::new()];
         let mut failed = [None, None];
-        let strahl_runs = strahl_parse_runs(o.runs);
-        for run in 0..strahl_runs.max(o.runs) {
-            if failed[0].is_none() && run < strahl_runs {
+        // POV-Ray runs --runs times, then as often as strahl when its
+        // readings are short enough for the clock's ticks to matter.
+        let mut povray_runs = o.runs;
+        let mut round = 0;
+        loop {
+            if failed[0].is_none() && round < strahl_runs {
                 match clock.parse_seconds(&scene.path)? {
                     Ok(seconds) => times[0].push(seconds),
                     Err(status) => failed[0] = Some(status),
                 }
             }
-            if run >= o.runs {
-                continue;
-            }
-            if failed[1].is_none() {
-                let log = scratch.join("povray.log");
-                let outcome = runner::render(
-                    Engine::Povray,
-                    povray,
-                    &scene.path,
-                    &settings,
-                    &scratch.join("povray.png"),
-                    &log,
-                )?;
-                let text =
-                    String::from_utf8_lossy(&std::fs::read(&log).unwrap_or_default()).into_owned();
-                let seconds = if o.cpu {
-                    povray_parse_cpu_seconds(&text)
-                } else {
-                    povray_parse_seconds(&text)
-                };
-                match (outcome.status, seconds) {
-                    (Status::Ok, Some(seconds)) => times[1].push(seconds),
-                    (status, _) => failed[1] = Some(status),
+            round += 1;
+            if failed[1].is_none() && times[1].len() < povray_runs {
+                let batch = o.jobs.min(povray_runs - times[1].len());
+                for reading in povray_parse_batch(o, povray, &scene.path, &settings, scratch, batch)? {
+                    match reading {
+                        Ok(seconds) => times[1].push(seconds),
+                        Err(status) => failed[1] = Some(status),
+                    }
                 }
+                if times[1].len() >= o.runs
+                    && median(&mut times[1].clone()).is_some_and(|m| m < SHORT_PARSE)
+                {
+                    povray_runs = povray_runs.max(strahl_runs);
+                }
+            }
+            let strahl_done = failed[0].is_some() || round >= strahl_runs;
+            let povray_done = failed[1].is_some() || times[1].len() >= povray_runs;
+            if strahl_done && povray_done {
+                break;
             }
         }
         let row = Row {
             label: scene.label.clone(),
             strahl: median_or_failure(&mut times[0], failed[0]),
-            povray: median_or_failure(&mut times[1], failed[1]),
+            povray: match failed[1] {
+                Some(status) => Err(status),
+                None => tick_estimate(&mut times[1]).ok_or(Status::RenderError),
+            },
         };
         println!("  {}", row.line());
         rows.push(row);
@@ -378,6 +392,72 @@ fn parse_bench(
         println!("  {}", r.line());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// POV-Ray's parse readings below this many seconds are few clock ticks:
+/// they get more runs and [`tick_estimate`].
+const SHORT_PARSE: f64 = 0.010;
+
+/// Runs POV-Ray `count` times on `scene` at once (its runs mostly sleep:
+/// 0.7 s of wall time, 20 ms of CPU) and reads each one's parse time.
+fn povray_parse_batch(
+    o: &Options,
+    povray: &Path,
+    scene: &Path,
+    settings: &RenderSettings,
+    scratch: &Path,
+    count: usize,
+) -> Result<Vec<Timing>> {
+    std::thread::scope(|s| {
+        let jobs: Vec<_> = (0..count)
+            .map(|job| {
+                s.spawn(move || -> Result<Timing> {
+                    let log = scratch.join(format!("povray-{job}.log"));
+                    let outcome = runner::render(
+                        Engine::Povray,
+                        povray,
+                        scene,
+                        settings,
+                        &scratch.join(format!("povray-{job}.png")),
+                        &log,
+                    )?;
+                    let text = String::from_utf8_lossy(&std::fs::read(&log).unwrap_or_default())
+                        .into_owned();
+                    let seconds = if o.cpu {
+                        povray_parse_cpu_seconds(&text)
+                    } else {
+                        povray_parse_seconds(&text)
+                    };
+                    Ok(match (outcome.status, seconds) {
+                        (Status::Ok, Some(seconds)) => Ok(seconds),
+                        (status, _) => Err(status),
+                    })
+                })
+            })
+            .collect();
+        jobs.into_iter()
+            .map(|j| j.join().expect("a POV-Ray run's thread panicked"))
+            .collect()
+    })
+}
+
+/// POV-Ray's parse time from its readings. They are whole milliseconds,
+/// the difference of two readings of a 1 ms clock, so a parse of 1.4 ms
+/// reads 1 or 2 (an empty scene's 0.3 ms reads 0 or 1) and a median of
+/// them is a whole number of ticks, off by up to one. Their mean is the
+/// true time; readings more than a tick above the median (another process
+/// took the core) are left out of it. From [`SHORT_PARSE`] on, the median.
+pub fn tick_estimate(readings: &mut [f64]) -> Option<f64> {
+    let m = median(readings)?;
+    if m >= SHORT_PARSE {
+        return Some(m);
+    }
+    let kept: Vec<f64> = readings
+        .iter()
+        .copied()
+        .filter(|&r| r <= m + 0.0015)
+        .collect();
+    Some(kept.iter().sum::<f64>() / kept.len() as f64)
 }
 
 /// How strahl's parse time is measured: its own report, or wall time less
@@ -646,7 +726,7 @@ impl Row {
 
     fn line(&self) -> String {
         let t = |t: &Timing| match t {
-            Ok(s) => format!("{s:.3}"),
+            Ok(s) => format!("{s:.4}"),
             Err(status) => status.as_str().to_string(),
         };
         format!(
@@ -700,6 +780,20 @@ mod tests {
         let g = geometric_mean([2.0, 8.0].into_iter()).unwrap();
         assert!((g - 4.0).abs() < 1e-12);
         assert_eq!(geometric_mean(std::iter::empty()), None);
+    }
+
+    #[test]
+    fn tick_readings_average_below_ten_ms() {
+        assert_eq!(tick_estimate(&mut []), None);
+        // A third of an empty scene's readings are 1 ms: 0.33 ms.
+        let mut empty = [0.0, 0.001, 0.0, 0.0, 0.001, 0.0, 0.0, 0.0, 0.001];
+        assert!((tick_estimate(&mut empty).unwrap() - 0.000_333).abs() < 1e-5);
+        // An outlier far above the median is left out of the mean.
+        let mut short = [0.001, 0.002, 0.001, 0.009, 0.001, 0.002];
+        assert!((tick_estimate(&mut short).unwrap() - 0.0014).abs() < 1e-6);
+        // Long parses keep the median.
+        let mut long = [0.020, 0.021, 0.050];
+        assert_eq!(tick_estimate(&mut long), Some(0.021));
     }
 
     #[test]
