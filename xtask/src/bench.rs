@@ -347,7 +347,9 @@ fn parse_bench(
             round += 1;
             if failed[1].is_none() && times[1].len() < povray_runs {
                 let batch = o.jobs.min(povray_runs - times[1].len());
-                for reading in povray_parse_batch(o, povray, &scene.path, &settings, scratch, batch)? {
+                for reading in
+                    povray_parse_batch(o, povray, &scene.path, &settings, scratch, batch)?
+                {
                     match reading {
                         Ok(seconds) => times[1].push(seconds),
                         Err(status) => failed[1] = Some(status),
