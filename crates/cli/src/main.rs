@@ -399,31 +399,44 @@ fn parse(
     }
     let mut opts = parse_options(s, policy, frame);
     opts.leak_parser_state = exits_after;
-    match sdl::parse_file(input, &opts) {
+    // The scene's messages go to stderr in one write: stderr is unbuffered,
+    // and a write per `#debug` or warning cost ~2 us each inside the parse
+    // time (incdemo/debug.pov writes 40).
+    let mut text = String::new();
+    let result = match sdl::parse_file(input, &opts) {
         Ok(p) => {
-            print_debug_output(&p.debug_output);
+            push_debug_output(&mut text, &p.debug_output);
             for w in &p.warnings {
-                eprintln!("{}", w.render(&p.sources));
+                text.push_str(&w.render(&p.sources));
+                text.push('\n');
             }
-            Ok(Some(p))
+            Some(p)
         }
         Err(f) => {
-            print_debug_output(&f.debug_output);
+            push_debug_output(&mut text, &f.debug_output);
             for w in &f.warnings {
-                eprintln!("{}", w.render(&f.sources));
+                text.push_str(&w.render(&f.sources));
+                text.push('\n');
             }
-            eprintln!("{}", f.error.render(&f.sources));
-            Ok(None)
+            text.push_str(&f.error.render(&f.sources));
+            text.push('\n');
+            None
         }
+    };
+    if !text.is_empty() {
+        use std::io::Write;
+        // Like eprint!: a closed stderr is not the scene's failure.
+        let _ = std::io::stderr().lock().write_all(text.as_bytes());
     }
+    Ok(result)
 }
 
 /// The scene's `#debug` text as it wrote it; when it ends inside a line,
 /// a line break follows, so that warnings, errors and the summary line
 /// after it start a line of their own (`FILE:LINE:COL: ...`, `strahl: ...`).
-fn print_debug_output(chunks: &[String]) {
+fn push_debug_output(text: &mut String, chunks: &[String]) {
     for chunk in chunks {
-        eprint!("{chunk}");
+        text.push_str(chunk);
     }
     if chunks
         .iter()
@@ -431,7 +444,7 @@ fn print_debug_output(chunks: &[String]) {
         .find(|c| !c.is_empty())
         .is_some_and(|c| !c.ends_with('\n'))
     {
-        eprintln!();
+        text.push('\n');
     }
 }
 
