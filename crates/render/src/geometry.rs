@@ -534,7 +534,15 @@ impl Geometry {
                 t_end
             },
         );
-        let mut t_end = t_end;
+        // POV-Ray tests the unbounded objects first: at an exact tie with a
+        // bounded object's hit (a box standing on the floor plane, seen
+        // from inside the box), the unbounded one is the hit. Among
+        // themselves, as among bounded ones, the first declared wins.
+        let mut t_end = if best.is_some() {
+            t_end.next_up()
+        } else {
+            t_end
+        };
         for &id in &self.unbounded {
             if let Some(h) = self.nearest_unbounded(id, &wray, t_min, t_end, kind, scratch) {
                 t_end = h.local.t;
@@ -1842,6 +1850,15 @@ impl Geometry {
             let clip = &self.nodes[c as usize];
             surface = meet(surface, clip.solid);
             solid = meet(solid, clip.solid);
+            // A height field is solid below its surface at any depth, but
+            // POV-Ray bounds what it clips by its box: a cylinder clipped
+            // by one ends at the box's floor (objects/csg/hfclip.pov: "clipped
+            // on both the top and the bottom").
+            if let NodeKind::Leaf(l) = &clip.kind {
+                if matches!(l.prim, Primitive::HeightField(_)) && !clip.inverse {
+                    surface = meet(surface, clip.surface);
+                }
+            }
             clip_forms.extend(clip.forms.map(|f| f.inside));
         }
         surface = bounds::refine(surface, &clip_forms);
