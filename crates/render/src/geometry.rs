@@ -246,16 +246,31 @@ struct Node {
 /// At most this many children make a CSG node of simple leaves.
 const MAX_SIMPLE_KIDS: usize = 8;
 
-/// A crossing of a simple CSG child (see `Node::simple_kids`): its
-/// parameter, the child's index, and for boxes the face axis and whether
-/// it is the far side of the slabs (`BoxShape::slabs`). Small, as an array
-/// of them is cleared for every query.
-#[derive(Clone, Copy)]
-struct SimpleCrossing {
-    t: f64,
-    kid: u16,
-    axis: u8,
-    far: bool,
+/// A crossing of a simple CSG child (see `Node::simple_kids`), packed
+/// beside its parameter: the child's index, and for boxes the face axis
+/// and whether it is the far side of the slabs (`BoxShape::slabs`). The
+/// parameters and these tags are kept in two arrays, which are cleared
+/// for every query in a few wide stores (an array of structs took two
+/// stores a slot, 32 of the 78 instructions before the first child).
+#[derive(Clone, Copy, Default)]
+struct SimpleCrossing(u32);
+
+impl SimpleCrossing {
+    fn new(kid: usize, axis: usize, far: bool) -> Self {
+        SimpleCrossing(kid as u32 | (axis as u32) << 16 | (far as u32) << 24)
+    }
+
+    fn kid(self) -> usize {
+        (self.0 & 0xffff) as usize
+    }
+
+    fn axis(self) -> usize {
+        (self.0 >> 16 & 0xff) as usize
+    }
+
+    fn far(self) -> bool {
+        self.0 >> 24 != 0
+    }
 }
 
 impl Node {
@@ -1416,12 +1431,8 @@ impl Geometry {
         kind: RayKind,
     ) -> Option<CsgHit> {
         let ray = wray.ray;
-        let mut xs = [SimpleCrossing {
-            t: 0.0,
-            kid: 0,
-            axis: 0,
-            far: false,
-        }; 2 * MAX_SIMPLE_KIDS];
+        let mut ts = [0.0; 2 * MAX_SIMPLE_KIDS];
+        let mut xs = [SimpleCrossing::default(); 2 * MAX_SIMPLE_KIDS];
         let mut n = 0;
         for (i, &child) in kids.iter().enumerate() {
             let cnode = &self.nodes[child as usize];
@@ -1433,12 +1444,8 @@ impl Geometry {
             match &leaf.prim {
                 Primitive::Plane(plane) => {
                     if let Some(t) = plane.crossing(&oray, t_min, t_max) {
-                        xs[n] = SimpleCrossing {
-                            t,
-                            kid: i as u16,
-                            axis: 0,
-                            far: false,
-                        };
+                        ts[n] = t;
+                        xs[n] = SimpleCrossing::new(i, 0, false);
                         n += 1;
                     }
                 }
@@ -1448,12 +1455,8 @@ impl Geometry {
                     if let Some(slabs) = b.slabs(&oray) {
                         for (t, axis, sign) in slabs {
                             if t > t_min && t < t_max {
-                                xs[n] = SimpleCrossing {
-                                    t,
-                                    kid: i as u16,
-                                    axis: axis as u8,
-                                    far: sign > 0.0,
-                                };
+                                ts[n] = t;
+                                xs[n] = SimpleCrossing::new(i, axis, sign > 0.0);
                                 n += 1;
                             }
                         }
@@ -1476,17 +1479,18 @@ impl Geometry {
             }
         }
         // Insertion sort, stable, as in `nearest_csg`.
-        let xs = &mut xs[..n];
-        for j in 1..xs.len() {
+        let (ts, xs) = (&mut ts[..n], &mut xs[..n]);
+        for j in 1..n {
             let mut k = j;
-            while k > 0 && xs[k - 1].t.total_cmp(&xs[k].t).is_gt() {
+            while k > 0 && ts[k - 1].total_cmp(&ts[k]).is_gt() {
+                ts.swap(k - 1, k);
                 xs.swap(k - 1, k);
                 k -= 1;
             }
         }
         let clips = &self.links[node.clipped_by.range()];
-        for (k, x) in xs.iter().enumerate() {
-            let i = x.kid as usize;
+        for (k, (&t, &x)) in ts.iter().zip(xs.iter()).enumerate() {
+            let i = x.kid();
             let cnode = &self.nodes[kids[i] as usize];
             let NodeKind::Leaf(leaf) = &cnode.kind else {
                 unreachable!("simple children are leaves");
@@ -1494,8 +1498,8 @@ impl Geometry {
             if kind.skips(&leaf.flags) {
                 continue;
             }
-            let p = ray.at(x.t);
-            let next = xs.get(k + 1).map_or(i, |y| y.kid as usize);
+            let p = ray.at(t);
+            let next = xs.get(k + 1).map_or(i, |y| y.kid());
             let kept = op == CsgOp::Union
                 || ((next == i || self.simple_keeps(op, kids, next, p))
                     && (0..kids.len())
@@ -1505,10 +1509,10 @@ impl Geometry {
             }
             let oray = leaf.placement.ray_to_object(ray);
             let local = match &leaf.prim {
-                Primitive::Plane(plane) => plane.hit_at(&oray, x.t),
+                Primitive::Plane(plane) => plane.hit_at(&oray, t),
                 Primitive::Box(b) => {
-                    let sign = if x.far { 1.0 } else { -1.0 };
-                    b.hit(&oray, x.t, x.axis as usize, sign)
+                    let sign = if x.far() { 1.0 } else { -1.0 };
+                    b.hit(&oray, t, x.axis(), sign)
                 }
                 _ => unreachable!("simple children are planes and boxes"),
             };
