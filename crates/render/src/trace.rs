@@ -281,28 +281,24 @@ impl PreparedLight {
     }
 }
 
-/// A surface's texture evaluated at `p` (unit normal `n`) into
-/// `layers`: what `texture.evaluate(p, n, 1.0, layers)` gives, with the
-/// usual plain colour (one layer, a solid pigment, no normal) pushed in
-/// place: the evaluation's call, and the pigment's, cost more than the
-/// layer itself.
+/// The layer of the usual plain texture (one layer, a solid pigment, no
+/// normal) at a point with unit normal `n`: what `texture.evaluate`
+/// would push as its only layer, in a stack of weight 1. The evaluation's
+/// call, and the pigment's, cost more than the layer itself.
 #[inline(always)]
-fn evaluate<'a>(texture: &'a PreparedTexture, p: DVec3, n: DVec3, layers: &mut SurfaceLayers<'a>) {
+fn plain_layer(texture: &PreparedTexture, n: DVec3) -> Option<Layer<'_>> {
     if let PreparedTexture::Layers(plain) = texture {
         if let [l] = &plain[..] {
             if let (PreparedPigment::Solid(c), None) = (&l.pigment, &l.normal) {
-                let start = layers.layers.len();
-                layers.layers.push(Layer {
+                return Some(Layer {
                     color: *c,
                     finish: &l.finish,
                     normal: n,
                 });
-                layers.stacks.push((1.0, start, start + 1));
-                return;
             }
         }
     }
-    texture.evaluate(p, n, 1.0, layers);
+    None
 }
 
 /// `v.max_element() > t` by three comparisons, without `f64::max`'s NaN
@@ -336,6 +332,19 @@ fn smoothstep(a: f64, b: f64, x: f64) -> f64 {
     }
     let t = ((x - a) / (b - a)).clamp(0.0, 1.0);
     t * t * (3.0 - 2.0 * t)
+}
+
+/// What the stacks of layers of a shaded hit share (`Tracer::shade`).
+struct Surface<'a> {
+    ray: &'a Ray,
+    hit: &'a SurfaceHit,
+    /// The ray enters the object (meets the outside of its surface).
+    entering: bool,
+    interior: Option<&'a Interior>,
+    depth: u32,
+    weight: f64,
+    /// The top layer's mirror ray waits for the transmitted one.
+    may_reflect_totally: bool,
 }
 
 struct PreparedSky {
@@ -1022,30 +1031,9 @@ impl Tracer {
             (false, Some(i)) => self.texture_of(Some(i)),
             _ => self.texture_of(mat.texture),
         };
-        let mut layers = SurfaceLayers::at_uv(hit.uv);
-        match mat
+        let blob = mat
             .blob
-            .filter(|_| entering || mat.interior_texture.is_none())
-        {
-            Some(b) => self.evaluate_blob(b, hit, n, mat.texture, texture, &mut layers),
-            None => evaluate(texture, hit.point, n, &mut layers),
-        }
-
-        // Radiosity replaces the ambient term; past recursion_limit it is
-        // zero.
-        let indirect = self.radiosity.as_ref().map(|rad| {
-            let wants = ctx.rad_level < rad.settings.recursion_limit
-                && layers
-                    .layers
-                    .iter()
-                    .any(|l| l.finish.diffuse != 0.0 && l.color.f + l.color.t < 1.0);
-            if wants {
-                self.irradiance(rad, hit.point, n, hit.t, depth, ctx) * rad.settings.brightness
-            } else {
-                DVec3::ZERO
-            }
-        });
-
+            .filter(|_| entering || mat.interior_texture.is_none());
         // Where the refracted ray would be reflected totally, POV-Ray 3.7
         // traces one mirror ray whose light arrives whole, untinted, in
         // place of the transmitted light and of the top layer's reflection
@@ -1058,59 +1046,119 @@ impl Tracer {
             (i.ior - 1.0).abs() > 1e-9
                 && ((i.dispersion - 1.0).abs() <= 1e-9 || ctx.wavelength.is_some())
         });
-        let mut color = DVec3::ZERO;
-        let mut transparency = 0.0;
-        for &(w, start, end) in &layers.stacks {
-            let mut remaining = DVec3::ONE;
-            let mut mirror = None;
-            for (k, layer) in layers.layers[start..end].iter().enumerate() {
-                let c = layer.color;
-                let lit = self.shade_layer(
-                    ray,
-                    hit,
-                    layer.normal,
-                    c,
-                    layer.finish,
-                    interior,
-                    indirect,
-                    depth,
-                    weight * w,
-                    k == 0 && may_reflect_totally,
-                    ctx,
-                );
-                color += lit.0 * remaining * w;
-                remaining *= lit.1;
-                mirror = mirror.or(lit.2);
-            }
-            if exceeds(remaining, 1e-6) {
-                let (t, total) = self.transmit(
-                    ray,
-                    hit,
-                    entering,
-                    interior,
-                    depth,
-                    weight * w * remaining.max_element(),
-                    weight * w,
-                    ctx,
-                );
-                if total {
-                    color += t.color * w;
-                    transparency += t.transparency * w;
-                    continue;
-                }
-                color += t.color * remaining * w;
-                transparency += t.transparency * remaining.max_element().min(1.0) * w;
-            }
-            if let Some(m) = &mirror {
-                let rray = Ray::new(hit.point, m.dir);
-                let from = self.entering_isolated(hit, m.dir);
-                let (r, _) = self.trace(&rray, depth + 1, m.weight, RayKind::Secondary, from, ctx);
-                color += m.light(r.color) * w;
-            }
+        let mut out = Radiance::default();
+        let surface = Surface {
+            ray,
+            hit,
+            entering,
+            interior,
+            depth,
+            weight,
+            may_reflect_totally,
+        };
+        // The usual texture (one layer, a solid pigment, no normal) is
+        // shaded as the one stack of weight 1 it makes, without the layer
+        // lists.
+        if let (None, Some(layer)) = (blob, plain_layer(texture, n)) {
+            let layers = std::slice::from_ref(&layer);
+            let indirect = self.indirect(&surface, n, layers, ctx);
+            self.shade_stack(&surface, layers, 1.0, indirect, &mut out, ctx);
+            return out;
         }
-        Radiance {
-            color,
-            transparency,
+        let mut layers = SurfaceLayers::at_uv(hit.uv);
+        match blob {
+            Some(b) => self.evaluate_blob(b, hit, n, mat.texture, texture, &mut layers),
+            None => texture.evaluate(hit.point, n, 1.0, &mut layers),
+        }
+        let indirect = self.indirect(&surface, n, &layers.layers, ctx);
+        for &(w, start, end) in &layers.stacks {
+            let stack = &layers.layers[start..end];
+            self.shade_stack(&surface, stack, w, indirect, &mut out, ctx);
+        }
+        out
+    }
+
+    /// Radiosity's light at a shaded point, which replaces the ambient
+    /// term (`None` without radiosity); zero past `recursion_limit` or
+    /// where no layer is diffuse and opaque in part.
+    fn indirect(
+        &self,
+        s: &Surface,
+        n: DVec3,
+        layers: &[Layer],
+        ctx: &mut TraceContext,
+    ) -> Option<DVec3> {
+        self.radiosity.as_ref().map(|rad| {
+            let wants = ctx.rad_level < rad.settings.recursion_limit
+                && layers
+                    .iter()
+                    .any(|l| l.finish.diffuse != 0.0 && l.color.f + l.color.t < 1.0);
+            if wants {
+                self.irradiance(rad, s.hit.point, n, s.hit.t, s.depth, ctx)
+                    * rad.settings.brightness
+            } else {
+                DVec3::ZERO
+            }
+        })
+    }
+
+    /// One stack of layers (top first) of weight `w`, with what its layers
+    /// let through, added to `out`.
+    fn shade_stack(
+        &self,
+        s: &Surface,
+        layers: &[Layer],
+        w: f64,
+        indirect: Option<DVec3>,
+        out: &mut Radiance,
+        ctx: &mut TraceContext,
+    ) {
+        let (ray, hit, depth, weight) = (s.ray, s.hit, s.depth, s.weight);
+        let mut remaining = DVec3::ONE;
+        let mut mirror = None;
+        for (k, layer) in layers.iter().enumerate() {
+            let c = layer.color;
+            let lit = self.shade_layer(
+                ray,
+                hit,
+                layer.normal,
+                c,
+                layer.finish,
+                s.interior,
+                indirect,
+                depth,
+                weight * w,
+                k == 0 && s.may_reflect_totally,
+                ctx,
+            );
+            out.color += lit.0 * remaining * w;
+            remaining *= lit.1;
+            mirror = mirror.or(lit.2);
+        }
+        if exceeds(remaining, 1e-6) {
+            let (t, total) = self.transmit(
+                ray,
+                hit,
+                s.entering,
+                s.interior,
+                depth,
+                weight * w * remaining.max_element(),
+                weight * w,
+                ctx,
+            );
+            if total {
+                out.color += t.color * w;
+                out.transparency += t.transparency * w;
+                return;
+            }
+            out.color += t.color * remaining * w;
+            out.transparency += t.transparency * remaining.max_element().min(1.0) * w;
+        }
+        if let Some(m) = &mirror {
+            let rray = Ray::new(hit.point, m.dir);
+            let from = self.entering_isolated(hit, m.dir);
+            let (r, _) = self.trace(&rray, depth + 1, m.weight, RayKind::Secondary, from, ctx);
+            out.color += m.light(r.color) * w;
         }
     }
 
@@ -1140,6 +1188,7 @@ impl Tracer {
     /// One texture layer's own light (ambient, emission, lights, reflection)
     /// and the filter through which the layers below are seen.
     #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
     fn shade_layer(
         &self,
         ray: &Ray,
