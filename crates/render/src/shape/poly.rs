@@ -26,17 +26,16 @@ pub struct Poly {
     /// The polynomial along a ray `p0 + d·s`, expanded once: every term
     /// x^i y^j z^k turned by the binomial theorem into monomials in the six
     /// numbers p0ₓ, dₓ, p0ᵧ, dᵧ, p0_z, d_z, equal ones merged, sorted by the
-    /// power of s they belong to. A ray then costs a table of powers and
-    /// one product per monomial, with no per-term convolutions.
+    /// power of s they belong to. A ray then costs a table of powers, one
+    /// product per factor and at most three per monomial, with no per-term
+    /// convolutions.
     ray_terms: Vec<RayMonomial>,
     /// `ray_terms[ray_start[m]..ray_start[m + 1]]` make the coefficient of
     /// s^m.
     ray_start: Vec<u32>,
-    /// Whether a ray's monomials take their products of powers one by one
-    /// (the same products, so the same bits) instead of from the whole
-    /// triangles of them: where there are fewer monomials than triangle
-    /// entries, as for most polynomials of low order.
-    products_per_monomial: bool,
+    /// The per-axis products `p0^(i-a) d^a` the monomials use, each once:
+    /// the factor table's slots from 1 on (slot 0 holds 1).
+    factors: Vec<Factor>,
     /// The radius of a ball around the origin outside which f > 0, where
     /// one can be proved (`bounding_radius`): the surface and the inside
     /// lie within it, so the shape gets a finite box and a ray's roots are
@@ -116,19 +115,36 @@ fn bounding_radius(terms: &[(f64, [u8; 3])]) -> Option<f64> {
 }
 
 /// `k · p0ₓ^(i-a) dₓ^a · p0ᵧ^(j-b) dᵧ^b · p0_z^(l-m) d_z^m`, one monomial of
-/// the coefficient of s^(a + b + m); `e` holds the pairs as indices into
-/// the per-axis triangle of products `p0^(i-a) d^a` ([`tri`]), `powers`
-/// the six exponents (i-a, a, j-b, b, l-m, m).
+/// the coefficient of s^(a + b + m), as `k · f[x] · f[y] · f[z]`: the
+/// slots of its three axes' factors in the table of a ray's factors
+/// ([`Factor`]), slot 0 (which holds 1) for an axis whose power is zero.
+/// A factor of 1 changes no product, so this gives the bits of
+/// `k · (p0ₓ^(i-a) dₓ^a) · (p0ᵧ^(j-b) dᵧ^b) · (p0_z^(l-m) d_z^m)` written
+/// out in full.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct RayMonomial {
     k: f64,
-    e: [u16; 3],
-    powers: [u8; 6],
+    f: [u16; 3],
 }
 
-/// The index of `p0^(i-a) d^a` in a triangle stored row by row.
-fn tri(i: usize, a: usize) -> usize {
-    i * (i + 1) / 2 + a
+/// The product `p0^(i-a) · d^a` along one axis: where its two powers lie
+/// in a ray's flat table of powers, whose row r (from r·N on, `N` =
+/// [`powers_len`]) holds the powers of p0ₓ, dₓ, p0ᵧ, dᵧ, p0_z, d_z in turn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Factor {
+    p: u8,
+    d: u8,
+}
+
+/// The length of a row of powers for a polynomial of order `order`: one
+/// more than the order, rounded up to the few table sizes compiled.
+fn powers_len(order: usize) -> usize {
+    match order {
+        0..=4 => 5,
+        5..=8 => 9,
+        9..=16 => 17,
+        _ => MAX_DEGREE + 1,
+    }
 }
 
 /// The binomial coefficient, exact in f64 for n <= 35.
@@ -138,35 +154,56 @@ fn binomial(n: usize, k: usize) -> f64 {
         .round()
 }
 
-/// The monomial table of `Poly::ray_terms` and its starts per power of s.
-fn ray_table(order: usize, terms: &[(f64, [u8; 3])]) -> (Vec<RayMonomial>, Vec<u32>) {
-    let mut merged: std::collections::BTreeMap<(usize, [u16; 3]), (f64, [u8; 6])> =
-        Default::default();
+/// The monomial table of `Poly::ray_terms`, its starts per power of s and
+/// the factors its monomials use.
+fn ray_table(order: usize, terms: &[(f64, [u8; 3])]) -> (Vec<RayMonomial>, Vec<u32>, Vec<Factor>) {
+    // Keyed by the power of s, then per axis by (i, a): the order the
+    // monomials have always been summed in (the same sums, the same bits).
+    type Key = (usize, [(usize, usize); 3]);
+    let mut merged: std::collections::BTreeMap<Key, f64> = Default::default();
     for &(c, [i, j, l]) in terms {
         let (i, j, l) = (i as usize, j as usize, l as usize);
         for a in 0..=i {
             for b in 0..=j {
                 for m in 0..=l {
                     let k = c * binomial(i, a) * binomial(j, b) * binomial(l, m);
-                    let e = [tri(i, a), tri(j, b), tri(l, m)].map(|x| x as u16);
-                    let powers = [i - a, a, j - b, b, l - m, m].map(|x| x as u8);
-                    merged.entry((a + b + m, e)).or_insert((0.0, powers)).0 += k;
+                    *merged
+                        .entry((a + b + m, [(i, a), (j, b), (l, m)]))
+                        .or_insert(0.0) += k;
                 }
             }
         }
     }
+    let mut factors: Vec<Factor> = Vec::new();
+    let row = powers_len(order);
+    let mut slot = |axis: usize, (i, a): (usize, usize)| -> u16 {
+        if i == 0 {
+            return 0;
+        }
+        // At most 5·36 + 35: a byte.
+        let f = Factor {
+            p: (2 * axis * row + i - a) as u8,
+            d: ((2 * axis + 1) * row + a) as u8,
+        };
+        let at = factors.iter().position(|&g| g == f).unwrap_or_else(|| {
+            factors.push(f);
+            factors.len() - 1
+        });
+        at as u16 + 1
+    };
     let mut table = Vec::with_capacity(merged.len());
     let mut start = vec![0u32; order + 2];
-    for ((power, e), (k, powers)) in merged {
+    for ((power, axes), k) in merged {
         if k != 0.0 {
-            table.push(RayMonomial { k, e, powers });
+            let f = [slot(0, axes[0]), slot(1, axes[1]), slot(2, axes[2])];
+            table.push(RayMonomial { k, f });
             start[power + 1] += 1;
         }
     }
     for m in 1..start.len() {
         start[m] += start[m - 1];
     }
-    (table, start)
+    (table, start, factors)
 }
 
 /// A polynomial of degree at most two, `p·(A p) + b·p + c` with symmetric
@@ -234,8 +271,7 @@ impl Poly {
             }
             q
         });
-        let (ray_terms, ray_start) = ray_table(order, &terms);
-        let products_per_monomial = ray_terms.len() <= 3 * tri(order + 1, 0);
+        let (ray_terms, ray_start, factors) = ray_table(order, &terms);
         let radius = bounding_radius(&terms);
         Some(Poly {
             order,
@@ -243,7 +279,7 @@ impl Poly {
             quadric,
             ray_terms,
             ray_start,
-            products_per_monomial,
+            factors,
             radius,
         })
     }
@@ -331,17 +367,18 @@ impl Poly {
                 out.push(LocalHit::new(t, self.gradient(p), DVec2::ZERO));
             }
         };
-        match self.order {
-            0..=4 => self.roots_along::<5, 16>(p0, d, lo, hi, &mut hit),
-            5..=8 => self.roots_along::<9, 64>(p0, d, lo, hi, &mut hit),
-            9..=16 => self.roots_along::<17, 256>(p0, d, lo, hi, &mut hit),
-            _ => self.roots_along::<{ MAX_DEGREE + 1 }, 1024>(p0, d, lo, hi, &mut hit),
+        match (self.order, self.factors.len()) {
+            (0..=4, 0..=15) => self.roots_along::<5, 32, 16>(p0, d, lo, hi, &mut hit),
+            (0..=4, _) => self.roots_along::<5, 32, 64>(p0, d, lo, hi, &mut hit),
+            (5..=8, _) => self.roots_along::<9, 64, 256>(p0, d, lo, hi, &mut hit),
+            (9..=16, _) => self.roots_along::<17, 128, 512>(p0, d, lo, hi, &mut hit),
+            _ => self.roots_along::<{ MAX_DEGREE + 1 }, 256, 2048>(p0, d, lo, hi, &mut hit),
         }
     }
 
     /// The roots in `[lo, hi]` of the polynomial along `p0 + d·s`, in
     /// ascending order, for an order below `N` (tables as `coefficients`).
-    fn roots_along<const N: usize, const T: usize>(
+    fn roots_along<const N: usize, const P: usize, const F: usize>(
         &self,
         p0: DVec3,
         d: DVec3,
@@ -349,7 +386,7 @@ impl Poly {
         hi: f64,
         hit: &mut impl FnMut(f64),
     ) {
-        let c = self.coefficients::<N, T>(p0, d);
+        let c = self.coefficients::<N, P, F>(p0, d);
         // At most `order` roots: a table sized to the order, not to 35.
         let mut roots = [0.0; N];
         let count = roots_in(&c[..=self.order], lo, hi, &mut roots);
@@ -360,61 +397,44 @@ impl Poly {
 
     /// The coefficients in `s` of the polynomial along `p0 + d·s`, for an
     /// order below `N` (the tables are sized to fit: zeroing tables sized
-    /// for degree 35 on every ray would dominate low orders).
-    /// `T` is a power of two of at least `N (N + 1) / 2`, the size of the
-    /// triangles of products: masking a monomial's indices by `T - 1` lets
-    /// the compiler drop their bounds checks.
-    fn coefficients<const N: usize, const T: usize>(&self, p0: DVec3, d: DVec3) -> [f64; N] {
-        debug_assert!(T.is_power_of_two() && T >= N * (N + 1) / 2);
+    /// for degree 35 on every ray would dominate low orders). `P`, a power
+    /// of two of at least `6 N`, sizes the flat table of powers (row r, from
+    /// r·N on, holds the powers of p0ₓ, dₓ, p0ᵧ, dᵧ, p0_z, d_z in turn); `F`,
+    /// a power of two above the factor count, the table of factors. Masking
+    /// an index by a table's size less one lets the compiler drop its
+    /// bounds check.
+    fn coefficients<const N: usize, const P: usize, const F: usize>(
+        &self,
+        p0: DVec3,
+        d: DVec3,
+    ) -> [f64; N] {
+        debug_assert!(P.is_power_of_two() && P >= 6 * N);
+        debug_assert!(F.is_power_of_two() && F > self.factors.len());
+        debug_assert_eq!(N, powers_len(self.order));
         // The small tables are filled whole, with loops of constant length
         // the compiler unrolls; the entries above the order are never read.
         let top = if N <= 9 { N - 1 } else { self.order };
-        let mut pw = [[1.0f64; N]; 6];
-        for (row, x) in pw.iter_mut().zip([p0.x, d.x, p0.y, d.y, p0.z, d.z]) {
+        let mut pw = [1.0f64; P];
+        for (r, x) in [p0.x, d.x, p0.y, d.y, p0.z, d.z].into_iter().enumerate() {
+            let row = &mut pw[r * N..(r + 1) * N];
             for e in 1..=top {
                 row[e] = row[e - 1] * x;
             }
         }
-        let n = self.order;
+        let mut f = [1.0f64; F];
+        let (pmask, fmask) = (P - 1, F - 1);
+        for (slot, g) in f[1..].iter_mut().zip(&self.factors) {
+            *slot = pw[usize::from(g.p) & pmask] * pw[usize::from(g.d) & pmask];
+        }
         let mut c = [0.0f64; N];
-        let monomials =
-            |m: usize| &self.ray_terms[self.ray_start[m] as usize..self.ray_start[m + 1] as usize];
-        if self.products_per_monomial {
-            for (m, cm) in c[..=n].iter_mut().enumerate() {
-                *cm = monomials(m)
-                    .iter()
-                    .map(|t| {
-                        let [xp, xd, yp, yd, zp, zd] = t.powers.map(usize::from);
-                        t.k * (pw[0][xp] * pw[1][xd])
-                            * (pw[2][yp] * pw[3][yd])
-                            * (pw[4][zp] * pw[5][zd])
-                    })
-                    .sum();
-            }
-            return c;
-        }
-        // Per axis, every p0^(i-a) d^a, so a monomial costs three products.
-        let mut products = [[0.0f64; T]; 3];
-        for (axis, table) in products.iter_mut().enumerate() {
-            let (p, q) = (&pw[2 * axis], &pw[2 * axis + 1]);
-            // Row i holds p^(i-a) q^a from `tri(i, 0)` on, filled by
-            // iterators: no bounds check per entry.
-            let mut rows = table.as_mut_slice();
-            for i in 0..=top {
-                let (row, rest) = rows.split_at_mut(i + 1);
-                for (slot, (&pi, &qa)) in row.iter_mut().zip(p[..=i].iter().rev().zip(&q[..=i])) {
-                    *slot = pi * qa;
-                }
-                rows = rest;
-            }
-        }
-        let mask = T - 1;
-        for (m, cm) in c[..=n].iter_mut().enumerate() {
-            *cm = monomials(m)
+        for (m, cm) in c[..=self.order].iter_mut().enumerate() {
+            let monomials =
+                &self.ray_terms[self.ray_start[m] as usize..self.ray_start[m + 1] as usize];
+            *cm = monomials
                 .iter()
                 .map(|t| {
-                    let e = t.e.map(|x| usize::from(x) & mask);
-                    t.k * products[0][e[0]] * products[1][e[1]] * products[2][e[2]]
+                    let [x, y, z] = t.f.map(|i| usize::from(i) & fmask);
+                    t.k * f[x] * f[y] * f[z]
                 })
                 .sum();
         }
@@ -575,7 +595,7 @@ mod tests {
             let coeffs: Vec<f64> = (0..count).map(|_| rng.range(-1.0, 1.0)).collect();
             let p = Poly::new(order as u32, &coeffs).unwrap();
             let (p0, d) = (rng.vec(-1.0, 1.0), rng.vec(-1.0, 1.0));
-            let c = p.coefficients::<{ MAX_DEGREE + 1 }, 1024>(p0, d);
+            let c = ray_coefficients(&p, p0, d);
             for s in [-1.3, -0.2, 0.0, 0.7, 1.1] {
                 let want = p.eval(p0 + d * s);
                 let got = super::super::roots::eval(&c[..=order], s);
@@ -668,28 +688,60 @@ mod tests {
         .is_none());
     }
 
-    /// The coefficients along a ray by the table of order `N`'s size.
+    /// The coefficients along a ray by the tables `intersect` picks.
     fn ray_coefficients(p: &Poly, p0: DVec3, d: DVec3) -> Vec<f64> {
         let n = p.order;
-        match n {
-            0..=4 => p.coefficients::<5, 16>(p0, d)[..=n].to_vec(),
-            5..=8 => p.coefficients::<9, 64>(p0, d)[..=n].to_vec(),
-            9..=16 => p.coefficients::<17, 256>(p0, d)[..=n].to_vec(),
-            _ => p.coefficients::<{ MAX_DEGREE + 1 }, 1024>(p0, d)[..=n].to_vec(),
+        match (n, p.factors.len()) {
+            (0..=4, 0..=15) => p.coefficients::<5, 32, 16>(p0, d)[..=n].to_vec(),
+            (0..=4, _) => p.coefficients::<5, 32, 64>(p0, d)[..=n].to_vec(),
+            (5..=8, _) => p.coefficients::<9, 64, 256>(p0, d)[..=n].to_vec(),
+            (9..=16, _) => p.coefficients::<17, 128, 512>(p0, d)[..=n].to_vec(),
+            _ => p.coefficients::<{ MAX_DEGREE + 1 }, 256, 2048>(p0, d)[..=n].to_vec(),
         }
     }
 
-    /// Products of powers taken per monomial give the coefficients along a
-    /// ray to the bit, sparse and dense, low and high orders.
+    /// The coefficients along a ray with every monomial's product written
+    /// out in full, `k · (p0ₓ^(i-a) dₓ^a) · (p0ᵧ^(j-b) dᵧ^b) · (p0_z^(l-m)
+    /// d_z^m)` (powers by repeated products), summed in the table's order.
+    fn ray_coefficients_in_full(p: &Poly, p0: DVec3, d: DVec3) -> Vec<f64> {
+        let power = |x: f64, e: usize| (0..e).fold(1.0, |acc, _| acc * x);
+        let xs = [p0.x, d.x, p0.y, d.y, p0.z, d.z];
+        let row = powers_len(p.order);
+        let axis_factor = |axis: usize, slot: u16| {
+            if slot == 0 {
+                return 1.0;
+            }
+            let g = p.factors[usize::from(slot) - 1];
+            let (pr, dr) = (usize::from(g.p) / row, usize::from(g.d) / row);
+            assert_eq!((pr, dr), (2 * axis, 2 * axis + 1));
+            power(xs[pr], usize::from(g.p) % row) * power(xs[dr], usize::from(g.d) % row)
+        };
+        (0..=p.order)
+            .map(|m| {
+                p.ray_terms[p.ray_start[m] as usize..p.ray_start[m + 1] as usize]
+                    .iter()
+                    .map(|t| {
+                        t.k * axis_factor(0, t.f[0])
+                            * axis_factor(1, t.f[1])
+                            * axis_factor(2, t.f[2])
+                    })
+                    .sum()
+            })
+            .collect()
+    }
+
+    /// The table of factors, each product taken once, gives the
+    /// coefficients along a ray to the bit, sparse and dense, low and high
+    /// orders, for every size of table.
     #[test]
-    fn products_per_monomial_change_no_coefficient() {
+    fn shared_factors_change_no_coefficient() {
         let mut uniform = crate::math::xorshift(0x9e37_79b9_7f4a_7c15);
         let mut random = move || uniform() * 2.0 - 1.0;
-        let mut both = [0; 2];
-        for order in [3, 4, 4, 6, 8, 11, 17, 24] {
+        let mut tables = std::collections::BTreeSet::new();
+        for (i, order) in [3, 4, 4, 6, 8, 11, 17, 24].into_iter().enumerate() {
             let count = (order + 1) * (order + 2) * (order + 3) / 6;
-            // Every third polynomial dense, the others with a few terms.
-            let dense = order % 3 == 0;
+            // Every other polynomial dense, the others with a few terms.
+            let dense = i % 2 == 0;
             let coefficients: Vec<f64> = (0..count)
                 .map(|_| {
                     let c = random();
@@ -703,23 +755,24 @@ mod tests {
             let Some(poly) = Poly::new(order as u32, &coefficients) else {
                 continue;
             };
-            both[usize::from(poly.products_per_monomial)] += 1;
-            let mut other = poly.clone();
-            other.products_per_monomial = !poly.products_per_monomial;
+            tables.insert((order.min(9), poly.factors.len() <= 15));
             for _ in 0..50 {
                 let p0 = DVec3::new(random(), random(), random()) * 3.0;
                 let d = DVec3::new(random(), random(), random()).normalize();
-                let bits = |p: &Poly| {
-                    ray_coefficients(p, p0, d)
-                        .into_iter()
-                        .map(f64::to_bits)
-                        .collect::<Vec<_>>()
-                };
-                assert_eq!(bits(&poly), bits(&other), "order {order}");
+                let bits = |c: Vec<f64>| c.into_iter().map(f64::to_bits).collect::<Vec<_>>();
+                assert_eq!(
+                    bits(ray_coefficients(&poly, p0, d)),
+                    bits(ray_coefficients_in_full(&poly, p0, d)),
+                    "order {order}"
+                );
             }
         }
-        // Both ways are chosen for some of them.
-        assert!(both[0] > 0 && both[1] > 0, "{both:?}");
+        // Both tables of order 4 and higher orders' are tried.
+        assert!(
+            tables.contains(&(4, true)) && tables.contains(&(4, false)),
+            "{tables:?}"
+        );
+        assert!(tables.len() >= 5, "{tables:?}");
     }
 
     fn r_is_loose_but_finite(p: &Poly) -> bool {

@@ -78,7 +78,15 @@ fn solve<const N: usize>(c: &[f64], lo: f64, hi: f64, out: &mut [f64], narrow: b
     if narrow && n > 3 {
         // Scratch sized to fit: zeroing degree-35 tables would cost the
         // quartics more than the test saves.
-        let span = sign_changing_span::<N>(c, lo, hi);
+        let span = match n - 1 {
+            3 => sign_changing_span::<N, 3>(c, lo, hi),
+            4 => sign_changing_span::<N, 4>(c, lo, hi),
+            5 => sign_changing_span::<N, 5>(c, lo, hi),
+            6 => sign_changing_span::<N, 6>(c, lo, hi),
+            7 => sign_changing_span::<N, 7>(c, lo, hi),
+            8 => sign_changing_span::<N, 8>(c, lo, hi),
+            _ => sign_changing_span::<N, 0>(c, lo, hi),
+        };
         match span {
             Some((a, b)) => (lo, hi) = (a, b),
             None => return 0,
@@ -135,8 +143,15 @@ const SPAN_DEPTH: u32 = 4;
 /// a piece is only dropped where that is certain: a ray that misses a
 /// surface is told so here, cheaply, instead of by polishing every
 /// critical point of every derivative.
-fn sign_changing_span<const N: usize>(c: &[f64], lo: f64, hi: f64) -> Option<(f64, f64)> {
-    let n = c.len() - 1;
+///
+/// `D`, where it is not 0, is the degree: the loops then have constant
+/// lengths, unrolled, and the binomial coefficients are folded.
+fn sign_changing_span<const N: usize, const D: usize>(
+    c: &[f64],
+    lo: f64,
+    hi: f64,
+) -> Option<(f64, f64)> {
+    let n = degree::<D>(c.len() - 1);
     let w = hi - lo;
     if !w.is_finite() || w <= 0.0 {
         return Some((lo, hi));
@@ -174,53 +189,125 @@ fn sign_changing_span<const N: usize>(c: &[f64], lo: f64, hi: f64) -> Option<(f6
             q[i] += q[i - 1];
         }
     }
-    let mut span = (f64::INFINITY, f64::NEG_INFINITY);
-    keep_pieces::<N>(&q[..=n], 0.0, 1.0, margin, SPAN_DEPTH, &mut span);
-    (span.0 <= span.1).then(|| {
-        (
-            lo + w * span.0,
-            if span.1 >= 1.0 { hi } else { lo + w * span.1 },
-        )
-    })
+    hull::<N, D>(&q, n, margin, SPAN_DEPTH)
+        .map(|(u0, u1)| (lo + w * u0, if u1 >= 1.0 { hi } else { lo + w * u1 }))
 }
 
-/// Widens `span` by the pieces of `[u0, u1]` (Bernstein coefficients `b`)
-/// where the polynomial may vanish.
-fn keep_pieces<const N: usize>(
-    b: &[f64],
-    u0: f64,
-    u1: f64,
+/// Whether Bernstein coefficients `b` prove one sign, beyond `margin`.
+fn keeps_sign(b: &[f64], margin: f64) -> bool {
+    b.iter().all(|&x| x > margin) || b.iter().all(|&x| x < -margin)
+}
+
+/// The degree: `D`, or where that is 0, `n`.
+#[inline(always)]
+fn degree<const D: usize>(n: usize) -> usize {
+    if D > 0 {
+        D
+    } else {
+        n
+    }
+}
+
+/// de Casteljau at the midpoint: the coefficients of the left and the
+/// right half of the interval of `b` (degree `n`, or `D` where that is not
+/// 0). Each averaging row gives the left half its first entry; what is left
+/// of the rows, worked in place, is the right half.
+#[inline(always)]
+fn halves<const N: usize, const D: usize>(b: &[f64; N], n: usize) -> ([f64; N], [f64; N]) {
+    let n = degree::<D>(n);
+    let mut left = *b;
+    let mut right = *b;
+    for (r, first) in (1..=n).zip(&mut left[1..=n]) {
+        for i in 0..=n - r {
+            right[i] = 0.5 * (right[i] + right[i + 1]);
+        }
+        *first = right[0];
+    }
+    (left, right)
+}
+
+/// A piece of the interval: its Bernstein coefficients, its ends, and how
+/// many more times it may be halved.
+type Piece<const N: usize> = ([f64; N], f64, f64, u32);
+
+/// The hull of the pieces of `[0, 1]` (Bernstein coefficients `b`, degree
+/// `n`), halved `depth` times, where the polynomial may vanish: a piece is
+/// kept where neither it nor a larger piece holding it proves one sign.
+/// Only the outermost pieces bound the hull: the leftmost is sought from
+/// the left, keeping the right halves passed on the way down to it, and the
+/// rightmost then from the right among those, nearest the right end first
+/// (where none holds one, the leftmost piece is the only one). The pieces
+/// between are never split.
+fn hull<const N: usize, const D: usize>(
+    b: &[f64; N],
+    n: usize,
     margin: f64,
     depth: u32,
-    span: &mut (f64, f64),
-) {
-    if b.iter().all(|&x| x > margin) || b.iter().all(|&x| x < -margin) {
-        return;
+) -> Option<(f64, f64)> {
+    let n = degree::<D>(n);
+    // Most rays that miss are told so here, before any scratch is set up.
+    if keeps_sign(&b[..=n], margin) {
+        return None;
+    }
+    let mut passed = [([0.0f64; N], 0.0f64, 0.0f64, 0u32); SPAN_DEPTH as usize];
+    let mut count = 0;
+    let first = leftmost::<N, D>((*b, 0.0, 1.0, depth), n, margin, &mut passed, &mut count)?;
+    let last = passed[..count]
+        .iter()
+        .rev()
+        .find_map(|piece| rightmost::<N, D>(piece, n, margin))
+        .unwrap_or(first.1);
+    Some((first.0, last))
+}
+
+/// The leftmost kept piece of `piece` (as [`hull`] keeps them); the right
+/// halves it passed on the way down are appended to `passed`, the deepest
+/// first.
+fn leftmost<const N: usize, const D: usize>(
+    piece: Piece<N>,
+    n: usize,
+    margin: f64,
+    passed: &mut [Piece<N>],
+    count: &mut usize,
+) -> Option<(f64, f64)> {
+    let n = degree::<D>(n);
+    let (b, u0, u1, depth) = piece;
+    if keeps_sign(&b[..=n], margin) {
+        return None;
     }
     if depth == 0 {
-        span.0 = span.0.min(u0);
-        span.1 = span.1.max(u1);
-        return;
+        return Some((u0, u1));
     }
-    let n = b.len() - 1;
-    // de Casteljau at the midpoint: the left half's coefficients are the
-    // first entries of each averaging row, the right half's the last.
-    let mut row = [0.0f64; N];
-    row[..=n].copy_from_slice(b);
-    let mut left = [0.0f64; N];
-    let mut right = [0.0f64; N];
-    left[0] = row[0];
-    right[n] = row[n];
-    for r in 1..=n {
-        for i in 0..=n - r {
-            row[i] = 0.5 * (row[i] + row[i + 1]);
-        }
-        left[r] = row[0];
-        right[n - r] = row[n - r];
-    }
+    let (left, right) = halves::<N, D>(&b, n);
     let mid = 0.5 * (u0 + u1);
-    keep_pieces::<N>(&left[..=n], u0, mid, margin, depth - 1, span);
-    keep_pieces::<N>(&right[..=n], mid, u1, margin, depth - 1, span);
+    match leftmost::<N, D>((left, u0, mid, depth - 1), n, margin, passed, count) {
+        Some(found) => {
+            passed[*count] = (right, mid, u1, depth - 1);
+            *count += 1;
+            Some(found)
+        }
+        None => leftmost::<N, D>((right, mid, u1, depth - 1), n, margin, passed, count),
+    }
+}
+
+/// The right end of the rightmost kept piece of `piece`.
+fn rightmost<const N: usize, const D: usize>(
+    piece: &Piece<N>,
+    n: usize,
+    margin: f64,
+) -> Option<f64> {
+    let n = degree::<D>(n);
+    let (b, u0, u1, depth) = piece;
+    if keeps_sign(&b[..=n], margin) {
+        return None;
+    }
+    if *depth == 0 {
+        return Some(*u1);
+    }
+    let (left, right) = halves::<N, D>(b, n);
+    let mid = 0.5 * (u0 + u1);
+    rightmost::<N, D>(&(right, mid, *u1, depth - 1), n, margin)
+        .or_else(|| rightmost::<N, D>(&(left, *u0, mid, depth - 1), n, margin))
 }
 
 fn push_if_in(out: &mut [f64], i: usize, x: f64, lo: f64, hi: f64) -> bool {
@@ -417,6 +504,91 @@ mod tests {
         for (g, w) in got.iter().zip(want) {
             assert!((g - w).abs() < 1e-12 * w.max(1.0) + 1e-15, "{g} vs {w}");
         }
+    }
+
+    /// Every kept piece, split as far as `depth` allows, each half by the
+    /// averaging rows written out: the whole search that `hull`'s outermost
+    /// pieces must bound.
+    fn kept_pieces(
+        b: &[f64],
+        u0: f64,
+        u1: f64,
+        margin: f64,
+        depth: u32,
+        out: &mut Vec<(f64, f64)>,
+    ) {
+        if keeps_sign(b, margin) {
+            return;
+        }
+        if depth == 0 {
+            out.push((u0, u1));
+            return;
+        }
+        let n = b.len() - 1;
+        let mut row = b.to_vec();
+        let (mut left, mut right) = (vec![b[0]], vec![b[n]]);
+        for r in 1..=n {
+            for i in 0..=n - r {
+                row[i] = 0.5 * (row[i] + row[i + 1]);
+            }
+            left.push(row[0]);
+            right.insert(0, row[n - r]);
+        }
+        let mid = 0.5 * (u0 + u1);
+        kept_pieces(&left, u0, mid, margin, depth - 1, out);
+        kept_pieces(&right, mid, u1, margin, depth - 1, out);
+    }
+
+    /// The hull of the kept pieces is found from its two ends: the same
+    /// ends, to the bit, as splitting every piece, for random Bernstein
+    /// coefficients: of polynomials with roots in and around [0, 1], the
+    /// same lifted towards one sign, and near a line crossing zero once.
+    #[test]
+    fn hull_is_bounded_by_the_outermost_pieces() {
+        let mut rng = crate::math::Lcg(17);
+        let mut kinds = [0; 3];
+        for i in 0..4000 {
+            let deg = 3 + i % 6;
+            let rs: Vec<f64> = (0..deg).map(|_| rng.range(-0.5, 1.5)).collect();
+            let mut b = from_roots(&rs);
+            for x in &mut b {
+                *x += rng.range(-0.05, 0.05);
+            }
+            // Every third one lifted, most of the way to one sign or past
+            // it: the misses, found at the top or by splitting.
+            if i % 3 == 0 {
+                let top = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                let lift = top * rng.range(0.2, 1.2);
+                b.iter_mut().for_each(|x| *x += lift);
+            }
+            // Every third one near u - t, which crosses zero once: a
+            // single piece, or two where t lies near an edge.
+            if i % 3 == 1 {
+                let t = rng.range(0.0, 1.0);
+                for (k, x) in b.iter_mut().enumerate() {
+                    *x = k as f64 / deg as f64 - t + rng.range(-0.01, 0.01);
+                }
+            }
+            let margin = if i % 4 == 0 { 0.0 } else { 1e-3 };
+            let mut pieces = Vec::new();
+            kept_pieces(&b, 0.0, 1.0, margin, SPAN_DEPTH, &mut pieces);
+            let want = pieces
+                .first()
+                .map(|&(u0, _)| (u0, pieces.last().unwrap().1));
+            let mut table = [0.0; MAX_DEGREE + 1];
+            table[..b.len()].copy_from_slice(&b);
+            let got = hull::<{ MAX_DEGREE + 1 }, 0>(&table, deg, margin, SPAN_DEPTH);
+            let fixed = match deg {
+                4 => hull::<{ MAX_DEGREE + 1 }, 4>(&table, deg, margin, SPAN_DEPTH),
+                7 => hull::<{ MAX_DEGREE + 1 }, 7>(&table, deg, margin, SPAN_DEPTH),
+                _ => got,
+            };
+            assert_eq!(fixed, got);
+            assert_eq!(got, want, "{b:?}");
+            kinds[pieces.len().min(2)] += 1;
+        }
+        // None, one and several pieces all occur.
+        assert!(kinds.iter().all(|&k| k > 100), "{kinds:?}");
     }
 
     /// Dropping the pieces where the polynomial keeps its sign loses no
