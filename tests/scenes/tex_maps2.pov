@@ -1,5 +1,5 @@
 // Maps on a 4x3 grid of tiles viewed head-on with ambient 1: material_map
-// (palette indices choose textures; indices past the last take the last), pigment_map,
+// (palette indices choose textures; an index one past the last takes the last, later ones wrap around), pigment_map,
 // texture_map, a colour map with a sine wave, block patterns given
 // pigments, and average.
 #version 3.7;

@@ -514,8 +514,23 @@ fn image_color(image: &Image, map: &ImageMap, u: f64, v: f64) -> Color {
     Color::rgbft(r, g, b, f, t)
 }
 
+/// The entry of a block pattern's list for value `v` (0, 1, 2, ...). A
+/// value past the end (a `material_map`'s palette index or grey level,
+/// measured with POV-Ray 3.7 on 2 to 5 textures) takes the last entry when
+/// it is one past the last index and wraps around the list (`v mod n`)
+/// from there on: with three textures the indices 0 to 7 take 0, 1, 2, 2,
+/// 1, 2, 0, 1.
 pub(crate) fn block_entry<T>(map: &[(f64, T)], v: f64) -> Option<&(f64, T)> {
-    let i = (v.max(0.0) as usize).min(map.len().saturating_sub(1));
+    let n = map.len();
+    if n == 0 {
+        return None;
+    }
+    let i = v.max(0.0) as usize;
+    let i = match i.cmp(&n) {
+        std::cmp::Ordering::Less => i,
+        std::cmp::Ordering::Equal => n - 1,
+        std::cmp::Ordering::Greater => i % n,
+    };
     map.get(i)
 }
 

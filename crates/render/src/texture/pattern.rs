@@ -771,10 +771,17 @@ fn brick(p: DVec3, size: DVec3, mortar: f64) -> f64 {
 /// one centred at the origin (colour 0); the hexagon at (0, √3) has colour
 /// 1 and the one at (1.5, √3/2) colour 2 (measured).
 fn hexagon(p: DVec3) -> f64 {
+    // On z = 0, where hexagons meet along edges for 1 < |x| < 2 (mod 3),
+    // POV-Ray takes the hexagon on the +z side (measured: the row of
+    // colours at z = 0 is the row at z = 1e-9, not the one at -1e-9);
+    // the cube rounding below would split each such edge in two. z = 0 is
+    // the only one of those edges a float can hit exactly (a box face in
+    // the plane, as in tests/scenes/tex_maps.pov).
+    let z = if p.z == 0.0 { 1e-9 } else { p.z };
     // Axial coordinates of a flat-topped hexagon grid, rounded to the
     // nearest centre in cube coordinates.
     let q = p.x * (2.0 / 3.0);
-    let r = -p.x / 3.0 + p.z * (3f64.sqrt() / 3.0);
+    let r = -p.x / 3.0 + z * (3f64.sqrt() / 3.0);
     let s = -q - r;
     let (mut rq, rs, mut rr) = (q.round(), s.round(), r.round());
     let (dq, ds, dr) = ((rq - q).abs(), (rs - s).abs(), (rr - r).abs());

@@ -973,3 +973,23 @@ fn image_alpha_transmits_with_transmit_all_added() {
     };
     assert!((super::image_color(&palette, &map, 0.5, 0.5).t - 0.3).abs() < 1e-12);
 }
+
+/// Block lists past their end, as POV-Ray 3.7 maps a `material_map`'s
+/// palette indices 0 to 15 onto 2 to 5 textures (measured with povray).
+#[test]
+fn block_entry_past_the_end_takes_the_last_then_wraps() {
+    let povray: [&[usize]; 4] = [
+        &[0, 1, 1, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1],
+        &[0, 1, 2, 2, 1, 2, 0, 1, 2, 0, 1, 2, 0, 1, 2, 0],
+        &[0, 1, 2, 3, 3, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3],
+        &[0, 1, 2, 3, 4, 4, 1, 2, 3, 4, 0, 1, 2, 3, 4, 0],
+    ];
+    for (k, want) in povray.iter().enumerate() {
+        let map: Vec<(f64, usize)> = (0..k + 2).map(|i| (i as f64, i)).collect();
+        let got: Vec<usize> = (0..16)
+            .map(|v| super::block_entry(&map, v as f64).unwrap().1)
+            .collect();
+        assert_eq!(&got[..], *want, "{} entries", k + 2);
+    }
+    assert!(super::block_entry::<usize>(&[], 3.0).is_none());
+}
