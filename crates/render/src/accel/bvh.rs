@@ -231,24 +231,53 @@ pub struct Bvh {
     nodes: Vec<Node>,
     /// The deepest node level: traversal needs a stack of `depth + 2`.
     depth: usize,
-    /// Trees of three or four leaves (five or seven nodes): the leaves,
-    /// in tree order, and how many there are (0 for other
-    /// trees), for [`Bvh::traverse_few`].
-    few: ([FewLeaf; FEW], usize),
+    /// Trees of three to [`SMALL`] leaves: their leaves' boxes side by
+    /// side, for [`SmallTree::traverse`].
+    small: Option<Box<SmallTree>>,
 }
 
-/// A leaf of a small tree, with its node's box in f64 (exactly the f32
-/// bounds), for [`Bvh::traverse_few`].
+/// The most leaves a tree may have for [`SmallTree::traverse`].
+const SMALL: usize = 16;
+/// Leaves tested together: the slab arithmetic of a group is written per
+/// lane, and the compiler puts the lanes in one AVX2 register (two SSE2
+/// ones without AVX2).
+const LANES: usize = 4;
+
+/// The boxes of [`LANES`] leaves in f64 (exactly their nodes' f32
+/// bounds), by axis then lane.
 #[derive(Clone, Copy, Debug, Default)]
-struct FewLeaf {
-    min: DVec3,
-    max: DVec3,
-    index: u32,
-    count: u32,
+struct LeafGroup {
+    min: [[f64; LANES]; 3],
+    max: [[f64; LANES]; 3],
 }
 
-/// The most leaves a tree may have for [`Bvh::traverse_few`].
-const FEW: usize = 4;
+/// A tree of a few leaves, tested leaf by leaf (every leaf's box in a few
+/// SIMD operations) instead of node by node ([`Bvh::traverse_with`] tests
+/// two boxes for every interior node it reaches).
+#[derive(Clone, Debug)]
+struct SmallTree {
+    /// The leaves' boxes, leaf `k` (the `k`-th leaf in node order, which
+    /// is depth-first) in lane `k % LANES` of group `k / LANES`.
+    groups: [LeafGroup; SMALL / LANES],
+    /// How many groups hold leaves.
+    used: usize,
+    /// The leaves that exist: bit `k` for leaf `k`.
+    valid: u32,
+    /// Whether the CPU has AVX2, for [`SmallTree::crossed`].
+    avx2: bool,
+    /// Whether some leaf's box is flat (`min == max` on an axis). The
+    /// [`RayClass::Parallel`] test is not monotonic in the bounds there: a
+    /// ray parallel to the flat side, in its plane, crosses the flat box
+    /// (both parameters `0·∞`, the axis bounds nothing) but not a parent
+    /// box with that plane as a side (`[∞, ∞]` or `[-∞, -∞]`), so the tree
+    /// would not reach a leaf the leaf test finds: such trees take
+    /// [`Bvh::traverse_with`] for those rays.
+    flat: bool,
+    /// Each leaf's first slot and item count.
+    leaves: [(u32, u32); SMALL],
+    /// For each node, the leaves of its subtree as a bit mask.
+    below: Vec<u32>,
+}
 
 /// An item's box in f32, rounded outwards (SIMD lanes: the builder is
 /// bound by these min/max operations). The item's index travels beside it
@@ -364,8 +393,15 @@ impl Bvh {
         }
         nodes.shrink_to_fit();
         let depth = tree_depth(&nodes);
-        let few = few_leaves(&nodes);
-        (Bvh { nodes, depth, few }, ids)
+        let small = SmallTree::of(&nodes).map(Box::new);
+        (
+            Bvh {
+                nodes,
+                depth,
+                small,
+            },
+            ids,
+        )
     }
 
     pub fn is_empty(&self) -> bool {
@@ -384,7 +420,11 @@ impl Bvh {
     /// `[t_min, t_max]`, as `visit(first_slot, count, t_max)`; `visit`
     /// returns the interval end to continue with (smaller once it found a
     /// hit, to cull farther boxes). Returns the final `t_max`.
-    #[inline]
+    ///
+    /// Always inlined, with its callers' `visit` closures: out of line (as
+    /// the compiler left it once the leaf tests were added) camera_blur
+    /// took 891.0M instructions, inlined 871.9M (callgrind, 160x120).
+    #[inline(always)]
     pub fn traverse(
         &self,
         origin: DVec3,
@@ -395,25 +435,45 @@ impl Bvh {
     ) -> f64 {
         // The stack is filled before use; a small tree gets a small one, as
         // clearing the full one took a sixth of a shadow query's time
-        // (lights/shadows.pov). Scenes of a few objects get 4 entries, and
-        // two objects none.
-        if self.nodes.len() == 3 && finite_ray(origin, inv_dir) {
+        // (lights/shadows.pov). Scenes of a few objects test their leaves
+        // alone, and two objects need no stack.
+        let class = ray_class(origin, inv_dir);
+        if self.nodes.len() == 3 && class == RayClass::Finite {
             return self.traverse_pair(origin, inv_dir, t_min, t_max, visit);
         }
-        let mut visit = visit;
-        if self.few.1 > 0 && finite_ray(origin, inv_dir) {
-            if let Some(t) = self.traverse_few(origin, inv_dir, t_min, t_max, &mut visit) {
-                return t;
+        if let Some(small) = &self.small {
+            match class {
+                RayClass::Finite => {
+                    return small.traverse::<false>(
+                        &self.nodes,
+                        origin,
+                        inv_dir,
+                        t_min,
+                        t_max,
+                        visit,
+                    )
+                }
+                RayClass::Parallel if !small.flat => {
+                    return small.traverse::<true>(
+                        &self.nodes,
+                        origin,
+                        inv_dir,
+                        t_min,
+                        t_max,
+                        visit,
+                    )
+                }
+                RayClass::Parallel | RayClass::Other => {}
             }
         }
         if self.depth + 2 <= 4 {
-            self.traverse_with::<4>(origin, inv_dir, t_min, t_max, visit)
+            self.traverse_with::<4>(origin, inv_dir, t_min, t_max, class, visit)
         } else if self.depth + 2 <= 8 {
-            self.traverse_with::<8>(origin, inv_dir, t_min, t_max, visit)
+            self.traverse_with::<8>(origin, inv_dir, t_min, t_max, class, visit)
         } else if self.depth + 2 <= 24 {
-            self.traverse_with::<24>(origin, inv_dir, t_min, t_max, visit)
+            self.traverse_with::<24>(origin, inv_dir, t_min, t_max, class, visit)
         } else {
-            self.traverse_with::<STACK>(origin, inv_dir, t_min, t_max, visit)
+            self.traverse_with::<STACK>(origin, inv_dir, t_min, t_max, class, visit)
         }
     }
 
@@ -453,42 +513,6 @@ impl Bvh {
         t_max
     }
 
-    /// [`Bvh::traverse_with`] for a tree of a few leaves (`few`) and a
-    /// ray with `finite` slab parameters, where the ray crosses at most one
-    /// leaf's box: each leaf's box is tested, none of the interior nodes'.
-    /// A ray crossing no leaf's box is visited nowhere, as in the tree; one
-    /// crossing a single leaf's box also crosses the boxes of its
-    /// ancestors, which hold it (the slab parameters are monotonic in the
-    /// bounds), so the tree visits that leaf alone, with the same `t_max`.
-    /// `None` where the ray crosses two leaves' boxes or more: the tree's
-    /// order decides which comes first, and the caller traverses it. Small
-    /// scenes' rays mostly cross the root's and an interior node's boxes
-    /// and no leaf's (camera_blur: 378,223 camera rays, 96,159 leaf visits).
-    #[inline]
-    fn traverse_few(
-        &self,
-        origin: DVec3,
-        inv_dir: DVec3,
-        t_min: f64,
-        t_max: f64,
-        visit: &mut impl FnMut(u32, u32, f64) -> f64,
-    ) -> Option<f64> {
-        let (leaves, n) = &self.few;
-        let mut crossed: Option<&FewLeaf> = None;
-        for leaf in &leaves[..*n] {
-            if slab_entry(leaf.min, leaf.max, origin, inv_dir, t_min, t_max).is_some() {
-                if crossed.is_some() {
-                    return None;
-                }
-                crossed = Some(leaf);
-            }
-        }
-        Some(match crossed {
-            Some(leaf) => visit(leaf.index, leaf.count, t_max),
-            None => t_max,
-        })
-    }
-
     #[inline]
     fn traverse_with<const N: usize>(
         &self,
@@ -496,12 +520,12 @@ impl Bvh {
         inv_dir: DVec3,
         t_min: f64,
         mut t_max: f64,
+        class: RayClass,
         mut visit: impl FnMut(u32, u32, f64) -> f64,
     ) -> f64 {
         let Some(root) = self.nodes.first() else {
             return t_max;
         };
-        let class = ray_class(origin, inv_dir);
         let Some(near) = root.hit(origin, inv_dir, t_min, t_max, class) else {
             return t_max;
         };
@@ -602,23 +626,295 @@ impl Bvh {
     }
 }
 
-/// The leaves of a tree of three or four leaves, for `Bvh::few`.
-fn few_leaves(nodes: &[Node]) -> ([FewLeaf; FEW], usize) {
-    let mut few = ([FewLeaf::default(); FEW], 0);
-    let leaves = nodes.iter().filter(|n| n.count > 0).count();
-    if !(3..=FEW).contains(&leaves) {
-        return few;
-    }
-    for n in nodes.iter().filter(|n| n.count > 0) {
-        few.0[few.1] = FewLeaf {
-            min: DVec3::new(n.min[0] as f64, n.min[1] as f64, n.min[2] as f64),
-            max: DVec3::new(n.max[0] as f64, n.max[1] as f64, n.max[2] as f64),
-            index: n.index,
-            count: n.count,
+impl SmallTree {
+    /// The leaf-by-leaf form of a built tree of three to [`SMALL`] leaves.
+    fn of(nodes: &[Node]) -> Option<SmallTree> {
+        let n = nodes.iter().filter(|n| n.count > 0).count();
+        if !(3..=SMALL).contains(&n) {
+            return None;
+        }
+        let mut tree = SmallTree {
+            groups: [LeafGroup::default(); SMALL / LANES],
+            used: n.div_ceil(LANES),
+            valid: (1u32 << n) - 1,
+            avx2: has_avx2(),
+            flat: nodes
+                .iter()
+                .any(|n| n.count > 0 && (0..3).any(|a| n.min[a] == n.max[a])),
+            leaves: [(0, 0); SMALL],
+            below: vec![0; nodes.len()],
         };
-        few.1 += 1;
+        let mut k = 0;
+        let mut number = vec![0u32; nodes.len()];
+        for (i, node) in nodes.iter().enumerate() {
+            if node.count == 0 {
+                continue;
+            }
+            let group = &mut tree.groups[k / LANES];
+            for axis in 0..3 {
+                group.min[axis][k % LANES] = node.min[axis] as f64;
+                group.max[axis][k % LANES] = node.max[axis] as f64;
+            }
+            tree.leaves[k] = (node.index, node.count);
+            number[i] = k as u32;
+            k += 1;
+        }
+        // Children follow their parents, so a backward pass sees both
+        // children of a node before the node.
+        for i in (0..nodes.len()).rev() {
+            let node = &nodes[i];
+            tree.below[i] = if node.count > 0 {
+                1 << number[i]
+            } else {
+                tree.below[i + 1] | tree.below[node.index as usize]
+            };
+        }
+        Some(tree)
     }
-    few
+
+    /// [`Bvh::traverse_with`] by the leaves' boxes, for a ray of class
+    /// [`RayClass::Finite`] (`PARALLEL` false) or [`RayClass::Parallel`]:
+    /// the same leaves visited in the same order with the same `t_max`.
+    ///
+    /// Why that holds: a box that holds another is entered no later and
+    /// left no sooner (the slab parameters are monotonic in the bounds),
+    /// so every ancestor of a leaf whose box the ray crosses within the
+    /// current `t_max` is crossed too, and the tree visits exactly the
+    /// leaves whose boxes are crossed, skipping at the visit those that
+    /// start beyond the `t_max` of that moment. Only their order needs the
+    /// tree ([`SmallTree::traverse_crossed`]). Most rays cross one leaf's
+    /// box or none, and test no interior node.
+    #[inline]
+    fn traverse<const PARALLEL: bool>(
+        &self,
+        nodes: &[Node],
+        origin: DVec3,
+        inv_dir: DVec3,
+        t_min: f64,
+        t_max: f64,
+        mut visit: impl FnMut(u32, u32, f64) -> f64,
+    ) -> f64 {
+        let crossed = self.crossed::<PARALLEL>(origin, inv_dir, t_min, t_max);
+        if crossed == 0 {
+            return t_max;
+        }
+        if crossed & (crossed - 1) == 0 {
+            let (first, count) = self.leaves[crossed.trailing_zeros() as usize];
+            return visit(first, count, t_max);
+        }
+        self.traverse_crossed::<PARALLEL, _>(
+            nodes, crossed, origin, inv_dir, t_min, t_max, &mut visit,
+        )
+    }
+
+    /// The leaves whose boxes the ray crosses within `t_min..=t_max`, as
+    /// bits: by [`group_crossings`], compiled for AVX2 where the CPU has it
+    /// (four lanes in a register; the same operations, so the same bits).
+    #[inline(always)]
+    fn crossed<const PARALLEL: bool>(
+        &self,
+        origin: DVec3,
+        inv_dir: DVec3,
+        t_min: f64,
+        t_max: f64,
+    ) -> u32 {
+        let groups = &self.groups[..self.used];
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: `avx2` is set only where the CPU has AVX2.
+            return unsafe { crossings_avx2::<PARALLEL>(groups, origin, inv_dir, t_min, t_max) }
+                & self.valid;
+        }
+        crossings::<PARALLEL>(groups, origin, inv_dir, t_min, t_max) & self.valid
+    }
+
+    /// [`SmallTree::traverse`] where the ray crosses two leaves' boxes or
+    /// more (`crossed`): the tree's walk, entering only subtrees that hold
+    /// crossed leaves. Where both children of a node hold some, the child
+    /// the tree takes first (the nearer entry, the left one on a tie) is
+    /// found from the two children's boxes, as the tree finds it; a child
+    /// whose box is not crossed within the current `t_max` holds no leaf
+    /// that is still visited, and is left out, as the tree leaves it. A
+    /// crossed leaf is visited unless it starts beyond the current
+    /// `t_max`, as in the tree.
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    fn traverse_crossed<const PARALLEL: bool, F: FnMut(u32, u32, f64) -> f64>(
+        &self,
+        nodes: &[Node],
+        crossed: u32,
+        origin: DVec3,
+        inv_dir: DVec3,
+        t_min: f64,
+        mut t_max: f64,
+        visit: &mut F,
+    ) -> f64 {
+        let class = if PARALLEL {
+            RayClass::Parallel
+        } else {
+            RayClass::Finite
+        };
+        // Depth first from the root: at most one entry per level and one
+        // more, and a tree of n leaves is at most n - 1 levels deep.
+        let mut stack = [0u32; SMALL];
+        let mut sp = 1;
+        while sp > 0 {
+            sp -= 1;
+            let index = stack[sp];
+            let node = &nodes[index as usize];
+            if node.count > 0 {
+                // The leaf's box is crossed, so this misses only where it
+                // starts beyond `t_max`.
+                if node.hit(origin, inv_dir, t_min, t_max, class).is_some() {
+                    t_max = visit(node.index, node.count, t_max);
+                }
+                continue;
+            }
+            let (l, r) = (index + 1, node.index);
+            let in_l = crossed & self.below[l as usize] != 0;
+            let in_r = crossed & self.below[r as usize] != 0;
+            let (first, second) = match (in_l, in_r) {
+                (true, true) => {
+                    let hl = nodes[l as usize].hit(origin, inv_dir, t_min, t_max, class);
+                    let hr = nodes[r as usize].hit(origin, inv_dir, t_min, t_max, class);
+                    match (hl, hr) {
+                        (Some(a), Some(b)) if a <= b => (l, Some(r)),
+                        (Some(_), Some(_)) => (r, Some(l)),
+                        (Some(_), None) => (l, None),
+                        (None, Some(_)) => (r, None),
+                        (None, None) => continue,
+                    }
+                }
+                (true, false) => (l, None),
+                (false, true) => (r, None),
+                (false, false) => continue,
+            };
+            if let Some(second) = second {
+                stack[sp] = second;
+                sp += 1;
+            }
+            stack[sp] = first;
+            sp += 1;
+        }
+        t_max
+    }
+}
+
+/// Whether the CPU has AVX2 (for [`SmallTree::crossed`]).
+fn has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// [`crossings`] with AVX2 written out, a group's four lanes in one
+/// register: each lane's answer from the same operations in the same order
+/// (`lo(a, b)`, `b < a ? b : a`, is `vminpd(b, a)`, whose first operand is
+/// taken where it is smaller; `hi` likewise `vmaxpd`), so the same bits.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn crossings_avx2<const PARALLEL: bool>(
+    groups: &[LeafGroup],
+    origin: DVec3,
+    inv_dir: DVec3,
+    t_min: f64,
+    t_max: f64,
+) -> u32 {
+    use std::arch::x86_64::*;
+    let o = origin.to_array().map(|x| _mm256_set1_pd(x));
+    let inv = inv_dir.to_array().map(|x| _mm256_set1_pd(x));
+    let neg_inv = inv_dir.to_array().map(|x| _mm256_set1_pd(-x));
+    let (t_min, t_max) = (_mm256_set1_pd(t_min), _mm256_set1_pd(t_max));
+    let mut crossed = 0;
+    for (g, group) in groups.iter().enumerate() {
+        let (mut near, mut far) = (t_min, t_max);
+        for axis in 0..3 {
+            // SAFETY: each row is four f64.
+            let (min, max) = unsafe {
+                (
+                    _mm256_loadu_pd(group.min[axis].as_ptr()),
+                    _mm256_loadu_pd(group.max[axis].as_ptr()),
+                )
+            };
+            let mut t0 = _mm256_mul_pd(_mm256_sub_pd(min, o[axis]), inv[axis]);
+            let mut t1 = _mm256_mul_pd(_mm256_sub_pd(max, o[axis]), inv[axis]);
+            if PARALLEL {
+                t0 = _mm256_blendv_pd(t0, inv[axis], _mm256_cmp_pd::<_CMP_UNORD_Q>(t0, t0));
+                t1 = _mm256_blendv_pd(t1, neg_inv[axis], _mm256_cmp_pd::<_CMP_UNORD_Q>(t1, t1));
+            }
+            let (a, b) = (_mm256_min_pd(t1, t0), _mm256_max_pd(t1, t0));
+            (near, far) = if axis == 0 {
+                (a, b)
+            } else {
+                (_mm256_max_pd(a, near), _mm256_min_pd(b, far))
+            };
+        }
+        near = _mm256_max_pd(t_min, near);
+        far = _mm256_min_pd(t_max, far);
+        let mask = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LE_OQ>(near, far)) as u32;
+        crossed |= mask << (g * LANES);
+    }
+    crossed
+}
+
+/// The boxes of `groups` that the ray crosses within `t_min..=t_max`, as
+/// bits, lane `l` of group `g` at bit `g·LANES + l`.
+#[inline(always)]
+fn crossings<const PARALLEL: bool>(
+    groups: &[LeafGroup],
+    origin: DVec3,
+    inv_dir: DVec3,
+    t_min: f64,
+    t_max: f64,
+) -> u32 {
+    let mut crossed = 0;
+    for (g, group) in groups.iter().enumerate() {
+        crossed |= group_crossings::<PARALLEL>(group, origin, inv_dir, t_min, t_max) << (g * LANES);
+    }
+    crossed
+}
+
+/// Which boxes of a group the ray crosses within `t_min..=t_max`, as bits:
+/// per lane the arithmetic of [`slab_entry`] (`PARALLEL` false) or
+/// [`slab_entry_parallel`], in the same order, so each lane's answer is
+/// that of [`Node::hit`].
+#[inline(always)]
+fn group_crossings<const PARALLEL: bool>(
+    group: &LeafGroup,
+    origin: DVec3,
+    inv_dir: DVec3,
+    t_min: f64,
+    t_max: f64,
+) -> u32 {
+    let lo = |a: f64, b: f64| if b < a { b } else { a };
+    let hi = |a: f64, b: f64| if b > a { b } else { a };
+    let or = |t: f64, v: f64| if PARALLEL && t.is_nan() { v } else { t };
+    let o = origin.to_array();
+    let inv = inv_dir.to_array();
+    let mut near = [0.0; LANES];
+    let mut far = [0.0; LANES];
+    for axis in 0..3 {
+        for l in 0..LANES {
+            let t0 = or((group.min[axis][l] - o[axis]) * inv[axis], inv[axis]);
+            let t1 = or((group.max[axis][l] - o[axis]) * inv[axis], -inv[axis]);
+            let (a, b) = (lo(t0, t1), hi(t0, t1));
+            if axis == 0 {
+                (near[l], far[l]) = (a, b);
+            } else {
+                (near[l], far[l]) = (hi(near[l], a), lo(far[l], b));
+            }
+        }
+    }
+    let mut mask = 0;
+    for l in 0..LANES {
+        mask |= ((hi(near[l], t_min) <= lo(far[l], t_max)) as u32) << l;
+    }
+    mask
 }
 
 /// The deepest level of a built tree (the root is level 0).
@@ -925,7 +1221,7 @@ mod tests {
                 let end = if pair {
                     bvh.traverse_pair(o, inv, 0.0, t_max, visit)
                 } else {
-                    bvh.traverse_with::<4>(o, inv, 0.0, t_max, visit)
+                    bvh.traverse_with::<4>(o, inv, 0.0, t_max, RayClass::Finite, visit)
                 };
                 (calls, end)
             };
@@ -934,63 +1230,160 @@ mod tests {
         assert!(pairs > 1000);
     }
 
+    /// A flat leaf box (a face in an axis plane) and a ray parallel to it,
+    /// in its plane, on its parent's side: the leaf test alone crosses the
+    /// flat box, which the tree never reaches, so a tree with a flat leaf
+    /// traverses such rays node by node.
     #[test]
-    fn few_leaves_traversal_matches_the_stack_traversal() {
+    fn small_tree_with_a_flat_leaf_takes_the_tree_for_parallel_rays() {
+        let unit = |x0: f64, x1: f64| Aabb::new(DVec3::new(x0, 0.0, 0.0), DVec3::new(x1, 1.0, 1.0));
+        let boxes = [
+            unit(0.0, 0.0),
+            unit(0.0, 0.5),
+            unit(10.0, 11.0),
+            unit(12.0, 13.0),
+        ];
+        let (bvh, _) = Bvh::build_objects(&boxes);
+        let small = bvh.small.as_ref().expect("four leaves");
+        assert!(small.flat);
+        let (o, inv) = (
+            DVec3::new(0.0, 0.5, -5.0),
+            DVec3::new(0.0, 0.0, 1.0).recip(),
+        );
+        assert_eq!(ray_class(o, inv), RayClass::Parallel);
+        assert_ne!(small.crossed::<true>(o, inv, 0.0, f64::INFINITY), 0);
+        let run = |tree: bool| {
+            let mut calls = Vec::new();
+            let visit = |first: u32, count: u32, t: f64| {
+                calls.push((first, count));
+                t
+            };
+            if tree {
+                bvh.traverse_with::<8>(o, inv, 0.0, f64::INFINITY, RayClass::Parallel, visit);
+            } else {
+                bvh.traverse(o, inv, 0.0, f64::INFINITY, visit);
+            }
+            calls
+        };
+        assert_eq!(run(false), run(true));
+    }
+
+    /// The leaf-by-leaf traversal of trees of 3 to 16 leaves visits what
+    /// the stack traversal visits, in the same order with the same interval
+    /// ends, for rays with finite and with infinite `inv_dir` components
+    /// (from origins on the boxes' planes, where `0·∞` is NaN), also where a
+    /// visit cuts the interval short or ends the traversal; rays crossing
+    /// several leaves' boxes are met often.
+    #[test]
+    fn small_tree_traversal_matches_the_stack_traversal() {
         let mut rng = Lcg(17);
-        let (mut trees, mut single, mut several) = (0, 0, 0);
-        for k in 0..3000 {
-            let mut boxes = random_boxes(&mut rng, 3 + k % 2);
+        let grid = |rng: &mut Lcg| (rng.range(-6.0, 6.0)).round();
+        let (mut trees, mut single, mut several, mut parallel) = (0, 0, 0, 0);
+        for k in 0..6000 {
+            let n = 3 + k % 14;
+            let mut boxes = random_boxes(&mut rng, n);
+            if k % 2 == 0 {
+                // Crowded: most rays cross several boxes.
+                for b in &mut boxes {
+                    let c = rng.vec(-1.5, 1.5);
+                    *b = Aabb::new(c, c + rng.vec(0.5, 2.0));
+                }
+            }
             if k % 5 == 0 {
                 // Touching and overlapping boxes: equal entry distances.
                 boxes[1] = Aabb::new(boxes[0].max - DVec3::splat(0.5), boxes[0].max + DVec3::ONE);
             }
-            let (bvh, _) = Bvh::build_objects(&boxes);
-            if bvh.few.1 == 0 {
-                continue;
+            if k % 7 == 0 {
+                // Boxes on a grid and rays along its planes.
+                for b in &mut boxes {
+                    let c = DVec3::new(grid(&mut rng), grid(&mut rng), grid(&mut rng));
+                    *b = Aabb::new(c, c + DVec3::new(1.0, 2.0, 1.0));
+                }
             }
+            let (bvh, _) = if k % 3 == 0 {
+                Bvh::build(&boxes)
+            } else {
+                Bvh::build_objects(&boxes)
+            };
+            let Some(small) = &bvh.small else {
+                continue;
+            };
             trees += 1;
-            let o = rng.vec(-15.0, 15.0);
-            let aim = boxes[k % boxes.len()].min + rng.vec(0.0, 1.5);
-            let d = (aim - o).normalize();
+            let (o, d) = if k % 7 == 0 {
+                let o = DVec3::new(grid(&mut rng), grid(&mut rng), -9.0);
+                let mut d = DVec3::new(rng.range(-0.3, 0.3), rng.range(-0.3, 0.3), 1.0);
+                d.x = if k % 2 == 0 { 0.0 } else { -0.0 };
+                if k % 4 == 0 {
+                    d.y = 0.0;
+                }
+                (o, d.normalize())
+            } else {
+                let o = rng.vec(-15.0, 15.0);
+                let aim = if k % 2 == 0 {
+                    rng.vec(-1.0, 1.0)
+                } else {
+                    boxes[k % boxes.len()].min + rng.vec(0.0, 1.5)
+                };
+                (o, (aim - o).normalize())
+            };
             let inv = d.recip();
-            if !finite_ray(o, inv) {
+            let class = ray_class(o, inv);
+            if class == RayClass::Other {
                 continue;
             }
+            parallel += (class == RayClass::Parallel) as u32;
             let t_max = if k % 3 == 0 { 30.0 } else { f64::INFINITY };
             let cut = rng.range(0.0, 40.0);
-            let run = |few: bool| {
+            let run = |leaves: bool| {
                 let mut calls = Vec::new();
-                let mut visit = |first: u32, count: u32, t: f64| {
-                    calls.push((first, count, t));
+                let visit = |first: u32, count: u32, t: f64| {
+                    calls.push((first, count, t.to_bits()));
                     match k % 4 {
                         0 => t,
                         1 => f64::NEG_INFINITY,
                         _ => t.min(cut),
                     }
                 };
-                let end = if few {
-                    bvh.traverse_few(o, inv, 0.0, t_max, &mut visit)
-                } else {
-                    Some(bvh.traverse_with::<8>(o, inv, 0.0, t_max, &mut visit))
+                let end = match (leaves, class) {
+                    (true, RayClass::Parallel) => {
+                        small.traverse::<true>(&bvh.nodes, o, inv, 0.0, t_max, visit)
+                    }
+                    (true, _) => small.traverse::<false>(&bvh.nodes, o, inv, 0.0, t_max, visit),
+                    (false, _) => bvh.traverse_with::<24>(o, inv, 0.0, t_max, class, visit),
                 };
-                (calls, end)
+                (calls, end.to_bits())
             };
             let (calls, end) = run(true);
-            match end {
-                Some(_) => {
-                    single += (calls.len() == 1) as u32;
-                    assert_eq!((calls, end), run(false), "case {k}");
-                }
-                None => {
-                    several += 1;
-                    assert!(calls.is_empty(), "case {k}");
-                    assert!(run(false).0.len() <= 4);
-                }
+            assert_eq!((calls, end), run(false), "case {k}");
+            #[cfg(target_arch = "x86_64")]
+            if small.avx2 {
+                let groups = &small.groups[..small.used];
+                // SAFETY: the CPU has AVX2.
+                let (portable, avx2) = unsafe {
+                    match class {
+                        RayClass::Parallel => (
+                            crossings::<true>(groups, o, inv, 0.0, t_max),
+                            crossings_avx2::<true>(groups, o, inv, 0.0, t_max),
+                        ),
+                        _ => (
+                            crossings::<false>(groups, o, inv, 0.0, t_max),
+                            crossings_avx2::<false>(groups, o, inv, 0.0, t_max),
+                        ),
+                    }
+                };
+                assert_eq!(portable, avx2, "case {k}");
             }
+            let mut crossed = 0;
+            bvh.traverse_with::<24>(o, inv, 0.0, t_max, class, |_, _, t| {
+                crossed += 1;
+                t
+            });
+            single += (crossed == 1) as u32;
+            several += (crossed > 1) as u32;
         }
         assert!(
-            trees > 2000 && single > 500 && several > 30,
-            "{trees} {single} {several}"
+            trees > 5000 && single > 1000 && several > 500 && parallel > 300,
+            "{trees} {single} {several} {parallel}"
         );
     }
 
