@@ -147,6 +147,25 @@ fn powers_len(order: usize) -> usize {
     }
 }
 
+/// `x^0 ..= x^top` (`top` below `N`), each to the bit as `x.powi(e)`
+/// gives it: a run-time exponent goes to compiler-builtins' `__powidf2`,
+/// which multiplies 1 by the squares x, x², x⁴, ... for the set bits of
+/// `e`, the lowest first. So x^e is x^(e - h) · x^h, h the highest power
+/// of two in e: one product per power, and no call.
+fn powers<const N: usize>(x: f64, top: usize) -> [f64; N] {
+    let mut p = [1.0f64; N];
+    // x^h, h the highest power of two not above e.
+    let (mut square, mut h) = (x, 1);
+    for e in 1..=top {
+        if e == 2 * h {
+            square *= square;
+            h = e;
+        }
+        p[e] = p[e - h] * square;
+    }
+    p
+}
+
 /// The binomial coefficient, exact in f64 for n <= 35.
 fn binomial(n: usize, k: usize) -> f64 {
     (0..k)
@@ -293,9 +312,20 @@ impl Poly {
         if let Some(q) = &self.quadric {
             return q.eval(p);
         }
+        match self.order {
+            0..=4 => self.eval_with::<5>(p),
+            5..=8 => self.eval_with::<9>(p),
+            _ => self.eval_with::<{ MAX_DEGREE + 1 }>(p),
+        }
+    }
+
+    /// [`Poly::eval`] for an order below `N`: `Σ c · x^i · y^j · z^k`, the
+    /// powers from tables ([`powers`]).
+    fn eval_with<const N: usize>(&self, p: DVec3) -> f64 {
+        let [px, py, pz] = [p.x, p.y, p.z].map(|v| powers::<N>(v, self.order));
         self.terms
             .iter()
-            .map(|&(c, [i, j, k])| c * p.x.powi(i as i32) * p.y.powi(j as i32) * p.z.powi(k as i32))
+            .map(|&(c, [i, j, k])| c * px[usize::from(i)] * py[usize::from(j)] * pz[usize::from(k)])
             .sum()
     }
 
@@ -303,20 +333,31 @@ impl Poly {
         if let Some(q) = &self.quadric {
             return q.gradient(p);
         }
-        let pw = |v: f64, e: u8| if e == 0 { 1.0 } else { v.powi(e as i32) };
-        let dpw = |v: f64, e: u8| {
+        match self.order {
+            0..=4 => self.gradient_with::<5>(p),
+            5..=8 => self.gradient_with::<9>(p),
+            _ => self.gradient_with::<{ MAX_DEGREE + 1 }>(p),
+        }
+    }
+
+    /// [`Poly::gradient`] for an order below `N`, the powers from tables
+    /// ([`powers`]).
+    fn gradient_with<const N: usize>(&self, p: DVec3) -> DVec3 {
+        let [px, py, pz] = [p.x, p.y, p.z].map(|v| powers::<N>(v, self.order));
+        // d/dv v^e = e v^(e-1), and 0 where e is 0.
+        let dpw = |pw: &[f64; N], e: u8| {
             if e == 0 {
                 0.0
             } else {
-                e as f64 * pw(v, e - 1)
+                e as f64 * pw[usize::from(e) - 1]
             }
         };
         let mut g = DVec3::ZERO;
         for &(c, [i, j, k]) in &self.terms {
-            let (xi, yj, zk) = (pw(p.x, i), pw(p.y, j), pw(p.z, k));
-            g.x += c * dpw(p.x, i) * yj * zk;
-            g.y += c * xi * dpw(p.y, j) * zk;
-            g.z += c * xi * yj * dpw(p.z, k);
+            let (xi, yj, zk) = (px[usize::from(i)], py[usize::from(j)], pz[usize::from(k)]);
+            g.x += c * dpw(&px, i) * yj * zk;
+            g.y += c * xi * dpw(&py, j) * zk;
+            g.z += c * xi * yj * dpw(&pz, k);
         }
         g
     }
@@ -427,10 +468,8 @@ impl Poly {
             *slot = pw[usize::from(g.p) & pmask] * pw[usize::from(g.d) & pmask];
         }
         let mut c = [0.0f64; N];
-        for (m, cm) in c[..=self.order].iter_mut().enumerate() {
-            let monomials =
-                &self.ray_terms[self.ray_start[m] as usize..self.ray_start[m + 1] as usize];
-            *cm = monomials
+        for (cm, ends) in c[..=self.order].iter_mut().zip(self.ray_start.windows(2)) {
+            *cm = self.ray_terms[ends[0] as usize..ends[1] as usize]
                 .iter()
                 .map(|t| {
                     let [x, y, z] = t.f.map(|i| usize::from(i) & fmask);
@@ -728,6 +767,38 @@ mod tests {
                     .sum()
             })
             .collect()
+    }
+
+    /// The tables of powers hold what `powi` gives, to the bit, for every
+    /// exponent up to the highest order and values small, large, negative
+    /// and not finite.
+    #[test]
+    fn powers_are_powi_to_the_bit() {
+        let mut uniform = crate::math::xorshift(0x2545_f491_4f6c_dd1d);
+        let mut xs: Vec<f64> = (0..2000)
+            .map(|i| (uniform() * 2.0 - 1.0) * [1e-3, 0.7, 3.0, 1e5][i % 4])
+            .collect();
+        xs.extend([
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ]);
+        for x in xs {
+            let p = powers::<{ MAX_DEGREE + 1 }>(x, MAX_DEGREE);
+            let q = powers::<5>(x, 4);
+            for e in 0..=MAX_DEGREE {
+                // A run-time exponent, as `eval` and `gradient` had.
+                let want = x.powi(std::hint::black_box(e as i32));
+                assert_eq!(p[e].to_bits(), want.to_bits(), "{x}^{e}");
+                if e < 5 {
+                    assert_eq!(q[e].to_bits(), want.to_bits(), "{x}^{e}");
+                }
+            }
+        }
     }
 
     /// The table of factors, each product taken once, gives the

@@ -184,8 +184,9 @@ fn sign_changing_span<const N: usize, const D: usize>(
         binom = binom * (n + 1 - i) as f64 / i as f64;
         *qi /= binom;
     }
-    for j in 1..=n {
-        for i in (j..=n).rev() {
+    // Exclusive ranges: inclusive ones keep these loops from unrolling.
+    for j in 1..n + 1 {
+        for i in (j..n + 1).rev() {
             q[i] += q[i - 1];
         }
     }
@@ -217,8 +218,8 @@ fn halves<const N: usize, const D: usize>(b: &[f64; N], n: usize) -> ([f64; N], 
     let n = degree::<D>(n);
     let mut left = *b;
     let mut right = *b;
-    for (r, first) in (1..=n).zip(&mut left[1..=n]) {
-        for i in 0..=n - r {
+    for (r, first) in (1..n + 1).zip(&mut left[1..n + 1]) {
+        for i in 0..n - r + 1 {
             right[i] = 0.5 * (right[i] + right[i + 1]);
         }
         *first = right[0];
@@ -344,7 +345,29 @@ pub fn quadratic(a: f64, b: f64, c: f64, lo: f64, hi: f64, out: &mut [f64]) -> u
 /// steps. `d` is the derivative of `c`, `fa` and `fb` the values at the
 /// ends (of opposite signs); prism and text use this directly for their
 /// cubics.
-pub fn bracketed_newton(c: &[f64], d: &[f64], mut a: f64, mut b: f64, fa: f64, fb: f64) -> f64 {
+pub fn bracketed_newton(c: &[f64], d: &[f64], a: f64, b: f64, fa: f64, fb: f64) -> f64 {
+    // Quartics (blobs, tori, most polys) and cubics get the evaluations
+    // unrolled, the loop over coefficients gone: the same products and sums.
+    if let (Ok(c), Ok(d)) = (<&[f64; 5]>::try_from(c), <&[f64; 4]>::try_from(d)) {
+        return newton_steps(|x| eval(c, x), |x| eval(d, x), a, b, fa, fb);
+    }
+    if let (Ok(c), Ok(d)) = (<&[f64; 4]>::try_from(c), <&[f64; 3]>::try_from(d)) {
+        return newton_steps(|x| eval(c, x), |x| eval(d, x), a, b, fa, fb);
+    }
+    newton_steps(|x| eval(c, x), |x| eval(d, x), a, b, fa, fb)
+}
+
+/// [`bracketed_newton`]'s iteration, `value` the polynomial and `slope`
+/// its derivative.
+#[inline(always)]
+fn newton_steps(
+    value: impl Fn(f64) -> f64,
+    slope: impl Fn(f64) -> f64,
+    mut a: f64,
+    mut b: f64,
+    fa: f64,
+    fb: f64,
+) -> f64 {
     let a_negative = fa < 0.0;
     // Steps below this are rounding noise: a root near zero would otherwise
     // be polished to a relative precision the coefficients do not have.
@@ -361,7 +384,7 @@ pub fn bracketed_newton(c: &[f64], d: &[f64], mut a: f64, mut b: f64, fa: f64, f
     let mut step_before = b - a;
     let mut step = step_before;
     for _ in 0..100 {
-        let f = eval(c, x);
+        let f = value(x);
         if f == 0.0 {
             return x;
         }
@@ -370,7 +393,7 @@ pub fn bracketed_newton(c: &[f64], d: &[f64], mut a: f64, mut b: f64, fa: f64, f
         } else {
             b = x;
         }
-        let df = eval(d, x);
+        let df = slope(x);
         let newton = x - f / df;
         // A Newton step below the tolerance means x is the root; it must
         // be taken before the bracket test, since at the root `x` is one
