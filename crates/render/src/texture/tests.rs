@@ -993,3 +993,51 @@ fn block_entry_past_the_end_takes_the_last_then_wraps() {
     }
     assert!(super::block_entry::<usize>(&[], 3.0).is_none());
 }
+/// Crackle's bounded, nearest-first cell search gives the scan's value
+/// bit for bit: metrics 1 and 2 (bounded) and others, with and without
+/// offset, `solid` (the nearest point, of equally near ones the scan's
+/// first), at random points, on the cell lattice and its half steps (where
+/// feature points tie and bounds are zero), far out, and not finite.
+#[test]
+fn crackle_search_matches_the_full_scan() {
+    use super::crackle::{crackle, crackle_scan};
+    let mut rng = crate::math::Lcg(11);
+    let g = NoiseGenerator::RangeCorrected;
+    let variants = [
+        (DVec3::new(-1.0, 1.0, 0.0), 2.0, 0.0),
+        (DVec3::new(1.0, 0.0, 0.0), 1.0, 0.0),
+        (DVec3::new(0.0, 0.5, 0.3), 2.0, 0.3),
+        (DVec3::new(0.2, 0.3, 1.0), 1.0, -0.4),
+        (DVec3::new(1.0, 0.0, 0.0), 2.5, 0.3),
+        (DVec3::new(0.0, 1.0, 0.0), 0.5, 0.0),
+    ];
+    let special = [
+        DVec3::new(1e15, -3.5, 2.0),
+        DVec3::new(-4e16, 1.0, 7.25),
+        DVec3::new(f64::NAN, 0.5, 0.5),
+        DVec3::new(0.5, f64::INFINITY, 0.5),
+        DVec3::new(-0.0, 0.0, -0.0),
+    ];
+    for k in 0..6000 {
+        let mut p = rng.vec(-40.0, 40.0);
+        match k % 4 {
+            1 => p = p.round(),
+            2 => p = (p * 2.0).round() * 0.5,
+            _ => {}
+        }
+        if k < special.len() {
+            p = special[k];
+        }
+        for (form, metric, offset) in variants {
+            for solid in [false, true] {
+                let got = crackle(p, form, metric, offset, solid, g);
+                let want = crackle_scan(p, form, metric, offset, solid, g);
+                assert_eq!(
+                    got.to_bits(),
+                    want.to_bits(),
+                    "{form} {metric} {offset} {solid} at {p}"
+                );
+            }
+        }
+    }
+}
