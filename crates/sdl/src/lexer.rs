@@ -477,11 +477,11 @@ impl Names for LookUp<'_> {
 /// comments) and moves `*pos` past it. At the end of the text it returns
 /// `Eof` and leaves `*pos` at the end.
 ///
-/// Most tokens are a name, a number or a one-byte punctuation mark after
-/// blanks: those are read here, inlined where the parser pulls tokens, and
-/// the rest (comments, strings, directives, two-byte operators, a `.` that
-/// may begin a number, errors, the end) by [`scan`], whose prologue and
-/// epilogue were a third of its cost per token.
+/// Most tokens are a name, a number, a punctuation mark or a directive
+/// after blanks: those are read here, inlined where the parser pulls
+/// tokens, and the rest (comments, strings, `/`, a `.` that may begin a
+/// number, a `#` not followed by a name, errors, the end) by [`scan`],
+/// whose prologue and epilogue were a third of its cost per token.
 #[inline(always)]
 pub fn next_token(
     file: FileId,
@@ -545,11 +545,42 @@ pub fn next_token_into(
             };
             return Ok(());
         }
+        // Vectors' `<` and `>`, and `#` with its name, are about one token
+        // in eight of colors.inc; `scan`'s frame cost more than reading them.
+        let next = b.get(i + 1).copied().unwrap_or(0);
+        if let Some(pair) = PUNCT_EQ[c as usize] {
+            let eq = usize::from(next == b'=');
+            *pos = i + 1 + eq;
+            *out = Token {
+                tok: Tok::P(pair[eq]),
+                span: span(i + 1 + eq),
+            };
+            return Ok(());
+        }
+        if c == b'#' && class(next) & IDENT_START != 0 {
+            let e = eat_ident(b, i + 2);
+            *pos = e;
+            *out = Token {
+                tok: Tok::Directive(interner.intern_name(&b[i + 1..e])),
+                span: span(e),
+            };
+            return Ok(());
+        }
     }
     *pos = i;
     *out = scan(file, text, pos, interner)?;
     Ok(())
 }
+
+/// The marks that are one token alone and another with a `=` after them:
+/// `[alone, with '=']`.
+static PUNCT_EQ: [Option<[Punct; 2]>; 256] = {
+    let mut t = [None; 256];
+    t[b'<' as usize] = Some([Punct::Lt, Punct::Le]);
+    t[b'>' as usize] = Some([Punct::Gt, Punct::Ge]);
+    t[b'!' as usize] = Some([Punct::Not, Punct::Ne]);
+    t
+};
 
 /// The punctuation marks that are a token on their own whatever follows
 /// (not `<`, `>`, `!`, which may take a `=`, `.`, which may begin a number,
@@ -593,9 +624,9 @@ pub fn skip_token(
 /// that is passed over (a false branch, a macro's body at its definition):
 /// what lies between is read with the lexer's rules (comments, strings,
 /// characters that are no token are errors, as with [`skip_token`]) but
-/// byte by byte, with no tokens made. Only a `#`, a `"`, a `/` or a byte
-/// that begins no token can change what the lexer does there; every other
-/// byte is passed.
+/// with no tokens made for the bytes between. Only a `#`, a `"`, a `/` or
+/// a byte that begins no token can change what the lexer does there; every
+/// other byte is passed.
 pub fn skip_to_directive(
     file: FileId,
     text: &str,
@@ -605,6 +636,22 @@ pub fn skip_to_directive(
     let b = text.as_bytes();
     let mut i = *pos;
     loop {
+        // Eight bytes at a time while all of them pass (macro bodies and
+        // false branches are mostly names, numbers and blanks).
+        while let Some(w) = b.get(i..i + 8) {
+            let all = class(w[0])
+                & class(w[1])
+                & class(w[2])
+                & class(w[3])
+                & class(w[4])
+                & class(w[5])
+                & class(w[6])
+                & class(w[7]);
+            if all & PASS == 0 {
+                break;
+            }
+            i += 8;
+        }
         while let Some(&c) = b.get(i) {
             if class(c) & PASS == 0 {
                 break;
