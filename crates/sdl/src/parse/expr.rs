@@ -42,6 +42,15 @@ fn precedence(p: Punct) -> u8 {
     }
 }
 
+/// The colour keywords that take an expression: `rgb 1`, `srgbft <...>`.
+#[inline]
+fn is_rgb_keyword(k: &str) -> bool {
+    matches!(
+        k,
+        "rgb" | "rgbf" | "rgbt" | "rgbft" | "srgb" | "srgbf" | "srgbt" | "srgbft"
+    )
+}
+
 fn truth(b: bool) -> f64 {
     if b {
         1.0
@@ -92,21 +101,47 @@ impl<'o> Parser<'o> {
 
     /// A colour in a colour context: `[color|colour] EXPR [red F] [filter F] ...`.
     pub fn parse_color(&mut self) -> PResult<Color> {
-        let is_kw = matches!(self.peek_kw()?, Some("color" | "colour"));
-        if is_kw {
+        let mut start = self.peek_kw()?;
+        if matches!(start, Some("color" | "colour")) {
             self.bump();
+            start = self.peek_kw()?;
         }
-        let start = self.peek_kw()?;
-        let n = if matches!(
-            start,
-            Some("red" | "green" | "blue" | "filter" | "transmit" | "gray")
-        ) {
-            Num::Vec(5, [0.0; 5])
-        } else {
-            self.parse_num()?
+        let n = match start {
+            Some("red" | "green" | "blue" | "filter" | "transmit" | "gray") => {
+                Num::Vec(5, [0.0; 5])
+            }
+            Some(k) if is_rgb_keyword(k) => {
+                // Its modifiers were applied; none can follow them.
+                let span = self.span()?;
+                return Ok(self.rgb_num(k, span)?.to_color());
+            }
+            _ => self.parse_num()?,
         };
         let c = self.color_modifiers(n)?;
         Ok(Num::Vec(5, c).to_color())
+    }
+
+    /// `parse_num` at a loaded `rgb`-like keyword, without the descent's
+    /// calls: the keyword takes the whole additive expression after it and
+    /// then its modifiers, each of which takes one too, so no operator or
+    /// `.` can follow and the descent's levels would only hand the colour
+    /// up. The same nesting level (and error at the limit) as parse_num.
+    #[inline(never)]
+    fn rgb_num(&mut self, k: &'static str, span: Span) -> PResult<Num> {
+        self.enter(span)?;
+        let r = self.rgb_primary(k, span);
+        self.leave();
+        r
+    }
+
+    /// `parse_num` at a loaded `color` keyword, as `rgb_num` (a colour's
+    /// expression and each modifier take the whole additive expression).
+    #[inline(never)]
+    fn color_num(&mut self, span: Span) -> PResult<Num> {
+        self.enter(span)?;
+        let r = self.parse_color();
+        self.leave();
+        Ok(Num::color(r?))
     }
 
     /// `red F green F ...` after a colour value (they replace components).
@@ -717,37 +752,7 @@ impl<'o> Parser<'o> {
                 Ok(Num::color(c))
             }
             "rgb" | "rgbf" | "rgbt" | "rgbft" | "srgb" | "srgbf" | "srgbt" | "srgbft" => {
-                self.bump();
-                let v = self.parse_num()?;
-                let srgb = k.starts_with('s');
-                let kind = k.trim_start_matches('s');
-                let n = match kind {
-                    "rgb" => 3,
-                    "rgbf" | "rgbt" => 4,
-                    _ => 5,
-                };
-                let mut c = v.components(n);
-                if kind == "rgbt" {
-                    c[4] = c[3];
-                    c[3] = 0.0;
-                }
-                if srgb {
-                    // sRGB colours are converted into the working space of
-                    // assumed_gamma, so it must be known (as in POV-Ray 3.7).
-                    let Some(g) = self.scene.global.assumed_gamma else {
-                        return Err(self.err(
-                            span,
-                            format!("'{k}' colours need assumed_gamma set first (in global_settings before them)"),
-                        ));
-                    };
-                    for x in c.iter_mut().take(3) {
-                        *x = srgb_to_linear(*x);
-                        if g != 1.0 && g > 0.0 && *x > 0.0 {
-                            *x = x.powf(1.0 / g);
-                        }
-                    }
-                }
-                Ok(Num::Vec(5, self.color_modifiers(Num::Vec(5, c))?))
+                self.rgb_primary(k, span)
             }
             "red" | "green" | "blue" | "filter" | "transmit" => {
                 let c = self.color_modifiers(Num::Vec(5, [0.0; 5]))?;
@@ -764,6 +769,44 @@ impl<'o> Parser<'o> {
                 }
             }
         }
+    }
+
+    /// `rgb EXPR [modifiers]` and the other colour keywords that take an
+    /// expression (the keyword is loaded): the additive expression after
+    /// the keyword is the colour, then `red F` ... replace components.
+    #[inline(never)]
+    fn rgb_primary(&mut self, k: &'static str, span: Span) -> PResult<Num> {
+        self.bump();
+        let v = self.parse_num()?;
+        let srgb = k.starts_with('s');
+        let kind = k.trim_start_matches('s');
+        let n = match kind {
+            "rgb" => 3,
+            "rgbf" | "rgbt" => 4,
+            _ => 5,
+        };
+        let mut c = v.components(n);
+        if kind == "rgbt" {
+            c[4] = c[3];
+            c[3] = 0.0;
+        }
+        if srgb {
+            // sRGB colours are converted into the working space of
+            // assumed_gamma, so it must be known (as in POV-Ray 3.7).
+            let Some(g) = self.scene.global.assumed_gamma else {
+                return Err(self.err(
+                    span,
+                    format!("'{k}' colours need assumed_gamma set first (in global_settings before them)"),
+                ));
+            };
+            for x in c.iter_mut().take(3) {
+                *x = srgb_to_linear(*x);
+                if g != 1.0 && g > 0.0 && *x > 0.0 {
+                    *x = x.powf(1.0 / g);
+                }
+            }
+        }
+        Ok(Num::Vec(5, self.color_modifiers(Num::Vec(5, c))?))
     }
 
     // ----- strings -------------------------------------------------------
@@ -845,6 +888,14 @@ impl<'o> Parser<'o> {
             Tok::Str(_) => return Ok(Value::Str(self.parse_string()?)),
             Tok::Ident(s) => {
                 if let Some(k) = Interner::keyword(s) {
+                    // A colour, the usual declared value of colour
+                    // includes: no block value or string starts with it.
+                    if is_rgb_keyword(k) {
+                        return Ok(Value::Num(self.rgb_num(k, t.span)?));
+                    }
+                    if matches!(k, "color" | "colour") {
+                        return Ok(Value::Num(self.color_num(t.span)?));
+                    }
                     // Values in braces end at their `}`: directives inside
                     // them belong to them, not to the declaration.
                     let guard = self.decl_guard.take();

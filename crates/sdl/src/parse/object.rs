@@ -1213,16 +1213,18 @@ impl<'o> Parser<'o> {
                 self.bump();
                 let cur = tex
                     .get_or_insert_with(|| Texture::Plain(Box::new(self.default_texture.clone())));
-                // Only the part being modified is copied as the base; the
-                // layer itself is changed in place once the block has parsed.
+                // The pigment is parsed into the top layer in place; for a
+                // normal or finish only that part is copied as the base, and
+                // the layer is changed once the block has parsed.
                 match kw {
-                    "pigment" => {
-                        let base = top_layer(cur).map(|t| t.pigment.clone());
-                        let p = self.parse_pigment_body_from(base)?;
-                        if let Some(t) = top_layer_mut(cur) {
-                            t.pigment = p;
+                    "pigment" => match top_layer_mut(cur) {
+                        // A parse error ends the parse, so nothing sees
+                        // a half-changed pigment.
+                        Some(t) => self.parse_pigment_body_into(&mut t.pigment)?,
+                        None => {
+                            self.parse_pigment_body_from(None)?;
                         }
-                    }
+                    },
                     "normal" => {
                         let base = top_layer(cur).and_then(|t| t.normal.clone());
                         let n = self.parse_normal_body_from(base)?;

@@ -122,6 +122,9 @@ impl<'o> Parser<'o> {
                 } else if k == "material_map" {
                     let span = self.bump().span;
                     tex = Some(self.parse_material_map(span)?);
+                } else if matches!(k, "pigment" | "normal" | "finish") {
+                    // The usual first item of a plain texture: no pattern
+                    // (parse_pattern's table is long).
                 } else if let Some(spec) = self.parse_pattern(k)? {
                     let map = self.block_items(&spec.pattern, BlockKind::Texture)?;
                     let map = match map {
@@ -159,8 +162,7 @@ impl<'o> Parser<'o> {
             match (&mut tex, self.peek_kw()?) {
                 (Texture::Plain(p), Some("pigment")) => {
                     self.bump();
-                    p.pigment =
-                        self.parse_pigment_body_from(Some(std::mem::take(&mut p.pigment)))?;
+                    self.parse_pigment_body_into(&mut p.pigment)?;
                 }
                 (Texture::Plain(p), Some("normal")) => {
                     self.bump();
@@ -174,10 +176,7 @@ impl<'o> Parser<'o> {
                     self.bump();
                     if let Some(p) = l.last_mut() {
                         match k {
-                            "pigment" => {
-                                p.pigment = self
-                                    .parse_pigment_body_from(Some(std::mem::take(&mut p.pigment)))?
-                            }
+                            "pigment" => self.parse_pigment_body_into(&mut p.pigment)?,
                             "normal" => {
                                 p.normal = Some(self.parse_normal_body_from(p.normal.take())?)
                             }
@@ -263,9 +262,18 @@ impl<'o> Parser<'o> {
 
     /// `{ ... }` of a pigment, modifying `base` if given.
     pub fn parse_pigment_body_from(&mut self, base: Option<Pigment>) -> PResult<Pigment> {
+        let mut pig = base.unwrap_or_default();
+        self.parse_pigment_body_into(&mut pig)?;
+        Ok(pig)
+    }
+
+    /// `{ ... }` of a pigment that modifies `pig` in place: a pigment is
+    /// 192 bytes, and one taken out of a texture, passed in as the base and
+    /// handed back was copied three times more per block.
+    pub fn parse_pigment_body_into(&mut self, pig: &mut Pigment) -> PResult<()> {
         let open = self.expect(Punct::LBrace)?;
         self.enter(open)?;
-        let r = self.pigment_contents(base, Punct::RBrace);
+        let r = self.pigment_contents(pig, Punct::RBrace);
         self.leave();
         r
     }
@@ -299,25 +307,29 @@ impl<'o> Parser<'o> {
         })
     }
 
-    fn pigment_contents(&mut self, base: Option<Pigment>, close: Punct) -> PResult<Pigment> {
-        let mut pig: Option<Pigment> = None;
+    /// Pigment items up to and including `close`, modifying `target`
+    /// (which a new pigment, `Ident`, colour or pattern, replaces).
+    fn pigment_contents(&mut self, target: &mut Pigment, close: Punct) -> PResult<()> {
+        // Whether a new pigment replaced the target.
+        let mut fresh = true;
         let mut uv_mapping = self.eat_kw("uv_mapping")?;
         let span = self.span()?;
         match self.take_ident_value()? {
-            Some(Value::Pigment(p)) => pig = Some((*p).clone()),
-            Some(Value::Num(n)) => pig = Some(Pigment::solid(self.color_continuing(n)?)),
+            Some(Value::Pigment(p)) => *target = (*p).clone(),
+            Some(Value::Num(n)) => *target = Pigment::solid(self.color_continuing(n)?),
             Some(other) => {
                 return Err(self.err(
                     span,
                     format!("expected a pigment but found a {}", other.type_name()),
                 ))
             }
-            None => {}
+            None => fresh = false,
         }
-        if pig.is_none() && self.is_color_start()? {
-            pig = Some(Pigment::solid(self.parse_color()?));
+        if !fresh && self.is_color_start()? {
+            *target = Pigment::solid(self.parse_color()?);
+            fresh = true;
         }
-        if pig.is_none() {
+        if !fresh {
             if let Some(k) = self.peek_kw()? {
                 if k == "image_map" {
                     let span = self.bump().span;
@@ -326,10 +338,10 @@ impl<'o> Parser<'o> {
                         ImageBlock::ImageMap,
                         &mut BumpModifiers::default(),
                     )?;
-                    pig = Some(Pigment {
+                    *target = Pigment {
                         kind: PigmentKind::Image(Box::new(im)),
                         ..Default::default()
-                    });
+                    };
                 } else if let Some(spec) = self.parse_pattern(k)? {
                     let kind = match self.block_items(&spec.pattern, BlockKind::Pigment)? {
                         MapSel::Pigments(map) => PigmentKind::PigmentMapped {
@@ -345,14 +357,14 @@ impl<'o> Parser<'o> {
                             map: Vec::new(),
                         },
                     };
-                    pig = Some(Pigment {
+                    *target = Pigment {
                         kind,
                         ..Default::default()
-                    });
+                    };
                 }
             }
         }
-        let mut pig = pig.or(base).unwrap_or_default();
+        let pig = target;
         // The pigment's own transforms apply in uv space too; only the
         // object's, later, do not.
         uv_mapping |= std::mem::take(&mut pig.uv_mapping);
@@ -364,7 +376,7 @@ impl<'o> Parser<'o> {
                     self.pavement_check(&pattern.pattern)?;
                 }
                 pig.uv_mapping = uv_mapping;
-                return Ok(pig);
+                return Ok(());
             }
             if let Some(m) = self.parse_transform_item()? {
                 pig.transform(&m);
@@ -506,7 +518,11 @@ impl<'o> Parser<'o> {
                 Value::PigmentMap(m) => Some(m.clone()),
                 _ => None,
             },
-            |p| p.pigment_contents(None, Punct::RBrack),
+            |p| {
+                let mut pig = Pigment::default();
+                p.pigment_contents(&mut pig, Punct::RBrack)?;
+                Ok(pig)
+            },
         )
     }
 
