@@ -253,15 +253,59 @@ fn run(
     // its own large enough for the nesting limits. A thread of its own (as
     // before) cost up to 1.5 ms of wall time per parse in waking it on
     // another CPU.
-    on_parser_stack(|| parse_and_hand_back(name, path, dir, text, opts))
-        .unwrap_or_else(|why| Err(internal_failure(why)))
+    let (mut result, stack) =
+        match on_parser_stack(|| parse_and_hand_back(name, path, dir, text, opts)) {
+            Ok(r) => r,
+            Err(why) => return Err(internal_failure(why)),
+        };
+    // Unmapping the stack (a system call, and the pages the parse used)
+    // goes with the parser's state: never for a process that ends now, on
+    // the thread that frees the state otherwise.
+    if opts.leak_parser_state {
+        std::mem::forget(stack);
+    } else if let Ok(Parsed {
+        parser_state: ParserState(Some(leftover)),
+        ..
+    }) = &mut result
+    {
+        leftover.stack = Some(stack);
+    }
+    result
 }
+
+/// The mapping of a parser stack, unmapped when dropped (never while the
+/// parser runs on it: it is handed out once `on_parser_stack` has left it).
+#[cfg(unix)]
+struct ParserStack {
+    base: *mut libc::c_void,
+    len: usize,
+}
+
+#[cfg(not(unix))]
+struct ParserStack;
+
+#[cfg(unix)]
+impl Drop for ParserStack {
+    fn drop(&mut self) {
+        // SAFETY: the mapping was made by `on_parser_stack`, nothing runs
+        // on it or points into it any more, and it is unmapped once.
+        unsafe {
+            libc::munmap(self.base, self.len);
+        }
+    }
+}
+
+// SAFETY: the mapping is plain memory that nothing refers into once the
+// parse has left it; any thread may unmap it.
+#[cfg(unix)]
+unsafe impl Send for ParserStack {}
 
 /// Runs `f` on the calling thread on a fresh stack of `PARSER_STACK`
 /// bytes, mapped as it is touched, with an inaccessible page below it so
-/// that an overflow faults. A panic in `f` comes back as an error.
+/// that an overflow faults; returns its result and the stack, which is
+/// unmapped when that is dropped. A panic in `f` comes back as an error.
 #[cfg(unix)]
-fn on_parser_stack<R>(f: impl FnOnce() -> R) -> Result<R, &'static str> {
+fn on_parser_stack<R>(f: impl FnOnce() -> R) -> Result<(R, ParserStack), &'static str> {
     // SAFETY: sysconf has no preconditions.
     let page = usize::try_from(unsafe { libc::sysconf(libc::_SC_PAGESIZE) })
         .ok()
@@ -287,22 +331,26 @@ fn on_parser_stack<R>(f: impl FnOnce() -> R) -> Result<R, &'static str> {
             libc::munmap(base, len);
             return Err("cannot map the parser's stack");
         }
+        let mapping = ParserStack { base, len };
         let stack = base.cast::<u8>().add(page);
         // The callback must not unwind through the stack switch: a panic
         // is caught on the new stack and reported after it.
         let r = psm::on_stack(stack, PARSER_STACK, move || {
             std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))
         });
-        libc::munmap(base, len);
-        r.map_err(|_| "the parser panicked")
+        match r {
+            Ok(r) => Ok((r, mapping)),
+            Err(_) => Err("the parser panicked"),
+        }
     }
 }
 
 #[cfg(not(unix))]
-fn on_parser_stack<R>(f: impl FnOnce() -> R) -> Result<R, &'static str> {
+fn on_parser_stack<R>(f: impl FnOnce() -> R) -> Result<(R, ParserStack), &'static str> {
     stacker::grow(PARSER_STACK, || {
         std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))
     })
+    .map(|r| (r, ParserStack))
     .map_err(|_| "the parser panicked")
 }
 
@@ -327,6 +375,8 @@ struct Leftover {
     parser: std::mem::ManuallyDrop<Box<parse::Parser<'static>>>,
     /// From `Box::into_raw`; `parser` borrows it, so it is freed after.
     opts: *mut ParseOptions,
+    /// The stack the parse ran on, once it has left it; unmapped last.
+    stack: Option<ParserStack>,
 }
 
 impl Drop for Leftover {
@@ -372,6 +422,7 @@ fn free_in_background(leftover: Leftover) {
     if spawned.is_err() {
         // Without a thread (a process limit), on a stack of its own here.
         if let Some(l) = ours.lock().ok().and_then(|mut l| l.take()) {
+            // The stack made for this is unmapped at once, after it.
             let _ = on_parser_stack(move || drop(l));
         }
     }
@@ -427,6 +478,7 @@ fn parse_and_hand_back(
     let leftover = Leftover {
         parser: std::mem::ManuallyDrop::new(p),
         opts,
+        stack: None,
     };
     if opts_ref.leak_parser_state {
         std::mem::forget(leftover);

@@ -934,7 +934,7 @@ impl<'o> Parser<'o> {
             }
             Some("write" | "append") => {
                 self.bump();
-                let base = self.scene_dir.join(&*name);
+                let base = self.scene_dir().join(&*name);
                 let path = self.check_access(&base, true, span)?;
                 let f = crate::outfile::OutFile::open(&path, mode == Some("append"), span)
                     .map_err(|e| self.err(span, format!("cannot open {}: {e}", path.display())))?;

@@ -154,8 +154,9 @@ pub struct Parser<'o> {
     pub version: f64,
     nesting: u32,
     mem_used: u64,
-    /// The scene file's folder (reads and writes are allowed below it).
-    pub scene_dir: PathBuf,
+    /// The scene file's folder as given; its canonical form, below which
+    /// reads and writes are allowed, is the roots' `scene_dir`.
+    given_dir: PathBuf,
     /// Random streams made by `seed()`, indexed by the float it returns.
     pub rand_streams: Vec<u32>,
     /// Tokens read so far, against `ParseOptions::max_tokens`.
@@ -170,12 +171,17 @@ pub struct Parser<'o> {
     macro_like: Vec<bool>,
     /// The folders and roots of the file policy, resolved once per parse
     /// (resolving paths was most of the parse time of scenes with many
-    /// `text` objects or image maps).
-    access: AccessRoots,
+    /// `text` objects or image maps), at the first file the scene names:
+    /// their eight system calls (the working folder, a `stat` per standard
+    /// include folder, a `readlink` per component of the one that exists)
+    /// were most of an empty scene's parse.
+    access: std::cell::OnceCell<AccessRoots>,
 }
 
 /// The include search path and the policy's folders, canonical.
 struct AccessRoots {
+    /// The scene file's folder, canonical.
+    scene_dir: PathBuf,
     /// The scene's folder, then the library paths (as given, for search).
     search: Vec<PathBuf>,
     read: Vec<PathBuf>,
@@ -207,9 +213,8 @@ enum Probe {
 }
 
 impl AccessRoots {
-    /// The roots for a scene in `scene_dir`, and that folder's canonical
-    /// form.
-    fn new(opts: &ParseOptions, scene_dir: &Path) -> (Self, PathBuf) {
+    /// The roots for a scene in `scene_dir`.
+    fn new(opts: &ParseOptions, scene_dir: &Path) -> Self {
         // Each folder is resolved once (the scene's folder is a read and a
         // write root, a standard folder a library path too), and the
         // results seed the cache of canonical paths: every include found
@@ -240,15 +245,15 @@ impl AccessRoots {
             .map(|p| canon(p))
             .collect();
         let standard = standard_dirs.iter().map(|p| canon(p)).collect();
-        let roots = AccessRoots {
+        AccessRoots {
+            scene_dir,
             search,
             read,
             write,
             standard,
             canonical: std::cell::RefCell::new(known),
             probes: Default::default(),
-        };
-        (roots, scene_dir)
+        }
     }
 
     /// What `p` is, from the probe cache or one `lstat` (and a `stat` when
@@ -311,11 +316,11 @@ impl AccessRoots {
 }
 
 impl<'o> Parser<'o> {
-    /// A parser for a scene in `scene_dir` (made canonical here).
+    /// A parser for a scene in `scene_dir` (made canonical when the scene
+    /// first names a file).
     pub fn new(opts: &'o ParseOptions, scene_dir: PathBuf) -> Self {
-        let (access, scene_dir) = AccessRoots::new(opts, &scene_dir);
         Parser {
-            access,
+            access: std::cell::OnceCell::new(),
             opts,
             sources: SourceMap::new(),
             interner: Interner::default(),
@@ -346,7 +351,7 @@ impl<'o> Parser<'o> {
             version: 3.7,
             nesting: 0,
             mem_used: 0,
-            scene_dir,
+            given_dir: scene_dir,
             rand_streams: Vec::new(),
             tokens_read: 0,
             prepared: StableHashMap::default(),
@@ -1102,10 +1107,22 @@ impl<'o> Parser<'o> {
             .map(|p| p.to_path_buf())
     }
 
+    /// The file policy's roots, resolved at the first call.
+    fn access(&self) -> &AccessRoots {
+        self.access
+            .get_or_init(|| AccessRoots::new(self.opts, &self.given_dir))
+    }
+
+    /// The scene file's folder, canonical (reads and writes are allowed
+    /// below it).
+    pub fn scene_dir(&self) -> &Path {
+        &self.access().scene_dir
+    }
+
     /// Finds a file named by the scene and checks the read policy.
     pub fn find_readable(&mut self, name: &str, span: Span, exts: &[&str]) -> PResult<PathBuf> {
         let here = self.current_dir();
-        let a = &self.access;
+        let a = self.access();
         let found = crate::source::resolve_with(name, here.as_deref(), &a.search, exts, &mut |p| {
             a.is_file(p)
         });
@@ -1121,7 +1138,7 @@ impl<'o> Parser<'o> {
     /// `allow_write`. Paths are canonicalized first (for a file that does
     /// not exist yet, its parent).
     pub fn check_access(&self, path: &Path, write: bool, span: Span) -> PResult<PathBuf> {
-        let a = &self.access;
+        let a = self.access();
         let canon = a.canonical(path);
         let roots = if write { &a.write } else { &a.read };
         let ok = roots.iter().any(|r| canon.starts_with(r))
@@ -1149,7 +1166,10 @@ impl<'o> Parser<'o> {
     /// before is read again (a scene may `#include` what it wrote, write it
     /// anew and include it again, as POV-Ray allows).
     pub(crate) fn files_changed(&mut self) {
-        self.access.forget_probes();
+        // Roots not resolved yet have probed nothing.
+        if let Some(a) = self.access.get() {
+            a.forget_probes();
+        }
         self.file_cache.clear();
     }
 
@@ -1162,8 +1182,8 @@ impl<'o> Parser<'o> {
         let (Some(parent), Some(_)) = (path.parent(), path.file_name()) else {
             return false;
         };
-        let parent = self.access.canonical(parent);
-        self.access.standard.contains(&parent)
+        let a = self.access();
+        a.standard.contains(&a.canonical(parent))
     }
 }
 
