@@ -1107,6 +1107,12 @@ impl<'o> Parser<'o> {
             .map(|p| p.to_path_buf())
     }
 
+    /// Whether `dir` is the scene file's folder as it was given: the
+    /// parent of the scene's path, `.` for a path with none.
+    fn is_given_dir(&self, dir: &Path) -> bool {
+        dir == self.given_dir || (dir.as_os_str().is_empty() && self.given_dir.as_os_str() == ".")
+    }
+
     /// The file policy's roots, resolved at the first call.
     fn access(&self) -> &AccessRoots {
         self.access
@@ -1123,9 +1129,16 @@ impl<'o> Parser<'o> {
     pub fn find_readable(&mut self, name: &str, span: Span, exts: &[&str]) -> PResult<PathBuf> {
         let here = self.current_dir();
         let a = self.access();
-        let found = crate::source::resolve_with(name, here.as_deref(), &a.search, exts, &mut |p| {
-            a.is_file(p)
-        });
+        // The scene file's folder as given ("" for `scene.pov`) and the
+        // canonical one that heads the search are one folder: a name that
+        // is not in the one is not in the other, and its probe, a `stat`
+        // for each include of the scene file, is not made twice.
+        let search = match &here {
+            Some(h) if self.is_given_dir(h) => &a.search[1..],
+            _ => &a.search[..],
+        };
+        let found =
+            crate::source::resolve_with(name, here.as_deref(), search, exts, &mut |p| a.is_file(p));
         let Some(p) = found else {
             return Err(self.err(span, format!("cannot find file '{name}'")));
         };
