@@ -405,21 +405,12 @@ fn parse(
     let mut text = String::new();
     let result = match sdl::parse_file(input, &opts) {
         Ok(p) => {
-            push_debug_output(&mut text, &p.debug_output);
-            for w in &p.warnings {
-                text.push_str(&w.render(&p.sources));
-                text.push('\n');
-            }
+            push_messages(&mut text, &p.debug_output, &p.warnings, &p.sources);
             Some(p)
         }
         Err(f) => {
-            push_debug_output(&mut text, &f.debug_output);
-            for w in &f.warnings {
-                text.push_str(&w.render(&f.sources));
-                text.push('\n');
-            }
-            text.push_str(&f.error.render(&f.sources));
-            text.push('\n');
+            let diagnostics = f.warnings.iter().chain(std::iter::once(&f.error));
+            push_messages(&mut text, &f.debug_output, diagnostics, &f.sources);
             None
         }
     };
@@ -429,6 +420,20 @@ fn parse(
         let _ = std::io::stderr().lock().write_all(text.as_bytes());
     }
     Ok(result)
+}
+
+/// The scene's `#debug` text, then its diagnostics, a line each.
+fn push_messages<'a>(
+    text: &mut String,
+    debug_output: &[String],
+    diagnostics: impl IntoIterator<Item = &'a sdl::Diagnostic>,
+    sources: &sdl::SourceMap,
+) {
+    push_debug_output(text, debug_output);
+    for d in diagnostics {
+        text.push_str(&d.render(sources));
+        text.push('\n');
+    }
 }
 
 /// The scene's `#debug` text as it wrote it; when it ends inside a line,
