@@ -249,8 +249,8 @@ impl Filter {
 /// Calls `tap(pixel, weight)` for the texels of a `width`×`height` image
 /// (pixel = row from the top × width + column) that `filter` reads at
 /// pixel coordinates (x, y): x right, y up, texel centres at
-/// half-integers. A point on a texel's edge reads the texel right of and
-/// above the edge, and the filters choose their texels from the same
+/// half-integers. A point on a texel's edge (or less than 1e-10 texel
+/// short of it) reads the texel right of and above the edge, and the filters choose their texels from the same
 /// rounding (measured, docs/noise.md). Beyond the image's edges the texels
 /// repeat; with `once` the point is first taken into the image (repeated)
 /// and the filters do not reach across its edges: the edge texels continue.
@@ -278,7 +278,15 @@ pub fn filter_taps(
         tap((h - 1 - row) as usize * width + col as usize, weight);
     };
     if filter == Filter::Nearest {
-        return texel(x.floor() as i64, y.floor() as i64, 1.0);
+        // POV-Ray takes a point less than 1e-10 texel short of an edge
+        // as on it (measured: one texel to the unit, a point moved left
+        // of an edge by 1e-10 still reads the texel right of it, by
+        // 1.2e-10 the one left; two texels to the unit, 2e-10 and
+        // 2.5e-10), so a point whose exact place is on an edge reads the
+        // texel right of and above it whatever the last bit of its
+        // arithmetic.
+        const EDGE: f64 = 1e-10;
+        return texel((x + EDGE).floor() as i64, (y + EDGE).floor() as i64, 1.0);
     }
     let (fx, fy) = (x - 0.5, y - 0.5);
     let (x0, y0) = (fx.floor(), fy.floor());
@@ -665,6 +673,13 @@ mod tests {
         assert_eq!(at(0.1, 0.75), 0.0);
         assert_eq!(at(0.1, 0.25), 8.0);
         assert_eq!(at(0.0, 0.0), 12.0);
+        // Less than 1e-10 texel short of an edge counts as on it; more
+        // does not (measured).
+        let short = |k: f64, d: f64| (k - d) / 4.0;
+        assert_eq!(at(short(1.0, 5e-11), 0.1), 13.0);
+        assert_eq!(at(0.1, short(3.0, 5e-11)), 0.0);
+        assert_eq!(at(short(1.0, 2e-10), 0.1), 12.0);
+        assert_eq!(at(0.1, short(3.0, 2e-10)), 4.0);
     }
 
     #[test]
