@@ -11,7 +11,7 @@
 
 use glam::{DMat3, DVec2, DVec3};
 
-use super::roots::{roots_in, MAX_DEGREE};
+use super::roots::{quadratic_in, roots_in, MAX_DEGREE};
 use super::LocalHit;
 use crate::math::{Aabb, Ray};
 
@@ -112,6 +112,16 @@ fn bounding_radius(terms: &[(f64, [u8; 3])]) -> Option<f64> {
         }
     }
     Some(hi * (1.0 + 1e-6) + 1e-12)
+}
+
+/// A ray as [`Poly::ray_frame`] gives it.
+struct RayFrame {
+    len: f64,
+    d: DVec3,
+    u0: f64,
+    p0: DVec3,
+    lo: f64,
+    hi: f64,
 }
 
 /// `k · p0ₓ^(i-a) dₓ^a · p0ᵧ^(j-b) dᵧ^b · p0_z^(l-m) d_z^m`, one monomial of
@@ -235,10 +245,12 @@ pub struct Quadric {
 }
 
 impl Quadric {
+    #[inline]
     pub fn eval(&self, p: DVec3) -> f64 {
         p.dot(self.a * p) + self.b.dot(p) + self.c
     }
 
+    #[inline]
     pub fn gradient(&self, p: DVec3) -> DVec3 {
         2.0 * (self.a * p) + self.b
     }
@@ -308,10 +320,18 @@ impl Poly {
         self.quadric.as_ref()
     }
 
+    #[inline]
     pub fn eval(&self, p: DVec3) -> f64 {
-        if let Some(q) = &self.quadric {
-            return q.eval(p);
+        match &self.quadric {
+            Some(q) => q.eval(p),
+            None => self.eval_poly(p),
         }
+    }
+
+    /// [`Poly::eval`] for order 3 and up (not inlined into the quadrics'
+    /// callers, for the same reason as `intersect_poly`).
+    #[inline(never)]
+    fn eval_poly(&self, p: DVec3) -> f64 {
         match self.order {
             0..=4 => self.eval_with::<5>(p),
             5..=8 => self.eval_with::<9>(p),
@@ -363,13 +383,24 @@ impl Poly {
     }
 
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
+        match &self.quadric {
+            Some(q) => self.intersect_quadric(q, ray, t_min, t_max, out),
+            None => self.intersect_poly(ray, t_min, t_max, out),
+        }
+    }
+
+    /// The ray in the frame the roots are sought in: its length `len`, its
+    /// unit direction `d`, the parameter `u0` of its point `p0` nearest the
+    /// origin, and the interval of `s` (the unit-speed parameter from `p0`)
+    /// to search. Solving in `s`, where the coefficients are smallest, is
+    /// what keeps high-order roots accurate for far-away cameras. `None`
+    /// where the ray has no direction or misses the bounding ball.
+    #[inline(always)]
+    fn ray_frame(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<RayFrame> {
         let len = ray.dir.length();
         if len == 0.0 {
-            return;
+            return None;
         }
-        // Solve in the unit-speed parameter s measured from the ray's point
-        // nearest the origin, where the coefficients are smallest: that is
-        // what keeps high-order roots accurate for far-away cameras.
         let d = ray.dir / len;
         let u0 = -ray.origin.dot(d);
         let p0 = ray.origin + d * u0;
@@ -379,28 +410,73 @@ impl Poly {
             // its centre.
             let h2 = p0.length_squared();
             if h2 >= r * r {
-                return;
+                return None;
             }
             let half = (r * r - h2).sqrt();
             (lo, hi) = (lo.max(-half), hi.min(half));
             if lo > hi {
-                return;
+                return None;
             }
         }
-        if let Some(q) = &self.quadric {
-            // The same polynomial in s, from the matrix form: no tables.
-            let ad = q.a * d;
-            let c = [q.eval(p0), 2.0 * p0.dot(ad) + q.b.dot(d), d.dot(ad)];
-            let mut roots = [0.0; 2];
-            let count = roots_in(&c, lo, hi, &mut roots);
-            for &s in &roots[..count] {
-                let t = (s + u0) / len;
-                if t > t_min && t < t_max {
-                    out.push(LocalHit::new(t, q.gradient(p0 + d * s), DVec2::ZERO));
-                }
-            }
+        Some(RayFrame {
+            len,
+            d,
+            u0,
+            p0,
+            lo,
+            hi,
+        })
+    }
+
+    /// [`Poly::intersect`] for order 1 and 2: the polynomial in `s` from
+    /// the matrix form, no tables, and its roots by the quadratic formula
+    /// ([`quadratic_in`], the roots [`roots_in`] gives, to the bit).
+    fn intersect_quadric(
+        &self,
+        q: &Quadric,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        out: &mut Vec<LocalHit>,
+    ) {
+        let Some(RayFrame {
+            len,
+            d,
+            u0,
+            p0,
+            lo,
+            hi,
+        }) = self.ray_frame(ray, t_min, t_max)
+        else {
             return;
+        };
+        let ad = q.a * d;
+        let c = [q.eval(p0), 2.0 * p0.dot(ad) + q.b.dot(d), d.dot(ad)];
+        let mut roots = [0.0; 2];
+        let count = quadratic_in(c, lo, hi, &mut roots);
+        for &s in &roots[..count] {
+            let t = (s + u0) / len;
+            if t > t_min && t < t_max {
+                out.push(LocalHit::new(t, q.gradient(p0 + d * s), DVec2::ZERO));
+            }
         }
+    }
+
+    /// [`Poly::intersect`] for order 3 and up. Not inlined: its tables
+    /// would give the quadrics' path their stack frame (and its probes).
+    #[inline(never)]
+    fn intersect_poly(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
+        let Some(RayFrame {
+            len,
+            d,
+            u0,
+            p0,
+            lo,
+            hi,
+        }) = self.ray_frame(ray, t_min, t_max)
+        else {
+            return;
+        };
         let mut hit = |s: f64| {
             let t = (s + u0) / len;
             if t > t_min && t < t_max {
@@ -480,6 +556,7 @@ impl Poly {
         c
     }
 
+    #[inline]
     pub fn inside(&self, p: DVec3) -> bool {
         self.eval(p) < 0.0
     }

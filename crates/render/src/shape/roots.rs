@@ -25,10 +25,47 @@ pub fn eval(c: &[f64], x: f64) -> f64 {
 /// nor `M + 1` (`out` holds as many roots as the degree).
 pub fn roots_in<const M: usize>(c: &[f64], lo: f64, hi: f64, out: &mut [f64; M]) -> usize {
     assert!(c.len() <= M + 1, "degree {} above {M}", c.len() - 1);
+    if let Ok(&c) = <&[f64; 3]>::try_from(c) {
+        return quadratic_in(c, lo, hi, out);
+    }
     if c.len() <= 9 {
         solve::<9>(c, lo, hi, out, true)
     } else {
         solve::<{ MAX_DEGREE + 1 }>(c, lo, hi, out, true)
+    }
+}
+
+/// [`roots_in`] for `c[0] + c[1] x + c[2] x²` (quadrics, lathes' and
+/// sors' quadratics), written out: the steps `solve` takes for three
+/// coefficients (the zero leading terms dropped, Cauchy's bound, the
+/// interval clamped to it, then the linear or the quadratic formula) in
+/// the same order, so the roots are the same to the bit, without the
+/// set-up for higher degrees. `out` holds at least two.
+#[inline(always)]
+pub fn quadratic_in(c: [f64; 3], lo: f64, hi: f64, out: &mut [f64]) -> usize {
+    let [c0, c1, c2] = c;
+    if lo.is_nan() || hi.is_nan() || lo > hi {
+        return 0;
+    }
+    // `solve`'s bound: 1 plus the largest |c_k / lead| (NaN ratios
+    // skipped by `max`), the ratios taken from the lowest power up.
+    if c2 != 0.0 {
+        let bound = 1.0 + 0.0f64.max((c0 / c2).abs()).max((c1 / c2).abs());
+        let (lo, hi) = (lo.max(-bound), hi.min(bound));
+        if lo > hi {
+            return 0;
+        }
+        quadratic(c2, c1, c0, lo, hi, out)
+    } else if c1 != 0.0 {
+        let bound = 1.0 + 0.0f64.max((c0 / c1).abs());
+        let (lo, hi) = (lo.max(-bound), hi.min(bound));
+        if lo > hi {
+            return 0;
+        }
+        let x = -c0 / c1;
+        usize::from(push_if_in(out, 0, x, lo, hi))
+    } else {
+        0
     }
 }
 
@@ -311,6 +348,7 @@ fn rightmost<const N: usize, const D: usize>(
         .or_else(|| rightmost::<N, D>(&(left, *u0, mid, depth - 1), n, margin))
 }
 
+#[inline]
 fn push_if_in(out: &mut [f64], i: usize, x: f64, lo: f64, hi: f64) -> bool {
     let ok = x >= lo && x <= hi;
     if ok {
@@ -321,6 +359,7 @@ fn push_if_in(out: &mut [f64], i: usize, x: f64, lo: f64, hi: f64) -> bool {
 
 /// The roots in `[lo, hi]` of `a x² + b x + c` (a ≠ 0), ascending, with
 /// the cancellation-free form of the formula; `out` holds at least two.
+#[inline]
 pub fn quadratic(a: f64, b: f64, c: f64, lo: f64, hi: f64, out: &mut [f64]) -> usize {
     let disc = b * b - 4.0 * a * c;
     if disc < 0.0 {
@@ -526,6 +565,43 @@ mod tests {
         assert_eq!(got.len(), 4, "{got:?}");
         for (g, w) in got.iter().zip(want) {
             assert!((g - w).abs() < 1e-12 * w.max(1.0) + 1e-15, "{g} vs {w}");
+        }
+    }
+
+    /// The written-out quadratic gives `solve`'s roots to the bit, for
+    /// leading terms that vanish, ratios tiny and huge, values not finite
+    /// and intervals of every kind.
+    #[test]
+    fn quadratic_in_is_solve_to_the_bit() {
+        let mut rng = crate::math::Lcg(23);
+        let special = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            1e-300,
+            -1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        let mut pick = |i: usize| -> f64 {
+            match i % 4 {
+                0 => special[(rng.range(0.0, special.len() as f64) as usize).min(8)],
+                1 => rng.range(-3.0, 3.0) * 10f64.powi(rng.range(-8.0, 8.0) as i32),
+                _ => rng.range(-3.0, 3.0),
+            }
+        };
+        for i in 0..200_000 {
+            let c = [pick(i), pick(i / 4), pick(i / 16)];
+            let (a, b) = (pick(i / 64), pick(i / 256));
+            let (lo, hi) = if a <= b { (a, b) } else { (b, a) };
+            let (lo, hi) = if i % 7 == 0 { (hi, lo) } else { (lo, hi) };
+            let (mut want, mut got) = ([0.0; 9], [0.0; 2]);
+            let n = solve::<9>(&c, lo, hi, &mut want, true);
+            let m = quadratic_in(c, lo, hi, &mut got);
+            let bits = |r: &[f64]| r.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&want[..n]), bits(&got[..m]), "{c:?} in [{lo}, {hi}]");
         }
     }
 
