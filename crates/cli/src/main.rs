@@ -383,13 +383,15 @@ fn parse_options(s: &Settings, policy: &Policy, frame: Option<Frame>) -> sdl::Pa
 
 /// Parses the scene, printing warnings and `#debug` output; on failure
 /// prints the error and returns `None`. With `exits_after` (the process
-/// ends after this parse) the parser's own state is never freed.
+/// ends after this parse) the parser's own state is never freed. Also
+/// returns the parse time: like POV-Ray's `Parse Time`, it starts when
+/// the scene is read, after the options and include paths are set up.
 fn parse(
     s: &Settings,
     policy: &Policy,
     frame: Option<Frame>,
     exits_after: bool,
-) -> Result<Option<sdl::Parsed>> {
+) -> Result<(Option<sdl::Parsed>, std::time::Duration)> {
     let input = s
         .input
         .as_ref()
@@ -399,6 +401,7 @@ fn parse(
     }
     let mut opts = parse_options(s, policy, frame);
     opts.leak_parser_state = exits_after;
+    let start = Instant::now();
     // The scene's messages go to stderr in one write: stderr is unbuffered,
     // and a write per `#debug` or warning cost ~2 us each inside the parse
     // time (incdemo/debug.pov writes 40).
@@ -419,7 +422,7 @@ fn parse(
         // Like eprint!: a closed stderr is not the scene's failure.
         let _ = std::io::stderr().lock().write_all(text.as_bytes());
     }
-    Ok(result)
+    Ok((result, start.elapsed()))
 }
 
 /// The scene's `#debug` text, then its diagnostics, a line each.
@@ -454,7 +457,7 @@ fn push_debug_output(text: &mut String, chunks: &[String]) {
 }
 
 fn check(s: &Settings, policy: &Policy) -> Result<ExitCode> {
-    Ok(match parse(s, policy, None, true)? {
+    Ok(match parse(s, policy, None, true)?.0 {
         Some(parsed) => {
             // The process ends now: freeing the scene object by object
             // would only cost time (4 to 12 % of `check` on big scenes).
@@ -583,11 +586,9 @@ fn render_frame(
     window: Option<render::Window>,
     out_path: &std::path::Path,
 ) -> Result<ExitCode> {
-    let start = Instant::now();
-    let Some(mut parsed) = parse(s, policy, frame, false)? else {
+    let (Some(mut parsed), parse_time) = parse(s, policy, frame, false)? else {
         return Ok(ExitCode::from(1));
     };
-    let parse_time = start.elapsed();
     // Freed on a thread of its own once the render threads are started
     // (sdl::Parsed::parser_state).
     let parser_state = std::mem::take(&mut parsed.parser_state);
@@ -774,7 +775,7 @@ fn render_parsed(
     if s.verbose {
         let secs = render_time.as_secs_f64();
         eprintln!(
-            "strahl: {} {}x{}: parse {:.4}s, render {:.2}s, {} rays, {:.0} rays/s",
+            "strahl: {} {}x{}: parse {:.6}s, render {:.2}s, {} rays, {:.0} rays/s",
             out_path.display(),
             s.width,
             s.height,

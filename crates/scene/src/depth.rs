@@ -15,6 +15,7 @@
 
 use crate::function::{Function, Op};
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, DefaultHasher};
 
 use crate::texture::{NormalKind, Pattern, PatternSpec, PigmentKind, PlainTexture, SharedMap};
 use crate::{Interior, Normal, Object, Pigment, Shape, Texture};
@@ -46,9 +47,11 @@ fn deepest(root: Node<'_>) -> usize {
     // are not reused). A map reached again at no deeper level can add
     // nothing deeper than its first walk did. A map held once (most maps)
     // is reached only as often as its holder, so it needs no entry.
-    let mut walked: Option<HashMap<usize, usize>> = None;
+    // Fixed hash keys: std's random ones cost a system call (getrandom)
+    // in every parse that shares a map; addresses need no flood defence.
+    let mut walked: Option<HashMap<usize, usize, BuildHasherDefault<DefaultHasher>>> = None;
     let mut first_walk = |map: usize, level: usize| {
-        let walked = walked.get_or_insert_with(HashMap::new);
+        let walked = walked.get_or_insert_with(HashMap::default);
         match walked.get(&map) {
             Some(&before) if before >= level => false,
             _ => {

@@ -91,6 +91,11 @@ pub type FxHashSet<K> = std::collections::HashSet<K, BuildHasherDefault<FxHasher
 /// the same probing in every run, so a fuzzing run of a commit repeats.
 pub type StableHashMap<K, V> = HashMap<K, V, BuildHasherDefault<std::hash::DefaultHasher>>;
 
+/// A `HashSet` with the hashing of [`StableHashMap`] (no system call for
+/// random keys either: std's first `RandomState` asks the kernel).
+pub type StableHashSet<K> =
+    std::collections::HashSet<K, BuildHasherDefault<std::hash::DefaultHasher>>;
+
 #[cfg(test)]
 mod tests {
     use super::*;

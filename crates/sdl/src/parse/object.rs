@@ -2076,7 +2076,7 @@ fn legacy_finish_interior(o: &mut scene::Object) {
     /// may be reached by 2^n paths).
     fn finishes(
         t: &Texture,
-        seen: &mut std::collections::HashSet<*const ()>,
+        seen: &mut crate::fxhash::StableHashSet<*const ()>,
         f: &mut impl FnMut(&scene::Finish),
     ) {
         match t {
