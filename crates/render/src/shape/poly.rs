@@ -23,6 +23,9 @@ pub struct Poly {
     /// For order 1 and 2 (`quadric`, shapes.inc's cylinders and cones): the
     /// same polynomial as `p·Ap + b·p + c`, solved in closed form.
     quadric: Option<Quadric>,
+    /// The quadric again where its matrix is diagonal (shapes.inc's
+    /// cylinders, cones, spheres, ellipsoids, paraboloids): fewer products.
+    diagonal: Option<Diagonal>,
     /// The polynomial along a ray `p0 + d·s`, expanded once: every term
     /// x^i y^j z^k turned by the binomial theorem into monomials in the six
     /// numbers p0ₓ, dₓ, p0ᵧ, dᵧ, p0_z, d_z, equal ones merged, sorted by the
@@ -115,6 +118,7 @@ fn bounding_radius(terms: &[(f64, [u8; 3])]) -> Option<f64> {
 }
 
 /// A ray as [`Poly::ray_frame`] gives it.
+#[derive(Clone, Copy)]
 struct RayFrame {
     len: f64,
     d: DVec3,
@@ -254,6 +258,142 @@ impl Quadric {
     pub fn gradient(&self, p: DVec3) -> DVec3 {
         2.0 * (self.a * p) + self.b
     }
+
+    /// The coefficients of the polynomial along `p0 + d·s`, from the
+    /// constant term up.
+    #[inline]
+    pub fn along(&self, p0: DVec3, d: DVec3) -> [f64; 3] {
+        let ad = self.a * d;
+        [self.eval(p0), 2.0 * p0.dot(ad) + self.b.dot(d), d.dot(ad)]
+    }
+}
+
+/// A quadric `a·(p∘p) + b·p + c` whose matrix is diagonal, `a` its
+/// diagonal: [`Quadric`]'s sums with the products by the zero entries left
+/// out. For a finite point or ray each value is [`Quadric`]'s (the same
+/// products, summed in the same order), except that a zero may differ in
+/// sign: a dropped product is a zero entry times a finite number, ±0, and
+/// adding ±0 changes no other value. The users keep the bits: `inside`
+/// compares with 0; the ray's coefficients fall back to [`Quadric`]'s where
+/// one is 0; the gradient adds `b` last, whose entries are never -0 (a zero
+/// plus a non-zero entry of `b` is that entry, ±0 + +0 is +0).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Diagonal {
+    a: DVec3,
+    b: DVec3,
+    /// Whether `b` has a non-zero entry (else its products are left out).
+    linear: bool,
+    c: f64,
+}
+
+impl Diagonal {
+    /// `q` as a [`Diagonal`], where its matrix is diagonal and no entry of
+    /// `b` is -0.
+    fn new(q: &Quadric) -> Option<Diagonal> {
+        let m = q.a;
+        let off = [
+            m.x_axis.y, m.x_axis.z, m.y_axis.x, m.y_axis.z, m.z_axis.x, m.z_axis.y,
+        ];
+        let negative_zero =
+            q.b.to_array()
+                .iter()
+                .any(|&v| v == 0.0 && v.is_sign_negative());
+        (off.iter().all(|&v| v == 0.0) && !negative_zero).then(|| Diagonal {
+            a: DVec3::new(m.x_axis.x, m.y_axis.y, m.z_axis.z),
+            b: q.b,
+            linear: q.b != DVec3::ZERO,
+            c: q.c,
+        })
+    }
+
+    /// `p·(a∘p)`, summed as `Quadric::eval`'s `p·(A p)`.
+    #[inline(always)]
+    fn square(&self, p: DVec3, q: DVec3) -> f64 {
+        p.dot(self.a * q)
+    }
+
+    /// [`Quadric::eval`] but for the sign of a zero (`p` finite).
+    #[inline(always)]
+    fn eval(&self, p: DVec3) -> f64 {
+        let square = self.square(p, p);
+        let v = if self.linear {
+            square + self.b.dot(p)
+        } else {
+            square
+        };
+        v + self.c
+    }
+
+    /// [`Quadric::gradient`] to the bit (`p` finite).
+    #[inline(always)]
+    fn gradient(&self, p: DVec3) -> DVec3 {
+        2.0 * (self.a * p) + self.b
+    }
+
+    /// [`Quadric::along`] but for the sign of a zero (`p0` and `d`
+    /// finite).
+    #[inline(always)]
+    fn along(&self, p0: DVec3, d: DVec3) -> [f64; 3] {
+        let ad = self.a * d;
+        let c1 = if self.linear {
+            2.0 * p0.dot(ad) + self.b.dot(d)
+        } else {
+            2.0 * p0.dot(ad)
+        };
+        [self.eval(p0), c1, d.dot(ad)]
+    }
+}
+
+/// The hits of a quadric along a ray: the roots in `frame`'s interval of
+/// the polynomial whose coefficients `along(p0, d)` gives, with the
+/// gradients `normal` gives.
+#[inline(always)]
+fn quadric_hits(
+    frame: &RayFrame,
+    t_min: f64,
+    t_max: f64,
+    out: &mut Vec<LocalHit>,
+    along: impl Fn(DVec3, DVec3) -> [f64; 3],
+    normal: impl Fn(DVec3) -> DVec3,
+) {
+    let RayFrame {
+        len,
+        d,
+        u0,
+        p0,
+        lo,
+        hi,
+    } = *frame;
+    let mut roots = [0.0; 2];
+    let count = quadratic_in(along(p0, d), lo, hi, &mut roots);
+    for &s in &roots[..count] {
+        let t = (s + u0) / len;
+        if t > t_min && t < t_max {
+            out.push(LocalHit::new(t, normal(p0 + d * s), DVec2::ZERO));
+        }
+    }
+}
+
+/// [`Quadric::along`] out of line: the diagonal quadrics' rare case.
+#[cold]
+#[inline(never)]
+fn dense_along(q: &Quadric, p0: DVec3, d: DVec3) -> [f64; 3] {
+    q.along(p0, d)
+}
+
+/// [`Quadric::gradient`] out of line: the diagonal quadrics' rare case.
+#[cold]
+#[inline(never)]
+fn dense_gradient(q: &Quadric, p: DVec3) -> DVec3 {
+    q.gradient(p)
+}
+
+/// Whether every component of the vectors is finite: their sum is where
+/// they are (or a sum that overflows says no, which only costs the caller
+/// its slower path).
+#[inline(always)]
+fn all_finite(v: &[DVec3]) -> bool {
+    v.iter().map(|v| v.x + v.y + v.z).sum::<f64>().is_finite()
 }
 
 impl Poly {
@@ -307,6 +447,7 @@ impl Poly {
         Some(Poly {
             order,
             terms,
+            diagonal: quadric.as_ref().and_then(Diagonal::new),
             quadric,
             ray_terms,
             ray_start,
@@ -439,26 +580,43 @@ impl Poly {
         t_max: f64,
         out: &mut Vec<LocalHit>,
     ) {
-        let Some(RayFrame {
-            len,
-            d,
-            u0,
-            p0,
-            lo,
-            hi,
-        }) = self.ray_frame(ray, t_min, t_max)
-        else {
+        let Some(frame) = self.ray_frame(ray, t_min, t_max) else {
             return;
         };
-        let ad = q.a * d;
-        let c = [q.eval(p0), 2.0 * p0.dot(ad) + q.b.dot(d), d.dot(ad)];
-        let mut roots = [0.0; 2];
-        let count = quadratic_in(c, lo, hi, &mut roots);
-        for &s in &roots[..count] {
-            let t = (s + u0) / len;
-            if t > t_min && t < t_max {
-                out.push(LocalHit::new(t, q.gradient(p0 + d * s), DVec2::ZERO));
-            }
+        match &self.diagonal {
+            Some(g) => quadric_hits(
+                &frame,
+                t_min,
+                t_max,
+                out,
+                |p0, d| {
+                    // The same values but for zeros' signs; where one is 0
+                    // (a ray through an axis or along one) the dense form
+                    // gives its sign.
+                    if all_finite(&[p0, d]) {
+                        let c = g.along(p0, d);
+                        if c.iter().all(|&k| k != 0.0) {
+                            return c;
+                        }
+                    }
+                    dense_along(q, p0, d)
+                },
+                |p| {
+                    if all_finite(&[p]) {
+                        g.gradient(p)
+                    } else {
+                        dense_gradient(q, p)
+                    }
+                },
+            ),
+            None => quadric_hits(
+                &frame,
+                t_min,
+                t_max,
+                out,
+                |p0, d| q.along(p0, d),
+                |p| q.gradient(p),
+            ),
         }
     }
 
@@ -558,6 +716,12 @@ impl Poly {
 
     #[inline]
     pub fn inside(&self, p: DVec3) -> bool {
+        // A zero's sign does not change the comparison.
+        if let Some(g) = &self.diagonal {
+            if all_finite(&[p]) {
+                return g.eval(p) < 0.0;
+            }
+        }
         self.eval(p) < 0.0
     }
 
@@ -690,6 +854,80 @@ mod tests {
             for (x, y) in ha.iter().zip(&hb) {
                 assert!((x.t - y.t).abs() < 1e-9 * x.t.abs().max(1.0));
                 assert!(x.normal.abs_diff_eq(y.normal, 1e-9));
+            }
+        }
+    }
+
+    /// The diagonal quadrics' shortcut gives the dense form's hits and
+    /// inside tests to the bit, on rays through the origin, along and
+    /// across the axes, with zero components of either sign, and not
+    /// finite.
+    #[test]
+    fn diagonal_quadrics_keep_the_bits() {
+        // x², xy, xz, x, y², yz, y, z², z, 1 (and x, y, z, 1 for order 1).
+        let shapes: [(u32, &[f64]); 8] = [
+            (2, &[0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, -1.0]),
+            (2, &[1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0]),
+            (2, &[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 0.0]),
+            (2, &[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, -1.0]),
+            (2, &[1.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 1.0, 0.0, 0.0]),
+            (2, &[1.0, 0.0, 0.0, -2.0, 2.0, 0.0, 0.0, 0.5, 1.0, -1.0]),
+            (2, &[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 4.0, 0.0, -0.25]),
+            (1, &[0.0, 1.0, 0.0, -0.5]),
+        ];
+        let mut rng = crate::math::Lcg(29);
+        let pick = |rng: &mut crate::math::Lcg| match (rng.range(0.0, 8.0)) as u32 {
+            0 => 0.0,
+            1 => -0.0,
+            2 => 1.0,
+            3 => -0.5,
+            _ => rng.range(-3.0, 3.0),
+        };
+        let axes = [
+            DVec3::X,
+            DVec3::Y,
+            DVec3::Z,
+            -DVec3::X,
+            -DVec3::Y,
+            -DVec3::Z,
+        ];
+        let bits = |h: &LocalHit| [h.t, h.normal.x, h.normal.y, h.normal.z].map(f64::to_bits);
+        for (order, coefficients) in shapes {
+            let fast = Poly::new(order, coefficients).unwrap();
+            assert!(fast.diagonal.is_some());
+            let dense = Poly {
+                diagonal: None,
+                ..fast.clone()
+            };
+            for i in 0..20_000 {
+                let o = DVec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng)) * 4.0;
+                let d = match i % 5 {
+                    0 => axes[i / 5 % 6],
+                    1 => -o,
+                    2 => DVec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng)),
+                    _ => rng.vec(-1.0, 1.0),
+                };
+                let o = if i % 97 == 0 {
+                    o + DVec3::X * f64::INFINITY
+                } else {
+                    o
+                };
+                let ray = Ray::new(o, d);
+                let t_min = if i % 2 == 0 { 0.0 } else { 1e-6 };
+                let (mut a, mut b) = (Vec::new(), Vec::new());
+                fast.intersect(&ray, t_min, f64::INFINITY, &mut a);
+                dense.intersect(&ray, t_min, f64::INFINITY, &mut b);
+                assert_eq!(
+                    a.iter().map(bits).collect::<Vec<_>>(),
+                    b.iter().map(bits).collect::<Vec<_>>(),
+                    "{ray:?}"
+                );
+                for h in &b {
+                    let p = ray.at(h.t);
+                    assert_eq!(fast.inside(p), dense.inside(p), "{p}");
+                }
+                assert_eq!(fast.inside(o), dense.inside(o), "{o}");
+                assert_eq!(fast.inside(d), dense.inside(d), "{d}");
             }
         }
     }

@@ -49,16 +49,24 @@ pub fn quadratic_in(c: [f64; 3], lo: f64, hi: f64, out: &mut [f64]) -> usize {
     }
     // `solve`'s bound: 1 plus the largest |c_k / lead| (NaN ratios
     // skipped by `max`), the ratios taken from the lowest power up.
+    // `lo.max(-bound)` and `hi.min(bound)`: neither is NaN here, nor is
+    // the bound (at least 1) zero, so plain comparisons do.
+    let clamp = |bound: f64| {
+        (
+            if lo < -bound { -bound } else { lo },
+            if hi > bound { bound } else { hi },
+        )
+    };
     if c2 != 0.0 {
         let bound = 1.0 + 0.0f64.max((c0 / c2).abs()).max((c1 / c2).abs());
-        let (lo, hi) = (lo.max(-bound), hi.min(bound));
+        let (lo, hi) = clamp(bound);
         if lo > hi {
             return 0;
         }
         quadratic(c2, c1, c0, lo, hi, out)
     } else if c1 != 0.0 {
         let bound = 1.0 + 0.0f64.max((c0 / c1).abs());
-        let (lo, hi) = (lo.max(-bound), hi.min(bound));
+        let (lo, hi) = clamp(bound);
         if lo > hi {
             return 0;
         }
