@@ -4,7 +4,8 @@
 //! is one unit. The first glyph's left edge is put at x = 0 (measured with
 //! `povray`); each next glyph follows by the previous one's advance width
 //! plus `Offset` (a float offset is <Offset, Offset, Offset>, as any float
-//! promoted to a vector).
+//! promoted to a vector), plus the pair's kerning from the font's `kern`
+//! table, as POV-Ray does.
 //!
 //! Each glyph's outline (lines and quadratic or cubic Bézier curves, read
 //! with `ttf-parser`) is one `prism` with bezier segments, intersected
@@ -24,6 +25,35 @@ pub struct Text {
     /// One prism per glyph, in prism space: (x, z, y) of text space.
     glyphs: Vec<Prism>,
     bounds: Aabb,
+}
+
+/// The horizontal kerning of the glyph pair in font units: the sum over
+/// the `kern` table's horizontal subtables (0 without a table). A format 0
+/// list is searched from its start: fonts do not always sort it as the
+/// format asks (timrom.ttf lists "T" "period" after "T" "y", so a binary
+/// search misses "T" "o"), and POV-Ray finds those pairs (measured).
+fn kerning(
+    face: &ttf_parser::Face<'_>,
+    left: ttf_parser::GlyphId,
+    right: ttf_parser::GlyphId,
+) -> i32 {
+    use ttf_parser::kern::Format;
+    let Some(kern) = face.tables().kern else {
+        return 0;
+    };
+    kern.subtables
+        .into_iter()
+        .filter(|s| s.horizontal && !s.variable && !s.has_cross_stream)
+        .filter_map(|s| match s.format {
+            Format::Format0(list) => list
+                .pairs
+                .into_iter()
+                .find(|p| p.left() == left && p.right() == right)
+                .map(|p| p.value),
+            _ => s.glyphs_kerning(left, right),
+        })
+        .map(i32::from)
+        .sum()
 }
 
 /// Text space and the glyph prisms' space differ by swapping y and z.
@@ -106,11 +136,19 @@ impl Text {
         let scale = 1.0 / f64::from(face.units_per_em());
         let mut pen = DVec3::ZERO;
         let mut glyphs = Vec::new();
+        let mut previous = None;
         for ch in t.string.chars() {
             let Some(id) = glyph_index(&face, ch) else {
                 pen.x += 0.5;
+                previous = None;
                 continue;
             };
+            // Pairs the font's `kern` table names move closer or apart, as
+            // in POV-Ray ("AV" in timrom.ttf: -0.187 em, measured).
+            if let Some(left) = previous {
+                pen.x += f64::from(kerning(&face, left, id)) * scale;
+            }
+            previous = Some(id);
             // POV-Ray starts the string at the first glyph's left edge, not
             // at its origin (measured with `povray`).
             if glyphs.is_empty() && pen.x == 0.0 {
@@ -220,6 +258,43 @@ mod tests {
         );
         assert_eq!(hits.len(), 4);
         assert!(hits[0].normal.normalize().x < -0.9);
+    }
+
+    #[test]
+    fn kerning_pairs_move_glyphs_even_in_unsorted_tables() {
+        let font = "/usr/share/povray-3.7/include/timrom.ttf";
+        if !std::path::Path::new(font).exists() {
+            return;
+        }
+        let text = |s: &str| {
+            Text::new(&scene::Text {
+                font: font.into(),
+                string: s.into(),
+                thickness: 0.5,
+                offset: DVec3::ZERO,
+            })
+            .unwrap()
+            .bounds()
+        };
+        let data = std::fs::read(font).unwrap();
+        let face = ttf_parser::Face::parse(&data, 0).unwrap();
+        let id = |c| face.glyph_index(c).unwrap();
+        let em = f64::from(face.units_per_em());
+        let advance = |c| f64::from(face.glyph_hor_advance(id(c)).unwrap()) / em;
+        let right = |c| f64::from(face.glyph_bounding_box(id(c)).unwrap().x_max) / em;
+        let left = |c| f64::from(face.glyph_bounding_box(id(c)).unwrap().x_min) / em;
+        // timrom.ttf: "A" "V" -187 units, "T" "o" -42 (listed out of the
+        // format's order), "o" "L" none.
+        for (pair, kern) in [("AV", -0.187), ("To", -0.042), ("oL", 0.0)] {
+            let mut c = pair.chars();
+            let (a, b) = (c.next().unwrap(), c.next().unwrap());
+            let unkerned = -left(a) + advance(a) + right(b);
+            let got = text(pair).max.x;
+            assert!(
+                (got - (unkerned + kern)).abs() < 1e-6,
+                "{pair}: {got} vs {unkerned} + {kern}"
+            );
+        }
     }
 
     #[test]
