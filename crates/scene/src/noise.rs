@@ -67,9 +67,11 @@ struct Tables {
     rtable: [f64; RTABLE_LEN],
     /// `(R[m]·0.5, R[m+1], R[m+2], R[m+3])` for each record `m`.
     scalar: [[f64; 4]; 256],
-    /// `R[m..m+12]` with `R[m]`, `R[m+4]` and `R[m+8]` halved (exact), for
-    /// each record `m`: the vector noise's three sums.
-    vector: [[f64; 12]; 256],
+    /// The vector noise's three sums side by side, for each record `m`:
+    /// row `j` holds `R[m+j]`, `R[m+4+j]`, `R[m+8+j]` (halved, which is
+    /// exact, for `j` = 0) and a 0, so that one four-lane product serves
+    /// the three components.
+    vector: [[[f64; 4]; 4]; 256],
     /// `noise_generator 3`'s permutation and unit gradients.
     perlin: PerlinTables,
 }
@@ -86,13 +88,11 @@ fn tables() -> &'static Tables {
                 [rtable[m] * 0.5, rtable[m + 1], rtable[m + 2], rtable[m + 3]]
             }),
             vector: std::array::from_fn(|m| {
-                std::array::from_fn(|i| {
-                    let r = rtable[m + i];
-                    if i % 4 == 0 {
-                        r * 0.5
-                    } else {
-                        r
-                    }
+                std::array::from_fn(|j| {
+                    // Times 1 is exact too.
+                    let half = if j == 0 { 0.5 } else { 1.0 };
+                    let [x, y, z] = [0, 4, 8].map(|c| rtable[m + c + j] * half);
+                    [x, y, z, 0.0]
                 })
             }),
             #[cfg(test)]
@@ -744,17 +744,15 @@ pub fn stretched_noise(p: DVec3, generator: NoiseGenerator) -> f64 {
 
 /// POV-Ray's vector noise (`DNoise`); independent of the noise generator.
 pub fn dnoise(p: DVec3) -> DVec3 {
-    dnoise_lanes(&[p])[0]
+    dnoise_many(&[p])[0]
 }
 
-/// `dnoise` at `N` points, each bit-identical to the corner loop (the
-/// tests' `for_corners` with three `corner_sum`s: the same terms in the
-/// same order), with the hash lookups shared as in `noise_sum` and each
-/// record's twelve numbers together. The hash chains of all points come
-/// first, then the sums, so that the points' chains overlap (four points
-/// take 0.68 of the time of four calls of the corner loop, measured).
+/// The cells of `N` points and their corners' record numbers (corner k:
+/// x from bit 2, y from bit 1, z from bit 0), with the hash lookups shared
+/// as in `noise_sum`. All points' chains come before any sum, so that
+/// they overlap.
 #[inline(always)]
-fn dnoise_lanes<const N: usize>(p: &[DVec3; N]) -> [DVec3; N] {
+fn dnoise_records<const N: usize>(p: &[DVec3; N]) -> ([[Axis; 3]; N], [[u8; 8]; N]) {
     let t = tables();
     let h = |k: usize| t.hash[k & 0x1FFF] as usize;
     let mut axes = [[axis(0.0); 3]; N];
@@ -768,31 +766,102 @@ fn dnoise_lanes<const N: usize>(p: &[DVec3; N]) -> [DVec3; N] {
             h(hx1 ^ a[1].i),
             h(hx1 ^ a[1].j),
         ];
-        // Corner k: x from bit 2, y from bit 1, z from bit 0.
         for (k, r) in rec[l].iter_mut().enumerate() {
             let zi = if k & 1 == 0 { a[2].i } else { a[2].j };
             *r = h(hxy[k >> 1] ^ zi) as u8;
         }
         axes[l] = a;
     }
+    (axes, rec)
+}
+
+/// `dnoise` at `N` points, each bit-identical to the corner loop (the
+/// tests' `for_corners` with three `corner_sum`s: the same terms in the
+/// same order), the records from [`dnoise_records`] (four points take
+/// 0.68 of the time of four calls of the corner loop, measured).
+#[inline(always)]
+fn dnoise_lanes<const N: usize>(p: &[DVec3; N]) -> [DVec3; N] {
+    let t = tables();
+    let (axes, rec) = dnoise_records(p);
     let mut out = [DVec3::ZERO; N];
     for l in 0..N {
         let [ax, ay, az] = axes[l];
         let (wx, wy, wz) = ([1.0 - ax.s, ax.s], [1.0 - ay.s, ay.s], [1.0 - az.s, az.s]);
         let (dx, dy, dz) = ([ax.d0, ax.d1], [ay.d0, ay.d1], [az.d0, az.d1]);
         let mut v = [0.0; 3];
-        for k in 0..8 {
+        for (k, &m) in rec[l].iter().enumerate() {
             let (a, b, c) = (k >> 2, (k >> 1) & 1, k & 1);
-            let r = &t.vector[rec[l][k] as usize];
+            let r = &t.vector[m as usize];
             let w = wx[a] * wy[b] * wz[c];
             for (i, v) in v.iter_mut().enumerate() {
-                let r = &r[4 * i..4 * i + 4];
-                *v += w * (r[0] + r[1] * dx[a] + r[2] * dy[b] + r[3] * dz[c]);
+                *v += w * (r[0][i] + r[1][i] * dx[a] + r[2][i] * dy[b] + r[3][i] * dz[c]);
             }
         }
         out[l] = DVec3::from_array(v);
     }
     out
+}
+
+/// `dnoise_lanes` with AVX2, one point at a time, its three components in
+/// the lanes of one register (the records' rows hold them side by side,
+/// and a fourth lane that is dropped): each component's value comes from
+/// exactly the same operations in the same order, so the bits are the
+/// same, at about a third of the instructions.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+// Corner by index: `rec[l].iter().enumerate()` measured 4% more
+// instructions here.
+#[allow(clippy::needless_range_loop)]
+fn dnoise_avx2<const N: usize>(p: &[DVec3; N]) -> [DVec3; N] {
+    use std::arch::x86_64::*;
+    let t = tables();
+    let (axes, rec) = dnoise_records(p);
+    let mut out = [DVec3::ZERO; N];
+    for l in 0..N {
+        let [ax, ay, az] = axes[l];
+        let (wx, wy, wz) = ([1.0 - ax.s, ax.s], [1.0 - ay.s, ay.s], [1.0 - az.s, az.s]);
+        // Written out, without closures or `map`: those are not compiled
+        // for AVX2 and would not be inlined here.
+        let dx = [_mm256_set1_pd(ax.d0), _mm256_set1_pd(ax.d1)];
+        let dy = [_mm256_set1_pd(ay.d0), _mm256_set1_pd(ay.d1)];
+        let dz = [_mm256_set1_pd(az.d0), _mm256_set1_pd(az.d1)];
+        let mut acc = _mm256_setzero_pd();
+        for k in 0..8 {
+            let (a, b, c) = (k >> 2, (k >> 1) & 1, k & 1);
+            let r = &t.vector[rec[l][k] as usize];
+            // SAFETY: each row holds four f64.
+            let [r0, r1, r2, r3] = unsafe {
+                [
+                    _mm256_loadu_pd(r[0].as_ptr()),
+                    _mm256_loadu_pd(r[1].as_ptr()),
+                    _mm256_loadu_pd(r[2].as_ptr()),
+                    _mm256_loadu_pd(r[3].as_ptr()),
+                ]
+            };
+            let w = _mm256_set1_pd(wx[a] * wy[b] * wz[c]);
+            let mut v = _mm256_add_pd(r0, _mm256_mul_pd(r1, dx[a]));
+            v = _mm256_add_pd(v, _mm256_mul_pd(r2, dy[b]));
+            v = _mm256_add_pd(v, _mm256_mul_pd(r3, dz[c]));
+            acc = _mm256_add_pd(acc, _mm256_mul_pd(w, v));
+        }
+        let mut v = [0.0; 4];
+        // SAFETY: `v` holds four f64.
+        unsafe { _mm256_storeu_pd(v.as_mut_ptr(), acc) };
+        out[l] = DVec3::new(v[0], v[1], v[2]);
+    }
+    out
+}
+
+/// `dnoise` at `N` points: `dnoise_avx2` where the CPU has AVX2,
+/// `dnoise_lanes` otherwise (the same bits either way).
+#[inline]
+fn dnoise_many<const N: usize>(p: &[DVec3; N]) -> [DVec3; N] {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        return unsafe { dnoise_avx2(p) };
+    }
+    dnoise_lanes(p)
 }
 
 /// Calls `f` with up to four octaves' points at a time (as many as
@@ -871,13 +940,13 @@ pub fn dturbulence(p: DVec3, t: &Turbulence) -> DVec3 {
     let mut o = 1.0;
     octave_points(p, t.octaves as usize, 1.0, t.lambda, |q, count| {
         let d = match count {
-            4 => dnoise_lanes(q),
+            4 => dnoise_many(q),
             3 => {
-                let d = dnoise_lanes(&[q[0], q[1], q[2]]);
+                let d = dnoise_many(&[q[0], q[1], q[2]]);
                 [d[0], d[1], d[2], d[2]]
             }
             2 => {
-                let d = dnoise_lanes(&[q[0], q[1]]);
+                let d = dnoise_many(&[q[0], q[1]]);
                 [d[0], d[1], d[1], d[1]]
             }
             _ => [dnoise(q[0]); 4],
@@ -980,6 +1049,9 @@ mod tests {
             assert_eq!(bits(dnoise(*p)), bits(dnoise_reference(*p)));
             let four = [*p, *p * 2.0, *p * -0.3, *p + DVec3::splat(0.01)];
             for (d, q) in dnoise_lanes(&four).into_iter().zip(four) {
+                assert_eq!(bits(d), bits(dnoise_reference(q)));
+            }
+            for (d, q) in dnoise_many(&four).into_iter().zip(four) {
                 assert_eq!(bits(d), bits(dnoise_reference(q)));
             }
             for octaves in 0..=10 {
