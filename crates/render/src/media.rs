@@ -19,8 +19,10 @@
 //! `L = L_behind·T(a, b) + ∫ T(a, s)·(e(s) + σ_s(s)·Σ_lights L_i·phase) ds`,
 //! `T(a, s) = exp(−∫ σ_t)`, `σ_t = density·(absorption + extinction·scattering)`.
 //!
-//! Constant media without scattering are integrated exactly; otherwise the
-//! part is cut into `intervals·samples` steps whose ends are sampled, each
+//! Constant media without scattering are integrated exactly; scattering
+//! media of constant density are summed as POV-Ray does
+//! ([`integrate_constant`]); otherwise the part is cut into
+//! `intervals·samples` steps whose ends are sampled, each
 //! step split in two (up to `aa_level` times) while its ends differ by
 //! more than `aa_threshold`, and integrated by the trapezoid rule. The
 //! sample points are fixed by the segment, so the result does not depend
@@ -48,6 +50,9 @@ struct PreparedMedia {
     /// `absorption + extinction·scattering`, per unit density.
     extinction: DVec3,
     steps: u32,
+    /// `(steps, steps per interval)` of a view ray's part where every
+    /// density is constant ([`view_steps`]).
+    view_steps: (u32, u32),
     aa_level: u32,
     aa_threshold: f64,
 }
@@ -74,6 +79,7 @@ impl PreparedMedia {
                 .map(|d| PreparedPigment::new(d, ctx))
                 .collect(),
             steps: (m.intervals.max(1) * m.samples.1.max(1)).min(4096),
+            view_steps: view_steps(m),
             aa_level: m.aa_level,
             aa_threshold: m.aa_threshold,
         }
@@ -116,6 +122,11 @@ struct Container {
     /// `(steps, aa_level, aa_threshold)`: the finest sampling any of the
     /// media asks for ([`sampling`]).
     sampling: (u32, u32, f64),
+    /// Where every density is constant (scattering: nothing else takes
+    /// the sampled path then), how a view ray's part is sampled
+    /// ([`integrate_constant`]): the most steps and the most
+    /// steps per interval any of the media asks for.
+    constant_density: Option<(u32, u32)>,
     /// Where every density is constant (scattering or not): the extinction
     /// of a shadow ray per unit length, the same at every sample, which no
     /// aa split can refine (its ends never differ).
@@ -350,6 +361,14 @@ impl Container {
         let casts_shadow = shadows && media.iter().any(|m| m.extinction.max_element() > 0.0);
         let scatters = media.iter().any(|m| m.scattering.is_some());
         let sampling = sampling(&media, scatters);
+        let constant_density = media
+            .iter()
+            .all(|m| m.constant_density().is_some())
+            .then(|| {
+                let steps = media.iter().map(|m| m.view_steps.0).max().unwrap_or(2);
+                let per = media.iter().map(|m| m.view_steps.1).max().unwrap_or(2);
+                (steps, per)
+            });
         // The sum as a shadow ray's sample adds it up (`transmittance`).
         let shadow_sigma = media
             .iter()
@@ -374,6 +393,7 @@ impl Container {
             constant,
             casts_shadow,
             sampling,
+            constant_density,
             shadow_sigma,
             scene_node: None,
         }
@@ -517,6 +537,15 @@ impl Container {
             }
             Sample { sigma, source }
         };
+        // A part cut at a spotlight's cone keeps the trapezoid steps below:
+        // POV-Ray's lit and unlit intervals are not matched, and with
+        // `integrate_constant` interior/media/media1, media2 and media3
+        // (spotlights) drew further from POV-Ray's renders.
+        if let Some((steps, per_interval)) = self.constant_density {
+            if !splits.iter().any(|&t| t > a && t < b) {
+                return integrate_constant(&mut sample, a, b, steps, per_interval);
+            }
+        }
         let (steps, level, threshold) = self.sampling;
         let mut acc = (DVec3::ONE, DVec3::ZERO);
         let mut prev = sample(a);
@@ -621,6 +650,66 @@ fn sampling(media: &[PreparedMedia], scatters: bool) -> (u32, u32, f64) {
         .map(|m| m.aa_threshold)
         .fold(f64::INFINITY, f64::min);
     (steps, level, threshold)
+}
+
+/// A medium's `samples` (least, most) as POV-Ray 3.7 takes them: without
+/// `samples` it samples as with `samples 10` (measured: identical renders
+/// of a lit sphere; `samples 1`, 2 and 3 differ from them). The scene keeps
+/// no mark of a missing `samples`, so (1, 1), which no sample scene gives,
+/// is taken for it.
+fn pov_samples(m: &scene::Media) -> (u32, u32) {
+    if m.samples == (1, 1) {
+        (10, 10)
+    } else {
+        m.samples
+    }
+}
+
+/// How POV-Ray 3.7 cuts a view ray's part for a medium: `(steps, steps
+/// per interval)`. Measured with 1x1 16-bit renders of a slab of constant
+/// media: with `samples` n (the most, at least 3) each interval takes
+/// n/2 + 1 steps, rounded down (1 to 3 give 2, 4 and 5 give 3, 8 and 9
+/// give 5, 16 and 17 give 9); media that scatter take that many per
+/// interval, media that only emit and absorb that many in all
+/// (`intervals` 1 to 10 gave the same).
+fn view_steps(m: &scene::Media) -> (u32, u32) {
+    let per_interval = pov_samples(m).1.max(3) / 2 + 1;
+    let intervals = if m.scattering.is_some() {
+        m.intervals.max(1)
+    } else {
+        1
+    };
+    ((intervals * per_interval).min(4096), per_interval)
+}
+
+/// Transmittance and added light over `[a, b]` where every density is
+/// constant, so only the light scattered varies (with the lights'
+/// shadows), as POV-Ray 3.7 sums them: `steps` equal steps, each adding its length times the source at one point, dimmed
+/// only by the steps in front of it. Measured (1x1 16-bit renders):
+/// emission e and absorption σ over a length L in n steps give
+/// `e·(L/n)·Σ_{i<n} exp(−σ·i·L/n)` to 1e-5 (σL 0.25 to 8, n 2 to 9), as
+/// does scattering lit by a light inside the container; light that grows
+/// along the step (a slab lit from behind) reads as though taken near the
+/// step's start: `1/(2(k + 1))` of the step in, with k steps per interval
+/// (within 1% of POV-Ray's light for samples 1 to 8, intervals 1 and 2;
+/// a linear emission density gives the same offsets, 1/6 for k = 2 and 1/8
+/// for k = 3).
+fn integrate_constant(
+    sample: &mut impl FnMut(f64) -> Sample,
+    a: f64,
+    b: f64,
+    steps: u32,
+    per_interval: u32,
+) -> (DVec3, DVec3) {
+    let offset = 1.0 / (2.0 * (per_interval + 1) as f64);
+    let h = (b - a) / steps as f64;
+    let mut acc = (DVec3::ONE, DVec3::ZERO);
+    for i in 0..steps {
+        let v = sample(a + h * (i as f64 + offset));
+        acc.1 += acc.0 * v.source * h;
+        acc.0 *= exp3(-v.sigma * h);
+    }
+    acc
 }
 
 /// `∫₀ᴸ e·exp(−σs) ds`.
