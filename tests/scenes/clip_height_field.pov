@@ -1,9 +1,9 @@
 // An open cylinder clipped by a height field: the height field is solid
 // below its surface at any depth, but POV-Ray bounds what it clips by the
 // height field's box (its lowest to highest point), so rays that miss that
-// box miss the cylinder. Known difference: POV-Ray also shows a band of the
-// front wall just below the box's floor (rows 56 to 64 at 160x120) that
-// strahl leaves out.
+// box miss the cylinder, and rays that cross it meet the cylinder anywhere:
+// a band of the front wall shows below the box's floor (rows 56 to 64),
+// down to where the rays to it enter the box's front face.
 #version 3.7;
 global_settings { assumed_gamma 1.0 }
 camera { location <0, 4, -7> look_at <0, 0.6, 0> angle 48 }

@@ -1850,20 +1850,31 @@ impl Geometry {
         let mut surface = surface;
         let mut solid = solid;
         let mut clip_forms = Vec::new();
+        // A height field is solid below its surface at any depth, but
+        // POV-Ray bounds what it clips by its box alone: a ray that misses
+        // the box misses the object (a cylinder clipped by one ends at the
+        // box's floor, objects/csg/hfclip.pov: "clipped on both the top and
+        // the bottom"), and one that crosses it meets the object anywhere
+        // on its way (measured: in perspective the front wall of a clipped
+        // cylinder shows below the floor of the box, down to where the
+        // rays to it enter the box's front face). So the box takes the
+        // place of the object's own.
+        let mut height_field_box = None;
         for &c in &self.links[clipped_by.range()] {
             let clip = &self.nodes[c as usize];
             surface = meet(surface, clip.solid);
             solid = meet(solid, clip.solid);
-            // A height field is solid below its surface at any depth, but
-            // POV-Ray bounds what it clips by its box: a cylinder clipped
-            // by one ends at the box's floor (objects/csg/hfclip.pov: "clipped
-            // on both the top and the bottom").
             if let NodeKind::Leaf(l) = &clip.kind {
                 if matches!(l.prim, Primitive::HeightField(_)) && !clip.inverse {
-                    surface = meet(surface, clip.surface);
+                    height_field_box = Some(meet(height_field_box.unwrap_or(ALL), clip.surface));
                 }
             }
             clip_forms.extend(clip.forms.map(|f| f.inside));
+        }
+        if let Some(b) = height_field_box {
+            surface = self.links[clipped_by.range()]
+                .iter()
+                .fold(b, |s, &c| meet(s, self.nodes[c as usize].solid));
         }
         surface = bounds::refine(surface, &clip_forms);
         solid = bounds::refine(solid, &clip_forms);
