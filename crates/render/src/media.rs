@@ -654,11 +654,9 @@ fn sampling(media: &[PreparedMedia], scatters: bool) -> (u32, u32, f64) {
 
 /// A medium's `samples` (least, most) as POV-Ray 3.7 takes them: without
 /// `samples` it samples as with `samples 10` (measured: identical renders
-/// of a lit sphere; `samples 1`, 2 and 3 differ from them). The scene keeps
-/// no mark of a missing `samples`, so (1, 1), which no sample scene gives,
-/// is taken for it.
+/// of a lit sphere; `samples 1`, 2 and 3 differ from them).
 fn pov_samples(m: &scene::Media) -> (u32, u32) {
-    if m.samples == (1, 1) {
+    if !m.samples_given {
         (10, 10)
     } else {
         m.samples

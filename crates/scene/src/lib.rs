@@ -842,6 +842,9 @@ pub struct Media {
     pub intervals: u32,
     /// `samples min, max`.
     pub samples: (u32, u32),
+    /// Whether the medium says `samples`: POV-Ray samples one that does
+    /// not as with `samples 10` (docs/media.md).
+    pub samples_given: bool,
     pub confidence: f64,
     pub variance: f64,
     pub ratio: f64,
@@ -861,6 +864,7 @@ impl Default for Media {
             method: 3,
             intervals: 1,
             samples: (1, 1),
+            samples_given: false,
             confidence: 0.9,
             variance: 1.0 / 128.0,
             ratio: 0.9,

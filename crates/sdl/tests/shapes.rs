@@ -128,3 +128,24 @@ fn quaternion_julia_takes_only_sqr_and_cube() {
         );
     }
 }
+
+/// A medium that names `samples` is marked so, one that does not is not:
+/// POV-Ray samples the latter as with `samples 10`, unlike `samples 1`.
+#[test]
+fn media_remember_whether_samples_was_given() {
+    let media = |m: &str| {
+        let src = format!(
+            "sphere {{ 0, 1 hollow interior {{ media {{ scattering {{ 1, 0.5 }} {m} }} }} }}"
+        );
+        match parse_str("t.pov", &src, &ParseOptions::default()) {
+            Ok(p) => p.scene.objects[0].interior.as_ref().unwrap().media[0].clone(),
+            Err(f) => panic!("{}", f.error.render(&f.sources)),
+        }
+    };
+    let none = media("");
+    assert!(!none.samples_given);
+    let one = media("samples 1");
+    assert!(one.samples_given && one.samples == (1, 1));
+    let two = media("samples 2, 5");
+    assert!(two.samples_given && two.samples == (2, 5));
+}

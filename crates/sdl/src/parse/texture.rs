@@ -1978,6 +1978,7 @@ impl<'o> Parser<'o> {
                         lo
                     };
                     m.samples = (lo, hi.max(lo));
+                    m.samples_given = true;
                 }
                 "confidence" => m.confidence = self.parse_float()?,
                 "variance" => m.variance = self.parse_float()?,
