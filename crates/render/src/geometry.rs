@@ -243,6 +243,10 @@ struct Node {
     uniform_kids: bool,
 }
 
+/// Tags an index into `Scratch::local` (not `Scratch::hits`) in
+/// `Scratch::order`.
+const LOCAL_CROSSING: u32 = 1 << 31;
+
 /// At most this many children make a CSG node of simple leaves.
 const MAX_SIMPLE_KIDS: usize = 8;
 
@@ -1366,20 +1370,49 @@ impl Geometry {
             return self.nearest_simple(node, op, kids, wray, t_min, t_max, kind);
         }
         let start = scratch.hits.len();
+        let local_start = scratch.local.len();
         let order_start = scratch.order.len();
         for (i, &child) in kids.iter().enumerate() {
-            let from = scratch.hits.len();
             let subtracted = op == CsgOp::Difference && i > 0;
-            self.collect(
-                child,
-                wray,
-                t_min,
-                t_max,
-                node.inverse ^ subtracted,
-                scratch,
-            );
-            for (k, h) in scratch.hits.iter().enumerate().skip(from) {
-                scratch.order.push((h.local.t, k as u32, i as u32));
+            let cnode = &self.nodes[child as usize];
+            match &cnode.kind {
+                // A plain leaf's crossings stay in `scratch.local` (tagged
+                // `LOCAL_CROSSING` in `order`): `collect`'s box test and
+                // intersection without its hit list; only the kept one
+                // becomes a `CsgHit`.
+                NodeKind::Leaf(leaf) if cnode.clipped_by.len == 0 && cnode.bounded_by.len == 0 => {
+                    // (A box equal to this node's was passed above.)
+                    if cnode.surface != ALL
+                        && cnode.surface != node.surface
+                        && !cnode
+                            .surface
+                            .crosses(wray.ray.origin, wray.inv_dir, t_min, t_max)
+                    {
+                        continue;
+                    }
+                    let oray = leaf.placement.ray_to_object(wray.ray);
+                    let from = scratch.local.len();
+                    leaf.prim.intersect(&oray, t_min, t_max, &mut scratch.local);
+                    for (k, l) in scratch.local.iter().enumerate().skip(from) {
+                        scratch
+                            .order
+                            .push((l.t, k as u32 | LOCAL_CROSSING, i as u32));
+                    }
+                }
+                _ => {
+                    let from = scratch.hits.len();
+                    self.collect(
+                        child,
+                        wray,
+                        t_min,
+                        t_max,
+                        node.inverse ^ subtracted,
+                        scratch,
+                    );
+                    for (k, h) in scratch.hits.iter().enumerate().skip(from) {
+                        scratch.order.push((h.local.t, k as u32, i as u32));
+                    }
+                }
             }
         }
         // Insertion sort, stable: equal crossings stay in collection order.
@@ -1392,21 +1425,46 @@ impl Geometry {
             }
         }
         let clips = &self.links[node.clipped_by.range()];
-        let hits = &scratch.hits;
-        let best = order
-            .iter()
-            .map(|&(_, k, i)| (&hits[k as usize], i as usize))
-            .find(|&(h, i)| {
-                if kind.skips(&self.leaf(h.leaf).flags) {
-                    return false;
+        let (hits, local) = (&scratch.hits, &scratch.local);
+        let hit_of = |k: u32, i: usize| {
+            if k & LOCAL_CROSSING != 0 {
+                let child = kids[i];
+                let subtracted = op == CsgOp::Difference && i > 0;
+                CsgHit {
+                    leaf: child,
+                    flip: node.inverse ^ subtracted ^ self.nodes[child as usize].inverse,
+                    local: local[(k & !LOCAL_CROSSING) as usize],
                 }
-                let p = wray.ray.at(h.local.t);
-                (op == CsgOp::Union || self.csg_keeps(op, kids, i, p))
-                    && clips.iter().all(|&c| self.inside_node(c, p))
-            })
-            .map(|(h, _)| *h);
+            } else {
+                hits[k as usize]
+            }
+        };
+        let mut best = None;
+        for (n, &(t, k, i)) in order.iter().enumerate() {
+            let i = i as usize;
+            let h = hit_of(k, i);
+            if kind.skips(&self.leaf(h.leaf).flags) {
+                continue;
+            }
+            let p = wray.ray.at(t);
+            // The child of the next crossing first: where the ray has not
+            // yet entered it, it is the one that rejects this crossing.
+            let kept = op == CsgOp::Union || {
+                let next = order.get(n + 1).map_or(i, |x| x.2 as usize);
+                (next == i || self.csg_keeps_one(op, kids, next, p))
+                    && kids
+                        .iter()
+                        .enumerate()
+                        .all(|(j, &c)| j == i || j == next || self.keeps_by(op, j, c, p))
+            };
+            if kept && clips.iter().all(|&c| self.inside_node(c, p)) {
+                best = Some(h);
+                break;
+            }
+        }
         scratch.order.truncate(order_start);
         scratch.hits.truncate(start);
+        scratch.local.truncate(local_start);
         best
     }
 
@@ -1670,6 +1728,24 @@ impl Geometry {
                     _ => inside == (j == 0),
                 }
             })
+    }
+
+    /// `csg_keeps`' verdict of child `j` alone.
+    #[inline(always)]
+    fn csg_keeps_one(&self, op: CsgOp, kids: &[u32], j: usize, p: DVec3) -> bool {
+        self.keeps_by(op, j, kids[j], p)
+    }
+
+    /// Whether child `j` (node `other`) holds `p` as `op` wants of a
+    /// crossing of another child (see `csg_keeps`).
+    #[inline(always)]
+    fn keeps_by(&self, op: CsgOp, j: usize, other: u32, p: DVec3) -> bool {
+        let inside = self.inside_node(other, p);
+        match op {
+            CsgOp::Merge => !inside,
+            CsgOp::Intersection => inside,
+            _ => inside == (j == 0),
+        }
     }
 
     fn inside_node(&self, id: u32, p: DVec3) -> bool {
