@@ -1031,7 +1031,7 @@ impl Geometry {
                     }
                     let oray = leaf.placement.ray_to_object(wray.ray);
                     let from = scratch.local.len();
-                    leaf.prim.intersect(&oray, t_min, t_max, &mut scratch.local);
+                    intersect_leaf(&leaf.prim, &oray, t_min, t_max, &mut scratch.local);
                     for &local in &scratch.local[from..] {
                         let h = CsgHit {
                             leaf: child,
@@ -1392,7 +1392,7 @@ impl Geometry {
                     }
                     let oray = leaf.placement.ray_to_object(wray.ray);
                     let from = scratch.local.len();
-                    leaf.prim.intersect(&oray, t_min, t_max, &mut scratch.local);
+                    intersect_leaf(&leaf.prim, &oray, t_min, t_max, &mut scratch.local);
                     for (k, l) in scratch.local.iter().enumerate().skip(from) {
                         scratch
                             .order
@@ -1756,7 +1756,15 @@ impl Geometry {
             return false;
         }
         let shape_inside = match &node.kind {
-            NodeKind::Leaf(leaf) => leaf.prim.inside(leaf.placement.point_to_object(p)),
+            NodeKind::Leaf(leaf) => {
+                let q = leaf.placement.point_to_object(p);
+                match &leaf.prim {
+                    // Polynomials (CSG's quadrics) without the dispatch's
+                    // call.
+                    Primitive::Poly(s) => s.inside(q),
+                    prim => prim.inside(q),
+                }
+            }
             NodeKind::Csg { op, children } => {
                 let mut kids = self.links[children.range()]
                     .iter()
@@ -2124,6 +2132,16 @@ impl Geometry {
 /// boxes by their own boxes only, not by their quadric forms (the rule
 /// costs the square of the count).
 const MAX_FORM_CHILDREN: usize = 16;
+
+/// `prim.intersect`, with polynomials (CSG's quadrics) called without
+/// the dispatch's call.
+#[inline(always)]
+fn intersect_leaf(prim: &Primitive, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<LocalHit>) {
+    match prim {
+        Primitive::Poly(s) => s.intersect(ray, t_min, t_max, out),
+        prim => prim.intersect(ray, t_min, t_max, out),
+    }
+}
 
 /// A hit's unit world normal from its object-space one, turned over on
 /// `inverse` objects.
