@@ -1020,18 +1020,18 @@ impl Geometry {
                 // A plain leaf's crossings are judged as they come, without
                 // the hit list.
                 NodeKind::Leaf(leaf) if cnode.clipped_by.len == 0 && cnode.bounded_by.len == 0 => {
-                    // (A box equal to this node's was passed above.)
-                    if cnode.surface != ALL
-                        && cnode.surface != node.surface
-                        && !cnode
-                            .surface
-                            .crosses(wray.ray.origin, wray.inv_dir, t_min, t_max)
-                    {
+                    let from = scratch.local.len();
+                    if !plain_leaf_crossings(
+                        node,
+                        cnode,
+                        leaf,
+                        wray,
+                        t_min,
+                        t_max,
+                        &mut scratch.local,
+                    ) {
                         continue;
                     }
-                    let oray = leaf.placement.ray_to_object(wray.ray);
-                    let from = scratch.local.len();
-                    intersect_leaf(&leaf.prim, &oray, t_min, t_max, &mut scratch.local);
                     for &local in &scratch.local[from..] {
                         let h = CsgHit {
                             leaf: child,
@@ -1381,18 +1381,18 @@ impl Geometry {
                 // intersection without its hit list; only the kept one
                 // becomes a `CsgHit`.
                 NodeKind::Leaf(leaf) if cnode.clipped_by.len == 0 && cnode.bounded_by.len == 0 => {
-                    // (A box equal to this node's was passed above.)
-                    if cnode.surface != ALL
-                        && cnode.surface != node.surface
-                        && !cnode
-                            .surface
-                            .crosses(wray.ray.origin, wray.inv_dir, t_min, t_max)
-                    {
+                    let from = scratch.local.len();
+                    if !plain_leaf_crossings(
+                        node,
+                        cnode,
+                        leaf,
+                        wray,
+                        t_min,
+                        t_max,
+                        &mut scratch.local,
+                    ) {
                         continue;
                     }
-                    let oray = leaf.placement.ray_to_object(wray.ray);
-                    let from = scratch.local.len();
-                    intersect_leaf(&leaf.prim, &oray, t_min, t_max, &mut scratch.local);
                     for (k, l) in scratch.local.iter().enumerate().skip(from) {
                         scratch
                             .order
@@ -1451,7 +1451,7 @@ impl Geometry {
             // yet entered it, it is the one that rejects this crossing.
             let kept = op == CsgOp::Union || {
                 let next = order.get(n + 1).map_or(i, |x| x.2 as usize);
-                (next == i || self.csg_keeps_one(op, kids, next, p))
+                (next == i || self.keeps_by(op, next, kids[next], p))
                     && kids
                         .iter()
                         .enumerate()
@@ -1720,20 +1720,7 @@ impl Geometry {
         kids.iter()
             .enumerate()
             .filter(|&(j, _)| j != i)
-            .all(|(j, &other)| {
-                let inside = self.inside_node(other, p);
-                match op {
-                    CsgOp::Merge => !inside,
-                    CsgOp::Intersection => inside,
-                    _ => inside == (j == 0),
-                }
-            })
-    }
-
-    /// `csg_keeps`' verdict of child `j` alone.
-    #[inline(always)]
-    fn csg_keeps_one(&self, op: CsgOp, kids: &[u32], j: usize, p: DVec3) -> bool {
-        self.keeps_by(op, j, kids[j], p)
+            .all(|(j, &other)| self.keeps_by(op, j, other, p))
     }
 
     /// Whether child `j` (node `other`) holds `p` as `op` wants of a
@@ -1944,9 +1931,10 @@ impl Geometry {
         // rays to it enter the box's front face). So the box takes the
         // place of the object's own.
         let mut height_field_box = None;
+        let mut clips_solid = ALL;
         for &c in &self.links[clipped_by.range()] {
             let clip = &self.nodes[c as usize];
-            surface = meet(surface, clip.solid);
+            clips_solid = meet(clips_solid, clip.solid);
             solid = meet(solid, clip.solid);
             if let NodeKind::Leaf(l) = &clip.kind {
                 if matches!(l.prim, Primitive::HeightField(_)) && !clip.inverse {
@@ -1955,10 +1943,8 @@ impl Geometry {
             }
             clip_forms.extend(clip.forms.map(|f| f.inside));
         }
-        if let Some(b) = height_field_box {
-            surface = self.links[clipped_by.range()]
-                .iter()
-                .fold(b, |s, &c| meet(s, self.nodes[c as usize].solid));
+        if clipped_by.len > 0 {
+            surface = meet(height_field_box.unwrap_or(surface), clips_solid);
         }
         surface = bounds::refine(surface, &clip_forms);
         solid = bounds::refine(solid, &clip_forms);
@@ -2141,6 +2127,33 @@ fn intersect_leaf(prim: &Primitive, ray: &Ray, t_min: f64, t_max: f64, out: &mut
         Primitive::Poly(s) => s.intersect(ray, t_min, t_max, out),
         prim => prim.intersect(ray, t_min, t_max, out),
     }
+}
+
+/// Appends the crossings of `cnode`, a plain leaf child (no clips, no
+/// bounds) of CSG node `parent`, to `out`, as `collect` finds them without
+/// its hit list; `false`, adding none, where the ray misses the child's
+/// box (a box equal to the parent's the caller has passed already).
+#[inline(always)]
+fn plain_leaf_crossings(
+    parent: &Node,
+    cnode: &Node,
+    leaf: &Leaf,
+    wray: &WorldRay,
+    t_min: f64,
+    t_max: f64,
+    out: &mut Vec<LocalHit>,
+) -> bool {
+    if cnode.surface != ALL
+        && cnode.surface != parent.surface
+        && !cnode
+            .surface
+            .crosses(wray.ray.origin, wray.inv_dir, t_min, t_max)
+    {
+        return false;
+    }
+    let oray = leaf.placement.ray_to_object(wray.ray);
+    intersect_leaf(&leaf.prim, &oray, t_min, t_max, out);
+    true
 }
 
 /// A hit's unit world normal from its object-space one, turned over on
