@@ -467,7 +467,8 @@ pub fn tick_estimate(readings: &mut [f64]) -> Option<f64> {
 struct StrahlClock {
     program: PathBuf,
     settings: RenderSettings,
-    /// The render summary line gives the parse time to 0.1 ms or better.
+    /// The render summary line gives the parse time to 0.1 ms or better
+    /// (to the microsecond since session 16).
     reports: bool,
     /// Median wall time of rendering an empty scene.
     startup: f64,
