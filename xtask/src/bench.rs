@@ -18,7 +18,7 @@ use anyhow::{bail, Context, Result};
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 pub const USAGE: &str = "\
 cargo xtask bench [OPTIONS]
@@ -76,7 +76,8 @@ Parse times (--parse):
   --jobs: POV-Ray's runs of a scene start --jobs at a time (a run is 0.7 s
     of wall time but about 20 ms of CPU, mostly asleep); strahl's runs
     are one at a time.
-  Processes are timed to about 0.1 ms. Ratios are strahl / POV-Ray; the
+  The bench blocks while a renderer runs (it does not poll, so it never
+    takes the renderer's core). Ratios are strahl / POV-Ray; the
   summary gives their geometric mean and the scenes above --over.
 ";
 
@@ -591,9 +592,7 @@ pub fn strahl_parse_seconds(log: &str) -> Option<(f64, usize)> {
     Some((figure.parse().ok()?, digits))
 }
 
-/// `process::run` with a finer clock: short scenes parse in a few
-/// milliseconds, so the child is polled every 100 us. Also returns the
-/// child's CPU time (user and system).
+/// `process::run`, also returning the child's CPU time (user and system).
 fn run_timed(
     program: &Path,
     args: &[OsString],
@@ -602,40 +601,8 @@ fn run_timed(
     timeout: Duration,
 ) -> Result<(Finished, f64)> {
     let cpu_before = children_cpu_seconds();
-    let out = std::fs::File::create(log).with_context(|| format!("creating {}", log.display()))?;
-    let err = out.try_clone()?;
-    let start = Instant::now();
-    let mut child = std::process::Command::new(program)
-        .args(args)
-        .current_dir(cwd)
-        .stdin(std::process::Stdio::null())
-        .stdout(out)
-        .stderr(err)
-        .spawn()
-        .with_context(|| format!("starting {}", program.display()))?;
-    loop {
-        if let Some(status) = child.try_wait()? {
-            let seconds = start.elapsed().as_secs_f64();
-            use std::os::unix::process::ExitStatusExt;
-            let exit = match (status.code(), status.signal()) {
-                (Some(c), _) => Exit::Code(c),
-                (None, s) => Exit::Signal(s.unwrap_or(0)),
-            };
-            let cpu = children_cpu_seconds() - cpu_before;
-            return Ok((Finished { exit, seconds }, cpu));
-        }
-        if start.elapsed() >= timeout {
-            let _ = child.kill();
-            let _ = child.wait();
-            let cpu = children_cpu_seconds() - cpu_before;
-            let finished = Finished {
-                exit: Exit::Timeout,
-                seconds: start.elapsed().as_secs_f64(),
-            };
-            return Ok((finished, cpu));
-        }
-        std::thread::sleep(Duration::from_micros(100));
-    }
+    let finished = crate::process::run(program, args, cwd, log, timeout)?;
+    Ok((finished, children_cpu_seconds() - cpu_before))
 }
 
 /// User and system CPU seconds of all the children waited for so far
@@ -729,6 +696,8 @@ impl Row {
 
     fn line(&self) -> String {
         let t = |t: &Timing| match t {
+            // Parses of a millisecond or less need the microseconds.
+            Ok(s) if *s < 0.1 => format!("{s:.6}"),
             Ok(s) => format!("{s:.4}"),
             Err(status) => status.as_str().to_string(),
         };

@@ -46,8 +46,106 @@ pub fn run(
         .stderr(err)
         .spawn()
         .with_context(|| format!("starting {}", program.display()))?;
-    // Poll rather than block in wait(), so that the same thread can kill
-    // the child on time; a short sleep keeps the timing error to a few ms.
+    wait_or_kill(&mut child, start, timeout)
+}
+
+/// Waits for `child` (spawned at `start`), killing it once `timeout` has
+/// passed since then.
+///
+/// The wait blocks: this process does not wake while the child runs. It
+/// used to poll, every 100 us for the parse benchmark's runs of strahl,
+/// and on a two-core machine those wake-ups took strahl's core often
+/// enough to add a quarter to a sub-millisecond parse (marble.pov: 568 us
+/// median blocking against 723 us polling, 15 runs each after a POV-Ray
+/// run), while POV-Ray's parse, 0.7 s after its start, met the 5 ms polls
+/// of the backed-off loop. A watchdog thread sleeps until the deadline
+/// and kills the child if it is still running; the child is reaped only
+/// after the watchdog has finished, so it never signals a reused pid.
+#[cfg(target_os = "linux")]
+fn wait_or_kill(
+    child: &mut std::process::Child,
+    start: Instant,
+    timeout: Duration,
+) -> Result<Finished> {
+    let pid = i32::try_from(child.id()).context("child pid out of range")?;
+    let (done, exited) = std::sync::mpsc::channel::<()>();
+    // A limit too large for the clock is no limit.
+    let deadline = start.checked_add(timeout);
+    let (seconds, killed) = std::thread::scope(|s| -> Result<(f64, bool)> {
+        let watchdog = s.spawn(move || {
+            let waited = match deadline {
+                Some(d) => exited.recv_timeout(d.saturating_duration_since(Instant::now())),
+                None => exited.recv().map_err(|_| std::sync::mpsc::RecvTimeoutError::Disconnected),
+            };
+            match waited {
+                Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                    // SAFETY: kill has no memory effects; `pid` is our
+                    // child, not yet reaped (at most a zombie), so it
+                    // names no other process.
+                    unsafe { sys::kill(pid, sys::SIGKILL) };
+                    true
+                }
+                _ => false,
+            }
+        });
+        let waited = wait_exited(pid);
+        let seconds = start.elapsed().as_secs_f64();
+        drop(done);
+        let killed = watchdog.join().expect("the watchdog thread panicked");
+        waited?;
+        Ok((seconds, killed))
+    })?;
+    let status = child.wait()?;
+    Ok(Finished {
+        exit: if killed { Exit::Timeout } else { exit_of(status) },
+        seconds,
+    })
+}
+
+/// Blocks until child `pid` has ended, leaving it unreaped (`WNOWAIT`).
+#[cfg(target_os = "linux")]
+fn wait_exited(pid: i32) -> Result<()> {
+    let mut info = [0u64; 16];
+    loop {
+        // SAFETY: `info` is a writable siginfo_t (128 bytes) that waitid
+        // fills and does not keep.
+        let r = unsafe {
+            sys::waitid(
+                sys::P_PID,
+                pid as u32,
+                info.as_mut_ptr().cast(),
+                sys::WEXITED | sys::WNOWAIT,
+            )
+        };
+        if r == 0 {
+            return Ok(());
+        }
+        let e = std::io::Error::last_os_error();
+        if e.kind() != std::io::ErrorKind::Interrupted {
+            return Err(e).context("waiting for a child process");
+        }
+    }
+}
+
+#[cfg(target_os = "linux")]
+mod sys {
+    pub const P_PID: u32 = 1;
+    pub const WEXITED: i32 = 4;
+    pub const WNOWAIT: i32 = 0x0100_0000;
+    pub const SIGKILL: i32 = 9;
+    extern "C" {
+        pub fn waitid(idtype: u32, id: u32, info: *mut u8, options: i32) -> i32;
+        pub fn kill(pid: i32, sig: i32) -> i32;
+    }
+}
+
+/// Elsewhere: polls, with naps that double up to 5 ms.
+#[cfg(not(target_os = "linux"))]
+fn wait_or_kill(
+    child: &mut std::process::Child,
+    start: Instant,
+    timeout: Duration,
+) -> Result<Finished> {
     let mut nap = Duration::from_micros(500);
     loop {
         if let Some(status) = child.try_wait()? {
