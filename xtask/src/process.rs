@@ -75,7 +75,9 @@ fn wait_or_kill(
         let watchdog = s.spawn(move || {
             let waited = match deadline {
                 Some(d) => exited.recv_timeout(d.saturating_duration_since(Instant::now())),
-                None => exited.recv().map_err(|_| std::sync::mpsc::RecvTimeoutError::Disconnected),
+                None => exited
+                    .recv()
+                    .map_err(|_| std::sync::mpsc::RecvTimeoutError::Disconnected),
             };
             match waited {
                 Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
@@ -97,7 +99,11 @@ fn wait_or_kill(
     })?;
     let status = child.wait()?;
     Ok(Finished {
-        exit: if killed { Exit::Timeout } else { exit_of(status) },
+        exit: if killed {
+            Exit::Timeout
+        } else {
+            exit_of(status)
+        },
         seconds,
     })
 }
