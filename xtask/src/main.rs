@@ -2,7 +2,8 @@
 //!
 //! - `conformance`: render POV-Ray's sample scenes with strahl and POV-Ray
 //!   and report how close strahl comes (see `docs/conformance.md`);
-//! - `bench`: time strahl against POV-Ray on a fixed list of scenes.
+//! - `bench`: time strahl against POV-Ray on a fixed list of scenes;
+//! - `link-order`: list the functions strahl runs, for the linker's layout.
 
 mod args;
 mod bench;
@@ -12,6 +13,7 @@ mod conformance;
 mod flip;
 mod floor;
 mod image;
+mod link_order;
 mod process;
 mod report;
 mod runner;
@@ -28,6 +30,7 @@ usage: cargo xtask <task> [OPTIONS]
 tasks:
   conformance   compare strahl with POV-Ray on POV-Ray's sample scenes
   bench         time strahl against POV-Ray
+  link-order    list the functions strahl runs, for the linker (needs valgrind)
 
 `cargo xtask <task> --help` lists a task's options.
 ";
@@ -39,6 +42,7 @@ fn main() -> ExitCode {
     let result = match task.as_deref() {
         Some("conformance") => conformance::main(rest),
         Some("bench") => bench::main(rest),
+        Some("link-order") => link_order::main(rest),
         Some("help" | "--help" | "-h") => {
             print!("{USAGE}");
             return ExitCode::SUCCESS;
