@@ -63,8 +63,10 @@ Parse times (--parse):
     waiting. `check` has no image size option: scenes see its default
     image_width and image_height (800x600), not 1x1, which matters only
     to scenes that loop over the image size (mesh_camera/ess/ess-*.pov).
-  Runs: POV-Ray --runs times, and as often as strahl when its median
-    reading is under 10 ms; strahl three times as often, at least 9 (a run
+  Runs: POV-Ray --runs times, as often as strahl when its median
+    reading is under 10 ms, and at least 36 times under 2 ms (its
+    readings are then mostly 0 and 1, and their mean over 9 runs is
+    uncertain by up to 0.17 ms); strahl three times as often, at least 9 (a run
     costs it milliseconds, POV-Ray's start-up alone 0.7 s): on a shared
     machine a few-millisecond parse is sometimes several times slower
     because another process took the core, and the median of more runs
@@ -356,10 +358,14 @@ fn parse_bench(
                         Err(status) => failed[1] = Some(status),
                     }
                 }
-                if times[1].len() >= o.runs
-                    && median(&mut times[1].clone()).is_some_and(|m| m < SHORT_PARSE)
-                {
-                    povray_runs = povray_runs.max(strahl_runs);
+                if times[1].len() >= o.runs {
+                    let m = median(&mut times[1].clone());
+                    if m.is_some_and(|m| m < SHORT_PARSE) {
+                        povray_runs = povray_runs.max(strahl_runs);
+                    }
+                    if m.is_some_and(|m| m < TINY_PARSE) {
+                        povray_runs = povray_runs.max(TINY_RUNS);
+                    }
                 }
             }
             let strahl_done = failed[0].is_some() || round >= strahl_runs;
@@ -400,6 +406,14 @@ fn parse_bench(
 /// POV-Ray's parse readings below this many seconds are few clock ticks:
 /// they get more runs and [`tick_estimate`].
 const SHORT_PARSE: f64 = 0.010;
+
+/// Below this median reading POV-Ray's parse is under a tick or two: its
+/// readings are mostly 0 and 1 ms, and their mean, the estimate, is a
+/// share of ones. Over 9 runs that share is uncertain by up to 0.17 ms
+/// (a 0.5 ms parse reads 1 in half the runs: sqrt(0.25 / 9)); over
+/// [`TINY_RUNS`], 0.08 ms.
+const TINY_PARSE: f64 = 0.002;
+const TINY_RUNS: usize = 36;
 
 /// Runs POV-Ray `count` times on `scene` at once (its runs mostly sleep:
 /// 0.7 s of wall time, 20 ms of CPU) and reads each one's parse time.
