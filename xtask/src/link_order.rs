@@ -33,12 +33,16 @@ crates/cli/build.rs to give the linker. Needs valgrind.
                    (default tests/scenes/*.pov; an empty scene is added)
   --strahl PATH    strahl binary (default target/release/strahl)
   --out PATH       the list (default crates/cli/link-order.txt)
+  --check          write nothing: fail when fewer than half the listed
+                   functions are in the binary (a new toolchain changes
+                   every symbol's hash, and then the list needs rewriting)
 ";
 
 struct Options {
     scenes: String,
     strahl: PathBuf,
     out: PathBuf,
+    check: bool,
 }
 
 fn parse_options(mut args: Args) -> Result<Option<Options>> {
@@ -47,6 +51,7 @@ fn parse_options(mut args: Args) -> Result<Option<Options>> {
         scenes: "tests/scenes/*.pov".into(),
         strahl: root.join("target/release/strahl"),
         out: root.join("crates/cli/link-order.txt"),
+        check: false,
     };
     while let Some(arg) = args.next_arg() {
         match arg {
@@ -54,6 +59,7 @@ fn parse_options(mut args: Args) -> Result<Option<Options>> {
                 "scenes" => o.scenes = args.value(&flag, inline)?,
                 "strahl" => o.strahl = PathBuf::from(args.value(&flag, inline)?),
                 "out" => o.out = PathBuf::from(args.value(&flag, inline)?),
+                "check" => o.check = true,
                 "help" => {
                     print!("{USAGE}");
                     return Ok(None);
@@ -75,6 +81,9 @@ pub fn main(args: Args) -> Result<ExitCode> {
             "no strahl binary at {}; build it with cargo build --release -p strahl",
             o.strahl.display()
         );
+    }
+    if o.check {
+        return check(&o.strahl, &o.out);
     }
     let root = crate::repo_root();
     let mut scenes = glob_files(&root, &o.scenes)?;
@@ -121,6 +130,47 @@ pub fn main(args: Args) -> Result<ExitCode> {
         o.out.display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// How many of the listed functions the binary defines; fails below half.
+fn check(strahl: &Path, list: &Path) -> Result<ExitCode> {
+    let text =
+        std::fs::read_to_string(list).with_context(|| format!("reading {}", list.display()))?;
+    let listed = listed_names(&text);
+    let out = std::process::Command::new("nm")
+        .arg("--defined-only")
+        .arg(strahl)
+        .output()
+        .context("running nm (binutils)")?;
+    if !out.status.success() {
+        bail!("nm {} failed", strahl.display());
+    }
+    let defined: std::collections::HashSet<&str> = std::str::from_utf8(&out.stdout)
+        .context("nm's output is not UTF-8")?
+        .lines()
+        .filter_map(|l| l.split_whitespace().nth(2))
+        .collect();
+    let found = listed.iter().filter(|n| defined.contains(*n)).count();
+    println!(
+        "link-order: {found} of {} listed functions are in {}",
+        listed.len(),
+        strahl.display()
+    );
+    if found * 2 < listed.len() {
+        eprintln!(
+            "link-order: the list is stale (a new toolchain or much changed code); rewrite it with cargo xtask link-order"
+        );
+        return Ok(ExitCode::FAILURE);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The names of a list, without its comment lines.
+fn listed_names(text: &str) -> Vec<&str> {
+    text.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with('#'))
+        .collect()
 }
 
 /// The files matching `pattern` (a path relative to `root` whose last
@@ -297,6 +347,14 @@ fn=memcpy
         assert_eq!(c["_ZN1a1f17h0123456789abcdefE"], 13);
         assert_eq!(c["_ZN1a1g17h0123456789abcdefE"], 40);
         assert_eq!(c["memcpy"], 9);
+    }
+
+    #[test]
+    fn listed_names_skip_comments_and_blanks() {
+        assert_eq!(
+            listed_names("# head\n_ZN1a\n\n  _ZN1b \n"),
+            ["_ZN1a", "_ZN1b"]
+        );
     }
 
     #[test]
