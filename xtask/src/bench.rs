@@ -175,7 +175,10 @@ fn resolve_scenes(entries: &[String], root: &Path, samples: &Path) -> Vec<BenchS
     let mut out = Vec::new();
     for entry in entries {
         if entry.contains(['*', '?', '[']) {
-            let found = expand_glob(root, entry);
+            let found: Vec<BenchScene> = scenes::files_matching(root, entry)
+                .into_iter()
+                .map(|(label, path)| BenchScene { label, path })
+                .collect();
             if found.is_empty() {
                 eprintln!("note: {entry} matches no file yet");
             }
@@ -194,27 +197,6 @@ fn resolve_scenes(entries: &[String], root: &Path, samples: &Path) -> Vec<BenchS
         }
     }
     out
-}
-
-/// Files matching `pattern` (`dir/sub/*.pov`: globs in the file name only)
-/// under `root`, sorted.
-fn expand_glob(root: &Path, pattern: &str) -> Vec<BenchScene> {
-    let (dir, file_pattern) = pattern.rsplit_once('/').unwrap_or((".", pattern));
-    let Ok(entries) = std::fs::read_dir(root.join(dir)) else {
-        return Vec::new();
-    };
-    let mut found: Vec<BenchScene> = entries
-        .filter_map(|e| e.ok())
-        .filter_map(|e| {
-            let name = e.file_name().into_string().ok()?;
-            (scenes::glob_match(file_pattern, &name) && e.path().is_file()).then(|| BenchScene {
-                label: format!("{dir}/{name}"),
-                path: e.path(),
-            })
-        })
-        .collect();
-    found.sort_by(|a, b| a.label.cmp(&b.label));
-    found
 }
 
 pub fn main(args: Args) -> Result<ExitCode> {

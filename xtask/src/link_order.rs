@@ -86,7 +86,13 @@ pub fn main(args: Args) -> Result<ExitCode> {
         return check(&o.strahl, &o.out);
     }
     let root = crate::repo_root();
-    let mut scenes = glob_files(&root, &o.scenes)?;
+    let mut scenes: Vec<PathBuf> = crate::scenes::files_matching(&root, &o.scenes)
+        .into_iter()
+        .map(|(_, path)| path)
+        .collect();
+    if scenes.is_empty() {
+        bail!("no scene matches {}", o.scenes);
+    }
     let work = Sandbox::empty()?;
     let empty = work.path().join("empty.pov");
     std::fs::write(&empty, "")?;
@@ -97,10 +103,18 @@ pub fn main(args: Args) -> Result<ExitCode> {
         // Two runs: the parse alone (collection on inside sdl::parse_file),
         // and the whole run. (Dumping at the parse's end instead does not
         // work: the parse runs on a stack of its own, and callgrind does
-        // not see it return.)
+        // not see it return.) Both run in one copy of the scene's folder.
+        let sandbox = Sandbox::copy_of(scene.parent().unwrap_or(Path::new(".")))?;
         for (parse_only, into) in [(true, &mut parse), (false, &mut rest)] {
             let profile = work.path().join(format!("cg.{i}.{parse_only}"));
-            callgrind(&o.strahl, scene, &profile, parse_only, work.path())?;
+            callgrind(
+                &o.strahl,
+                scene,
+                &sandbox,
+                &profile,
+                parse_only,
+                work.path(),
+            )?;
             let text = std::fs::read_to_string(&profile)
                 .with_context(|| format!("reading {}", profile.display()))?;
             for (name, cost) in self_costs(&text) {
@@ -173,44 +187,17 @@ fn listed_names(text: &str) -> Vec<&str> {
         .collect()
 }
 
-/// The files matching `pattern` (a path relative to `root` whose last
-/// component may hold `*`), sorted.
-fn glob_files(root: &Path, pattern: &str) -> Result<Vec<PathBuf>> {
-    let full = root.join(pattern);
-    let dir = full.parent().unwrap_or(root).to_path_buf();
-    let leaf = full
-        .file_name()
-        .and_then(|n| n.to_str())
-        .unwrap_or("")
-        .to_string();
-    let mut found: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .with_context(|| format!("listing {}", dir.display()))?
-        .filter_map(|e| e.ok())
-        .map(|e| e.path())
-        .filter(|p| {
-            p.file_name()
-                .and_then(|n| n.to_str())
-                .is_some_and(|n| crate::scenes::glob_match(&leaf, n))
-        })
-        .collect();
-    found.sort();
-    if found.is_empty() {
-        bail!("no scene matches {pattern}");
-    }
-    Ok(found)
-}
-
-/// Renders `scene` at 1x1 under callgrind, counting only inside the parse
-/// when `parse_only`.
+/// Renders `scene` at 1x1 under callgrind in `sandbox` (a copy of its
+/// folder), counting only inside the parse when `parse_only`.
 fn callgrind(
     strahl: &Path,
     scene: &Path,
+    sandbox: &Sandbox,
     profile: &Path,
     parse_only: bool,
     work: &Path,
 ) -> Result<()> {
     let dir = scene.parent().unwrap_or(Path::new("."));
-    let sandbox = Sandbox::copy_of(dir)?;
     let name = scene.file_name().map(OsString::from).unwrap_or_default();
     let mut input = OsString::from("+I");
     input.push(&name);

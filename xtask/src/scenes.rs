@@ -147,6 +147,25 @@ impl Selection {
     }
 }
 
+/// Files matching `pattern` (`dir/sub/*.pov`: globs in the file name only)
+/// under `root`, as (`dir/name`, path), sorted by name.
+pub fn files_matching(root: &Path, pattern: &str) -> Vec<(String, PathBuf)> {
+    let (dir, file_pattern) = pattern.rsplit_once('/').unwrap_or((".", pattern));
+    let Ok(entries) = std::fs::read_dir(root.join(dir)) else {
+        return Vec::new();
+    };
+    let mut found: Vec<(String, PathBuf)> = entries
+        .filter_map(|e| e.ok())
+        .filter_map(|e| {
+            let name = e.file_name().into_string().ok()?;
+            (glob_match(file_pattern, &name) && e.path().is_file())
+                .then(|| (format!("{dir}/{name}"), e.path()))
+        })
+        .collect();
+    found.sort();
+    found
+}
+
 /// Shell-style glob on `/`-separated names: `*` and `?` stay within one
 /// path component, `**` spans any number of components, `[abc]` and
 /// `[a-z]` match one character of a set.
