@@ -43,7 +43,7 @@ impl<'o> Parser<'o> {
         let v = match k {
             "atand" => {
                 let a = self.fargs(1, 1, span)?;
-                Num::Float(a[0].atan().to_degrees())
+                Num::Float(crate::math::atan(a[0]).to_degrees())
             }
             "min" | "max" => {
                 let a = self.fargs(1, usize::MAX, span)?;
@@ -562,9 +562,14 @@ fn civil_from_days(z: i64) -> (i64, i64, i64) {
 /// POV-Ray's `rotate <a, b, c>`: about x, then y, then z, in degrees.
 pub fn rotation(r: DVec3) -> DAffine3 {
     let r = r * (std::f64::consts::PI / 180.0);
-    DAffine3::from_mat3(
-        DMat3::from_rotation_z(r.z) * DMat3::from_rotation_y(r.y) * DMat3::from_rotation_x(r.x),
-    )
+    let (sx, cx) = crate::math::sin_cos(r.x);
+    let (sy, cy) = crate::math::sin_cos(r.y);
+    let (sz, cz) = crate::math::sin_cos(r.z);
+    // Columns of the rotations about x, y and z, each right-handed.
+    let rx = DMat3::from_cols(DVec3::X, DVec3::new(0.0, cx, sx), DVec3::new(0.0, -sx, cx));
+    let ry = DMat3::from_cols(DVec3::new(cy, 0.0, -sy), DVec3::Y, DVec3::new(sy, 0.0, cy));
+    let rz = DMat3::from_cols(DVec3::new(cz, sz, 0.0), DVec3::new(-sz, cz, 0.0), DVec3::Z);
+    DAffine3::from_mat3(rz * ry * rx)
 }
 
 /// Rotation by `deg` degrees about `axis`, in POV-Ray's sense (as
@@ -574,7 +579,15 @@ pub fn axis_rotation(axis: DVec3, deg: f64) -> DAffine3 {
     if a == DVec3::ZERO {
         return DAffine3::IDENTITY;
     }
-    DAffine3::from_mat3(DMat3::from_axis_angle(a, deg.to_radians()))
+    // Rodrigues' formula: cos I + sin [a]x + (1 - cos) a a^T.
+    let (s, c) = crate::math::sin_cos(deg.to_radians());
+    let k = 1.0 - c;
+    let outer = |v: f64| a * (v * k);
+    DAffine3::from_mat3(DMat3::from_cols(
+        outer(a.x) + DVec3::new(c, a.z * s, -a.y * s),
+        outer(a.y) + DVec3::new(-a.z * s, c, a.x * s),
+        outer(a.z) + DVec3::new(a.y * s, -a.x * s, c),
+    ))
 }
 
 /// Evaluates a spline at `t` as POV-Ray 3.7 does (measured with `povray`,
@@ -597,6 +610,41 @@ pub fn eval_spline(s: &Spline, t: f64) -> Num {
 mod tests {
     use super::*;
     use crate::value::SplineKind;
+
+    #[test]
+    fn rotations_match_glam() {
+        let close = |a: DAffine3, b: DAffine3| {
+            a.matrix3
+                .to_cols_array()
+                .iter()
+                .zip(b.matrix3.to_cols_array())
+                .all(|(x, y)| (x - y).abs() < 1e-15)
+        };
+        for r in [
+            DVec3::new(30.0, 0.0, 0.0),
+            DVec3::new(0.0, -45.0, 0.0),
+            DVec3::new(0.0, 0.0, 90.0),
+            DVec3::new(12.5, -70.0, 200.0),
+        ] {
+            let rad = r * (std::f64::consts::PI / 180.0);
+            let want = DMat3::from_rotation_z(rad.z)
+                * DMat3::from_rotation_y(rad.y)
+                * DMat3::from_rotation_x(rad.x);
+            assert!(close(rotation(r), DAffine3::from_mat3(want)), "rotate {r}");
+        }
+        for (axis, deg) in [
+            (DVec3::X, 30.0),
+            (DVec3::new(1.0, 2.0, -0.5), -75.0),
+            (DVec3::new(0.0, 1.0, 1.0), 180.0),
+        ] {
+            let want = DMat3::from_axis_angle(axis.normalize(), f64::to_radians(deg));
+            assert!(
+                close(axis_rotation(axis, deg), DAffine3::from_mat3(want)),
+                "axis {axis} {deg}"
+            );
+        }
+        assert_eq!(axis_rotation(DVec3::ZERO, 30.0), DAffine3::IDENTITY);
+    }
 
     #[test]
     fn str_formats_like_printf() {

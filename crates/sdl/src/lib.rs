@@ -18,6 +18,7 @@ pub mod function;
 pub mod fxhash;
 pub mod keywords;
 pub mod lexer;
+pub mod math;
 pub mod outfile;
 pub mod parse;
 pub mod queries;

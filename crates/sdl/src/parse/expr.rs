@@ -802,7 +802,7 @@ impl<'o> Parser<'o> {
             for x in c.iter_mut().take(3) {
                 *x = srgb_to_linear(*x);
                 if g != 1.0 && g > 0.0 && *x > 0.0 {
-                    *x = x.powf(1.0 / g);
+                    *x = crate::math::pow(*x, 1.0 / g);
                 }
             }
         }
@@ -1075,6 +1075,6 @@ pub fn srgb_to_linear(c: f64) -> f64 {
     if c <= 0.04045 {
         c / 12.92
     } else {
-        ((c + 0.055) / 1.055).powf(2.4)
+        crate::math::pow((c + 0.055) / 1.055, 2.4)
     }
 }

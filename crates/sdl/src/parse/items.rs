@@ -333,8 +333,7 @@ impl<'o> Parser<'o> {
                 if c.kind == CameraKind::Orthographic {
                     let a = ortho_angle.or_else(|| {
                         (!right_or_up_written).then(|| {
-                            2.0 * (0.5 * c.right.length())
-                                .atan2(c.direction.length())
+                            2.0 * crate::math::atan2(0.5 * c.right.length(), c.direction.length())
                                 .to_degrees()
                         })
                     });
@@ -343,7 +342,7 @@ impl<'o> Parser<'o> {
                     }
                 }
                 if let (CameraKind::Perspective, Some(a)) = (c.kind, persp_angle) {
-                    let len = 0.5 * c.right.length() / (a.to_radians() / 2.0).tan();
+                    let len = 0.5 * c.right.length() / crate::math::tan(a.to_radians() / 2.0);
                     c.direction = c.direction.normalize_or_zero() * len;
                 }
                 transform_camera(&mut c, &transform);
@@ -422,8 +421,7 @@ impl<'o> Parser<'o> {
                         }
                         CameraKind::Orthographic => {
                             let default = 2.0
-                                * (0.5 * c.right.length())
-                                    .atan2(c.direction.length())
+                                * crate::math::atan2(0.5 * c.right.length(), c.direction.length())
                                     .to_degrees();
                             ortho_angle = Some(a.unwrap_or(default));
                         }
@@ -883,7 +881,7 @@ fn transform_camera(c: &mut Camera, m: &DAffine3) {
 /// ratio).
 fn orthographic_angle(c: &mut Camera, angle: f64) {
     let dist = (c.look_at - c.location).length();
-    let width = 2.0 * dist * (angle.to_radians() / 2.0).tan();
+    let width = 2.0 * dist * crate::math::tan(angle.to_radians() / 2.0);
     let rl = c.right.length();
     if rl > 0.0 && width > 0.0 {
         let k = width / rl;
