@@ -117,6 +117,39 @@ fn symbolic_link_out_of_the_scene_folder_is_refused() {
     assert_located(&e, "3:1", "is outside the permitted folders");
 }
 
+/// A library path may be given through a linked folder; its plain files
+/// are read without resolving it, but a link among them that leads out of
+/// every permitted folder is still refused.
+#[cfg(unix)]
+#[test]
+fn library_paths_as_given_and_links_in_them() {
+    let (scene, outside) = sandbox("libpath");
+    let lib = scene.parent().unwrap().join("lib-libpath");
+    std::fs::create_dir_all(&lib).unwrap();
+    std::fs::write(lib.join("plain.inc"), "#declare Plain = 1;\n").unwrap();
+    std::os::unix::fs::symlink(outside.join("secret.inc"), lib.join("away.inc")).unwrap();
+    let linked = scene.parent().unwrap().join("linked-libpath");
+    let _ = std::fs::remove_file(&linked);
+    std::os::unix::fs::symlink(&lib, &linked).unwrap();
+    for dir in [&lib, &linked] {
+        let opts = ParseOptions {
+            library_paths: vec![dir.clone()],
+            ..ParseOptions::default()
+        };
+        parses(
+            &scene,
+            "#version 3.7;\n#include \"plain.inc\"\n#if (Plain != 1) #error \"\" #end\n",
+            &opts,
+        );
+        let e = error_of(
+            &scene,
+            "#version 3.7;\n#include \"plain.inc\"\n#include \"away\"\n",
+            &opts,
+        );
+        assert_located(&e, "3:1", "is outside the permitted folders");
+    }
+}
+
 #[test]
 fn reading_with_fopen_outside_is_refused() {
     let (scene, _) = sandbox("fopen_read");

@@ -169,24 +169,32 @@ pub struct Parser<'o> {
     /// parameter may stand for a macro, by reference). Only these can
     /// expand, so other identifiers skip the symbol-table look-up.
     macro_like: Vec<bool>,
-    /// The folders and roots of the file policy, resolved once per parse
-    /// (resolving paths was most of the parse time of scenes with many
-    /// `text` objects or image maps), at the first file the scene names:
-    /// their eight system calls (the working folder, a `stat` per standard
-    /// include folder, a `readlink` per component of the one that exists)
-    /// were most of an empty scene's parse.
+    /// The include search and the folders of the file policy, made at the
+    /// first file the scene names; each of their costly parts (see
+    /// `AccessRoots`) is resolved once per parse, when first needed.
     access: std::cell::OnceCell<AccessRoots>,
 }
 
-/// The include search path and the policy's folders, canonical.
+/// The include search path and the policy's folders.
+///
+/// Each part costs system calls and is made when first needed: a scene
+/// whose includes all lie in its own folder (or another folder searched
+/// before the standard ones) never looks for the standard include
+/// folders (a `stat` each), and one whose files are all plain entries of
+/// searched folders never resolves any folder (the working folder, a
+/// `readlink` per component of each). For `objects/prism3b.pov`, with one
+/// include beside it, that was 10 of the parse's 16 system calls.
 struct AccessRoots {
-    /// The scene file's folder, canonical.
-    scene_dir: PathBuf,
-    /// The scene's folder, then the library paths (as given, for search).
+    /// The scene's folder as given, then the library paths, as given.
     search: Vec<PathBuf>,
-    read: Vec<PathBuf>,
-    write: Vec<PathBuf>,
-    standard: Vec<PathBuf>,
+    /// The standard include folders that exist and are not library paths,
+    /// searched after `search`.
+    standard_search: std::cell::OnceCell<Vec<PathBuf>>,
+    /// The policy's folders, canonical.
+    policy: std::cell::OnceCell<Policy>,
+    allow_read: Vec<PathBuf>,
+    allow_write: Vec<PathBuf>,
+    scene_dir_writable: bool,
     /// Canonical forms of the paths checked so far, by their bytes (as
     /// the probes).
     canonical: std::cell::RefCell<FxHashMap<OsString, PathBuf>>,
@@ -202,6 +210,15 @@ struct AccessRoots {
     probes: std::cell::RefCell<FxHashMap<OsString, Probe>>,
 }
 
+/// The file policy's folders, canonical.
+struct Policy {
+    /// The scene file's folder.
+    scene_dir: PathBuf,
+    read: Vec<PathBuf>,
+    write: Vec<PathBuf>,
+    standard: Vec<PathBuf>,
+}
+
 /// What a path named when it was probed.
 #[derive(Clone, Copy)]
 enum Probe {
@@ -213,47 +230,101 @@ enum Probe {
 }
 
 impl AccessRoots {
-    /// The roots for a scene in `scene_dir`.
+    /// The roots for a scene in `scene_dir` (as given: `.` for none).
     fn new(opts: &ParseOptions, scene_dir: &Path) -> Self {
-        // Each folder is resolved once (the scene's folder is a read and a
-        // write root, a standard folder a library path too), and the
-        // results seed the cache of canonical paths: every include found
-        // in a library folder has it as its parent.
-        let mut known: FxHashMap<OsString, PathBuf> = FxHashMap::default();
-        let given = scene_dir;
-        let scene_dir = canonical(given);
-        known.insert(given.as_os_str().to_owned(), scene_dir.clone());
-        // A canonical path is its own canonical form.
-        known.insert(scene_dir.as_os_str().to_owned(), scene_dir.clone());
-        let mut canon = |p: &Path| -> PathBuf {
-            known
-                .entry(p.as_os_str().to_owned())
-                .or_insert_with(|| canonical(p))
-                .clone()
-        };
-        let standard_dirs = crate::standard_include_folders();
-        let mut search = vec![scene_dir.clone()];
-        search.extend(opts.library_paths_then(&standard_dirs));
-        let read = search
-            .iter()
-            .chain(&opts.allow_read)
-            .map(|p| canon(p))
-            .collect();
-        let write = std::iter::once(&scene_dir)
-            .filter(|_| opts.scene_dir_writable)
-            .chain(&opts.allow_write)
-            .map(|p| canon(p))
-            .collect();
-        let standard = standard_dirs.iter().map(|p| canon(p)).collect();
+        let mut search = vec![scene_dir.to_path_buf()];
+        search.extend(opts.library_paths.iter().cloned());
         AccessRoots {
-            scene_dir,
             search,
-            read,
-            write,
-            standard,
-            canonical: std::cell::RefCell::new(known),
+            standard_search: std::cell::OnceCell::new(),
+            policy: std::cell::OnceCell::new(),
+            allow_read: opts.allow_read.clone(),
+            allow_write: opts.allow_write.clone(),
+            scene_dir_writable: opts.scene_dir_writable,
+            canonical: Default::default(),
             probes: Default::default(),
         }
+    }
+
+    /// The standard include folders searched after the library paths.
+    fn standard_search(&self) -> &[PathBuf] {
+        self.standard_search.get_or_init(|| {
+            crate::standard_include_folders()
+                .into_iter()
+                .filter(|d| !self.search[1..].contains(d))
+                .collect()
+        })
+    }
+
+    /// The policy's folders, resolved at the first call.
+    fn policy(&self) -> &Policy {
+        self.policy.get_or_init(|| {
+            // Each folder is resolved once (the scene's folder is a read
+            // and a write root, a standard folder a library path too), and
+            // the results seed the cache of canonical paths: every include
+            // found in a library folder has it as its parent.
+            let mut known = self.canonical.borrow_mut();
+            let given = &self.search[0];
+            let scene_dir = canonical(given);
+            known.insert(given.as_os_str().to_owned(), scene_dir.clone());
+            // A canonical path is its own canonical form.
+            known.insert(scene_dir.as_os_str().to_owned(), scene_dir.clone());
+            let mut canon = |p: &Path| -> PathBuf {
+                known
+                    .entry(p.as_os_str().to_owned())
+                    .or_insert_with(|| canonical(p))
+                    .clone()
+            };
+            let standard_dirs = crate::standard_include_folders();
+            let read = self
+                .search
+                .iter()
+                .chain(&standard_dirs)
+                .chain(&self.allow_read)
+                .map(|p| canon(p))
+                .collect();
+            let write = std::iter::once(given)
+                .filter(|_| self.scene_dir_writable)
+                .chain(&self.allow_write)
+                .map(|p| canon(p))
+                .collect();
+            let standard = standard_dirs.iter().map(|p| canon(p)).collect();
+            Policy {
+                scene_dir,
+                read,
+                write,
+                standard,
+            }
+        })
+    }
+
+    /// Whether `p` is a plain entry, no symbolic link, of a folder that
+    /// the include search goes through as it is given (the scene's, a
+    /// library path, a standard include folder): such a file lies below a
+    /// read root with no folder resolved (`canonical(root)/name` is its
+    /// canonical path, and the root's canonical form is a read root).
+    fn plainly_in_search_folder(&self, p: &Path) -> bool {
+        let (Some(parent), Some(name)) = (p.parent(), p.file_name()) else {
+            return false;
+        };
+        if parent.join(name).as_os_str() != p.as_os_str() {
+            return false;
+        }
+        let dot = |d: &Path| d.as_os_str().is_empty() || d.as_os_str() == ".";
+        let same = |d: &PathBuf| d.as_path() == parent || (dot(d) && dot(parent));
+        let searched = self.search.iter().any(same)
+            || self
+                .standard_search
+                .get()
+                .is_some_and(|s| s.iter().any(same));
+        searched
+            && matches!(
+                self.probe(p),
+                Probe::Exists {
+                    file: true,
+                    link: false
+                }
+            )
     }
 
     /// What `p` is, from the probe cache or one `lstat` (and a `stat` when
@@ -1122,7 +1193,7 @@ impl<'o> Parser<'o> {
     /// The scene file's folder, canonical (reads and writes are allowed
     /// below it).
     pub fn scene_dir(&self) -> &Path {
-        &self.access().scene_dir
+        &self.access().policy().scene_dir
     }
 
     /// Finds a file named by the scene and checks the read policy.
@@ -1137,12 +1208,17 @@ impl<'o> Parser<'o> {
             Some(h) if self.is_given_dir(h) => &a.search[1..],
             _ => &a.search[..],
         };
-        let found =
-            crate::source::resolve_with(name, here.as_deref(), search, exts, &mut |p| a.is_file(p));
+        let mut is_file = |p: &Path| a.is_file(p);
+        let found = crate::source::resolve_with(name, here.as_deref(), search, exts, &mut is_file)
+            .or_else(|| {
+                crate::source::resolve_with(name, None, a.standard_search(), exts, &mut is_file)
+            });
         let Some(p) = found else {
             return Err(self.err(span, format!("cannot find file '{name}'")));
         };
-        self.check_access(&p, false, span)?;
+        if !a.plainly_in_search_folder(&p) {
+            self.check_access(&p, false, span)?;
+        }
         Ok(p)
     }
 
@@ -1152,8 +1228,10 @@ impl<'o> Parser<'o> {
     /// not exist yet, its parent).
     pub fn check_access(&self, path: &Path, write: bool, span: Span) -> PResult<PathBuf> {
         let a = self.access();
+        // The policy first: resolving its folders seeds the cache.
+        let policy = a.policy();
         let canon = a.canonical(path);
-        let roots = if write { &a.write } else { &a.read };
+        let roots = if write { &policy.write } else { &policy.read };
         let ok = roots.iter().any(|r| canon.starts_with(r))
             || (!write && self.in_standard_include_folder(path));
         if ok {
@@ -1196,7 +1274,8 @@ impl<'o> Parser<'o> {
             return false;
         };
         let a = self.access();
-        a.standard.contains(&a.canonical(parent))
+        let standard = &a.policy().standard;
+        standard.contains(&a.canonical(parent))
     }
 }
 
