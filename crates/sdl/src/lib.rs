@@ -254,11 +254,12 @@ fn run(
     // its own large enough for the nesting limits. A thread of its own (as
     // before) cost up to 1.5 ms of wall time per parse in waking it on
     // another CPU.
-    let (mut result, stack) =
-        match on_parser_stack(|| parse_and_hand_back(name, path, dir, text, opts)) {
-            Ok(r) => r,
-            Err(why) => return Err(internal_failure(why)),
-        };
+    let (result, stack) = match on_parser_stack(|| parse_and_hand_back(name, path, dir, text, opts))
+    {
+        Ok(r) => r,
+        Err(why) => return Err(internal_failure(why)),
+    };
+    let mut result = *result;
     // Unmapping the stack (a system call, and the pages the parse used)
     // goes with the parser's state: never for a process that ends now, on
     // the thread that frees the state otherwise.
@@ -431,6 +432,12 @@ fn free_in_background(leftover: Leftover) {
 
 /// Parses on the calling thread's current stack and returns the result;
 /// the parser's own state is freed in the background.
+///
+/// The result comes back boxed, and the parser is made in a frame of its
+/// own: every page of the parser's stack that the parse reaches is a page
+/// fault (about 2.5 us here), and the result (1.2 KB) copied through the
+/// layers of the stack switch and the parser (2.4 KB) made on the stack
+/// before it went to the heap put 8 KB above the parse's first frame.
 #[allow(clippy::result_large_err)]
 fn parse_and_hand_back(
     name: &str,
@@ -438,12 +445,12 @@ fn parse_and_hand_back(
     dir: PathBuf,
     text: std::sync::Arc<str>,
     opts: &ParseOptions,
-) -> Result<Parsed, Failure> {
+) -> Box<Result<Parsed, Failure>> {
     let opts: *mut ParseOptions = Box::into_raw(Box::new(opts.clone()));
     // SAFETY: the options live until the `Leftover` that holds this
     // parser frees them, after the parser.
     let opts_ref: &'static ParseOptions = unsafe { &*opts };
-    let mut p = Box::new(parse::Parser::new(opts_ref, dir));
+    let mut p = new_parser(opts_ref, dir);
     let result = p.start(name, path, text).and_then(|_| p.parse_scene());
     let closed = outfile::close_all(&p.out_files);
     let result = match (result, closed) {
@@ -460,7 +467,7 @@ fn parse_and_hand_back(
     let warnings = std::mem::take(&mut p.warnings);
     let sources = std::mem::take(&mut p.sources);
     let debug_output = std::mem::take(&mut p.debug_output);
-    let out = match result {
+    let mut out = Box::new(match result {
         Ok(()) => Ok(Parsed {
             scene: std::mem::take(&mut p.scene),
             warnings,
@@ -475,7 +482,7 @@ fn parse_and_hand_back(
             sources,
             debug_output,
         }),
-    };
+    });
     let leftover = Leftover {
         parser: std::mem::ManuallyDrop::new(p),
         opts,
@@ -485,14 +492,16 @@ fn parse_and_hand_back(
         std::mem::forget(leftover);
         return out;
     }
-    match out {
-        Ok(mut parsed) => {
-            parsed.parser_state = ParserState(Some(leftover));
-            Ok(parsed)
-        }
-        Err(f) => {
-            free_in_background(leftover);
-            Err(f)
-        }
+    match &mut *out {
+        Ok(parsed) => parsed.parser_state = ParserState(Some(leftover)),
+        Err(_) => free_in_background(leftover),
     }
+    out
+}
+
+/// A new parser on the heap, made in this frame, which has returned by
+/// the time the parse runs (see `parse_and_hand_back`).
+#[inline(never)]
+fn new_parser(opts: &'static ParseOptions, dir: PathBuf) -> Box<parse::Parser<'static>> {
+    Box::new(parse::Parser::new(opts, dir))
 }
