@@ -124,6 +124,14 @@ impl<'o> Parser<'o> {
             self.scene.lights.extend(o.lights);
             return Ok(());
         }
+        self.scene_item(k, span)
+    }
+
+    /// A top-level statement other than an object. Not inlined into
+    /// `parse_scene`: its values (a camera, a sky sphere, a fog ...) would
+    /// make that frame, live through every object's parse, 2 KB larger.
+    #[inline(never)]
+    fn scene_item(&mut self, k: &'static str, span: Span) -> PResult<()> {
         match k {
             "camera" => {
                 self.bump();

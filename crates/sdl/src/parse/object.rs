@@ -218,6 +218,10 @@ impl<'o> Parser<'o> {
         }
     }
 
+    // Not inlined: the shape's temporaries stay out of the frame of
+    // `parse_object_inner`, which is live through the object's modifiers
+    // (textures, their patterns and maps), the deepest part of its parse.
+    #[inline(never)]
     fn parse_shape_params(&mut self, k: &str, span: Span) -> PResult<Shape> {
         Ok(match k {
             "sphere" => {
@@ -334,6 +338,8 @@ impl<'o> Parser<'o> {
 
     /// The shapes with a body of their own syntax (lathe, prism, blob, ...),
     /// after `{`, up to their modifiers.
+    // Not inlined, as `parse_shape_params`.
+    #[inline(never)]
     fn parse_special_shape(&mut self, k: &'static str, span: Span) -> PResult<Shape> {
         Ok(match k {
             "lathe" => {
@@ -579,6 +585,8 @@ impl<'o> Parser<'o> {
 
     /// `polynomial { Order, xyz(i, j, k): value ... }`: terms in any order,
     /// a repeated term keeps its last value, missing terms are 0.
+    // Not inlined, as `parse_shape_params`.
+    #[inline(never)]
     fn parse_polynomial(&mut self) -> PResult<Poly> {
         let at = self.span()?;
         let n = self.parse_float()?;
@@ -1568,6 +1576,8 @@ impl<'o> Parser<'o> {
         }
     }
 
+    // Not inlined, as `parse_shape_params`.
+    #[inline(never)]
     fn parse_mesh(&mut self, span: Span) -> PResult<Obj> {
         // `mesh { MeshIdent modifiers }` copies a declared mesh (POV-Ray
         // accepts no triangles after it).
@@ -1663,6 +1673,8 @@ impl<'o> Parser<'o> {
         self.unexpected("a texture")
     }
 
+    // Not inlined, as `parse_shape_params`.
+    #[inline(never)]
     fn parse_mesh2(&mut self, span: Span) -> PResult<Obj> {
         let mut mesh = Mesh::default();
         let mut normal_idx: Vec<[u32; 3]> = Vec::new();
@@ -1823,6 +1835,8 @@ impl<'o> Parser<'o> {
     }
 
     /// `light_source { location, color MODIFIERS }` after `{`.
+    // Not inlined, as `parse_shape_params`.
+    #[inline(never)]
     pub fn parse_light_body(&mut self, span: Span) -> PResult<LightSource> {
         let mut l = LightSource {
             span,
