@@ -187,8 +187,9 @@ pub struct Parser<'o> {
 struct AccessRoots {
     /// The scene's folder as given, then the library paths, as given.
     search: Vec<PathBuf>,
-    /// The standard include folders that exist and are not library paths,
-    /// searched after `search`.
+    /// The standard include folders that exist (a `stat` each).
+    standard_dirs: std::cell::OnceCell<Vec<PathBuf>>,
+    /// Those of them that are not library paths, searched after `search`.
     standard_search: std::cell::OnceCell<Vec<PathBuf>>,
     /// The policy's folders, canonical.
     policy: std::cell::OnceCell<Policy>,
@@ -236,6 +237,7 @@ impl AccessRoots {
         search.extend(opts.library_paths.iter().cloned());
         AccessRoots {
             search,
+            standard_dirs: std::cell::OnceCell::new(),
             standard_search: std::cell::OnceCell::new(),
             policy: std::cell::OnceCell::new(),
             allow_read: opts.allow_read.clone(),
@@ -246,12 +248,19 @@ impl AccessRoots {
         }
     }
 
+    /// The standard include folders that exist, looked for once.
+    fn standard_dirs(&self) -> &[PathBuf] {
+        self.standard_dirs
+            .get_or_init(crate::standard_include_folders)
+    }
+
     /// The standard include folders searched after the library paths.
     fn standard_search(&self) -> &[PathBuf] {
         self.standard_search.get_or_init(|| {
-            crate::standard_include_folders()
-                .into_iter()
+            self.standard_dirs()
+                .iter()
                 .filter(|d| !self.search[1..].contains(d))
+                .cloned()
                 .collect()
         })
     }
@@ -275,11 +284,11 @@ impl AccessRoots {
                     .or_insert_with(|| canonical(p))
                     .clone()
             };
-            let standard_dirs = crate::standard_include_folders();
+            let standard_dirs = self.standard_dirs();
             let read = self
                 .search
                 .iter()
-                .chain(&standard_dirs)
+                .chain(standard_dirs)
                 .chain(&self.allow_read)
                 .map(|p| canon(p))
                 .collect();
