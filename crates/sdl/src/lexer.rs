@@ -72,14 +72,16 @@ const KEYWORD_COUNT: usize = KEYWORDS.len();
 /// is no keyword usually meets a free slot at once.
 const KEYWORD_TABLE_SLOTS: usize = 4096;
 
-/// Slots of a new interner's table of other names: 512 names before it
-/// grows (colors.inc declares about 130, a template scene's dozen
-/// standard includes about 1300), in 8 KB.
-const INITIAL_SLOTS: usize = 1024;
+/// Slots of a new interner's table of other names: 64 names before it
+/// grows by doubling (colors.inc declares about 130, a template scene's
+/// dozen standard includes about 1300), in 1 KB. Every slot is written
+/// when the table is made: a table of 1024 was two fresh pages of the
+/// heap, two page faults in the parse of a small scene with no include.
+const INITIAL_SLOTS: usize = 128;
 
-/// Bytes of names a new interner has room for (a template scene's are
-/// about 16 KB).
-const INITIAL_NAME_BYTES: usize = 16 << 10;
+/// Bytes of names a new interner has room for before its text grows by
+/// doubling (a template scene's names are about 16 KB).
+const INITIAL_NAME_BYTES: usize = 1 << 10;
 
 /// `a == b`, names of up to 16 bytes compared inline by overlapping words
 /// (no call to the C library's `bcmp`).
