@@ -3,7 +3,8 @@
 //! - `conformance`: render POV-Ray's sample scenes with strahl and POV-Ray
 //!   and report how close strahl comes (see `docs/conformance.md`);
 //! - `bench`: time strahl against POV-Ray on a fixed list of scenes;
-//! - `link-order`: list the functions strahl runs, for the linker's layout.
+//! - `link-order`: list the functions strahl runs, for the linker's layout;
+//! - `pgo`: build strahl with profile-guided optimization.
 
 mod args;
 mod bench;
@@ -14,6 +15,7 @@ mod flip;
 mod floor;
 mod image;
 mod link_order;
+mod pgo;
 mod process;
 mod report;
 mod runner;
@@ -31,6 +33,7 @@ tasks:
   conformance   compare strahl with POV-Ray on POV-Ray's sample scenes
   bench         time strahl against POV-Ray
   link-order    list the functions strahl runs, for the linker (needs valgrind)
+  pgo           build target/pgo/strahl with profile-guided optimization
 
 `cargo xtask <task> --help` lists a task's options.
 ";
@@ -43,6 +46,7 @@ fn main() -> ExitCode {
         Some("conformance") => conformance::main(rest),
         Some("bench") => bench::main(rest),
         Some("link-order") => link_order::main(rest),
+        Some("pgo") => pgo::main(rest),
         Some("help" | "--help" | "-h") => {
             print!("{USAGE}");
             return ExitCode::SUCCESS;

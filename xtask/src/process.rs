@@ -35,11 +35,24 @@ pub fn run(
     log: &Path,
     timeout: Duration,
 ) -> Result<Finished> {
+    run_with_env(program, args, &[], cwd, log, timeout)
+}
+
+/// [`run`] with `env` added to the child's environment.
+pub fn run_with_env(
+    program: &Path,
+    args: &[OsString],
+    env: &[(&str, &std::ffi::OsStr)],
+    cwd: &Path,
+    log: &Path,
+    timeout: Duration,
+) -> Result<Finished> {
     let out = File::create(log).with_context(|| format!("creating log {}", log.display()))?;
     let err = out.try_clone()?;
     let start = Instant::now();
     let mut child = Command::new(program)
         .args(args)
+        .envs(env.iter().copied())
         .current_dir(cwd)
         .stdin(Stdio::null())
         .stdout(out)
