@@ -5,9 +5,10 @@
 //!
 //! Each scene is rendered at 1x1 on one thread under valgrind's callgrind,
 //! twice (the parse alone, then the whole run), with names left mangled,
-//! as the linker knows them. The functions the parse ran come first, then the rest of the run's (start-up, scene
-//! set-up, the pixel, the PNG); within each group the busiest first, so
-//! that the hottest code shares pages and cache lines. Rust's symbol
+//! as the linker knows them. The functions the parse ran come first, those
+//! that the most scenes' parses ran first (see [`order`]), then the rest
+//! of the run's (start-up, scene set-up, the pixel, the PNG), busiest
+//! first, so that the hottest code shares pages and cache lines. Rust's symbol
 //! hashes depend on the crate and the toolchain, not on where the source
 //! is checked out, so the list holds across clones; a function that was
 //! renamed or removed since is skipped by the linker, and rerunning this
@@ -36,6 +37,13 @@ crates/cli/build.rs to give the linker. Needs valgrind.
   --check          write nothing: fail when fewer than half the listed
                    functions are in the binary (a new toolchain changes
                    every symbol's hash, and then the list needs rewriting)
+";
+
+/// The added scene of numbers (see `main`).
+const NUMBERS_SCENE: &str = "\
+#declare A = 0.749979169204317290207435344827 - 0.749968488051973540207435344827;
+#declare B = <1e-3, .5, 2E+2, 7., 12345678901234567890123>;
+#declare C = -0.596201137068877025831455721002 * 1.5e-310;
 ";
 
 struct Options {
@@ -97,8 +105,16 @@ pub fn main(args: Args) -> Result<ExitCode> {
     let empty = work.path().join("empty.pov");
     std::fs::write(&empty, "")?;
     scenes.insert(0, empty);
+    // Numbers in every form the lexer reads; mantissas of more than 19
+    // digits (textures/patterns/fractals3.pov has six) take the standard
+    // library's slower conversion, which no test scene reaches.
+    let numbers = work.path().join("numbers.pov");
+    std::fs::write(&numbers, NUMBERS_SCENE)?;
+    scenes.insert(1, numbers);
     let mut parse = HashMap::new();
     let mut rest = HashMap::new();
+    // How many scenes' parses ran each function.
+    let mut uses: HashMap<String, usize> = HashMap::new();
     for (i, scene) in scenes.iter().enumerate() {
         // Two runs: the parse alone (collection on inside sdl::parse_file),
         // and the whole run. (Dumping at the parse's end instead does not
@@ -118,17 +134,20 @@ pub fn main(args: Args) -> Result<ExitCode> {
             let text = std::fs::read_to_string(&profile)
                 .with_context(|| format!("reading {}", profile.display()))?;
             for (name, cost) in self_costs(&text) {
+                if parse_only && cost > 0 {
+                    *uses.entry(name.clone()).or_insert(0) += 1;
+                }
                 *into.entry(name).or_insert(0u64) += cost;
             }
         }
         eprint!("\rlink-order: {}/{} scenes", i + 1, scenes.len());
     }
     eprintln!();
-    let names = order(&parse, &rest);
+    let names = order(&parse, &uses, &rest);
     let mut text = format!(
         "# strahl's functions in the order the linker lays them out (crates/cli/build.rs).\n\
-         # Written by `cargo xtask link-order` from callgrind runs of {} scenes ({} and an\n\
-         # empty one) at 1x1; the parse's functions first. Do not edit by hand.\n",
+         # Written by `cargo xtask link-order` from callgrind runs of {} scenes ({}, an\n\
+         # empty one and one of numbers) at 1x1; the parse's functions first. Do not edit by hand.\n",
         scenes.len(),
         o.scenes
     );
@@ -292,21 +311,38 @@ pub fn self_costs(text: &str) -> HashMap<String, u64> {
     costs
 }
 
-/// The ordering: Rust functions of the parse by cost, then the others'.
-pub fn order(parse: &HashMap<String, u64>, rest: &HashMap<String, u64>) -> Vec<String> {
+/// The ordering: Rust functions of the parse, those that more scenes'
+/// parses ran first and by cost among equals, then the rest of the run's
+/// by cost.
+///
+/// Why by scenes first: a small scene's parse runs the functions every
+/// parse runs (reading the file, setting up, the lexer, expressions,
+/// objects) and a few of its own. Ranked by cost summed over all the
+/// scenes, the cheap ones of those common functions (the set-up, run once)
+/// lay behind the busy functions of a few large scenes, at the far end of
+/// the parse's 700 KB, where each cost a small scene a window of its own.
+pub fn order(
+    parse: &HashMap<String, u64>,
+    uses: &HashMap<String, usize>,
+    rest: &HashMap<String, u64>,
+) -> Vec<String> {
     let ours = |n: &str| n.starts_with("_ZN") || n.starts_with("_R") || n.starts_with("rust_psm");
-    let ranked = |m: &HashMap<String, u64>| {
-        let mut v: Vec<(&String, u64)> = m
+    let ranked = |m: &HashMap<String, u64>, uses: Option<&HashMap<String, usize>>| {
+        let mut v: Vec<(&String, usize, u64)> = m
             .iter()
             .filter(|(n, c)| ours(n) && **c > 0)
-            .map(|(n, c)| (n, *c))
+            .map(|(n, c)| (n, uses.and_then(|u| u.get(n)).copied().unwrap_or(0), *c))
             .collect();
-        v.sort_by(|a, b| b.1.cmp(&a.1).then_with(|| a.0.cmp(b.0)));
-        v.into_iter().map(|(n, _)| n.clone()).collect::<Vec<_>>()
+        v.sort_by(|a, b| {
+            b.1.cmp(&a.1)
+                .then_with(|| b.2.cmp(&a.2))
+                .then_with(|| a.0.cmp(b.0))
+        });
+        v.into_iter().map(|(n, _, _)| n.clone()).collect::<Vec<_>>()
     };
-    let mut names = ranked(parse);
+    let mut names = ranked(parse, Some(uses));
     let seen: std::collections::HashSet<String> = names.iter().cloned().collect();
-    names.extend(ranked(rest).into_iter().filter(|n| !seen.contains(n)));
+    names.extend(ranked(rest, None).into_iter().filter(|n| !seen.contains(n)));
     names
 }
 
@@ -354,6 +390,28 @@ fn=memcpy
             .into_iter()
             .map(|(n, c)| (n.to_string(), c))
             .collect();
-        assert_eq!(order(&parse, &rest), ["_ZN1q", "_ZN1p", "_ZN1r"]);
+        let uses: HashMap<String, usize> = [("_ZN1p", 2), ("_ZN1q", 2)]
+            .into_iter()
+            .map(|(n, c)| (n.to_string(), c))
+            .collect();
+        assert_eq!(order(&parse, &uses, &rest), ["_ZN1q", "_ZN1p", "_ZN1r"]);
+    }
+
+    #[test]
+    fn functions_more_parses_ran_come_first() {
+        // `_ZN1once` is cheap but every parse runs it; `_ZN1big` is the
+        // busiest, in one scene only.
+        let parse: HashMap<String, u64> = [("_ZN1big", 900), ("_ZN1once", 3), ("_ZN1mid", 40)]
+            .into_iter()
+            .map(|(n, c)| (n.to_string(), c))
+            .collect();
+        let uses: HashMap<String, usize> = [("_ZN1big", 1), ("_ZN1once", 5), ("_ZN1mid", 5)]
+            .into_iter()
+            .map(|(n, c)| (n.to_string(), c))
+            .collect();
+        assert_eq!(
+            order(&parse, &uses, &HashMap::new()),
+            ["_ZN1mid", "_ZN1once", "_ZN1big"]
+        );
     }
 }
