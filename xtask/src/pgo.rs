@@ -28,6 +28,7 @@
 
 use crate::args::{self, Arg, Args};
 use crate::process::{self, Exit, Sandbox};
+use crate::runner::{Engine, RenderSettings};
 use anyhow::{bail, Context, Result};
 use std::ffi::{OsStr, OsString};
 use std::path::{Path, PathBuf};
@@ -51,8 +52,8 @@ the toolchain (rustup component add llvm-tools) or given by LLVM_PROFDATA.
 
 struct Options {
     scenes: String,
-    width: u32,
-    height: u32,
+    /// The training renders: no anti-aliasing, every core.
+    settings: RenderSettings,
     out: PathBuf,
 }
 
@@ -60,15 +61,24 @@ fn parse_options(mut args: Args) -> Result<Option<Options>> {
     let root = crate::repo_root();
     let mut o = Options {
         scenes: "tests/scenes/*.pov".into(),
-        width: 64,
-        height: 48,
+        settings: RenderSettings {
+            width: 64,
+            height: 48,
+            antialias: None,
+            threads: crate::cores(),
+            include_dirs: Vec::new(),
+            timeout: Duration::from_secs(300),
+        },
         out: root.join("target/pgo/strahl"),
     };
     while let Some(arg) = args.next_arg() {
         match arg {
             Arg::Flag(flag, inline) => match flag.as_str() {
                 "scenes" => o.scenes = args.value(&flag, inline)?,
-                "size" => (o.width, o.height) = args::parse_size(&args.value(&flag, inline)?)?,
+                "size" => {
+                    (o.settings.width, o.settings.height) =
+                        args::parse_size(&args.value(&flag, inline)?)?;
+                }
                 "out" => o.out = PathBuf::from(args.value(&flag, inline)?),
                 "help" => {
                     print!("{USAGE}");
@@ -273,29 +283,10 @@ fn render(strahl: &Path, scene: &Path, o: &Options, env: &[(&str, &OsStr)]) -> R
     let dir = scene.parent().unwrap_or(Path::new("."));
     let sandbox = Sandbox::copy_of(dir)?;
     let image = sandbox.path().join("pgo-training.png");
-    let mut input = OsString::from("+I");
-    input.push(scene.file_name().unwrap_or_default());
-    let mut output = OsString::from("+O");
-    output.push(&image);
-    let mut library = OsString::from("+L");
-    library.push(dir);
-    let args = [
-        input,
-        output,
-        format!("+W{}", o.width).into(),
-        format!("+H{}", o.height).into(),
-        "-D".into(),
-        library,
-    ];
+    let name = scene.file_name().and_then(|n| n.to_str()).unwrap_or("");
+    let args = o.settings.args(Engine::Strahl, name, &image, dir);
     let log = sandbox.path().join("pgo-training.log");
-    let done = process::run_with_env(
-        strahl,
-        &args,
-        env,
-        sandbox.path(),
-        &log,
-        Duration::from_secs(300),
-    )?;
+    let done = process::run_with_env(strahl, &args, env, sandbox.path(), &log, o.settings.timeout)?;
     if matches!(done.exit, Exit::Signal(_) | Exit::Timeout) {
         bail!(
             "{} on {}: {:?}",
@@ -339,7 +330,7 @@ mod tests {
         ))
         .unwrap()
         .unwrap();
-        assert_eq!((o.width, o.height), (32, 24));
+        assert_eq!((o.settings.width, o.settings.height), (32, 24));
         assert_eq!(o.scenes, "examples/*.pov");
         assert!(parse_options(Args::new(["--bogus".to_string()])).is_err());
     }
