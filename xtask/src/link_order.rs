@@ -350,6 +350,10 @@ pub fn order(
 mod tests {
     use super::*;
 
+    fn map<T: Copy>(pairs: &[(&str, T)]) -> HashMap<String, T> {
+        pairs.iter().map(|&(n, c)| (n.to_string(), c)).collect()
+    }
+
     #[test]
     fn self_costs_skip_inclusive_call_lines() {
         let text = "\
@@ -382,18 +386,9 @@ fn=memcpy
 
     #[test]
     fn parse_functions_first_then_the_rest_by_cost() {
-        let parse: HashMap<String, u64> = [("_ZN1p", 5), ("_ZN1q", 9), ("memcpy", 50)]
-            .into_iter()
-            .map(|(n, c)| (n.to_string(), c))
-            .collect();
-        let rest: HashMap<String, u64> = [("_ZN1q", 100), ("_ZN1r", 1), ("_ZN1s", 0)]
-            .into_iter()
-            .map(|(n, c)| (n.to_string(), c))
-            .collect();
-        let uses: HashMap<String, usize> = [("_ZN1p", 2), ("_ZN1q", 2)]
-            .into_iter()
-            .map(|(n, c)| (n.to_string(), c))
-            .collect();
+        let parse: HashMap<String, u64> = map(&[("_ZN1p", 5), ("_ZN1q", 9), ("memcpy", 50)]);
+        let rest: HashMap<String, u64> = map(&[("_ZN1q", 100), ("_ZN1r", 1), ("_ZN1s", 0)]);
+        let uses: HashMap<String, usize> = map(&[("_ZN1p", 2), ("_ZN1q", 2)]);
         assert_eq!(order(&parse, &uses, &rest), ["_ZN1q", "_ZN1p", "_ZN1r"]);
     }
 
@@ -401,14 +396,9 @@ fn=memcpy
     fn functions_more_parses_ran_come_first() {
         // `_ZN1once` is cheap but every parse runs it; `_ZN1big` is the
         // busiest, in one scene only.
-        let parse: HashMap<String, u64> = [("_ZN1big", 900), ("_ZN1once", 3), ("_ZN1mid", 40)]
-            .into_iter()
-            .map(|(n, c)| (n.to_string(), c))
-            .collect();
-        let uses: HashMap<String, usize> = [("_ZN1big", 1), ("_ZN1once", 5), ("_ZN1mid", 5)]
-            .into_iter()
-            .map(|(n, c)| (n.to_string(), c))
-            .collect();
+        let parse: HashMap<String, u64> =
+            map(&[("_ZN1big", 900), ("_ZN1once", 3), ("_ZN1mid", 40)]);
+        let uses: HashMap<String, usize> = map(&[("_ZN1big", 1), ("_ZN1once", 5), ("_ZN1mid", 5)]);
         assert_eq!(
             order(&parse, &uses, &HashMap::new()),
             ["_ZN1mid", "_ZN1once", "_ZN1big"]
