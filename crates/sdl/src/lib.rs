@@ -303,47 +303,73 @@ impl Drop for ParserStack {
 unsafe impl Send for ParserStack {}
 
 /// Runs `f` on the calling thread on a fresh stack of `PARSER_STACK`
-/// bytes, mapped as it is touched, with an inaccessible page below it so
-/// that an overflow faults; returns its result and the stack, which is
-/// unmapped when that is dropped. A panic in `f` comes back as an error.
+/// bytes (see [`map_parser_stack`]); returns its result and the stack,
+/// which is unmapped when that is dropped. A panic in `f` comes back as an
+/// error.
 #[cfg(unix)]
 fn on_parser_stack<R>(f: impl FnOnce() -> R) -> Result<(R, ParserStack), &'static str> {
+    let (mapping, stack) = map_parser_stack()?;
+    // The callback must not unwind through the stack switch: a panic is
+    // caught on the new stack and reported after it.
+    // SAFETY: `stack` is the top `PARSER_STACK` bytes of the mapping,
+    // which nothing else uses and which outlives the call.
+    let r = unsafe {
+        psm::on_stack(stack, PARSER_STACK, move || {
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))
+        })
+    };
+    match r {
+        Ok(r) => Ok((r, mapping)),
+        Err(_) => Err("the parser panicked"),
+    }
+}
+
+/// A mapping for a parser stack, mapped as it is touched, with no
+/// accessible memory right below it, so that an overflow faults; and the
+/// lowest address of its `PARSER_STACK` bytes of stack.
+///
+/// On Linux the mapping is a `MAP_GROWSDOWN` one: the kernel keeps its
+/// stack guard gap (1 MB by default) below it free of other mappings, and
+/// lets it grow into that gap only within `RLIMIT_STACK`, which 512 MB is
+/// beyond, so an access below it faults. That takes one system call; a
+/// plain mapping with an inaccessible guard page of its own (elsewhere)
+/// takes a second, `mprotect`: 4 us of a small scene's parse here.
+#[cfg(unix)]
+fn map_parser_stack() -> Result<(ParserStack, *mut u8), &'static str> {
     // SAFETY: sysconf has no preconditions.
     let page = usize::try_from(unsafe { libc::sysconf(libc::_SC_PAGESIZE) })
         .ok()
         .filter(|&p| p >= 4096 && p.is_power_of_two())
         .unwrap_or(4096);
+    // The lowest page is not part of the stack: it is the guard elsewhere.
     let len = PARSER_STACK + page;
-    // SAFETY: a new private anonymous mapping that nothing else uses; it
-    // is unmapped below, once `f` has returned and the stack is left.
+    #[cfg(any(target_os = "linux", target_os = "android"))]
+    const GROWS_DOWN: libc::c_int = libc::MAP_GROWSDOWN;
+    #[cfg(not(any(target_os = "linux", target_os = "android")))]
+    const GROWS_DOWN: libc::c_int = 0;
+    // SAFETY: a new private anonymous mapping that nothing else uses; the
+    // returned `ParserStack` unmaps it.
     unsafe {
         let base = libc::mmap(
             std::ptr::null_mut(),
             len,
             libc::PROT_READ | libc::PROT_WRITE,
-            libc::MAP_PRIVATE | libc::MAP_ANONYMOUS | libc::MAP_NORESERVE | libc::MAP_STACK,
+            libc::MAP_PRIVATE
+                | libc::MAP_ANONYMOUS
+                | libc::MAP_NORESERVE
+                | libc::MAP_STACK
+                | GROWS_DOWN,
             -1,
             0,
         );
         if base == libc::MAP_FAILED {
             return Err("cannot map the parser's stack");
         }
-        // Stacks grow down: the guard is the lowest page.
-        if libc::mprotect(base, page, libc::PROT_NONE) != 0 {
+        if GROWS_DOWN == 0 && libc::mprotect(base, page, libc::PROT_NONE) != 0 {
             libc::munmap(base, len);
             return Err("cannot map the parser's stack");
         }
-        let mapping = ParserStack { base, len };
-        let stack = base.cast::<u8>().add(page);
-        // The callback must not unwind through the stack switch: a panic
-        // is caught on the new stack and reported after it.
-        let r = psm::on_stack(stack, PARSER_STACK, move || {
-            std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))
-        });
-        match r {
-            Ok(r) => Ok((r, mapping)),
-            Err(_) => Err("the parser panicked"),
-        }
+        Ok((ParserStack { base, len }, base.cast::<u8>().add(page)))
     }
 }
 
@@ -452,6 +478,22 @@ fn parse_and_hand_back(
     let opts_ref: &'static ParseOptions = unsafe { &*opts };
     let mut p = new_parser(opts_ref, dir);
     let result = p.start(name, path, text).and_then(|_| p.parse_scene());
+    hand_back(p, opts, result)
+}
+
+/// The parse's result and the parser's state, once the parse has run.
+/// Split from `parse_and_hand_back`, whose frame lies under every frame of
+/// the parse: its locals (the result, and the scene moved through it)
+/// made that frame 1.6 KB instead of 0.4 KB, which every chain of the
+/// parse's frames sat on.
+#[inline(never)]
+#[allow(clippy::result_large_err)]
+fn hand_back(
+    mut p: Box<parse::Parser<'static>>,
+    opts: *mut ParseOptions,
+    result: parse::PResult<()>,
+) -> Box<Result<Parsed, Failure>> {
+    let leak = p.opts.leak_parser_state;
     let closed = outfile::close_all(&p.out_files);
     let result = match (result, closed) {
         (Ok(()), Err(e)) => Err(e),
@@ -488,7 +530,7 @@ fn parse_and_hand_back(
         opts,
         stack: None,
     };
-    if opts_ref.leak_parser_state {
+    if leak {
         std::mem::forget(leftover);
         return out;
     }
@@ -504,4 +546,74 @@ fn parse_and_hand_back(
 #[inline(never)]
 fn new_parser(opts: &'static ParseOptions, dir: PathBuf) -> Box<parse::Parser<'static>> {
     Box::new(parse::Parser::new(opts, dir))
+}
+
+#[cfg(all(test, unix))]
+mod tests {
+    /// An overflow of a parser stack faults before it reaches other
+    /// memory. The test runs itself again as a child process, which maps a
+    /// parser stack, asks for a mapping right below it, and writes a byte a
+    /// page from the stack's lowest address down: it must die of SIGSEGV
+    /// before a write would land in the other mapping (exit status 3). The
+    /// child's stack size limit is the usual 8 MB, as a larger one would
+    /// let a Linux stack mapping grow into its guard gap.
+    #[test]
+    fn an_overflow_of_the_parser_stack_faults() {
+        use std::os::unix::process::ExitStatusExt;
+        const CHILD: &str = "SDL_PARSER_STACK_GUARD_CHILD";
+        if std::env::var_os(CHILD).is_some() {
+            // SAFETY: plain system calls, and writes that are meant to
+            // fault, below the stack, where nothing of this process is.
+            unsafe {
+                let mut limit = libc::rlimit {
+                    rlim_cur: 0,
+                    rlim_max: 0,
+                };
+                libc::getrlimit(libc::RLIMIT_STACK, &mut limit);
+                limit.rlim_cur = 8 << 20;
+                libc::setrlimit(libc::RLIMIT_STACK, &limit);
+                let (mapping, low) = super::map_parser_stack().expect("mapped");
+                let size = 64 << 10;
+                // Asked for right below the mapping (a hint, which the
+                // kernel follows where the place is free).
+                let near = libc::mmap(
+                    mapping
+                        .base
+                        .cast::<u8>()
+                        .wrapping_sub(size)
+                        .cast::<libc::c_void>(),
+                    size,
+                    libc::PROT_READ | libc::PROT_WRITE,
+                    libc::MAP_PRIVATE | libc::MAP_ANONYMOUS,
+                    -1,
+                    0,
+                )
+                .cast::<u8>();
+                assert!(near.cast::<libc::c_void>() != libc::MAP_FAILED);
+                let mut at = low.wrapping_sub(1);
+                for _ in 0..(4 << 20) / 4096 {
+                    if at >= near && at < near.wrapping_add(size) {
+                        std::process::exit(3);
+                    }
+                    std::ptr::write_volatile(at, 1);
+                    at = at.wrapping_sub(4096);
+                }
+            }
+            // Not reached when the guard holds.
+            std::process::exit(0);
+        }
+        let exe = std::env::current_exe().unwrap();
+        let status = std::process::Command::new(exe)
+            .args([
+                "--exact",
+                "tests::an_overflow_of_the_parser_stack_faults",
+                "--test-threads=1",
+            ])
+            .env(CHILD, "1")
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .status()
+            .unwrap();
+        assert_eq!(status.signal(), Some(libc::SIGSEGV), "{status:?}");
+    }
 }

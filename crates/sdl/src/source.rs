@@ -202,25 +202,60 @@ fn ascii(b: &[u8]) -> bool {
     chunks.remainder().is_ascii()
 }
 
-/// The bytes of a file in an `Arc` of their length, read straight into it.
+/// Files up to this size are read by one `read`, without asking their
+/// size first: most scenes and include files are smaller, and the `fstat`
+/// that sized the buffer was a system call per file, 3 to 7 us when the
+/// kernel's code is cold (at the start of a parse).
+const FIRST_READ: usize = 16 << 10;
+
+/// The bytes of a file in an `Arc` of their length.
+///
+/// A read of a file stops short of what it was asked for only at the end,
+/// so a first read that leaves part of its `FIRST_READ` bytes unfilled has
+/// read the whole file. A larger file is sized and the rest read straight
+/// into an `Arc` of its length, with one byte past the expected end asked
+/// for by the same call to show whether the file ended there (a second read
+/// to see the end cost a system call per file).
 #[cfg(unix)]
 fn read_bytes(path: &Path) -> std::io::Result<Arc<[u8]>> {
     use std::os::fd::AsRawFd;
     let file = std::fs::File::open(path)?;
+    let fd = file.as_raw_fd();
+    let mut first: Vec<u8> = Vec::with_capacity(FIRST_READ);
+    let n = loop {
+        // SAFETY: `first` has room for FIRST_READ bytes, which `read` fills
+        // with at most that many.
+        let n = unsafe { libc::read(fd, first.as_mut_ptr().cast::<libc::c_void>(), FIRST_READ) };
+        if n >= 0 {
+            break n as usize;
+        }
+        let e = std::io::Error::last_os_error();
+        if e.kind() != std::io::ErrorKind::Interrupted {
+            return Err(e);
+        }
+    };
+    // SAFETY: `read` wrote the first `n` bytes (n <= FIRST_READ).
+    unsafe { first.set_len(n) };
+    if n < FIRST_READ {
+        return Ok(Arc::from(first));
+    }
     let len = file.metadata()?.len();
     let Ok(len) = usize::try_from(len) else {
         return std::fs::read(path).map(Arc::from);
     };
+    if len < FIRST_READ {
+        // It shrank after the first read: read it again the plain way.
+        return std::fs::read(path).map(Arc::from);
+    }
     let mut buf = Arc::<[u8]>::new_uninit_slice(len);
     let dst = Arc::get_mut(&mut buf).expect("a new Arc has no other owner");
-    let mut filled = 0;
-    // One byte past the expected end, read by the same call, shows whether
-    // the file ended there: a read of a file stops short of what it was
-    // asked for only at the end, so a read that leaves this byte unfilled
-    // has met it (a second read to see the end cost a system call, 2 to
-    // 3 µs here, per file).
+    for (d, &b) in dst.iter_mut().zip(&first) {
+        d.write(b);
+    }
+    drop(first);
+    let mut filled = FIRST_READ;
     let mut probe = [0u8; 1];
-    loop {
+    while filled < len {
         let rest = len - filled;
         let parts = [
             libc::iovec {
@@ -234,7 +269,7 @@ fn read_bytes(path: &Path) -> std::io::Result<Arc<[u8]>> {
         ];
         // SAFETY: the two parts are `rest` writable bytes of `dst` and the
         // byte of `probe`, which `readv` fills with at most that many.
-        let n = unsafe { libc::readv(file.as_raw_fd(), parts.as_ptr(), 2) };
+        let n = unsafe { libc::readv(fd, parts.as_ptr(), 2) };
         if n < 0 {
             let e = std::io::Error::last_os_error();
             if e.kind() == std::io::ErrorKind::Interrupted {
@@ -247,18 +282,25 @@ fn read_bytes(path: &Path) -> std::io::Result<Arc<[u8]>> {
             // The file grew while it was read: read it again the plain way.
             return std::fs::read(path).map(Arc::from);
         }
-        if n == 0 && filled < len {
+        if n == 0 {
             // It shrank: keep what there is.
-            // SAFETY: the first `filled` bytes were written by `read`.
+            // SAFETY: the first `filled` bytes were written above.
             let got = unsafe { std::slice::from_raw_parts(dst.as_ptr().cast::<u8>(), filled) };
             return Ok(Arc::from(got));
         }
         filled += n;
-        if filled == len {
-            break;
+    }
+    if len == FIRST_READ {
+        // Exactly FIRST_READ bytes, or more that came after the size was
+        // read: whether the file ends here takes one more read.
+        // SAFETY: `probe` is one writable byte.
+        let n = unsafe { libc::read(fd, probe.as_mut_ptr().cast::<libc::c_void>(), 1) };
+        if n != 0 {
+            return std::fs::read(path).map(Arc::from);
         }
     }
-    // SAFETY: all `len` bytes were written by `read`.
+    // SAFETY: all `len` bytes were written, the first FIRST_READ from
+    // `first`, the rest by `readv`.
     Ok(unsafe { buf.assume_init() })
 }
 
@@ -311,12 +353,20 @@ mod tests {
             std::fs::write(&p, bytes).unwrap();
             assert_eq!(&*read_text(&p).unwrap(), *text);
         }
-        let big: String = (0..200_000)
-            .map(|i| char::from(b'a' + (i % 26) as u8))
-            .collect();
-        let p = dir.join("big.inc");
-        std::fs::write(&p, &big).unwrap();
-        assert_eq!(&*read_text(&p).unwrap(), big);
+        // Around the first read's size, and well past it.
+        let sizes = [
+            FIRST_READ - 1,
+            FIRST_READ,
+            FIRST_READ + 1,
+            2 * FIRST_READ,
+            200_000,
+        ];
+        for n in sizes {
+            let big: String = (0..n).map(|i| char::from(b'a' + (i % 26) as u8)).collect();
+            let p = dir.join(format!("big{n}.inc"));
+            std::fs::write(&p, &big).unwrap();
+            assert_eq!(&*read_text(&p).unwrap(), big, "{n} bytes");
+        }
         assert!(read_text(&dir.join("missing.inc")).is_err());
         assert!(read_text(&dir).is_err());
         std::fs::remove_dir_all(&dir).unwrap();

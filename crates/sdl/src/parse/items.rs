@@ -29,8 +29,12 @@ use crate::source::Span;
 use crate::value::{Spline, SplineKind, Value};
 
 /// Top-level objects a scene's object list has room for from the start
-/// (20 KB of the heap), and once it outgrows them (a fresh mapping).
-const FIRST_OBJECTS: usize = 64;
+/// (2.5 KB of the heap), after its first growth (20 KB of the heap), and
+/// after its second (a fresh mapping). A first room of 64 put the
+/// scene's next allocations 20 KB further on, and a small scene's heap
+/// over a page more than it needed.
+const FIRST_OBJECTS: usize = 8;
+const GROWN_OBJECTS: usize = 64;
 const TOP_LEVEL_OBJECTS: usize = 4096;
 
 impl<'o> Parser<'o> {
@@ -39,8 +43,9 @@ impl<'o> Parser<'o> {
         // Room for the objects of small scenes, reserved before the first.
         // An object is 320 bytes, and a vector grown by doubling copied
         // float5's 2,700 into fresh pages at every step (about 320 page
-        // faults of its 730), so the list's first growth makes room for
-        // 4096 at once, whose pages no object reaches are never touched.
+        // faults of its 730), so the list grows in two steps, to 64 and
+        // then to 4096 at once, whose pages no object reaches are never
+        // touched.
         // A first reserve that large was a fresh 1.3 MB mapping for every
         // scene, a system call and a page fault.
         self.scene.objects.reserve(FIRST_OBJECTS);
@@ -58,23 +63,7 @@ impl<'o> Parser<'o> {
                 }
                 Tok::Ident(s) => match Interner::keyword(s) {
                     Some(k) => self.scene_statement(k, t.span)?,
-                    None => {
-                        let name = self.interner.str(s).to_string();
-                        return Err(match self.lookup(s) {
-                            Some(Value::Object(_)) => self.err(
-                                t.span,
-                                format!("an object identifier must be used as object {{ {name} }}"),
-                            ),
-                            Some(v) => self.err(
-                                t.span,
-                                format!(
-                                    "unexpected {} identifier '{name}' at the top level",
-                                    v.type_name()
-                                ),
-                            ),
-                            None => self.undeclared(t.span, s),
-                        });
-                    }
+                    None => return Err(self.top_level_identifier(s, t.span)),
                 },
                 _ => return self.unexpected("an object or scene statement"),
             }
@@ -83,6 +72,32 @@ impl<'o> Parser<'o> {
         Ok(())
     }
 
+    /// The error for an identifier where a statement belongs.
+    #[cold]
+    #[inline(never)]
+    fn top_level_identifier(
+        &self,
+        s: crate::lexer::Sym,
+        span: Span,
+    ) -> Box<crate::diag::Diagnostic> {
+        let name = self.interner.str(s).to_string();
+        match self.lookup(s) {
+            Some(Value::Object(_)) => self.err(
+                span,
+                format!("an object identifier must be used as object {{ {name} }}"),
+            ),
+            Some(v) => self.err(
+                span,
+                format!(
+                    "unexpected {} identifier '{name}' at the top level",
+                    v.type_name()
+                ),
+            ),
+            None => self.undeclared(span, s),
+        }
+    }
+
+    #[inline(never)]
     fn finish_scene(&mut self) {
         let dt = scene::Texture::Plain(Box::new(self.default_texture.clone()));
         for o in &mut self.scene.objects {
@@ -93,6 +108,10 @@ impl<'o> Parser<'o> {
         self.scene.version = self.version;
     }
 
+    /// Not inlined: its locals (the object just read) would otherwise
+    /// stay in `parse_scene`'s frame, under every directive of the scene
+    /// and so at the bottom of nearly every chain of the parse's frames.
+    #[inline(never)]
     fn scene_statement(&mut self, k: &'static str, span: Span) -> PResult<()> {
         if is_object_keyword(k) {
             let o = self.parse_object(k)?;
@@ -117,7 +136,12 @@ impl<'o> Parser<'o> {
             if let Some(obj) = o.object {
                 let n = self.scene.objects.len();
                 if n == self.scene.objects.capacity() && n < TOP_LEVEL_OBJECTS {
-                    self.scene.objects.reserve_exact(TOP_LEVEL_OBJECTS - n);
+                    let room = if n < GROWN_OBJECTS {
+                        GROWN_OBJECTS
+                    } else {
+                        TOP_LEVEL_OBJECTS
+                    };
+                    self.scene.objects.reserve_exact(room - n);
                 }
                 self.scene.objects.push(obj);
             }
@@ -199,9 +223,21 @@ impl<'o> Parser<'o> {
     /// arguments); `None` when `k` starts a numeric or string expression.
     pub fn parse_keyword_value(&mut self, k: &'static str, span: Span) -> PResult<Option<Value>> {
         if is_object_keyword(k) {
-            let o = self.parse_object(k)?;
-            return Ok(Some(Value::Object(Rc::new(o))));
+            return self.object_value(k);
         }
+        self.non_object_value(k, span)
+    }
+
+    /// Apart from `non_object_value`, so that the temporaries of the other
+    /// kinds of value do not sit in the frames under an object's parse.
+    #[inline(never)]
+    fn object_value(&mut self, k: &'static str) -> PResult<Option<Value>> {
+        let o = self.parse_object(k)?;
+        Ok(Some(Value::Object(Rc::new(o))))
+    }
+
+    #[inline(never)]
+    fn non_object_value(&mut self, k: &'static str, span: Span) -> PResult<Option<Value>> {
         let v = match k {
             "texture" => {
                 self.bump();

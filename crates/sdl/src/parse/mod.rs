@@ -410,10 +410,11 @@ impl<'o> Parser<'o> {
             conds: Vec::new(),
             // The standard includes declare about 1500 names (textures.inc,
             // colors.inc, ...): growing the global table step by step was a
-            // visible part of their parse, so its first growth makes room
-            // for 4096 (`Scopes::insert`). It starts with room for colors.inc's
-            // 130 in 16 KB of the heap, not a fresh 256 KB mapping.
-            scopes: symbols::Scopes::with_capacity(256),
+            // visible part of their parse, so it grows in two steps
+            // (`Scopes::insert`): from room for 32 names (2 KB of the heap)
+            // to 256 (colors.inc's 130, 16 KB of the heap), then to 4096
+            // (a fresh mapping).
+            scopes: symbols::Scopes::with_capacity(32),
             cur: None,
             pushback: None,
             last_span: Span::default(),

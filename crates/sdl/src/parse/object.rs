@@ -134,25 +134,50 @@ impl<'o> Parser<'o> {
     pub fn parse_object(&mut self, k: &'static str) -> PResult<Obj> {
         let span = self.bump().span;
         self.enter(span)?;
-        let r = self.parse_object_inner(k, span);
+        // CSG goes straight to its own parser, so that a level of CSG
+        // nesting costs the stack one frame of `parse_csg`, not that and
+        // one of `parse_object_inner`.
+        let r = if matches!(
+            k,
+            "union" | "merge" | "intersection" | "difference" | "light_group"
+        ) {
+            self.expect(Punct::LBrace)
+                .and_then(|_| self.parse_csg(k, span))
+        } else {
+            self.parse_object_inner(k, span)
+        };
         self.leave();
         r
     }
 
+    #[inline(never)]
     fn parse_object_inner(&mut self, k: &'static str, span: Span) -> PResult<Obj> {
         self.expect(Punct::LBrace)?;
         if k == "light_source" {
-            let l = self.parse_light_body(span)?;
-            return Ok(Obj {
-                object: None,
-                lights: vec![l],
-            });
+            return self.light_object(span);
         }
-        let mut obj = match k {
+        let mut obj = self.object_head(k, span)?;
+        self.object_modifiers(&mut obj, k)?;
+        Ok(obj)
+    }
+
+    #[inline(never)]
+    fn light_object(&mut self, span: Span) -> PResult<Obj> {
+        let l = self.parse_light_body(span)?;
+        Ok(Obj {
+            object: None,
+            lights: vec![l],
+        })
+    }
+
+    /// The shape of an object (or the object it copies), before its
+    /// modifiers. Not inlined: its temporaries would otherwise stay in the
+    /// frame of `parse_object_inner`, which is live through the modifiers
+    /// and so under every texture, pattern and transform of the object.
+    #[inline(never)]
+    fn object_head(&mut self, k: &'static str, span: Span) -> PResult<Obj> {
+        Ok(match k {
             "object" => self.object_ref()?,
-            "union" | "merge" | "intersection" | "difference" | "light_group" => {
-                return self.parse_csg(k, span)
-            }
             "mesh" => self.parse_mesh(span)?,
             "mesh2" => self.parse_mesh2(span)?,
             "polynomial" => Obj {
@@ -176,9 +201,7 @@ impl<'o> Parser<'o> {
                     lights: vec![],
                 }
             }
-        };
-        self.object_modifiers(&mut obj, k)?;
-        Ok(obj)
+        })
     }
 
     /// `object { Ident ... }` or `object { sphere { } ... }`.
@@ -1076,6 +1099,9 @@ impl<'o> Parser<'o> {
         Ok(p)
     }
 
+    /// Not inlined into `parse_object_inner`, whose frame is under every
+    /// other object's modifiers.
+    #[inline(never)]
     fn parse_csg(&mut self, k: &'static str, span: Span) -> PResult<Obj> {
         let mut children = Vec::new();
         let mut lights = Vec::new();
@@ -1209,18 +1235,13 @@ impl<'o> Parser<'o> {
     /// starting from the default texture. `false` for any other keyword.
     fn modify_top_layer(&mut self, tex: &mut Option<Texture>, kw: &str) -> PResult<bool> {
         match kw {
-            "texture" => {
-                self.bump();
-                let t = self.parse_texture_body()?;
-                *tex = Some(match tex.take() {
-                    None => t,
-                    Some(old) => layer(old, t),
-                });
-            }
+            "texture" => self.modifier_texture(tex)?,
             "pigment" | "normal" | "finish" => {
                 self.bump();
-                let cur = tex
-                    .get_or_insert_with(|| Texture::Plain(Box::new(self.default_texture.clone())));
+                if tex.is_none() {
+                    *tex = Some(self.default_layer());
+                }
+                let cur = tex.as_mut().expect("set above");
                 // The pigment is parsed into the top layer in place; for a
                 // normal or finish only that part is copied as the base, and
                 // the layer is changed once the block has parsed.
@@ -1233,25 +1254,53 @@ impl<'o> Parser<'o> {
                             self.parse_pigment_body_from(None)?;
                         }
                     },
-                    "normal" => {
-                        let base = top_layer(cur).and_then(|t| t.normal.clone());
-                        let n = self.parse_normal_body_from(base)?;
-                        if let Some(t) = top_layer_mut(cur) {
-                            t.normal = Some(n);
-                        }
-                    }
-                    _ => {
-                        let base = top_layer(cur).map(|t| t.finish.clone());
-                        let f = self.parse_finish_body(base)?;
-                        if let Some(t) = top_layer_mut(cur) {
-                            t.finish = f;
-                        }
-                    }
+                    "normal" => self.modifier_normal(cur)?,
+                    _ => self.modifier_finish(cur)?,
                 }
             }
             _ => return Ok(false),
         }
         Ok(true)
+    }
+
+    // The texture, normal and finish modifiers and the default layer are
+    // not inlined into `modify_top_layer`: their temporaries would sit in
+    // its frame, which is under every pigment of every object.
+
+    #[inline(never)]
+    fn modifier_texture(&mut self, tex: &mut Option<Texture>) -> PResult<()> {
+        self.bump();
+        let t = self.parse_texture_body()?;
+        *tex = Some(match tex.take() {
+            None => t,
+            Some(old) => layer(old, t),
+        });
+        Ok(())
+    }
+
+    #[inline(never)]
+    fn modifier_normal(&mut self, cur: &mut Texture) -> PResult<()> {
+        let base = top_layer(cur).and_then(|t| t.normal.clone());
+        let n = self.parse_normal_body_from(base)?;
+        if let Some(t) = top_layer_mut(cur) {
+            t.normal = Some(n);
+        }
+        Ok(())
+    }
+
+    #[inline(never)]
+    fn modifier_finish(&mut self, cur: &mut Texture) -> PResult<()> {
+        let base = top_layer(cur).map(|t| t.finish.clone());
+        let f = self.parse_finish_body(base)?;
+        if let Some(t) = top_layer_mut(cur) {
+            t.finish = f;
+        }
+        Ok(())
+    }
+
+    #[inline(never)]
+    fn default_layer(&self) -> Texture {
+        Texture::Plain(Box::new(self.default_texture.clone()))
     }
 
     /// One object modifier; `false` if the next token is not one.
@@ -1271,6 +1320,21 @@ impl<'o> Parser<'o> {
         if self.modify_top_layer(&mut o.texture, kw)? {
             return Ok(true);
         }
+        self.other_modifier(o, kw, k, span)
+    }
+
+    /// An object modifier other than a transform or a texture part. Not
+    /// inlined: its temporaries (interiors, materials, bounding lists)
+    /// would otherwise stay in `object_modifier`'s frame, under every
+    /// texture and pattern of every object.
+    #[inline(never)]
+    fn other_modifier(
+        &mut self,
+        o: &mut Object,
+        kw: &'static str,
+        k: &str,
+        span: Span,
+    ) -> PResult<bool> {
         match kw {
             "interior_texture" => {
                 self.bump();

@@ -19,7 +19,9 @@ use crate::value::Value;
 /// No binding (end of a chain).
 const NONE: u32 = u32::MAX;
 
-/// Slots the table has room for once it outgrows its first ones.
+/// Slots the table has room for once it outgrows its first ones, and
+/// once it outgrows those.
+const FIRST_GROWN_SLOTS: usize = 256;
 const GROWN_SLOTS: usize = 4096;
 
 struct Slot {
@@ -57,15 +59,22 @@ impl Scopes {
         }
     }
 
-    /// Room for [`GROWN_SLOTS`] bindings at once when the slots outgrow
-    /// their first room (later growth doubles): the standard includes
-    /// declare about 1500 names, and a table that starts that large is a
-    /// fresh mapping (a system call) that scenes with few names never need.
+    /// Room for [`FIRST_GROWN_SLOTS`] bindings when the slots outgrow
+    /// their first room, then for [`GROWN_SLOTS`] at once (later growth
+    /// doubles): the standard includes declare about 1500 names, and a
+    /// table that starts that large is a fresh mapping (a system call)
+    /// that scenes with few names never need; one that starts at 256 put
+    /// a small scene's next allocations 16 KB further on.
     #[inline]
     fn reserve_slots(slots: &mut Vec<Slot>) {
         let n = slots.len();
         if n == slots.capacity() && n < GROWN_SLOTS {
-            slots.reserve_exact(GROWN_SLOTS - n);
+            let room = if n < FIRST_GROWN_SLOTS {
+                FIRST_GROWN_SLOTS
+            } else {
+                GROWN_SLOTS
+            };
+            slots.reserve_exact(room - n);
         }
     }
 
@@ -248,6 +257,25 @@ mod tests {
     fn slots_stay_small() {
         assert_eq!(std::mem::size_of::<Value>(), 48);
         assert_eq!(std::mem::size_of::<Slot>(), 64);
+    }
+
+    /// The slots grow in steps: from the first room to 256, to 4096, then
+    /// by doubling; every binding survives each move.
+    #[test]
+    fn slots_grow_in_steps() {
+        let mut t = Scopes::with_capacity(32);
+        let mut rooms = Vec::new();
+        for s in 0..5000u32 {
+            t.insert(0, s, Value::Str(s.to_string().into()));
+            if rooms.last() != Some(&t.slots.capacity()) {
+                rooms.push(t.slots.capacity());
+            }
+        }
+        assert_eq!(&rooms[..3], &[32, FIRST_GROWN_SLOTS, GROWN_SLOTS]);
+        assert!(rooms[3] >= 5000, "{rooms:?}");
+        for s in (0..5000u32).step_by(7) {
+            assert_eq!(text(&t, 0, s), Some(s.to_string()), "symbol {s}");
+        }
     }
 
     #[test]

@@ -310,9 +310,74 @@ impl<'o> Parser<'o> {
     /// Pigment items up to and including `close`, modifying `target`
     /// (which a new pigment, `Ident`, colour or pattern, replaces).
     fn pigment_contents(&mut self, target: &mut Pigment, close: Punct) -> PResult<()> {
+        let mut uv_mapping = self.eat_kw("uv_mapping")?;
+        self.pigment_start(target)?;
+        let pig = target;
+        // The pigment's own transforms apply in uv space too; only the
+        // object's, later, do not.
+        uv_mapping |= std::mem::take(&mut pig.uv_mapping);
+        loop {
+            if self.eat(close)? {
+                if let PigmentKind::ColorMapped { pattern, .. }
+                | PigmentKind::PigmentMapped { pattern, .. } = &pig.kind
+                {
+                    self.pavement_check(&pattern.pattern)?;
+                }
+                pig.uv_mapping = uv_mapping;
+                return Ok(());
+            }
+            if let Some(m) = self.parse_transform_item()? {
+                pig.transform(&m);
+                continue;
+            }
+            let span = self.span()?;
+            match self.peek_kw()? {
+                Some("color_map" | "colour_map") => {
+                    self.bump();
+                    let map = self.color_map_body()?;
+                    self.replace_map(&mut pig.kind, span, "color_map", |pattern| {
+                        PigmentKind::ColorMapped { pattern, map }
+                    });
+                }
+                Some("pigment_map") => {
+                    self.bump();
+                    let map = self.pigment_map_body()?;
+                    self.replace_map(&mut pig.kind, span, "pigment_map", |pattern| {
+                        PigmentKind::PigmentMapped { pattern, map }
+                    });
+                }
+                Some("quick_color" | "quick_colour") => {
+                    self.bump();
+                    pig.quick_color = Some(self.parse_color()?);
+                }
+                Some("uv_mapping") => {
+                    self.bump();
+                    uv_mapping = true;
+                }
+                _ => {
+                    if !self.pigment_pattern_modifier(pig)? {
+                        // A colour after an image map or solid colour (`pigment { P color Red }`).
+                        if self.is_color_start()? {
+                            pig.kind = PigmentKind::Solid(self.parse_color()?);
+                            continue;
+                        }
+                        return self.unexpected("a pigment modifier or '}'");
+                    }
+                }
+            }
+        }
+    }
+
+    // The start of a pigment's block (an identifier, a colour, an image
+    // map or a pattern) and its pattern modifiers are not inlined into
+    // `pigment_contents`: their temporaries would sit in its frame, which
+    // is live through the whole block (its colour map, its transforms).
+
+    /// What a pigment block starts with, made the pigment.
+    #[inline(never)]
+    fn pigment_start(&mut self, target: &mut Pigment) -> PResult<()> {
         // Whether a new pigment replaced the target.
         let mut fresh = true;
-        let mut uv_mapping = self.eat_kw("uv_mapping")?;
         let span = self.span()?;
         match self.take_ident_value()? {
             Some(Value::Pigment(p)) => *target = (*p).clone(),
@@ -364,84 +429,35 @@ impl<'o> Parser<'o> {
                 }
             }
         }
-        let pig = target;
-        // The pigment's own transforms apply in uv space too; only the
-        // object's, later, do not.
-        uv_mapping |= std::mem::take(&mut pig.uv_mapping);
-        loop {
-            if self.eat(close)? {
-                if let PigmentKind::ColorMapped { pattern, .. }
-                | PigmentKind::PigmentMapped { pattern, .. } = &pig.kind
-                {
-                    self.pavement_check(&pattern.pattern)?;
+        Ok(())
+    }
+
+    /// A pattern modifier of the pigment's pattern (or image); `false` if
+    /// the next token is none.
+    #[inline(never)]
+    fn pigment_pattern_modifier(&mut self, pig: &mut Pigment) -> PResult<bool> {
+        Ok(match &mut pig.kind {
+            PigmentKind::ColorMapped { pattern, .. }
+            | PigmentKind::PigmentMapped { pattern, .. } => self.pattern_modifier(pattern)?,
+            PigmentKind::Image(im) => {
+                // Turbulence and warps move the image as they
+                // would a pattern.
+                let mut spec = im.modifiers.take().unwrap_or_else(|| {
+                    let mut s = PatternSpec::new(Pattern::Planar);
+                    s.transform = pig.transform;
+                    Box::new(s)
+                });
+                let applied = self.pattern_modifier(&mut spec)?;
+                if applied {
+                    im.modifiers = Some(spec);
                 }
-                pig.uv_mapping = uv_mapping;
-                return Ok(());
+                applied
             }
-            if let Some(m) = self.parse_transform_item()? {
-                pig.transform(&m);
-                continue;
+            _ => {
+                let mut dummy = PatternSpec::new(Pattern::Planar);
+                self.pattern_modifier(&mut dummy)?
             }
-            let span = self.span()?;
-            match self.peek_kw()? {
-                Some("color_map" | "colour_map") => {
-                    self.bump();
-                    let map = self.color_map_body()?;
-                    self.replace_map(&mut pig.kind, span, "color_map", |pattern| {
-                        PigmentKind::ColorMapped { pattern, map }
-                    });
-                }
-                Some("pigment_map") => {
-                    self.bump();
-                    let map = self.pigment_map_body()?;
-                    self.replace_map(&mut pig.kind, span, "pigment_map", |pattern| {
-                        PigmentKind::PigmentMapped { pattern, map }
-                    });
-                }
-                Some("quick_color" | "quick_colour") => {
-                    self.bump();
-                    pig.quick_color = Some(self.parse_color()?);
-                }
-                Some("uv_mapping") => {
-                    self.bump();
-                    uv_mapping = true;
-                }
-                _ => {
-                    let applied = match &mut pig.kind {
-                        PigmentKind::ColorMapped { pattern, .. }
-                        | PigmentKind::PigmentMapped { pattern, .. } => {
-                            self.pattern_modifier(pattern)?
-                        }
-                        PigmentKind::Image(im) => {
-                            // Turbulence and warps move the image as they
-                            // would a pattern.
-                            let mut spec = im.modifiers.take().unwrap_or_else(|| {
-                                let mut s = PatternSpec::new(Pattern::Planar);
-                                s.transform = pig.transform;
-                                Box::new(s)
-                            });
-                            let applied = self.pattern_modifier(&mut spec)?;
-                            if applied {
-                                im.modifiers = Some(spec);
-                            }
-                            applied
-                        }
-                        _ => {
-                            let mut dummy = PatternSpec::new(Pattern::Planar);
-                            self.pattern_modifier(&mut dummy)?
-                        }
-                    };
-                    if !applied {
-                        // A colour after an image map or solid colour (`pigment { P color Red }`).
-                        if self.is_color_start()? {
-                            pig.kind = PigmentKind::Solid(self.parse_color()?);
-                            continue;
-                        }
-                        return self.unexpected("a pigment modifier or '}'");
-                    }
-                }
-            }
-        }
+        })
     }
 
     /// `color_map { [F C] ... }` or `{ Ident }` (the keyword was consumed).
