@@ -255,7 +255,7 @@ fn read_bytes(path: &Path) -> std::io::Result<Arc<[u8]>> {
     drop(first);
     let mut filled = FIRST_READ;
     let mut probe = [0u8; 1];
-    while filled < len {
+    loop {
         let rest = len - filled;
         let parts = [
             libc::iovec {
@@ -282,21 +282,18 @@ fn read_bytes(path: &Path) -> std::io::Result<Arc<[u8]>> {
             // The file grew while it was read: read it again the plain way.
             return std::fs::read(path).map(Arc::from);
         }
-        if n == 0 {
+        if n == 0 && filled < len {
             // It shrank: keep what there is.
             // SAFETY: the first `filled` bytes were written above.
             let got = unsafe { std::slice::from_raw_parts(dst.as_ptr().cast::<u8>(), filled) };
             return Ok(Arc::from(got));
         }
+        // A call that left the probe byte unfilled met the end (for a file
+        // of exactly FIRST_READ bytes, the first call asks for the probe
+        // byte alone).
         filled += n;
-    }
-    if len == FIRST_READ {
-        // Exactly FIRST_READ bytes, or more that came after the size was
-        // read: whether the file ends here takes one more read.
-        // SAFETY: `probe` is one writable byte.
-        let n = unsafe { libc::read(fd, probe.as_mut_ptr().cast::<libc::c_void>(), 1) };
-        if n != 0 {
-            return std::fs::read(path).map(Arc::from);
+        if filled == len {
+            break;
         }
     }
     // SAFETY: all `len` bytes were written, the first FIRST_READ from

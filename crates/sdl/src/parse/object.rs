@@ -1099,8 +1099,8 @@ impl<'o> Parser<'o> {
         Ok(p)
     }
 
-    /// Not inlined into `parse_object_inner`, whose frame is under every
-    /// other object's modifiers.
+    /// Not inlined into `parse_object`, whose frame is under every other
+    /// object's parse.
     #[inline(never)]
     fn parse_csg(&mut self, k: &'static str, span: Span) -> PResult<Obj> {
         let mut children = Vec::new();
@@ -1238,10 +1238,7 @@ impl<'o> Parser<'o> {
             "texture" => self.modifier_texture(tex)?,
             "pigment" | "normal" | "finish" => {
                 self.bump();
-                if tex.is_none() {
-                    *tex = Some(self.default_layer());
-                }
-                let cur = tex.as_mut().expect("set above");
+                let cur = tex.get_or_insert_with(|| self.default_layer());
                 // The pigment is parsed into the top layer in place; for a
                 // normal or finish only that part is copied as the base, and
                 // the layer is changed once the block has parsed.
